@@ -1,0 +1,156 @@
+// sortboth-bench render: ms/frame of the per-node renderer over an orbit, per scene,
+// triangle count and LP_NUM_THREADS. Lavapipe reads LP_NUM_THREADS when the device is
+// created, so each thread count runs in a child process of this same binary.
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "bench/benches.hpp"
+#include "common/arguments.hpp"
+#include "sortboth/sortboth.hpp"
+
+namespace sb::bench {
+namespace {
+
+struct RenderBenchOptions {
+  std::string scenes = "molecule";
+  std::string triangles = "100000,500000,1450000";
+  std::string size = "1280x960";
+  std::string lpThreads = "0,1,2";
+  uint32_t frames = 10;
+  uint32_t warmup = 2;
+  std::string json;
+  bool child = false;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::vector<std::string> splitNames(const std::string& text) {
+  std::vector<std::string> names;
+  std::stringstream stream(text);
+  for (std::string name; std::getline(stream, name, ',');)
+    if (!name.empty()) names.push_back(name);
+  return names;
+}
+
+// Child: the runs for the LP_NUM_THREADS of this process; one JSON line each on stdout.
+void runChild(const RenderBenchOptions& o) {
+  const cli::FrameSize size = cli::parseSize(o.size);
+  const char* lp = std::getenv("LP_NUM_THREADS");
+  VulkanDevice device;
+  for (const std::string& sceneName : splitNames(o.scenes)) {
+    for (uint64_t triangles : cli::parseCountList(o.triangles)) {
+      const Scene scene = makeBuiltinScene(sceneName, {.triangles = triangles});
+      Renderer renderer(device, scene);
+      const float aspect = static_cast<float>(size.width) / static_cast<float>(size.height);
+      std::vector<double> total, readback;
+      for (uint32_t f = 0; f < o.warmup + o.frames; ++f) {
+        const OrbitView view{30.0f + 360.0f * static_cast<float>(f) / static_cast<float>(o.frames), 20.0f, 1.0f};
+        renderer.render(Camera::orbit(scene.bounds, view, aspect), {.frameWidth = size.width, .frameHeight = size.height});
+        if (f < o.warmup) continue;  // shaders compile at the first draw
+        total.push_back(renderer.lastStats().totalMs);
+        readback.push_back(renderer.lastStats().readbackMs + 0.0);
+      }
+      const double ms = median(total);
+      const nlohmann::json line{{"scene", sceneName},
+                                {"triangles", scene.triangleCount()},
+                                {"width", size.width},
+                                {"height", size.height},
+                                {"lp_threads", lp ? std::stoi(lp) : -1},
+                                {"ms_median", ms},
+                                {"ms_min", *std::min_element(total.begin(), total.end())},
+                                {"ms_max", *std::max_element(total.begin(), total.end())},
+                                {"readback_ms", median(readback)},
+                                {"triangles_per_s", static_cast<double>(scene.triangleCount()) / (ms / 1000.0)}};
+      fmt::print("{}\n", line.dump());
+      std::fflush(stdout);
+    }
+  }
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+int runParent(const RenderBenchOptions& o) {
+  cli::parseSize(o.size);
+  cli::parseCountList(o.triangles);
+  for (const std::string& name : splitNames(o.scenes)) makeBuiltinScene(name, {.triangles = 1});  // validates names
+  std::vector<uint64_t> threadCounts;
+  for (const std::string& t : splitNames(o.lpThreads)) threadCounts.push_back(std::stoul(t));
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+
+  std::vector<nlohmann::json> rows;
+  for (uint64_t threads : threadCounts) {
+    const std::string command = fmt::format(
+        "LP_NUM_THREADS={} {} render --child --builtin {} --triangles {} --size {} --frames {} --warmup {}", threads,
+        shellQuote(self), shellQuote(o.scenes), shellQuote(o.triangles), shellQuote(o.size), o.frames, o.warmup);
+    fmt::print(stderr, "running LP_NUM_THREADS={} ...\n", threads);
+    std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+    if (!pipe) throw Error(ErrorCode::Io, "cannot start " + self);
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe.get())) {
+      rows.push_back(nlohmann::json::parse(buffer));
+      const auto& r = rows.back();
+      fmt::print(stderr, "  {} {} triangles: {:.1f} ms\n", r["scene"].get<std::string>(), r["triangles"].get<uint64_t>(),
+                 r["ms_median"].get<double>());
+    }
+    if (const int status = pclose(pipe.release()); status != 0) {
+      throw Error(ErrorCode::Vulkan, fmt::format("benchmark child for LP_NUM_THREADS={} failed (status {})", threads, status));
+    }
+  }
+
+  fmt::print("{:<12} {:>10} {:>10} {:>4} {:>10} {:>9} {:>9} {:>11} {:>9} {:>10}\n", "scene", "triangles", "size", "lp",
+             "ms median", "ms min", "ms max", "readback ms", "readback%", "Mtri/s");
+  for (const auto& r : rows) {
+    const double ms = r["ms_median"].get<double>();
+    fmt::print("{:<12} {:>10} {:>10} {:>4} {:>10.1f} {:>9.1f} {:>9.1f} {:>11.2f} {:>8.1f}% {:>10.2f}\n",
+               r["scene"].get<std::string>(), r["triangles"].get<uint64_t>(),
+               fmt::format("{}x{}", r["width"].get<uint32_t>(), r["height"].get<uint32_t>()), r["lp_threads"].get<int>(), ms,
+               r["ms_min"].get<double>(), r["ms_max"].get<double>(), r["readback_ms"].get<double>(),
+               100.0 * r["readback_ms"].get<double>() / ms, r["triangles_per_s"].get<double>() / 1e6);
+  }
+  if (!o.json.empty()) {
+    std::ofstream file(o.json);
+    if (!file) throw Error(ErrorCode::Io, "cannot write " + o.json);
+    for (const auto& r : rows) file << r.dump() << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void addRenderBench(CLI::App& app, int& exitCode) {
+  auto options = std::make_shared<RenderBenchOptions>();
+  CLI::App* sub = app.add_subcommand("render", "Per-node renderer: ms/frame (median over an orbit), triangles/s, readback share");
+  sub->add_option("--builtin", options->scenes, "Built-in scenes, comma separated")->capture_default_str();
+  sub->add_option("--triangles", options->triangles, "Triangle counts, comma separated")->capture_default_str();
+  sub->add_option("--size", options->size, "Frame size WxH")->capture_default_str();
+  sub->add_option("--lp-threads", options->lpThreads, "LP_NUM_THREADS values, comma separated")->capture_default_str();
+  sub->add_option("--frames", options->frames, "Timed frames per run")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--warmup", options->warmup, "Untimed frames first (shader compilation)")->capture_default_str();
+  sub->add_option("--json", options->json, "Write one JSON line per run to this file");
+  sub->add_flag("--child", options->child, "Internal: run in this process and print JSON lines")->group("");
+  sub->callback([options, &exitCode] {
+    if (options->child) {
+      runChild(*options);
+    } else {
+      exitCode = runParent(*options);
+    }
+  });
+}
+
+}  // namespace sb::bench

@@ -1,0 +1,31 @@
+#pragma once
+// Parsing of the value formats the command-line tools share: WxH, X,Y,W,H, I/K,
+// comma lists. Each throws sb::Error(InvalidArgument) with the offending text.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sortboth/camera.hpp"
+#include "sortboth/geometry.hpp"
+
+namespace sb::cli {
+
+struct FrameSize {
+  uint32_t width;
+  uint32_t height;
+};
+
+/// "1280x960" -> {1280, 960}; both must be positive.
+FrameSize parseSize(const std::string& text);
+/// "X,Y,W,H" -> Rect.
+Rect parseRect(const std::string& text);
+/// "I/K" -> {I, K}.
+std::pair<uint32_t, uint32_t> parseSlabIndex(const std::string& text);
+/// "a,b" -> two floats.
+std::pair<float, float> parseFloatPair(const std::string& text);
+/// "AZ,EL,DIST" -> OrbitView.
+OrbitView parseView(const std::string& text);
+/// "1,2,3" -> {1, 2, 3}.
+std::vector<uint64_t> parseCountList(const std::string& text);
+
+}  // namespace sb::cli

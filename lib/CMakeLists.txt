@@ -1,0 +1,64 @@
+add_library(sortboth SHARED
+  src/image/image.cpp
+  src/image/composite_reference.cpp
+  src/io/atomic_file.cpp
+  src/io/image_io.cpp
+  src/scene/scene.cpp
+  src/scene/camera.cpp
+  src/scene/icosphere.cpp
+  src/scene/spatial_groups.cpp
+  src/scene/builtin_molecule.cpp
+  src/partition/equal_slabs.cpp
+  src/vk/validation_log.cpp
+  src/vk/instance.cpp
+  src/vk/physical_device_choice.cpp
+  src/vk/vulkan_device.cpp
+  src/vk/memory.cpp
+  src/render/mesh_pipeline.cpp
+  src/render/frame_targets.cpp
+  src/render/group_culling.cpp
+  src/render/renderer.cpp
+)
+add_library(sortboth::sortboth ALIAS sortboth)
+set_target_properties(sortboth PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME sortboth)
+
+target_include_directories(sortboth
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(sortboth PUBLIC cxx_std_20)
+# glm is in public headers (camera, scene); everything else stays private.
+target_compile_definitions(sortboth PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)
+target_link_libraries(sortboth
+  PUBLIC glm::glm
+  PRIVATE Vulkan::Vulkan PkgConfig::OpenImageIO PkgConfig::Imath fmt::fmt
+          $<BUILD_INTERFACE:sortboth_warnings>)
+
+sortboth_compile_shaders(TARGET sortboth
+  SOURCES
+    ${PROJECT_SOURCE_DIR}/shaders/mesh.vert
+    ${PROJECT_SOURCE_DIR}/shaders/mesh.frag
+  INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders)
+
+# --- install + package config ---------------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS sortboth EXPORT sortbothTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/sortboth DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/sortboth)
+install(EXPORT sortbothTargets NAMESPACE sortboth:: DESTINATION ${config_dir})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/sortbothConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/sortbothConfig.cmake INSTALL_DESTINATION ${config_dir})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sortbothConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/sortbothConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/sortbothConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/SortbothShaders.cmake
+  DESTINATION ${config_dir})

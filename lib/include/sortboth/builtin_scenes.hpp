@@ -1,0 +1,26 @@
+#pragma once
+// Deterministic synthetic scenes for tests, benchmarks and the default demo.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sortboth/scene.hpp"
+
+namespace sb {
+
+/// Parameters of the built-in scenes.
+struct BuiltinSceneOptions {
+  uint64_t triangles = 200000;  ///< target total; the result is the closest reachable total
+  uint64_t seed = 1;            ///< the same seed always gives the same scene
+  uint32_t groupSize = 4096;    ///< triangles per draw group
+};
+
+/// Names accepted by makeBuiltinScene: "molecule" (opaque atoms in uneven clusters) and
+/// "translucent" (the same, with every other cluster at alpha 0.5).
+std::vector<std::string> builtinSceneNames();
+
+/// Builds a built-in scene; throws sb::Error(InvalidArgument) for an unknown name or a
+/// zero triangle count.
+Scene makeBuiltinScene(const std::string& name, const BuiltinSceneOptions& options = {});
+
+}  // namespace sb

@@ -1,0 +1,241 @@
+// sb::Renderer: uploads the scene once, then per call culls groups for the tile/slab,
+// records one command buffer (clear, opaque, translucent, copy tile) and reads back.
+#include "sortboth/renderer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <string>
+
+#include "render/frame_targets.hpp"
+#include "render/group_culling.hpp"
+#include "render/mesh_pipeline.hpp"
+#include "sortboth/error.hpp"
+#include "vk/memory.hpp"
+
+namespace sb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double millisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+vk::Format vulkanFormat(PixelFormat format) {
+  return format == PixelFormat::Rgba8 ? vk::Format::eR8G8B8A8Unorm : vk::Format::eR16G16B16A16Sfloat;
+}
+
+Rect checkRequest(const RenderRequest& request, uint32_t maxDimension) {
+  const auto size = std::to_string(request.frameWidth) + "x" + std::to_string(request.frameHeight);
+  if (request.frameWidth == 0 || request.frameHeight == 0) {
+    throw Error(ErrorCode::InvalidArgument, "frame size must be positive, got " + size);
+  }
+  if (request.frameWidth > maxDimension || request.frameHeight > maxDimension) {
+    throw Error(ErrorCode::InvalidArgument, "frame size " + size + " exceeds the device limit of " + std::to_string(maxDimension));
+  }
+  const Rect tile = request.tile.value_or(Rect{0, 0, request.frameWidth, request.frameHeight});
+  if (tile.empty() || !tile.fitsIn(request.frameWidth, request.frameHeight)) {
+    throw Error(ErrorCode::InvalidArgument, "tile " + std::to_string(tile.x) + "," + std::to_string(tile.y) + "," +
+                                                std::to_string(tile.width) + "," + std::to_string(tile.height) +
+                                                " is empty or outside the " + size + " frame");
+  }
+  if (std::isnan(request.slab.front) || std::isnan(request.slab.back) || request.slab.front > request.slab.back) {
+    throw Error(ErrorCode::InvalidArgument, "depth slab needs front <= back, got [" + std::to_string(request.slab.front) +
+                                                ", " + std::to_string(request.slab.back) + ")");
+  }
+  return tile;
+}
+
+vk::ImageMemoryBarrier2 layoutBarrier(const detail::DeviceImage& image, vk::ImageAspectFlags aspect,
+                                      vk::PipelineStageFlags2 srcStage, vk::AccessFlags2 srcAccess,
+                                      vk::PipelineStageFlags2 dstStage, vk::AccessFlags2 dstAccess, vk::ImageLayout from,
+                                      vk::ImageLayout to) {
+  return {.srcStageMask = srcStage,
+          .srcAccessMask = srcAccess,
+          .dstStageMask = dstStage,
+          .dstAccessMask = dstAccess,
+          .oldLayout = from,
+          .newLayout = to,
+          .srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
+          .dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
+          .image = *image.image,
+          .subresourceRange = {aspect, 0, 1, 0, 1}};
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  VulkanDevice::Impl& device;
+  std::vector<DrawGroup> groups;
+  bool doubleSided;
+  detail::HostBuffer vertices;
+  detail::HostBuffer indices;
+  std::map<vk::Format, detail::MeshPipelines> pipelines;  // built on first use per format
+  detail::FrameTargets targets;
+  vk::raii::CommandBuffer commands{nullptr};
+  vk::raii::Fence fence{nullptr};
+  RenderStats stats;
+
+  Impl(VulkanDevice::Impl& d, const Scene& scene) : device(d), groups(scene.groups), doubleSided(scene.doubleSided), targets(d) {
+    const vk::DeviceSize vertexBytes = std::max<vk::DeviceSize>(sizeof(Vertex), scene.vertices.size() * sizeof(Vertex));
+    const vk::DeviceSize indexBytes = std::max<vk::DeviceSize>(4, scene.indices.size() * sizeof(uint32_t));
+    vertices = detail::createHostBuffer(device, vertexBytes, vk::BufferUsageFlagBits::eVertexBuffer);
+    indices = detail::createHostBuffer(device, indexBytes, vk::BufferUsageFlagBits::eIndexBuffer);
+    std::memcpy(vertices.mapped, scene.vertices.data(), scene.vertices.size() * sizeof(Vertex));
+    std::memcpy(indices.mapped, scene.indices.data(), scene.indices.size() * sizeof(uint32_t));
+    commands = std::move(vk::raii::CommandBuffers(device.device, {.commandPool = *device.commandPool,
+                                                                  .level = vk::CommandBufferLevel::ePrimary,
+                                                                  .commandBufferCount = 1})
+                             .front());
+    fence = vk::raii::Fence(device.device, vk::FenceCreateInfo{});
+  }
+
+  const detail::MeshPipelines& pipelinesFor(vk::Format format) {
+    auto it = pipelines.find(format);
+    if (it == pipelines.end()) it = pipelines.try_emplace(format, device, format, doubleSided).first;
+    return it->second;
+  }
+
+  void record(const Camera& camera, const RenderRequest& request, const Rect& tile, const detail::DrawList& draws) {
+    const vk::Format format = vulkanFormat(request.format);
+    const detail::MeshPipelines& meshPipelines = pipelinesFor(format);
+    detail::DeviceImage& color = targets.color();
+    detail::DeviceImage& depth = targets.depth();
+    const vk::ImageAspectFlags colorAspect = vk::ImageAspectFlagBits::eColor;
+    const vk::ImageAspectFlags depthAspect = vk::ImageAspectFlagBits::eDepth;
+    using Stage = vk::PipelineStageFlagBits2;
+    using Access = vk::AccessFlagBits2;
+    using Layout = vk::ImageLayout;
+
+    commands.reset();
+    commands.begin({.flags = vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
+    const std::array<vk::ImageMemoryBarrier2, 2> toAttachment{
+        layoutBarrier(color, colorAspect, Stage::eCopy, {}, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite,
+                      Layout::eUndefined, Layout::eColorAttachmentOptimal),
+        layoutBarrier(depth, depthAspect, Stage::eCopy, {}, Stage::eEarlyFragmentTests | Stage::eLateFragmentTests,
+                      Access::eDepthStencilAttachmentRead | Access::eDepthStencilAttachmentWrite, Layout::eUndefined,
+                      Layout::eDepthAttachmentOptimal)};
+    commands.pipelineBarrier2({.imageMemoryBarrierCount = 2, .pImageMemoryBarriers = toAttachment.data()});
+
+    const vk::Rect2D area{{static_cast<int32_t>(tile.x), static_cast<int32_t>(tile.y)}, {tile.width, tile.height}};
+    const vk::RenderingAttachmentInfo colorAttachment{
+        .imageView = *color.view,
+        .imageLayout = Layout::eColorAttachmentOptimal,
+        .loadOp = vk::AttachmentLoadOp::eClear,
+        .storeOp = vk::AttachmentStoreOp::eStore,
+        .clearValue = vk::ClearValue{.color = {std::array<float, 4>{0, 0, 0, 0}}}};
+    const vk::RenderingAttachmentInfo depthAttachment{
+        .imageView = *depth.view,
+        .imageLayout = Layout::eDepthAttachmentOptimal,
+        .loadOp = vk::AttachmentLoadOp::eClear,
+        .storeOp = vk::AttachmentStoreOp::eStore,
+        .clearValue = vk::ClearValue{.depthStencil = {1.0f, 0}}};
+    commands.beginRendering({.renderArea = area,
+                             .layerCount = 1,
+                             .colorAttachmentCount = 1,
+                             .pColorAttachments = &colorAttachment,
+                             .pDepthAttachment = &depthAttachment});
+    // The exact tile method: full-frame viewport, only the scissor shrinks to the tile.
+    commands.setViewport(0, vk::Viewport{0, 0, static_cast<float>(request.frameWidth), static_cast<float>(request.frameHeight), 0, 1});
+    commands.setScissor(0, area);
+
+    const glm::mat4& v = camera.view;
+    const detail::MeshPushConstants push{
+        .viewProjection = camera.viewProjection(),
+        .viewRow0 = {v[0][0], v[1][0], v[2][0], 0},
+        .viewRow1 = {v[0][1], v[1][1], v[2][1], 0},
+        .viewRow2 = {v[0][2], v[1][2], v[2][2], 0},
+        .slab = {request.slab.front, request.slab.back},
+        .ambient = request.ambient,
+        .padding = 0};
+    commands.bindVertexBuffers(0, {*vertices.buffer}, {vk::DeviceSize{0}});
+    commands.bindIndexBuffer(*indices.buffer, 0, vk::IndexType::eUint32);
+    const bool slabTest = request.slab.limited();
+    for (const bool translucent : {false, true}) {
+      const auto& ranges = translucent ? draws.translucent : draws.opaque;
+      if (ranges.empty()) continue;
+      commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *meshPipelines.pipeline(translucent, slabTest));
+      commands.pushConstants<detail::MeshPushConstants>(*meshPipelines.layout(),
+                                                        vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, 0, push);
+      for (const detail::DrawRange& r : ranges) commands.drawIndexed(r.indexCount, 1, r.firstIndex, 0, 0);
+    }
+    commands.endRendering();
+
+    const std::array<vk::ImageMemoryBarrier2, 2> toTransfer{
+        layoutBarrier(color, colorAspect, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite, Stage::eCopy,
+                      Access::eTransferRead, Layout::eColorAttachmentOptimal, Layout::eTransferSrcOptimal),
+        layoutBarrier(depth, depthAspect, Stage::eEarlyFragmentTests | Stage::eLateFragmentTests,
+                      Access::eDepthStencilAttachmentWrite, Stage::eCopy, Access::eTransferRead,
+                      Layout::eDepthAttachmentOptimal, Layout::eTransferSrcOptimal)};
+    commands.pipelineBarrier2({.imageMemoryBarrierCount = 2, .pImageMemoryBarriers = toTransfer.data()});
+
+    const vk::Offset3D offset{static_cast<int32_t>(tile.x), static_cast<int32_t>(tile.y), 0};
+    const vk::Extent3D extent{tile.width, tile.height, 1};
+    commands.copyImageToBuffer(*color.image, Layout::eTransferSrcOptimal, *targets.colorReadback().buffer,
+                               vk::BufferImageCopy{.imageSubresource = {colorAspect, 0, 0, 1}, .imageOffset = offset, .imageExtent = extent});
+    if (request.readDepth) {
+      commands.copyImageToBuffer(*depth.image, Layout::eTransferSrcOptimal, *targets.depthReadback().buffer,
+                                 vk::BufferImageCopy{.imageSubresource = {depthAspect, 0, 0, 1}, .imageOffset = offset, .imageExtent = extent});
+    }
+    const vk::MemoryBarrier2 toHost{.srcStageMask = Stage::eCopy, .srcAccessMask = Access::eTransferWrite,
+                                    .dstStageMask = Stage::eHost, .dstAccessMask = Access::eHostRead};
+    commands.pipelineBarrier2({.memoryBarrierCount = 1, .pMemoryBarriers = &toHost});
+    commands.end();
+  }
+
+  void execute() {
+    device.device.resetFences({*fence});
+    const vk::CommandBuffer cb = *commands;
+    device.queue.submit(vk::SubmitInfo{.commandBufferCount = 1, .pCommandBuffers = &cb}, *fence);
+    while (device.device.waitForFences({*fence}, VK_TRUE, UINT64_MAX) == vk::Result::eTimeout) {
+    }
+  }
+};
+
+Renderer::Renderer(VulkanDevice& device, const Scene& scene) {
+  scene.validate();
+  impl_ = detail::translateVulkanErrors("uploading the scene", [&] { return std::make_unique<Impl>(device.impl(), scene); });
+}
+
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+const RenderStats& Renderer::lastStats() const { return impl_->stats; }
+
+Image Renderer::render(const Camera& camera, const RenderRequest& request) {
+  const auto start = Clock::now();
+  const Rect tile = checkRequest(request, impl_->device.physicalDevice.getProperties().limits.maxImageDimension2D);
+  RenderStats stats;
+  const detail::DrawList draws = detail::buildDrawList(
+      impl_->groups, request.groups,
+      {camera.viewProjection(), camera.view, request.frameWidth, request.frameHeight, tile, request.slab});
+  stats.groupsDrawn = draws.groups;
+  stats.drawCalls = static_cast<uint32_t>(draws.opaque.size() + draws.translucent.size());
+  stats.trianglesDrawn = draws.triangles;
+
+  const uint32_t bpp = bytesPerPixel(request.format);
+  const uint64_t pixels = uint64_t{tile.width} * tile.height;
+  detail::translateVulkanErrors("rendering", [&] {
+    impl_->targets.prepare(request.frameWidth, request.frameHeight, vulkanFormat(request.format));
+    impl_->targets.prepareReadback(pixels * bpp, request.readDepth ? pixels * sizeof(float) : 0);
+    impl_->record(camera, request, tile, draws);
+    stats.recordMs = millisecondsSince(start);
+    const auto executeStart = Clock::now();
+    impl_->execute();
+    stats.executeMs = millisecondsSince(executeStart);
+  });
+
+  const auto readStart = Clock::now();
+  Image image(tile.width, tile.height, request.format);
+  std::memcpy(image.bytes().data(), impl_->targets.colorReadback().mapped, pixels * bpp);
+  if (request.readDepth) std::memcpy(image.depth().data(), impl_->targets.depthReadback().mapped, pixels * sizeof(float));
+  stats.readbackMs = millisecondsSince(readStart);
+  stats.totalMs = millisecondsSince(start);
+  impl_->stats = stats;
+  return image;
+}
+
+}  // namespace sb

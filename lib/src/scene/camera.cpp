@@ -1,0 +1,45 @@
+// Orbit cameras and the eye-distance <-> window-depth relation used by slabs.
+#include "sortboth/camera.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace sb {
+
+float Camera::windowDepth(float eyeDistance) const {
+  const glm::vec4 clip = projection * glm::vec4(0.0f, 0.0f, -eyeDistance, 1.0f);
+  return clip.z / clip.w;
+}
+
+glm::vec2 Camera::eyeDistanceRange(const Aabb& box) const {
+  glm::vec2 range{std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest()};
+  for (int i = 0; i < 8; ++i) {
+    const float d = -(view * glm::vec4(box.corner(i), 1.0f)).z;
+    range = {std::min(range.x, d), std::max(range.y, d)};
+  }
+  return range;
+}
+
+Camera Camera::orbit(const Aabb& bounds, const OrbitView& orbitView, float aspect, float fovyDeg) {
+  const glm::vec3 center = bounds.empty() ? glm::vec3(0.0f) : bounds.center();
+  const float radius = bounds.empty() ? 1.0f : std::max(glm::length(bounds.extent()) * 0.5f, 1e-6f);
+  const float fovy = glm::radians(fovyDeg);
+  const float fovx = 2.0f * std::atan(std::tan(fovy * 0.5f) * aspect);
+  // At this distance the bounding sphere touches the narrower side of the view.
+  const float fitDistance = radius / std::sin(std::min(fovy, fovx) * 0.5f);
+  const float distance = fitDistance * orbitView.distanceScale;
+  const float az = glm::radians(orbitView.azimuthDeg);
+  const float el = glm::radians(std::clamp(orbitView.elevationDeg, -89.0f, 89.0f));
+  const glm::vec3 direction{std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az)};
+
+  Camera camera;
+  camera.view = glm::lookAt(center + direction * distance, center, glm::vec3(0, 1, 0));
+  camera.nearPlane = std::max(distance - radius * 1.02f, radius * 0.01f);
+  camera.farPlane = distance + radius * 1.02f;
+  camera.projection = glm::perspectiveRH_ZO(fovy, aspect, camera.nearPlane, camera.farPlane);
+  camera.projection[1][1] *= -1.0f;  // Vulkan's window y points down
+  return camera;
+}
+
+}  // namespace sb

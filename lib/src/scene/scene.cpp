@@ -1,0 +1,46 @@
+// Scene checks and colour packing.
+#include "sortboth/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "sortboth/error.hpp"
+
+namespace sb {
+
+uint32_t packColor(const glm::vec4& rgba) {
+  uint32_t packed = 0;
+  for (int c = 0; c < 4; ++c) {
+    const auto byte = static_cast<uint32_t>(std::lround(std::clamp(rgba[c], 0.0f, 1.0f) * 255.0f));
+    packed |= byte << (8 * c);
+  }
+  return packed;
+}
+
+void Scene::validate() const {
+  auto fail = [&](const std::string& what) { throw Error(ErrorCode::Load, "scene '" + name + "': " + what); };
+  if (indices.size() % 3 != 0) fail("index count " + std::to_string(indices.size()) + " is not a multiple of 3");
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const glm::vec3& p = vertices[i].position;
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+      fail("vertex " + std::to_string(i) + " has a non-finite position");
+    }
+  }
+  for (size_t i = 0; i < indices.size(); ++i) {
+    if (indices[i] >= vertices.size()) {
+      fail("index " + std::to_string(i) + " refers to vertex " + std::to_string(indices[i]) + " of " +
+           std::to_string(vertices.size()));
+    }
+  }
+  uint64_t next = 0;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    if (groups[g].firstIndex != next || groups[g].indexCount % 3 != 0) {
+      fail("draw group " + std::to_string(g) + " does not continue the index ranges");
+    }
+    next += groups[g].indexCount;
+  }
+  if (next != indices.size()) fail("draw groups cover " + std::to_string(next) + " of " + std::to_string(indices.size()) + " indices");
+}
+
+}  // namespace sb

@@ -1,0 +1,34 @@
+#pragma once
+// Buffers and images with their memory, each one RAII object. Lavapipe has a single
+// memory type that is host-visible and device-local at once, so host buffers are used
+// directly (no staging copies); on other devices they still work, just slower.
+#include "vk/vulkan_device_impl.hpp"
+
+namespace sb::detail {
+
+/// A persistently mapped, host-coherent buffer.
+struct HostBuffer {
+  // Memory first: members die in reverse, so the buffer is destroyed before its memory.
+  vk::raii::DeviceMemory memory{nullptr};
+  vk::raii::Buffer buffer{nullptr};
+  void* mapped = nullptr;
+  vk::DeviceSize size = 0;
+};
+
+/// Creates a mapped buffer of size bytes for usage.
+HostBuffer createHostBuffer(VulkanDevice::Impl& device, vk::DeviceSize size, vk::BufferUsageFlags usage);
+
+/// A 2D image in device memory with a view of its whole extent.
+struct DeviceImage {
+  vk::raii::DeviceMemory memory{nullptr};
+  vk::raii::Image image{nullptr};
+  vk::raii::ImageView view{nullptr};
+  vk::Format format = vk::Format::eUndefined;
+  vk::Extent2D extent{};
+};
+
+/// Creates an optimal-tiling 2D image.
+DeviceImage createImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent, vk::ImageUsageFlags usage,
+                          vk::ImageAspectFlags aspect);
+
+}  // namespace sb::detail
