@@ -1,1 +1,41 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_library(sortboth_test_support STATIC support/image_expectations.cpp)
+target_include_directories(sortboth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sortboth_test_support PUBLIC sortboth::sortboth GTest::gtest GTest::gtest_main)
+
+set(test_output ${CMAKE_CURRENT_BINARY_DIR}/test-output)
+# Validation on, and lavapipe on one thread: ctest may run two test programs at once.
+set(vulkan_env "SB_VALIDATION=1;LP_NUM_THREADS=0;SB_TEST_OUTPUT=${test_output}")
+
+# unit: no Vulkan, no MPI.
+add_executable(sortboth_unit_tests
+  unit/image_test.cpp unit/image_io_test.cpp unit/scene_test.cpp unit/slabs_test.cpp unit/arguments_test.cpp)
+target_link_libraries(sortboth_unit_tests PRIVATE sortboth_test_support sortboth_cli_common sortboth_warnings)
+gtest_discover_tests(sortboth_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit ENVIRONMENT "SB_TEST_OUTPUT=${test_output}")
+
+# vulkan: lavapipe with validation layers; any validation message fails the test.
+add_executable(sortboth_vulkan_tests
+  vulkan/render_basic_test.cpp vulkan/tiles_test.cpp vulkan/slabs_test.cpp vulkan/depth_composite_test.cpp
+  vulkan/validation_test.cpp)
+target_include_directories(sortboth_vulkan_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # internal vk/ headers
+target_link_libraries(sortboth_vulkan_tests PRIVATE sortboth_test_support Vulkan::Vulkan sortboth_warnings)
+gtest_discover_tests(sortboth_vulkan_tests TEST_PREFIX "vulkan." PROPERTIES LABELS vulkan ENVIRONMENT "${vulkan_env}")
+
+add_executable(sortboth_cli_tests cli/render_cli_test.cpp)
+target_link_libraries(sortboth_cli_tests PRIVATE sortboth_test_support sortboth_warnings)
+target_compile_definitions(sortboth_cli_tests PRIVATE SORTBOTH_RENDER_EXE="$<TARGET_FILE:sortboth-render>")
+add_dependencies(sortboth_cli_tests sortboth-render)
+gtest_discover_tests(sortboth_cli_tests TEST_PREFIX "cli." PROPERTIES LABELS vulkan ENVIRONMENT "${vulkan_env}")
+
+# consumer: install into a temporary prefix, build examples/host-app with
+# find_package(sortboth) against it, and run it — the way a host application would.
+add_test(NAME consumer.install_and_build_host_app
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/host-app
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(consumer.install_and_build_host_app PROPERTIES LABELS "vulkan;consumer" ENVIRONMENT "${vulkan_env}" TIMEOUT 600)

@@ -52,10 +52,13 @@ MeshPipelines::MeshPipelines(VulkanDevice::Impl& device, vk::Format colorFormat,
 
   for (int translucent = 0; translucent < 2; ++translucent) {
     for (int slabTest = 0; slabTest < 2; ++slabTest) {
-      const vk::Bool32 slabValue = slabTest ? VK_TRUE : VK_FALSE;
-      const vk::SpecializationMapEntry entry{.constantID = 0, .offset = 0, .size = sizeof(vk::Bool32)};
+      const std::array<vk::Bool32, 2> constants{slabTest ? VK_TRUE : VK_FALSE, translucent ? VK_FALSE : VK_TRUE};
+      const std::array<vk::SpecializationMapEntry, 2> entries{{
+          {.constantID = 0, .offset = 0, .size = sizeof(vk::Bool32)},            // SLAB_TEST
+          {.constantID = 1, .offset = sizeof(vk::Bool32), .size = sizeof(vk::Bool32)},  // OPAQUE_PASS
+      }};
       const vk::SpecializationInfo specialization{
-          .mapEntryCount = 1, .pMapEntries = &entry, .dataSize = sizeof slabValue, .pData = &slabValue};
+          .mapEntryCount = 2, .pMapEntries = entries.data(), .dataSize = sizeof constants, .pData = constants.data()};
       const std::array<vk::PipelineShaderStageCreateInfo, 2> stages{{
           {.stage = vk::ShaderStageFlagBits::eVertex, .module = *vertex, .pName = "main"},
           {.stage = vk::ShaderStageFlagBits::eFragment, .module = *fragment, .pName = "main", .pSpecializationInfo = &specialization},

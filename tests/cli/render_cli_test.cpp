@@ -1,0 +1,114 @@
+// sortboth-render as a user runs it: outputs that match the library, and bad arguments
+// that give a clear message, exit code 2 and no output file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sortboth/image_io.hpp"
+#include "support/image_expectations.hpp"
+
+namespace sb::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exitCode;
+  std::string stderrText;
+};
+
+class RenderCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder_ = fs::temp_directory_path() / ("sortboth-cli-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(folder_);
+    fs::create_directories(folder_);
+  }
+  void TearDown() override { fs::remove_all(folder_); }
+
+  RunResult run(const std::string& args) {
+    const fs::path err = folder_ / "stderr.txt";
+    const std::string command = "SB_VALIDATION=1 LP_NUM_THREADS=0 '" + std::string(SORTBOTH_RENDER_EXE) + "' " + args + " > '" +
+                                (folder_ / "stdout.txt").string() + "' 2> '" + err.string() + "'";
+    const int status = std::system(command.c_str());
+    std::ifstream in(err);
+    std::stringstream text;
+    text << in.rdbuf();
+    fs::remove(err);
+    fs::remove(folder_ / "stdout.txt");
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+  }
+  std::string out(const char* name) const { return (folder_ / name).string(); }
+  size_t fileCount() const { return static_cast<size_t>(std::distance(fs::directory_iterator(folder_), fs::directory_iterator())); }
+
+  fs::path folder_;
+};
+
+constexpr const char* kScene = "--triangles 20000 --size 101x77 --view 20,10,0.9";
+
+TEST_F(RenderCli, TileAndSlabOutputsRebuildTheFullFrame) {
+  ASSERT_EQ(run(std::string(kScene) + " --out " + out("full.png") + " --depth-out " + out("full_z.exr")).exitCode, 0);
+  const RunResult tile = run(std::string(kScene) + " --tile 30,20,50,40 --out " + out("tile.png"));
+  ASSERT_EQ(tile.exitCode, 0) << tile.stderrText;
+  EXPECT_EQ(tile.stderrText.find("validation"), std::string::npos) << tile.stderrText;
+  const Image full = readImage(out("full.png"));
+  EXPECT_GT(full.coverage(), 0.1);
+  EXPECT_IMAGES_EQUAL(cropImage(full, {30, 20, 50, 40}), readImage(out("tile.png")), "cli_tile");
+
+  std::vector<Image> slabs;
+  for (int i = 0; i < 3; ++i) {
+    const std::string name = "slab" + std::to_string(i) + ".exr";
+    ASSERT_EQ(run(std::string(kScene) + " --slab " + std::to_string(i) + "/3 --out " + out(name.c_str())).exitCode, 0);
+    slabs.push_back(convertImage(readImage(out(name.c_str())), PixelFormat::Rgba8));
+  }
+  EXPECT_IMAGES_EQUAL(full, compositeBackToFront(slabs), "cli_slabs");
+  const Image depth = readImage(out("full_z.exr"));
+  ASSERT_TRUE(depth.hasDepth());
+  EXPECT_EQ(depth.width(), 101u);
+}
+
+TEST_F(RenderCli, BadArgumentsFailClearlyAndWriteNothing) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"--size 0x10", "size"},
+      {"--size 100x80 --tile 90,0,20,10", "outside"},
+      {"--tile 0,0,0,5", "empty"},
+      {"--slab 3/3", "out of range"},
+      {"--slab 0/0", "out of range"},
+      {"--slab 1/2 --slab-range 1,2", "excludes"},
+      {"--slab-range 5,2", "NEAR < FAR"},
+      {"--builtin teapot", "unknown builtin"},
+      {"--format rgb565", "format"},
+      {"--view 0,0,-1", "view"},
+      {"--triangles 0", "positive"},
+      {"--no-such-flag", "no-such-flag"},
+  };
+  for (const auto& [args, expected] : cases) {
+ const std::string triangles = args.find("--triangles") == std::string::npos ? "--triangles 2000 " : "";
+    const RunResult r = run(triangles + args + " --out " + out("bad.exr") + " --depth-out " + out("bad_z.exr"));
+    EXPECT_NE(r.exitCode, 0) << args;
+    EXPECT_NE(r.stderrText.find(expected), std::string::npos) << args << " printed: " << r.stderrText;
+    EXPECT_EQ(fileCount(), 0u) << args << " left a file behind";
+  }
+  const RunResult badOut = run("--triangles 2000 --out " + out("frame.tiff"));
+  EXPECT_EQ(badOut.exitCode, 2);
+  EXPECT_EQ(fileCount(), 0u);
+}
+
+TEST_F(RenderCli, HelpDocumentsEveryOption) {
+  const std::string command = "'" + std::string(SORTBOTH_RENDER_EXE) + "' --help > '" + out("help.txt") + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  std::ifstream in(out("help.txt"));
+  std::stringstream text;
+  text << in.rdbuf();
+  for (const char* option : {"--builtin", "--triangles", "--size", "--out", "--tile", "--slab", "--slab-range", "--depth-out",
+                             "--view", "--format", "SB_VALIDATION"}) {
+    EXPECT_NE(text.str().find(option), std::string::npos) << option;
+  }
+}
+
+}  // namespace
+}  // namespace sb::test

@@ -1,0 +1,99 @@
+// Built-in scenes, spatial draw groups and scene validation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "sortboth/builtin_scenes.hpp"
+#include "sortboth/error.hpp"
+
+namespace sb {
+namespace {
+
+TEST(BuiltinScenes, SameSeedSameSceneOtherSeedOtherScene) {
+  const Scene a = makeBuiltinScene("molecule", {.triangles = 20000, .seed = 7});
+  const Scene b = makeBuiltinScene("molecule", {.triangles = 20000, .seed = 7});
+  const Scene c = makeBuiltinScene("molecule", {.triangles = 20000, .seed = 8});
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  EXPECT_EQ(0, std::memcmp(a.vertices.data(), b.vertices.data(), a.vertices.size() * sizeof(Vertex)));
+  EXPECT_EQ(a.indices, b.indices);
+  EXPECT_NE(0, std::memcmp(a.vertices.data(), c.vertices.data(), a.vertices.size() * sizeof(Vertex)));
+}
+
+TEST(BuiltinScenes, TriangleTotalIsTheClosestMultipleOfTheSphere) {
+  EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 1450000}).triangleCount(), 1450000u);   // 80 per atom
+  EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 100039}).triangleCount(), 100000u);
+  EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 1009}).triangleCount(), 1000u);         // 20 per atom
+  EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 1}).triangleCount(), 20u);
+}
+
+TEST(BuiltinScenes, UnknownNameAndZeroTrianglesAreRejected) {
+  EXPECT_THROW(makeBuiltinScene("teapot"), Error);
+  EXPECT_THROW(makeBuiltinScene("molecule", {.triangles = 0}), Error);
+}
+
+TEST(BuiltinScenes, TranslucentVariantHasBothKindsOfGroups) {
+  const Scene s = makeBuiltinScene("translucent", {.triangles = 40000, .groupSize = 500});
+  size_t translucent = 0;
+  for (const DrawGroup& g : s.groups) {
+    translucent += g.translucent;
+    for (uint32_t i = g.firstIndex; i < g.firstIndex + g.indexCount; ++i) {
+      const bool seeThrough = (s.vertices[s.indices[i]].color >> 24) < 255u;
+      ASSERT_EQ(seeThrough, g.translucent) << "group mixes opaque and translucent triangles";
+    }
+  }
+  EXPECT_GT(translucent, 0u);
+  EXPECT_LT(translucent, s.groups.size());
+}
+
+TEST(SpatialGroups, RangesTileTheIndicesAndBoxesHoldTheirVertices) {
+  const Scene s = makeBuiltinScene("molecule", {.triangles = 50000, .groupSize = 777});
+  EXPECT_NO_THROW(s.validate());
+  uint64_t triangles = 0;
+  Aabb all;
+  for (const DrawGroup& g : s.groups) {
+    EXPECT_LE(g.triangleCount(), 777u);
+    EXPECT_GT(g.triangleCount(), 777u / 2 - 1);
+    triangles += g.triangleCount();
+    for (uint32_t i = g.firstIndex; i < g.firstIndex + g.indexCount; ++i) {
+      const glm::vec3 p = s.vertices[s.indices[i]].position;
+      ASSERT_TRUE(glm::all(glm::greaterThanEqual(p, g.bounds.min)) && glm::all(glm::lessThanEqual(p, g.bounds.max)));
+    }
+    all.extend(g.bounds);
+  }
+  EXPECT_EQ(triangles, s.triangleCount());
+  EXPECT_EQ(all.min, s.bounds.min);
+  EXPECT_EQ(all.max, s.bounds.max);
+}
+
+TEST(SpatialGroups, GroupsAreSpatiallyCompact) {
+  // Groups of a median split are much smaller than the scene: that is what makes culling work.
+  const Scene s = makeBuiltinScene("molecule", {.triangles = 80000, .groupSize = 1000});
+  double meanExtent = 0;
+  for (const DrawGroup& g : s.groups) meanExtent += glm::length(g.bounds.extent());
+  meanExtent /= static_cast<double>(s.groups.size());
+  EXPECT_LT(meanExtent, 0.5 * glm::length(s.bounds.extent()));
+}
+
+TEST(SceneValidation, CatchesBadIndicesNanPositionsAndBrokenGroups) {
+  Scene s = makeBuiltinScene("molecule", {.triangles = 100});
+  Scene badIndex = s;
+  badIndex.indices[4] = static_cast<uint32_t>(badIndex.vertices.size());
+  EXPECT_THROW(badIndex.validate(), Error);
+  Scene nan = s;
+  nan.vertices[3].position.y = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(nan.validate(), Error);
+  Scene gap = s;
+  gap.groups.back().indexCount -= 3;
+  EXPECT_THROW(gap.validate(), Error);
+  try {
+    badIndex.validate();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::Load);
+    EXPECT_NE(std::string(e.what()).find("molecule"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace sb
