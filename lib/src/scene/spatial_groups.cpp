@@ -16,7 +16,13 @@ struct Splitter {
 
   void split(std::vector<uint32_t>& order, uint32_t begin, uint32_t end) {
     if (end - begin <= groupSize) {
-      if (end > begin) ranges.emplace_back(begin, end);
+      if (end > begin) {
+        // Back to input order inside a group: triangles that share vertices stay
+        // adjacent, which keeps the rasterizer's post-transform vertex cache effective
+        // (spatially shuffled triangles made lavapipe shade every vertex ~6 times).
+        std::sort(order.begin() + begin, order.begin() + end);
+        ranges.emplace_back(begin, end);
+      }
       return;
     }
     Aabb box;
