@@ -60,7 +60,7 @@ void runChild(const RenderBenchOptions& o) {
         renderer.render(Camera::orbit(scene.bounds, view, aspect), {.frameWidth = size.width, .frameHeight = size.height});
         if (f < o.warmup) continue;  // shaders compile at the first draw
         total.push_back(renderer.lastStats().totalMs);
-        readback.push_back(renderer.lastStats().readbackMs + 0.0);
+        readback.push_back(renderer.lastStats().copyMs + renderer.lastStats().readbackMs);  // device copy + memcpy
       }
       const double ms = median(total);
       const nlohmann::json line{{"scene", sceneName},

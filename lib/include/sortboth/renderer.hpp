@@ -33,6 +33,8 @@ struct RenderStats {
   double recordMs = 0;    ///< culling, sorting and command recording
   double executeMs = 0;   ///< queue submit until the fence signals (draw + copy)
   double readbackMs = 0;  ///< copying the mapped result into the sb::Image
+  double drawMs = 0;      ///< device timestamps: clear and draws (0 if the queue has no timestamps)
+  double copyMs = 0;      ///< device timestamps: attachment -> readback buffer copy
   double totalMs = 0;
   uint32_t groupsDrawn = 0;
   uint32_t drawCalls = 0;

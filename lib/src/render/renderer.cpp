@@ -76,6 +76,8 @@ struct Renderer::Impl {
   detail::FrameTargets targets;
   vk::raii::CommandBuffer commands{nullptr};
   vk::raii::Fence fence{nullptr};
+  vk::raii::QueryPool timestamps{nullptr};  // begin, after draws, after copy; null if unsupported
+  double timestampPeriodNs = 0;
   RenderStats stats;
 
   Impl(VulkanDevice::Impl& d, const Scene& scene) : device(d), groups(scene.groups), doubleSided(scene.doubleSided), targets(d) {
@@ -90,6 +92,20 @@ struct Renderer::Impl {
                                                                   .commandBufferCount = 1})
                              .front());
     fence = vk::raii::Fence(device.device, vk::FenceCreateInfo{});
+    if (device.physicalDevice.getQueueFamilyProperties()[device.queueFamily].timestampValidBits > 0) {
+      timestamps = vk::raii::QueryPool(device.device, {.queryType = vk::QueryType::eTimestamp, .queryCount = 3});
+      timestampPeriodNs = device.physicalDevice.getProperties().limits.timestampPeriod;
+    }
+  }
+
+  // Device time of the draws and of the copy, from the three timestamps.
+  void readTimestamps(RenderStats& out) const {
+    if (!*timestamps) return;
+    const auto [result, ticks] = timestamps.getResults<uint64_t>(0, 3, 3 * sizeof(uint64_t), sizeof(uint64_t),
+                                                                 vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+    if (result != vk::Result::eSuccess) return;
+    out.drawMs = static_cast<double>(ticks[1] - ticks[0]) * timestampPeriodNs * 1e-6;
+    out.copyMs = static_cast<double>(ticks[2] - ticks[1]) * timestampPeriodNs * 1e-6;
   }
 
   const detail::MeshPipelines& pipelinesFor(vk::Format format) {
@@ -111,6 +127,10 @@ struct Renderer::Impl {
 
     commands.reset();
     commands.begin({.flags = vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
+    if (*timestamps) {
+      commands.resetQueryPool(*timestamps, 0, 3);
+      commands.writeTimestamp2(Stage::eAllCommands, *timestamps, 0);
+    }
     const std::array<vk::ImageMemoryBarrier2, 2> toAttachment{
         layoutBarrier(color, colorAspect, Stage::eCopy, {}, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite,
                       Layout::eUndefined, Layout::eColorAttachmentOptimal),
@@ -170,6 +190,7 @@ struct Renderer::Impl {
                       Access::eDepthStencilAttachmentWrite, Stage::eCopy, Access::eTransferRead,
                       Layout::eDepthAttachmentOptimal, Layout::eTransferSrcOptimal)};
     commands.pipelineBarrier2({.imageMemoryBarrierCount = 2, .pImageMemoryBarriers = toTransfer.data()});
+    if (*timestamps) commands.writeTimestamp2(Stage::eAllCommands, *timestamps, 1);
 
     const vk::Offset3D offset{static_cast<int32_t>(tile.x), static_cast<int32_t>(tile.y), 0};
     const vk::Extent3D extent{tile.width, tile.height, 1};
@@ -182,6 +203,7 @@ struct Renderer::Impl {
     const vk::MemoryBarrier2 toHost{.srcStageMask = Stage::eCopy, .srcAccessMask = Access::eTransferWrite,
                                     .dstStageMask = Stage::eHost, .dstAccessMask = Access::eHostRead};
     commands.pipelineBarrier2({.memoryBarrierCount = 1, .pMemoryBarriers = &toHost});
+    if (*timestamps) commands.writeTimestamp2(Stage::eAllCommands, *timestamps, 2);
     commands.end();
   }
 
@@ -226,6 +248,7 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
     const auto executeStart = Clock::now();
     impl_->execute();
     stats.executeMs = millisecondsSince(executeStart);
+    impl_->readTimestamps(stats);
   });
 
   const auto readStart = Clock::now();
