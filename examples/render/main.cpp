@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "common/arguments.hpp"
+#include "common/cli_main.hpp"
 #include "sortboth/sortboth.hpp"
 
 namespace {
@@ -114,21 +115,5 @@ int main(int argc, char** argv) {
   app.add_option("--format", o.format, "Colour format: rgba8 or rgba16f")->capture_default_str();
   app.footer("Environment: SB_VALIDATION=1 enables Vulkan validation; SB_VK_DEVICE=<index|name> picks a device;\n"
              "LP_NUM_THREADS sets lavapipe's rasterizer threads. Exit codes: 0 ok, 1 failure, 2 bad arguments.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
-  try {
-    return run(o);
-  } catch (const sb::Error& e) {
-    fmt::print(stderr, "sortboth-render: {}\n", e.what());
-    return e.code() == sb::ErrorCode::InvalidArgument ? 2 : 1;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "sortboth-render: {}\n", e.what());
-    return 1;
-  }
+  return sb::cli::runTool("sortboth-render", app, argc, argv, [&] { return run(o); });
 }

@@ -10,6 +10,7 @@
 
 #include "sortboth/image_io.hpp"
 #include "support/image_expectations.hpp"
+#include "support/temp_folder.hpp"
 
 namespace sb::test {
 namespace {
@@ -21,15 +22,8 @@ struct RunResult {
   std::string stderrText;
 };
 
-class RenderCli : public ::testing::Test {
+class RenderCli : public TempFolderTest {
  protected:
-  void SetUp() override {
-    folder_ = fs::temp_directory_path() / ("sortboth-cli-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-
   RunResult run(const std::string& args) {
     const fs::path err = folder_ / "stderr.txt";
     const std::string command = "SB_VALIDATION=1 LP_NUM_THREADS=0 '" + std::string(SORTBOTH_RENDER_EXE) + "' " + args + " > '" +
@@ -42,10 +36,6 @@ class RenderCli : public ::testing::Test {
     fs::remove(folder_ / "stdout.txt");
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
   }
-  std::string out(const char* name) const { return (folder_ / name).string(); }
-  size_t fileCount() const { return static_cast<size_t>(std::distance(fs::directory_iterator(folder_), fs::directory_iterator())); }
-
-  fs::path folder_;
 };
 
 constexpr const char* kScene = "--triangles 20000 --size 101x77 --view 20,10,0.9";

@@ -5,24 +5,14 @@
 
 #include "sortboth/error.hpp"
 #include "sortboth/image_io.hpp"
+#include "support/temp_folder.hpp"
 
 namespace sb {
 namespace {
 
 namespace fs = std::filesystem;
 
-class ImageIo : public ::testing::Test {
- protected:
-  void SetUp() override {
-    folder_ = fs::temp_directory_path() / ("sortboth-io-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
-  }
-  void TearDown() override { fs::remove_all(folder_); }
-  // Files in the folder: must be exactly the committed outputs, no temporaries.
-  size_t fileCount() const { return static_cast<size_t>(std::distance(fs::directory_iterator(folder_), fs::directory_iterator())); }
-  fs::path folder_;
-};
+class ImageIo : public test::TempFolderTest {};
 
 Image gradient(uint32_t w, uint32_t h, PixelFormat f, bool translucent) {
   Image image(w, h, f);

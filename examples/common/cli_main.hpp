@@ -1,0 +1,33 @@
+#pragma once
+// The one way every sortboth tool turns parse results and errors into exit codes:
+// 0 success, 1 failure, 2 bad arguments; messages go to stderr prefixed by the tool.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <functional>
+
+#include "sortboth/error.hpp"
+
+namespace sb::cli {
+
+/// Parses argv into app, then runs body (which may also be empty when the work happens
+/// in subcommand callbacks). Never throws.
+inline int runTool(const char* tool, CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  try {
+    app.parse(argc, argv);
+    return body ? body() : 0;
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const Error& e) {
+    fmt::print(stderr, "{}: {}\n", tool, e.what());
+    return e.code() == ErrorCode::InvalidArgument ? 2 : 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "{}: {}\n", tool, e.what());
+    return 1;
+  }
+}
+
+}  // namespace sb::cli
