@@ -14,6 +14,8 @@ add_library(sortboth SHARED
   src/vk/physical_device_choice.cpp
   src/vk/vulkan_device.cpp
   src/vk/memory.cpp
+  src/vk/command_submission.cpp
+  src/vk/compute_kernel.cpp
   src/render/mesh_pipeline.cpp
   src/render/frame_targets.cpp
   src/render/group_culling.cpp

@@ -12,6 +12,7 @@
 #include "render/group_culling.hpp"
 #include "render/mesh_pipeline.hpp"
 #include "sortboth/error.hpp"
+#include "vk/command_submission.hpp"
 #include "vk/memory.hpp"
 
 namespace sb {
@@ -74,24 +75,19 @@ struct Renderer::Impl {
   detail::HostBuffer indices;
   std::map<vk::Format, detail::MeshPipelines> pipelines;  // built on first use per format
   detail::FrameTargets targets;
-  vk::raii::CommandBuffer commands{nullptr};
-  vk::raii::Fence fence{nullptr};
+  detail::CommandSubmission submission;
   vk::raii::QueryPool timestamps{nullptr};  // begin, after draws, after copy; null if unsupported
   double timestampPeriodNs = 0;
   RenderStats stats;
 
-  Impl(VulkanDevice::Impl& d, const Scene& scene) : device(d), groups(scene.groups), doubleSided(scene.doubleSided), targets(d) {
+  Impl(VulkanDevice::Impl& d, const Scene& scene)
+      : device(d), groups(scene.groups), doubleSided(scene.doubleSided), targets(d), submission(d) {
     const vk::DeviceSize vertexBytes = std::max<vk::DeviceSize>(sizeof(Vertex), scene.vertices.size() * sizeof(Vertex));
     const vk::DeviceSize indexBytes = std::max<vk::DeviceSize>(4, scene.indices.size() * sizeof(uint32_t));
     vertices = detail::createHostBuffer(device, vertexBytes, vk::BufferUsageFlagBits::eVertexBuffer);
     indices = detail::createHostBuffer(device, indexBytes, vk::BufferUsageFlagBits::eIndexBuffer);
     std::memcpy(vertices.mapped, scene.vertices.data(), scene.vertices.size() * sizeof(Vertex));
     std::memcpy(indices.mapped, scene.indices.data(), scene.indices.size() * sizeof(uint32_t));
-    commands = std::move(vk::raii::CommandBuffers(device.device, {.commandPool = *device.commandPool,
-                                                                  .level = vk::CommandBufferLevel::ePrimary,
-                                                                  .commandBufferCount = 1})
-                             .front());
-    fence = vk::raii::Fence(device.device, vk::FenceCreateInfo{});
     if (device.physicalDevice.getQueueFamilyProperties()[device.queueFamily].timestampValidBits > 0) {
       timestamps = vk::raii::QueryPool(device.device, {.queryType = vk::QueryType::eTimestamp, .queryCount = 3});
       timestampPeriodNs = device.physicalDevice.getProperties().limits.timestampPeriod;
@@ -125,8 +121,7 @@ struct Renderer::Impl {
     using Access = vk::AccessFlagBits2;
     using Layout = vk::ImageLayout;
 
-    commands.reset();
-    commands.begin({.flags = vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
+    const vk::raii::CommandBuffer& commands = submission.begin();
     if (*timestamps) {
       commands.resetQueryPool(*timestamps, 0, 3);
       commands.writeTimestamp2(Stage::eAllCommands, *timestamps, 0);
@@ -204,15 +199,6 @@ struct Renderer::Impl {
                                     .dstStageMask = Stage::eHost, .dstAccessMask = Access::eHostRead};
     commands.pipelineBarrier2({.memoryBarrierCount = 1, .pMemoryBarriers = &toHost});
     if (*timestamps) commands.writeTimestamp2(Stage::eAllCommands, *timestamps, 2);
-    commands.end();
-  }
-
-  void execute() {
-    device.device.resetFences({*fence});
-    const vk::CommandBuffer cb = *commands;
-    device.queue.submit(vk::SubmitInfo{.commandBufferCount = 1, .pCommandBuffers = &cb}, *fence);
-    while (device.device.waitForFences({*fence}, VK_TRUE, UINT64_MAX) == vk::Result::eTimeout) {
-    }
   }
 };
 
@@ -246,7 +232,7 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
     impl_->record(camera, request, tile, draws);
     stats.recordMs = millisecondsSince(start);
     const auto executeStart = Clock::now();
-    impl_->execute();
+    impl_->submission.submitAndWait();
     stats.executeMs = millisecondsSince(executeStart);
     impl_->readTimestamps(stats);
   });

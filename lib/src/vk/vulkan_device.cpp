@@ -26,10 +26,13 @@ uint32_t findQueueFamily(const vk::raii::PhysicalDevice& physical, const std::st
 void createDevice(VulkanDevice::Impl& impl) {
   const auto features = impl.physicalDevice.getFeatures2<vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan13Features>();
   const auto& supported13 = features.get<vk::PhysicalDeviceVulkan13Features>();
-  if (!supported13.dynamicRendering || !supported13.synchronization2) {
-    throw Error(ErrorCode::Vulkan, "device '" + impl.name + "' lacks dynamicRendering or synchronization2 (Vulkan 1.3)");
+  // maintenance4: glslang's Vulkan 1.3 SPIR-V declares compute sizes with LocalSizeId.
+  if (!supported13.dynamicRendering || !supported13.synchronization2 || !supported13.maintenance4) {
+    throw Error(ErrorCode::Vulkan,
+                "device '" + impl.name + "' lacks dynamicRendering, synchronization2 or maintenance4 (Vulkan 1.3)");
   }
-  vk::PhysicalDeviceVulkan13Features enabled13{.synchronization2 = VK_TRUE, .dynamicRendering = VK_TRUE};
+  vk::PhysicalDeviceVulkan13Features enabled13{
+      .synchronization2 = VK_TRUE, .dynamicRendering = VK_TRUE, .maintenance4 = VK_TRUE};
   const float priority = 1.0f;
   const vk::DeviceQueueCreateInfo queueInfo{.queueFamilyIndex = impl.queueFamily, .queueCount = 1, .pQueuePriorities = &priority};
   const vk::DeviceCreateInfo info{.pNext = &enabled13, .queueCreateInfoCount = 1, .pQueueCreateInfos = &queueInfo};
