@@ -3,10 +3,17 @@ add_library(sortboth SHARED
   src/image/composite_reference.cpp
   src/io/atomic_file.cpp
   src/io/image_io.cpp
+  src/io/gltf_loader.cpp
+  src/io/gltf_schema_check.cpp
+  src/io/molecule_loader.cpp
+  src/io/model_loader.cpp
   src/scene/scene.cpp
   src/scene/camera.cpp
   src/scene/icosphere.cpp
   src/scene/spatial_groups.cpp
+  src/scene/oriented_box.cpp
+  src/scene/normals.cpp
+  src/scene/molecule_geometry.cpp
   src/scene/builtin_molecule.cpp
   src/partition/equal_slabs.cpp
   src/vk/validation_log.cpp
@@ -37,7 +44,7 @@ target_compile_features(sortboth PUBLIC cxx_std_20)
 target_compile_definitions(sortboth PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)
 target_link_libraries(sortboth
   PUBLIC glm::glm
-  PRIVATE Vulkan::Vulkan PkgConfig::OpenImageIO PkgConfig::Imath fmt::fmt
+  PRIVATE Vulkan::Vulkan PkgConfig::OpenImageIO PkgConfig::Imath fmt::fmt TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ZLIB::ZLIB
           $<BUILD_INTERFACE:sortboth_warnings>)
 
 sortboth_compile_shaders(TARGET sortboth

@@ -8,15 +8,15 @@
 
 #include "common/arguments.hpp"
 #include "common/cli_main.hpp"
+#include "common/model_arguments.hpp"
 #include "sortboth/sortboth.hpp"
 
 namespace {
 
 struct Options {
-  std::string builtin = "molecule";
-  uint64_t triangles = 200000;
-  uint64_t seed = 1;
-  uint32_t groupSize = 4096;
+  sb::cli::ModelArguments model;
+  bool info = false;
+  std::optional<uint32_t> cameraIndex;
   std::string size = "1280x960";
   std::string out = "out/render.exr";
   std::string tile;
@@ -64,9 +64,20 @@ int run(const Options& o) {
     throw sb::Error(sb::ErrorCode::InvalidArgument, "--depth-out must end in .exr: " + o.depthOut);
   }
 
-  const sb::Scene scene = sb::makeBuiltinScene(o.builtin, {.triangles = o.triangles, .seed = o.seed, .groupSize = o.groupSize});
+  const sb::Scene scene = sb::cli::loadScene(o.model);
+  if (o.info) {
+    fmt::print("{}\n", sb::cli::sceneInfoJson(o.model, scene));
+    return 0;
+  }
   const float aspect = static_cast<float>(size.width) / static_cast<float>(size.height);
-  const sb::Camera camera = sb::Camera::orbit(scene.bounds, view, aspect);
+  sb::Camera camera = sb::Camera::orbit(scene.bounds, view, aspect);
+  if (o.cameraIndex) {
+    if (*o.cameraIndex >= scene.cameras.size()) {
+      throw sb::Error(sb::ErrorCode::InvalidArgument, fmt::format("--camera-index {}: the model has {} camera(s)",
+                                                                  *o.cameraIndex, scene.cameras.size()));
+    }
+    camera = sb::Camera::fromSceneCamera(scene.cameras[*o.cameraIndex], scene.bounds, aspect);
+  }
 
   sb::RenderRequest request{.frameWidth = size.width, .frameHeight = size.height, .tile = tile};
   request.format = o.format == "rgba8" ? sb::PixelFormat::Rgba8 : sb::PixelFormat::Rgba16F;
@@ -89,7 +100,7 @@ int run(const Options& o) {
       throw;
     }
   }
-  fmt::print("wrote {} ({}x{} {}, scene '{}' {} triangles, {} drawn in {} draws, {:.1f} ms on {})\n", out.string(),
+  fmt::print("wrote {} ({}x{} {}, '{}' {} triangles, {} drawn in {} draws, {:.1f} ms on {})\n", out.string(),
              image.width(), image.height(), sb::pixelFormatName(image.format()), scene.name, scene.triangleCount(),
              stats.trianglesDrawn, stats.drawCalls, stats.totalMs, device.deviceName());
   return 0;
@@ -98,12 +109,11 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Render one frame, tile or depth slab of a scene with sortboth's per-node Vulkan renderer."};
+  CLI::App app{"Render one frame, tile or depth slab of a model or built-in scene with sortboth's per-node Vulkan renderer."};
   Options o;
-  app.add_option("--builtin", o.builtin, "Built-in scene: molecule (opaque) or translucent")->capture_default_str();
-  app.add_option("--triangles", o.triangles, "Target triangle count of the built-in scene")->capture_default_str();
-  app.add_option("--seed", o.seed, "Seed of the built-in scene")->capture_default_str();
-  app.add_option("--group-size", o.groupSize, "Triangles per draw group")->capture_default_str();
+  sb::cli::addModelOptions(app, o.model);
+  app.add_flag("--info", o.info, "Print the scene as one JSON object (file, triangles, groups, atoms, bounds) and exit");
+  app.add_option("--camera-index", o.cameraIndex, "Use the model's camera N (glTF cameras) instead of --view");
   app.add_option("--size", o.size, "Frame size WxH")->capture_default_str();
   app.add_option("--out", o.out, "Output image, .exr (half RGBA) or .png")->capture_default_str();
   app.add_option("--tile", o.tile, "Render only the tile X,Y,W,H of the frame; the output is tile-sized");

@@ -12,7 +12,7 @@ namespace sb {
 struct BuiltinSceneOptions {
   uint64_t triangles = 200000;  ///< target total; the result is the closest reachable total
   uint64_t seed = 1;            ///< the same seed always gives the same scene
-  uint32_t groupSize = 4096;    ///< triangles per draw group
+  uint32_t groupSize = kDefaultGroupSize;  ///< triangles per draw group
 };
 
 /// Names accepted by makeBuiltinScene: "molecule" (opaque atoms in uneven clusters) and

@@ -4,6 +4,7 @@
 #include <glm/glm.hpp>
 
 #include "sortboth/geometry.hpp"
+#include "sortboth/scene.hpp"
 
 namespace sb {
 
@@ -33,6 +34,9 @@ struct Camera {
 
   /// A camera orbiting the box's centre, with near/far hugging its bounding sphere.
   static Camera orbit(const Aabb& bounds, const OrbitView& view, float aspect, float fovyDeg = 40.0f);
+
+  /// A model's own camera; near/far are fitted to bounds where the model leaves them open.
+  static Camera fromSceneCamera(const SceneCamera& camera, const Aabb& bounds, float aspect);
 };
 
 }  // namespace sb

@@ -29,6 +29,18 @@ class Error : public std::runtime_error {
   ErrorCode code_;
 };
 
+/// A malformed or unreadable input file; what() names the file and the problem.
+class LoadError : public Error {
+ public:
+  LoadError(const std::string& file, const std::string& problem)
+      : Error(ErrorCode::Load, file + ": " + problem), file_(file) {}
+  /// The file that failed to load.
+  const std::string& file() const noexcept { return file_; }
+
+ private:
+  std::string file_;
+};
+
 inline const char* errorCodeName(ErrorCode code) noexcept {
   switch (code) {
     case ErrorCode::InvalidArgument: return "invalid argument";

@@ -1,5 +1,6 @@
 #pragma once
 // Small value types shared by scene, camera, renderer and partitioners.
+#include <cmath>
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <limits>
@@ -46,6 +47,29 @@ struct Aabb {
   /// Corner i (bit 0: x, bit 1: y, bit 2: z pick max).
   glm::vec3 corner(int i) const {
     return {(i & 1) ? max.x : min.x, (i & 2) ? max.y : min.y, (i & 4) ? max.z : min.z};
+  }
+};
+
+/// A box with its own orthonormal axes: centre + sum of +-halfExtent[i] * axis[i].
+struct OrientedBox {
+  glm::vec3 center{0.0f};
+  glm::vec3 axis[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  glm::vec3 halfExtent{0.0f};
+
+  /// Corner i (bit k set: +halfExtent[k] along axis k).
+  glm::vec3 corner(int i) const {
+    glm::vec3 p = center;
+    for (int k = 0; k < 3; ++k) p += axis[k] * ((i >> k) & 1 ? halfExtent[k] : -halfExtent[k]);
+    return p;
+  }
+  /// True when p is inside, with a relative tolerance for rounding.
+  bool contains(const glm::vec3& p, float tolerance = 1e-4f) const {
+    const glm::vec3 d = p - center;
+    for (int k = 0; k < 3; ++k) {
+      const float slack = tolerance * (1.0f + halfExtent[k] + glm::length(center));
+      if (std::abs(glm::dot(d, axis[k])) > halfExtent[k] + slack) return false;
+    }
+    return true;
   }
 };
 

@@ -1,6 +1,7 @@
 #pragma once
-// The retained-mode scene every rank holds: one triangle mesh in world space, its
-// triangles ordered so that each draw group is one contiguous index range.
+// The retained-mode scene every rank holds: one triangle mesh flattened to world space
+// (node transforms applied, instances expanded), its triangles ordered so that each
+// draw group is one contiguous index range, and a tree of coarser groups above them.
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <string>
@@ -14,19 +15,55 @@ namespace sb {
 struct Vertex {
   glm::vec3 position;
   glm::vec3 normal;
-  uint32_t color;  ///< straight (not premultiplied) RGBA8, R in the low byte
+  uint32_t color;  ///< straight (not premultiplied) RGBA8, R in the low byte; material colour baked in
 };
 
 /// Packs a straight RGBA colour in [0, 1] into Vertex::color.
 uint32_t packColor(const glm::vec4& rgba);
 
+/// How a material's alpha is used (glTF alphaMode).
+enum class AlphaMode { Opaque, Mask, Blend };
+
+/// A material as loaded; its colour is already multiplied into the vertices.
+struct Material {
+  std::string name;
+  glm::vec4 baseColor{1.0f};
+  AlphaMode alphaMode = AlphaMode::Opaque;
+  float alphaCutoff = 0.5f;
+  bool doubleSided = false;
+};
+
+/// A viewpoint that came with the model (glTF cameras).
+struct SceneCamera {
+  std::string name;
+  glm::mat4 view{1.0f};     ///< world -> eye
+  float yfovRadians = 0.8f;
+  float aspectRatio = 0.0f; ///< 0 = use the frame's
+  float znear = 0.01f;
+  float zfar = 0.0f;        ///< 0 = infinite in glTF; callers fit far to the scene
+};
+
 /// A run of triangles drawn with one draw call: the unit partitioners hand out.
 struct DrawGroup {
   uint32_t firstIndex = 0;  ///< into Scene::indices
   uint32_t indexCount = 0;  ///< 3 per triangle
-  Aabb bounds;              ///< contains every vertex of the group
+  Aabb bounds;              ///< world AABB of the group's vertices
+  OrientedBox box;          ///< oriented box (principal axes) containing every vertex
   bool translucent = false; ///< some vertex has alpha < 1: drawn after opaque, back to front
   uint32_t triangleCount() const { return indexCount / 3; }
+};
+
+/// A node of the group tree: the leaf groups [firstGroup, firstGroup + groupCount) and
+/// their box. A partitioner can hand out a coarse node and refine it into its children
+/// where a cut crosses it (dissertation §4.2.3).
+struct GroupNode {
+  uint32_t firstGroup = 0;
+  uint32_t groupCount = 0;
+  int32_t children[2] = {-1, -1};  ///< indices into Scene::groupTree; -1 for a leaf
+  uint64_t triangles = 0;          ///< weight
+  Aabb bounds;
+  OrientedBox box;
+  bool isLeaf() const { return children[0] < 0; }
 };
 
 /// A mesh with its draw groups.
@@ -34,19 +71,36 @@ struct Scene {
   std::string name;
   std::vector<Vertex> vertices;
   std::vector<uint32_t> indices;
-  std::vector<DrawGroup> groups;
+  std::vector<DrawGroup> groups;      ///< leaves, in draw (index) order
+  std::vector<GroupNode> groupTree;   ///< node 0 is the root; leaves map 1:1 to groups
+  std::vector<Material> materials;
+  std::vector<SceneCamera> cameras;
   Aabb bounds;
-  bool doubleSided = false;  ///< draw back faces too (open meshes)
+  bool doubleSided = false;  ///< draw back faces too (open meshes, glTF doubleSided)
+  uint64_t atomCount = 0;    ///< molecules: atoms drawn
 
   uint64_t triangleCount() const { return indices.size() / 3; }
+  /// Bytes the scene occupies in memory (vertices, indices, groups, tree).
+  uint64_t memoryBytes() const;
   /// Checks indices, finite positions and that the groups tile the index array;
-  /// throws sb::Error(Load) naming the scene and the problem.
+  /// throws sb::LoadError naming the scene and the problem.
   void validate() const;
 };
 
 /// Reorders the triangles of scene into groups of about groupSize triangles by recursive
 /// median splits of triangle centroids along the longest axis (opaque and translucent
-/// triangles never share a group), then fills Scene::groups and Scene::bounds.
+/// triangles never share a group), keeping input order inside a group, then fills
+/// groups (with AABB and oriented box), the group tree and the scene bounds.
 void buildSpatialGroups(Scene& scene, uint32_t groupSize);
+
+/// The measured default group size (see README, "Primitive groups").
+constexpr uint32_t kDefaultGroupSize = 4096;
+
+/// Per-vertex normals from the triangles around each vertex (area weighted).
+void computeVertexNormals(std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, uint32_t firstVertex,
+                          uint32_t firstIndex);
+
+/// The oriented box of points: principal axes of their covariance, extents fitted.
+OrientedBox fitOrientedBox(const std::vector<glm::vec3>& points);
 
 }  // namespace sb

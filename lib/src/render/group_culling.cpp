@@ -12,7 +12,7 @@ namespace {
 constexpr float kPixelMargin = 2.0f;
 constexpr float kDepthMargin = 1e-5f;
 
-bool reaches(const Aabb& box, const CullRegion& r) {
+bool reaches(const OrientedBox& box, const CullRegion& r) {
   float minX = std::numeric_limits<float>::max(), maxX = std::numeric_limits<float>::lowest();
   float minY = minX, maxY = maxX, minZ = minX, maxZ = maxX;
   for (int i = 0; i < 8; ++i) {
@@ -66,7 +66,7 @@ DrawList buildDrawList(const std::vector<DrawGroup>& groups, const std::optional
   std::vector<std::pair<float, uint32_t>> translucent;  // (eye distance of centre, id)
   for (uint32_t id : chosen) {
     const DrawGroup& g = groups[id];
-    if (g.indexCount == 0 || !reaches(g.bounds, region)) continue;
+    if (g.indexCount == 0 || !reaches(g.box, region)) continue;
     ++list.groups;
     list.triangles += g.triangleCount();
     if (g.translucent) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "scene/icosphere.hpp"
+#include "scene/molecule_geometry.hpp"
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/error.hpp"
 
@@ -97,10 +98,9 @@ Scene makeMolecule(const std::string& name, const BuiltinSceneOptions& options, 
     const Element& e = pickElement(rng.uniform());
     const float alpha = translucent && (ci % 2 == 1) ? 0.5f : 1.0f;
     const uint32_t color = packColor(glm::vec4(e.cpk, alpha));
-    const auto base = static_cast<uint32_t>(scene.vertices.size());
-    for (const glm::vec3& v : sphere.vertices) scene.vertices.push_back({center + v * e.radius, v, color});
-    for (uint32_t i : sphere.indices) scene.indices.push_back(base + i);
+    detail::appendSphere(scene, sphere, center, e.radius, color);
   }
+  scene.atomCount = atoms;
   buildSpatialGroups(scene, options.groupSize);
   return scene;
 }

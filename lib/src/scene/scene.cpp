@@ -19,7 +19,7 @@ uint32_t packColor(const glm::vec4& rgba) {
 }
 
 void Scene::validate() const {
-  auto fail = [&](const std::string& what) { throw Error(ErrorCode::Load, "scene '" + name + "': " + what); };
+  auto fail = [&](const std::string& what) { throw LoadError(name, what); };
   if (indices.size() % 3 != 0) fail("index count " + std::to_string(indices.size()) + " is not a multiple of 3");
   for (size_t i = 0; i < vertices.size(); ++i) {
     const glm::vec3& p = vertices[i].position;
@@ -41,6 +41,11 @@ void Scene::validate() const {
     next += groups[g].indexCount;
   }
   if (next != indices.size()) fail("draw groups cover " + std::to_string(next) + " of " + std::to_string(indices.size()) + " indices");
+}
+
+uint64_t Scene::memoryBytes() const {
+  return vertices.capacity() * sizeof(Vertex) + indices.capacity() * sizeof(uint32_t) +
+         groups.capacity() * sizeof(DrawGroup) + groupTree.capacity() * sizeof(GroupNode);
 }
 
 }  // namespace sb

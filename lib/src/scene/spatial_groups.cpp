@@ -1,5 +1,6 @@
 // Draw groups by recursive median splits of triangle centroids (the dissertation's
-// "sorted" grouping, §4.2.3): nearby triangles share a group, so group boxes stay small.
+// "sorted" grouping, §4.2.3): nearby triangles share a group, so group boxes stay small,
+// and the recursion itself is the group tree a partitioner refines.
 #include <algorithm>
 #include <numeric>
 
@@ -9,85 +10,140 @@
 namespace sb {
 namespace {
 
-struct Splitter {
-  const std::vector<glm::vec3>& centroids;
-  uint32_t groupSize;
-  std::vector<std::pair<uint32_t, uint32_t>> ranges;  // [begin, end) into the order
-
-  void split(std::vector<uint32_t>& order, uint32_t begin, uint32_t end) {
-    if (end - begin <= groupSize) {
-      if (end > begin) {
-        // Back to input order inside a group: triangles that share vertices stay
-        // adjacent, which keeps the rasterizer's post-transform vertex cache effective
-        // (spatially shuffled triangles made lavapipe shade every vertex ~6 times).
-        std::sort(order.begin() + begin, order.begin() + end);
-        ranges.emplace_back(begin, end);
+class GroupBuilder {
+ public:
+  GroupBuilder(Scene& scene, uint32_t groupSize) : scene_(scene), groupSize_(groupSize) {
+    const auto triangles = static_cast<uint32_t>(scene.indices.size() / 3);
+    centroids_.resize(triangles);
+    translucent_.resize(triangles);
+    for (uint32_t t = 0; t < triangles; ++t) {
+      glm::vec3 sum{0.0f};
+      bool seeThrough = false;
+      for (int k = 0; k < 3; ++k) {
+        const Vertex& v = scene.vertices[scene.indices[3 * t + k]];
+        sum += v.position;
+        seeThrough = seeThrough || (v.color >> 24) < 255u;
       }
-      return;
+      centroids_[t] = sum / 3.0f;
+      translucent_[t] = seeThrough ? 1 : 0;
     }
-    Aabb box;
-    for (uint32_t i = begin; i < end; ++i) box.extend(centroids[order[i]]);
-    const glm::vec3 e = box.extent();
-    const int axis = e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
-    const uint32_t mid = begin + (end - begin) / 2;
-    // Ties broken by triangle id so the result never depends on the sort's internals.
-    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end, [&](uint32_t a, uint32_t b) {
-      const float ca = centroids[a][axis], cb = centroids[b][axis];
-      return ca < cb || (ca == cb && a < b);
-    });
-    split(order, begin, mid);
-    split(order, mid, end);
+    order_.resize(triangles);
+    std::iota(order_.begin(), order_.end(), 0u);
   }
+
+  void build() {
+    const auto triangles = static_cast<uint32_t>(order_.size());
+    const auto firstTranslucent = static_cast<uint32_t>(
+        std::stable_partition(order_.begin(), order_.end(), [&](uint32_t t) { return translucent_[t] == 0; }) - order_.begin());
+    if (triangles == 0) return emit();
+    nodes_.emplace_back();  // the root is node 0
+    if (firstTranslucent == 0 || firstTranslucent == triangles) {
+      split(0, triangles, 0);
+    } else {
+      // Opaque and translucent triangles never share a group: the root joins two subtrees.
+      GroupNode root;
+      root.children[0] = split(0, firstTranslucent);
+      root.children[1] = split(firstTranslucent, triangles);
+      root.groupCount = static_cast<uint32_t>(ranges_.size());
+      root.triangles = triangles;
+      nodes_[0] = root;
+    }
+    emit();
+  }
+
+ private:
+  // Builds the subtree over order_[begin, end) and returns its node index.
+  // slot >= 0 reuses an existing node (the root) instead of appending one.
+  int32_t split(uint32_t begin, uint32_t end, int32_t slot = -1) {
+    const auto index = slot >= 0 ? slot : static_cast<int32_t>(nodes_.size());
+    if (slot < 0) nodes_.emplace_back();
+    GroupNode node;
+    node.triangles = end - begin;
+    node.firstGroup = static_cast<uint32_t>(ranges_.size());
+    if (end - begin <= groupSize_) {
+      // Back to input order inside a group: triangles that share vertices stay adjacent,
+      // which keeps the rasterizer's post-transform vertex cache effective (spatially
+      // shuffled triangles made lavapipe shade every vertex ~6 times).
+      std::sort(order_.begin() + begin, order_.begin() + end);
+      ranges_.emplace_back(begin, end);
+      node.groupCount = 1;
+    } else {
+      Aabb box;
+      for (uint32_t i = begin; i < end; ++i) box.extend(centroids_[order_[i]]);
+      const glm::vec3 e = box.extent();
+      const int axis = e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
+      const uint32_t mid = begin + (end - begin) / 2;
+      // Ties broken by triangle id so the result never depends on the sort's internals.
+      std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](uint32_t a, uint32_t b) {
+        const float ca = centroids_[a][axis], cb = centroids_[b][axis];
+        return ca < cb || (ca == cb && a < b);
+      });
+      node.children[0] = split(begin, mid);
+      node.children[1] = split(mid, end);
+      node.groupCount = static_cast<uint32_t>(ranges_.size()) - node.firstGroup;
+    }
+    nodes_[static_cast<size_t>(index)] = node;
+    return index;
+  }
+
+  // Writes the reordered indices, the groups and every node's boxes into the scene.
+  void emit() {
+    std::vector<uint32_t> indices;
+    indices.reserve(scene_.indices.size());
+    scene_.groups.clear();
+    scene_.bounds = Aabb{};
+    std::vector<glm::vec3> points;
+    for (auto [begin, end] : ranges_) {
+      DrawGroup group;
+      group.firstIndex = static_cast<uint32_t>(indices.size());
+      group.indexCount = (end - begin) * 3;
+      group.translucent = translucent_[order_[begin]] != 0;
+      points.clear();
+      for (uint32_t i = begin; i < end; ++i) {
+        for (int k = 0; k < 3; ++k) {
+          const uint32_t vi = scene_.indices[3 * order_[i] + k];
+          indices.push_back(vi);
+          group.bounds.extend(scene_.vertices[vi].position);
+          points.push_back(scene_.vertices[vi].position);
+        }
+      }
+      group.box = fitOrientedBox(points);
+      scene_.bounds.extend(group.bounds);
+      scene_.groups.push_back(group);
+    }
+    scene_.indices = std::move(indices);
+    for (size_t n = 0; n < nodes_.size(); ++n) {
+      GroupNode& node = nodes_[n];
+      points.clear();
+      for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) {
+        const DrawGroup& group = scene_.groups[g];
+        node.bounds.extend(group.bounds);
+        for (int c = 0; c < 8; ++c) points.push_back(group.box.corner(c));  // contains every vertex below
+      }
+      node.box = node.groupCount == 1 ? scene_.groups[node.firstGroup].box : fitOrientedBox(points);
+    }
+    scene_.groupTree = std::move(nodes_);
+  }
+
+  Scene& scene_;
+  uint32_t groupSize_;
+  std::vector<glm::vec3> centroids_;
+  std::vector<uint8_t> translucent_;
+  std::vector<uint32_t> order_;
+  std::vector<std::pair<uint32_t, uint32_t>> ranges_;      // leaf groups: [begin, end) into order_
+  std::vector<GroupNode> nodes_;
 };
 
 }  // namespace
 
 void buildSpatialGroups(Scene& scene, uint32_t groupSize) {
   if (groupSize == 0) throw Error(ErrorCode::InvalidArgument, "group size must be at least 1");
-  if (scene.indices.size() % 3 != 0) throw Error(ErrorCode::Load, "scene '" + scene.name + "': index count is not a multiple of 3");
-  const auto triangles = static_cast<uint32_t>(scene.indices.size() / 3);
-  std::vector<glm::vec3> centroids(triangles);
-  std::vector<uint8_t> translucent(triangles);
-  for (uint32_t t = 0; t < triangles; ++t) {
-    glm::vec3 sum{0.0f};
-    bool seeThrough = false;
-    for (int k = 0; k < 3; ++k) {
-      const Vertex& v = scene.vertices.at(scene.indices[3 * t + k]);
-      sum += v.position;
-      seeThrough = seeThrough || (v.color >> 24) < 255u;
-    }
-    centroids[t] = sum / 3.0f;
-    translucent[t] = seeThrough ? 1 : 0;
+  if (scene.indices.size() % 3 != 0) throw LoadError(scene.name, "index count is not a multiple of 3");
+  for (uint32_t i : scene.indices) {
+    if (i >= scene.vertices.size()) throw LoadError(scene.name, "an index refers past the last vertex");
   }
-  std::vector<uint32_t> order(triangles);
-  std::iota(order.begin(), order.end(), 0u);
-  const auto firstTranslucent = static_cast<uint32_t>(
-      std::stable_partition(order.begin(), order.end(), [&](uint32_t t) { return translucent[t] == 0; }) - order.begin());
-
-  Splitter splitter{centroids, groupSize, {}};
-  splitter.split(order, 0, firstTranslucent);
-  splitter.split(order, firstTranslucent, triangles);
-
-  std::vector<uint32_t> indices;
-  indices.reserve(scene.indices.size());
-  scene.groups.clear();
-  scene.bounds = Aabb{};
-  for (auto [begin, end] : splitter.ranges) {
-    DrawGroup group;
-    group.firstIndex = static_cast<uint32_t>(indices.size());
-    group.indexCount = (end - begin) * 3;
-    group.translucent = translucent[order[begin]] != 0;
-    for (uint32_t i = begin; i < end; ++i) {
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t vi = scene.indices[3 * order[i] + k];
-        indices.push_back(vi);
-        group.bounds.extend(scene.vertices[vi].position);
-      }
-    }
-    scene.bounds.extend(group.bounds);
-    scene.groups.push_back(group);
-  }
-  scene.indices = std::move(indices);
+  GroupBuilder builder(scene, groupSize);
+  builder.build();
 }
 
 }  // namespace sb

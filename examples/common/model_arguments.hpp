@@ -1,0 +1,36 @@
+#pragma once
+// The model options every tool shares (sortboth-render, sortboth-bench, the viewer):
+// a model file or a built-in scene, tessellation and grouping.
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+
+#include "sortboth/scene.hpp"
+
+namespace sb::cli {
+
+struct ModelArguments {
+  std::string model;                  ///< file; empty = the built-in scene
+  std::string builtin = "molecule";
+  std::optional<uint64_t> triangles;  ///< built-in size, or molecule tessellation target
+  std::optional<uint32_t> detail;
+  float radiusScale = 1.0f;
+  bool noWaters = false;
+  bool noHydrogens = false;
+  bool allModels = false;
+  bool bonds = false;
+  uint64_t seed = 1;
+  uint32_t groupSize = kDefaultGroupSize;
+};
+
+/// Registers MODEL (positional) and the model options on app.
+void addModelOptions(CLI::App& app, ModelArguments& args);
+
+/// Loads the file or builds the built-in scene.
+Scene loadScene(const ModelArguments& args);
+
+/// What --info prints: {"file","triangles","groups","atoms"?,"bounds"} as one JSON line.
+std::string sceneInfoJson(const ModelArguments& args, const Scene& scene);
+
+}  // namespace sb::cli

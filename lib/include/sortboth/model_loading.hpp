@@ -1,0 +1,46 @@
+#pragma once
+// Loading model files into an sb::Scene: glTF 2.0 (.gltf, .glb) through tinygltf and
+// molecules (.pdb, .cif, .mmcif, .ent, optionally .gz) through gemmi. Every problem is
+// an sb::LoadError naming the file and what is wrong.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+
+#include "sortboth/scene.hpp"
+
+namespace sb {
+
+/// How atoms become triangles.
+struct MoleculeOptions {
+  std::optional<uint32_t> detail;     ///< icosphere level: 20 * 4^detail triangles per atom
+  std::optional<uint64_t> triangles;  ///< else: the level whose total is closest to this
+  float radiusScale = 1.0f;           ///< times the van der Waals radius
+  bool dropWaters = false;
+  bool dropHydrogens = false;
+  bool allModels = false;             ///< NMR files: every model instead of the first
+  bool bonds = false;                 ///< also draw bonds (distance-based) as cylinders
+};
+
+/// Options for loadModel.
+struct ModelOptions {
+  MoleculeOptions molecule;
+  uint32_t groupSize = kDefaultGroupSize;
+};
+
+/// Icosphere level used when neither detail nor triangles is given (80 per atom).
+constexpr uint32_t kDefaultSphereDetail = 1;
+
+/// The icosphere level (0..5) whose total atoms * 20 * 4^level is closest to triangles.
+uint32_t sphereDetailForTriangles(uint64_t atoms, uint64_t triangles);
+
+/// Loads a model by its extension; throws sb::LoadError (or InvalidArgument for options).
+Scene loadModel(const std::filesystem::path& path, const ModelOptions& options = {});
+
+/// Loads the default scene (or the first) of a glTF 2.0 file.
+Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize = kDefaultGroupSize);
+
+/// Loads a PDB or mmCIF file (plain or gzip) as spheres with CPK colours.
+Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options = {},
+                   uint32_t groupSize = kDefaultGroupSize);
+
+}  // namespace sb
