@@ -1,9 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(sortboth_test_support STATIC support/image_expectations.cpp)
+add_library(sortboth_test_support STATIC support/image_expectations.cpp support/gltf_writer.cpp)
 target_include_directories(sortboth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sortboth_test_support PUBLIC sortboth::sortboth GTest::gtest GTest::gtest_main)
+target_link_libraries(sortboth_test_support PUBLIC sortboth::sortboth GTest::gtest GTest::gtest_main PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(sortboth_test_support PUBLIC SORTBOTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 set(test_output ${CMAKE_CURRENT_BINARY_DIR}/test-output)
 # Validation on, and lavapipe on one thread: ctest may run two test programs at once.
@@ -11,7 +12,8 @@ set(vulkan_env "SB_VALIDATION=1;LP_NUM_THREADS=0;SB_TEST_OUTPUT=${test_output}")
 
 # unit: no Vulkan, no MPI.
 add_executable(sortboth_unit_tests
-  unit/image_test.cpp unit/image_io_test.cpp unit/scene_test.cpp unit/slabs_test.cpp unit/arguments_test.cpp)
+  unit/image_test.cpp unit/image_io_test.cpp unit/scene_test.cpp unit/slabs_test.cpp unit/arguments_test.cpp
+  unit/gltf_loader_test.cpp unit/molecule_loader_test.cpp)
 target_link_libraries(sortboth_unit_tests PRIVATE sortboth_test_support sortboth_cli_common sortboth_warnings)
 gtest_discover_tests(sortboth_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit ENVIRONMENT "SB_TEST_OUTPUT=${test_output}")
 

@@ -88,6 +88,27 @@ TEST_F(RenderCli, BadArgumentsFailClearlyAndWriteNothing) {
   EXPECT_EQ(fileCount(), 0u);
 }
 
+TEST_F(RenderCli, InfoPrintsOneJsonObjectAndBadModelsFail) {
+  const std::string pdb = std::string(SORTBOTH_TEST_DATA) + "/molecules/1hpv.pdb";
+  const std::string command = "'" + std::string(SORTBOTH_RENDER_EXE) + "' '" + pdb + "' --info > '" + out("info.json") + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  std::ifstream in(out("info.json"));
+  std::string line;
+  std::getline(in, line);
+  for (const char* key : {"\"file\"", "\"triangles\":130480", "\"groups\"", "\"atoms\":1631", "\"bounds\":[["}) {
+    EXPECT_NE(line.find(key), std::string::npos) << key << " in " << line;
+  }
+  fs::remove(out("info.json"));
+  const std::string corpus = std::string(SORTBOTH_TEST_DATA) + "/malformed_gltf/assimp/";
+  for (const std::string& bad : {corpus + "RecursiveNodes/RecursiveNodes.gltf", corpus + "IndexOutOfRange/IndexOutOfRange.gltf",
+                                 std::string("/no/such/model.glb")}) {
+    const RunResult r = run("'" + bad + "' --out " + out("bad.png"));
+    EXPECT_EQ(r.exitCode, 1) << bad;
+    EXPECT_NE(r.stderrText.find(fs::path(bad).filename().string()), std::string::npos) << r.stderrText;
+    EXPECT_EQ(fileCount(), 0u);
+  }
+}
+
 TEST_F(RenderCli, HelpDocumentsEveryOption) {
   const std::string command = "'" + std::string(SORTBOTH_RENDER_EXE) + "' --help > '" + out("help.txt") + "'";
   ASSERT_EQ(std::system(command.c_str()), 0);
@@ -95,7 +116,7 @@ TEST_F(RenderCli, HelpDocumentsEveryOption) {
   std::stringstream text;
   text << in.rdbuf();
   for (const char* option : {"--builtin", "--triangles", "--size", "--out", "--tile", "--slab", "--slab-range", "--depth-out",
-                             "--view", "--format", "SB_VALIDATION"}) {
+                             "--view", "--format", "--info", "--detail", "--no-waters", "--bonds", "SB_VALIDATION"}) {
     EXPECT_NE(text.str().find(option), std::string::npos) << option;
   }
 }

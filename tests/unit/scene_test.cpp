@@ -97,3 +97,53 @@ TEST(SceneValidation, CatchesBadIndicesNanPositionsAndBrokenGroups) {
 
 }  // namespace
 }  // namespace sb
+
+namespace sb {
+namespace {
+
+TEST(GroupTree, ChildrenCoverTheirParentAndLeavesAreTheGroups) {
+  const Scene s = makeBuiltinScene("translucent", {.triangles = 60000, .groupSize = 700});
+  ASSERT_FALSE(s.groupTree.empty());
+  const GroupNode& root = s.groupTree[0];
+  EXPECT_EQ(root.firstGroup, 0u);
+  EXPECT_EQ(root.groupCount, s.groups.size());
+  EXPECT_EQ(root.triangles, s.triangleCount());
+  size_t leaves = 0;
+  for (const GroupNode& node : s.groupTree) {
+    if (node.isLeaf()) {
+      ++leaves;
+      ASSERT_EQ(node.groupCount, 1u);
+      EXPECT_EQ(node.triangles, s.groups[node.firstGroup].triangleCount());
+      continue;
+    }
+    const GroupNode& a = s.groupTree[static_cast<size_t>(node.children[0])];
+    const GroupNode& b = s.groupTree[static_cast<size_t>(node.children[1])];
+    EXPECT_EQ(a.firstGroup, node.firstGroup);
+    EXPECT_EQ(b.firstGroup, a.firstGroup + a.groupCount) << "children are adjacent ranges";
+    EXPECT_EQ(a.groupCount + b.groupCount, node.groupCount);
+    EXPECT_EQ(a.triangles + b.triangles, node.triangles);
+    for (int c = 0; c < 8; ++c) {
+      EXPECT_TRUE(node.box.contains(a.box.corner(c)) && node.box.contains(b.box.corner(c))) << "parent box holds children";
+    }
+  }
+  EXPECT_EQ(leaves, s.groups.size());
+}
+
+TEST(OrientedBoxes, HoldEveryVertexAndBeatAxisAlignedOnesOnTiltedData) {
+  const Scene s = makeBuiltinScene("molecule", {.triangles = 40000, .groupSize = 500});
+  for (const DrawGroup& g : s.groups) {
+    for (uint32_t i = g.firstIndex; i < g.firstIndex + g.indexCount; ++i) {
+      ASSERT_TRUE(g.box.contains(s.vertices[s.indices[i]].position));
+    }
+  }
+  // A thin rod along the diagonal: its oriented box is far smaller than its AABB.
+  std::vector<glm::vec3> rod;
+  for (int i = 0; i <= 100; ++i) rod.push_back(glm::vec3(float(i)) + glm::vec3(0.01f * float(i % 3), 0, 0));
+  const OrientedBox box = fitOrientedBox(rod);
+  for (const glm::vec3& p : rod) EXPECT_TRUE(box.contains(p));
+  EXPECT_LT(double(box.halfExtent.x) * box.halfExtent.y * box.halfExtent.z, 0.01 * 50.0 * 50.0 * 50.0);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(glm::length(box.axis[k]), 1.0f, 1e-5f);
+}
+
+}  // namespace
+}  // namespace sb

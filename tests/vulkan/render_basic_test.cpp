@@ -2,9 +2,12 @@
 // draws exactly what it is given.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <numeric>
 #include <set>
 
 #include "sortboth/error.hpp"
+#include "sortboth/model_loading.hpp"
 #include "support/image_expectations.hpp"
 #include "support/test_scenes.hpp"
 #include "support/vulkan_test.hpp"
@@ -99,6 +102,32 @@ TEST_F(RenderBasic, ImpossibleRequestsAreInvalidArguments) {
   badGroup.groups = std::vector<uint32_t>{static_cast<uint32_t>(scene.groups.size())};
   expectInvalid(badGroup, "missing group");
   expectInvalid(frameRequest(1u << 20, 4), "beyond the device limit");
+}
+
+TEST_F(RenderBasic, LoadedModelByGroupListEqualsTheWholeModelAndTilesStayExact) {
+  const Scene scene = loadMolecule(std::filesystem::path(SORTBOTH_TEST_DATA) / "molecules" / "1hpv.pdb", {.detail = 0}, 256);
+  Renderer renderer(device(), scene);
+  const Camera camera = cameraFor(scene, 131, 97, {10.0f, 30.0f, 0.8f});
+  const Image whole = renderer.render(camera, frameRequest(131, 97));
+  EXPECT_GT(whole.coverage(), 0.2);
+  RenderRequest listed = frameRequest(131, 97);
+  listed.groups = std::vector<uint32_t>(scene.groups.size());
+  std::iota(listed.groups->begin(), listed.groups->end(), 0u);
+  EXPECT_IMAGES_EQUAL(whole, renderer.render(camera, listed), "molecule_group_list");
+  // Draw only the groups of the tree's first child: a partitioner's refinement unit.
+  const GroupNode& half = scene.groupTree[static_cast<size_t>(scene.groupTree[0].children[0])];
+  listed.groups = std::vector<uint32_t>(half.groupCount);
+  std::iota(listed.groups->begin(), listed.groups->end(), half.firstGroup);
+  const Image part = renderer.render(camera, listed);
+  EXPECT_EQ(renderer.lastStats().trianglesDrawn <= half.triangles, true);
+  EXPECT_LT(part.coverage(), whole.coverage());
+  Image stitched(131, 97);
+  for (const Rect& tile : {Rect{0, 0, 65, 97}, Rect{65, 0, 66, 40}, Rect{65, 40, 66, 57}}) {
+    RenderRequest r = frameRequest(131, 97);
+    r.tile = tile;
+    pasteTile(stitched, renderer.render(camera, r), tile.x, tile.y);
+  }
+  EXPECT_IMAGES_EQUAL(whole, stitched, "molecule_tiles");
 }
 
 TEST_F(RenderBasic, BrokenScenesAreRefusedBeforeUpload) {
