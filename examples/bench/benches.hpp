@@ -7,4 +7,10 @@ namespace sb::bench {
 /// `sortboth-bench render`: per-node renderer throughput over LP_NUM_THREADS settings.
 void addRenderBench(CLI::App& app, int& exitCode);
 
+/// `sortboth-bench load`: model parse/tessellate/group time and peak memory.
+void addLoadBench(CLI::App& app, int& exitCode);
+
+/// `sortboth-bench groups`: the group-size trade-off for tiles and slabs.
+void addGroupsBench(CLI::App& app, int& exitCode);
+
 }  // namespace sb::bench

@@ -10,6 +10,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exitCode = 0;
   sb::bench::addRenderBench(app, exitCode);
+  sb::bench::addLoadBench(app, exitCode);
+  sb::bench::addGroupsBench(app, exitCode);
   const int status = sb::cli::runTool("sortboth-bench", app, argc, argv, {});
   return status != 0 ? status : exitCode;
 }

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "bench/benches.hpp"
+#include "bench/child_runs.hpp"
 #include "common/arguments.hpp"
 #include "sortboth/sortboth.hpp"
 
@@ -29,12 +30,6 @@ struct RenderBenchOptions {
   std::string json;
   bool child = false;
 };
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 std::vector<std::string> splitNames(const std::string& text) {
   std::vector<std::string> names;
@@ -79,38 +74,24 @@ void runChild(const RenderBenchOptions& o) {
   }
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 int runParent(const RenderBenchOptions& o) {
   cli::parseSize(o.size);
   cli::parseCountList(o.triangles);
   for (const std::string& name : splitNames(o.scenes)) makeBuiltinScene(name, {.triangles = 1});  // validates names
   std::vector<uint64_t> threadCounts;
   for (const std::string& t : splitNames(o.lpThreads)) threadCounts.push_back(std::stoul(t));
-  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
-
   std::vector<nlohmann::json> rows;
   for (uint64_t threads : threadCounts) {
-    const std::string command = fmt::format(
-        "LP_NUM_THREADS={} {} render --child --builtin {} --triangles {} --size {} --frames {} --warmup {}", threads,
-        shellQuote(self), shellQuote(o.scenes), shellQuote(o.triangles), shellQuote(o.size), o.frames, o.warmup);
     fmt::print(stderr, "running LP_NUM_THREADS={} ...\n", threads);
-    std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-    if (!pipe) throw Error(ErrorCode::Io, "cannot start " + self);
-    char buffer[4096];
-    while (std::fgets(buffer, sizeof buffer, pipe.get())) {
-      rows.push_back(nlohmann::json::parse(buffer));
-      const auto& r = rows.back();
-      fmt::print(stderr, "  {} {} triangles: {:.1f} ms\n", r["scene"].get<std::string>(), r["triangles"].get<uint64_t>(),
-                 r["ms_median"].get<double>());
-    }
-    if (const int status = pclose(pipe.release()); status != 0) {
-      throw Error(ErrorCode::Vulkan, fmt::format("benchmark child for LP_NUM_THREADS={} failed (status {})", threads, status));
-    }
+    const auto lines = runChildProcess(
+        fmt::format("LP_NUM_THREADS={}", threads),
+        fmt::format("render --child --builtin {} --triangles {} --size {} --frames {} --warmup {}", shellQuote(o.scenes),
+                    shellQuote(o.triangles), shellQuote(o.size), o.frames, o.warmup),
+        [](const nlohmann::json& r) {
+          fmt::print(stderr, "  {} {} triangles: {:.1f} ms\n", r["scene"].get<std::string>(), r["triangles"].get<uint64_t>(),
+                     r["ms_median"].get<double>());
+        });
+    rows.insert(rows.end(), lines.begin(), lines.end());
   }
 
   fmt::print("{:<12} {:>10} {:>10} {:>4} {:>10} {:>9} {:>9} {:>11} {:>9} {:>10}\n", "scene", "triangles", "size", "lp",

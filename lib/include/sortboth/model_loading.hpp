@@ -21,10 +21,18 @@ struct MoleculeOptions {
   bool bonds = false;                 ///< also draw bonds (distance-based) as cylinders
 };
 
+/// Where loading time went (milliseconds), for benchmarks.
+struct LoadTimings {
+  double parseMs = 0;       ///< reading and parsing the file
+  double tessellateMs = 0;  ///< building triangles (spheres, flattening glTF nodes)
+  double groupMs = 0;       ///< spatial groups, boxes and the group tree
+};
+
 /// Options for loadModel.
 struct ModelOptions {
   MoleculeOptions molecule;
   uint32_t groupSize = kDefaultGroupSize;
+  LoadTimings* timings = nullptr;  ///< filled when set
 };
 
 /// Icosphere level used when neither detail nor triangles is given (80 per atom).
@@ -37,10 +45,10 @@ uint32_t sphereDetailForTriangles(uint64_t atoms, uint64_t triangles);
 Scene loadModel(const std::filesystem::path& path, const ModelOptions& options = {});
 
 /// Loads the default scene (or the first) of a glTF 2.0 file.
-Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize = kDefaultGroupSize);
+Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize = kDefaultGroupSize, LoadTimings* timings = nullptr);
 
 /// Loads a PDB or mmCIF file (plain or gzip) as spheres with CPK colours.
 Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options = {},
-                   uint32_t groupSize = kDefaultGroupSize);
+                   uint32_t groupSize = kDefaultGroupSize, LoadTimings* timings = nullptr);
 
 }  // namespace sb

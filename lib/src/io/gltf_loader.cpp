@@ -10,6 +10,7 @@
 #include <string>
 
 #include "io/gltf_schema_check.hpp"
+#include "io/stopwatch.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/model_loading.hpp"
 
@@ -302,7 +303,8 @@ class GltfFlattener {
 
 }  // namespace
 
-Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize) {
+Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize, LoadTimings* timings) {
+  detail::Stopwatch clock;
   if (!std::filesystem::is_regular_file(path)) throw LoadError(path.string(), "no such file");
   detail::checkGltfSchema(path);
   tinygltf::TinyGLTF loader;
@@ -322,10 +324,13 @@ Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize) {
     while (!error.empty() && (error.back() == '\n' || error.back() == ' ')) error.pop_back();
     throw LoadError(path.string(), "not a readable glTF file: " + (error.empty() ? std::string("unknown error") : error));
   }
+  const double parseMs = clock.lap();
   Scene scene;
   scene.name = path.filename().string();
   GltfFlattener(path, model, scene).flatten();
+  const double tessellateMs = clock.lap();
   buildSpatialGroups(scene, groupSize);
+  if (timings) *timings = {parseMs, tessellateMs, clock.lap()};
   return scene;
 }
 

@@ -13,6 +13,7 @@
 
 #include "scene/icosphere.hpp"
 #include "scene/molecule_geometry.hpp"
+#include "io/stopwatch.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/model_loading.hpp"
 
@@ -177,13 +178,16 @@ uint32_t sphereDetailForTriangles(uint64_t atoms, uint64_t triangles) {
   return best;
 }
 
-Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options, uint32_t groupSize) {
+Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options, uint32_t groupSize,
+                   LoadTimings* timings) {
+  detail::Stopwatch clock;
   if (!(options.radiusScale > 0.0f) || !std::isfinite(options.radiusScale)) {
     throw Error(ErrorCode::InvalidArgument, "radius scale must be a positive number");
   }
   if (options.detail && *options.detail > 5) throw Error(ErrorCode::InvalidArgument, "sphere detail must be 0..5");
   if (!std::filesystem::is_regular_file(path)) throw LoadError(path.string(), "no such file");
   const std::vector<AtomRecord> atoms = readAtoms(path, options);
+  const double parseMs = clock.lap();
   const uint32_t level = options.detail      ? *options.detail
                          : options.triangles ? sphereDetailForTriangles(atoms.size(), *options.triangles)
                                              : kDefaultSphereDetail;
@@ -208,7 +212,9 @@ Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& opt
     }
   }
   scene.materials.push_back({.name = "cpk"});
+  const double tessellateMs = clock.lap();
   buildSpatialGroups(scene, groupSize);
+  if (timings) *timings = {parseMs, tessellateMs, clock.lap()};
   return scene;
 }
 
