@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <functional>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@ namespace sb::bench {
 namespace {
 
 struct RenderBenchOptions {
+  std::vector<std::string> models;
   std::string scenes = "molecule";
   std::string triangles = "100000,500000,1450000";
   std::string size = "1280x960";
@@ -44,9 +46,16 @@ void runChild(const RenderBenchOptions& o) {
   const cli::FrameSize size = cli::parseSize(o.size);
   const char* lp = std::getenv("LP_NUM_THREADS");
   VulkanDevice device;
-  for (const std::string& sceneName : splitNames(o.scenes)) {
-    for (uint64_t triangles : cli::parseCountList(o.triangles)) {
-      const Scene scene = makeBuiltinScene(sceneName, {.triangles = triangles});
+  std::vector<std::pair<std::string, std::function<Scene()>>> scenes;
+  for (const std::string& model : o.models) scenes.emplace_back(model, [model] { return loadModel(model); });
+  if (o.models.empty()) {
+    for (const std::string& sceneName : splitNames(o.scenes))
+      for (uint64_t triangles : cli::parseCountList(o.triangles))
+        scenes.emplace_back(sceneName, [sceneName, triangles] { return makeBuiltinScene(sceneName, {.triangles = triangles}); });
+  }
+  {
+    for (const auto& [sceneName, build] : scenes) {
+      const Scene scene = build();
       Renderer renderer(device, scene);
       const float aspect = static_cast<float>(size.width) / static_cast<float>(size.height);
       std::vector<double> total, readback;
@@ -78,6 +87,8 @@ int runParent(const RenderBenchOptions& o) {
   cli::parseSize(o.size);
   cli::parseCountList(o.triangles);
   for (const std::string& name : splitNames(o.scenes)) makeBuiltinScene(name, {.triangles = 1});  // validates names
+  std::string models;
+  for (const std::string& m : o.models) models += " " + shellQuote(m);
   std::vector<uint64_t> threadCounts;
   for (const std::string& t : splitNames(o.lpThreads)) threadCounts.push_back(std::stoul(t));
   std::vector<nlohmann::json> rows;
@@ -85,8 +96,8 @@ int runParent(const RenderBenchOptions& o) {
     fmt::print(stderr, "running LP_NUM_THREADS={} ...\n", threads);
     const auto lines = runChildProcess(
         fmt::format("LP_NUM_THREADS={}", threads),
-        fmt::format("render --child --builtin {} --triangles {} --size {} --frames {} --warmup {}", shellQuote(o.scenes),
-                    shellQuote(o.triangles), shellQuote(o.size), o.frames, o.warmup),
+        fmt::format("render --child --builtin {} --triangles {} --size {} --frames {} --warmup {}{}", shellQuote(o.scenes),
+                    shellQuote(o.triangles), shellQuote(o.size), o.frames, o.warmup, models),
         [](const nlohmann::json& r) {
           fmt::print(stderr, "  {} {} triangles: {:.1f} ms\n", r["scene"].get<std::string>(), r["triangles"].get<uint64_t>(),
                      r["ms_median"].get<double>());
@@ -94,12 +105,12 @@ int runParent(const RenderBenchOptions& o) {
     rows.insert(rows.end(), lines.begin(), lines.end());
   }
 
-  fmt::print("{:<12} {:>10} {:>10} {:>4} {:>10} {:>9} {:>9} {:>11} {:>9} {:>10}\n", "scene", "triangles", "size", "lp",
+  fmt::print("{:<24} {:>10} {:>10} {:>4} {:>10} {:>9} {:>9} {:>11} {:>9} {:>10}\n", "scene", "triangles", "size", "lp",
              "ms median", "ms min", "ms max", "readback ms", "readback%", "Mtri/s");
   for (const auto& r : rows) {
     const double ms = r["ms_median"].get<double>();
-    fmt::print("{:<12} {:>10} {:>10} {:>4} {:>10.1f} {:>9.1f} {:>9.1f} {:>11.2f} {:>8.1f}% {:>10.2f}\n",
-               r["scene"].get<std::string>(), r["triangles"].get<uint64_t>(),
+    fmt::print("{:<24} {:>10} {:>10} {:>4} {:>10.1f} {:>9.1f} {:>9.1f} {:>11.2f} {:>8.1f}% {:>10.2f}\n",
+               std::filesystem::path(r["scene"].get<std::string>()).filename().string(), r["triangles"].get<uint64_t>(),
                fmt::format("{}x{}", r["width"].get<uint32_t>(), r["height"].get<uint32_t>()), r["lp_threads"].get<int>(), ms,
                r["ms_min"].get<double>(), r["ms_max"].get<double>(), r["readback_ms"].get<double>(),
                100.0 * r["readback_ms"].get<double>() / ms, r["triangles_per_s"].get<double>() / 1e6);
@@ -117,6 +128,7 @@ int runParent(const RenderBenchOptions& o) {
 void addRenderBench(CLI::App& app, int& exitCode) {
   auto options = std::make_shared<RenderBenchOptions>();
   CLI::App* sub = app.add_subcommand("render", "Per-node renderer: ms/frame (median over an orbit), triangles/s, readback share");
+  sub->add_option("models", options->models, "Model files to render instead of built-in scenes");
   sub->add_option("--builtin", options->scenes, "Built-in scenes, comma separated")->capture_default_str();
   sub->add_option("--triangles", options->triangles, "Triangle counts, comma separated")->capture_default_str();
   sub->add_option("--size", options->size, "Frame size WxH")->capture_default_str();
