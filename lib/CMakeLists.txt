@@ -16,6 +16,17 @@ add_library(sortboth SHARED
   src/scene/molecule_geometry.cpp
   src/scene/builtin_molecule.cpp
   src/partition/equal_slabs.cpp
+  src/partition/screen_projection.cpp
+  src/partition/partition_rate_tree.cpp
+  src/partition/bisection.cpp
+  src/partition/dpbp_cut.cpp
+  src/partition/dpbp_partitioner.cpp
+  src/partition/dpbp_gpu_partitioner.cpp
+  src/partition/static_partitioner.cpp
+  src/partition/interleaved_partitioner.cpp
+  src/partition/median_cut_partitioner.cpp
+  src/partition/mahd_partitioner.cpp
+  src/partition/partitioner.cpp
   src/vk/validation_log.cpp
   src/vk/instance.cpp
   src/vk/physical_device_choice.cpp
@@ -51,6 +62,11 @@ sortboth_compile_shaders(TARGET sortboth
   SOURCES
     ${PROJECT_SOURCE_DIR}/shaders/mesh.vert
     ${PROJECT_SOURCE_DIR}/shaders/mesh.frag
+    ${PROJECT_SOURCE_DIR}/shaders/dpbp_setup.comp
+    ${PROJECT_SOURCE_DIR}/shaders/dpbp_histogram.comp
+    ${PROJECT_SOURCE_DIR}/shaders/dpbp_cut.comp
+    ${PROJECT_SOURCE_DIR}/shaders/dpbp_assign.comp
+    ${PROJECT_SOURCE_DIR}/shaders/dpbp_indirect.comp
   INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders)
 
 # --- install + package config ---------------------------------------------------------

@@ -10,6 +10,9 @@ void addRenderBench(CLI::App& app, int& exitCode);
 /// `sortboth-bench load`: model parse/tessellate/group time and peak memory.
 void addLoadBench(CLI::App& app, int& exitCode);
 
+/// `sortboth-bench partition`: sort-first partitioners.
+void addPartitionBench(CLI::App& app, int& exitCode);
+
 /// `sortboth-bench groups`: the group-size trade-off for tiles and slabs.
 void addGroupsBench(CLI::App& app, int& exitCode);
 

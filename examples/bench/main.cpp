@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   sb::bench::addRenderBench(app, exitCode);
   sb::bench::addLoadBench(app, exitCode);
   sb::bench::addGroupsBench(app, exitCode);
+  sb::bench::addPartitionBench(app, exitCode);
   const int status = sb::cli::runTool("sortboth-bench", app, argc, argv, {});
   return status != 0 ? status : exitCode;
 }

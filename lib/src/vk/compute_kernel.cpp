@@ -56,13 +56,24 @@ void ComputeKernel::bindBuffers(std::span<const vk::Buffer> buffers) {
   device_->device.updateDescriptorSets(writes, {});
 }
 
-void ComputeKernel::record(const vk::raii::CommandBuffer& commands, const void* pushConstants, uint32_t groupsX,
-                           uint32_t groupsY, uint32_t groupsZ) const {
+void ComputeKernel::recordIndirect(const vk::raii::CommandBuffer& commands, const void* pushConstants, vk::Buffer buffer,
+                                   vk::DeviceSize offset) const {
+  bindAndPush(commands, pushConstants);
+  commands.dispatchIndirect(buffer, offset);
+}
+
+void ComputeKernel::bindAndPush(const vk::raii::CommandBuffer& commands, const void* pushConstants) const {
   commands.bindPipeline(vk::PipelineBindPoint::eCompute, *pipeline_);
   commands.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *pipelineLayout_, 0, {*set_}, {});
   if (pushConstantBytes_ > 0 && pushConstants != nullptr) {
-    commands.getDispatcher()->vkCmdPushConstants(*commands, *pipelineLayout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, pushConstantBytes_, pushConstants);
+    commands.getDispatcher()->vkCmdPushConstants(*commands, *pipelineLayout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, pushConstantBytes_,
+                                                 pushConstants);
   }
+}
+
+void ComputeKernel::record(const vk::raii::CommandBuffer& commands, const void* pushConstants, uint32_t groupsX,
+                           uint32_t groupsY, uint32_t groupsZ) const {
+  bindAndPush(commands, pushConstants);
   commands.dispatch(groupsX, groupsY, groupsZ);
 }
 

@@ -23,8 +23,13 @@ class ComputeKernel {
   /// Records a dispatch of groups workgroups, with push constants when the kernel has them.
   void record(const vk::raii::CommandBuffer& commands, const void* pushConstants, uint32_t groupsX, uint32_t groupsY = 1,
               uint32_t groupsZ = 1) const;
+  /// Records a dispatch whose size the device reads from buffer at offset (VkDispatchIndirectCommand).
+  void recordIndirect(const vk::raii::CommandBuffer& commands, const void* pushConstants, vk::Buffer buffer,
+                      vk::DeviceSize offset) const;
 
  private:
+  void bindAndPush(const vk::raii::CommandBuffer& commands, const void* pushConstants) const;
+
   VulkanDevice::Impl* device_;
   uint32_t storageBuffers_;
   uint32_t pushConstantBytes_;

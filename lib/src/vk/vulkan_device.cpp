@@ -24,8 +24,12 @@ uint32_t findQueueFamily(const vk::raii::PhysicalDevice& physical, const std::st
 }
 
 void createDevice(VulkanDevice::Impl& impl) {
-  const auto features = impl.physicalDevice.getFeatures2<vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan13Features>();
+  const auto features = impl.physicalDevice.getFeatures2<vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan12Features,
+                                                         vk::PhysicalDeviceVulkan13Features>();
   const auto& supported13 = features.get<vk::PhysicalDeviceVulkan13Features>();
+  const auto& supported12 = features.get<vk::PhysicalDeviceVulkan12Features>();
+  // 64-bit integers and atomics for the DPBP kernels' exact sums, where the device has them.
+  impl.int64Atomics = features.get<vk::PhysicalDeviceFeatures2>().features.shaderInt64 && supported12.shaderBufferInt64Atomics;
   // maintenance4: glslang's Vulkan 1.3 SPIR-V declares compute sizes with LocalSizeId.
   if (!supported13.dynamicRendering || !supported13.synchronization2 || !supported13.maintenance4) {
     throw Error(ErrorCode::Vulkan,
@@ -33,9 +37,12 @@ void createDevice(VulkanDevice::Impl& impl) {
   }
   vk::PhysicalDeviceVulkan13Features enabled13{
       .synchronization2 = VK_TRUE, .dynamicRendering = VK_TRUE, .maintenance4 = VK_TRUE};
+  vk::PhysicalDeviceVulkan12Features enabled12{.pNext = &enabled13, .shaderBufferInt64Atomics = impl.int64Atomics ? VK_TRUE : VK_FALSE};
+  vk::PhysicalDeviceFeatures2 enabled{.pNext = &enabled12};
+  enabled.features.shaderInt64 = impl.int64Atomics ? VK_TRUE : VK_FALSE;
   const float priority = 1.0f;
   const vk::DeviceQueueCreateInfo queueInfo{.queueFamilyIndex = impl.queueFamily, .queueCount = 1, .pQueuePriorities = &priority};
-  const vk::DeviceCreateInfo info{.pNext = &enabled13, .queueCreateInfoCount = 1, .pQueueCreateInfos = &queueInfo};
+  const vk::DeviceCreateInfo info{.pNext = &enabled, .queueCreateInfoCount = 1, .pQueueCreateInfos = &queueInfo};
   impl.device = vk::raii::Device(impl.physicalDevice, info);
   impl.queue = impl.device.getQueue(impl.queueFamily, 0);
   impl.commandPool = vk::raii::CommandPool(

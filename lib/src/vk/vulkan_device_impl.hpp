@@ -19,6 +19,7 @@ struct VulkanDevice::Impl {
   std::string name;
   uint32_t queueFamily = 0;
   vk::PhysicalDeviceMemoryProperties memoryProperties;
+  bool int64Atomics = false;  // shaderInt64 + shaderBufferInt64Atomics enabled
   vk::raii::Device device{nullptr};
   vk::raii::Queue queue{nullptr};
   vk::raii::CommandPool commandPool{nullptr};

@@ -1,0 +1,128 @@
+#pragma once
+// Sort-first partitioning: split a frame into one screen region per render node (or
+// cluster) so that the estimated cost N_prim + k * N_pixel of each region follows the
+// nodes' capability weights, and list the draw groups each region must render.
+// Algorithms (one file each in lib/src/partition/, chosen by name): dpbp (the
+// dissertation's Algorithm 1), dpbp-gpu (the same on Vulkan compute), static,
+// interleaved, median-cut (Whelan) and mahd (Mueller).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sortboth/camera.hpp"
+#include "sortboth/geometry.hpp"
+#include "sortboth/scene.hpp"
+
+namespace sb {
+
+class VulkanDevice;
+
+/// The cost model of §4.1.1: cost = N_prim + k * N_pixel. k = 0 is pure primitive balance.
+struct CostModel {
+  double k = 0.0;  ///< cost of one pixel in units of one triangle (calibrated per device)
+};
+
+/// The screen footprint of one partition unit (a group or a coarse tree node): inclusive
+/// pixel columns x0..x1 and rows y0..y1, clipped to the frame. Computed once per frame on
+/// the host by projectUnits() and fed unchanged to every algorithm, CPU and GPU alike, so
+/// both see bit-identical input.
+struct ScreenInterval {
+  uint32_t unit;  ///< index into Scene::groupTree
+  uint32_t x0, x1, y0, y1;
+  uint32_t weight;  ///< triangles + round(k * pixels of the interval), saturated
+};
+
+/// Tunables of a partition call.
+struct PartitionOptions {
+  CostModel cost;
+  /// Start from tree nodes this many levels above the leaves (0 = the draw groups).
+  uint32_t coarseLevels = 0;
+  /// DPBP: a coarse unit crossing a cut is replaced by its descendants this many levels down.
+  uint32_t refineDepth = 2;
+  /// DPBP: feedback passes. After a pass, each rate-tree node's split ratio is corrected
+  /// by the per-capability loads its two subtrees actually got (overlap created further
+  /// down makes them drift), and the best pass is kept. 0 = the dissertation's one pass.
+  uint32_t feedbackPasses = 8;
+  /// interleaved: tiles per node (granularity ratio g).
+  uint32_t granularity = 4;
+  /// mahd: mesh cell size in pixels.
+  uint32_t meshCell = 8;
+};
+
+/// One frame to partition.
+struct PartitionRequest {
+  uint32_t frameWidth = 0;
+  uint32_t frameHeight = 0;
+  const Camera* camera = nullptr;
+  const Scene* scene = nullptr;
+  std::vector<float> weights;  ///< one capability per node (> 0); empty = n equal nodes
+  uint32_t nodes = 0;          ///< n, used when weights is empty
+  PartitionOptions options;
+};
+
+/// What one node (or cluster) gets.
+struct NodeWork {
+  std::vector<Rect> rects;        ///< disjoint; one for every algorithm but interleaved
+  std::vector<uint32_t> groups;   ///< draw-group IDs whose box touches the rects, ascending
+  uint64_t triangles = 0;
+  double cost = 0;                ///< estimated: triangles + k * pixels of the touching units
+};
+
+/// Per-frame metrics (DESIGN.md §7).
+struct PartitionMetrics {
+  uint64_t trianglesInFrame = 0;     ///< W': triangles of on-screen units
+  uint32_t unitsInFrame = 0;
+  double overlapMeasured = 0;        ///< sum_j W_j / W'
+  double overlapPredicted = 0;       ///< eq. 4.1.6 with the measured mean box size, mean over regions
+  double imbalanceTriangles = 0;     ///< (max - min) * J / sum of W_j / DC_j
+  double imbalanceCost = 0;          ///< the same over estimated cost
+  double meanBoxWidth = 0, meanBoxHeight = 0;
+  double partitionMs = 0;            ///< the algorithm itself, projection included
+  uint64_t listBytes = 0;            ///< bytes of the group lists sent to nodes (4 per ID + 16 per rect)
+};
+
+/// The result: node j of the request gets nodes[j].
+struct Partition {
+  std::vector<NodeWork> nodes;
+  PartitionMetrics metrics;
+};
+
+/// A sort-first partitioning algorithm.
+class Partitioner {
+ public:
+  virtual ~Partitioner() = default;
+  /// The name it is chosen by.
+  virtual const char* name() const = 0;
+  /// Partitions one frame; throws sb::Error(InvalidArgument) for impossible requests
+  /// (frame smaller than n pixels, zero/negative weights, no camera or scene).
+  Partition partition(const PartitionRequest& request);
+
+ protected:
+  /// The algorithm: rectangles per node (groups are assigned afterwards, the same way for all).
+  virtual std::vector<std::vector<Rect>> regions(const PartitionRequest& request,
+                                                 const std::vector<ScreenInterval>& intervals) = 0;
+};
+
+/// "dpbp", "static", "interleaved", "median-cut", "mahd"; "dpbp-gpu" needs a device.
+std::unique_ptr<Partitioner> makePartitioner(const std::string& name, VulkanDevice* device = nullptr);
+/// Every name makePartitioner accepts.
+std::vector<std::string> partitionerNames();
+
+/// Projects the units (tree nodes coarseLevels above the leaves) to clipped pixel
+/// intervals; units entirely off-screen or outside near/far are dropped.
+std::vector<ScreenInterval> projectUnits(const Scene& scene, const Camera& camera, uint32_t width, uint32_t height,
+                                         const PartitionOptions& options);
+
+/// The partition-rate tree (§4.2.5): a minimum-height binary tree over n leaves; each
+/// inner node splits its leaves [first, first + count) as floor(count/2) : the rest,
+/// with split ratio weight(left) : weight(right).
+struct RateTreeNode {
+  uint32_t firstLeaf = 0;
+  uint32_t leafCount = 1;
+  int32_t children[2] = {-1, -1};
+  double weight = 0;  ///< sum of the leaves' capabilities
+};
+std::vector<RateTreeNode> buildPartitionRateTree(const std::vector<float>& weights);
+
+}  // namespace sb

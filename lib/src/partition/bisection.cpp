@@ -1,0 +1,150 @@
+#include "partition/bisection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "sortboth/error.hpp"
+
+namespace sb::detail {
+namespace {
+
+uint32_t leavesOf(const std::vector<RateTreeNode>& tree, int32_t node) { return tree[static_cast<size_t>(node)].leafCount; }
+
+}  // namespace
+
+uint64_t quantizedLeftWeight(const std::vector<RateTreeNode>& tree, const RateTreeNode& node) {
+  const double share = tree[static_cast<size_t>(node.children[0])].weight / node.weight;
+  return std::clamp<uint64_t>(static_cast<uint64_t>(std::llround(share * double(kRatioScale))), 1, kRatioScale - 1);
+}
+
+uint32_t proportionalCut(const CutProblem& p) {
+  const uint64_t c = (uint64_t{p.length} * p.leftWeight + kRatioScale / 2) / kRatioScale;
+  return static_cast<uint32_t>(std::clamp<uint64_t>(c, p.minCut, p.maxCut));
+}
+
+SplitRatios initialRatios(const std::vector<RateTreeNode>& tree) {
+  SplitRatios ratios(tree.size(), 0);
+  for (size_t i = 0; i < tree.size(); ++i)
+    if (tree[i].leafCount > 1) ratios[i] = quantizedLeftWeight(tree, tree[i]);
+  return ratios;
+}
+
+namespace {
+
+std::vector<double> loadsPerNode(const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals) {
+  std::vector<double> loads(items.size(), 0.0);
+  for (size_t j = 0; j < items.size(); ++j)
+    for (uint32_t i : items[j]) loads[j] += intervals[i].weight;
+  return loads;
+}
+
+}  // namespace
+
+double leafImbalance(const std::vector<RateTreeNode>&, const std::vector<float>& weights,
+                     const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals) {
+  const std::vector<double> loads = loadsPerNode(items, intervals);
+  double lo = std::numeric_limits<double>::max(), hi = 0, sum = 0;
+  for (size_t j = 0; j < loads.size(); ++j) {
+    const double v = loads[j] / weights[j];
+    lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
+  }
+  return sum > 0 ? (hi - lo) * double(loads.size()) / sum : 0.0;
+}
+
+constexpr double kFeedbackGain = 0.5;
+
+SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights, const SplitRatios& ratios,
+                            const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals) {
+  const std::vector<double> loads = loadsPerNode(items, intervals);
+  SplitRatios next = ratios;
+  for (size_t i = 0; i < tree.size(); ++i) {
+    const RateTreeNode& node = tree[i];
+    if (node.leafCount <= 1) continue;
+    auto perCapability = [&](const RateTreeNode& child) {
+      double load = 0, capability = 0;
+      for (uint32_t j = child.firstLeaf; j < child.firstLeaf + child.leafCount; ++j) load += loads[j], capability += weights[j];
+      return load / capability;
+    };
+    const double pl = perCapability(tree[static_cast<size_t>(node.children[0])]);
+    const double pr = perCapability(tree[static_cast<size_t>(node.children[1])]);
+    if (!(pl > 0.0) || !(pr > 0.0)) continue;
+    // Scale the left share by sqrt(pr / pl): damped, so passes converge instead of oscillating.
+    const double share = double(ratios[i]) / double(kRatioScale);
+    const double scaled = share * std::pow(pr / pl, kFeedbackGain);
+    const double corrected = scaled / (scaled + (1.0 - share));
+    next[i] = std::clamp<uint64_t>(static_cast<uint64_t>(std::llround(corrected * double(kRatioScale))), 1, kRatioScale - 1);
+  }
+  return next;
+}
+
+std::vector<std::vector<Rect>> BisectionPartitioner::regions(const PartitionRequest& request,
+                                                             const std::vector<ScreenInterval>& intervals) {
+  return bisect(request, intervals, initialRatios(buildPartitionRateTree(request.weights)));
+}
+
+std::vector<std::vector<Rect>> BisectionPartitioner::bisect(const PartitionRequest& request,
+                                                            const std::vector<ScreenInterval>& intervals,
+                                                            const SplitRatios& ratios) {
+  const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.weights);
+  request_ = &request;
+  working_ = intervals;
+  beginFrame(intervals);
+  nodeItems_.assign(request.weights.size(), {});
+  std::vector<std::vector<Rect>> out(request.weights.size());
+  std::vector<uint32_t> all(intervals.size());
+  for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  split(tree, ratios, 0, Rect{0, 0, request.frameWidth, request.frameHeight}, std::move(all), out);
+  return out;
+}
+
+void BisectionPartitioner::split(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, int32_t node,
+                                 const Rect& region, std::vector<uint32_t> items, std::vector<std::vector<Rect>>& out) {
+  const RateTreeNode& t = tree[static_cast<size_t>(node)];
+  if (t.leafCount == 1) {
+    out[t.firstLeaf].push_back(region);
+    nodeItems_[t.firstLeaf] = std::move(items);
+    return;
+  }
+  const uint32_t leftLeaves = leavesOf(tree, t.children[0]), rightLeaves = leavesOf(tree, t.children[1]);
+  CutProblem p{};
+  p.region = region;
+  // The longer side; the other one when the longer cannot hold both children.
+  for (const bool alongX : {region.width >= region.height, region.width < region.height}) {
+    const uint32_t length = alongX ? region.width : region.height, across = alongX ? region.height : region.width;
+    const uint32_t minCut = (leftLeaves + across - 1) / across;  // left area c * across >= leftLeaves
+    const uint32_t rightMin = (rightLeaves + across - 1) / across;
+    if (length < minCut + rightMin || minCut == 0) continue;
+    p.alongX = alongX, p.length = length, p.minCut = minCut, p.maxCut = length - rightMin;
+    break;
+  }
+  if (p.length == 0) {
+    throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(region.width) + "x" + std::to_string(region.height) +
+                                                " region cannot be split into " + std::to_string(t.leafCount) + " tiles");
+  }
+  p.leftWeight = ratios[static_cast<size_t>(node)];
+  p.rightWeight = kRatioScale - p.leftWeight;
+  p.items = &items;
+  uint32_t cut = chooseCut(p, working_);
+  cut = std::clamp(refine(p, cut, working_, items), p.minCut, p.maxCut);
+
+  std::vector<uint32_t> left, right;
+  for (uint32_t i : items) {
+    const auto [a, b] = extentAlong(working_[i], p);
+    if (a < cut) left.push_back(i);
+    if (b >= cut) right.push_back(i);
+  }
+  items.clear();
+  items.shrink_to_fit();
+  Rect l = region, r = region;
+  if (p.alongX) {
+    l.width = cut, r.x = region.x + cut, r.width = region.width - cut;
+  } else {
+    l.height = cut, r.y = region.y + cut, r.height = region.height - cut;
+  }
+  split(tree, ratios, t.children[0], l, std::move(left), out);
+  split(tree, ratios, t.children[1], r, std::move(right), out);
+}
+
+}  // namespace sb::detail

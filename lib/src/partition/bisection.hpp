@@ -1,0 +1,89 @@
+#pragma once
+// Recursive bisection over the partition-rate tree, shared by dpbp, static, median-cut
+// and mahd: each region is cut along its longer side, into two children sized for their
+// share of the leaves; a subclass only decides where along that side to cut. Units
+// crossing a cut go to both children.
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "sortboth/partition.hpp"
+
+namespace sb::detail {
+
+/// What the cut decision sees.
+struct CutProblem {
+  Rect region;
+  bool alongX;                         ///< cut is a vertical line x = region.x + c
+  uint32_t length;                     ///< region extent along the cut axis
+  uint32_t minCut, maxCut;             ///< feasible c (both children big enough for their leaves)
+  uint64_t leftWeight, rightWeight;    ///< integer target ratio left : right (sum 2^20)
+  const std::vector<uint32_t>* items;  ///< indices into the interval list
+};
+
+/// Interval extent along the cut axis, relative to the region, clamped into it.
+inline std::pair<uint32_t, uint32_t> extentAlong(const ScreenInterval& s, const CutProblem& p) {
+  const uint32_t origin = p.alongX ? p.region.x : p.region.y;
+  const uint32_t lo = p.alongX ? s.x0 : s.y0, hi = p.alongX ? s.x1 : s.y1;
+  const uint32_t a = lo > origin ? lo - origin : 0, b = hi - origin;
+  return {std::min(a, p.length - 1), std::min(b, p.length - 1)};
+}
+
+/// The area-proportional cut: where a static split would go; also the tie-breaker.
+uint32_t proportionalCut(const CutProblem& p);
+
+/// A partitioner that knows which units each node got (so lists need no second pass).
+class ListingPartitioner : public Partitioner {
+ public:
+  /// Units per node from the last regions() call (indices into workingIntervals()).
+  virtual const std::vector<std::vector<uint32_t>>& nodeItems() const = 0;
+  /// The intervals those indices refer to (the frame's, plus any refined ones).
+  virtual const std::vector<ScreenInterval>& workingIntervals() const = 0;
+};
+
+/// left : right of a rate-tree node as integers summing to 2^20 (shared by CPU and GPU).
+uint64_t quantizedLeftWeight(const std::vector<RateTreeNode>& tree, const RateTreeNode& node);
+constexpr uint64_t kRatioScale = 1u << 20;
+
+/// The split ratio (left share of 2^20) every rate-tree node uses in one DPBP pass.
+using SplitRatios = std::vector<uint64_t>;
+/// The capability ratios of the tree (the first pass).
+SplitRatios initialRatios(const std::vector<RateTreeNode>& tree);
+/// Load per capability of each node's items, and the imbalance of that.
+double leafImbalance(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights,
+                     const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals);
+/// The next pass's ratios: each inner node's left share moved towards equal load per
+/// capability of its two subtrees (damped), from the loads the last pass produced.
+SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights, const SplitRatios& ratios,
+                            const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals);
+
+class BisectionPartitioner : public ListingPartitioner {
+ protected:
+  std::vector<std::vector<Rect>> regions(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) override;
+  /// One bisection pass with the given split ratios.
+  std::vector<std::vector<Rect>> bisect(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals,
+                                        const SplitRatios& ratios);
+  /// Called at the start of every regions() call with the frame's intervals.
+  virtual void beginFrame(const std::vector<ScreenInterval>&) {}
+  /// The cut c in [minCut, maxCut]: the left child gets length c.
+  virtual uint32_t chooseCut(const CutProblem& problem, const std::vector<ScreenInterval>& intervals) = 0;
+  const PartitionRequest* request_ = nullptr;  ///< the request of the running regions() call
+
+  /// Called once per cut before children are formed (DPBP refines crossing units here);
+  /// may append to intervals and change the items; returns the (possibly new) cut.
+  virtual uint32_t refine(const CutProblem&, uint32_t cut, std::vector<ScreenInterval>&, std::vector<uint32_t>&) { return cut; }
+
+ public:
+  const std::vector<std::vector<uint32_t>>& nodeItems() const override { return nodeItems_; }
+  const std::vector<ScreenInterval>& workingIntervals() const override { return working_; }
+
+ private:
+  void split(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, int32_t node, const Rect& region,
+             std::vector<uint32_t> items, std::vector<std::vector<Rect>>& out);
+
+ protected:
+  std::vector<std::vector<uint32_t>> nodeItems_;
+  std::vector<ScreenInterval> working_;
+};
+
+}  // namespace sb::detail

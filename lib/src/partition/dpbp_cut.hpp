@@ -1,0 +1,11 @@
+#pragma once
+// The DPBP cut of one region, exactly as the GPU kernels compute it: integer weights,
+// integer ratio, ties to the cut nearest the area-proportional one, then the smaller.
+#include "partition/bisection.hpp"
+
+namespace sb::detail {
+
+uint32_t dpbpCut(const CutProblem& p, const std::vector<ScreenInterval>& intervals, const std::vector<uint32_t>& items);
+
+
+}  // namespace sb::detail

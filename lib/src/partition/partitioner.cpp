@@ -1,0 +1,127 @@
+// The common part of every partitioner: checks, projection, group lists, metrics, and
+// the registry that picks an algorithm by name.
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+#include "partition/bisection.hpp"
+#include "sortboth/error.hpp"
+#include "sortboth/partition.hpp"
+
+namespace sb {
+namespace detail {
+std::unique_ptr<Partitioner> makeDpbpPartitioner();
+std::unique_ptr<Partitioner> makeStaticPartitioner();
+std::unique_ptr<Partitioner> makeInterleavedPartitioner();
+std::unique_ptr<Partitioner> makeMedianCutPartitioner();
+std::unique_ptr<Partitioner> makeMahdPartitioner();
+std::unique_ptr<Partitioner> makeDpbpGpuPartitioner(VulkanDevice& device);
+}  // namespace detail
+
+namespace {
+
+bool touches(const ScreenInterval& s, const Rect& r) {
+  return s.x1 >= r.x && s.x0 < r.x + r.width && s.y1 >= r.y && s.y0 < r.y + r.height;
+}
+
+// Units per node when the algorithm did not track them: every unit touching a rect.
+std::vector<std::vector<uint32_t>> assignByOverlap(const std::vector<std::vector<Rect>>& rects,
+                                                   const std::vector<ScreenInterval>& intervals) {
+  std::vector<std::vector<uint32_t>> items(rects.size());
+  for (size_t j = 0; j < rects.size(); ++j) {
+    for (uint32_t i = 0; i < intervals.size(); ++i) {
+      if (std::any_of(rects[j].begin(), rects[j].end(), [&](const Rect& r) { return touches(intervals[i], r); })) items[j].push_back(i);
+    }
+  }
+  return items;
+}
+
+double imbalance(const std::vector<double>& load, const std::vector<float>& capability) {
+  double lo = std::numeric_limits<double>::max(), hi = 0, sum = 0;
+  for (size_t j = 0; j < load.size(); ++j) {
+    const double v = load[j] / capability[j];
+    lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
+  }
+  return sum > 0 ? (hi - lo) * static_cast<double>(load.size()) / sum : 0.0;
+}
+
+}  // namespace
+
+Partition Partitioner::partition(const PartitionRequest& original) {
+  if (!original.camera || !original.scene) throw Error(ErrorCode::InvalidArgument, "partition: camera and scene are required");
+  if (original.frameWidth == 0 || original.frameHeight == 0) throw Error(ErrorCode::InvalidArgument, "partition: empty frame");
+  PartitionRequest request = original;
+  if (request.weights.empty()) request.weights.assign(std::max(1u, request.nodes), 1.0f);
+  buildPartitionRateTree(request.weights);  // validates the weights
+  const uint64_t n = request.weights.size();
+  if (uint64_t{request.frameWidth} * request.frameHeight < n) {
+    throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(request.frameWidth) + "x" + std::to_string(request.frameHeight) +
+                                                " frame is too small for " + std::to_string(n) + " tiles");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<ScreenInterval> intervals = projectUnits(*request.scene, *request.camera, request.frameWidth,
+                                                             request.frameHeight, request.options);
+  const std::vector<std::vector<Rect>> rects = regions(request, intervals);
+  const auto* bisection = dynamic_cast<const detail::ListingPartitioner*>(this);
+  const std::vector<ScreenInterval>& working = bisection ? bisection->workingIntervals() : intervals;
+  const std::vector<std::vector<uint32_t>> items = bisection ? bisection->nodeItems() : assignByOverlap(rects, intervals);
+
+  Partition result;
+  result.nodes.resize(n);
+  const Scene& scene = *request.scene;
+  for (size_t j = 0; j < n; ++j) {
+    NodeWork& work = result.nodes[j];
+    work.rects = rects[j];
+    for (uint32_t i : items[j]) {
+      const GroupNode& unit = scene.groupTree[working[i].unit];
+      for (uint32_t g = unit.firstGroup; g < unit.firstGroup + unit.groupCount; ++g) work.groups.push_back(g);
+      work.triangles += unit.triangles;
+      work.cost += working[i].weight;
+    }
+    std::sort(work.groups.begin(), work.groups.end());
+    work.groups.erase(std::unique(work.groups.begin(), work.groups.end()), work.groups.end());
+  }
+  PartitionMetrics& m = result.metrics;
+  m.partitionMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+  m.unitsInFrame = static_cast<uint32_t>(intervals.size());
+  for (const ScreenInterval& s : intervals) {
+    m.trianglesInFrame += scene.groupTree[s.unit].triangles;
+    m.meanBoxWidth += s.x1 - s.x0 + 1;
+    m.meanBoxHeight += s.y1 - s.y0 + 1;
+  }
+  if (!intervals.empty()) m.meanBoxWidth /= double(intervals.size()), m.meanBoxHeight /= double(intervals.size());
+  std::vector<double> triangles(n), cost(n);
+  double sumTriangles = 0, predicted = 0;
+  for (size_t j = 0; j < n; ++j) {
+    triangles[j] = double(result.nodes[j].triangles);
+    cost[j] = result.nodes[j].cost;
+    sumTriangles += triangles[j];
+    m.listBytes += 4 * result.nodes[j].groups.size() + 16 * result.nodes[j].rects.size();
+    // Eq. 4.1.6 summed over regions: expected regions a box of the mean size touches.
+    for (const Rect& r : result.nodes[j].rects) predicted += (r.width + m.meanBoxWidth) * (r.height + m.meanBoxHeight);
+  }
+  m.overlapMeasured = m.trianglesInFrame ? sumTriangles / double(m.trianglesInFrame) : 1.0;
+  m.overlapPredicted = predicted / (double(request.frameWidth) * double(request.frameHeight));
+  m.imbalanceTriangles = imbalance(triangles, request.weights);
+  m.imbalanceCost = imbalance(cost, request.weights);
+  return result;
+}
+
+std::vector<std::string> partitionerNames() { return {"dpbp", "dpbp-gpu", "static", "interleaved", "median-cut", "mahd"}; }
+
+std::unique_ptr<Partitioner> makePartitioner(const std::string& name, VulkanDevice* device) {
+  if (name == "dpbp") return detail::makeDpbpPartitioner();
+  if (name == "static") return detail::makeStaticPartitioner();
+  if (name == "interleaved") return detail::makeInterleavedPartitioner();
+  if (name == "median-cut") return detail::makeMedianCutPartitioner();
+  if (name == "mahd") return detail::makeMahdPartitioner();
+  if (name == "dpbp-gpu") {
+    if (!device) throw Error(ErrorCode::InvalidArgument, "dpbp-gpu needs a Vulkan device");
+    return detail::makeDpbpGpuPartitioner(*device);
+  }
+  throw Error(ErrorCode::InvalidArgument, "unknown partitioner '" + name +
+                                              "' (known: dpbp, dpbp-gpu, static, interleaved, median-cut, mahd)");
+}
+
+}  // namespace sb
