@@ -1,0 +1,73 @@
+// dpbp-gpu against the C++ reference (same tiles, same lists) on many random scenes,
+// cameras and weights; and sort-first frames from the lists are exact.
+#include <gtest/gtest.h>
+
+#include "sortboth/builtin_scenes.hpp"
+#include "sortboth/partition.hpp"
+#include "support/image_expectations.hpp"
+#include "support/test_scenes.hpp"
+#include "support/vulkan_test.hpp"
+
+namespace sb::test {
+namespace {
+
+class DpbpGpu : public VulkanTest {};
+
+TEST_F(DpbpGpu, EqualsTheCppReference) {
+  auto gpu = makePartitioner("dpbp-gpu", &device());
+  auto cpu = makePartitioner("dpbp");
+  uint64_t state = 12345;
+  auto random = [&] {  // deterministic
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<float>((state >> 33) % 100000) / 100000.0f;
+  };
+  int compared = 0;
+  for (int sceneIndex = 0; sceneIndex < 3; ++sceneIndex) {
+    const Scene scene = makeBuiltinScene(sceneIndex == 2 ? "translucent" : "molecule",
+                                         {.triangles = 20000 + 20000 * uint64_t(sceneIndex), .seed = uint64_t(sceneIndex + 1),
+                                          .groupSize = 120 + 200 * uint32_t(sceneIndex)});
+    for (int view = 0; view < 3; ++view) {
+      const uint32_t width = 97 + 211 * uint32_t(view), height = 89 + 97 * uint32_t(view);
+      const Camera camera = Camera::orbit(scene.bounds, {360 * random(), 160 * random() - 80, 0.4f + random()}, float(width) / float(height));
+      for (uint32_t n : {2u, 3u, 5u, 8u, 13u, 64u}) {
+        PartitionRequest request{.frameWidth = width, .frameHeight = height, .camera = &camera, .scene = &scene};
+        for (uint32_t j = 0; j < n; ++j) request.weights.push_back(0.5f + 2.5f * random());
+        const Partition a = cpu->partition(request);
+        const Partition b = gpu->partition(request);
+        ASSERT_EQ(a.nodes.size(), b.nodes.size());
+        for (size_t j = 0; j < n; ++j) {
+          ASSERT_EQ(a.nodes[j].rects, b.nodes[j].rects) << "scene " << sceneIndex << " view " << view << " n " << n << " node " << j;
+          ASSERT_EQ(a.nodes[j].groups, b.nodes[j].groups) << "scene " << sceneIndex << " view " << view << " n " << n << " node " << j;
+        }
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 54);
+}
+
+TEST_F(DpbpGpu, SortFirstFrameFromTheListsEqualsTheFullRender) {
+  const Scene scene = smallMolecule();
+  Renderer renderer(device(), scene);
+  const Camera camera = cameraFor(scene, 161, 121);
+  const Image full = renderer.render(camera, frameRequest(161, 121));
+  for (const char* algo : {"dpbp", "dpbp-gpu", "interleaved"}) {
+    auto partitioner = makePartitioner(algo, &device());
+    PartitionRequest request{.frameWidth = 161, .frameHeight = 121, .camera = &camera, .scene = &scene};
+    request.weights = {1.0f, 2.0f, 1.0f, 3.0f, 1.0f};
+    const Partition p = partitioner->partition(request);
+    Image stitched(161, 121);
+    for (const NodeWork& node : p.nodes) {
+      for (const Rect& rect : node.rects) {
+        RenderRequest r = frameRequest(161, 121);
+        r.tile = rect;
+        r.groups = node.groups;  // only what the partitioner sent this node
+        pasteTile(stitched, renderer.render(camera, r), rect.x, rect.y);
+      }
+    }
+    EXPECT_IMAGES_EQUAL(full, stitched, std::string("sort_first_") + algo);
+  }
+}
+
+}  // namespace
+}  // namespace sb::test
