@@ -27,6 +27,8 @@ add_library(sortboth SHARED
   src/partition/median_cut_partitioner.cpp
   src/partition/mahd_partitioner.cpp
   src/partition/partitioner.cpp
+  src/partition/cost_calibration.cpp
+  src/partition/dpbp_device_choice.cpp
   src/vk/validation_log.cpp
   src/vk/instance.cpp
   src/vk/physical_device_choice.cpp

@@ -13,6 +13,9 @@ void addLoadBench(CLI::App& app, int& exitCode);
 /// `sortboth-bench partition`: sort-first partitioners.
 void addPartitionBench(CLI::App& app, int& exitCode);
 
+/// `sortboth-bench calibrate`: k of the cost model for this device.
+void addCalibrateBench(CLI::App& app, int& exitCode);
+
 /// `sortboth-bench groups`: the group-size trade-off for tiles and slabs.
 void addGroupsBench(CLI::App& app, int& exitCode);
 

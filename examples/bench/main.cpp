@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   sb::bench::addLoadBench(app, exitCode);
   sb::bench::addGroupsBench(app, exitCode);
   sb::bench::addPartitionBench(app, exitCode);
+  sb::bench::addCalibrateBench(app, exitCode);
   const int status = sb::cli::runTool("sortboth-bench", app, argc, argv, {});
   return status != 0 ? status : exitCode;
 }

@@ -25,6 +25,8 @@ struct PartitionBenchOptions {
   std::string weights;
   uint32_t frames = 20;
   double k = 0.0;
+  std::string costFile;
+  std::string partitionDevice = "cpu";
   uint32_t coarseLevels = 0;
   uint32_t refineDepth = 2;
   uint32_t granularity = 4;
@@ -41,6 +43,7 @@ std::vector<float> parseWeights(const std::string& text) {
 int run(const PartitionBenchOptions& o) {
   const cli::FrameSize size = cli::parseSize(o.size);
   const Scene scene = cli::loadScene(o.model);
+  const double k = o.costFile.empty() ? o.k : loadCostCalibration(o.costFile).k;
   std::optional<VulkanDevice> device;
   std::ofstream json;
   if (!o.json.empty()) {
@@ -48,13 +51,14 @@ int run(const PartitionBenchOptions& o) {
     if (!json) throw Error(ErrorCode::Io, "cannot write " + o.json);
   }
   fmt::print("scene: {} triangles, {} groups, {}x{}, k = {}, {} frames\n", scene.triangleCount(), scene.groups.size(), size.width,
-             size.height, o.k, o.frames);
+             size.height, k, o.frames);
   fmt::print("{:<12} {:>4} {:>10} {:>9} {:>10} {:>9} {:>9} {:>10} {:>9} {:>9}\n", "algo", "n", "imb med %", "imb max %", "cost med %",
              "overlap", "predicted", "ms median", "list KB", "box px");
   std::stringstream algoList(o.algos);
   for (std::string algo; std::getline(algoList, algo, ',');) {
-    if (algo == "dpbp-gpu" && !device) device.emplace();
-    auto partitioner = makePartitioner(algo, device ? &*device : nullptr);
+    if ((algo == "dpbp-gpu" || (algo == "dpbp" && o.partitionDevice != "cpu")) && !device) device.emplace();
+    auto partitioner = algo == "dpbp" ? makeDpbpPartitioner(parsePartitionDevice(o.partitionDevice), device ? &*device : nullptr)
+                                      : makePartitioner(algo, device ? &*device : nullptr);
     for (uint64_t n : cli::parseCountList(o.counts)) {
       std::vector<double> imbalance, costImbalance, overlap, predicted, ms, bytes, box;
       PartitionRequest request{.frameWidth = size.width, .frameHeight = size.height, .scene = &scene};
@@ -62,7 +66,7 @@ int run(const PartitionBenchOptions& o) {
       if (request.weights.size() != n) {
         throw Error(ErrorCode::InvalidArgument, fmt::format("--weights has {} values but n = {}", request.weights.size(), n));
       }
-      request.options = {.cost = {o.k}, .coarseLevels = o.coarseLevels, .refineDepth = o.refineDepth,
+      request.options = {.cost = {k}, .coarseLevels = o.coarseLevels, .refineDepth = o.refineDepth,
                          .granularity = o.granularity};
       for (uint32_t f = 0; f < o.frames + 1; ++f) {
         const Camera camera = Camera::orbit(scene.bounds, {30.0f + 360.0f * float(f) / float(o.frames), 20.0f, 1.0f},
@@ -113,6 +117,9 @@ void addPartitionBench(CLI::App& app, int& exitCode) {
   sub->add_option("--weights", o->weights, "Node capabilities a,b,... (one per node; needs a single --n)");
   sub->add_option("--frames", o->frames, "Orbit frames")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--cost-k", o->k, "Cost = triangles + k * pixels")->capture_default_str();
+  sub->add_option("--partition-device", o->partitionDevice, "Where --algo dpbp runs: auto (time both, keep the faster), cpu, gpu")
+      ->capture_default_str();
+  sub->add_option("--cost-file", o->costFile, "Take k from a calibration written by `sortboth-bench calibrate`");
   sub->add_option("--coarse-levels", o->coarseLevels, "Start from tree nodes this many levels above the groups")->capture_default_str();
   sub->add_option("--refine-depth", o->refineDepth, "DPBP: refine coarse units crossing a cut this deep")->capture_default_str();
   sub->add_option("--granularity", o->granularity, "interleaved: tiles per node")->capture_default_str();

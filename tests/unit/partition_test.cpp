@@ -6,6 +6,8 @@
 #include <cmath>
 #include <functional>
 #include <glm/gtc/matrix_transform.hpp>
+#include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "sortboth/builtin_scenes.hpp"
@@ -208,6 +210,39 @@ TEST(Metrics, PredictedOverlapFollowsEquation416ForEqualTiles) {
   const double w = p.metrics.meanBoxWidth, h = p.metrics.meanBoxHeight;
   EXPECT_NEAR(p.metrics.overlapPredicted, ((200 + w) / 200) * ((200 + h) / 200), 1e-9);
   EXPECT_GT(p.metrics.listBytes, 0u);
+}
+
+}  // namespace
+}  // namespace sb
+
+namespace sb {
+namespace {
+
+TEST(CostCalibration, RecoversKnownCoefficientsAndRoundTrips) {
+  std::vector<CostSample> samples;
+  for (double t : {1e4, 5e4, 2e5, 1e6})
+    for (double p : {1e4, 3e5, 1.2e6}) samples.push_back({t, p, 2.0 + 5e-5 * t + 1.5e-5 * p});
+  const CostCalibration c = fitCostModel(samples);
+  EXPECT_NEAR(c.fixedMs, 2.0, 1e-6);
+  EXPECT_NEAR(c.msPerTriangle, 5e-5, 1e-12);
+  EXPECT_NEAR(c.msPerPixel, 1.5e-5, 1e-12);
+  EXPECT_NEAR(c.k, 0.3, 1e-6);
+  const std::string path = (std::filesystem::temp_directory_path() / "sortboth-k.json").string();
+  saveCostCalibration(path, c);
+  EXPECT_NEAR(loadCostCalibration(path).k, 0.3, 1e-9);
+  std::ofstream(path) << "{\"k\": -1}";
+  EXPECT_THROW(loadCostCalibration(path), LoadError);
+  std::filesystem::remove(path);
+  EXPECT_THROW(fitCostModel({{1, 1, 1}, {2, 2, 2}}), Error) << "too few samples";
+  EXPECT_THROW(fitCostModel({{1, 2, 1}, {2, 4, 2}, {3, 6, 3}, {4, 8, 4}}), Error) << "pixels proportional to triangles";
+}
+
+TEST(PartitionDevice, NamesAndCpuFallback) {
+  EXPECT_EQ(parsePartitionDevice("auto"), PartitionDevice::Auto);
+  EXPECT_EQ(parsePartitionDevice("gpu"), PartitionDevice::Gpu);
+  EXPECT_THROW(parsePartitionDevice("tpu"), Error);
+  EXPECT_STREQ(makeDpbpPartitioner(PartitionDevice::Auto, nullptr)->name(), "dpbp");
+  EXPECT_THROW(makeDpbpPartitioner(PartitionDevice::Gpu, nullptr), Error);
 }
 
 }  // namespace

@@ -46,6 +46,20 @@ TEST_F(DpbpGpu, EqualsTheCppReference) {
   EXPECT_EQ(compared, 54);
 }
 
+TEST_F(DpbpGpu, AutoTimesBothThenKeepsOneWithTheSameResult) {
+  const Scene scene = smallMolecule();
+  const Camera camera = cameraFor(scene, 200, 150);
+  auto automatic = makeDpbpPartitioner(PartitionDevice::Auto, &device());
+  auto cpu = makePartitioner("dpbp");
+  PartitionRequest request{.frameWidth = 200, .frameHeight = 150, .camera = &camera, .scene = &scene, .nodes = 6};
+  for (int frame = 0; frame < 5; ++frame) {
+    const Partition a = automatic->partition(request), b = cpu->partition(request);
+    for (size_t j = 0; j < 6; ++j) ASSERT_EQ(a.nodes[j].groups, b.nodes[j].groups);
+  }
+  const std::string chosen = automatic->name();
+  EXPECT_TRUE(chosen == "dpbp" || chosen == "dpbp-gpu") << chosen;
+}
+
 TEST_F(DpbpGpu, SortFirstFrameFromTheListsEqualsTheFullRender) {
   const Scene scene = smallMolecule();
   Renderer renderer(device(), scene);

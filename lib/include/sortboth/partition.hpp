@@ -23,6 +23,29 @@ struct CostModel {
   double k = 0.0;  ///< cost of one pixel in units of one triangle (calibrated per device)
 };
 
+/// One timed render for calibrating CostModel::k.
+struct CostSample {
+  double triangles;  ///< triangles drawn
+  double pixels;     ///< summed interval area of the drawn units (the N_pixel of the cost model)
+  double ms;         ///< measured render time
+};
+
+/// Least-squares fit ms = t0 + a * triangles + b * pixels; k = b / a.
+struct CostCalibration {
+  double k = 0;
+  double msPerTriangle = 0;
+  double msPerPixel = 0;
+  double fixedMs = 0;
+  std::string device;
+};
+
+/// Fits the samples; throws sb::Error(InvalidArgument) with fewer than 3 samples or when
+/// triangles and pixels cannot be told apart.
+CostCalibration fitCostModel(const std::vector<CostSample>& samples);
+/// Writes / reads {"device","k","ms_per_triangle","ms_per_pixel","fixed_ms"}.
+void saveCostCalibration(const std::string& path, const CostCalibration& calibration);
+CostCalibration loadCostCalibration(const std::string& path);
+
 /// The screen footprint of one partition unit (a group or a coarse tree node): inclusive
 /// pixel columns x0..x1 and rows y0..y1, clipped to the frame. Computed once per frame on
 /// the host by projectUnits() and fed unchanged to every algorithm, CPU and GPU alike, so
@@ -96,7 +119,7 @@ class Partitioner {
   virtual const char* name() const = 0;
   /// Partitions one frame; throws sb::Error(InvalidArgument) for impossible requests
   /// (frame smaller than n pixels, zero/negative weights, no camera or scene).
-  Partition partition(const PartitionRequest& request);
+  virtual Partition partition(const PartitionRequest& request);
 
  protected:
   /// The algorithm: rectangles per node (groups are assigned afterwards, the same way for all).
@@ -106,6 +129,15 @@ class Partitioner {
 
 /// "dpbp", "static", "interleaved", "median-cut", "mahd"; "dpbp-gpu" needs a device.
 std::unique_ptr<Partitioner> makePartitioner(const std::string& name, VulkanDevice* device = nullptr);
+/// Where DPBP runs: cpu (dpbp), gpu (dpbp-gpu), or auto: the first frames run both and
+/// time them, then the faster one is kept (their results are identical). On lavapipe
+/// the C++ path wins (see README); on a discrete GPU the kernels may.
+enum class PartitionDevice { Auto, Cpu, Gpu };
+/// Parses "auto", "cpu" or "gpu".
+PartitionDevice parsePartitionDevice(const std::string& text);
+/// DPBP on the chosen device; Auto without a VulkanDevice is the CPU.
+std::unique_ptr<Partitioner> makeDpbpPartitioner(PartitionDevice where, VulkanDevice* device);
+
 /// Every name makePartitioner accepts.
 std::vector<std::string> partitionerNames();
 

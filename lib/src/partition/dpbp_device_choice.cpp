@@ -1,0 +1,64 @@
+// DPBP on whichever device is faster for this scene and frame size, decided by timing
+// both on the first frames (their outputs are identical, so either result serves).
+#include <algorithm>
+#include <chrono>
+
+#include "partition/bisection.hpp"
+#include "sortboth/error.hpp"
+
+namespace sb {
+namespace {
+
+class MeasuredDpbpPartitioner final : public Partitioner {
+ public:
+  MeasuredDpbpPartitioner(std::unique_ptr<Partitioner> cpu, std::unique_ptr<Partitioner> gpu)
+      : cpu_(std::move(cpu)), gpu_(std::move(gpu)) {}
+  const char* name() const override { return chosen_ ? chosen_->name() : "dpbp-auto"; }
+
+  // Forwards whole partition calls instead of implementing regions().
+  Partition partition(const PartitionRequest& request) override {
+    if (chosen_) return chosen_->partition(request);
+    const auto time = [&](Partitioner& p, Partition& out) {
+      const auto start = std::chrono::steady_clock::now();
+      out = p.partition(request);
+      return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    };
+    Partition fromCpu, fromGpu;
+    cpuMs_.push_back(time(*cpu_, fromCpu));
+    gpuMs_.push_back(time(*gpu_, fromGpu));
+    if (cpuMs_.size() >= kTrials) {
+      std::sort(cpuMs_.begin(), cpuMs_.end());
+      std::sort(gpuMs_.begin(), gpuMs_.end());
+      chosen_ = cpuMs_[kTrials / 2] <= gpuMs_[kTrials / 2] ? cpu_.get() : gpu_.get();
+    }
+    return fromCpu;
+  }
+
+ protected:
+  std::vector<std::vector<Rect>> regions(const PartitionRequest&, const std::vector<ScreenInterval>&) override {
+    throw Error(ErrorCode::InvalidArgument, "internal: the measured DPBP forwards whole calls");
+  }
+
+ private:
+  static constexpr size_t kTrials = 3;  // the first frames, after which the median decides
+  std::unique_ptr<Partitioner> cpu_, gpu_;
+  Partitioner* chosen_ = nullptr;
+  std::vector<double> cpuMs_, gpuMs_;
+};
+
+}  // namespace
+
+PartitionDevice parsePartitionDevice(const std::string& text) {
+  if (text == "auto") return PartitionDevice::Auto;
+  if (text == "cpu") return PartitionDevice::Cpu;
+  if (text == "gpu") return PartitionDevice::Gpu;
+  throw Error(ErrorCode::InvalidArgument, "partition device must be auto, cpu or gpu, got '" + text + "'");
+}
+
+std::unique_ptr<Partitioner> makeDpbpPartitioner(PartitionDevice where, VulkanDevice* device) {
+  if (where == PartitionDevice::Cpu || (where == PartitionDevice::Auto && device == nullptr)) return makePartitioner("dpbp");
+  if (where == PartitionDevice::Gpu) return makePartitioner("dpbp-gpu", device);
+  return std::make_unique<MeasuredDpbpPartitioner>(makePartitioner("dpbp"), makePartitioner("dpbp-gpu", device));
+}
+
+}  // namespace sb
