@@ -65,7 +65,8 @@ struct PartitionOptions {
   uint32_t refineDepth = 2;
   /// DPBP: feedback passes. After a pass, each rate-tree node's split ratio is corrected
   /// by the per-capability loads its two subtrees actually got (overlap created further
-  /// down makes them drift), and the best pass is kept. 0 = the dissertation's one pass.
+  /// down makes them drift), and the best pass is kept; passes stop early below 1 %
+  /// imbalance. 0 = the dissertation's single pass.
   uint32_t feedbackPasses = 8;
   /// interleaved: tiles per node (granularity ratio g).
   uint32_t granularity = 4;

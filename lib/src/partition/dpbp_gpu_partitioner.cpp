@@ -23,6 +23,9 @@
 namespace sb::detail {
 namespace {
 
+// Feedback passes stop once the nodes are this close to balanced.
+constexpr double kGoodEnough = 0.01;
+
 // Mirrors shaders/dpbp_interface.glsl.
 struct GpuInterval {
   uint32_t x0, x1, y0, y1, weight;
@@ -137,7 +140,7 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     std::vector<std::vector<Rect>> best = pass(request, tree, ratios, intervals);
     auto bestItems = items_;
     double bestImbalance = leafImbalance(tree, request.weights, items_, intervals);
-    for (uint32_t p = 0; p < request.options.feedbackPasses && bestImbalance > 0.0; ++p) {
+    for (uint32_t p = 0; p < request.options.feedbackPasses && bestImbalance > kGoodEnough; ++p) {
       ratios = correctedRatios(tree, request.weights, ratios, items_, intervals);
       std::vector<std::vector<Rect>> rects = pass(request, tree, ratios, intervals);
       const double imbalance = leafImbalance(tree, request.weights, items_, intervals);

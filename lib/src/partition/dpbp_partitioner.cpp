@@ -12,6 +12,9 @@
 namespace sb::detail {
 namespace {
 
+// Feedback passes stop once the nodes are this close to balanced.
+constexpr double kGoodEnough = 0.01;
+
 class DpbpPartitioner final : public BisectionPartitioner {
  public:
   const char* name() const override { return "dpbp"; }
@@ -25,7 +28,7 @@ class DpbpPartitioner final : public BisectionPartitioner {
     auto bestItems = nodeItems_;
     auto bestWorking = working_;
     double bestImbalance = leafImbalance(tree, request.weights, nodeItems_, working_);
-    for (uint32_t pass = 0; pass < request.options.feedbackPasses && bestImbalance > 0.0; ++pass) {
+    for (uint32_t pass = 0; pass < request.options.feedbackPasses && bestImbalance > kGoodEnough; ++pass) {
       ratios = correctedRatios(tree, request.weights, ratios, nodeItems_, working_);
       std::vector<std::vector<Rect>> rects = bisect(request, intervals, ratios);
       const double imbalance = leafImbalance(tree, request.weights, nodeItems_, working_);
