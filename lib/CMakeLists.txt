@@ -15,6 +15,13 @@ add_library(sortboth SHARED
   src/scene/normals.cpp
   src/scene/molecule_geometry.cpp
   src/scene/builtin_molecule.cpp
+  src/transport/in_process_transport.cpp
+  src/composite/pieces.cpp
+  src/composite/schedule.cpp
+  src/composite/serial_schedule.cpp
+  src/composite/direct_send_schedule.cpp
+  src/composite/ilca_schedule.cpp
+  src/composite/binary_swap_schedule.cpp
   src/partition/equal_slabs.cpp
   src/partition/screen_projection.cpp
   src/partition/partition_rate_tree.cpp

@@ -1,0 +1,65 @@
+#pragma once
+// Sort-last compositing over a Transport: every rank holds one layer of the same tile;
+// a schedule (one file each in lib/src/composite/, chosen by name) combines them so that
+// each rank ends with a finished strip of rows, and a gather assembles the image at one
+// rank. Over mode (ILCA, premultiplied, back to front) only ever combines contiguous
+// runs of layers in depth order; depth mode keeps the nearest fragment.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sortboth/image.hpp"
+#include "sortboth/transport.hpp"
+
+namespace sb {
+
+/// How layers combine.
+enum class CompositeMode {
+  Over,   ///< premultiplied over, back to front (4 or 8 bytes per pixel)
+  Depth,  ///< nearest depth wins, ties to the nearer position (colour + 32-bit depth)
+};
+
+/// One rank's part of a composite.
+struct CompositeJob {
+  const Image* layer = nullptr;    ///< this rank's layer; all ranks the same size and format
+  std::vector<int> rankAtPosition; ///< depth order: rankAtPosition[0] is the nearest layer; empty = rank order
+  CompositeMode mode = CompositeMode::Over;
+  int gatherRank = 0;              ///< where the full image is assembled; -1 = no gather
+};
+
+/// What a rank ends with.
+struct CompositeResult {
+  uint32_t firstRow = 0;        ///< the rows this rank owns: [firstRow, firstRow + strip.height())
+  std::optional<Image> strip;   ///< finished rows (empty when the rank owns none)
+  std::optional<Image> image;   ///< the whole tile, at the gather rank
+  double compositeMs = 0;       ///< the schedule itself
+  double gatherMs = 0;
+};
+
+/// A compositing schedule.
+class CompositingSchedule {
+ public:
+  virtual ~CompositingSchedule() = default;
+  virtual const char* name() const = 0;
+  /// Runs on every rank of transport with its job; throws sb::Error on bad input.
+  CompositeResult run(Transport& transport, const CompositeJob& job);
+
+ protected:
+  /// The schedule: finished rows of this rank (position numbering is in `order`).
+  virtual CompositeResult compose(Transport& transport, const CompositeJob& job, const std::vector<int>& rankAtPosition) = 0;
+};
+
+/// "serial", "direct-send", "ilca", "binary-swap".
+std::unique_ptr<CompositingSchedule> makeSchedule(const std::string& name);
+std::vector<std::string> scheduleNames();
+
+/// Rows [first, end) of strip s of n over `height` rows (strips differ by at most one row).
+std::pair<uint32_t, uint32_t> stripRows(uint32_t height, uint32_t strips, uint32_t s);
+
+/// The C++ reference every schedule is tested against: all layers in depth order
+/// (front first) composited sequentially back to front, or by depth.
+Image compositeReference(const std::vector<Image>& layersFrontToBack, CompositeMode mode);
+
+}  // namespace sb

@@ -1,0 +1,72 @@
+#pragma once
+// The thin transport every distributed stage talks through: ranks, tagged byte
+// messages, non-blocking receives, sub-groups, and a byte counter per link. Compositing
+// and partitioning code never includes mpi.h; MPI, an in-process network (tests) and a
+// simulated network (virtual cluster) all implement this interface.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <vector>
+
+namespace sb {
+
+/// Bytes sent on each directed link, in world ranks (thread-safe).
+class LinkCounters {
+ public:
+  explicit LinkCounters(int worldSize = 0) : size_(worldSize), bytes_(size_t(worldSize) * size_t(worldSize), 0) {}
+  void add(int from, int to, uint64_t bytes) {
+    std::lock_guard lock(mutex_);
+    bytes_[size_t(from) * size_t(size_) + size_t(to)] += bytes;
+  }
+  uint64_t between(int from, int to) const {
+    std::lock_guard lock(mutex_);
+    return bytes_[size_t(from) * size_t(size_) + size_t(to)];
+  }
+  /// All bytes sent by one rank.
+  uint64_t sentBy(int from) const;
+  /// All bytes on all links.
+  uint64_t total() const;
+  int worldSize() const { return size_; }
+
+ private:
+  int size_;
+  mutable std::mutex mutex_;
+  std::vector<uint64_t> bytes_;
+};
+
+/// A pending receive; wait() fills its buffer.
+class PendingReceive {
+ public:
+  virtual ~PendingReceive() = default;
+  /// Blocks until the message arrived and was copied into the buffer given to irecv.
+  virtual void wait() = 0;
+};
+
+/// One rank's view of a group of ranks.
+class Transport {
+ public:
+  virtual ~Transport() = default;
+  virtual int rank() const = 0;
+  virtual int size() const = 0;
+  /// This rank's number in the world (for counters and error messages).
+  virtual int worldRank(int rank) const = 0;
+  /// Sends bytes to `to` with `tag`; returns when the buffer may be reused.
+  virtual void send(int to, int tag, std::span<const uint8_t> bytes) = 0;
+  /// Receives exactly into.size() bytes from `from` with `tag`; a size mismatch is an error.
+  virtual void recv(int from, int tag, std::span<uint8_t> into) = 0;
+  /// Starts a receive; the buffer must stay valid until wait().
+  virtual std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) = 0;
+  /// The transport of the members (ranks of this transport, in their new order), or null
+  /// on ranks that are not members. Every rank of this transport must call it.
+  virtual std::unique_ptr<Transport> subgroup(const std::vector<int>& members) = 0;
+  /// The byte counters of the whole world.
+  virtual LinkCounters& counters() = 0;
+};
+
+/// Runs fn(transport) on `ranks` threads connected by an in-process network and rethrows
+/// the first exception. Counters cover every message.
+void runInProcess(int ranks, const std::function<void(Transport&)>& fn, LinkCounters* counters = nullptr);
+
+}  // namespace sb

@@ -1,0 +1,51 @@
+// ilca: the dissertation's Algorithm 2 (peer-to-peer direct send with two accumulators).
+// Position i owns strip i. In step j = 1..n-1 it sends strip (i-j) mod n of its layer to
+// position (i-j) mod n and receives strip i of layer (i+j) mod n, so layers arrive as
+// i+1, ..., n-1 (behind it: the far accumulator) and then 0, ..., i-1 (in front: the near
+// accumulator); the two runs are joined at the end. Only contiguous runs are combined.
+#include "composite/pieces.hpp"
+
+namespace sb::detail {
+namespace {
+
+constexpr int kStepTag = 300;
+
+class IlcaSchedule final : public CompositingSchedule {
+ public:
+  const char* name() const override { return "ilca"; }
+
+ protected:
+  CompositeResult compose(Transport& t, const CompositeJob& job, const std::vector<int>& order) override {
+    const Image& layer = *job.layer;
+    const auto n = static_cast<uint32_t>(t.size());
+    std::vector<uint32_t> positionOf(n);
+    for (uint32_t p = 0; p < n; ++p) positionOf[size_t(order[p])] = p;
+    const uint32_t i = positionOf[size_t(t.rank())];
+    const auto [first, end] = stripRows(layer.height(), n, i);
+    const uint32_t rows = end - first;
+    Image far = rowsOf(layer, first, rows, job.mode);  // the run i .. (behind)
+    std::optional<Image> near;                          // the run 0 .. i-1 (in front)
+    for (uint32_t j = 1; j < n; ++j) {
+      const uint32_t to = (i + n - j) % n, from = (i + j) % n;
+      const auto [sendFirst, sendEnd] = stripRows(layer.height(), n, to);
+      sendRows(t, order[to], kStepTag + int(j), layer, sendFirst, sendEnd - sendFirst, job.mode);
+      if (rows == 0) continue;
+      Image piece = receiveRows(t, order[from], kStepTag + int(j), layer.width(), rows, layer.format(), job.mode);
+      if (from > i) {
+        far = combine(far, piece, job.mode);  // the new layer lies behind the run
+      } else {
+        near = near ? combine(*near, piece, job.mode) : std::move(piece);
+      }
+    }
+    CompositeResult result;
+    result.firstRow = first;
+    if (rows > 0) result.strip = near ? combine(*near, far, job.mode) : std::move(far);
+    return result;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<CompositingSchedule> makeIlcaSchedule() { return std::make_unique<IlcaSchedule>(); }
+
+}  // namespace sb::detail

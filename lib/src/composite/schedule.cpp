@@ -1,0 +1,95 @@
+// The common part of every schedule: checks, depth order, timing, the gather, the
+// registry, and the C++ reference.
+#include <chrono>
+#include <string>
+
+#include "composite/pieces.hpp"
+#include "sortboth/error.hpp"
+
+namespace sb {
+namespace detail {
+std::unique_ptr<CompositingSchedule> makeSerialSchedule();
+std::unique_ptr<CompositingSchedule> makeDirectSendSchedule();
+std::unique_ptr<CompositingSchedule> makeIlcaSchedule();
+std::unique_ptr<CompositingSchedule> makeBinarySwapSchedule();
+}  // namespace detail
+
+namespace {
+
+constexpr int kGatherHeaderTag = 9000;
+constexpr int kGatherDataTag = 9001;
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+
+}  // namespace
+
+std::pair<uint32_t, uint32_t> stripRows(uint32_t height, uint32_t strips, uint32_t s) {
+  const auto first = static_cast<uint32_t>(uint64_t{height} * s / strips);
+  const auto end = static_cast<uint32_t>(uint64_t{height} * (s + 1) / strips);
+  return {first, end};
+}
+
+Image compositeReference(const std::vector<Image>& layersFrontToBack, CompositeMode mode) {
+  return mode == CompositeMode::Over ? compositeBackToFront(layersFrontToBack) : compositeByDepth(layersFrontToBack);
+}
+
+CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJob& job) {
+  if (!job.layer || job.layer->pixelCount() == 0) throw Error(ErrorCode::InvalidArgument, "composite: rank has no layer");
+  if (job.mode == CompositeMode::Depth && !job.layer->hasDepth()) {
+    throw Error(ErrorCode::InvalidArgument, "composite: depth mode needs layers with depth");
+  }
+  const int n = transport.size();
+  std::vector<int> order = job.rankAtPosition;
+  if (order.empty()) {
+    for (int r = 0; r < n; ++r) order.push_back(r);
+  }
+  std::vector<char> seen(static_cast<size_t>(n), 0);
+  if (static_cast<int>(order.size()) != n) throw Error(ErrorCode::InvalidArgument, "composite: depth order must list every rank");
+  for (int r : order) {
+    if (r < 0 || r >= n || seen[size_t(r)]) throw Error(ErrorCode::InvalidArgument, "composite: depth order is not a permutation");
+    seen[size_t(r)] = 1;
+  }
+  if (job.gatherRank >= n) throw Error(ErrorCode::InvalidArgument, "composite: gather rank out of range");
+
+  const auto start = Clock::now();
+  CompositeResult result = compose(transport, job, order);
+  result.compositeMs = msSince(start);
+  if (job.gatherRank < 0) return result;
+
+  // Gather: every rank reports its rows, then sends them; the gather rank pastes.
+  const auto gatherStart = Clock::now();
+  const Image& layer = *job.layer;
+  const uint32_t rows = result.strip ? result.strip->height() : 0;
+  if (transport.rank() != job.gatherRank) {
+    const uint32_t header[2] = {result.firstRow, rows};
+    transport.send(job.gatherRank, kGatherHeaderTag, {reinterpret_cast<const uint8_t*>(header), sizeof header});
+    if (rows > 0) transport.send(job.gatherRank, kGatherDataTag, detail::encode(*result.strip, CompositeMode::Over));
+  } else {
+    Image image(layer.width(), layer.height(), layer.format());
+    if (rows > 0) pasteTile(image, convertImage(*result.strip, layer.format()), 0, result.firstRow);
+    for (int r = 0; r < n; ++r) {
+      if (r == transport.rank()) continue;
+      uint32_t header[2];
+      transport.recv(r, kGatherHeaderTag, {reinterpret_cast<uint8_t*>(header), sizeof header});
+      if (header[1] == 0) continue;
+      const Image piece = detail::receiveRows(transport, r, kGatherDataTag, layer.width(), header[1], layer.format(), CompositeMode::Over);
+      pasteTile(image, piece, 0, header[0]);
+    }
+    result.image = std::move(image);
+  }
+  result.gatherMs = msSince(gatherStart);
+  return result;
+}
+
+std::vector<std::string> scheduleNames() { return {"serial", "direct-send", "ilca", "binary-swap"}; }
+
+std::unique_ptr<CompositingSchedule> makeSchedule(const std::string& name) {
+  if (name == "serial") return detail::makeSerialSchedule();
+  if (name == "direct-send") return detail::makeDirectSendSchedule();
+  if (name == "ilca") return detail::makeIlcaSchedule();
+  if (name == "binary-swap") return detail::makeBinarySwapSchedule();
+  throw Error(ErrorCode::InvalidArgument, "unknown schedule '" + name + "' (known: serial, direct-send, ilca, binary-swap)");
+}
+
+}  // namespace sb

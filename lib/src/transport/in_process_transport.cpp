@@ -1,0 +1,175 @@
+// The in-process network: one thread per rank, a mailbox per (context, from, to, tag).
+// Used by unit tests and by anything that wants the distributed code paths without MPI.
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <map>
+#include <string>
+#include <thread>
+#include <tuple>
+
+#include "sortboth/error.hpp"
+#include "sortboth/transport.hpp"
+
+namespace sb {
+
+uint64_t LinkCounters::sentBy(int from) const {
+  std::lock_guard lock(mutex_);
+  uint64_t sum = 0;
+  for (int to = 0; to < size_; ++to) sum += bytes_[size_t(from) * size_t(size_) + size_t(to)];
+  return sum;
+}
+
+uint64_t LinkCounters::total() const {
+  std::lock_guard lock(mutex_);
+  uint64_t sum = 0;
+  for (uint64_t b : bytes_) sum += b;
+  return sum;
+}
+
+namespace {
+
+using MailboxKey = std::tuple<uint64_t, int, int, int>;  // context, world from, world to, tag
+
+// Shared by all ranks of one runInProcess call.
+class Network {
+ public:
+  explicit Network(int size, LinkCounters& counters) : size_(size), counters_(counters) {}
+
+  void post(const MailboxKey& key, std::vector<uint8_t> bytes) {
+    counters_.add(std::get<1>(key), std::get<2>(key), bytes.size());
+    {
+      std::lock_guard lock(mutex_);
+      boxes_[key].push_back(std::move(bytes));
+    }
+    arrived_.notify_all();
+  }
+
+  std::vector<uint8_t> take(const MailboxKey& key) {
+    std::unique_lock lock(mutex_);
+    arrived_.wait(lock, [&] { return failed_ || (boxes_.count(key) && !boxes_[key].empty()); });
+    if (failed_ && (!boxes_.count(key) || boxes_[key].empty())) {
+      throw Error(ErrorCode::InvalidArgument, "in-process transport: another rank failed");
+    }
+    std::vector<uint8_t> bytes = std::move(boxes_[key].front());
+    boxes_[key].pop_front();
+    return bytes;
+  }
+
+  // Wakes every waiting rank when one fails, so no rank hangs on a message that never comes.
+  void fail() {
+    {
+      std::lock_guard lock(mutex_);
+      failed_ = true;
+    }
+    arrived_.notify_all();
+  }
+
+  int size() const { return size_; }
+  LinkCounters& counters() { return counters_; }
+
+ private:
+  int size_;
+  LinkCounters& counters_;
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::map<MailboxKey, std::deque<std::vector<uint8_t>>> boxes_;
+  bool failed_ = false;
+};
+
+class InProcessTransport final : public Transport {
+ public:
+  InProcessTransport(Network& network, std::vector<int> worldRanks, int rank, uint64_t context)
+      : network_(network), world_(std::move(worldRanks)), rank_(rank), context_(context) {}
+
+  int rank() const override { return rank_; }
+  int size() const override { return static_cast<int>(world_.size()); }
+  int worldRank(int r) const override { return world_.at(static_cast<size_t>(r)); }
+
+  void send(int to, int tag, std::span<const uint8_t> bytes) override {
+    check(to);
+    network_.post({context_, world_[size_t(rank_)], world_[size_t(to)], tag}, std::vector<uint8_t>(bytes.begin(), bytes.end()));
+  }
+
+  void recv(int from, int tag, std::span<uint8_t> into) override {
+    check(from);
+    const std::vector<uint8_t> bytes = network_.take({context_, world_[size_t(from)], world_[size_t(rank_)], tag});
+    if (bytes.size() != into.size()) {
+      throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(worldRank(rank_)) + " expected " + std::to_string(into.size()) +
+                                                  " bytes from rank " + std::to_string(worldRank(from)) + " (tag " +
+                                                  std::to_string(tag) + "), got " + std::to_string(bytes.size()));
+    }
+    std::copy(bytes.begin(), bytes.end(), into.begin());
+  }
+
+  std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) override {
+    struct Pending final : PendingReceive {
+      InProcessTransport* self;
+      int from, tag;
+      std::span<uint8_t> into;
+      void wait() override { self->recv(from, tag, into); }
+    };
+    check(from);
+    auto pending = std::make_unique<Pending>();
+    pending->self = this, pending->from = from, pending->tag = tag, pending->into = into;
+    return pending;
+  }
+
+  std::unique_ptr<Transport> subgroup(const std::vector<int>& members) override {
+    uint64_t context = context_ * 1099511628211ULL + 0x9e3779b97f4a7c15ULL;
+    std::vector<int> world;
+    int mine = -1;
+    for (size_t i = 0; i < members.size(); ++i) {
+      check(members[i]);
+      context = (context ^ uint64_t(members[i] + 1)) * 1099511628211ULL;
+      world.push_back(world_[size_t(members[i])]);
+      if (members[i] == rank_) mine = static_cast<int>(i);
+    }
+    if (mine < 0) return nullptr;
+    return std::make_unique<InProcessTransport>(network_, std::move(world), mine, context);
+  }
+
+  LinkCounters& counters() override { return network_.counters(); }
+
+ private:
+  void check(int r) const {
+    if (r < 0 || r >= size()) throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(r) + " is not in this group");
+  }
+
+  Network& network_;
+  std::vector<int> world_;
+  int rank_;
+  uint64_t context_;
+};
+
+}  // namespace
+
+void runInProcess(int ranks, const std::function<void(Transport&)>& fn, LinkCounters* counters) {
+  if (ranks < 1) throw Error(ErrorCode::InvalidArgument, "runInProcess needs at least one rank");
+  LinkCounters local(ranks);
+  LinkCounters& used = counters && counters->worldSize() == ranks ? *counters : local;
+  Network network(ranks, used);
+  std::vector<int> world(static_cast<size_t>(ranks));
+  for (int r = 0; r < ranks; ++r) world[size_t(r)] = r;
+  std::mutex errorMutex;
+  std::exception_ptr firstError;  // the cause; ranks woken by it fail afterwards
+  std::vector<std::thread> threads;
+  for (int r = 0; r < ranks; ++r) {
+    threads.emplace_back([&, r] {
+      try {
+        InProcessTransport transport(network, world, r, 1);
+        fn(transport);
+      } catch (...) {
+        {
+          std::lock_guard lock(errorMutex);
+          if (!firstError) firstError = std::current_exception();
+        }
+        network.fail();
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  if (firstError) std::rethrow_exception(firstError);
+}
+
+}  // namespace sb

@@ -1,0 +1,186 @@
+// Compositing schedules over the in-process transport: every schedule x mode x n x size
+// gives the serial C++ reference image; the transport itself fails loudly, never hangs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <mutex>
+#include <numeric>
+
+#include "sortboth/composite.hpp"
+#include "sortboth/error.hpp"
+#include "sortboth/transport.hpp"
+
+namespace sb {
+namespace {
+
+enum class Content { Opaque, Translucent, Empty };
+
+// Layer `index` of a deterministic set: premultiplied, about half the pixels covered.
+Image makeLayer(uint32_t w, uint32_t h, uint32_t index, Content content, bool withDepth) {
+  Image image(w, h, PixelFormat::Rgba8);
+  uint64_t state = 0x9e3779b97f4a7c15ULL * (index + 1);
+  auto next = [&] { return (state = state * 6364136223846793005ULL + 1442695040888963407ULL) >> 33; };
+  for (uint32_t y = 0; y < h; ++y) {
+    for (uint32_t x = 0; x < w; ++x) {
+      uint8_t* p = image.pixel(x, y);
+      const bool covered = content != Content::Empty && next() % 2 == 0;
+      const auto alpha = static_cast<uint8_t>(!covered ? 0 : content == Content::Opaque ? 255 : 1 + next() % 255);
+      for (int c = 0; c < 3; ++c) p[c] = static_cast<uint8_t>(alpha ? next() % (alpha + 1) : 0);
+      p[3] = alpha;
+      if (withDepth) image.depth()[uint64_t{y} * w + x] = covered ? float(next() % 1000) / 1000.0f : 1.0f;
+    }
+  }
+  return image;
+}
+
+struct Case {
+  std::string schedule;
+  CompositeMode mode;
+  uint32_t n, width, height;
+  Content content;
+};
+
+// Runs the schedule on n in-process ranks; rank r holds the layer at position order^-1(r).
+Image runSchedule(const Case& c, const std::vector<Image>& frontToBack, const std::vector<int>& rankAtPosition,
+                  LinkCounters* counters = nullptr) {
+  std::vector<const Image*> layerOfRank(c.n);
+  for (uint32_t p = 0; p < c.n; ++p) layerOfRank[size_t(rankAtPosition[p])] = &frontToBack[p];
+  Image gathered;
+  auto schedule = makeSchedule(c.schedule);
+  std::mutex m;
+  runInProcess(static_cast<int>(c.n), [&](Transport& t) {
+    auto own = makeSchedule(c.schedule);  // one instance per rank, as on separate hosts
+    CompositeJob job{.layer = layerOfRank[size_t(t.rank())], .rankAtPosition = rankAtPosition, .mode = c.mode, .gatherRank = 0};
+    CompositeResult r = own->run(t, job);
+    if (t.rank() == 0) {
+      std::lock_guard lock(m);
+      gathered = std::move(*r.image);
+    }
+  }, counters);
+  return gathered;
+}
+
+TEST(Compositing, EveryScheduleModeCountAndSizeMatchesTheReference) {
+  int cases = 0;
+  for (const std::string& schedule : scheduleNames()) {
+    for (CompositeMode mode : {CompositeMode::Over, CompositeMode::Depth}) {
+      for (uint32_t n : {1u, 2u, 3u, 4u, 5u, 7u, 8u, 16u}) {
+        for (auto [w, h] : {std::pair{13u, 11u}, std::pair{16u, 9u}, std::pair{5u, 3u}}) {
+          const Case c{schedule, mode, n, w, h, Content::Opaque};
+          std::vector<Image> layers;
+          for (uint32_t p = 0; p < n; ++p) layers.push_back(makeLayer(w, h, p, c.content, mode == CompositeMode::Depth));
+          std::vector<int> order(n);
+          std::iota(order.begin(), order.end(), 0);
+          std::rotate(order.begin(), order.begin() + n / 2, order.end());  // depth order != rank order
+          const Image expected = convertImage(compositeReference(layers, mode), PixelFormat::Rgba8);
+          const Image actual = runSchedule(c, layers, order);
+          const ImageDifference d = compareImages(expected, actual);
+          ASSERT_TRUE(d.identical()) << schedule << " mode " << int(mode) << " n " << n << " " << w << "x" << h << ": "
+                                     << d.differingPixels << " pixels differ";
+          ++cases;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(cases, 4 * 2 * 8 * 3);
+}
+
+TEST(Compositing, TranslucentLayersStayWithinOneStep) {
+  // serial and direct-send composite in the reference's order (exact); ilca and
+  // binary-swap associate differently, and 8-bit over rounds at each step.
+  for (const std::string& schedule : scheduleNames()) {
+    for (uint32_t n : {2u, 3u, 5u, 8u}) {
+      std::vector<Image> layers;
+      for (uint32_t p = 0; p < n; ++p) layers.push_back(makeLayer(17, 9, p + 40, Content::Translucent, false));
+      std::vector<int> order(n);
+      std::iota(order.begin(), order.end(), 0);
+      const Image actual = runSchedule({schedule, CompositeMode::Over, n, 17, 9, Content::Translucent}, layers, order);
+      const ImageDifference d = compareImages(compositeReference(layers, CompositeMode::Over), actual);
+      const bool sameOrder = schedule == "serial" || schedule == "direct-send";
+      if (sameOrder) {
+        EXPECT_TRUE(d.identical()) << schedule << " n " << n;
+      } else {
+        EXPECT_LE(d.maxDifference, float(n) / 255.0f + 1e-6f) << schedule << " n " << n;
+      }
+    }
+  }
+}
+
+TEST(Compositing, EmptyLayersAndOneLayer) {
+  for (const std::string& schedule : scheduleNames()) {
+    std::vector<Image> empty;
+    for (uint32_t p = 0; p < 5; ++p) empty.push_back(makeLayer(9, 7, p, Content::Empty, false));
+    const Image result = runSchedule({schedule, CompositeMode::Over, 5, 9, 7, Content::Empty}, empty, {0, 1, 2, 3, 4});
+    EXPECT_EQ(result.coverage(), 0.0) << schedule;
+    const std::vector<Image> one{makeLayer(9, 7, 3, Content::Translucent, false)};
+    EXPECT_TRUE(compareImages(runSchedule({schedule, CompositeMode::Over, 1, 9, 7, Content::Translucent}, one, {0}), one[0]).identical());
+  }
+}
+
+TEST(Compositing, OverMovesHalfTheBytesOfDepth) {
+  for (const char* schedule : {"direct-send", "ilca", "binary-swap"}) {
+    uint64_t bytes[2];
+    for (CompositeMode mode : {CompositeMode::Over, CompositeMode::Depth}) {
+      std::vector<Image> layers;
+      for (uint32_t p = 0; p < 4; ++p) layers.push_back(makeLayer(64, 48, p, Content::Opaque, true));
+      LinkCounters counters(4);
+      runSchedule({schedule, mode, 4, 64, 48, Content::Opaque}, layers, {0, 1, 2, 3}, &counters);
+      bytes[int(mode)] = counters.total();
+    }
+    // Depth pieces carry 8 bytes per pixel, over pieces 4; the gather (colour only) is the same.
+    const uint64_t gather = 3 * 64 * 48 * 4 / 4 + 3 * 8;
+    EXPECT_NEAR(double(bytes[1] - gather) / double(bytes[0] - gather), 2.0, 0.05) << schedule;
+  }
+}
+
+TEST(Transport, MessagesSubgroupsAndFailures) {
+  LinkCounters counters(4);
+  runInProcess(4, [](Transport& t) {
+    const uint8_t mine = static_cast<uint8_t>(t.rank());
+    t.send((t.rank() + 1) % 4, 7, {&mine, 1});
+    uint8_t got = 255;
+    t.recv((t.rank() + 3) % 4, 7, {&got, 1});
+    EXPECT_EQ(got, (t.rank() + 3) % 4);
+    auto odd = t.subgroup({1, 3});
+    EXPECT_EQ(odd != nullptr, t.rank() % 2 == 1);
+    if (odd) {
+      EXPECT_EQ(odd->size(), 2);
+      EXPECT_EQ(odd->worldRank(odd->rank()), t.rank());
+      uint8_t ping = 42, pong = 0;
+      auto pending = odd->irecv(1 - odd->rank(), 1, {&pong, 1});
+      odd->send(1 - odd->rank(), 1, {&ping, 1});
+      pending->wait();
+      EXPECT_EQ(pong, 42);
+    }
+  }, &counters);
+  EXPECT_EQ(counters.total(), 6u);
+  EXPECT_EQ(counters.between(1, 3), 1u);
+  EXPECT_EQ(counters.sentBy(0), 1u);
+  // A rank that fails wakes the others instead of leaving them waiting; its error surfaces.
+  try {
+    runInProcess(3, [](Transport& t) {
+      if (t.rank() == 2) throw Error(ErrorCode::Load, "rank 2 could not load the model");
+      uint8_t x;
+      t.recv(2, 1, {&x, 1});
+    });
+    FAIL() << "expected the error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("rank 2"), std::string::npos);
+  }
+  EXPECT_THROW(runInProcess(2, [](Transport& t) {
+                 uint8_t two[2] = {1, 2}, one;
+                 if (t.rank() == 0) t.send(1, 3, {two, 2});
+                 else t.recv(0, 3, {&one, 1});
+               }),
+               Error);
+}
+
+TEST(Compositing, BadJobsAreErrors) {
+  const Image layer = makeLayer(4, 4, 0, Content::Opaque, false);
+  EXPECT_THROW(runInProcess(2, [&](Transport& t) { makeSchedule("ilca")->run(t, {.layer = &layer, .rankAtPosition = {0, 0}}); }), Error);
+  EXPECT_THROW(runInProcess(1, [&](Transport& t) { makeSchedule("ilca")->run(t, {.layer = &layer, .mode = CompositeMode::Depth}); }), Error);
+  EXPECT_THROW(makeSchedule("tree"), Error);
+}
+
+}  // namespace
+}  // namespace sb
