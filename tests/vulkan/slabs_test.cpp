@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <mutex>
 #include <string>
 
+#include "sortboth/composite.hpp"
 #include "support/image_expectations.hpp"
 #include "support/test_scenes.hpp"
 #include "support/vulkan_test.hpp"
@@ -102,6 +104,39 @@ INSTANTIATE_TEST_SUITE_P(Counts, TranslucentSlabs,
                                            SlabCase{8, PixelFormat::Rgba8}, SlabCase{2, PixelFormat::Rgba16F},
                                            SlabCase{8, PixelFormat::Rgba16F}),
                          [](const ::testing::TestParamInfo<SlabCase>& p) { return caseName(p.param); });
+
+}  // namespace
+}  // namespace sb::test
+
+namespace sb::test {
+namespace {
+
+class ScheduledSlabs : public VulkanTest {};
+
+// Sort-last end to end: each in-process rank renders its slab, every schedule composites,
+// and the gathered tile is the single-node render, bit for bit (opaque).
+TEST_F(ScheduledSlabs, EverySchedulesCompositeOfRenderedSlabsEqualsTheFullRender) {
+  const Scene scene = smallMolecule();
+  Renderer renderer(device(), scene);
+  const Camera camera = cameraFor(scene, 151, 113);
+  const RenderRequest request = frameRequest(151, 113);
+  const Image full = renderer.render(camera, request);
+  for (uint32_t n : {3u, 5u}) {
+    const std::vector<Image> slabs = renderSlabs(renderer, scene, camera, request, n);  // one per rank, nearest first
+    for (const std::string& name : scheduleNames()) {
+      Image gathered;
+      std::mutex m;
+      runInProcess(static_cast<int>(n), [&](Transport& t) {
+        CompositeResult r = makeSchedule(name)->run(t, {.layer = &slabs[size_t(t.rank())], .gatherRank = 0});
+        if (t.rank() == 0) {
+          std::lock_guard lock(m);
+          gathered = std::move(*r.image);
+        }
+      });
+      EXPECT_IMAGES_EQUAL(full, gathered, "scheduled_slabs_" + name + "_" + std::to_string(n));
+    }
+  }
+}
 
 }  // namespace
 }  // namespace sb::test
