@@ -23,6 +23,7 @@ add_library(sortboth SHARED
   src/composite/ilca_schedule.cpp
   src/composite/binary_swap_schedule.cpp
   src/partition/equal_slabs.cpp
+  src/partition/depth_slabs.cpp
   src/partition/screen_projection.cpp
   src/partition/partition_rate_tree.cpp
   src/partition/bisection.cpp

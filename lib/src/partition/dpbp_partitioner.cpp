@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "partition/bisection.hpp"
+#include "partition/dpbp.hpp"
 #include "partition/dpbp_cut.hpp"
 #include "partition/screen_projection.hpp"
 
@@ -18,6 +19,13 @@ constexpr double kGoodEnough = 0.01;
 class DpbpPartitioner final : public BisectionPartitioner {
  public:
   const char* name() const override { return "dpbp"; }
+
+  IntervalPartition onIntervals(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) {
+    IntervalPartition out;
+    out.rects = regions(request, intervals);
+    out.items = nodeItems_;
+    return out;
+  }
 
  protected:
   // Feedback passes (PartitionOptions::feedbackPasses); the best pass is kept.
@@ -89,5 +97,10 @@ class DpbpPartitioner final : public BisectionPartitioner {
 }  // namespace
 
 std::unique_ptr<Partitioner> makeDpbpPartitioner() { return std::make_unique<DpbpPartitioner>(); }
+
+IntervalPartition dpbpOnIntervals(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) {
+  DpbpPartitioner dpbp;
+  return dpbp.onIntervals(request, intervals);
+}
 
 }  // namespace sb::detail

@@ -1,0 +1,128 @@
+// ILCA's slab decomposition (§5.3): each group's eye-distance interval becomes a bucket
+// interval on one axis, and DPBP over that axis gives slabs balanced by capability.
+// Boundaries are eye distances turned into window depths once, so the two neighbours of
+// a boundary get the identical float.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "partition/dpbp.hpp"
+#include "partition/screen_projection.hpp"
+#include "sortboth/error.hpp"
+#include "sortboth/slabs.hpp"
+
+namespace sb {
+namespace {
+
+constexpr uint32_t kDepthBuckets = 4096;
+
+}  // namespace
+
+SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
+                             const Rect& tile, const std::vector<float>& weights, const std::vector<uint32_t>* groups) {
+  const auto n = static_cast<uint32_t>(weights.size());
+  buildPartitionRateTree(weights);  // validates
+  if (n > kDepthBuckets) throw Error(ErrorCode::InvalidArgument, "at most " + std::to_string(kDepthBuckets) + " slabs");
+  // Leaf units that are on screen and reach the tile, with their eye-distance range.
+  std::vector<uint32_t> units;
+  if (groups) {
+    for (uint32_t g : *groups) {
+      if (g >= scene.groups.size()) throw Error(ErrorCode::InvalidArgument, "group " + std::to_string(g) + " does not exist");
+    }
+  }
+  std::vector<char> wanted(scene.groups.size(), groups ? 0 : 1);
+  if (groups)
+    for (uint32_t g : *groups) wanted[g] = 1;
+  for (uint32_t u : detail::selectUnits(scene, 0))
+    if (wanted[scene.groupTree[u].firstGroup]) units.push_back(u);
+  const glm::mat4 viewProjection = camera.viewProjection();
+  struct Item {
+    uint32_t unit;
+    float near, far;
+    uint32_t weight;
+  };
+  std::vector<Item> items;
+  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+  for (uint32_t u : units) {
+    const auto s = detail::projectUnit(scene, u, viewProjection, frameWidth, frameHeight, 0.0);
+    if (!s || s->x1 < tile.x || s->x0 >= tile.x + tile.width || s->y1 < tile.y || s->y0 >= tile.y + tile.height) continue;
+    glm::vec2 range{std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest()};
+    for (int c = 0; c < 8; ++c) {
+      const float d = -(camera.view * glm::vec4(scene.groupTree[u].box.corner(c), 1.0f)).z;
+      range = {std::min(range.x, d), std::max(range.y, d)};
+    }
+    range = {std::max(range.x, camera.nearPlane), std::min(range.y, camera.farPlane)};
+    items.push_back({u, range.x, range.y, s->weight});
+    lo = std::min(lo, range.x), hi = std::max(hi, range.y);
+  }
+
+  SlabPartition out;
+  out.slabs.resize(n);
+  out.groups.assign(n, {});
+  out.triangles.assign(n, 0);
+  if (items.empty() || !(hi > lo)) {
+    // Nothing (or nothing with depth) to split: slab 0 takes everything, the rest are empty.
+    out.slabs[0] = DepthSlab{};
+    for (uint32_t i = 1; i < n; ++i) out.slabs[i] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
+    for (const Item& it : items) {
+      const GroupNode& node = scene.groupTree[it.unit];
+      for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) out.groups[0].push_back(g);
+      out.triangles[0] += node.triangles;
+    }
+    out.trianglesInTile = out.triangles[0];
+    return out;
+  }
+  // Depth onto the x axis of a kDepthBuckets x 1 "frame"; a margin keeps assignment conservative.
+  const float scale = float(kDepthBuckets) / (hi - lo);
+  const float margin = (hi - lo) * 1e-4f;
+  auto bucket = [&](float d) {
+    return static_cast<uint32_t>(std::clamp((d - lo) * scale, 0.0f, float(kDepthBuckets - 1)));
+  };
+  std::vector<ScreenInterval> intervals;
+  for (size_t i = 0; i < items.size(); ++i) {
+    intervals.push_back({static_cast<uint32_t>(i), bucket(items[i].near - margin), bucket(items[i].far + margin), 0, 0, items[i].weight});
+  }
+  PartitionRequest request{.frameWidth = kDepthBuckets, .frameHeight = 1, .weights = weights};
+  const detail::IntervalPartition split = detail::dpbpOnIntervals(request, intervals);
+
+  // Slab j covers buckets [x, x + width); boundaries as window depths, computed once each.
+  std::vector<std::pair<uint32_t, uint32_t>> spans(n);
+  for (uint32_t j = 0; j < n; ++j) spans[j] = {split.rects[j][0].x, split.rects[j][0].x + split.rects[j][0].width};
+  std::vector<uint32_t> orderByDepth(n);
+  for (uint32_t j = 0; j < n; ++j) orderByDepth[j] = j;
+  std::sort(orderByDepth.begin(), orderByDepth.end(), [&](uint32_t a, uint32_t b) { return spans[a].first < spans[b].first; });
+  if (!std::is_sorted(spans.begin(), spans.end())) {
+    throw Error(ErrorCode::InvalidArgument, "internal: depth slabs out of order");  // the rate tree keeps leaf order
+  }
+  std::vector<float> boundary(n + 1);
+  boundary[0] = -std::numeric_limits<float>::infinity();
+  boundary[n] = std::numeric_limits<float>::infinity();
+  for (uint32_t j = 1; j < n; ++j) boundary[j] = camera.windowDepth(lo + float(spans[j].first) / scale);
+  double meanDepth = 0;
+  for (const Item& it : items) meanDepth += it.far - it.near;
+  meanDepth /= double(items.size());
+  double predicted = 0, sum = 0;
+  for (uint32_t j = 0; j < n; ++j) {
+    out.slabs[j] = {boundary[j], boundary[j + 1]};
+    for (uint32_t i : split.items[j]) {
+      const GroupNode& node = scene.groupTree[items[intervals[i].unit].unit];
+      for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) out.groups[j].push_back(g);
+      out.triangles[j] += node.triangles;
+    }
+    std::sort(out.groups[j].begin(), out.groups[j].end());
+    sum += double(out.triangles[j]);
+    predicted += (double(spans[j].second - spans[j].first) / scale + meanDepth) / double(hi - lo);
+  }
+  for (const Item& it : items) out.trianglesInTile += scene.groupTree[it.unit].triangles;
+  out.overlapMeasured = out.trianglesInTile ? sum / double(out.trianglesInTile) : 1.0;
+  out.overlapPredicted = predicted;
+  double minLoad = std::numeric_limits<double>::max(), maxLoad = 0, total = 0;
+  for (uint32_t j = 0; j < n; ++j) {
+    const double v = double(out.triangles[j]) / weights[j];
+    minLoad = std::min(minLoad, v), maxLoad = std::max(maxLoad, v), total += v;
+  }
+  out.imbalance = total > 0 ? (maxLoad - minLoad) * n / total : 0.0;
+  return out;
+}
+
+}  // namespace sb
