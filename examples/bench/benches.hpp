@@ -16,6 +16,9 @@ void addPartitionBench(CLI::App& app, int& exitCode);
 /// `sortboth-bench calibrate`: k of the cost model for this device.
 void addCalibrateBench(CLI::App& app, int& exitCode);
 
+/// `sortboth-bench composite`: compositing schedules and the over kernel.
+void addCompositeBench(CLI::App& app, int& exitCode);
+
 /// `sortboth-bench groups`: the group-size trade-off for tiles and slabs.
 void addGroupsBench(CLI::App& app, int& exitCode);
 

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   sb::bench::addGroupsBench(app, exitCode);
   sb::bench::addPartitionBench(app, exitCode);
   sb::bench::addCalibrateBench(app, exitCode);
+  sb::bench::addCompositeBench(app, exitCode);
   const int status = sb::cli::runTool("sortboth-bench", app, argc, argv, {});
   return status != 0 ? status : exitCode;
 }

@@ -1,0 +1,127 @@
+// sortboth-bench composite: compositing schedules on synthetic layers of a given
+// coverage, in-process (one thread per rank: on 2 cores, a measure of work and bytes
+// more than of a network). Also times the CPU over kernel against memcpy of the same bytes.
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include "bench/benches.hpp"
+#include "bench/child_runs.hpp"
+#include "common/arguments.hpp"
+#include "sortboth/composite.hpp"
+
+namespace sb::bench {
+namespace {
+
+struct CompositeBenchOptions {
+  std::string schedules = "serial,direct-send,ilca,binary-swap";
+  std::string modes = "over,depth";
+  std::string layers = "2,4,8";
+  std::string sizes = "800x600,1280x960";
+  double coverage = 0.3;
+  uint32_t repeats = 5;
+  std::string json;
+};
+
+Image syntheticLayer(uint32_t w, uint32_t h, uint32_t index, double coverage) {
+  Image image(w, h);
+  uint64_t state = 0x9e3779b97f4a7c15ULL * (index + 7);
+  const uint32_t bandStart = static_cast<uint32_t>(h * 0.5 * (1.0 - coverage)), bandEnd = bandStart + static_cast<uint32_t>(h * coverage);
+  for (uint32_t y = bandStart; y < bandEnd && y < h; ++y) {
+    for (uint32_t x = 0; x < w; ++x) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      uint8_t* p = image.pixel(x, y);
+      p[0] = uint8_t(state >> 40), p[1] = uint8_t(state >> 48), p[2] = uint8_t(state >> 56), p[3] = 255;
+      image.depth()[uint64_t{y} * w + x] = float((state >> 20) & 0xffff) / 65536.0f;
+    }
+  }
+  if (!image.hasDepth()) image.depth();
+  return image;
+}
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream stream(text);
+  for (std::string p; std::getline(stream, p, ',');) parts.push_back(p);
+  return parts;
+}
+
+double nowMs() { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+int run(const CompositeBenchOptions& o) {
+  std::ofstream json;
+  if (!o.json.empty()) json.open(o.json);
+  fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10} {:>10} {:>12}\n", "schedule", "mode", "layers", "size", "ms median", "MB total", "MB max rank");
+  for (const std::string& sizeText : split(o.sizes)) {
+    const cli::FrameSize size = cli::parseSize(sizeText);
+    for (uint64_t n : cli::parseCountList(o.layers)) {
+      std::vector<Image> layers;
+      for (uint32_t i = 0; i < n; ++i) layers.push_back(syntheticLayer(size.width, size.height, i, o.coverage));
+      for (const std::string& modeName : split(o.modes)) {
+        const CompositeMode mode = modeName == "depth" ? CompositeMode::Depth : CompositeMode::Over;
+        for (const std::string& name : split(o.schedules)) {
+          std::vector<double> ms;
+          uint64_t total = 0, busiest = 0;
+          for (uint32_t r = 0; r < o.repeats; ++r) {
+            LinkCounters counters(static_cast<int>(n));
+            const double start = nowMs();
+            runInProcess(static_cast<int>(n), [&](Transport& t) {
+              makeSchedule(name)->run(t, {.layer = &layers[size_t(t.rank())], .mode = mode, .gatherRank = 0});
+            }, &counters);
+            ms.push_back(nowMs() - start);
+            total = counters.total();
+            busiest = 0;
+            for (int k = 0; k < int(n); ++k) busiest = std::max(busiest, counters.sentBy(k));
+          }
+          fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10.2f} {:>10.2f} {:>12.2f}\n", name, modeName, n, sizeText, median(ms), total / 1e6,
+                     busiest / 1e6);
+          if (json) {
+            json << nlohmann::json{{"schedule", name}, {"mode", modeName}, {"layers", n}, {"width", size.width}, {"height", size.height},
+                                   {"sparse", false}, {"ms", median(ms)}, {"bytes_total", total}, {"bytes_max_rank", busiest}}
+                        .dump()
+                 << "\n";
+          }
+        }
+      }
+    }
+  }
+  // The over kernel against the memory floor: 8 layers of 1280x960 RGBA8.
+  std::vector<Image> eight;
+  for (uint32_t i = 0; i < 8; ++i) eight.push_back(syntheticLayer(1280, 960, i, 1.0));
+  for (Image& layer : eight) layer.clearDepth();
+  std::vector<double> over, copy;
+  std::vector<uint8_t> target(eight[0].bytes().size());
+  for (uint32_t r = 0; r < o.repeats; ++r) {
+    double start = nowMs();
+    const Image out = compositeBackToFront(eight);
+    over.push_back(nowMs() - start);
+    start = nowMs();
+    for (const Image& layer : eight) std::memcpy(target.data(), layer.bytes().data(), target.size());
+    copy.push_back(nowMs() - start);
+    if (out.width() == 0) return 1;
+  }
+  fmt::print("over kernel (C++ reference), 8 x 1280x960 RGBA8: {:.2f} ms; memcpy of the same bytes {:.2f} ms; ratio {:.2f}\n",
+             median(over), median(copy), median(over) / median(copy));
+  return 0;
+}
+
+}  // namespace
+
+void addCompositeBench(CLI::App& app, int& exitCode) {
+  auto o = std::make_shared<CompositeBenchOptions>();
+  CLI::App* sub = app.add_subcommand("composite", "Compositing schedules (in-process): ms, bytes total and on the busiest rank");
+  sub->add_option("--schedule", o->schedules, "Schedules, comma separated")->capture_default_str();
+  sub->add_option("--mode", o->modes, "over,depth")->capture_default_str();
+  sub->add_option("--layers", o->layers, "Layer counts (ranks), comma separated")->capture_default_str();
+  sub->add_option("--size", o->sizes, "Sizes WxH, comma separated")->capture_default_str();
+  sub->add_option("--coverage", o->coverage, "Share of each layer's rows that hold geometry")->capture_default_str();
+  sub->add_option("--repeats", o->repeats, "Timed runs")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--json", o->json, "One JSON line per run");
+  sub->callback([o, &exitCode] { exitCode = run(*o); });
+}
+
+}  // namespace sb::bench
