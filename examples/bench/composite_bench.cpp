@@ -94,17 +94,18 @@ int run(const CompositeBenchOptions& o) {
   for (uint32_t i = 0; i < 8; ++i) eight.push_back(syntheticLayer(1280, 960, i, 1.0));
   for (Image& layer : eight) layer.clearDepth();
   std::vector<double> over, copy;
-  std::vector<uint8_t> target(eight[0].bytes().size());
+  // Distinct destinations: a copy that streams through memory like the kernel does.
+  std::vector<std::vector<uint8_t>> targets(8, std::vector<uint8_t>(eight[0].bytes().size(), 1));
   for (uint32_t r = 0; r < o.repeats; ++r) {
     double start = nowMs();
     const Image out = compositeBackToFront(eight);
     over.push_back(nowMs() - start);
     start = nowMs();
-    for (const Image& layer : eight) std::memcpy(target.data(), layer.bytes().data(), target.size());
+    for (size_t i = 0; i < eight.size(); ++i) std::memcpy(targets[i].data(), eight[i].bytes().data(), targets[i].size());
     copy.push_back(nowMs() - start);
     if (out.width() == 0) return 1;
   }
-  fmt::print("over kernel (C++ reference), 8 x 1280x960 RGBA8: {:.2f} ms; memcpy of the same bytes {:.2f} ms; ratio {:.2f}\n",
+  fmt::print("over kernel (one-pass C++), 8 x 1280x960 RGBA8: {:.2f} ms; memcpy of the same 39 MB {:.2f} ms; ratio {:.2f}\n",
              median(over), median(copy), median(over) / median(copy));
   return 0;
 }

@@ -131,3 +131,31 @@ TEST(Convert, Rgba8ToHalfAndBackIsLossless) {
 
 }  // namespace
 }  // namespace sb
+
+namespace sb {
+namespace {
+
+TEST(Over, OnePassKernelEqualsPairwiseOverBitForBit) {
+  // compositeBackToFront's single-pass RGBA8 kernel against compositeOver applied pairwise.
+  for (uint32_t n : {2u, 3u, 8u}) {
+    std::vector<Image> layers;
+    uint64_t state = 99 + n;
+    for (uint32_t l = 0; l < n; ++l) {
+      Image image(37, 29);  // not a multiple of the chunk
+      for (uint32_t y = 0; y < 29; ++y)
+        for (uint32_t x = 0; x < 37; ++x) {
+          state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+          uint8_t* p = image.pixel(x, y);
+          p[3] = uint8_t(state >> 56);
+          for (int c = 0; c < 3; ++c) p[c] = uint8_t((state >> (8 * c + 20)) % (uint32_t(p[3]) + 1));
+        }
+      layers.push_back(image);
+    }
+    Image pairwise = layers.back();
+    for (size_t i = layers.size() - 1; i-- > 0;) pairwise = compositeOver(layers[i], pairwise);
+    EXPECT_TRUE(compareImages(compositeBackToFront(layers), pairwise).identical()) << n;
+  }
+}
+
+}  // namespace
+}  // namespace sb

@@ -54,8 +54,49 @@ Image compositeOver(const Image& front, const Image& back) {
   return out;
 }
 
+// The same arithmetic as overRgba8 applied back to front, but one pass over memory: a
+// chunk of pixels stays in cache while every layer is composited into it, so each layer
+// is read once (the memory floor) and the result is bit-identical to pairwise compositing.
+// Cloned for AVX2 where the CPU has it (the build targets baseline x86-64).
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+static Image compositeRgba8Layers(std::span<const Image> layers) {
+  constexpr size_t kChunk = 512;  // pixels
+  const Image& back = layers.back();
+  Image out(back.width(), back.height(), PixelFormat::Rgba8);
+  const uint64_t pixels = back.pixelCount();
+  alignas(64) uint8_t acc[kChunk * 4];
+  alignas(64) uint8_t transmit[kChunk * 4];
+  for (uint64_t start = 0; start < pixels; start += kChunk) {
+    const size_t count = static_cast<size_t>(std::min<uint64_t>(kChunk, pixels - start));
+    const size_t bytes = count * 4;
+    std::memcpy(acc, back.bytes().data() + start * 4, bytes);
+    for (size_t l = layers.size() - 1; l-- > 0;) {
+      const uint8_t* front = layers[l].bytes().data() + start * 4;
+      for (size_t p = 0; p < count; ++p) {
+        const uint8_t t = static_cast<uint8_t>(255u - front[4 * p + 3]);
+        transmit[4 * p] = transmit[4 * p + 1] = transmit[4 * p + 2] = transmit[4 * p + 3] = t;
+      }
+      for (size_t k = 0; k < bytes; ++k) {  // vectorised by the compiler: 16-bit lanes
+        const uint16_t x = static_cast<uint16_t>(transmit[k] * acc[k] + 128u);
+        const uint16_t sum = static_cast<uint16_t>(front[k] + ((x + (x >> 8)) >> 8));
+        acc[k] = static_cast<uint8_t>(sum > 255u ? 255u : sum);
+      }
+    }
+    std::memcpy(out.bytes().data() + start * 4, acc, bytes);
+  }
+  return out;
+}
+
 Image compositeBackToFront(std::span<const Image> layersFrontToBack) {
   if (layersFrontToBack.empty()) throw Error(ErrorCode::InvalidArgument, "compositeBackToFront: no layers");
+  bool allRgba8 = layersFrontToBack.size() > 1;
+  for (const Image& layer : layersFrontToBack) {
+    requireSameShape(layersFrontToBack[0], layer, "compositeBackToFront");
+    allRgba8 = allRgba8 && layer.format() == PixelFormat::Rgba8;
+  }
+  if (allRgba8) return compositeRgba8Layers(layersFrontToBack);
   Image accumulated = layersFrontToBack.back();
   accumulated.clearDepth();
   for (size_t i = layersFrontToBack.size() - 1; i-- > 0;) {
