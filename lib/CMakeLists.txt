@@ -22,6 +22,8 @@ add_library(sortboth SHARED
   src/composite/direct_send_schedule.cpp
   src/composite/ilca_schedule.cpp
   src/composite/binary_swap_schedule.cpp
+  src/composite/ring_schedule.cpp
+  src/composite/radix_k_schedule.cpp
   src/partition/equal_slabs.cpp
   src/partition/depth_slabs.cpp
   src/partition/screen_projection.cpp

@@ -82,7 +82,7 @@ TEST(Compositing, EveryScheduleModeCountAndSizeMatchesTheReference) {
       }
     }
   }
-  EXPECT_EQ(cases, 4 * 2 * 8 * 3);
+  EXPECT_EQ(cases, 6 * 2 * 8 * 3);
 }
 
 TEST(Compositing, TranslucentLayersStayWithinOneStep) {
@@ -118,7 +118,7 @@ TEST(Compositing, EmptyLayersAndOneLayer) {
 }
 
 TEST(Compositing, OverMovesHalfTheBytesOfDepth) {
-  for (const char* schedule : {"direct-send", "ilca", "binary-swap"}) {
+  for (const char* schedule : {"direct-send", "ilca", "binary-swap", "radix-k"}) {
     uint64_t bytes[2];
     for (CompositeMode mode : {CompositeMode::Over, CompositeMode::Depth}) {
       std::vector<Image> layers;
@@ -173,6 +173,25 @@ TEST(Transport, MessagesSubgroupsAndFailures) {
                  else t.recv(0, 3, {&one, 1});
                }),
                Error);
+}
+
+TEST(Compositing, RadixKWithExplicitVectors) {
+  for (const std::vector<uint32_t>& k : {std::vector<uint32_t>{2, 3}, std::vector<uint32_t>{3, 2}, std::vector<uint32_t>{6}}) {
+    std::vector<Image> layers;
+    for (uint32_t p = 0; p < 6; ++p) layers.push_back(makeLayer(11, 13, p, Content::Opaque, false));
+    Image gathered;
+    std::mutex m;
+    runInProcess(6, [&](Transport& t) {
+      CompositeResult r = makeRadixKSchedule(k)->run(t, {.layer = &layers[size_t(t.rank())], .gatherRank = 0});
+      if (t.rank() == 0) {
+        std::lock_guard lock(m);
+        gathered = std::move(*r.image);
+      }
+    });
+    EXPECT_TRUE(compareImages(compositeReference(layers, CompositeMode::Over), gathered).identical()) << k.size();
+  }
+  const Image layer = makeLayer(4, 4, 0, Content::Opaque, false);
+  EXPECT_THROW(runInProcess(4, [&](Transport& t) { makeRadixKSchedule({3})->run(t, {.layer = &layer}); }), Error);
 }
 
 TEST(Compositing, BadJobsAreErrors) {

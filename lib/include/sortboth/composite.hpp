@@ -51,8 +51,10 @@ class CompositingSchedule {
   virtual CompositeResult compose(Transport& transport, const CompositeJob& job, const std::vector<int>& rankAtPosition) = 0;
 };
 
-/// "serial", "direct-send", "ilca", "binary-swap".
+/// "serial", "direct-send", "ilca", "binary-swap", "ring", "radix-k" (default k-vector).
 std::unique_ptr<CompositingSchedule> makeSchedule(const std::string& name);
+/// radix-k with an explicit k-vector (its product must equal the rank count).
+std::unique_ptr<CompositingSchedule> makeRadixKSchedule(const std::vector<uint32_t>& k);
 std::vector<std::string> scheduleNames();
 
 /// Rows [first, end) of strip s of n over `height` rows (strips differ by at most one row).

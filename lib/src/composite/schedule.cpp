@@ -12,6 +12,8 @@ std::unique_ptr<CompositingSchedule> makeSerialSchedule();
 std::unique_ptr<CompositingSchedule> makeDirectSendSchedule();
 std::unique_ptr<CompositingSchedule> makeIlcaSchedule();
 std::unique_ptr<CompositingSchedule> makeBinarySwapSchedule();
+std::unique_ptr<CompositingSchedule> makeRingSchedule();
+std::unique_ptr<CompositingSchedule> makeRadixKSchedule(std::vector<uint32_t> k);
 }  // namespace detail
 
 namespace {
@@ -82,14 +84,19 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
   return result;
 }
 
-std::vector<std::string> scheduleNames() { return {"serial", "direct-send", "ilca", "binary-swap"}; }
+std::vector<std::string> scheduleNames() { return {"serial", "direct-send", "ilca", "binary-swap", "ring", "radix-k"}; }
+
+std::unique_ptr<CompositingSchedule> makeRadixKSchedule(const std::vector<uint32_t>& k) { return detail::makeRadixKSchedule(k); }
 
 std::unique_ptr<CompositingSchedule> makeSchedule(const std::string& name) {
   if (name == "serial") return detail::makeSerialSchedule();
   if (name == "direct-send") return detail::makeDirectSendSchedule();
   if (name == "ilca") return detail::makeIlcaSchedule();
   if (name == "binary-swap") return detail::makeBinarySwapSchedule();
-  throw Error(ErrorCode::InvalidArgument, "unknown schedule '" + name + "' (known: serial, direct-send, ilca, binary-swap)");
+  if (name == "ring") return detail::makeRingSchedule();
+  if (name == "radix-k") return detail::makeRadixKSchedule({});
+  throw Error(ErrorCode::InvalidArgument,
+              "unknown schedule '" + name + "' (known: serial, direct-send, ilca, binary-swap, ring, radix-k)");
 }
 
 }  // namespace sb

@@ -1,0 +1,97 @@
+// ring (parallel pipeline, Lee et al.): strip k starts at position k and travels the ring
+// k, k+1, ..., n-1, 0, ..., k-1, each rank adding its piece; the last one owns it. To stay
+// order-aware across the wrap, the travelling message holds two runs: the back run
+// [k .. n-1] and, after the wrap, the front run [0 .. ]; the owner joins them.
+#include <cstring>
+
+#include "composite/pieces.hpp"
+#include "sortboth/error.hpp"
+
+namespace sb::detail {
+namespace {
+
+constexpr int kHopTag = 600;
+
+class RingSchedule final : public CompositingSchedule {
+ public:
+  const char* name() const override { return "ring"; }
+
+ protected:
+  CompositeResult compose(Transport& t, const CompositeJob& job, const std::vector<int>& order) override {
+    const Image& layer = *job.layer;
+    const auto n = static_cast<uint32_t>(t.size());
+    std::vector<uint32_t> positionOf(n);
+    for (uint32_t q = 0; q < n; ++q) positionOf[size_t(order[q])] = q;
+    const uint32_t p = positionOf[size_t(t.rank())];
+    CompositeResult result;
+    if (n == 1) {
+      result.strip = rowsOf(layer, 0, layer.height(), job.mode);
+      return result;
+    }
+    const int next = order[(p + 1) % n], previous = order[(p + n - 1) % n];
+    auto rowsOfStrip = [&](uint32_t k) { return stripRows(layer.height(), n, k); };
+    // Step 0: start my strip with my own piece as the back run.
+    {
+      const auto [a, b] = rowsOfStrip(p);
+      send(t, next, kHopTag, rowsOf(layer, a, b - a, job.mode), std::nullopt, false, job.mode);
+    }
+    for (uint32_t s = 1; s < n; ++s) {
+      const uint32_t k = (p + n - s) % n;  // the strip arriving now
+      const auto [a, b] = rowsOfStrip(k);
+      // A front run exists once the strip has passed position n-1, i.e. when the sender lies before k.
+      const bool hasFront = (p + n - 1) % n < k;
+      auto [back, front] = receive(t, previous, kHopTag + int(s - 1), layer.width(), b - a, layer.format(), job.mode, hasFront);
+      const Image piece = rowsOf(layer, a, b - a, job.mode);
+      if (b > a) {
+        if (p > k) {
+          back = combine(back, piece, job.mode);  // before the wrap: behind the run
+        } else {
+          front = front ? combine(*front, piece, job.mode) : piece;  // after it: in front
+        }
+      }
+      if (s + 1 < n) {
+        send(t, next, kHopTag + int(s), back, front, p < k, job.mode);
+      } else {
+        result.firstRow = a;
+        if (b > a) result.strip = front ? combine(*front, back, job.mode) : std::move(back);
+      }
+    }
+    return result;
+  }
+
+ private:
+  // A hop: a flag byte (front run present), then the back run, then the front run.
+  // hasFront comes from the topology (the sender lies before the strip), so empty strips agree too.
+  static void send(Transport& t, int to, int tag, const Image& back, const std::optional<Image>& front, bool hasFront,
+                   CompositeMode mode) {
+    std::vector<uint8_t> bytes{static_cast<uint8_t>(hasFront ? 1 : 0)};
+    if (back.pixelCount() > 0) {
+      const auto b = encode(back, mode);
+      bytes.insert(bytes.end(), b.begin(), b.end());
+      if (front) {
+        const auto f = encode(*front, mode);
+        bytes.insert(bytes.end(), f.begin(), f.end());
+      }
+    }
+    t.send(to, tag, bytes);
+  }
+
+  static std::pair<Image, std::optional<Image>> receive(Transport& t, int from, int tag, uint32_t width, uint32_t rows,
+                                                        PixelFormat format, CompositeMode mode, bool hasFront) {
+    const uint64_t one = rows > 0 ? wireBytes(width, rows, format, mode) : 0;
+    std::vector<uint8_t> bytes(1 + one * (hasFront ? 2 : 1));
+    t.recv(from, tag, bytes);
+    if (bytes[0] != (hasFront ? 1 : 0)) throw Error(ErrorCode::InvalidArgument, "ring: unexpected message layout");
+    if (rows == 0) return {Image{}, std::nullopt};
+    Image back = decode({bytes.begin() + 1, bytes.begin() + 1 + static_cast<std::ptrdiff_t>(one)}, width, rows, format, mode);
+    std::optional<Image> front;
+    if (hasFront) front = decode({bytes.begin() + 1 + static_cast<std::ptrdiff_t>(one), bytes.end()}, width, rows, format, mode);
+    return {std::move(back), std::move(front)};
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<CompositingSchedule> makeRingSchedule() { return std::make_unique<RingSchedule>(); }
+
+}  // namespace sb::detail
