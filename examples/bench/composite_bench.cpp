@@ -18,7 +18,7 @@ namespace sb::bench {
 namespace {
 
 struct CompositeBenchOptions {
-  std::string schedules = "serial,direct-send,ilca,binary-swap";
+  std::string schedules = "serial,direct-send,ilca,binary-swap,ring,radix-k";
   std::string modes = "over,depth";
   std::string layers = "2,4,8";
   std::string sizes = "800x600,1280x960";
