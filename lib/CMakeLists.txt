@@ -2,6 +2,7 @@ add_library(sortboth SHARED
   src/image/image.cpp
   src/image/composite_reference.cpp
   src/io/atomic_file.cpp
+  src/io/process_tuning.cpp
   src/io/image_io.cpp
   src/io/gltf_loader.cpp
   src/io/gltf_schema_check.cpp

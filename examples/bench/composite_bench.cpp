@@ -13,6 +13,7 @@
 #include "bench/child_runs.hpp"
 #include "common/arguments.hpp"
 #include "sortboth/composite.hpp"
+#include "sortboth/process_tuning.hpp"
 
 namespace sb::bench {
 namespace {
@@ -29,6 +30,7 @@ struct CompositeBenchOptions {
 
 Image syntheticLayer(uint32_t w, uint32_t h, uint32_t index, double coverage) {
   Image image(w, h);
+  std::vector<float>& depth = image.depth();
   uint64_t state = 0x9e3779b97f4a7c15ULL * (index + 7);
   const uint32_t bandStart = static_cast<uint32_t>(h * 0.5 * (1.0 - coverage)), bandEnd = bandStart + static_cast<uint32_t>(h * coverage);
   for (uint32_t y = bandStart; y < bandEnd && y < h; ++y) {
@@ -36,10 +38,9 @@ Image syntheticLayer(uint32_t w, uint32_t h, uint32_t index, double coverage) {
       state = state * 6364136223846793005ULL + 1442695040888963407ULL;
       uint8_t* p = image.pixel(x, y);
       p[0] = uint8_t(state >> 40), p[1] = uint8_t(state >> 48), p[2] = uint8_t(state >> 56), p[3] = 255;
-      image.depth()[uint64_t{y} * w + x] = float((state >> 20) & 0xffff) / 65536.0f;
+      depth[uint64_t{y} * w + x] = float((state >> 20) & 0xffff) / 65536.0f;
     }
   }
-  if (!image.hasDepth()) image.depth();
   return image;
 }
 
@@ -53,6 +54,7 @@ std::vector<std::string> split(const std::string& text) {
 double nowMs() { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 int run(const CompositeBenchOptions& o) {
+  keepFreedMemoryMapped();  // as a rendering rank would (its VulkanDevice does this)
   std::ofstream json;
   if (!o.json.empty()) json.open(o.json);
   fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10} {:>10} {:>12}\n", "schedule", "mode", "layers", "size", "ms median", "MB total", "MB max rank");

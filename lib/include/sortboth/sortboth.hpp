@@ -6,6 +6,7 @@
 #include "sortboth/geometry.hpp"
 #include "sortboth/image.hpp"
 #include "sortboth/image_io.hpp"
+#include "sortboth/process_tuning.hpp"
 #include "sortboth/model_loading.hpp"
 #include "sortboth/renderer.hpp"
 #include "sortboth/scene.hpp"

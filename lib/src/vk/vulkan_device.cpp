@@ -1,8 +1,7 @@
 // sb::VulkanDevice: instance, device, queue and command pool, created in that order.
-#include <malloc.h>
-
 #include <cstdlib>
 
+#include "sortboth/process_tuning.hpp"
 #include "vk/vulkan_device_impl.hpp"
 
 namespace sb {
@@ -49,13 +48,6 @@ void createDevice(VulkanDevice::Impl& impl) {
       impl.device, {.flags = vk::CommandPoolCreateFlagBits::eResetCommandBuffer, .queueFamilyIndex = impl.queueFamily});
 }
 
-// glibc trims freed heap memory back to the kernel (madvise) as soon as the free top of
-// an arena exceeds 128 KiB; lavapipe frees and reallocates tens of MiB per frame.
-void keepFreedMemoryMapped() {
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum; keeps big blocks in the heap too
-}
-
 }  // namespace
 
 VulkanDevice::VulkanDevice(const VulkanDeviceOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -71,7 +63,7 @@ VulkanDevice::VulkanDevice(const VulkanDeviceOptions& options) : impl_(std::make
     createDevice(*impl_);
     if (options.tuneAllocatorForCpuDevice &&
         impl_->physicalDevice.getProperties().deviceType == vk::PhysicalDeviceType::eCpu) {
-      keepFreedMemoryMapped();
+      sb::keepFreedMemoryMapped();
     }
   });
 }
