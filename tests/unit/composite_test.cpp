@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <mutex>
 #include <numeric>
 
+#include "composite/pieces.hpp"
 #include "sortboth/composite.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/transport.hpp"
@@ -42,7 +44,7 @@ struct Case {
 
 // Runs the schedule on n in-process ranks; rank r holds the layer at position order^-1(r).
 Image runSchedule(const Case& c, const std::vector<Image>& frontToBack, const std::vector<int>& rankAtPosition,
-                  LinkCounters* counters = nullptr) {
+                  LinkCounters* counters = nullptr, bool sparse = false) {
   std::vector<const Image*> layerOfRank(c.n);
   for (uint32_t p = 0; p < c.n; ++p) layerOfRank[size_t(rankAtPosition[p])] = &frontToBack[p];
   Image gathered;
@@ -50,7 +52,8 @@ Image runSchedule(const Case& c, const std::vector<Image>& frontToBack, const st
   std::mutex m;
   runInProcess(static_cast<int>(c.n), [&](Transport& t) {
     auto own = makeSchedule(c.schedule);  // one instance per rank, as on separate hosts
-    CompositeJob job{.layer = layerOfRank[size_t(t.rank())], .rankAtPosition = rankAtPosition, .mode = c.mode, .gatherRank = 0};
+    CompositeJob job{.layer = layerOfRank[size_t(t.rank())], .rankAtPosition = rankAtPosition, .mode = c.mode, .gatherRank = 0,
+                     .sparse = sparse};
     CompositeResult r = own->run(t, job);
     if (t.rank() == 0) {
       std::lock_guard lock(m);
@@ -73,10 +76,12 @@ TEST(Compositing, EveryScheduleModeCountAndSizeMatchesTheReference) {
           std::iota(order.begin(), order.end(), 0);
           std::rotate(order.begin(), order.begin() + n / 2, order.end());  // depth order != rank order
           const Image expected = convertImage(compositeReference(layers, mode), PixelFormat::Rgba8);
-          const Image actual = runSchedule(c, layers, order);
-          const ImageDifference d = compareImages(expected, actual);
-          ASSERT_TRUE(d.identical()) << schedule << " mode " << int(mode) << " n " << n << " " << w << "x" << h << ": "
-                                     << d.differingPixels << " pixels differ";
+          for (const bool sparse : {false, true}) {
+            const Image actual = runSchedule(c, layers, order, nullptr, sparse);
+            const ImageDifference d = compareImages(expected, actual);
+            ASSERT_TRUE(d.identical()) << schedule << " mode " << int(mode) << " n " << n << " " << w << "x" << h
+                                       << (sparse ? " sparse" : "") << ": " << d.differingPixels << " pixels differ";
+          }
           ++cases;
         }
       }
@@ -173,6 +178,44 @@ TEST(Transport, MessagesSubgroupsAndFailures) {
                  else t.recv(0, 3, {&one, 1});
                }),
                Error);
+}
+
+TEST(Compositing, SparseEncodingSendsFewerBytesForMostlyEmptyLayers) {
+  for (const char* schedule : {"direct-send", "ilca", "binary-swap", "radix-k", "serial"}) {
+    std::vector<Image> layers;
+    for (uint32_t p = 0; p < 4; ++p) {
+      Image layer = makeLayer(64, 48, p, Content::Opaque, false);
+      for (uint32_t y = 0; y < 48; ++y)  // keep a band of 8 rows: 1/6 coverage
+        if (y < 8 * p + 4 || y >= 8 * p + 12) std::memset(layer.pixel(0, y), 0, layer.rowBytes());
+      layers.push_back(layer);
+    }
+    uint64_t bytes[2];
+    for (const bool sparse : {false, true}) {
+      LinkCounters counters(4);
+      const Image out = runSchedule({schedule, CompositeMode::Over, 4, 64, 48, Content::Opaque}, layers, {0, 1, 2, 3}, &counters, sparse);
+      EXPECT_TRUE(compareImages(compositeReference(layers, CompositeMode::Over), out).identical()) << schedule;
+      bytes[sparse] = counters.total();
+    }
+    EXPECT_LT(bytes[1], bytes[0] * 3 / 4) << schedule;
+  }
+}
+
+TEST(Compositing, SparseEncodingRoundTripsAndRejectsCorruptMessages) {
+  for (CompositeMode mode : {CompositeMode::Over, CompositeMode::Depth}) {
+    const Image layer = makeLayer(23, 7, 3, Content::Translucent, mode == CompositeMode::Depth);
+    const Image back = detail::decodeSparse(detail::encodeSparse(layer, mode), 23, 7, PixelFormat::Rgba8, mode);
+    EXPECT_TRUE(compareImages(layer, back).identical());
+    if (mode == CompositeMode::Depth) EXPECT_EQ(compareImages(layer, back).depthDifferingPixels, 0u);
+  }
+  const std::vector<std::vector<uint8_t>> corrupt{
+      {},                                       // no header
+      {5, 0, 0, 0, 1, 0, 0, 0},                 // 5 runs announced, fewer present
+      {1, 0, 0, 0, 0, 0, 0, 0, 200, 0, 0, 0},   // 200 active pixels, no data
+      {1, 0, 0, 0, 0xff, 0xff, 0, 0, 1, 0, 0, 0, 1, 2, 3, 4},  // run past the end of the piece
+  };
+  for (const auto& bytes : corrupt) {
+    EXPECT_THROW(detail::decodeSparse(bytes, 4, 4, PixelFormat::Rgba8, CompositeMode::Over), Error);
+  }
 }
 
 TEST(Compositing, RadixKWithExplicitVectors) {

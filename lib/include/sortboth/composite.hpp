@@ -27,6 +27,7 @@ struct CompositeJob {
   std::vector<int> rankAtPosition; ///< depth order: rankAtPosition[0] is the nearest layer; empty = rank order
   CompositeMode mode = CompositeMode::Over;
   int gatherRank = 0;              ///< where the full image is assembled; -1 = no gather
+  bool sparse = false;             ///< active-pixel encoding of pieces (runs of empty pixels are not sent; ring ignores it)
 };
 
 /// What a rank ends with.

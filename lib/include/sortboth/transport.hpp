@@ -56,6 +56,8 @@ class Transport {
   virtual void send(int to, int tag, std::span<const uint8_t> bytes) = 0;
   /// Receives exactly into.size() bytes from `from` with `tag`; a size mismatch is an error.
   virtual void recv(int from, int tag, std::span<uint8_t> into) = 0;
+  /// Receives one message of whatever size it has (variable-size payloads).
+  virtual std::vector<uint8_t> recvMessage(int from, int tag) = 0;
   /// Starts a receive; the buffer must stay valid until wait().
   virtual std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) = 0;
   /// The transport of the members (ranks of this transport, in their new order), or null

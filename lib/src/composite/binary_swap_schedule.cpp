@@ -31,10 +31,10 @@ class BinarySwapSchedule final : public CompositingSchedule {
     // Fold: virtual participant v is position 2v (v < extra, holding 2v and 2v+1) or v + extra.
     if (pos < 2 * extra) {
       if (pos % 2 == 1) {
-        sendRows(t, order[pos - 1], kFoldTag, layer, 0, layer.height(), job.mode);
+        sendRows(t, order[pos - 1], kFoldTag, layer, 0, layer.height(), job.mode, job.sparse);
         return result;  // folded away: owns no rows
       }
-      mine = combine(mine, receiveRows(t, order[pos + 1], kFoldTag, layer.width(), layer.height(), layer.format(), job.mode), job.mode);
+      mine = combine(mine, receiveRows(t, order[pos + 1], kFoldTag, layer.width(), layer.height(), layer.format(), job.mode, job.sparse), job.mode);
     }
     const uint32_t v = pos < 2 * extra ? pos / 2 : pos - extra;
     auto rankOf = [&](uint32_t virtualIndex) { return order[virtualIndex < extra ? 2 * virtualIndex : virtualIndex + extra]; };
@@ -47,10 +47,10 @@ class BinarySwapSchedule final : public CompositingSchedule {
       const uint32_t keepFirst = keepLower ? 0 : lowerRows, keepRows = keepLower ? lowerRows : rows - lowerRows;
       const uint32_t giveFirst = keepLower ? lowerRows : 0, giveRows = rows - keepRows;
       const int tag = kRoundTag + int(std::countr_zero(bit));
-      sendRows(t, rankOf(partner), tag, mine, giveFirst, giveRows, job.mode);
+      sendRows(t, rankOf(partner), tag, mine, giveFirst, giveRows, job.mode, job.sparse);
       Image kept = rowsOf(mine, keepFirst, keepRows, job.mode);
       if (keepRows > 0) {
-        Image theirs = receiveRows(t, rankOf(partner), tag, layer.width(), keepRows, layer.format(), job.mode);
+        Image theirs = receiveRows(t, rankOf(partner), tag, layer.width(), keepRows, layer.format(), job.mode, job.sparse);
         kept = v < partner ? combine(kept, theirs, job.mode) : combine(theirs, kept, job.mode);
       }
       mine = std::move(kept);

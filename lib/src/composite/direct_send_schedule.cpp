@@ -22,7 +22,7 @@ class DirectSendSchedule final : public CompositingSchedule {
     for (uint32_t q = 0; q < n; ++q) {  // my piece of every other strip
       if (q == mine) continue;
       const auto [first, end] = stripRows(layer.height(), n, q);
-      sendRows(t, order[q], kPieceTag, layer, first, end - first, job.mode);
+      sendRows(t, order[q], kPieceTag, layer, first, end - first, job.mode, job.sparse);
     }
     const auto [first, end] = stripRows(layer.height(), n, mine);
     CompositeResult result;
@@ -31,7 +31,7 @@ class DirectSendSchedule final : public CompositingSchedule {
     std::vector<Image> pieces(n);
     for (uint32_t p = 0; p < n; ++p) {
       pieces[p] = p == mine ? rowsOf(layer, first, end - first, job.mode)
-                            : receiveRows(t, order[p], kPieceTag, layer.width(), end - first, layer.format(), job.mode);
+                            : receiveRows(t, order[p], kPieceTag, layer.width(), end - first, layer.format(), job.mode, job.sparse);
     }
     result.strip = compositeReference(pieces, job.mode);
     return result;

@@ -28,9 +28,9 @@ class IlcaSchedule final : public CompositingSchedule {
     for (uint32_t j = 1; j < n; ++j) {
       const uint32_t to = (i + n - j) % n, from = (i + j) % n;
       const auto [sendFirst, sendEnd] = stripRows(layer.height(), n, to);
-      sendRows(t, order[to], kStepTag + int(j), layer, sendFirst, sendEnd - sendFirst, job.mode);
+      sendRows(t, order[to], kStepTag + int(j), layer, sendFirst, sendEnd - sendFirst, job.mode, job.sparse);
       if (rows == 0) continue;
-      Image piece = receiveRows(t, order[from], kStepTag + int(j), layer.width(), rows, layer.format(), job.mode);
+      Image piece = receiveRows(t, order[from], kStepTag + int(j), layer.width(), rows, layer.format(), job.mode, job.sparse);
       if (from > i) {
         far = combine(far, piece, job.mode);  // the new layer lies behind the run
       } else {

@@ -40,14 +40,80 @@ Image combine(const Image& front, const Image& back, CompositeMode mode) {
   return compositeByDepth(pair);
 }
 
-void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode) {
-  if (count == 0) return;
-  const std::vector<uint8_t> bytes = encode(rowsOf(image, first, count, mode), mode);
-  t.send(to, tag, bytes);
+std::vector<uint8_t> encodeSparse(const Image& piece, CompositeMode mode) {
+  const uint32_t bpp = bytesPerPixel(piece.format());
+  const bool depth = mode == CompositeMode::Depth;
+  const uint64_t pixels = piece.pixelCount();
+  const uint8_t* colour = piece.bytes().data();
+  auto empty = [&](uint64_t i) {
+    for (uint32_t b = 0; b < bpp; ++b)
+      if (colour[i * bpp + b] != 0) return false;
+    return !depth || piece.depth()[i] == 1.0f;
+  };
+  std::vector<uint32_t> runs;  // alternating empty, active counts
+  std::vector<uint8_t> active;
+  uint64_t i = 0;
+  while (i < pixels) {
+    uint32_t e = 0, a = 0;
+    while (i < pixels && empty(i)) ++e, ++i;
+    const uint64_t start = i;
+    while (i < pixels && !empty(i)) ++a, ++i;
+    runs.push_back(e), runs.push_back(a);
+    active.insert(active.end(), colour + start * bpp, colour + i * bpp);
+    if (depth) {
+      const auto* d = reinterpret_cast<const uint8_t*>(piece.depth().data() + start);
+      active.insert(active.end(), d, d + a * sizeof(float));
+    }
+  }
+  std::vector<uint8_t> bytes(4 + runs.size() * 4);
+  const auto count = static_cast<uint32_t>(runs.size() / 2);
+  std::memcpy(bytes.data(), &count, 4);
+  std::memcpy(bytes.data() + 4, runs.data(), runs.size() * 4);
+  bytes.insert(bytes.end(), active.begin(), active.end());
+  return bytes;
 }
 
-Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format, CompositeMode mode) {
+Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, PixelFormat format, CompositeMode mode) {
+  Image piece(width, rows, format);
+  const bool depth = mode == CompositeMode::Depth;
+  if (depth) piece.depth();  // cleared to 1.0 = empty
+  const uint32_t bpp = bytesPerPixel(format);
+  auto corrupt = [] { throw Error(ErrorCode::InvalidArgument, "composite: corrupt active-pixel message"); };
+  if (bytes.size() < 4) corrupt();
+  uint32_t count = 0;
+  std::memcpy(&count, bytes.data(), 4);
+  if (uint64_t{count} * 8 + 4 > bytes.size()) corrupt();
+  const uint8_t* data = bytes.data() + 4 + uint64_t{count} * 8;
+  const uint8_t* end = bytes.data() + bytes.size();
+  uint64_t pixel = 0;
+  for (uint32_t r = 0; r < count; ++r) {
+    uint32_t e, a;
+    std::memcpy(&e, bytes.data() + 4 + 8 * r, 4);
+    std::memcpy(&a, bytes.data() + 8 + 8 * r, 4);
+    pixel += e;
+    const uint64_t need = uint64_t{a} * (bpp + (depth ? 4 : 0));
+    if (pixel + a > piece.pixelCount() || data + need > end) corrupt();
+    std::memcpy(piece.bytes().data() + pixel * bpp, data, uint64_t{a} * bpp);
+    data += uint64_t{a} * bpp;
+    if (depth) {
+      std::memcpy(piece.depth().data() + pixel, data, uint64_t{a} * 4);
+      data += uint64_t{a} * 4;
+    }
+    pixel += a;
+  }
+  return piece;
+}
+
+void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode, bool sparse) {
+  if (count == 0) return;
+  const Image piece = rowsOf(image, first, count, mode);
+  t.send(to, tag, sparse ? encodeSparse(piece, mode) : encode(piece, mode));
+}
+
+Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format, CompositeMode mode,
+                  bool sparse) {
   if (count == 0) return {};
+  if (sparse) return decodeSparse(t.recvMessage(from, tag), width, count, format, mode);
   std::vector<uint8_t> bytes(wireBytes(width, count, format, mode));
   t.recv(from, tag, bytes);
   return decode(bytes, width, count, format, mode);

@@ -18,8 +18,16 @@ Image decode(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, P
 /// front over back (over mode) or the nearer of the two (depth mode; ties keep front).
 Image combine(const Image& front, const Image& back, CompositeMode mode);
 
-/// Sends rows of image to `to` / receives rows from `from` (sizes agreed by both sides).
-void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode);
-Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format, CompositeMode mode);
+/// Active-pixel encoding: [runs][(empty, active) pixel counts per run][active pixels only].
+/// Empty = all colour bytes zero (and depth 1.0 in depth mode).
+std::vector<uint8_t> encodeSparse(const Image& piece, CompositeMode mode);
+Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, PixelFormat format, CompositeMode mode);
+
+/// Sends rows of image to `to` / receives rows from `from` (row counts agreed by both
+/// sides); sparse uses the active-pixel encoding, so message sizes vary.
+void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode,
+              bool sparse = false);
+Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format, CompositeMode mode,
+                  bool sparse = false);
 
 }  // namespace sb::detail

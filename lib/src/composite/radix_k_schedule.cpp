@@ -52,14 +52,14 @@ class RadixKSchedule final : public CompositingSchedule {
       for (uint32_t d = 0; d < g; ++d) {  // my piece of every other member's part
         if (d == digit) continue;
         const auto [a, b] = stripRows(rows, g, d);
-        sendRows(t, order[base + d * stride], tag, mine, a, b - a, job.mode);
+        sendRows(t, order[base + d * stride], tag, mine, a, b - a, job.mode, job.sparse);
       }
       const auto [a, b] = stripRows(rows, g, digit);
       std::vector<Image> pieces(g);
       if (b > a) {
         for (uint32_t d = 0; d < g; ++d) {
           pieces[d] = d == digit ? rowsOf(mine, a, b - a, job.mode)
-                                 : receiveRows(t, order[base + d * stride], tag, layer.width(), b - a, layer.format(), job.mode);
+                                 : receiveRows(t, order[base + d * stride], tag, layer.width(), b - a, layer.format(), job.mode, job.sparse);
         }
         mine = compositeReference(pieces, job.mode);  // members in depth order: d = 0 is nearest
       } else {

@@ -17,7 +17,7 @@ class SerialSchedule final : public CompositingSchedule {
     const int root = job.gatherRank >= 0 ? job.gatherRank : 0;
     CompositeResult result;
     if (t.rank() != root) {
-      sendRows(t, root, kLayerTag, layer, 0, layer.height(), job.mode);
+      sendRows(t, root, kLayerTag, layer, 0, layer.height(), job.mode, job.sparse);
       return result;
     }
     const int n = t.size();
@@ -25,7 +25,7 @@ class SerialSchedule final : public CompositingSchedule {
     for (int p = 0; p < n; ++p) {
       const int r = order[size_t(p)];
       layers[size_t(p)] = r == root ? rowsOf(layer, 0, layer.height(), job.mode)
-                                    : receiveRows(t, r, kLayerTag, layer.width(), layer.height(), layer.format(), job.mode);
+                                    : receiveRows(t, r, kLayerTag, layer.width(), layer.height(), layer.format(), job.mode, job.sparse);
     }
     result.strip = compositeReference(layers, job.mode);
     return result;

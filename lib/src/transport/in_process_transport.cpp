@@ -102,6 +102,11 @@ class InProcessTransport final : public Transport {
     std::copy(bytes.begin(), bytes.end(), into.begin());
   }
 
+  std::vector<uint8_t> recvMessage(int from, int tag) override {
+    check(from);
+    return network_.take({context_, world_[size_t(from)], world_[size_t(rank_)], tag});
+  }
+
   std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) override {
     struct Pending final : PendingReceive {
       InProcessTransport* self;
