@@ -24,6 +24,7 @@ struct CompositeBenchOptions {
   std::string layers = "2,4,8";
   std::string sizes = "800x600,1280x960";
   double coverage = 0.3;
+  bool sparse = false;
   uint32_t repeats = 5;
   std::string json;
 };
@@ -72,7 +73,7 @@ int run(const CompositeBenchOptions& o) {
             LinkCounters counters(static_cast<int>(n));
             const double start = nowMs();
             runInProcess(static_cast<int>(n), [&](Transport& t) {
-              makeSchedule(name)->run(t, {.layer = &layers[size_t(t.rank())], .mode = mode, .gatherRank = 0});
+              makeSchedule(name)->run(t, {.layer = &layers[size_t(t.rank())], .mode = mode, .gatherRank = 0, .sparse = o.sparse});
             }, &counters);
             ms.push_back(nowMs() - start);
             total = counters.total();
@@ -83,7 +84,7 @@ int run(const CompositeBenchOptions& o) {
                      busiest / 1e6);
           if (json) {
             json << nlohmann::json{{"schedule", name}, {"mode", modeName}, {"layers", n}, {"width", size.width}, {"height", size.height},
-                                   {"sparse", false}, {"ms", median(ms)}, {"bytes_total", total}, {"bytes_max_rank", busiest}}
+                                   {"sparse", o.sparse}, {"ms", median(ms)}, {"bytes_total", total}, {"bytes_max_rank", busiest}}
                         .dump()
                  << "\n";
           }
@@ -122,6 +123,7 @@ void addCompositeBench(CLI::App& app, int& exitCode) {
   sub->add_option("--layers", o->layers, "Layer counts (ranks), comma separated")->capture_default_str();
   sub->add_option("--size", o->sizes, "Sizes WxH, comma separated")->capture_default_str();
   sub->add_option("--coverage", o->coverage, "Share of each layer's rows that hold geometry")->capture_default_str();
+  sub->add_flag("--sparse", o->sparse, "Active-pixel encoding of pieces");
   sub->add_option("--repeats", o->repeats, "Timed runs")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--json", o->json, "One JSON line per run");
   sub->callback([o, &exitCode] { exitCode = run(*o); });
