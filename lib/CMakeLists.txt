@@ -25,6 +25,7 @@ add_library(sortboth SHARED
   src/composite/binary_swap_schedule.cpp
   src/composite/ring_schedule.cpp
   src/composite/radix_k_schedule.cpp
+  src/composite/gpu_layer_compositor.cpp
   src/partition/equal_slabs.cpp
   src/partition/depth_slabs.cpp
   src/partition/screen_projection.cpp
@@ -80,6 +81,9 @@ sortboth_compile_shaders(TARGET sortboth
     ${PROJECT_SOURCE_DIR}/shaders/dpbp_cut.comp
     ${PROJECT_SOURCE_DIR}/shaders/dpbp_assign.comp
     ${PROJECT_SOURCE_DIR}/shaders/dpbp_indirect.comp
+    ${PROJECT_SOURCE_DIR}/shaders/composite_over_rgba8.comp
+    ${PROJECT_SOURCE_DIR}/shaders/composite_over_rgba16f.comp
+    ${PROJECT_SOURCE_DIR}/shaders/composite_depth.comp
   INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders)
 
 # --- install + package config ---------------------------------------------------------

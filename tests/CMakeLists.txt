@@ -21,10 +21,11 @@ gtest_discover_tests(sortboth_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS u
 # vulkan: lavapipe with validation layers; any validation message fails the test.
 add_executable(sortboth_vulkan_tests
   vulkan/render_basic_test.cpp vulkan/tiles_test.cpp vulkan/slabs_test.cpp vulkan/depth_composite_test.cpp
-  vulkan/validation_test.cpp vulkan/compute_kernel_test.cpp vulkan/partition_gpu_test.cpp vulkan/sort_both_test.cpp)
+  vulkan/validation_test.cpp vulkan/compute_kernel_test.cpp vulkan/partition_gpu_test.cpp vulkan/sort_both_test.cpp
+  vulkan/gpu_compositor_test.cpp)
 sortboth_compile_shaders(TARGET sortboth_vulkan_tests SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/shaders/scale_add.comp)
 target_include_directories(sortboth_vulkan_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # internal vk/ headers
-target_link_libraries(sortboth_vulkan_tests PRIVATE sortboth_test_support Vulkan::Vulkan sortboth_warnings)
+target_link_libraries(sortboth_vulkan_tests PRIVATE sortboth_test_support Vulkan::Vulkan PkgConfig::Imath sortboth_warnings)
 gtest_discover_tests(sortboth_vulkan_tests TEST_PREFIX "vulkan." PROPERTIES LABELS vulkan ENVIRONMENT "${vulkan_env}")
 
 add_executable(sortboth_cli_tests cli/render_cli_test.cpp)

@@ -14,6 +14,7 @@
 #include "common/arguments.hpp"
 #include "sortboth/composite.hpp"
 #include "sortboth/process_tuning.hpp"
+#include "sortboth/vulkan_device.hpp"
 
 namespace sb::bench {
 namespace {
@@ -110,6 +111,15 @@ int run(const CompositeBenchOptions& o) {
   }
   fmt::print("over kernel (one-pass C++), 8 x 1280x960 RGBA8: {:.2f} ms; memcpy of the same 39 MB {:.2f} ms; ratio {:.2f}\n",
              median(over), median(copy), median(over) / median(copy));
+  VulkanDevice device;
+  GpuLayerCompositor gpu(device);
+  std::vector<double> kernel;
+  for (uint32_t r = 0; r < o.repeats + 1; ++r) {
+    gpu.composite(eight, CompositeMode::Over);
+    if (r > 0) kernel.push_back(gpu.lastKernelMs());  // the first dispatch compiles the shader
+  }
+  fmt::print("over kernel (GLSL on {}), same layers: {:.2f} ms device time; ratio to memcpy {:.2f}\n", device.deviceName(),
+             median(kernel), median(kernel) / median(copy));
   return 0;
 }
 

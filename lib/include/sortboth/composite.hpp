@@ -61,6 +61,27 @@ std::vector<std::string> scheduleNames();
 /// Rows [first, end) of strip s of n over `height` rows (strips differ by at most one row).
 std::pair<uint32_t, uint32_t> stripRows(uint32_t height, uint32_t strips, uint32_t s);
 
+class VulkanDevice;
+
+/// The compositing kernels on Vulkan compute: n layers (front first) in one dispatch,
+/// over (RGBA8 exact to the C++ reference, RGBA16F within 1 ulp of half) or depth.
+class GpuLayerCompositor {
+ public:
+  explicit GpuLayerCompositor(VulkanDevice& device);
+  ~GpuLayerCompositor();
+  GpuLayerCompositor(GpuLayerCompositor&&) noexcept;
+  GpuLayerCompositor& operator=(GpuLayerCompositor&&) noexcept;
+
+  /// Composites equally sized layers; throws sb::Error(InvalidArgument) on mismatches.
+  Image composite(const std::vector<Image>& layersFrontToBack, CompositeMode mode);
+  /// Device time of the last dispatch (timestamps), upload and readback excluded.
+  double lastKernelMs() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// The C++ reference every schedule is tested against: all layers in depth order
 /// (front first) composited sequentially back to front, or by depth.
 Image compositeReference(const std::vector<Image>& layersFrontToBack, CompositeMode mode);
