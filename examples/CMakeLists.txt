@@ -10,4 +10,7 @@ target_link_libraries(sortboth-render PRIVATE sortboth_cli_common CLI11::CLI11 f
 add_executable(sortboth-bench bench/main.cpp bench/child_runs.cpp bench/render_bench.cpp bench/load_bench.cpp bench/groups_bench.cpp bench/partition_bench.cpp bench/calibrate_bench.cpp bench/composite_bench.cpp)
 target_link_libraries(sortboth-bench PRIVATE sortboth_cli_common CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json sortboth_warnings)
 
-install(TARGETS sortboth-render sortboth-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(sortboth-viewer viewer/main.cpp)
+target_link_libraries(sortboth-viewer PRIVATE sortboth_cli_common sortboth::mpi CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json sortboth_warnings)
+
+install(TARGETS sortboth-render sortboth-bench sortboth-viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -86,9 +86,16 @@ sortboth_compile_shaders(TARGET sortboth
     ${PROJECT_SOURCE_DIR}/shaders/composite_depth.comp
   INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders)
 
+# The MPI transport: its own target, so the core library never depends on MPI.
+find_package(MPI REQUIRED COMPONENTS CXX)
+add_library(sortboth_mpi SHARED src/transport/mpi_transport.cpp)
+add_library(sortboth::mpi ALIAS sortboth_mpi)
+set_target_properties(sortboth_mpi PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME mpi)
+target_link_libraries(sortboth_mpi PUBLIC sortboth PRIVATE MPI::MPI_CXX $<BUILD_INTERFACE:sortboth_warnings>)
+
 # --- install + package config ---------------------------------------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS sortboth EXPORT sortbothTargets
+install(TARGETS sortboth sortboth_mpi EXPORT sortbothTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,257 @@
+// sortboth-viewer: the sort-both frame pipeline over MPI. Rank 0 is client and display:
+// it partitions each frame with DPBP over the clusters' capacities and sends every render
+// node its tile and group list. Inside a cluster, nodes split the tile into depth slabs
+// (the same deterministic computation on each), render their slab and composite with a
+// schedule; the cluster head returns the finished tile and rank 0 writes the frame.
+// Without --layout (one process) it renders the reference frames itself.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <sstream>
+
+#include "common/arguments.hpp"
+#include "common/model_arguments.hpp"
+#include "sortboth/composite.hpp"
+#include "sortboth/mpi_transport.hpp"
+#include "sortboth/partition.hpp"
+#include "sortboth/sortboth.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int kAssignTag = 10;
+constexpr int kTileTag = 20;
+
+struct Options {
+  sb::cli::ModelArguments model;
+  std::string layout;
+  std::string weights;
+  std::string mode = "sort-both";
+  std::string schedule = "ilca";
+  std::string size = "1280x960";
+  uint32_t frames = 8;
+  std::string out = "out/frame_%04d.exr";
+  std::string stats;
+};
+
+// Cluster sizes from "KxN" or "a,b,c".
+std::vector<uint32_t> parseLayout(const std::string& text) {
+  std::vector<uint32_t> sizes;
+  if (const auto x = text.find('x'); x != std::string::npos) {
+    const auto k = sb::cli::parseCountList(text.substr(0, x)), n = sb::cli::parseCountList(text.substr(x + 1));
+    if (k.size() != 1 || n.size() != 1) throw sb::Error(sb::ErrorCode::InvalidArgument, "invalid layout '" + text + "'");
+    sizes.assign(k[0], static_cast<uint32_t>(n[0]));
+  } else {
+    for (uint64_t s : sb::cli::parseCountList(text)) sizes.push_back(static_cast<uint32_t>(s));
+  }
+  if (sizes.empty() || sizes.size() > 4096) throw sb::Error(sb::ErrorCode::InvalidArgument, "invalid layout '" + text + "'");
+  return sizes;
+}
+
+std::string framePath(const std::string& pattern, uint32_t frame) {
+  char buffer[4096];
+  std::snprintf(buffer, sizeof buffer, pattern.c_str(), frame);
+  return buffer;
+}
+
+sb::Camera frameCamera(const sb::Scene& scene, uint32_t frame, uint32_t frames, const sb::cli::FrameSize& size) {
+  const float azimuth = 30.0f + 360.0f * float(frame) / float(std::max(frames, 1u));
+  return sb::Camera::orbit(scene.bounds, {azimuth, 20.0f, 1.0f}, float(size.width) / float(size.height));
+}
+
+void progress(uint32_t done, uint32_t total, Clock::time_point start) {
+  const double s = std::chrono::duration<double>(Clock::now() - start).count();
+  const double fps = done / std::max(s, 1e-9);
+  std::fprintf(stderr, "\rframe %u/%u  %.2f fps  ETA %.0f s   ", done, total, fps, (total - done) / std::max(fps, 1e-9));
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+int runSingle(const Options& o, const sb::Scene& scene, const sb::cli::FrameSize& size) {
+  sb::VulkanDevice device;
+  sb::Renderer renderer(device, scene);
+  const auto start = Clock::now();
+  for (uint32_t f = 0; f < o.frames; ++f) {
+    const sb::Image frame = renderer.render(frameCamera(scene, f, o.frames, size), {.frameWidth = size.width, .frameHeight = size.height});
+    sb::writeImage(framePath(o.out, f), frame);
+    progress(f + 1, o.frames, start);
+  }
+  fmt::print("sortboth-viewer: {} frames (single process) -> {}\n", o.frames, framePath(o.out, 0));
+  return 0;
+}
+
+int run(sb::MpiSession& mpi, const Options& o) {
+  std::unique_ptr<sb::Transport> world = mpi.world();
+  const int rank = world->rank(), worldSize = world->size();
+  const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
+  if (o.mode != "sort-both" && o.mode != "sort-first" && o.mode != "sort-last" && o.mode != "sort-last-depth") {
+    throw sb::Error(sb::ErrorCode::InvalidArgument, "unknown mode '" + o.mode + "' (sort-both, sort-first, sort-last, sort-last-depth)");
+  }
+  if (std::string(o.out).find('%') == std::string::npos) throw sb::Error(sb::ErrorCode::InvalidArgument, "--out needs a %d-style frame number, e.g. out/frame_%04d.exr");
+  if (o.layout.empty() && worldSize > 1) throw sb::Error(sb::ErrorCode::InvalidArgument, "several ranks need --layout KxN");
+
+  // The scene on every rank; a failure anywhere stops everyone together.
+  std::optional<sb::Scene> scene;
+  std::string loadError;
+  try {
+    scene = sb::cli::loadScene(o.model);
+  } catch (const std::exception& e) {
+    loadError = e.what();
+  }
+  if (!mpi.allSucceeded(!loadError.empty() ? false : true)) {
+    throw sb::Error(sb::ErrorCode::Load, loadError.empty() ? "another rank failed to load the model" : loadError);
+  }
+  if (o.layout.empty()) return runSingle(o, *scene, size);
+
+  // Clusters by mode: sort-first = one node per cluster, sort-last = one cluster.
+  std::vector<uint32_t> clusters = parseLayout(o.layout);
+  const uint32_t nodes = std::accumulate(clusters.begin(), clusters.end(), 0u);
+  if (o.mode == "sort-first") clusters.assign(nodes, 1);
+  if (o.mode == "sort-last" || o.mode == "sort-last-depth") clusters.assign(1, nodes);
+  if (static_cast<uint32_t>(worldSize) != nodes + 1) {
+    throw sb::Error(sb::ErrorCode::InvalidArgument, fmt::format("layout {} needs {} ranks (1 client + {} render nodes), mpirun started {}",
+                                                                o.layout, nodes + 1, nodes, worldSize));
+  }
+  std::vector<float> weights(nodes, 1.0f);
+  if (!o.weights.empty()) {
+    std::stringstream stream(o.weights);
+    weights.clear();
+    for (std::string w; std::getline(stream, w, ',');) weights.push_back(std::stof(w));
+    if (weights.size() != nodes) throw sb::Error(sb::ErrorCode::InvalidArgument, fmt::format("--weights needs {} values", nodes));
+  }
+  // World rank of node j is j + 1; cluster k holds nodes [first[k], first[k] + clusters[k]).
+  std::vector<uint32_t> first(clusters.size(), 0);
+  for (size_t k = 1; k < clusters.size(); ++k) first[k] = first[k - 1] + clusters[k - 1];
+  std::vector<std::unique_ptr<sb::Transport>> clusterComms;
+  int myCluster = -1;
+  for (size_t k = 0; k < clusters.size(); ++k) {
+    std::vector<int> members;
+    for (uint32_t j = 0; j < clusters[k]; ++j) members.push_back(int(first[k] + j + 1));
+    auto comm = world->subgroup(members);
+    if (comm) myCluster = int(k);
+    clusterComms.push_back(std::move(comm));
+  }
+  std::ofstream stats;
+  if (rank == 0 && !o.stats.empty()) stats.open(o.stats);
+
+  if (rank == 0) {
+    auto dpbp = sb::makePartitioner("dpbp");
+    std::vector<float> capacity;
+    for (size_t k = 0; k < clusters.size(); ++k)
+      capacity.push_back(std::accumulate(weights.begin() + first[k], weights.begin() + first[k] + clusters[k], 0.0f));
+    const auto start = Clock::now();
+    for (uint32_t f = 0; f < o.frames; ++f) {
+      const auto frameStart = Clock::now();
+      sb::setMpiFrameId(*world, f + 1);
+      const sb::Camera camera = frameCamera(*scene, f, o.frames, size);
+      sb::PartitionRequest request{.frameWidth = size.width, .frameHeight = size.height, .camera = &camera, .scene = &*scene, .weights = capacity};
+      const sb::Partition partition = dpbp->partition(request);
+      for (size_t k = 0; k < clusters.size(); ++k) {
+        const sb::NodeWork& work = partition.nodes[k];
+        std::vector<uint32_t> message{work.rects[0].x, work.rects[0].y, work.rects[0].width, work.rects[0].height};
+        message.insert(message.end(), work.groups.begin(), work.groups.end());
+        for (uint32_t j = 0; j < clusters[k]; ++j) {
+          world->send(int(first[k] + j + 1), kAssignTag, {reinterpret_cast<const uint8_t*>(message.data()), message.size() * 4});
+        }
+      }
+      sb::Image frame(size.width, size.height);
+      for (size_t k = 0; k < clusters.size(); ++k) {
+        const sb::Rect tile = partition.nodes[k].rects[0];
+        sb::Image piece(tile.width, tile.height);
+        world->recv(int(first[k] + 1), kTileTag, piece.bytes());
+        sb::pasteTile(frame, piece, tile.x, tile.y);
+      }
+      const std::string path = framePath(o.out, f);
+      if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+      sb::writeImage(path, frame);
+      if (stats) {
+        stats << nlohmann::json{{"frame", f}, {"frame_ms", std::chrono::duration<double, std::milli>(Clock::now() - frameStart).count()},
+                                {"partition_ms", partition.metrics.partitionMs}, {"overlap", partition.metrics.overlapMeasured},
+                                {"imbalance", partition.metrics.imbalanceTriangles}}
+                     .dump()
+              << "\n";
+      }
+      progress(f + 1, o.frames, start);
+    }
+    fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes) -> {}\n", o.frames, o.mode, o.layout,
+               clusters.size(), nodes, framePath(o.out, 0));
+    return 0;
+  }
+
+  // A render node.
+  sb::Transport& cluster = *clusterComms[size_t(myCluster)];
+  const uint32_t index = static_cast<uint32_t>(cluster.rank());
+  std::vector<float> clusterWeights(weights.begin() + first[size_t(myCluster)],
+                                    weights.begin() + first[size_t(myCluster)] + clusters[size_t(myCluster)]);
+  sb::VulkanDevice device;
+  sb::Renderer renderer(device, *scene);
+  auto schedule = sb::makeSchedule(o.schedule);
+  const bool depthMode = o.mode == "sort-last-depth";
+  for (uint32_t f = 0; f < o.frames; ++f) {
+    sb::setMpiFrameId(*world, f + 1);
+    const sb::Camera camera = frameCamera(*scene, f, o.frames, size);
+    const std::vector<uint8_t> bytes = world->recvMessage(0, kAssignTag);
+    if (bytes.size() < 16 || bytes.size() % 4 != 0) throw sb::Error(sb::ErrorCode::Io, "malformed tile assignment from rank 0");
+    std::vector<uint32_t> words(bytes.size() / 4);
+    std::memcpy(words.data(), bytes.data(), bytes.size());
+    const sb::Rect tile{words[0], words[1], words[2], words[3]};
+    const std::vector<uint32_t> groups(words.begin() + 4, words.end());
+    sb::RenderRequest request{.frameWidth = size.width, .frameHeight = size.height, .tile = tile};
+    if (depthMode) {  // object split: every n-th group, composited by depth
+      request.groups = std::vector<uint32_t>{};
+      for (size_t g = index; g < groups.size(); g += clusterWeights.size()) request.groups->push_back(groups[g]);
+      request.readDepth = true;
+    } else {
+      const sb::SlabPartition slabs = sb::partitionSlabs(*scene, camera, size.width, size.height, tile, clusterWeights, &groups);
+      request.slab = slabs.slabs[index];
+      request.groups = slabs.groups[index];
+    }
+    const sb::Image layer = renderer.render(camera, request);
+    sb::CompositeJob job{.layer = &layer, .mode = depthMode ? sb::CompositeMode::Depth : sb::CompositeMode::Over, .gatherRank = 0};
+    sb::CompositeResult result = schedule->run(cluster, job);
+    if (index == 0) world->send(0, kTileTag, result.image->bytes());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sb::MpiSession mpi(argc, argv);
+  CLI::App app{"sortboth-viewer: sort-both distributed rendering over MPI into an EXR sequence"};
+  Options o;
+  sb::cli::addModelOptions(app, o.model);
+  app.add_option("--layout", o.layout, "KxN (K clusters of N nodes) or a,b,c (uneven clusters); world size = nodes + 1");
+  app.add_option("--weights", o.weights, "Node capabilities w1,w2,... (one per render node)");
+  app.add_option("--mode", o.mode, "sort-both, sort-first, sort-last or sort-last-depth")->capture_default_str();
+  app.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
+  app.add_option("--size", o.size, "Frame size WxH")->capture_default_str();
+  app.add_option("--frames", o.frames, "Frames of the orbit")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--out", o.out, "Output pattern (EXR), frames numbered from 0")->capture_default_str();
+  app.add_option("--stats", o.stats, "One JSON line per frame (rank 0)");
+  app.footer("Example: mpirun -np 5 sortboth-viewer --layout 2x2 --frames 8 --out out/frame_%04d.exr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    return run(mpi, o);
+  } catch (const sb::Error& e) {
+    fmt::print(stderr, "sortboth-viewer: {}\n", e.what());
+    // Peers may be waiting for this rank: end the job rather than hang.
+    if (e.code() != sb::ErrorCode::InvalidArgument && e.code() != sb::ErrorCode::Load) mpi.abort(1);
+    return e.code() == sb::ErrorCode::InvalidArgument ? 2 : 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "sortboth-viewer: {}\n", e.what());
+    mpi.abort(1);
+  }
+}

@@ -1,0 +1,211 @@
+// sb::Transport over MPI. Sends are non-blocking on an internal copy (MPI_Isend), so a
+// schedule may send before it receives without the rendezvous deadlock that blocking
+// sends of large messages cause; completed sends are reaped as new ones start.
+#include "sortboth/mpi_transport.hpp"
+
+#include <mpi.h>
+
+#include <cstring>
+#include <list>
+#include <string>
+
+#include "sortboth/error.hpp"
+
+namespace sb {
+namespace {
+
+constexpr uint32_t kMagic = 0x53425448;  // "SBTH"
+constexpr uint16_t kVersion = 1;
+
+struct Header {
+  uint32_t magic;
+  uint16_t version;
+  uint16_t kind;
+  uint32_t frame;
+  uint32_t reserved;
+  uint64_t size;
+};
+static_assert(sizeof(Header) == 24);
+
+void check(int code, const char* call) {
+  if (code != MPI_SUCCESS) {
+    char text[MPI_MAX_ERROR_STRING];
+    int length = 0;
+    MPI_Error_string(code, text, &length);
+    throw Error(ErrorCode::Io, std::string(call) + " failed: " + std::string(text, size_t(length)));
+  }
+}
+
+class MpiTransport final : public Transport {
+ public:
+  MpiTransport(MPI_Comm comm, bool owned, std::shared_ptr<LinkCounters> counters) : comm_(comm), owned_(owned), counters_(std::move(counters)) {
+    check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
+    check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
+    MPI_Group group, worldGroup;
+    MPI_Comm_group(comm_, &group);
+    MPI_Comm_group(MPI_COMM_WORLD, &worldGroup);
+    std::vector<int> local(static_cast<size_t>(size_)), world(static_cast<size_t>(size_));
+    for (int i = 0; i < size_; ++i) local[size_t(i)] = i;
+    MPI_Group_translate_ranks(group, size_, local.data(), worldGroup, world.data());
+    MPI_Group_free(&group);
+    MPI_Group_free(&worldGroup);
+    world_ = world;
+  }
+  ~MpiTransport() override {
+    for (auto& pending : sends_) MPI_Wait(&pending.request, MPI_STATUS_IGNORE);
+    if (owned_) MPI_Comm_free(&comm_);
+  }
+
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  int worldRank(int r) const override { return world_.at(size_t(r)); }
+  LinkCounters& counters() override { return *counters_; }
+  void setFrame(uint32_t frame) { frame_ = frame; }
+
+  void send(int to, int tag, std::span<const uint8_t> bytes) override {
+    reap();
+    Pending p;
+    p.buffer.resize(sizeof(Header) + bytes.size());
+    const Header h{kMagic, kVersion, static_cast<uint16_t>(tag), frame_, 0, bytes.size()};
+    std::memcpy(p.buffer.data(), &h, sizeof h);
+    if (!bytes.empty()) std::memcpy(p.buffer.data() + sizeof h, bytes.data(), bytes.size());
+    sends_.push_back(std::move(p));
+    Pending& last = sends_.back();
+    check(MPI_Isend(last.buffer.data(), static_cast<int>(last.buffer.size()), MPI_BYTE, to, tag, comm_, &last.request), "MPI_Isend");
+    counters_->add(worldRank(rank_), worldRank(to), bytes.size());
+  }
+
+  void recv(int from, int tag, std::span<uint8_t> into) override {
+    std::vector<uint8_t> buffer(sizeof(Header) + into.size());
+    MPI_Status status;
+    check(MPI_Recv(buffer.data(), static_cast<int>(buffer.size()), MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
+    unpack(buffer, status, from, tag, into);
+  }
+
+  std::vector<uint8_t> recvMessage(int from, int tag) override {
+    MPI_Status status;
+    check(MPI_Probe(from, tag, comm_, &status), "MPI_Probe");
+    int count = 0;
+    MPI_Get_count(&status, MPI_BYTE, &count);
+    std::vector<uint8_t> buffer(size_t(std::max(count, 0)));
+    check(MPI_Recv(buffer.data(), count, MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
+    if (buffer.size() < sizeof(Header)) fail(from, tag, "a message shorter than its header");
+    Header h;
+    std::memcpy(&h, buffer.data(), sizeof h);
+    std::vector<uint8_t> payload(buffer.size() - sizeof h);
+    validate(h, from, tag, payload.size());
+    std::memcpy(payload.data(), buffer.data() + sizeof h, payload.size());
+    return payload;
+  }
+
+  std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) override {
+    struct Receive final : PendingReceive {
+      MpiTransport* self;
+      int from, tag;
+      std::span<uint8_t> into;
+      std::vector<uint8_t> buffer;
+      MPI_Request request;
+      void wait() override {
+        MPI_Status status;
+        check(MPI_Wait(&request, &status), "MPI_Wait");
+        self->unpack(buffer, status, from, tag, into);
+      }
+    };
+    auto r = std::make_unique<Receive>();
+    r->self = this, r->from = from, r->tag = tag, r->into = into;
+    r->buffer.resize(sizeof(Header) + into.size());
+    check(MPI_Irecv(r->buffer.data(), static_cast<int>(r->buffer.size()), MPI_BYTE, from, tag, comm_, &r->request), "MPI_Irecv");
+    return r;
+  }
+
+  std::unique_ptr<Transport> subgroup(const std::vector<int>& members) override {
+    int index = -1;
+    for (size_t i = 0; i < members.size(); ++i)
+      if (members[i] == rank_) index = static_cast<int>(i);
+    MPI_Comm sub = MPI_COMM_NULL;
+    check(MPI_Comm_split(comm_, index >= 0 ? 0 : MPI_UNDEFINED, index, &sub), "MPI_Comm_split");
+    if (sub == MPI_COMM_NULL) return nullptr;
+    auto t = std::make_unique<MpiTransport>(sub, true, counters_);
+    t->frame_ = frame_;
+    return t;
+  }
+
+ private:
+  struct Pending {
+    std::vector<uint8_t> buffer;
+    MPI_Request request = MPI_REQUEST_NULL;
+  };
+
+  void reap() {
+    for (auto it = sends_.begin(); it != sends_.end();) {
+      int done = 0;
+      MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
+      it = done ? sends_.erase(it) : std::next(it);
+    }
+  }
+
+  [[noreturn]] void fail(int from, int tag, const std::string& what) const {
+    throw Error(ErrorCode::Io, "rank " + std::to_string(worldRank(rank_)) + " got " + what + " from rank " +
+                                   std::to_string(worldRank(from)) + " (kind " + std::to_string(tag) + ")");
+  }
+
+  void validate(const Header& h, int from, int tag, uint64_t size) const {
+    if (h.magic != kMagic) fail(from, tag, "a message with a bad magic number");
+    if (h.version != kVersion) fail(from, tag, "a message of protocol version " + std::to_string(h.version));
+    if (h.kind != static_cast<uint16_t>(tag)) fail(from, tag, "a message of the wrong kind");
+    if (frame_ != 0 && h.frame != 0 && h.frame != frame_) fail(from, tag, "a message of frame " + std::to_string(h.frame));
+    if (h.size != size) fail(from, tag, "a " + std::to_string(h.size) + "-byte message where " + std::to_string(size) + " were expected");
+  }
+
+  void unpack(const std::vector<uint8_t>& buffer, const MPI_Status& status, int from, int tag, std::span<uint8_t> into) const {
+    int count = 0;
+    MPI_Get_count(&status, MPI_BYTE, &count);
+    if (size_t(count) < sizeof(Header)) fail(from, tag, "a message shorter than its header");
+    Header h;
+    std::memcpy(&h, buffer.data(), sizeof h);
+    validate(h, from, tag, size_t(count) - sizeof(Header));
+    if (size_t(count) - sizeof(Header) != into.size()) fail(from, tag, "a message of the wrong size");
+    std::memcpy(into.data(), buffer.data() + sizeof h, into.size());
+  }
+
+  MPI_Comm comm_;
+  bool owned_;
+  std::shared_ptr<LinkCounters> counters_;
+  int rank_ = 0, size_ = 1;
+  std::vector<int> world_;
+  uint32_t frame_ = 0;
+  std::list<Pending> sends_;
+};
+
+}  // namespace
+
+MpiSession::MpiSession(int& argc, char**& argv) {
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);  // failures become sb::Error
+}
+
+MpiSession::~MpiSession() { MPI_Finalize(); }
+
+std::unique_ptr<Transport> MpiSession::world() {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return std::make_unique<MpiTransport>(MPI_COMM_WORLD, false, std::make_shared<LinkCounters>(size));
+}
+
+void MpiSession::abort(int code) {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::abort();
+}
+
+bool MpiSession::allSucceeded(bool ok) {
+  int mine = ok ? 1 : 0, all = 0;
+  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  return all == 1;
+}
+
+void setMpiFrameId(Transport& transport, uint32_t frame) {
+  if (auto* mpi = dynamic_cast<MpiTransport*>(&transport)) mpi->setFrame(frame);
+}
+
+}  // namespace sb
