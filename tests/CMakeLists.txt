@@ -44,3 +44,24 @@ add_test(NAME consumer.install_and_build_host_app
     -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer.install_and_build_host_app PROPERTIES LABELS "vulkan;consumer" ENVIRONMENT "${vulkan_env}" TIMEOUT 600)
+
+# mpi: the viewer under mpirun against the single-process render, frame by frame.
+find_package(MPI REQUIRED COMPONENTS CXX)
+add_executable(compare_images tools/compare_images.cpp)
+target_link_libraries(compare_images PRIVATE sortboth::sortboth)
+set(mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;LP_NUM_THREADS=0;SB_VALIDATION=0")
+function(sortboth_viewer_test name np args)
+  cmake_parse_arguments(T "" "EXPECT_FAILURE" "" ${ARGN})
+  add_test(NAME mpi.viewer.${name}
+    COMMAND ${CMAKE_COMMAND} -DVIEWER=$<TARGET_FILE:sortboth-viewer> -DCOMPARE=$<TARGET_FILE:compare_images>
+      -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DNP=${np} "-DARGS=${args}" -DFRAMES=2 -DEXPECT_FAILURE=${T_EXPECT_FAILURE}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mpi-${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_viewer_test.cmake)
+  set_tests_properties(mpi.viewer.${name} PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 400 RUN_SERIAL TRUE)
+endfunction()
+sortboth_viewer_test(sort_both_2x2 5 "--layout 2x2 --mode sort-both")
+sortboth_viewer_test(sort_both_uneven_2_3 6 "--layout 2,3 --mode sort-both --weights 1,2,1,1,3 --schedule radix-k")
+sortboth_viewer_test(sort_first_4 5 "--layout 1x4 --mode sort-first --weights 1,2,3,1")
+sortboth_viewer_test(sort_last_4 5 "--layout 4x1 --mode sort-last --schedule binary-swap")
+sortboth_viewer_test(sort_last_depth_3 4 "--layout 1x3 --mode sort-last-depth --schedule direct-send")
+sortboth_viewer_test(wrong_world_size 4 "--layout 2x2" EXPECT_FAILURE "needs 5 ranks")
+sortboth_viewer_test(bad_model 3 "/no/such/model.pdb --layout 1x2" EXPECT_FAILURE "no such file")
