@@ -20,9 +20,7 @@ class BinarySwapSchedule final : public CompositingSchedule {
   CompositeResult compose(Transport& t, const CompositeJob& job, const std::vector<int>& order) override {
     const Image& layer = *job.layer;
     const auto n = static_cast<uint32_t>(t.size());
-    std::vector<uint32_t> positionOf(n);
-    for (uint32_t p = 0; p < n; ++p) positionOf[size_t(order[p])] = p;
-    const uint32_t pos = positionOf[size_t(t.rank())];
+    const uint32_t pos = positionOfRank(order, t.rank());
     const uint32_t participants = std::bit_floor(n);
     const uint32_t extra = n - participants;
     CompositeResult result;

@@ -16,9 +16,7 @@ class DirectSendSchedule final : public CompositingSchedule {
   CompositeResult compose(Transport& t, const CompositeJob& job, const std::vector<int>& order) override {
     const Image& layer = *job.layer;
     const auto n = static_cast<uint32_t>(t.size());
-    std::vector<uint32_t> positionOf(n);
-    for (uint32_t p = 0; p < n; ++p) positionOf[size_t(order[p])] = p;
-    const uint32_t mine = positionOf[size_t(t.rank())];
+    const uint32_t mine = positionOfRank(order, t.rank());
     for (uint32_t q = 0; q < n; ++q) {  // my piece of every other strip
       if (q == mine) continue;
       const auto [first, end] = stripRows(layer.height(), n, q);

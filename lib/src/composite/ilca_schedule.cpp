@@ -18,9 +18,7 @@ class IlcaSchedule final : public CompositingSchedule {
   CompositeResult compose(Transport& t, const CompositeJob& job, const std::vector<int>& order) override {
     const Image& layer = *job.layer;
     const auto n = static_cast<uint32_t>(t.size());
-    std::vector<uint32_t> positionOf(n);
-    for (uint32_t p = 0; p < n; ++p) positionOf[size_t(order[p])] = p;
-    const uint32_t i = positionOf[size_t(t.rank())];
+    const uint32_t i = positionOfRank(order, t.rank());
     const auto [first, end] = stripRows(layer.height(), n, i);
     const uint32_t rows = end - first;
     Image far = rowsOf(layer, first, rows, job.mode);  // the run i .. (behind)

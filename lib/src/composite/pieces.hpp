@@ -7,6 +7,13 @@
 
 namespace sb::detail {
 
+/// This rank's position in the depth order (0 = nearest).
+inline uint32_t positionOfRank(const std::vector<int>& rankAtPosition, int rank) {
+  for (uint32_t p = 0; p < rankAtPosition.size(); ++p)
+    if (rankAtPosition[p] == rank) return p;
+  return 0;  // unreachable: run() checked that the order is a permutation
+}
+
 /// Rows [first, first + count) of image (depth included in depth mode); count may be 0.
 Image rowsOf(const Image& image, uint32_t first, uint32_t count, CompositeMode mode);
 

@@ -39,9 +39,7 @@ class RadixKSchedule final : public CompositingSchedule {
     if (std::accumulate(k.begin(), k.end(), 1u, std::multiplies<>()) != n) {
       throw Error(ErrorCode::InvalidArgument, "radix-k: the k-vector's product must equal the rank count " + std::to_string(n));
     }
-    std::vector<uint32_t> positionOf(n);
-    for (uint32_t p = 0; p < n; ++p) positionOf[size_t(order[p])] = p;
-    const uint32_t pos = positionOf[size_t(t.rank())];
+    const uint32_t pos = positionOfRank(order, t.rank());
     uint32_t first = 0, rows = layer.height();
     Image mine = rowsOf(layer, 0, rows, job.mode);
     uint32_t stride = 1;

@@ -20,9 +20,7 @@ class RingSchedule final : public CompositingSchedule {
   CompositeResult compose(Transport& t, const CompositeJob& job, const std::vector<int>& order) override {
     const Image& layer = *job.layer;
     const auto n = static_cast<uint32_t>(t.size());
-    std::vector<uint32_t> positionOf(n);
-    for (uint32_t q = 0; q < n; ++q) positionOf[size_t(order[q])] = q;
-    const uint32_t p = positionOf[size_t(t.rank())];
+    const uint32_t p = positionOfRank(order, t.rank());
     CompositeResult result;
     if (n == 1) {
       result.strip = rowsOf(layer, 0, layer.height(), job.mode);
