@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -65,6 +66,27 @@ sb::Camera frameCamera(const sb::Scene& scene, uint32_t frame, uint32_t frames, 
   return sb::Camera::orbit(scene.bounds, {azimuth, 20.0f, 1.0f}, float(size.width) / float(size.height));
 }
 
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// The end-of-run summary on rank 0: first frame (shader compilation, first-touch memory)
+// apart from the steady state.
+void printSummary(const std::vector<double>& frameMs) {
+  if (frameMs.empty()) return;
+  std::vector<double> rest(frameMs.begin() + 1, frameMs.end());
+  std::sort(rest.begin(), rest.end());
+  const double median = rest.empty() ? frameMs[0] : rest[rest.size() / 2];
+  fmt::print("{:<8} {:>14} {:>16} {:>14} {:>8}\n", "frames", "first frame ms", "median frame ms", "max frame ms", "fps");
+  fmt::print("{:<8} {:>14.1f} {:>16.1f} {:>14.1f} {:>8.2f}\n", frameMs.size(), frameMs[0], median,
+             rest.empty() ? frameMs[0] : rest.back(), 1000.0 / median);
+}
+
+void writeStats(std::ofstream& stats, uint32_t frame, double frameMs, const sb::PartitionMetrics* m) {
+  if (!stats) return;
+  nlohmann::json line{{"frame", frame}, {"frame_ms", frameMs}};
+  if (m) line.update({{"partition_ms", m->partitionMs}, {"overlap", m->overlapMeasured}, {"imbalance", m->imbalanceTriangles}});
+  stats << line.dump() << "\n";
+}
+
 void progress(uint32_t done, uint32_t total, Clock::time_point start) {
   const double s = std::chrono::duration<double>(Clock::now() - start).count();
   const double fps = done / std::max(s, 1e-9);
@@ -75,13 +97,22 @@ void progress(uint32_t done, uint32_t total, Clock::time_point start) {
 int runSingle(const Options& o, const sb::Scene& scene, const sb::cli::FrameSize& size) {
   sb::VulkanDevice device;
   sb::Renderer renderer(device, scene);
+  std::ofstream stats;
+  if (!o.stats.empty()) stats.open(o.stats);
   const auto start = Clock::now();
+  std::vector<double> frameMs;
   for (uint32_t f = 0; f < o.frames; ++f) {
+    const auto frameStart = Clock::now();
     const sb::Image frame = renderer.render(frameCamera(scene, f, o.frames, size), {.frameWidth = size.width, .frameHeight = size.height});
-    sb::writeImage(framePath(o.out, f), frame);
+    const std::string path = framePath(o.out, f);
+    if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+    sb::writeImage(path, frame);
+    frameMs.push_back(msSince(frameStart));
+    writeStats(stats, f, frameMs.back(), nullptr);
     progress(f + 1, o.frames, start);
   }
   fmt::print("sortboth-viewer: {} frames (single process) -> {}\n", o.frames, framePath(o.out, 0));
+  printSummary(frameMs);
   return 0;
 }
 
@@ -145,6 +176,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
     for (size_t k = 0; k < clusters.size(); ++k)
       capacity.push_back(std::accumulate(weights.begin() + first[k], weights.begin() + first[k] + clusters[k], 0.0f));
     const auto start = Clock::now();
+    std::vector<double> frameMs;
     for (uint32_t f = 0; f < o.frames; ++f) {
       const auto frameStart = Clock::now();
       sb::setMpiFrameId(*world, f + 1);
@@ -169,17 +201,13 @@ int run(sb::MpiSession& mpi, const Options& o) {
       const std::string path = framePath(o.out, f);
       if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
       sb::writeImage(path, frame);
-      if (stats) {
-        stats << nlohmann::json{{"frame", f}, {"frame_ms", std::chrono::duration<double, std::milli>(Clock::now() - frameStart).count()},
-                                {"partition_ms", partition.metrics.partitionMs}, {"overlap", partition.metrics.overlapMeasured},
-                                {"imbalance", partition.metrics.imbalanceTriangles}}
-                     .dump()
-              << "\n";
-      }
+      frameMs.push_back(msSince(frameStart));
+      writeStats(stats, f, frameMs.back(), &partition.metrics);
       progress(f + 1, o.frames, start);
     }
     fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes) -> {}\n", o.frames, o.mode, o.layout,
                clusters.size(), nodes, framePath(o.out, 0));
+    printSummary(frameMs);
     return 0;
   }
 
