@@ -65,3 +65,7 @@ sortboth_viewer_test(sort_last_4 5 "--layout 4x1 --mode sort-last --schedule bin
 sortboth_viewer_test(sort_last_depth_3 4 "--layout 1x3 --mode sort-last-depth --schedule direct-send")
 sortboth_viewer_test(wrong_world_size 4 "--layout 2x2" EXPECT_FAILURE "needs 5 ranks")
 sortboth_viewer_test(bad_model 3 "/no/such/model.pdb --layout 1x2" EXPECT_FAILURE "no such file")
+add_test(NAME mpi.viewer.render_rank_killed
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/kill_rank_test.sh $<TARGET_FILE:sortboth-viewer> ${MPIEXEC_EXECUTABLE}
+          ${CMAKE_CURRENT_BINARY_DIR}/mpi-killed)
+set_tests_properties(mpi.viewer.render_rank_killed PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 120 RUN_SERIAL TRUE)

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# A render rank killed mid-run: the job must end (no hang) with a non-zero exit, the
+# output must name the lost rank, and no partial frame (temporary file) may be left.
+set -u
+viewer=$1
+mpiexec=$2
+work=$3
+rm -rf "$work" && mkdir -p "$work"
+"$mpiexec" --oversubscribe --bind-to none -np 5 "$viewer" --triangles 100000 --layout 2x2 --frames 100000 \
+  --size 320x240 --out "$work/f_%06d.exr" > "$work/log.txt" 2>&1 &
+launcher=$!
+# Wait until frames are being written, then kill one render rank.
+for _ in $(seq 1 120); do
+  if ls "$work"/f_000002.exr > /dev/null 2>&1; then break; fi
+  sleep 0.5
+done
+victim=$(pgrep -f "sortboth-viewer.*frames 100000" | tail -n 1)
+if [ -z "$victim" ]; then echo "FAIL: viewer not running"; cat "$work/log.txt"; exit 1; fi
+kill -9 "$victim"
+for _ in $(seq 1 60); do
+  if ! kill -0 "$launcher" 2> /dev/null; then break; fi
+  sleep 0.5
+done
+if kill -0 "$launcher" 2> /dev/null; then
+  echo "FAIL: the job still runs 30 s after a rank was killed"
+  pkill -9 -f "sortboth-viewer.*frames 100000"
+  exit 1
+fi
+wait "$launcher"
+status=$?
+[ "$status" -ne 0 ] || { echo "FAIL: exit status 0 after losing a rank"; exit 1; }
+grep -q "rank [0-9]" "$work/log.txt" || { echo "FAIL: the lost rank is not named"; cat "$work/log.txt"; exit 1; }
+if ls -a "$work" | grep -q "tmp"; then echo "FAIL: a partial frame was left behind"; ls -a "$work"; exit 1; fi
+echo "ok: exit $status, lost rank named, $(ls "$work"/*.exr | wc -l) complete frames, no partial frame"
