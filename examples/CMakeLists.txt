@@ -1,6 +1,6 @@
 # Command-line tools built on the library. examples/host-app is not built here: the
 # consumer test builds it against the installed package, as a host app would.
-add_library(sortboth_cli_common STATIC common/arguments.cpp common/model_arguments.cpp)
+add_library(sortboth_cli_common STATIC common/arguments.cpp common/model_arguments.cpp common/camera_path.cpp)
 target_include_directories(sortboth_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sortboth_cli_common PUBLIC sortboth::sortboth CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json sortboth_warnings)
 

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "common/arguments.hpp"
+#include "common/camera_path.hpp"
 #include "common/model_arguments.hpp"
 #include "sortboth/composite.hpp"
 #include "sortboth/mpi_transport.hpp"
@@ -39,6 +40,7 @@ struct Options {
   uint32_t frames = 8;
   std::string out = "out/frame_%04d.exr";
   std::string stats;
+  std::string camera = "orbit";
 };
 
 // Cluster sizes from "KxN" or "a,b,c".
@@ -61,9 +63,9 @@ std::string framePath(const std::string& pattern, uint32_t frame) {
   return buffer;
 }
 
-sb::Camera frameCamera(const sb::Scene& scene, uint32_t frame, uint32_t frames, const sb::cli::FrameSize& size) {
-  const float azimuth = 30.0f + 360.0f * float(frame) / float(std::max(frames, 1u));
-  return sb::Camera::orbit(scene.bounds, {azimuth, 20.0f, 1.0f}, float(size.width) / float(size.height));
+sb::Camera frameCamera(const sb::cli::CameraPath& path, const sb::Scene& scene, uint32_t frame, uint32_t frames,
+                       const sb::cli::FrameSize& size) {
+  return path.at(scene, frame, frames, float(size.width) / float(size.height));
 }
 
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
@@ -94,7 +96,7 @@ void progress(uint32_t done, uint32_t total, Clock::time_point start) {
   if (done == total) std::fprintf(stderr, "\n");
 }
 
-int runSingle(const Options& o, const sb::Scene& scene, const sb::cli::FrameSize& size) {
+int runSingle(const Options& o, const sb::cli::CameraPath& path, const sb::Scene& scene, const sb::cli::FrameSize& size) {
   sb::VulkanDevice device;
   sb::Renderer renderer(device, scene);
   std::ofstream stats;
@@ -103,7 +105,7 @@ int runSingle(const Options& o, const sb::Scene& scene, const sb::cli::FrameSize
   std::vector<double> frameMs;
   for (uint32_t f = 0; f < o.frames; ++f) {
     const auto frameStart = Clock::now();
-    const sb::Image frame = renderer.render(frameCamera(scene, f, o.frames, size), {.frameWidth = size.width, .frameHeight = size.height});
+    const sb::Image frame = renderer.render(frameCamera(path, scene, f, o.frames, size), {.frameWidth = size.width, .frameHeight = size.height});
     const std::string path = framePath(o.out, f);
     if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
     sb::writeImage(path, frame);
@@ -125,6 +127,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
   }
   if (std::string(o.out).find('%') == std::string::npos) throw sb::Error(sb::ErrorCode::InvalidArgument, "--out needs a %d-style frame number, e.g. out/frame_%04d.exr");
   if (o.layout.empty() && worldSize > 1) throw sb::Error(sb::ErrorCode::InvalidArgument, "several ranks need --layout KxN");
+  const sb::cli::CameraPath path = sb::cli::CameraPath::parse(o.camera);
 
   // The scene on every rank; a failure anywhere stops everyone together.
   std::optional<sb::Scene> scene;
@@ -137,7 +140,8 @@ int run(sb::MpiSession& mpi, const Options& o) {
   if (!mpi.allSucceeded(!loadError.empty() ? false : true)) {
     throw sb::Error(sb::ErrorCode::Load, loadError.empty() ? "another rank failed to load the model" : loadError);
   }
-  if (o.layout.empty()) return runSingle(o, *scene, size);
+  frameCamera(path, *scene, 0, o.frames, size);  // a bad gltf:N fails here, on every rank alike
+  if (o.layout.empty()) return runSingle(o, path, *scene, size);
 
   // Clusters by mode: sort-first = one node per cluster, sort-last = one cluster.
   std::vector<uint32_t> clusters = parseLayout(o.layout);
@@ -180,7 +184,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
     for (uint32_t f = 0; f < o.frames; ++f) {
       const auto frameStart = Clock::now();
       sb::setMpiFrameId(*world, f + 1);
-      const sb::Camera camera = frameCamera(*scene, f, o.frames, size);
+      const sb::Camera camera = frameCamera(path, *scene, f, o.frames, size);
       sb::PartitionRequest request{.frameWidth = size.width, .frameHeight = size.height, .camera = &camera, .scene = &*scene, .weights = capacity};
       const sb::Partition partition = dpbp->partition(request);
       for (size_t k = 0; k < clusters.size(); ++k) {
@@ -222,7 +226,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
   const bool depthMode = o.mode == "sort-last-depth";
   for (uint32_t f = 0; f < o.frames; ++f) {
     sb::setMpiFrameId(*world, f + 1);
-    const sb::Camera camera = frameCamera(*scene, f, o.frames, size);
+    const sb::Camera camera = frameCamera(path, *scene, f, o.frames, size);
     const std::vector<uint8_t> bytes = world->recvMessage(0, kAssignTag);
     if (bytes.size() < 16 || bytes.size() % 4 != 0) throw sb::Error(sb::ErrorCode::Io, "malformed tile assignment from rank 0");
     std::vector<uint32_t> words(bytes.size() / 4);
@@ -262,6 +266,9 @@ int main(int argc, char** argv) {
   app.add_option("--frames", o.frames, "Frames of the orbit")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--out", o.out, "Output pattern (EXR), frames numbered from 0")->capture_default_str();
   app.add_option("--stats", o.stats, "One JSON line per frame (rank 0)");
+  app.add_option("--camera", o.camera, "orbit, gltf[:N] (the model's camera N) or a JSON key-frame file "
+                                       "{\"keyframes\":[{\"frame\",\"azimuth\",\"elevation\",\"distance\"}]}")
+      ->capture_default_str();
   app.footer("Example: mpirun -np 5 sortboth-viewer --layout 2x2 --frames 8 --out out/frame_%04d.exr");
   try {
     app.parse(argc, argv);

@@ -5,6 +5,7 @@ cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 separate_arguments(args UNIX_COMMAND "${ARGS}")
+separate_arguments(reference_args UNIX_COMMAND "${REFERENCE_ARGS}")  # shared by both runs (camera, model)
 set(common --triangles 60000 --group-size 1024 --size 161x121 --frames ${FRAMES})
 set(mpirun ${MPIEXEC} --oversubscribe --bind-to none -np ${NP})
 
@@ -25,11 +26,11 @@ if(EXPECT_FAILURE)
   return()
 endif()
 
-execute_process(COMMAND ${VIEWER} ${common} --out ${WORK_DIR}/ref_%04d.exr RESULT_VARIABLE result ERROR_VARIABLE err TIMEOUT 120)
+execute_process(COMMAND ${VIEWER} ${common} ${reference_args} --out ${WORK_DIR}/ref_%04d.exr RESULT_VARIABLE result ERROR_VARIABLE err TIMEOUT 120)
 if(NOT result EQUAL 0)
   message(FATAL_ERROR "single-process reference failed (${result}): ${err}")
 endif()
-execute_process(COMMAND ${mpirun} ${VIEWER} ${common} ${args} --out ${WORK_DIR}/mpi_%04d.exr
+execute_process(COMMAND ${mpirun} ${VIEWER} ${common} ${reference_args} ${args} --out ${WORK_DIR}/mpi_%04d.exr
                 RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 300)
 if(NOT result EQUAL 0)
   message(FATAL_ERROR "mpirun failed (${result}):\n${out}${err}")

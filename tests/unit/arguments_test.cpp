@@ -32,3 +32,34 @@ TEST(Arguments, MalformedValuesAreRejected) {
 
 }  // namespace
 }  // namespace sb::cli
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/camera_path.hpp"
+#include "sortboth/builtin_scenes.hpp"
+
+namespace sb::cli {
+namespace {
+
+TEST(CameraPaths, KeyFramesInterpolateAndHold) {
+  const Scene scene = makeBuiltinScene("molecule", {.triangles = 1000});
+  const auto file = std::filesystem::temp_directory_path() / "sortboth-camera.json";
+  std::ofstream(file) << R"({"keyframes":[{"frame":10,"azimuth":90,"elevation":0,"distance":1},{"frame":0,"azimuth":0,"elevation":0,"distance":1}]})";
+  const CameraPath path = CameraPath::parse(file.string());
+  auto same = [](const Camera& a, const Camera& b) { return a.view == b.view && a.projection == b.projection; };
+  EXPECT_TRUE(same(path.at(scene, 5, 20, 1.0f), Camera::orbit(scene.bounds, {45, 0, 1}, 1.0f)));
+  EXPECT_TRUE(same(path.at(scene, 30, 40, 1.0f), Camera::orbit(scene.bounds, {90, 0, 1}, 1.0f)));
+  EXPECT_TRUE(same(CameraPath::parse("orbit").at(scene, 0, 4, 1.5f), Camera::orbit(scene.bounds, {30, 20, 1}, 1.5f)));
+  std::ofstream(file) << "{\"keyframes\": []}";
+  EXPECT_THROW(CameraPath::parse(file.string()), LoadError);
+  std::ofstream(file) << "not json";
+  EXPECT_THROW(CameraPath::parse(file.string()), LoadError);
+  std::filesystem::remove(file);
+  EXPECT_THROW(CameraPath::parse("/no/such/path.json"), LoadError);
+  EXPECT_THROW(CameraPath::parse("gltf:x"), Error);
+  EXPECT_THROW(CameraPath::parse("gltf:0").at(scene, 0, 1, 1.0f), Error) << "the built-in scene has no cameras";
+}
+
+}  // namespace
+}  // namespace sb::cli
