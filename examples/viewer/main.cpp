@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +30,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int kAssignTag = 10;
 constexpr int kTileTag = 20;
+constexpr int kOverlayTag = 30;
 
 struct Options {
   sb::cli::ModelArguments model;
@@ -41,7 +43,33 @@ struct Options {
   std::string out = "out/frame_%04d.exr";
   std::string stats;
   std::string camera = "orbit";
+  bool overlay = false;
 };
+
+// A distinct colour per index (golden-ratio hues), for the overlay.
+glm::vec3 falseColour(uint32_t i) {
+  const float h = std::fmod(0.13f + 0.618034f * float(i), 1.0f) * 6.0f;
+  const float x = 1.0f - std::abs(std::fmod(h, 2.0f) - 1.0f);
+  const glm::vec3 rgb = h < 1 ? glm::vec3(1, x, 0) : h < 2 ? glm::vec3(x, 1, 0) : h < 3 ? glm::vec3(0, 1, x)
+                        : h < 4 ? glm::vec3(0, x, 1) : h < 5 ? glm::vec3(x, 0, 1) : glm::vec3(1, 0, x);
+  return 0.25f + 0.75f * rgb;
+}
+
+// The layer's footprint in node `i`'s colour: composited like the layers themselves, the
+// front-most covering node wins, which is the node that produced the visible pixel.
+sb::Image ownerLayer(const sb::Image& layer, uint32_t node) {
+  sb::Image ids(layer.width(), layer.height());
+  const glm::vec3 c = falseColour(node);
+  for (uint32_t y = 0; y < layer.height(); ++y)
+    for (uint32_t x = 0; x < layer.width(); ++x)
+      if (layer.pixel(x, y)[3] > 0) ids.setPixelValue(x, y, glm::vec4(c, 1.0f));
+  return ids;
+}
+
+std::string overlayPath(const std::string& framePath) {
+  std::filesystem::path p(framePath);
+  return (p.parent_path() / (p.stem().string() + "_overlay.png")).string();
+}
 
 // Cluster sizes from "KxN" or "a,b,c".
 std::vector<uint32_t> parseLayout(const std::string& text) {
@@ -195,16 +223,29 @@ int run(sb::MpiSession& mpi, const Options& o) {
           world->send(int(first[k] + j + 1), kAssignTag, {reinterpret_cast<const uint8_t*>(message.data()), message.size() * 4});
         }
       }
-      sb::Image frame(size.width, size.height);
+      sb::Image frame(size.width, size.height), overlay(size.width, size.height);
       for (size_t k = 0; k < clusters.size(); ++k) {
         const sb::Rect tile = partition.nodes[k].rects[0];
         sb::Image piece(tile.width, tile.height);
         world->recv(int(first[k] + 1), kTileTag, piece.bytes());
         sb::pasteTile(frame, piece, tile.x, tile.y);
+        if (o.overlay) {  // node colour where geometry is, the cluster's colour (dimmed) elsewhere
+          sb::Image owners(tile.width, tile.height);
+          world->recv(int(first[k] + 1), kOverlayTag, owners.bytes());
+          const glm::vec3 cluster = falseColour(uint32_t(k) + 101) * 0.35f;
+          for (uint32_t y = 0; y < tile.height; ++y)
+            for (uint32_t x = 0; x < tile.width; ++x) {
+              const bool border = x == 0 || y == 0;
+              const glm::vec4 v = owners.pixelValue(x, y);
+              owners.setPixelValue(x, y, border ? glm::vec4(1) : v.a > 0 ? v : glm::vec4(cluster, 1.0f));
+            }
+          sb::pasteTile(overlay, owners, tile.x, tile.y);
+        }
       }
       const std::string path = framePath(o.out, f);
       if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
       sb::writeImage(path, frame);
+      if (o.overlay) sb::writeImage(overlayPath(path), overlay);
       frameMs.push_back(msSince(frameStart));
       writeStats(stats, f, frameMs.back(), &partition.metrics);
       progress(f + 1, o.frames, start);
@@ -247,6 +288,13 @@ int run(sb::MpiSession& mpi, const Options& o) {
     sb::CompositeJob job{.layer = &layer, .mode = depthMode ? sb::CompositeMode::Depth : sb::CompositeMode::Over, .gatherRank = 0};
     sb::CompositeResult result = schedule->run(cluster, job);
     if (index == 0) world->send(0, kTileTag, result.image->bytes());
+    if (o.overlay) {  // the same schedule over the owner layers tells which node made each pixel
+      sb::Image ids = ownerLayer(layer, first[size_t(myCluster)] + index);
+      if (depthMode) ids.depth() = layer.depth();
+      const sb::CompositeJob idJob{.layer = &ids, .mode = job.mode, .gatherRank = 0};
+      sb::CompositeResult owners = schedule->run(cluster, idJob);
+      if (index == 0) world->send(0, kOverlayTag, owners.image->bytes());
+    }
   }
   return 0;
 }
@@ -266,6 +314,7 @@ int main(int argc, char** argv) {
   app.add_option("--frames", o.frames, "Frames of the orbit")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--out", o.out, "Output pattern (EXR), frames numbered from 0")->capture_default_str();
   app.add_option("--stats", o.stats, "One JSON line per frame (rank 0)");
+  app.add_flag("--overlay", o.overlay, "Also write <frame>_overlay.png: which cluster (tile, dim colour) and node (slab) made each pixel");
   app.add_option("--camera", o.camera, "orbit, gltf[:N] (the model's camera N) or a JSON key-frame file "
                                        "{\"keyframes\":[{\"frame\",\"azimuth\",\"elevation\",\"distance\"}]}")
       ->capture_default_str();
