@@ -31,6 +31,15 @@ using Clock = std::chrono::steady_clock;
 constexpr int kAssignTag = 10;
 constexpr int kTileTag = 20;
 constexpr int kOverlayTag = 30;
+constexpr int kNodeStatsTag = 40;
+
+// What a render node reports to rank 0 after each frame.
+struct NodeStats {
+  double renderMs = 0;
+  double compositeMs = 0;
+  uint64_t trianglesDrawn = 0;
+  uint64_t bytesInCluster = 0;  // sent to cluster peers this frame
+};
 
 struct Options {
   sb::cli::ModelArguments model;
@@ -110,11 +119,33 @@ void printSummary(const std::vector<double>& frameMs) {
              rest.empty() ? frameMs[0] : rest.back(), 1000.0 / median);
 }
 
-void writeStats(std::ofstream& stats, uint32_t frame, double frameMs, const sb::PartitionMetrics* m) {
+void writeStats(std::ofstream& stats, uint32_t frame, double frameMs, const sb::PartitionMetrics* m,
+                const std::vector<NodeStats>& nodes = {}, uint64_t clientBytes = 0, uint64_t displayBytes = 0) {
   if (!stats) return;
   nlohmann::json line{{"frame", frame}, {"frame_ms", frameMs}};
   if (m) line.update({{"partition_ms", m->partitionMs}, {"overlap", m->overlapMeasured}, {"imbalance", m->imbalanceTriangles}});
+  if (!nodes.empty()) {
+    nlohmann::json render = nlohmann::json::array(), composite = nlohmann::json::array(), triangles = nlohmann::json::array();
+    uint64_t intra = 0;
+    for (const NodeStats& n : nodes) {
+      render.push_back(n.renderMs), composite.push_back(n.compositeMs), triangles.push_back(n.trianglesDrawn);
+      intra += n.bytesInCluster;
+    }
+    line.update({{"node_render_ms", render}, {"node_composite_ms", composite}, {"node_triangles", triangles},
+                 {"bytes_client_to_heads", clientBytes}, {"bytes_inside_clusters", intra}, {"bytes_to_display", displayBytes}});
+  }
   stats << line.dump() << "\n";
+}
+
+// The --stats file (its folder created); an unwritable path is an error, not silence.
+std::ofstream openStats(const std::string& path) {
+  std::ofstream stats;
+  if (path.empty()) return stats;
+  const std::filesystem::path p(path);
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+  stats.open(p);
+  if (!stats) throw sb::Error(sb::ErrorCode::Io, "cannot write the stats file " + path);
+  return stats;
 }
 
 void progress(uint32_t done, uint32_t total, Clock::time_point start) {
@@ -127,8 +158,7 @@ void progress(uint32_t done, uint32_t total, Clock::time_point start) {
 int runSingle(const Options& o, const sb::cli::CameraPath& path, const sb::Scene& scene, const sb::cli::FrameSize& size) {
   sb::VulkanDevice device;
   sb::Renderer renderer(device, scene);
-  std::ofstream stats;
-  if (!o.stats.empty()) stats.open(o.stats);
+  std::ofstream stats = openStats(o.stats);
   const auto start = Clock::now();
   std::vector<double> frameMs;
   for (uint32_t f = 0; f < o.frames; ++f) {
@@ -199,8 +229,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
     if (comm) myCluster = int(k);
     clusterComms.push_back(std::move(comm));
   }
-  std::ofstream stats;
-  if (rank == 0 && !o.stats.empty()) stats.open(o.stats);
+  std::ofstream stats = rank == 0 ? openStats(o.stats) : std::ofstream();
 
   if (rank == 0) {
     auto dpbp = sb::makePartitioner("dpbp");
@@ -215,12 +244,14 @@ int run(sb::MpiSession& mpi, const Options& o) {
       const sb::Camera camera = frameCamera(path, *scene, f, o.frames, size);
       sb::PartitionRequest request{.frameWidth = size.width, .frameHeight = size.height, .camera = &camera, .scene = &*scene, .weights = capacity};
       const sb::Partition partition = dpbp->partition(request);
+      uint64_t clientBytes = 0, displayBytes = 0;
       for (size_t k = 0; k < clusters.size(); ++k) {
         const sb::NodeWork& work = partition.nodes[k];
         std::vector<uint32_t> message{work.rects[0].x, work.rects[0].y, work.rects[0].width, work.rects[0].height};
         message.insert(message.end(), work.groups.begin(), work.groups.end());
         for (uint32_t j = 0; j < clusters[k]; ++j) {
           world->send(int(first[k] + j + 1), kAssignTag, {reinterpret_cast<const uint8_t*>(message.data()), message.size() * 4});
+          clientBytes += message.size() * 4;
         }
       }
       sb::Image frame(size.width, size.height), overlay(size.width, size.height);
@@ -228,6 +259,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
         const sb::Rect tile = partition.nodes[k].rects[0];
         sb::Image piece(tile.width, tile.height);
         world->recv(int(first[k] + 1), kTileTag, piece.bytes());
+        displayBytes += piece.bytes().size();
         sb::pasteTile(frame, piece, tile.x, tile.y);
         if (o.overlay) {  // node colour where geometry is, the cluster's colour (dimmed) elsewhere
           sb::Image owners(tile.width, tile.height);
@@ -246,8 +278,12 @@ int run(sb::MpiSession& mpi, const Options& o) {
       if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
       sb::writeImage(path, frame);
       if (o.overlay) sb::writeImage(overlayPath(path), overlay);
+      std::vector<NodeStats> nodeStats(nodes);
+      for (uint32_t j = 0; j < nodes; ++j) {
+        world->recv(int(j + 1), kNodeStatsTag, {reinterpret_cast<uint8_t*>(&nodeStats[j]), sizeof(NodeStats)});
+      }
       frameMs.push_back(msSince(frameStart));
-      writeStats(stats, f, frameMs.back(), &partition.metrics);
+      writeStats(stats, f, frameMs.back(), &partition.metrics, nodeStats, clientBytes, displayBytes);
       progress(f + 1, o.frames, start);
     }
     fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes) -> {}\n", o.frames, o.mode, o.layout,
@@ -285,8 +321,12 @@ int run(sb::MpiSession& mpi, const Options& o) {
       request.groups = slabs.groups[index];
     }
     const sb::Image layer = renderer.render(camera, request);
+    NodeStats mine{.renderMs = renderer.lastStats().totalMs, .trianglesDrawn = renderer.lastStats().trianglesDrawn};
+    const uint64_t sentBefore = cluster.counters().sentBy(cluster.worldRank(cluster.rank()));
     sb::CompositeJob job{.layer = &layer, .mode = depthMode ? sb::CompositeMode::Depth : sb::CompositeMode::Over, .gatherRank = 0};
     sb::CompositeResult result = schedule->run(cluster, job);
+    mine.compositeMs = result.compositeMs + result.gatherMs;
+    mine.bytesInCluster = cluster.counters().sentBy(cluster.worldRank(cluster.rank())) - sentBefore;
     if (index == 0) world->send(0, kTileTag, result.image->bytes());
     if (o.overlay) {  // the same schedule over the owner layers tells which node made each pixel
       sb::Image ids = ownerLayer(layer, first[size_t(myCluster)] + index);
@@ -295,6 +335,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
       sb::CompositeResult owners = schedule->run(cluster, idJob);
       if (index == 0) world->send(0, kOverlayTag, owners.image->bytes());
     }
+    world->send(0, kNodeStatsTag, {reinterpret_cast<const uint8_t*>(&mine), sizeof mine});
   }
   return 0;
 }
