@@ -73,3 +73,7 @@ add_test(NAME mpi.viewer.render_rank_killed
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/kill_rank_test.sh $<TARGET_FILE:sortboth-viewer> ${MPIEXEC_EXECUTABLE}
           ${CMAKE_CURRENT_BINARY_DIR}/mpi-killed)
 set_tests_properties(mpi.viewer.render_rank_killed PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 120 RUN_SERIAL TRUE)
+add_test(NAME mpi.viewer.stats_add_up
+  COMMAND ${CMAKE_COMMAND} -DVIEWER=$<TARGET_FILE:sortboth-viewer> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mpi-stats -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/stats_test.cmake)
+set_tests_properties(mpi.viewer.stats_add_up PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 300 RUN_SERIAL TRUE)
