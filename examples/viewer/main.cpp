@@ -1,13 +1,14 @@
 // sortboth-viewer: the sort-both frame pipeline over MPI. Rank 0 is client and display:
-// it partitions each frame with DPBP over the clusters' capacities and sends every render
-// node its tile and group list. Inside a cluster, nodes split the tile into depth slabs
-// (the same deterministic computation on each), render their slab and composite with a
-// schedule; the cluster head returns the finished tile and rank 0 writes the frame.
+// it partitions each frame with DPBP over the clusters' capacities and sends each cluster
+// head its tile and group list. The head splits them into depth slabs and sends each node
+// its slab; nodes render and composite with a schedule over the cluster's communicator;
+// the head returns the finished tile and rank 0 writes the frame.
 // Without --layout (one process) it renders the reference frames itself.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +30,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr int kAssignTag = 10;
+constexpr int kSlabTag = 15;
 constexpr int kTileTag = 20;
 constexpr int kOverlayTag = 30;
 constexpr int kNodeStatsTag = 40;
@@ -38,7 +40,8 @@ struct NodeStats {
   double renderMs = 0;
   double compositeMs = 0;
   uint64_t trianglesDrawn = 0;
-  uint64_t bytesInCluster = 0;  // sent to cluster peers this frame
+  uint64_t bytesInCluster = 0;  // sent to cluster peers while compositing this frame
+  uint64_t bytesHeadToNodes = 0;  // slab assignments (heads only)
 };
 
 struct Options {
@@ -126,13 +129,14 @@ void writeStats(std::ofstream& stats, uint32_t frame, double frameMs, const sb::
   if (m) line.update({{"partition_ms", m->partitionMs}, {"overlap", m->overlapMeasured}, {"imbalance", m->imbalanceTriangles}});
   if (!nodes.empty()) {
     nlohmann::json render = nlohmann::json::array(), composite = nlohmann::json::array(), triangles = nlohmann::json::array();
-    uint64_t intra = 0;
+    uint64_t intra = 0, assignments = 0;
     for (const NodeStats& n : nodes) {
       render.push_back(n.renderMs), composite.push_back(n.compositeMs), triangles.push_back(n.trianglesDrawn);
-      intra += n.bytesInCluster;
+      intra += n.bytesInCluster, assignments += n.bytesHeadToNodes;
     }
     line.update({{"node_render_ms", render}, {"node_composite_ms", composite}, {"node_triangles", triangles},
-                 {"bytes_client_to_heads", clientBytes}, {"bytes_inside_clusters", intra}, {"bytes_to_display", displayBytes}});
+                 {"bytes_client_to_heads", clientBytes}, {"bytes_heads_to_nodes", assignments}, {"bytes_inside_clusters", intra},
+                 {"bytes_to_display", displayBytes}});
   }
   stats << line.dump() << "\n";
 }
@@ -249,10 +253,8 @@ int run(sb::MpiSession& mpi, const Options& o) {
         const sb::NodeWork& work = partition.nodes[k];
         std::vector<uint32_t> message{work.rects[0].x, work.rects[0].y, work.rects[0].width, work.rects[0].height};
         message.insert(message.end(), work.groups.begin(), work.groups.end());
-        for (uint32_t j = 0; j < clusters[k]; ++j) {
-          world->send(int(first[k] + j + 1), kAssignTag, {reinterpret_cast<const uint8_t*>(message.data()), message.size() * 4});
-          clientBytes += message.size() * 4;
-        }
+        world->send(int(first[k] + 1), kAssignTag, {reinterpret_cast<const uint8_t*>(message.data()), message.size() * 4});
+        clientBytes += message.size() * 4;  // to the head only
       }
       sb::Image frame(size.width, size.height), overlay(size.width, size.height);
       for (size_t k = 0; k < clusters.size(); ++k) {
@@ -304,24 +306,47 @@ int run(sb::MpiSession& mpi, const Options& o) {
   for (uint32_t f = 0; f < o.frames; ++f) {
     sb::setMpiFrameId(*world, f + 1);
     const sb::Camera camera = frameCamera(path, *scene, f, o.frames, size);
-    const std::vector<uint8_t> bytes = world->recvMessage(0, kAssignTag);
-    if (bytes.size() < 16 || bytes.size() % 4 != 0) throw sb::Error(sb::ErrorCode::Io, "malformed tile assignment from rank 0");
-    std::vector<uint32_t> words(bytes.size() / 4);
-    std::memcpy(words.data(), bytes.data(), bytes.size());
-    const sb::Rect tile{words[0], words[1], words[2], words[3]};
-    const std::vector<uint32_t> groups(words.begin() + 4, words.end());
-    sb::RenderRequest request{.frameWidth = size.width, .frameHeight = size.height, .tile = tile};
-    if (depthMode) {  // object split: every n-th group, composited by depth
-      request.groups = std::vector<uint32_t>{};
-      for (size_t g = index; g < groups.size(); g += clusterWeights.size()) request.groups->push_back(groups[g]);
-      request.readDepth = true;
+    // Phase 2: the head gets (tile, groups) from the client, splits them into slabs (or an
+    // object split in depth mode) and sends every node its (tile, front, back, groups).
+    sb::RenderRequest request{.frameWidth = size.width, .frameHeight = size.height};
+    uint64_t headBytes = 0;
+    if (index == 0) {
+      const std::vector<uint8_t> bytes = world->recvMessage(0, kAssignTag);
+      if (bytes.size() < 16 || bytes.size() % 4 != 0) throw sb::Error(sb::ErrorCode::Io, "malformed tile assignment from rank 0");
+      std::vector<uint32_t> words(bytes.size() / 4);
+      std::memcpy(words.data(), bytes.data(), bytes.size());
+      const sb::Rect tile{words[0], words[1], words[2], words[3]};
+      const std::vector<uint32_t> groups(words.begin() + 4, words.end());
+      const uint32_t n = static_cast<uint32_t>(clusterWeights.size());
+      std::vector<sb::DepthSlab> slabs(n);
+      std::vector<std::vector<uint32_t>> lists(n);
+      if (depthMode) {  // object split: every n-th group, composited by depth
+        for (size_t g = 0; g < groups.size(); ++g) lists[g % n].push_back(groups[g]);
+      } else {
+        const sb::SlabPartition split = sb::partitionSlabs(*scene, camera, size.width, size.height, tile, clusterWeights, &groups);
+        slabs = split.slabs, lists = split.groups;
+      }
+      for (uint32_t j = 1; j < n; ++j) {
+        std::vector<uint32_t> message{tile.x, tile.y, tile.width, tile.height, std::bit_cast<uint32_t>(slabs[j].front),
+                                      std::bit_cast<uint32_t>(slabs[j].back)};
+        message.insert(message.end(), lists[j].begin(), lists[j].end());
+        cluster.send(int(j), kSlabTag, {reinterpret_cast<const uint8_t*>(message.data()), message.size() * 4});
+        headBytes += message.size() * 4;
+      }
+      request.tile = tile, request.slab = slabs[0], request.groups = lists[0];
     } else {
-      const sb::SlabPartition slabs = sb::partitionSlabs(*scene, camera, size.width, size.height, tile, clusterWeights, &groups);
-      request.slab = slabs.slabs[index];
-      request.groups = slabs.groups[index];
+      const std::vector<uint8_t> bytes = cluster.recvMessage(0, kSlabTag);
+      if (bytes.size() < 24 || bytes.size() % 4 != 0) throw sb::Error(sb::ErrorCode::Io, "malformed slab assignment from the cluster head");
+      std::vector<uint32_t> words(bytes.size() / 4);
+      std::memcpy(words.data(), bytes.data(), bytes.size());
+      request.tile = sb::Rect{words[0], words[1], words[2], words[3]};
+      request.slab = {std::bit_cast<float>(words[4]), std::bit_cast<float>(words[5])};  // the head's floats, bit for bit
+      request.groups = std::vector<uint32_t>(words.begin() + 6, words.end());
     }
+    request.readDepth = depthMode;
     const sb::Image layer = renderer.render(camera, request);
-    NodeStats mine{.renderMs = renderer.lastStats().totalMs, .trianglesDrawn = renderer.lastStats().trianglesDrawn};
+    NodeStats mine{.renderMs = renderer.lastStats().totalMs, .trianglesDrawn = renderer.lastStats().trianglesDrawn,
+                   .bytesHeadToNodes = headBytes};
     const uint64_t sentBefore = cluster.counters().sentBy(cluster.worldRank(cluster.rank()));
     sb::CompositeJob job{.layer = &layer, .mode = depthMode ? sb::CompositeMode::Depth : sb::CompositeMode::Over, .gatherRank = 0};
     sb::CompositeResult result = schedule->run(cluster, job);
