@@ -51,10 +51,10 @@ add_executable(compare_images tools/compare_images.cpp)
 target_link_libraries(compare_images PRIVATE sortboth::sortboth)
 set(mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;LP_NUM_THREADS=0;SB_VALIDATION=0")
 function(sortboth_viewer_test name np args)
-  cmake_parse_arguments(T "" "EXPECT_FAILURE;REFERENCE_ARGS" "" ${ARGN})
+  cmake_parse_arguments(T "" "EXPECT_FAILURE;REFERENCE_ARGS;TOLERANCE" "" ${ARGN})
   add_test(NAME mpi.viewer.${name}
     COMMAND ${CMAKE_COMMAND} -DVIEWER=$<TARGET_FILE:sortboth-viewer> -DCOMPARE=$<TARGET_FILE:compare_images>
-      -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DNP=${np} "-DARGS=${args}" -DFRAMES=2 -DEXPECT_FAILURE=${T_EXPECT_FAILURE} "-DREFERENCE_ARGS=${T_REFERENCE_ARGS}"
+      -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DNP=${np} "-DARGS=${args}" -DFRAMES=2 -DEXPECT_FAILURE=${T_EXPECT_FAILURE} "-DREFERENCE_ARGS=${T_REFERENCE_ARGS}" "-DTOLERANCE=${T_TOLERANCE}"
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mpi-${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_viewer_test.cmake)
   set_tests_properties(mpi.viewer.${name} PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 400 RUN_SERIAL TRUE)
 endfunction()
@@ -67,6 +67,9 @@ sortboth_viewer_test(sort_both_2x3_keyframes 7 "--layout 2x3 --weights 1,2,1,2,1
   REFERENCE_ARGS "--camera ${CMAKE_CURRENT_SOURCE_DIR}/data/camera_path.json")
 sortboth_viewer_test(sort_both_molecule_file 5 "--layout 2x2"
   REFERENCE_ARGS "${CMAKE_CURRENT_SOURCE_DIR}/data/molecules/1hpv.pdb --detail 0")
+# Translucent: slabs round per slab and again when composited (<= 2/255 here), and the
+# single render's group sort disagrees with per-pixel depth at a few pixels (README).
+sortboth_viewer_test(sort_both_translucent_2x2 5 "--layout 2x2" REFERENCE_ARGS "--builtin translucent" TOLERANCE "2 0.003")
 sortboth_viewer_test(wrong_world_size 4 "--layout 2x2" EXPECT_FAILURE "needs 5 ranks")
 sortboth_viewer_test(bad_model 3 "/no/such/model.pdb --layout 1x2" EXPECT_FAILURE "no such file")
 add_test(NAME mpi.viewer.render_rank_killed

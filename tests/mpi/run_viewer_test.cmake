@@ -1,5 +1,5 @@
 # Renders FRAMES frames single-process, then with mpirun -np NP and the viewer ARGS, and
-# requires every frame to be bit-identical. With EXPECT_FAILURE, requires a non-zero exit
+# requires every frame to be bit-identical (or within TOLERANCE = "CLOSE FAR_SHARE"). With EXPECT_FAILURE, requires a non-zero exit
 # whose output contains EXPECT_FAILURE (and no hang: ctest's TIMEOUT applies).
 cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE "${WORK_DIR}")
@@ -40,7 +40,9 @@ foreach(f RANGE ${last})
   string(LENGTH "000${f}" len)
   math(EXPR start "${len} - 4")
   string(SUBSTRING "000${f}" ${start} 4 number)
-  execute_process(COMMAND ${COMPARE} ${WORK_DIR}/ref_${number}.exr ${WORK_DIR}/mpi_${number}.exr RESULT_VARIABLE same ERROR_VARIABLE why)
+  separate_arguments(tolerance UNIX_COMMAND "${TOLERANCE}")  # empty: bit for bit
+  execute_process(COMMAND ${COMPARE} ${WORK_DIR}/ref_${number}.exr ${WORK_DIR}/mpi_${number}.exr ${tolerance}
+                  RESULT_VARIABLE same ERROR_VARIABLE why)
   if(NOT same EQUAL 0)
     message(FATAL_ERROR "frame ${f} differs from the single-process render: ${why}")
   endif()
