@@ -20,6 +20,7 @@ struct SlabCase {
 };
 
 std::string caseName(const SlabCase& c) { return std::to_string(c.slabs) + "_" + pixelFormatName(c.format); }
+void PrintTo(const SlabCase& c, std::ostream* out) { *out << caseName(c); }
 
 // Renders every slab of (tile of) a frame, nearest first.
 std::vector<Image> renderSlabs(Renderer& renderer, const Scene& scene, const Camera& camera, RenderRequest request,

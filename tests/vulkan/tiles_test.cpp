@@ -33,6 +33,9 @@ struct TileCase {
   const char* scene = "molecule";
 };
 
+// Readable test names in ctest (the default prints the struct's bytes, pointers included).
+void PrintTo(const TileCase& c, std::ostream* out) { *out << c.name; }
+
 class Tiles : public VulkanTest, public ::testing::WithParamInterface<TileCase> {};
 
 TEST_P(Tiles, StitchedTilesEqualTheFullFrame) {
