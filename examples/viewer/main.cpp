@@ -10,6 +10,10 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -152,6 +156,67 @@ std::ofstream openStats(const std::string& path) {
   return stats;
 }
 
+// Writes frames on a thread of its own, so EXR encoding (tens of ms at 1280x960) overlaps
+// the next frame instead of adding to it. At most two frames wait; the first write error
+// is rethrown by push() or finish().
+class FrameWriter {
+ public:
+  FrameWriter() : thread_([this] { loop(); }) {}
+  ~FrameWriter() {
+    {
+      std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+  void push(std::string path, sb::Image image) {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return queue_.size() < 2 || error_; });
+    if (error_) std::rethrow_exception(error_);
+    queue_.emplace_back(std::move(path), std::move(image));
+    changed_.notify_all();
+  }
+  void finish() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || error_; });
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void loop() {
+    std::unique_lock lock(mutex_);
+    while (true) {
+      changed_.wait(lock, [&] { return done_ || !queue_.empty(); });
+      if (queue_.empty()) return;
+      auto [path, image] = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+      lock.unlock();
+      try {
+        if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+        sb::writeImage(path, image);
+      } catch (...) {
+        lock.lock();
+        error_ = std::current_exception();
+        busy_ = false;
+        changed_.notify_all();
+        continue;
+      }
+      lock.lock();
+      busy_ = false;
+      changed_.notify_all();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::pair<std::string, sb::Image>> queue_;
+  bool done_ = false, busy_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
 void progress(uint32_t done, uint32_t total, Clock::time_point start) {
   const double s = std::chrono::duration<double>(Clock::now() - start).count();
   const double fps = done / std::max(s, 1e-9);
@@ -165,16 +230,16 @@ int runSingle(const Options& o, const sb::cli::CameraPath& path, const sb::Scene
   std::ofstream stats = openStats(o.stats);
   const auto start = Clock::now();
   std::vector<double> frameMs;
+  FrameWriter writer;
   for (uint32_t f = 0; f < o.frames; ++f) {
     const auto frameStart = Clock::now();
     const sb::Image frame = renderer.render(frameCamera(path, scene, f, o.frames, size), {.frameWidth = size.width, .frameHeight = size.height});
-    const std::string path = framePath(o.out, f);
-    if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-    sb::writeImage(path, frame);
+    writer.push(framePath(o.out, f), frame);
     frameMs.push_back(msSince(frameStart));
     writeStats(stats, f, frameMs.back(), nullptr);
     progress(f + 1, o.frames, start);
   }
+  writer.finish();
   fmt::print("sortboth-viewer: {} frames (single process) -> {}\n", o.frames, framePath(o.out, 0));
   printSummary(frameMs);
   return 0;
@@ -242,6 +307,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
       capacity.push_back(std::accumulate(weights.begin() + first[k], weights.begin() + first[k] + clusters[k], 0.0f));
     const auto start = Clock::now();
     std::vector<double> frameMs;
+    FrameWriter writer;
     for (uint32_t f = 0; f < o.frames; ++f) {
       const auto frameStart = Clock::now();
       sb::setMpiFrameId(*world, f + 1);
@@ -277,9 +343,8 @@ int run(sb::MpiSession& mpi, const Options& o) {
         }
       }
       const std::string path = framePath(o.out, f);
-      if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-      sb::writeImage(path, frame);
-      if (o.overlay) sb::writeImage(overlayPath(path), overlay);
+      if (o.overlay) writer.push(overlayPath(path), std::move(overlay));
+      writer.push(path, std::move(frame));
       std::vector<NodeStats> nodeStats(nodes);
       for (uint32_t j = 0; j < nodes; ++j) {
         world->recv(int(j + 1), kNodeStatsTag, {reinterpret_cast<uint8_t*>(&nodeStats[j]), sizeof(NodeStats)});
@@ -288,6 +353,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
       writeStats(stats, f, frameMs.back(), &partition.metrics, nodeStats, clientBytes, displayBytes);
       progress(f + 1, o.frames, start);
     }
+    writer.finish();
     fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes) -> {}\n", o.frames, o.mode, o.layout,
                clusters.size(), nodes, framePath(o.out, 0));
     printSummary(frameMs);

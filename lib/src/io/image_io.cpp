@@ -79,6 +79,20 @@ void writeImage(const fs::path& path, const Image& image, const ImageWriteOption
     spec.channelformats = {OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF,
                            OIIO::TypeDesc::FLOAT};
   }
+  if (!withDepth) {
+    // Straight to half: RGBA16F as it is, RGBA8 through a 256-entry table (no float pass).
+    std::vector<uint16_t> halves(image.pixelCount() * 4);
+    if (image.format() == PixelFormat::Rgba16F) {
+      std::memcpy(halves.data(), image.bytes().data(), halves.size() * 2);
+    } else {
+      uint16_t table[256];
+      for (int v = 0; v < 256; ++v) table[v] = detail::floatToHalf(static_cast<float>(v) / 255.0f);
+      const uint8_t* bytes = image.bytes().data();
+      for (size_t i = 0; i < halves.size(); ++i) halves[i] = table[bytes[i]];
+    }
+    writeAtomically(path, spec, OIIO::TypeDesc::HALF, halves.data());
+    return;
+  }
   std::vector<float> pixels(image.pixelCount() * static_cast<size_t>(channels));
   for (uint32_t y = 0; y < image.height(); ++y) {
     for (uint32_t x = 0; x < image.width(); ++x) {
