@@ -36,8 +36,21 @@ Image decode(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, P
 
 Image combine(const Image& front, const Image& back, CompositeMode mode) {
   if (mode == CompositeMode::Over) return compositeOver(front, back);
-  const std::vector<Image> pair{front, back};
-  return compositeByDepth(pair);
+  // compositeByDepth's rule for two layers, without copying both into a vector first.
+  if (front.width() != back.width() || front.height() != back.height() || front.format() != back.format()) {
+    throw Error(ErrorCode::InvalidArgument, "composite: pieces differ in size or format");
+  }
+  Image out = front;
+  const uint32_t bpp = bytesPerPixel(out.format());
+  std::vector<float>& depth = out.depth();
+  const std::vector<float>& backDepth = back.depth();
+  for (uint64_t i = 0; i < out.pixelCount(); ++i) {
+    if (backDepth[i] < depth[i]) {  // strictly nearer: ties keep the front piece
+      depth[i] = backDepth[i];
+      std::memcpy(out.bytes().data() + i * bpp, back.bytes().data() + i * bpp, bpp);
+    }
+  }
+  return out;
 }
 
 std::vector<uint8_t> encodeSparse(const Image& piece, CompositeMode mode) {

@@ -69,7 +69,7 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
     if (rows > 0) transport.send(job.gatherRank, kGatherDataTag, detail::encode(*result.strip, CompositeMode::Over));
   } else {
     Image image(layer.width(), layer.height(), layer.format());
-    if (rows > 0) pasteTile(image, convertImage(*result.strip, layer.format()), 0, result.firstRow);
+    if (rows > 0) pasteTile(image, *result.strip, 0, result.firstRow);  // strips keep the layer's format
     for (int r = 0; r < n; ++r) {
       if (r == transport.rank()) continue;
       uint32_t header[2];

@@ -79,6 +79,22 @@ SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const std::ve
   return next;
 }
 
+PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
+                             const std::function<PassResult(const SplitRatios&)>& pass) {
+  constexpr double kGoodEnough = 0.01;  // passes stop once the nodes are this close to balanced
+  SplitRatios ratios = initialRatios(tree);
+  PassResult best = pass(ratios);
+  double bestImbalance = leafImbalance(tree, request.weights, best.items, best.intervals);
+  PassResult last = best;
+  for (uint32_t p = 0; p < request.options.feedbackPasses && bestImbalance > kGoodEnough; ++p) {
+    ratios = correctedRatios(tree, request.weights, ratios, last.items, last.intervals);
+    last = pass(ratios);
+    const double imbalance = leafImbalance(tree, request.weights, last.items, last.intervals);
+    if (imbalance < bestImbalance) best = last, bestImbalance = imbalance;
+  }
+  return best;
+}
+
 std::vector<std::vector<Rect>> BisectionPartitioner::regions(const PartitionRequest& request,
                                                              const std::vector<ScreenInterval>& intervals) {
   return bisect(request, intervals, initialRatios(buildPartitionRateTree(request.weights)));

@@ -5,6 +5,7 @@
 // crossing a cut go to both children.
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "sortboth/partition.hpp"
@@ -56,6 +57,19 @@ double leafImbalance(const std::vector<RateTreeNode>& tree, const std::vector<fl
 /// capability of its two subtrees (damped), from the loads the last pass produced.
 SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights, const SplitRatios& ratios,
                             const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals);
+
+/// One DPBP pass: rects and units per node, and the intervals the units index.
+struct PassResult {
+  std::vector<std::vector<Rect>> rects;
+  std::vector<std::vector<uint32_t>> items;
+  std::vector<ScreenInterval> intervals;
+};
+
+/// The feedback loop shared by dpbp and dpbp-gpu: a pass with the capability ratios, then
+/// up to request.options.feedbackPasses passes with corrected ratios; returns the pass
+/// with the least imbalance (stopping early below 1 %).
+PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
+                             const std::function<PassResult(const SplitRatios&)>& pass);
 
 class BisectionPartitioner : public ListingPartitioner {
  protected:

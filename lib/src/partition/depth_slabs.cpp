@@ -88,9 +88,6 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   // Slab j covers buckets [x, x + width); boundaries as window depths, computed once each.
   std::vector<std::pair<uint32_t, uint32_t>> spans(n);
   for (uint32_t j = 0; j < n; ++j) spans[j] = {split.rects[j][0].x, split.rects[j][0].x + split.rects[j][0].width};
-  std::vector<uint32_t> orderByDepth(n);
-  for (uint32_t j = 0; j < n; ++j) orderByDepth[j] = j;
-  std::sort(orderByDepth.begin(), orderByDepth.end(), [&](uint32_t a, uint32_t b) { return spans[a].first < spans[b].first; });
   if (!std::is_sorted(spans.begin(), spans.end())) {
     throw Error(ErrorCode::InvalidArgument, "internal: depth slabs out of order");  // the rate tree keeps leaf order
   }

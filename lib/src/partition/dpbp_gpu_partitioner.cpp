@@ -14,6 +14,7 @@
 #include "dpbp_indirect.comp.spv.h"
 #include "dpbp_setup.comp.spv.h"
 #include "partition/bisection.hpp"
+#include "partition/dpbp.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/vulkan_device.hpp"
 #include "vk/command_submission.hpp"
@@ -22,9 +23,6 @@
 
 namespace sb::detail {
 namespace {
-
-// Feedback passes stop once the nodes are this close to balanced.
-constexpr double kGoodEnough = 0.01;
 
 // Mirrors shaders/dpbp_interface.glsl.
 struct GpuInterval {
@@ -136,18 +134,12 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
       return cpuFallback(request, intervals);
     }
     // The same feedback passes as the C++ DPBP, with the same host-side corrections.
-    SplitRatios ratios = initialRatios(tree);
-    std::vector<std::vector<Rect>> best = pass(request, tree, ratios, intervals);
-    auto bestItems = items_;
-    double bestImbalance = leafImbalance(tree, request.weights, items_, intervals);
-    for (uint32_t p = 0; p < request.options.feedbackPasses && bestImbalance > kGoodEnough; ++p) {
-      ratios = correctedRatios(tree, request.weights, ratios, items_, intervals);
+    PassResult best = runFeedbackPasses(tree, request, [&](const SplitRatios& ratios) {
       std::vector<std::vector<Rect>> rects = pass(request, tree, ratios, intervals);
-      const double imbalance = leafImbalance(tree, request.weights, items_, intervals);
-      if (imbalance < bestImbalance) best = std::move(rects), bestItems = items_, bestImbalance = imbalance;
-    }
-    items_ = std::move(bestItems);
-    return best;
+      return PassResult{std::move(rects), items_, intervals};
+    });
+    items_ = std::move(best.items);
+    return std::move(best.rects);
   }
 
   std::vector<std::vector<Rect>> pass(const PartitionRequest& request, const std::vector<RateTreeNode>& tree,
@@ -168,15 +160,13 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   static std::span<const uint32_t> assign() { return dpbp_assign_comp_spv; }
   static std::span<const uint32_t> indirect() { return dpbp_indirect_comp_spv; }
 
+  // n = 1 or nothing on screen: no counting to do on the device; the C++ DPBP on the same
+  // intervals gives the identical answer without projecting the frame again.
   std::vector<std::vector<Rect>> cpuFallback(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) {
-    auto cpu = makePartitioner("dpbp");
-    Partition p = cpu->partition(request);
-    std::vector<std::vector<Rect>> rects;
-    for (size_t j = 0; j < p.nodes.size(); ++j) rects.push_back(p.nodes[j].rects);
-    auto* listing = dynamic_cast<ListingPartitioner*>(cpu.get());
-    items_ = listing->nodeItems();
+    IntervalPartition cpu = dpbpOnIntervals(request, intervals);
+    items_ = std::move(cpu.items);
     intervals_ = intervals;
-    return rects;
+    return std::move(cpu.rects);
   }
 
   void ensure(HostBuffer& buffer, vk::DeviceSize bytes) {

@@ -13,9 +13,6 @@
 namespace sb::detail {
 namespace {
 
-// Feedback passes stop once the nodes are this close to balanced.
-constexpr double kGoodEnough = 0.01;
-
 class DpbpPartitioner final : public BisectionPartitioner {
  public:
   const char* name() const override { return "dpbp"; }
@@ -30,21 +27,13 @@ class DpbpPartitioner final : public BisectionPartitioner {
  protected:
   // Feedback passes (PartitionOptions::feedbackPasses); the best pass is kept.
   std::vector<std::vector<Rect>> regions(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) override {
-    const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.weights);
-    SplitRatios ratios = initialRatios(tree);
-    std::vector<std::vector<Rect>> best = bisect(request, intervals, ratios);
-    auto bestItems = nodeItems_;
-    auto bestWorking = working_;
-    double bestImbalance = leafImbalance(tree, request.weights, nodeItems_, working_);
-    for (uint32_t pass = 0; pass < request.options.feedbackPasses && bestImbalance > kGoodEnough; ++pass) {
-      ratios = correctedRatios(tree, request.weights, ratios, nodeItems_, working_);
+    PassResult best = runFeedbackPasses(buildPartitionRateTree(request.weights), request, [&](const SplitRatios& ratios) {
       std::vector<std::vector<Rect>> rects = bisect(request, intervals, ratios);
-      const double imbalance = leafImbalance(tree, request.weights, nodeItems_, working_);
-      if (imbalance < bestImbalance) best = std::move(rects), bestItems = nodeItems_, bestWorking = working_, bestImbalance = imbalance;
-    }
-    nodeItems_ = std::move(bestItems);
-    working_ = std::move(bestWorking);
-    return best;
+      return PassResult{std::move(rects), nodeItems_, working_};
+    });
+    nodeItems_ = std::move(best.items);
+    working_ = std::move(best.intervals);
+    return std::move(best.rects);
   }
 
   uint32_t chooseCut(const CutProblem& p, const std::vector<ScreenInterval>& intervals) override {

@@ -78,10 +78,12 @@ struct Renderer::Impl {
   detail::CommandSubmission submission;
   vk::raii::QueryPool timestamps{nullptr};  // begin, after draws, after copy; null if unsupported
   double timestampPeriodNs = 0;
+  uint32_t maxImageDimension = 0;  // queried once, checked every frame
   RenderStats stats;
 
   Impl(VulkanDevice::Impl& d, const Scene& scene)
-      : device(d), groups(scene.groups), doubleSided(scene.doubleSided), targets(d), submission(d) {
+      : device(d), groups(scene.groups), doubleSided(scene.doubleSided), targets(d), submission(d),
+        maxImageDimension(d.physicalDevice.getProperties().limits.maxImageDimension2D) {
     const vk::DeviceSize vertexBytes = std::max<vk::DeviceSize>(sizeof(Vertex), scene.vertices.size() * sizeof(Vertex));
     const vk::DeviceSize indexBytes = std::max<vk::DeviceSize>(4, scene.indices.size() * sizeof(uint32_t));
     vertices = detail::createHostBuffer(device, vertexBytes, vk::BufferUsageFlagBits::eVertexBuffer);
@@ -215,7 +217,7 @@ const RenderStats& Renderer::lastStats() const { return impl_->stats; }
 
 Image Renderer::render(const Camera& camera, const RenderRequest& request) {
   const auto start = Clock::now();
-  const Rect tile = checkRequest(request, impl_->device.physicalDevice.getProperties().limits.maxImageDimension2D);
+  const Rect tile = checkRequest(request, impl_->maxImageDimension);
   RenderStats stats;
   const detail::DrawList draws = detail::buildDrawList(
       impl_->groups, request.groups,

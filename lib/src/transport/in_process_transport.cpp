@@ -151,8 +151,12 @@ class InProcessTransport final : public Transport {
 
 void runInProcess(int ranks, const std::function<void(Transport&)>& fn, LinkCounters* counters) {
   if (ranks < 1) throw Error(ErrorCode::InvalidArgument, "runInProcess needs at least one rank");
+  if (counters && counters->worldSize() != ranks) {
+    throw Error(ErrorCode::InvalidArgument, "runInProcess: the counters are sized for " + std::to_string(counters->worldSize()) +
+                                                " ranks, not " + std::to_string(ranks));
+  }
   LinkCounters local(ranks);
-  LinkCounters& used = counters && counters->worldSize() == ranks ? *counters : local;
+  LinkCounters& used = counters ? *counters : local;
   Network network(ranks, used);
   std::vector<int> world(static_cast<size_t>(ranks));
   for (int r = 0; r < ranks; ++r) world[size_t(r)] = r;
