@@ -11,8 +11,11 @@
 namespace sb::cli {
 
 /// Parses argv into app, then runs body (which may also be empty when the work happens
-/// in subcommand callbacks). Never throws.
-inline int runTool(const char* tool, CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+/// in subcommand callbacks). Never throws. onUnexpected, when set, runs after the message
+/// for failures other than bad arguments and bad input (the viewer ends the MPI job there,
+/// since peers may be waiting for this rank).
+inline int runTool(const char* tool, CLI::App& app, int argc, char** argv, const std::function<int()>& body,
+                   const std::function<void()>& onUnexpected = {}) {
   try {
     app.parse(argc, argv);
     return body ? body() : 0;
@@ -23,9 +26,11 @@ inline int runTool(const char* tool, CLI::App& app, int argc, char** argv, const
     return 2;
   } catch (const Error& e) {
     fmt::print(stderr, "{}: {}\n", tool, e.what());
+    if (onUnexpected && e.code() != ErrorCode::InvalidArgument && e.code() != ErrorCode::Load) onUnexpected();
     return e.code() == ErrorCode::InvalidArgument ? 2 : 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "{}: {}\n", tool, e.what());
+    if (onUnexpected) onUnexpected();
     return 1;
   }
 }

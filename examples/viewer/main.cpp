@@ -24,6 +24,7 @@
 
 #include "common/arguments.hpp"
 #include "common/camera_path.hpp"
+#include "common/cli_main.hpp"
 #include "common/model_arguments.hpp"
 #include "sortboth/composite.hpp"
 #include "sortboth/mpi_transport.hpp"
@@ -451,23 +452,5 @@ int main(int argc, char** argv) {
                                        "{\"keyframes\":[{\"frame\",\"azimuth\",\"elevation\",\"distance\"}]}")
       ->capture_default_str();
   app.footer("Example: mpirun -np 5 sortboth-viewer --layout 2x2 --frames 8 --out out/frame_%04d.exr");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
-  try {
-    return run(mpi, o);
-  } catch (const sb::Error& e) {
-    fmt::print(stderr, "sortboth-viewer: {}\n", e.what());
-    // Peers may be waiting for this rank: end the job rather than hang.
-    if (e.code() != sb::ErrorCode::InvalidArgument && e.code() != sb::ErrorCode::Load) mpi.abort(1);
-    return e.code() == sb::ErrorCode::InvalidArgument ? 2 : 1;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "sortboth-viewer: {}\n", e.what());
-    mpi.abort(1);
-  }
+  return sb::cli::runTool("sortboth-viewer", app, argc, argv, [&] { return run(mpi, o); }, [&] { mpi.abort(1); });
 }
