@@ -52,6 +52,12 @@ add_library(sortboth SHARED
   src/render/frame_targets.cpp
   src/render/group_culling.cpp
   src/render/renderer.cpp
+  src/pipeline/cluster_layout.cpp
+  src/pipeline/assignments.cpp
+  src/virtual_cluster/network_model.cpp
+  src/virtual_cluster/timeline.cpp
+  src/virtual_cluster/tracing_transport.cpp
+  src/virtual_cluster/virtual_cluster.cpp
 )
 add_library(sortboth::sortboth ALIAS sortboth)
 set_target_properties(sortboth PROPERTIES

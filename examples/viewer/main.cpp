@@ -29,6 +29,7 @@
 #include "sortboth/composite.hpp"
 #include "sortboth/mpi_transport.hpp"
 #include "sortboth/partition.hpp"
+#include "sortboth/pipeline.hpp"
 #include "sortboth/sortboth.hpp"
 
 namespace {
@@ -86,20 +87,6 @@ sb::Image ownerLayer(const sb::Image& layer, uint32_t node) {
 std::string overlayPath(const std::string& framePath) {
   std::filesystem::path p(framePath);
   return (p.parent_path() / (p.stem().string() + "_overlay.png")).string();
-}
-
-// Cluster sizes from "KxN" or "a,b,c".
-std::vector<uint32_t> parseLayout(const std::string& text) {
-  std::vector<uint32_t> sizes;
-  if (const auto x = text.find('x'); x != std::string::npos) {
-    const auto k = sb::cli::parseCountList(text.substr(0, x)), n = sb::cli::parseCountList(text.substr(x + 1));
-    if (k.size() != 1 || n.size() != 1) throw sb::Error(sb::ErrorCode::InvalidArgument, "invalid layout '" + text + "'");
-    sizes.assign(k[0], static_cast<uint32_t>(n[0]));
-  } else {
-    for (uint64_t s : sb::cli::parseCountList(text)) sizes.push_back(static_cast<uint32_t>(s));
-  }
-  if (sizes.empty() || sizes.size() > 4096) throw sb::Error(sb::ErrorCode::InvalidArgument, "invalid layout '" + text + "'");
-  return sizes;
 }
 
 std::string framePath(const std::string& pattern, uint32_t frame) {
@@ -250,9 +237,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
   std::unique_ptr<sb::Transport> world = mpi.world();
   const int rank = world->rank(), worldSize = world->size();
   const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
-  if (o.mode != "sort-both" && o.mode != "sort-first" && o.mode != "sort-last" && o.mode != "sort-last-depth") {
-    throw sb::Error(sb::ErrorCode::InvalidArgument, "unknown mode '" + o.mode + "' (sort-both, sort-first, sort-last, sort-last-depth)");
-  }
+  const sb::PipelineMode mode = sb::parsePipelineMode(o.mode);
   if (std::string(o.out).find('%') == std::string::npos) throw sb::Error(sb::ErrorCode::InvalidArgument, "--out needs a %d-style frame number, e.g. out/frame_%04d.exr");
   if (o.layout.empty() && worldSize > 1) throw sb::Error(sb::ErrorCode::InvalidArgument, "several ranks need --layout KxN");
   const sb::cli::CameraPath path = sb::cli::CameraPath::parse(o.camera);
@@ -272,10 +257,9 @@ int run(sb::MpiSession& mpi, const Options& o) {
   if (o.layout.empty()) return runSingle(o, path, *scene, size);
 
   // Clusters by mode: sort-first = one node per cluster, sort-last = one cluster.
-  std::vector<uint32_t> clusters = parseLayout(o.layout);
-  const uint32_t nodes = std::accumulate(clusters.begin(), clusters.end(), 0u);
-  if (o.mode == "sort-first") clusters.assign(nodes, 1);
-  if (o.mode == "sort-last" || o.mode == "sort-last-depth") clusters.assign(1, nodes);
+  const sb::ClusterLayout layout = sb::ClusterLayout::parse(o.layout).forMode(mode);
+  const std::vector<uint32_t>& clusters = layout.sizes;
+  const uint32_t nodes = layout.nodes();
   if (static_cast<uint32_t>(worldSize) != nodes + 1) {
     throw sb::Error(sb::ErrorCode::InvalidArgument, fmt::format("layout {} needs {} ranks (1 client + {} render nodes), mpirun started {}",
                                                                 o.layout, nodes + 1, nodes, worldSize));
@@ -289,7 +273,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
   }
   // World rank of node j is j + 1; cluster k holds nodes [first[k], first[k] + clusters[k]).
   std::vector<uint32_t> first(clusters.size(), 0);
-  for (size_t k = 1; k < clusters.size(); ++k) first[k] = first[k - 1] + clusters[k - 1];
+  for (uint32_t k = 0; k < layout.clusters(); ++k) first[k] = layout.firstNode(k);
   std::vector<std::unique_ptr<sb::Transport>> clusterComms;
   int myCluster = -1;
   for (size_t k = 0; k < clusters.size(); ++k) {
@@ -318,10 +302,9 @@ int run(sb::MpiSession& mpi, const Options& o) {
       uint64_t clientBytes = 0, displayBytes = 0;
       for (size_t k = 0; k < clusters.size(); ++k) {
         const sb::NodeWork& work = partition.nodes[k];
-        std::vector<uint32_t> message{work.rects[0].x, work.rects[0].y, work.rects[0].width, work.rects[0].height};
-        message.insert(message.end(), work.groups.begin(), work.groups.end());
-        world->send(int(first[k] + 1), kAssignTag, {reinterpret_cast<const uint8_t*>(message.data()), message.size() * 4});
-        clientBytes += message.size() * 4;  // to the head only
+        const std::vector<uint8_t> message = sb::TileAssignment{work.rects[0], work.groups}.encode();
+        world->send(int(first[k] + 1), kAssignTag, message);
+        clientBytes += message.size();  // to the head only
       }
       sb::Image frame(size.width, size.height), overlay(size.width, size.height);
       for (size_t k = 0; k < clusters.size(); ++k) {
@@ -369,56 +352,37 @@ int run(sb::MpiSession& mpi, const Options& o) {
   sb::VulkanDevice device;
   sb::Renderer renderer(device, *scene);
   auto schedule = sb::makeSchedule(o.schedule);
-  const bool depthMode = o.mode == "sort-last-depth";
+  const bool depthMode = mode == sb::PipelineMode::SortLastDepth;
   for (uint32_t f = 0; f < o.frames; ++f) {
     sb::setMpiFrameId(*world, f + 1);
     const sb::Camera camera = frameCamera(path, *scene, f, o.frames, size);
     // Phase 2: the head gets (tile, groups) from the client, splits them into slabs (or an
     // object split in depth mode) and sends every node its (tile, front, back, groups).
-    sb::RenderRequest request{.frameWidth = size.width, .frameHeight = size.height};
     uint64_t headBytes = 0;
+    sb::SlabAssignment mine;
     if (index == 0) {
-      const std::vector<uint8_t> bytes = world->recvMessage(0, kAssignTag);
-      if (bytes.size() < 16 || bytes.size() % 4 != 0) throw sb::Error(sb::ErrorCode::Io, "malformed tile assignment from rank 0");
-      std::vector<uint32_t> words(bytes.size() / 4);
-      std::memcpy(words.data(), bytes.data(), bytes.size());
-      const sb::Rect tile{words[0], words[1], words[2], words[3]};
-      const std::vector<uint32_t> groups(words.begin() + 4, words.end());
-      const uint32_t n = static_cast<uint32_t>(clusterWeights.size());
-      std::vector<sb::DepthSlab> slabs(n);
-      std::vector<std::vector<uint32_t>> lists(n);
-      if (depthMode) {  // object split: every n-th group, composited by depth
-        for (size_t g = 0; g < groups.size(); ++g) lists[g % n].push_back(groups[g]);
-      } else {
-        const sb::SlabPartition split = sb::partitionSlabs(*scene, camera, size.width, size.height, tile, clusterWeights, &groups);
-        slabs = split.slabs, lists = split.groups;
+      const sb::TileAssignment tile = sb::TileAssignment::decode(world->recvMessage(0, kAssignTag));
+      std::vector<sb::SlabAssignment> split = sb::splitTile(*scene, camera, size.width, size.height, tile, clusterWeights, mode);
+      for (uint32_t j = 1; j < split.size(); ++j) {
+        const std::vector<uint8_t> message = split[j].encode();
+        cluster.send(int(j), kSlabTag, message);
+        headBytes += message.size();
       }
-      for (uint32_t j = 1; j < n; ++j) {
-        std::vector<uint32_t> message{tile.x, tile.y, tile.width, tile.height, std::bit_cast<uint32_t>(slabs[j].front),
-                                      std::bit_cast<uint32_t>(slabs[j].back)};
-        message.insert(message.end(), lists[j].begin(), lists[j].end());
-        cluster.send(int(j), kSlabTag, {reinterpret_cast<const uint8_t*>(message.data()), message.size() * 4});
-        headBytes += message.size() * 4;
-      }
-      request.tile = tile, request.slab = slabs[0], request.groups = lists[0];
+      mine = std::move(split[0]);
     } else {
-      const std::vector<uint8_t> bytes = cluster.recvMessage(0, kSlabTag);
-      if (bytes.size() < 24 || bytes.size() % 4 != 0) throw sb::Error(sb::ErrorCode::Io, "malformed slab assignment from the cluster head");
-      std::vector<uint32_t> words(bytes.size() / 4);
-      std::memcpy(words.data(), bytes.data(), bytes.size());
-      request.tile = sb::Rect{words[0], words[1], words[2], words[3]};
-      request.slab = {std::bit_cast<float>(words[4]), std::bit_cast<float>(words[5])};  // the head's floats, bit for bit
-      request.groups = std::vector<uint32_t>(words.begin() + 6, words.end());
+      mine = sb::SlabAssignment::decode(cluster.recvMessage(0, kSlabTag));
     }
+    sb::RenderRequest request{.frameWidth = size.width, .frameHeight = size.height, .tile = mine.tile, .slab = mine.slab,
+                              .groups = std::move(mine.groups)};
     request.readDepth = depthMode;
     const sb::Image layer = renderer.render(camera, request);
-    NodeStats mine{.renderMs = renderer.lastStats().totalMs, .trianglesDrawn = renderer.lastStats().trianglesDrawn,
+    NodeStats report{.renderMs = renderer.lastStats().totalMs, .trianglesDrawn = renderer.lastStats().trianglesDrawn,
                    .bytesHeadToNodes = headBytes};
     const uint64_t sentBefore = cluster.counters().sentBy(cluster.worldRank(cluster.rank()));
     sb::CompositeJob job{.layer = &layer, .mode = depthMode ? sb::CompositeMode::Depth : sb::CompositeMode::Over, .gatherRank = 0};
     sb::CompositeResult result = schedule->run(cluster, job);
-    mine.compositeMs = result.compositeMs + result.gatherMs;
-    mine.bytesInCluster = cluster.counters().sentBy(cluster.worldRank(cluster.rank())) - sentBefore;
+    report.compositeMs = result.compositeMs + result.gatherMs;
+    report.bytesInCluster = cluster.counters().sentBy(cluster.worldRank(cluster.rank())) - sentBefore;
     if (index == 0) world->send(0, kTileTag, result.image->bytes());
     if (o.overlay) {  // the same schedule over the owner layers tells which node made each pixel
       sb::Image ids = ownerLayer(layer, first[size_t(myCluster)] + index);
@@ -427,7 +391,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
       sb::CompositeResult owners = schedule->run(cluster, idJob);
       if (index == 0) world->send(0, kOverlayTag, owners.image->bytes());
     }
-    world->send(0, kNodeStatsTag, {reinterpret_cast<const uint8_t*>(&mine), sizeof mine});
+    world->send(0, kNodeStatsTag, {reinterpret_cast<const uint8_t*>(&report), sizeof report});
   }
   return 0;
 }

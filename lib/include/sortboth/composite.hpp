@@ -39,6 +39,9 @@ struct CompositeResult {
   double gatherMs = 0;
 };
 
+/// What CompositingSchedule::run notes on the transport when this rank's strip is finished.
+inline constexpr const char* kStripsFinished = "strips-finished";
+
 /// A compositing schedule.
 class CompositingSchedule {
  public:

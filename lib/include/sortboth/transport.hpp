@@ -65,6 +65,9 @@ class Transport {
   virtual std::unique_ptr<Transport> subgroup(const std::vector<int>& members) = 0;
   /// The byte counters of the whole world.
   virtual LinkCounters& counters() = 0;
+  /// Marks a point of this rank's work (e.g. "strips-finished" between compositing and
+  /// the gather); tracing transports record it, the others ignore it.
+  virtual void note(const char* /*what*/) {}
 };
 
 /// Runs fn(transport) on `ranks` threads connected by an in-process network and rethrows

@@ -57,6 +57,7 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
   const auto start = Clock::now();
   CompositeResult result = compose(transport, job, order);
   result.compositeMs = msSince(start);
+  transport.note(kStripsFinished);
   if (job.gatherRank < 0) return result;
 
   // Gather: every rank reports its rows, then sends them; the gather rank pastes.

@@ -1,0 +1,72 @@
+#pragma once
+// The steps of one sort-both frame that every executor shares (the MPI viewer and the
+// virtual cluster): the layout of clusters, the client's tile assignments, the head's
+// split of its tile into per-node slab assignments, and their wire format.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sortboth/camera.hpp"
+#include "sortboth/geometry.hpp"
+#include "sortboth/scene.hpp"
+#include "sortboth/slabs.hpp"
+
+namespace sb {
+
+/// How the nodes divide the work (DESIGN.md §1).
+enum class PipelineMode {
+  SortFirst,      ///< one node per cluster: DPBP tiles only
+  SortLast,       ///< one cluster: ILCA depth slabs of the whole frame, over-compositing
+  SortLastDepth,  ///< one cluster: object split (every n-th group), depth compositing
+  SortBoth,       ///< DPBP tiles across clusters, ILCA slabs inside each
+};
+
+/// "sort-first", "sort-last", "sort-last-depth", "sort-both"; throws sb::Error on others.
+PipelineMode parsePipelineMode(const std::string& text);
+const char* pipelineModeName(PipelineMode mode);
+
+/// K clusters of n_k render nodes; node j (0-based) is world rank j + 1, rank 0 is
+/// client and display. The first node of a cluster is its head.
+struct ClusterLayout {
+  std::vector<uint32_t> sizes;
+
+  /// "KxN" or "a,b,c"; throws sb::Error(InvalidArgument) on anything else.
+  static ClusterLayout parse(const std::string& text);
+  /// The layout the mode runs on the same nodes (sort-first: N clusters of 1,
+  /// sort-last: one cluster of N, sort-both: unchanged).
+  ClusterLayout forMode(PipelineMode mode) const;
+  uint32_t clusters() const { return static_cast<uint32_t>(sizes.size()); }
+  uint32_t nodes() const;
+  /// Index of the first node of cluster k.
+  uint32_t firstNode(uint32_t k) const;
+  /// The cluster node j belongs to.
+  uint32_t clusterOf(uint32_t node) const;
+  /// "KxN" when even, "a,b,c" otherwise.
+  std::string text() const;
+};
+
+/// What the client sends a cluster head: its tile and the groups touching it.
+struct TileAssignment {
+  Rect tile;
+  std::vector<uint32_t> groups;
+  std::vector<uint8_t> encode() const;
+  /// Throws sb::Error(Io) on a malformed message.
+  static TileAssignment decode(std::span<const uint8_t> bytes);
+};
+
+/// What a head sends each node of its cluster (and keeps for itself).
+struct SlabAssignment {
+  Rect tile;
+  DepthSlab slab;  ///< the head's floats, bit for bit: neighbours share boundaries
+  std::vector<uint32_t> groups;
+  std::vector<uint8_t> encode() const;
+  static SlabAssignment decode(std::span<const uint8_t> bytes);
+};
+
+/// Phase 2 at a head: the tile's groups split among the cluster's nodes by capability,
+/// as depth slabs (ILCA) or, for SortLastDepth, every n-th group with unlimited slabs.
+std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
+                                      const TileAssignment& tile, const std::vector<float>& nodeWeights, PipelineMode mode);
+
+}  // namespace sb

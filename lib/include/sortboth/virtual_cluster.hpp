@@ -1,0 +1,147 @@
+#pragma once
+// The virtual cluster: N virtual nodes in K clusters inside one process. Partitioning,
+// rendering and compositing run for real (renders one node at a time, each timed;
+// compositing on one thread per node, each timed in thread CPU time); only the network
+// is simulated. Every transfer is charged to a link-class model and every step is placed
+// on a virtual timeline, whose critical path is the frame time. Every number it
+// produces is MODELLED, not measured on a cluster.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sortboth/camera.hpp"
+#include "sortboth/composite.hpp"
+#include "sortboth/image.hpp"
+#include "sortboth/partition.hpp"
+#include "sortboth/pipeline.hpp"
+#include "sortboth/scene.hpp"
+
+namespace sb {
+
+class VulkanDevice;
+
+/// One class of link: time(bytes) = latency + bytes / bandwidth.
+struct LinkModel {
+  double bitsPerSecond = 1e9;
+  double latencyMs = 0.05;
+  double transferMs(uint64_t bytes) const { return latencyMs + serialMs(bytes); }
+  /// The part of a transfer that occupies the sender's and receiver's links.
+  double serialMs(uint64_t bytes) const { return double(bytes) * 8.0 / bitsPerSecond * 1e3; }
+};
+
+enum class LinkClass { InsideCluster, BetweenClusters };
+
+/// The network of a virtual cluster. Inside a cluster: `intra`; between clusters and
+/// between the client/display and any node: `inter`.
+struct NetworkModel {
+  std::string name = "custom";
+  LinkModel intra;
+  LinkModel inter;
+  /// "2004" (1 Gbit/s, 50 us inside; 100 Mbit/s, 1 ms between) or "modern" (25 Gbit/s,
+  /// 5 us; 1 Gbit/s, 0.5 ms); throws sb::Error(InvalidArgument) on other names.
+  static NetworkModel preset(const std::string& name);
+  const LinkModel& link(LinkClass c) const { return c == LinkClass::InsideCluster ? intra : inter; }
+};
+
+/// Per-node programs of computation and messages, replayed on a network model. A send
+/// is posted without blocking the node; it starts when the sender's outgoing link and
+/// the receiver's incoming link are both free (each node has one full-duplex link, so a
+/// node sending to several peers serialises them), occupies both for bytes / bandwidth
+/// and arrives one latency later. A receive waits for its message. Nodes are stepped in
+/// order of their clocks, so links are granted first come, first served.
+class Timeline {
+ public:
+  explicit Timeline(int nodes);
+  int nodes() const { return static_cast<int>(programs_.size()); }
+  /// Adds work to node's program (thread-safe across nodes; one thread per node).
+  void compute(int node, double ms, const std::string& label);
+  /// Posts a message; returns its id for the matching receive (thread-safe).
+  uint64_t send(int from, int to, uint64_t bytes);
+  void receive(int node, uint64_t message);
+  /// Records the node's clock under label when it gets there.
+  void mark(int node, const std::string& label);
+
+  struct Result {
+    std::vector<double> finishMs;                     ///< per node
+    std::vector<std::map<std::string, double>> marks; ///< per node: label -> clock (first time reached)
+    std::vector<std::map<std::string, double>> computeMs;  ///< per node: label -> summed work
+    uint64_t bytes[2] = {0, 0};                       ///< per LinkClass
+    double endMs() const;                             ///< the critical path: the last node to finish
+  };
+  /// Replays every program; linkOf(from, to) gives the class of each message's link.
+  /// Throws sb::Error(InvalidArgument) when a receive never gets its message.
+  Result run(const NetworkModel& network, const std::function<LinkClass(int, int)>& linkOf) const;
+
+ private:
+  struct Op {
+    enum Kind { Compute, Send, Receive, Mark } kind;
+    double ms = 0;
+    int peer = -1;
+    uint64_t bytes = 0;
+    uint64_t message = 0;
+    std::string label;
+  };
+  std::vector<std::vector<Op>> programs_;
+  std::atomic<uint64_t> nextMessage_{1};
+};
+
+/// How a virtual cluster is set up.
+struct VirtualClusterConfig {
+  PipelineMode mode = PipelineMode::SortBoth;
+  ClusterLayout layout;             ///< of the N nodes (forMode applied by the executor)
+  std::vector<float> capability;    ///< per node (> 0, empty = all 1): partition weights, and
+                                    ///< a node of capability c renders in measured / c ms
+  std::string schedule = "ilca";
+  bool sparse = false;              ///< active-pixel pieces inside clusters
+  NetworkModel network = NetworkModel::preset("2004");
+  uint32_t width = 1280, height = 960;
+  PartitionOptions partition;       ///< DPBP tunables (cost model k, feedback passes)
+};
+
+/// One modelled frame. Times are on the virtual timeline, in ms from the frame's start.
+struct VirtualFrame {
+  Image image;                 ///< the assembled frame (real pixels)
+  double clientMs = 0;         ///< phase 1: projection and DPBP at the client
+  double serverMs = 0;         ///< phase 2: from the first head getting its tile to the last strip finished
+  double frameMs = 0;          ///< end to end, display assembly included
+  double renderMsMax = 0;      ///< slowest node's (capability-scaled) render
+  double compositeMsMax = 0;   ///< slowest node's compositing work (CPU time, no waiting)
+  std::vector<double> nodeRenderMs;   ///< capability-scaled
+  std::vector<uint64_t> nodeTriangles;
+  uint64_t bytesClientToHeads = 0, bytesHeadsToNodes = 0;
+  uint64_t bytesInsideClusters = 0;  ///< layer pieces exchanged among a cluster's nodes
+  uint64_t bytesGatherToHeads = 0;   ///< finished strips sent to the head (which forwards the tile)
+  uint64_t bytesToDisplay = 0;
+  uint64_t bytesIntra = 0, bytesInter = 0;  ///< by link class
+  /// The dissertation's accounting (Fig. 6.10): every layer leaves its node once, to peers
+  /// and (finished) towards the display; our extra hop through the head is not counted.
+  uint64_t pixelBytes() const { return bytesInsideClusters + bytesToDisplay; }
+  PartitionMetrics partition;  ///< of the tiles
+  double imbalanceRenderTime = 0;  ///< (max - min) * N / sum of node render times
+};
+
+/// The executor. Owns one renderer for the scene; virtual nodes take turns on it.
+class VirtualCluster {
+ public:
+  /// Throws sb::Error(InvalidArgument) for an impossible configuration.
+  VirtualCluster(VulkanDevice& device, const Scene& scene, VirtualClusterConfig config);
+  ~VirtualCluster();
+  VirtualCluster(VirtualCluster&&) noexcept;
+  VirtualCluster& operator=(VirtualCluster&&) noexcept;
+
+  const VirtualClusterConfig& config() const;
+  /// Runs one frame of the pipeline.
+  VirtualFrame renderFrame(const Camera& camera);
+  /// The single-node reference: the whole frame rendered by one node (ms, measured).
+  double singleNodeMs(const Camera& camera, Image* image = nullptr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sb

@@ -1,0 +1,91 @@
+// The virtual timeline: per-node programs replayed on a network model (see the header
+// for the rules). Nodes are stepped in order of their clocks so that links are granted
+// in time order; a node whose next receive has no posted message yet waits.
+#include <algorithm>
+#include <limits>
+#include <unordered_map>
+
+#include "sortboth/error.hpp"
+#include "sortboth/virtual_cluster.hpp"
+
+namespace sb {
+
+Timeline::Timeline(int nodes) : programs_(static_cast<size_t>(std::max(nodes, 0))) {
+  if (nodes <= 0) throw Error(ErrorCode::InvalidArgument, "timeline: needs at least one node");
+}
+
+void Timeline::compute(int node, double ms, const std::string& label) {
+  if (ms < 0) throw Error(ErrorCode::InvalidArgument, "timeline: negative work");
+  programs_.at(size_t(node)).push_back({Op::Compute, ms, -1, 0, 0, label});
+}
+
+uint64_t Timeline::send(int from, int to, uint64_t bytes) {
+  if (to < 0 || to >= nodes() || to == from) throw Error(ErrorCode::InvalidArgument, "timeline: bad message destination");
+  const uint64_t id = nextMessage_.fetch_add(1);
+  programs_.at(size_t(from)).push_back({Op::Send, 0, to, bytes, id, {}});
+  return id;
+}
+
+void Timeline::receive(int node, uint64_t message) { programs_.at(size_t(node)).push_back({Op::Receive, 0, -1, 0, message, {}}); }
+
+void Timeline::mark(int node, const std::string& label) { programs_.at(size_t(node)).push_back({Op::Mark, 0, -1, 0, 0, label}); }
+
+double Timeline::Result::endMs() const { return finishMs.empty() ? 0 : *std::max_element(finishMs.begin(), finishMs.end()); }
+
+Timeline::Result Timeline::run(const NetworkModel& network, const std::function<LinkClass(int, int)>& linkOf) const {
+  const size_t n = programs_.size();
+  Result result;
+  result.finishMs.assign(n, 0);
+  result.marks.resize(n);
+  result.computeMs.resize(n);
+  std::vector<size_t> next(n, 0);
+  std::vector<double>& clock = result.finishMs;
+  std::vector<double> outFree(n, 0), inFree(n, 0);
+  std::unordered_map<uint64_t, double> arrival;  // posted messages
+
+  auto runnable = [&](size_t node) {
+    if (next[node] >= programs_[node].size()) return false;
+    const Op& op = programs_[node][next[node]];
+    return op.kind != Op::Receive || arrival.count(op.message) > 0;
+  };
+  while (true) {
+    size_t pick = n;
+    for (size_t i = 0; i < n; ++i)
+      if (runnable(i) && (pick == n || clock[i] < clock[pick])) pick = i;
+    if (pick == n) break;
+    const Op& op = programs_[pick][next[pick]++];
+    switch (op.kind) {
+      case Op::Compute:
+        clock[pick] += op.ms;
+        result.computeMs[pick][op.label] += op.ms;
+        break;
+      case Op::Send: {
+        const auto to = static_cast<size_t>(op.peer);
+        const LinkClass c = linkOf(int(pick), op.peer);
+        const LinkModel& link = network.link(c);
+        const double start = std::max({clock[pick], outFree[pick], inFree[to]});
+        const double end = start + link.serialMs(op.bytes);
+        outFree[pick] = inFree[to] = end;
+        arrival[op.message] = end + link.latencyMs;
+        result.bytes[c == LinkClass::InsideCluster ? 0 : 1] += op.bytes;
+        break;
+      }
+      case Op::Receive: {
+        const auto it = arrival.find(op.message);
+        clock[pick] = std::max(clock[pick], it->second);
+        arrival.erase(it);
+        break;
+      }
+      case Op::Mark:
+        result.marks[pick].try_emplace(op.label, clock[pick]);
+        break;
+    }
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (next[i] < programs_[i].size()) {
+      throw Error(ErrorCode::InvalidArgument, "timeline: node " + std::to_string(i) + " waits for a message that is never sent");
+    }
+  return result;
+}
+
+}  // namespace sb

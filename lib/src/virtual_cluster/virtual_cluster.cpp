@@ -1,0 +1,196 @@
+// The virtual-cluster executor: one frame of the sort-both pipeline for N virtual nodes,
+// built from the same steps as the MPI viewer (DPBP at the client, splitTile at the
+// heads, Renderer at the nodes, a CompositingSchedule inside each cluster). Timeline
+// node 0 is the client and display; virtual node j is timeline node j + 1.
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+#include "sortboth/error.hpp"
+#include "sortboth/renderer.hpp"
+#include "sortboth/virtual_cluster.hpp"
+#include "virtual_cluster/tracing_transport.hpp"
+
+namespace sb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+constexpr const char* kTileReceived = "tile-received";
+
+}  // namespace
+
+struct VirtualCluster::Impl {
+  VirtualClusterConfig config;
+  ClusterLayout layout;  // after forMode
+  const Scene& scene;
+  Renderer renderer;
+  std::unique_ptr<Partitioner> dpbp = makePartitioner("dpbp");
+  std::unique_ptr<CompositingSchedule> schedule;
+
+  Impl(VulkanDevice& device, const Scene& s, VirtualClusterConfig c) : config(std::move(c)), scene(s), renderer(device, s) {
+    layout = config.layout.forMode(config.mode);
+    const uint32_t n = layout.nodes();
+    if (n == 0) throw Error(ErrorCode::InvalidArgument, "virtual cluster: the layout has no nodes");
+    if (n > 256) throw Error(ErrorCode::InvalidArgument, "virtual cluster: at most 256 virtual nodes");
+    if (config.capability.empty()) config.capability.assign(n, 1.0f);
+    if (config.capability.size() != n) {
+      throw Error(ErrorCode::InvalidArgument, "virtual cluster: " + std::to_string(config.capability.size()) +
+                                                  " capabilities for " + std::to_string(n) + " nodes");
+    }
+    for (float w : config.capability)
+      if (!(w > 0)) throw Error(ErrorCode::InvalidArgument, "virtual cluster: capabilities must be positive");
+    if (config.width == 0 || config.height == 0 || uint64_t{config.width} * config.height < layout.clusters()) {
+      throw Error(ErrorCode::InvalidArgument, "virtual cluster: the frame is smaller than the number of tiles");
+    }
+    schedule = makeSchedule(config.schedule);
+  }
+
+  float clusterCapacity(uint32_t k) const {
+    const auto begin = config.capability.begin() + layout.firstNode(k);
+    return std::accumulate(begin, begin + layout.sizes[k], 0.0f);
+  }
+
+  LinkClass linkOf(int a, int b) const {
+    if (a == 0 || b == 0) return LinkClass::BetweenClusters;
+    return layout.clusterOf(uint32_t(a - 1)) == layout.clusterOf(uint32_t(b - 1)) ? LinkClass::InsideCluster
+                                                                                   : LinkClass::BetweenClusters;
+  }
+
+  // Renders the cluster's layers one node at a time and composites them on one thread per
+  // node, recording everything on the timeline. Returns the finished tile.
+  Image runCluster(uint32_t k, const Camera& camera, const TileAssignment& tile, Timeline& timeline, VirtualFrame& frame) {
+    const uint32_t first = layout.firstNode(k), n = layout.sizes[k];
+    const int head = int(first) + 1;
+    const bool depth = config.mode == PipelineMode::SortLastDepth;
+    const std::vector<float> weights(config.capability.begin() + first, config.capability.begin() + first + n);
+
+    const auto splitStart = Clock::now();
+    const std::vector<SlabAssignment> split = splitTile(scene, camera, config.width, config.height, tile, weights, config.mode);
+    timeline.compute(head, msSince(splitStart), "split");
+    for (uint32_t j = 1; j < n; ++j) {
+      const uint64_t bytes = split[j].encode().size();
+      timeline.receive(head + int(j), timeline.send(head, head + int(j), bytes));
+      frame.bytesHeadsToNodes += bytes;
+    }
+
+    std::vector<Image> layers(n);
+    for (uint32_t j = 0; j < n; ++j) {
+      RenderRequest request{.frameWidth = config.width, .frameHeight = config.height, .tile = split[j].tile,
+                            .slab = split[j].slab, .readDepth = depth, .groups = split[j].groups};
+      layers[j] = renderer.render(camera, request);
+      const double ms = renderer.lastStats().totalMs / double(config.capability[first + j]);
+      timeline.compute(head + int(j), ms, "render");
+      frame.nodeRenderMs[first + j] = ms;
+      frame.nodeTriangles[first + j] = renderer.lastStats().trianglesDrawn;
+    }
+    if (n == 1) {
+      timeline.mark(head, kStripsFinished);
+      return std::move(layers[0]);
+    }
+
+    auto nodeOfRank = std::make_shared<std::vector<int>>(n);
+    std::iota(nodeOfRank->begin(), nodeOfRank->end(), head);
+    std::vector<int> everyone(n);
+    std::iota(everyone.begin(), everyone.end(), 0);
+    Image tileImage;
+    std::vector<uint64_t> exchange(n), gather(n);
+    runInProcess(int(n), [&](Transport& world) {
+      detail::TracingTransport traced(world.subgroup(everyone), timeline, nodeOfRank, "composite");
+      const CompositeJob job{.layer = &layers[size_t(world.rank())], .mode = depth ? CompositeMode::Depth : CompositeMode::Over,
+                             .gatherRank = 0, .sparse = config.sparse};
+      CompositeResult result = schedule->run(traced, job);
+      traced.flush();
+      exchange[size_t(world.rank())] = traced.exchangeBytes(), gather[size_t(world.rank())] = traced.gatherBytes();
+      if (world.rank() == 0) tileImage = std::move(*result.image);
+    });
+    frame.bytesInsideClusters += std::accumulate(exchange.begin(), exchange.end(), uint64_t{0});
+    frame.bytesGatherToHeads += std::accumulate(gather.begin(), gather.end(), uint64_t{0});
+    return tileImage;
+  }
+};
+
+VirtualCluster::VirtualCluster(VulkanDevice& device, const Scene& scene, VirtualClusterConfig config)
+    : impl_(std::make_unique<Impl>(device, scene, std::move(config))) {}
+VirtualCluster::~VirtualCluster() = default;
+VirtualCluster::VirtualCluster(VirtualCluster&&) noexcept = default;
+VirtualCluster& VirtualCluster::operator=(VirtualCluster&&) noexcept = default;
+
+const VirtualClusterConfig& VirtualCluster::config() const { return impl_->config; }
+
+VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
+  Impl& s = *impl_;
+  const ClusterLayout& layout = s.layout;
+  const uint32_t clusters = layout.clusters(), nodes = layout.nodes();
+  VirtualFrame frame;
+  frame.nodeRenderMs.assign(nodes, 0);
+  frame.nodeTriangles.assign(nodes, 0);
+  Timeline timeline(int(nodes) + 1);
+
+  // Phase 1 at the client: DPBP over the clusters' capacities.
+  PartitionRequest request{.frameWidth = s.config.width, .frameHeight = s.config.height, .camera = &camera, .scene = &s.scene,
+                           .options = s.config.partition};
+  for (uint32_t k = 0; k < clusters; ++k) request.weights.push_back(s.clusterCapacity(k));
+  const auto partitionStart = Clock::now();
+  const Partition partition = s.dpbp->partition(request);
+  frame.clientMs = msSince(partitionStart);
+  frame.partition = partition.metrics;
+  timeline.compute(0, frame.clientMs, "partition");
+  std::vector<TileAssignment> tiles;
+  for (uint32_t k = 0; k < clusters; ++k) {
+    tiles.push_back({partition.nodes[k].rects.at(0), partition.nodes[k].groups});
+    const int head = int(layout.firstNode(k)) + 1;
+    const uint64_t bytes = tiles.back().encode().size();
+    timeline.receive(head, timeline.send(0, head, bytes));
+    timeline.mark(head, kTileReceived);
+    frame.bytesClientToHeads += bytes;
+  }
+
+  // Phase 2 in every cluster, then phase 3: tiles to the display.
+  frame.image = Image(s.config.width, s.config.height);
+  std::vector<uint64_t> toDisplay;
+  double pasteMs = 0;
+  for (uint32_t k = 0; k < clusters; ++k) {
+    Image tile = s.runCluster(k, camera, tiles[k], timeline, frame);
+    const int head = int(layout.firstNode(k)) + 1;
+    timeline.receive(0, timeline.send(head, 0, tile.bytes().size()));
+    frame.bytesToDisplay += tile.bytes().size();
+    const auto pasteStart = Clock::now();
+    tile.clearDepth();  // the display assembles colour only
+    pasteTile(frame.image, tile, tiles[k].tile.x, tiles[k].tile.y);
+    pasteMs += msSince(pasteStart);
+  }
+  timeline.compute(0, pasteMs, "display");
+
+  const Timeline::Result result = timeline.run(s.config.network, [&](int a, int b) { return s.linkOf(a, b); });
+  frame.frameMs = result.endMs();
+  frame.bytesIntra = result.bytes[0];
+  frame.bytesInter = result.bytes[1];
+  for (uint32_t k = 0; k < clusters; ++k) {
+    const uint32_t first = layout.firstNode(k);
+    const double received = result.marks[first + 1].at(kTileReceived);
+    double finished = received;
+    for (uint32_t j = 0; j < layout.sizes[k]; ++j) finished = std::max(finished, result.marks[first + j + 1].at(kStripsFinished));
+    frame.serverMs = std::max(frame.serverMs, finished - received);
+  }
+  double sum = 0, lo = 1e300, hi = 0;
+  for (uint32_t j = 0; j < nodes; ++j) {
+    const auto& work = result.computeMs[j + 1];
+    const auto composite = work.find("composite");
+    if (composite != work.end()) frame.compositeMsMax = std::max(frame.compositeMsMax, composite->second);
+    sum += frame.nodeRenderMs[j], lo = std::min(lo, frame.nodeRenderMs[j]), hi = std::max(hi, frame.nodeRenderMs[j]);
+  }
+  frame.renderMsMax = hi;
+  frame.imbalanceRenderTime = sum > 0 ? (hi - lo) * nodes / sum : 0;
+  return frame;
+}
+
+double VirtualCluster::singleNodeMs(const Camera& camera, Image* image) {
+  Impl& s = *impl_;
+  Image full = s.renderer.render(camera, {.frameWidth = s.config.width, .frameHeight = s.config.height});
+  if (image) *image = std::move(full);
+  return s.renderer.lastStats().totalMs;
+}
+
+}  // namespace sb
