@@ -122,6 +122,15 @@ struct VirtualFrame {
   uint64_t pixelBytes() const { return bytesInsideClusters + bytesToDisplay; }
   PartitionMetrics partition;  ///< of the tiles
   double imbalanceRenderTime = 0;  ///< (max - min) * N / sum of node render times
+  double tilePixels = 0;           ///< mean tile area (pixels)
+  std::vector<double> nodeCompositeMs;  ///< compositing work per node (CPU time)
+  NetworkModel network;            ///< what the times above were modelled with
+
+  /// The recorded work and messages; timedOn() replays them on another network.
+  std::shared_ptr<const Timeline> timeline;
+  ClusterLayout layout;
+  /// This frame with every modelled time and byte count recomputed for network.
+  VirtualFrame timedOn(const NetworkModel& other) const;
 };
 
 /// The executor. Owns one renderer for the scene; virtual nodes take turns on it.

@@ -19,7 +19,38 @@ double msSince(Clock::time_point t) { return std::chrono::duration<double, std::
 
 constexpr const char* kTileReceived = "tile-received";
 
+LinkClass linkBetween(const ClusterLayout& layout, int a, int b) {
+  if (a == 0 || b == 0) return LinkClass::BetweenClusters;
+  return layout.clusterOf(uint32_t(a - 1)) == layout.clusterOf(uint32_t(b - 1)) ? LinkClass::InsideCluster : LinkClass::BetweenClusters;
+}
+
 }  // namespace
+
+VirtualFrame VirtualFrame::timedOn(const NetworkModel& other) const {
+  if (!timeline) throw Error(ErrorCode::InvalidArgument, "virtual frame: no timeline recorded");
+  VirtualFrame f = *this;
+  f.network = other;
+  const Timeline::Result result = timeline->run(other, [&](int a, int b) { return linkBetween(layout, a, b); });
+  f.frameMs = result.endMs();
+  f.bytesIntra = result.bytes[0];
+  f.bytesInter = result.bytes[1];
+  f.serverMs = 0;
+  for (uint32_t k = 0; k < layout.clusters(); ++k) {
+    const uint32_t first = layout.firstNode(k);
+    const double received = result.marks[first + 1].at(kTileReceived);
+    double finished = received;
+    for (uint32_t j = 0; j < layout.sizes[k]; ++j) finished = std::max(finished, result.marks[first + j + 1].at(kStripsFinished));
+    f.serverMs = std::max(f.serverMs, finished - received);
+  }
+  f.nodeCompositeMs.assign(layout.nodes(), 0);
+  f.compositeMsMax = 0;
+  for (uint32_t j = 0; j < layout.nodes(); ++j) {
+    const auto& work = result.computeMs[j + 1];
+    if (const auto c = work.find("composite"); c != work.end()) f.nodeCompositeMs[j] = c->second;
+    f.compositeMsMax = std::max(f.compositeMsMax, f.nodeCompositeMs[j]);
+  }
+  return f;
+}
 
 struct VirtualCluster::Impl {
   VirtualClusterConfig config;
@@ -50,12 +81,6 @@ struct VirtualCluster::Impl {
   float clusterCapacity(uint32_t k) const {
     const auto begin = config.capability.begin() + layout.firstNode(k);
     return std::accumulate(begin, begin + layout.sizes[k], 0.0f);
-  }
-
-  LinkClass linkOf(int a, int b) const {
-    if (a == 0 || b == 0) return LinkClass::BetweenClusters;
-    return layout.clusterOf(uint32_t(a - 1)) == layout.clusterOf(uint32_t(b - 1)) ? LinkClass::InsideCluster
-                                                                                   : LinkClass::BetweenClusters;
   }
 
   // Renders the cluster's layers one node at a time and composites them on one thread per
@@ -126,7 +151,8 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
   VirtualFrame frame;
   frame.nodeRenderMs.assign(nodes, 0);
   frame.nodeTriangles.assign(nodes, 0);
-  Timeline timeline(int(nodes) + 1);
+  const auto recorded = std::make_shared<Timeline>(int(nodes) + 1);
+  Timeline& timeline = *recorded;
 
   // Phase 1 at the client: DPBP over the clusters' capacities.
   PartitionRequest request{.frameWidth = s.config.width, .frameHeight = s.config.height, .camera = &camera, .scene = &s.scene,
@@ -163,26 +189,17 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
   }
   timeline.compute(0, pasteMs, "display");
 
-  const Timeline::Result result = timeline.run(s.config.network, [&](int a, int b) { return s.linkOf(a, b); });
-  frame.frameMs = result.endMs();
-  frame.bytesIntra = result.bytes[0];
-  frame.bytesInter = result.bytes[1];
-  for (uint32_t k = 0; k < clusters; ++k) {
-    const uint32_t first = layout.firstNode(k);
-    const double received = result.marks[first + 1].at(kTileReceived);
-    double finished = received;
-    for (uint32_t j = 0; j < layout.sizes[k]; ++j) finished = std::max(finished, result.marks[first + j + 1].at(kStripsFinished));
-    frame.serverMs = std::max(frame.serverMs, finished - received);
-  }
+  double tileArea = 0;
+  for (const TileAssignment& t : tiles) tileArea += double(t.tile.width) * t.tile.height;
+  frame.tilePixels = tileArea / clusters;
   double sum = 0, lo = 1e300, hi = 0;
-  for (uint32_t j = 0; j < nodes; ++j) {
-    const auto& work = result.computeMs[j + 1];
-    const auto composite = work.find("composite");
-    if (composite != work.end()) frame.compositeMsMax = std::max(frame.compositeMsMax, composite->second);
+  for (uint32_t j = 0; j < nodes; ++j)
     sum += frame.nodeRenderMs[j], lo = std::min(lo, frame.nodeRenderMs[j]), hi = std::max(hi, frame.nodeRenderMs[j]);
-  }
   frame.renderMsMax = hi;
   frame.imbalanceRenderTime = sum > 0 ? (hi - lo) * nodes / sum : 0;
+  frame.layout = layout;
+  frame.timeline = recorded;
+  frame = frame.timedOn(s.config.network);
   return frame;
 }
 
