@@ -51,6 +51,7 @@ add_library(sortboth SHARED
   src/render/mesh_pipeline.cpp
   src/render/frame_targets.cpp
   src/render/group_culling.cpp
+  src/render/triangle_culling.cpp
   src/render/renderer.cpp
   src/pipeline/cluster_layout.cpp
   src/pipeline/assignments.cpp
@@ -58,6 +59,8 @@ add_library(sortboth SHARED
   src/virtual_cluster/timeline.cpp
   src/virtual_cluster/tracing_transport.cpp
   src/virtual_cluster/virtual_cluster.cpp
+  src/planning/performance_model.cpp
+  src/planning/layout_planner.cpp
 )
 add_library(sortboth::sortboth ALIAS sortboth)
 set_target_properties(sortboth PROPERTIES

@@ -22,4 +22,10 @@ void addCompositeBench(CLI::App& app, int& exitCode);
 /// `sortboth-bench groups`: the group-size trade-off for tiles and slabs.
 void addGroupsBench(CLI::App& app, int& exitCode);
 
+/// `sortboth-bench simulate <experiment>`: the dissertation's experiments, virtual cluster.
+void addSimulateBench(CLI::App& app, int& exitCode);
+
+/// `sortboth-bench plan`: the performance model and the layout planner.
+void addPlanBench(CLI::App& app, int& exitCode);
+
 }  // namespace sb::bench

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   sb::bench::addPartitionBench(app, exitCode);
   sb::bench::addCalibrateBench(app, exitCode);
   sb::bench::addCompositeBench(app, exitCode);
+  sb::bench::addSimulateBench(app, exitCode);
+  sb::bench::addPlanBench(app, exitCode);
   const int status = sb::cli::runTool("sortboth-bench", app, argc, argv, {});
   return status != 0 ? status : exitCode;
 }

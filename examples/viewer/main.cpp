@@ -352,7 +352,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
   sb::VulkanDevice device;
   sb::Renderer renderer(device, *scene);
   auto schedule = sb::makeSchedule(o.schedule);
-  const bool depthMode = mode == sb::PipelineMode::SortLastDepth;
+  const bool depthMode = sb::usesDepthCompositing(mode);
   for (uint32_t f = 0; f < o.frames; ++f) {
     sb::setMpiFrameId(*world, f + 1);
     const sb::Camera camera = frameCamera(path, *scene, f, o.frames, size);
@@ -405,7 +405,7 @@ int main(int argc, char** argv) {
   sb::cli::addModelOptions(app, o.model);
   app.add_option("--layout", o.layout, "KxN (K clusters of N nodes) or a,b,c (uneven clusters); world size = nodes + 1");
   app.add_option("--weights", o.weights, "Node capabilities w1,w2,... (one per render node)");
-  app.add_option("--mode", o.mode, "sort-both, sort-first, sort-last or sort-last-depth")->capture_default_str();
+  app.add_option("--mode", o.mode, "sort-both, sort-first, sort-last, sort-last-depth or sort-both-depth")->capture_default_str();
   app.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
   app.add_option("--size", o.size, "Frame size WxH")->capture_default_str();
   app.add_option("--frames", o.frames, "Frames of the orbit")->capture_default_str()->check(CLI::PositiveNumber);

@@ -20,9 +20,15 @@ enum class PipelineMode {
   SortLast,       ///< one cluster: ILCA depth slabs of the whole frame, over-compositing
   SortLastDepth,  ///< one cluster: object split (every n-th group), depth compositing
   SortBoth,       ///< DPBP tiles across clusters, ILCA slabs inside each
+  SortBothDepth,  ///< DPBP tiles across clusters, object split + depth compositing inside (the baseline of Fig. 6.10)
 };
 
-/// "sort-first", "sort-last", "sort-last-depth", "sort-both"; throws sb::Error on others.
+/// Whether the mode composites by depth (colour + 32-bit depth per pixel) instead of over.
+inline bool usesDepthCompositing(PipelineMode mode) {
+  return mode == PipelineMode::SortLastDepth || mode == PipelineMode::SortBothDepth;
+}
+
+/// "sort-first", "sort-last", "sort-last-depth", "sort-both", "sort-both-depth"; throws sb::Error on others.
 PipelineMode parsePipelineMode(const std::string& text);
 const char* pipelineModeName(PipelineMode mode);
 
@@ -65,7 +71,7 @@ struct SlabAssignment {
 };
 
 /// Phase 2 at a head: the tile's groups split among the cluster's nodes by capability,
-/// as depth slabs (ILCA) or, for SortLastDepth, every n-th group with unlimited slabs.
+/// as depth slabs (ILCA) or, for the depth modes, contiguous runs of groups (object split).
 std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
                                       const TileAssignment& tile, const std::vector<float>& nodeWeights, PipelineMode mode);
 

@@ -26,7 +26,7 @@ struct DepthSlab {
 struct SlabPartition {
   std::vector<DepthSlab> slabs;               ///< nearest first; neighbours share boundaries bit for bit
   std::vector<std::vector<uint32_t>> groups;  ///< per slab: the draw groups whose depth range reaches it
-  std::vector<uint64_t> triangles;            ///< per slab
+  std::vector<uint64_t> triangles;            ///< per slab, estimated: the eighths of each group's depth range inside it
   uint64_t trianglesInTile = 0;
   double overlapMeasured = 1.0;               ///< sum of slab triangles / triangles in the tile
   double overlapPredicted = 1.0;              ///< eq. 5.5.5 along depth: sum_i (D_i + d) / D, d = mean group depth

@@ -23,6 +23,7 @@
 namespace sb {
 
 class VulkanDevice;
+class Renderer;
 
 /// One class of link: time(bytes) = latency + bytes / bandwidth.
 struct LinkModel {
@@ -138,6 +139,8 @@ class VirtualCluster {
  public:
   /// Throws sb::Error(InvalidArgument) for an impossible configuration.
   VirtualCluster(VulkanDevice& device, const Scene& scene, VirtualClusterConfig config);
+  /// Shares a renderer of scene (many configurations over one upload).
+  VirtualCluster(Renderer& renderer, const Scene& scene, VirtualClusterConfig config);
   ~VirtualCluster();
   VirtualCluster(VirtualCluster&&) noexcept;
   VirtualCluster& operator=(VirtualCluster&&) noexcept;

@@ -18,6 +18,8 @@ constexpr uint32_t kDepthBuckets = 4096;
 
 }  // namespace
 
+constexpr uint32_t kPiecesPerGroup = 8;
+
 SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
                              const Rect& tile, const std::vector<float>& weights, const std::vector<uint32_t>* groups) {
   const auto n = static_cast<uint32_t>(weights.size());
@@ -78,9 +80,19 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   auto bucket = [&](float d) {
     return static_cast<uint32_t>(std::clamp((d - lo) * scale, 0.0f, float(kDepthBuckets - 1)));
   };
+  // Each group's depth range is cut into kPiecesPerGroup pieces sharing its weight: the
+  // renderer culls runs of triangles per slab, so a group costs a slab only the part of
+  // it that lies inside. A group still goes to every slab any of its pieces reaches.
   std::vector<ScreenInterval> intervals;
+  std::vector<uint32_t> itemOfPiece;
   for (size_t i = 0; i < items.size(); ++i) {
-    intervals.push_back({static_cast<uint32_t>(i), bucket(items[i].near - margin), bucket(items[i].far + margin), 0, 0, items[i].weight});
+    const float step = (items[i].far - items[i].near) / float(kPiecesPerGroup);
+    const uint32_t weight = std::max(1u, items[i].weight / kPiecesPerGroup);
+    for (uint32_t p = 0; p < kPiecesPerGroup; ++p) {
+      const float near = items[i].near + step * float(p), far = p + 1 == kPiecesPerGroup ? items[i].far : near + step;
+      intervals.push_back({static_cast<uint32_t>(intervals.size()), bucket(near - margin), bucket(far + margin), 0, 0, weight});
+      itemOfPiece.push_back(static_cast<uint32_t>(i));
+    }
   }
   PartitionRequest request{.frameWidth = kDepthBuckets, .frameHeight = 1, .weights = weights};
   const detail::IntervalPartition split = detail::dpbpOnIntervals(request, intervals);
@@ -101,11 +113,19 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   double predicted = 0, sum = 0;
   for (uint32_t j = 0; j < n; ++j) {
     out.slabs[j] = {boundary[j], boundary[j + 1]};
-    for (uint32_t i : split.items[j]) {
-      const GroupNode& node = scene.groupTree[items[intervals[i].unit].unit];
-      for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) out.groups[j].push_back(g);
-      out.triangles[j] += node.triangles;
+    std::vector<uint32_t> reached;
+    double pieceTriangles = 0;  // what the renderer draws after culling runs: the pieces inside
+    for (uint32_t piece : split.items[j]) {
+      reached.push_back(itemOfPiece[intervals[piece].unit]);
+      pieceTriangles += double(scene.groupTree[items[reached.back()].unit].triangles) / kPiecesPerGroup;
     }
+    std::sort(reached.begin(), reached.end());
+    reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
+    for (uint32_t i : reached) {
+      const GroupNode& node = scene.groupTree[items[i].unit];
+      for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) out.groups[j].push_back(g);
+    }
+    out.triangles[j] = static_cast<uint64_t>(std::llround(pieceTriangles));
     std::sort(out.groups[j].begin(), out.groups[j].end());
     sum += double(out.triangles[j]);
     predicted += (double(spans[j].second - spans[j].first) / scale + meanDepth) / double(hi - lo);

@@ -57,7 +57,7 @@ std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, 
   std::vector<SlabAssignment> out(n, SlabAssignment{tile.tile, DepthSlab{}, {}});
   if (n == 1) {
     out[0].groups = tile.groups;
-  } else if (mode == PipelineMode::SortLastDepth) {
+  } else if (usesDepthCompositing(mode)) {
     // Object split: contiguous runs of the (ascending) group list, sized by triangles in
     // proportion to capability. Node j then holds earlier groups than node j + 1, so the
     // depth composite's tie rule (lower layer wins) matches the single render's draw order.

@@ -28,7 +28,9 @@ PipelineMode parsePipelineMode(const std::string& text) {
   if (text == "sort-last") return PipelineMode::SortLast;
   if (text == "sort-last-depth") return PipelineMode::SortLastDepth;
   if (text == "sort-both") return PipelineMode::SortBoth;
-  throw Error(ErrorCode::InvalidArgument, "unknown mode '" + text + "' (sort-both, sort-first, sort-last, sort-last-depth)");
+  if (text == "sort-both-depth") return PipelineMode::SortBothDepth;
+  throw Error(ErrorCode::InvalidArgument,
+              "unknown mode '" + text + "' (sort-both, sort-first, sort-last, sort-last-depth, sort-both-depth)");
 }
 
 const char* pipelineModeName(PipelineMode mode) {
@@ -37,6 +39,7 @@ const char* pipelineModeName(PipelineMode mode) {
     case PipelineMode::SortLast: return "sort-last";
     case PipelineMode::SortLastDepth: return "sort-last-depth";
     case PipelineMode::SortBoth: return "sort-both";
+    case PipelineMode::SortBothDepth: return "sort-both-depth";
   }
   return "?";
 }

@@ -10,6 +10,7 @@
 
 #include "render/frame_targets.hpp"
 #include "render/group_culling.hpp"
+#include "render/triangle_culling.hpp"
 #include "render/mesh_pipeline.hpp"
 #include "sortboth/error.hpp"
 #include "vk/command_submission.hpp"
@@ -73,6 +74,8 @@ struct Renderer::Impl {
   bool doubleSided;
   detail::HostBuffer vertices;
   detail::HostBuffer indices;
+  detail::TriangleCuller culler;
+  detail::HostBuffer keptIndices;  // the triangles a tile or slab can see, rewritten per render
   std::map<vk::Format, detail::MeshPipelines> pipelines;  // built on first use per format
   detail::FrameTargets targets;
   detail::CommandSubmission submission;
@@ -82,12 +85,13 @@ struct Renderer::Impl {
   RenderStats stats;
 
   Impl(VulkanDevice::Impl& d, const Scene& scene)
-      : device(d), groups(scene.groups), doubleSided(scene.doubleSided), targets(d), submission(d),
+      : device(d), groups(scene.groups), doubleSided(scene.doubleSided), culler(scene.vertices, scene.indices, scene.groups), targets(d), submission(d),
         maxImageDimension(d.physicalDevice.getProperties().limits.maxImageDimension2D) {
     const vk::DeviceSize vertexBytes = std::max<vk::DeviceSize>(sizeof(Vertex), scene.vertices.size() * sizeof(Vertex));
     const vk::DeviceSize indexBytes = std::max<vk::DeviceSize>(4, scene.indices.size() * sizeof(uint32_t));
     vertices = detail::createHostBuffer(device, vertexBytes, vk::BufferUsageFlagBits::eVertexBuffer);
     indices = detail::createHostBuffer(device, indexBytes, vk::BufferUsageFlagBits::eIndexBuffer);
+    keptIndices = detail::createHostBuffer(device, indexBytes, vk::BufferUsageFlagBits::eIndexBuffer);
     std::memcpy(vertices.mapped, scene.vertices.data(), scene.vertices.size() * sizeof(Vertex));
     std::memcpy(indices.mapped, scene.indices.data(), scene.indices.size() * sizeof(uint32_t));
     if (device.physicalDevice.getQueueFamilyProperties()[device.queueFamily].timestampValidBits > 0) {
@@ -112,7 +116,7 @@ struct Renderer::Impl {
     return it->second;
   }
 
-  void record(const Camera& camera, const RenderRequest& request, const Rect& tile, const detail::DrawList& draws) {
+  void record(const Camera& camera, const RenderRequest& request, const Rect& tile, const detail::DrawList& draws, bool culled) {
     const vk::Format format = vulkanFormat(request.format);
     const detail::MeshPipelines& meshPipelines = pipelinesFor(format);
     detail::DeviceImage& color = targets.color();
@@ -168,7 +172,7 @@ struct Renderer::Impl {
         .ambient = request.ambient,
         .padding = 0};
     commands.bindVertexBuffers(0, {*vertices.buffer}, {vk::DeviceSize{0}});
-    commands.bindIndexBuffer(*indices.buffer, 0, vk::IndexType::eUint32);
+    commands.bindIndexBuffer(culled ? *keptIndices.buffer : *indices.buffer, 0, vk::IndexType::eUint32);
     const bool slabTest = request.slab.limited();
     for (const bool translucent : {false, true}) {
       const auto& ranges = translucent ? draws.translucent : draws.opaque;
@@ -219,9 +223,10 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
   const auto start = Clock::now();
   const Rect tile = checkRequest(request, impl_->maxImageDimension);
   RenderStats stats;
-  const detail::DrawList draws = detail::buildDrawList(
-      impl_->groups, request.groups,
-      {camera.viewProjection(), camera.view, request.frameWidth, request.frameHeight, tile, request.slab});
+  const detail::CullRegion region{camera.viewProjection(), camera.view, request.frameWidth, request.frameHeight, tile, request.slab};
+  detail::DrawList draws = detail::buildDrawList(impl_->groups, request.groups, region);
+  const bool culled = detail::TriangleCuller::worthIt(region);
+  if (culled) draws = impl_->culler.compact(draws, region, static_cast<uint32_t*>(impl_->keptIndices.mapped));
   stats.groupsDrawn = draws.groups;
   stats.drawCalls = static_cast<uint32_t>(draws.opaque.size() + draws.translucent.size());
   stats.trianglesDrawn = draws.triangles;
@@ -231,7 +236,7 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
   detail::translateVulkanErrors("rendering", [&] {
     impl_->targets.prepare(request.frameWidth, request.frameHeight, vulkanFormat(request.format));
     impl_->targets.prepareReadback(pixels * bpp, request.readDepth ? pixels * sizeof(float) : 0);
-    impl_->record(camera, request, tile, draws);
+    impl_->record(camera, request, tile, draws, culled);
     stats.recordMs = millisecondsSince(start);
     const auto executeStart = Clock::now();
     impl_->submission.submitAndWait();

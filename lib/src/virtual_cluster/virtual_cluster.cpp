@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <numeric>
+#include <optional>
 
 #include "sortboth/error.hpp"
 #include "sortboth/renderer.hpp"
@@ -56,11 +57,18 @@ struct VirtualCluster::Impl {
   VirtualClusterConfig config;
   ClusterLayout layout;  // after forMode
   const Scene& scene;
-  Renderer renderer;
+  std::optional<Renderer> ownRenderer;
+  Renderer& renderer;
   std::unique_ptr<Partitioner> dpbp = makePartitioner("dpbp");
   std::unique_ptr<CompositingSchedule> schedule;
 
-  Impl(VulkanDevice& device, const Scene& s, VirtualClusterConfig c) : config(std::move(c)), scene(s), renderer(device, s) {
+  Impl(VulkanDevice& device, const Scene& s, VirtualClusterConfig c)
+      : config(std::move(c)), scene(s), ownRenderer(std::in_place, device, s), renderer(*ownRenderer) {
+    check();
+  }
+  Impl(Renderer& shared, const Scene& s, VirtualClusterConfig c) : config(std::move(c)), scene(s), renderer(shared) { check(); }
+
+  void check() {
     layout = config.layout.forMode(config.mode);
     const uint32_t n = layout.nodes();
     if (n == 0) throw Error(ErrorCode::InvalidArgument, "virtual cluster: the layout has no nodes");
@@ -88,7 +96,7 @@ struct VirtualCluster::Impl {
   Image runCluster(uint32_t k, const Camera& camera, const TileAssignment& tile, Timeline& timeline, VirtualFrame& frame) {
     const uint32_t first = layout.firstNode(k), n = layout.sizes[k];
     const int head = int(first) + 1;
-    const bool depth = config.mode == PipelineMode::SortLastDepth;
+    const bool depth = usesDepthCompositing(config.mode);
     const std::vector<float> weights(config.capability.begin() + first, config.capability.begin() + first + n);
 
     const auto splitStart = Clock::now();
@@ -138,6 +146,8 @@ struct VirtualCluster::Impl {
 
 VirtualCluster::VirtualCluster(VulkanDevice& device, const Scene& scene, VirtualClusterConfig config)
     : impl_(std::make_unique<Impl>(device, scene, std::move(config))) {}
+VirtualCluster::VirtualCluster(Renderer& renderer, const Scene& scene, VirtualClusterConfig config)
+    : impl_(std::make_unique<Impl>(renderer, scene, std::move(config))) {}
 VirtualCluster::~VirtualCluster() = default;
 VirtualCluster::VirtualCluster(VirtualCluster&&) noexcept = default;
 VirtualCluster& VirtualCluster::operator=(VirtualCluster&&) noexcept = default;

@@ -1,0 +1,107 @@
+// sortboth-bench plan: the analytical model (eqs. 6.3.4 / 6.3.5) calibrated on the
+// virtual cluster, T(K) for every K | N from the model and from the virtual cluster,
+// and the planner's choice against the best layout the virtual cluster finds.
+#include <fmt/core.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "bench/benches.hpp"
+#include "bench/virtual_runs.hpp"
+#include "sortboth/error.hpp"
+
+namespace sb::bench {
+namespace {
+
+struct PlanOptions {
+  VirtualOptions v;
+  uint32_t nodes = 32;
+  std::string save;
+  std::string calibration;
+  bool modelOnly = false;
+};
+
+PipelineMode modeFor(uint32_t k, uint32_t n) {
+  return k == 1 ? PipelineMode::SortLast : k == n ? PipelineMode::SortFirst : PipelineMode::SortBoth;
+}
+
+int plan(const PlanOptions& o) {
+  const NetworkModel network = networks(o.v).at(0);
+  VirtualBench bench(o.v);
+  JsonLines out(o.v.json);
+  const uint32_t n = o.nodes, w = bench.width(), h = bench.height();
+  const uint64_t triangles = bench.scene().triangleCount();
+  // The virtual cluster at every K (needed for the comparison and for calibration).
+  std::map<uint32_t, std::vector<VirtualFrame>> virtualFrames;
+  if (!o.modelOnly) {
+    const std::vector<uint32_t> ks = divisors(n);
+    for (size_t i = 0; i < ks.size(); ++i) {
+      showProgress(fmt::format("plan: virtual cluster K={}", ks[i]), i, ks.size());
+      virtualFrames[ks[i]] = bench.run(modeFor(ks[i], n), ClusterLayout::parse(fmt::format("{}x{}", ks[i], n / ks[i])));
+    }
+    showProgress("plan: virtual cluster done", ks.size(), ks.size());
+  }
+  PerformanceModel model;
+  if (!o.calibration.empty()) {
+    model = loadPerformanceModel(o.calibration);
+  } else if (!o.modelOnly) {
+    // Calibrate on the two extremes only (sort-last K = 1, sort-first K = N, and K = 2);
+    // the layouts in between are then predictions, not fits.
+    std::vector<ModelSample> samples;
+    for (uint32_t k : {1u, 2u, n})
+      if (virtualFrames.count(k))
+        for (const VirtualFrame& f : virtualFrames[k]) samples.push_back({modeFor(k, n), f});
+    model = fitPerformanceModel(samples, w, h);
+  } else {
+    model = defaultLavapipeModel();
+  }
+  if (!o.save.empty()) savePerformanceModel(o.save, model);
+  fmt::print("model: t0 {:.2f} ms, DC {:.0f} triangles/ms, kP {:.2e} ms/pixel, C {:.0f} pixels/ms, w {:.1f} px; network {}\n", model.fixedMs,
+             1.0 / model.msPerTriangle, model.msPerTilePixel, model.pixelsPerMs, model.boxEdgePixels, network.name);
+  const LayoutPlan planned = planLayout(model, n, w, h, triangles, network);
+  fmt::print("{:>4} {:>8} {:<12} {:>12} {:>14} {:>8}   (MODELLED; N = {}, {}x{}, {} triangles)\n", "K", "layout", "mode", "model ms",
+             "virtual ms", "error", n, w, h, triangles);
+  uint32_t bestVirtual = 0;
+  double bestVirtualMs = 1e300;
+  for (const LayoutPlan::Option& option : planned.options) {
+    const uint32_t k = option.clusters;
+    double virtualMs = std::nan("");
+    if (virtualFrames.count(k)) {
+      std::vector<double> server;
+      for (const VirtualFrame& f : virtualFrames[k]) server.push_back(f.timedOn(network).serverMs);
+      virtualMs = median(server);
+      if (virtualMs < bestVirtualMs) bestVirtualMs = virtualMs, bestVirtual = k;
+    }
+    const double error = (option.serverMs - virtualMs) / virtualMs;
+    fmt::print("{:>4} {:>8} {:<12} {:>12.2f} {:>14.2f} {:>7.1f}%\n", k, fmt::format("{}x{}", k, n / k), pipelineModeName(modeFor(k, n)),
+               option.serverMs, virtualMs, 100 * error);
+    out.write(nlohmann::json{{"experiment", "plan"}, {"nodes", n}, {"clusters", k}, {"model_ms", option.serverMs},
+                             {"virtual_ms", std::isnan(virtualMs) ? nlohmann::json() : nlohmann::json(virtualMs)},
+                             {"network", network.name}, {"triangles", triangles}, {"size", fmt::format("{}x{}", w, h)}, {"modelled", true}}
+                  .dump());
+  }
+  fmt::print("planner: {} ({} clusters of {})", planned.layout().text(), planned.bestClusters, n / planned.bestClusters);
+  if (bestVirtual) {
+    std::vector<double> server;
+    for (const VirtualFrame& f : virtualFrames[planned.bestClusters]) server.push_back(f.timedOn(network).serverMs);
+    fmt::print("; virtual cluster's best: {}x{} ({:.2f} ms); planner's layout is {:.1f}% slower", bestVirtual, n / bestVirtual, bestVirtualMs,
+               100 * (median(server) / bestVirtualMs - 1));
+  }
+  fmt::print("\n");
+  return 0;
+}
+
+}  // namespace
+
+void addPlanBench(CLI::App& app, int& exitCode) {
+  auto o = std::make_shared<PlanOptions>();
+  auto* c = app.add_subcommand("plan", "Performance model and layout planner: T(K) for every K | N, model vs virtual cluster");
+  addVirtualOptions(*c, o->v);
+  c->add_option("--nodes", o->nodes, "Render nodes N")->capture_default_str()->check(CLI::Range(1, 256));
+  c->add_option("--save", o->save, "Write the calibrated model (JSON) for --layout auto");
+  c->add_option("--calibration", o->calibration, "Use this model instead of calibrating");
+  c->add_flag("--model-only", o->modelOnly, "Skip the virtual cluster (uses --calibration or the built-in lavapipe model)");
+  c->callback([o, &exitCode] { exitCode = plan(*o); });
+}
+
+}  // namespace sb::bench

@@ -1,0 +1,121 @@
+// Shared set-up of the virtual-cluster benchmarks.
+#include "bench/virtual_runs.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "common/arguments.hpp"
+#include "common/camera_path.hpp"
+#include "sortboth/error.hpp"
+#include "sortboth/renderer.hpp"
+#include "sortboth/vulkan_device.hpp"
+
+namespace sb::bench {
+
+void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
+  cli::addModelOptions(c, o.model);
+  c.add_option("--size", o.size, "Frame size WxH")->capture_default_str();
+  c.add_option("--network", o.network, "Network preset(s): 2004, modern, or a comma list")->capture_default_str();
+  c.add_option("--frames", o.frames, "Frames of the orbit per configuration (medians are reported)")->capture_default_str()->check(CLI::PositiveNumber);
+  c.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
+  c.add_flag("--sparse", o.sparse, "Active-pixel encoding of layer pieces inside clusters");
+  c.add_option("--json", o.json, "Write one JSON line per result to FILE");
+  c.add_option("--intra-gbps", o.intraGbps, "Custom intra-cluster bandwidth (Gbit/s)");
+  c.add_option("--intra-latency-us", o.intraLatencyUs, "Custom intra-cluster latency (us)");
+  c.add_option("--inter-gbps", o.interGbps, "Custom bandwidth between clusters and to the display (Gbit/s)");
+  c.add_option("--inter-latency-us", o.interLatencyUs, "Custom latency between clusters and to the display (us)");
+}
+
+std::vector<NetworkModel> networks(const VirtualOptions& o) {
+  std::vector<NetworkModel> out;
+  std::stringstream list(o.network);
+  for (std::string name; std::getline(list, name, ',');) {
+    NetworkModel n = NetworkModel::preset(name);
+    if (o.intraGbps > 0) n.intra.bitsPerSecond = o.intraGbps * 1e9, n.name += "+custom";
+    if (o.intraLatencyUs >= 0) n.intra.latencyMs = o.intraLatencyUs * 1e-3, n.name += "+custom";
+    if (o.interGbps > 0) n.inter.bitsPerSecond = o.interGbps * 1e9, n.name += "+custom";
+    if (o.interLatencyUs >= 0) n.inter.latencyMs = o.interLatencyUs * 1e-3, n.name += "+custom";
+    out.push_back(n);
+  }
+  if (out.empty()) throw Error(ErrorCode::InvalidArgument, "--network needs at least one preset");
+  return out;
+}
+
+struct VirtualBench::Vulkan {
+  VulkanDevice device;
+  Renderer renderer;
+  Vulkan(const Scene& scene) : renderer(device, scene) {}
+};
+
+VirtualBench::VirtualBench(const VirtualOptions& o) : options_(o) {
+  // One lavapipe thread: every virtual node is timed as one CPU thread (issue 7).
+  setenv("LP_NUM_THREADS", "0", 0);
+  networks(o);  // bad presets fail before the long load
+  const cli::FrameSize size = cli::parseSize(o.size);
+  width_ = size.width, height_ = size.height;
+  scene_ = cli::loadScene(o.model);
+  const cli::CameraPath path = cli::CameraPath::parse("orbit");
+  for (uint32_t f = 0; f < o.frames; ++f) cameras_.push_back(path.at(scene_, f, std::max(o.frames, 8u), float(width_) / float(height_)));
+  vulkan_ = std::make_unique<Vulkan>(scene_);
+  std::fprintf(stderr, "simulate: %llu triangles, %zu groups, %ux%u, LP_NUM_THREADS=%s; every time below is MODELLED\n",
+               static_cast<unsigned long long>(scene_.triangleCount()), scene_.groups.size(), width_, height_, std::getenv("LP_NUM_THREADS"));
+}
+
+VirtualBench::~VirtualBench() = default;
+
+Renderer& VirtualBench::renderer() { return vulkan_->renderer; }
+
+const std::vector<double>& VirtualBench::singleNodeMs() {
+  if (single_.empty()) {
+    VirtualCluster one(vulkan_->renderer, scene_, {.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("1x1"),
+                                                   .width = width_, .height = height_});
+    one.singleNodeMs(cameras_[0]);  // warm-up: first-touch memory and pipeline creation
+    for (const Camera& c : cameras_) single_.push_back(one.singleNodeMs(c));
+  }
+  return single_;
+}
+
+std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayout& layout, const std::vector<float>& capability,
+                                            uint32_t width, uint32_t height) {
+  VirtualClusterConfig config{.mode = mode, .layout = layout, .capability = capability, .schedule = options_.schedule,
+                              .sparse = options_.sparse, .network = networks(options_)[0],
+                              .width = width ? width : width_, .height = height ? height : height_};
+  VirtualCluster cluster(vulkan_->renderer, scene_, config);
+  std::vector<VirtualFrame> frames;
+  const float aspect = float(config.width) / float(config.height);
+  const cli::CameraPath path = cli::CameraPath::parse("orbit");
+  for (uint32_t f = 0; f < cameras_.size(); ++f) {
+    const Camera camera = width ? path.at(scene_, f, std::max(options_.frames, 8u), aspect) : cameras_[f];
+    frames.push_back(cluster.renderFrame(camera));
+  }
+  return frames;
+}
+
+std::vector<uint32_t> divisors(uint32_t n) {
+  std::vector<uint32_t> d;
+  for (uint32_t k = 1; k <= n; ++k)
+    if (n % k == 0) d.push_back(k);
+  return d;
+}
+
+JsonLines::JsonLines(const std::string& path) {
+  if (path.empty()) return;
+  const std::filesystem::path p(path);
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+  out_.open(p);
+  if (!out_) throw Error(ErrorCode::Io, "cannot write " + path);
+}
+
+void JsonLines::write(const std::string& line) {
+  if (out_.is_open()) out_ << line << "\n" << std::flush;
+}
+
+void showProgress(const std::string& what, size_t done, size_t total) {
+  std::fprintf(stderr, "\r%-60s %zu/%zu   ", what.c_str(), done, total);
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+}  // namespace sb::bench

@@ -1,0 +1,85 @@
+#pragma once
+// What `sortboth-bench simulate` and `plan` share: the virtual-cluster options, the
+// networks, running one configuration over the frames of an orbit, and result files.
+#include <CLI/CLI.hpp>
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "bench/child_runs.hpp"  // median
+#include "common/model_arguments.hpp"
+#include "sortboth/performance_model.hpp"
+#include "sortboth/virtual_cluster.hpp"
+
+namespace sb::bench {
+
+struct VirtualOptions {
+  cli::ModelArguments model;
+  std::string size = "1280x960";
+  std::string network = "2004";
+  uint32_t frames = 3;
+  std::string schedule = "ilca";
+  bool sparse = false;
+  std::string json;
+  // Custom link values (override the preset where given).
+  double intraGbps = 0, intraLatencyUs = -1, interGbps = 0, interLatencyUs = -1;
+};
+
+/// Registers the shared options on a subcommand.
+void addVirtualOptions(CLI::App& command, VirtualOptions& o);
+
+/// The networks named by --network (comma list of presets) with the custom overrides.
+std::vector<NetworkModel> networks(const VirtualOptions& o);
+
+/// The scene, the cameras of the orbit and one renderer, set up once per run.
+class VirtualBench {
+ public:
+  explicit VirtualBench(const VirtualOptions& o);
+  ~VirtualBench();
+  const Scene& scene() const { return scene_; }
+  const std::vector<Camera>& cameras() const { return cameras_; }
+  uint32_t width() const { return width_; }
+  uint32_t height() const { return height_; }
+  /// The single-node render time of each frame (measured, ms).
+  const std::vector<double>& singleNodeMs();
+  /// Runs one configuration on every frame (network = the first of networks()).
+  std::vector<VirtualFrame> run(PipelineMode mode, const ClusterLayout& layout, const std::vector<float>& capability = {},
+                                uint32_t width = 0, uint32_t height = 0);
+  Renderer& renderer();
+
+ private:
+  const VirtualOptions& options_;
+  Scene scene_;
+  std::vector<Camera> cameras_;
+  uint32_t width_, height_;
+  std::vector<double> single_;
+  struct Vulkan;
+  std::unique_ptr<Vulkan> vulkan_;
+};
+
+/// Median over frames of a frame's field.
+template <class F>
+double medianOf(const std::vector<VirtualFrame>& frames, F field) {
+  std::vector<double> v;
+  for (const VirtualFrame& f : frames) v.push_back(double(field(f)));
+  return median(v);
+}
+
+/// Divisors of n, ascending.
+std::vector<uint32_t> divisors(uint32_t n);
+
+/// A JSON-lines file that may be absent (empty path).
+class JsonLines {
+ public:
+  explicit JsonLines(const std::string& path);
+  void write(const std::string& line);
+
+ private:
+  std::ofstream out_;
+};
+
+/// Progress on stderr: "\r<what> i/n".
+void showProgress(const std::string& what, size_t done, size_t total);
+
+}  // namespace sb::bench

@@ -1,0 +1,72 @@
+#pragma once
+// The analytical performance model of §6.3.2 / §6.3.6 (eqs. 6.3.4, 6.3.5) and the
+// resource-mapping planner built on it: for N nodes, which K clusters of n = N / K.
+//
+//   T(K, N) = t0 + P/(K C) + P b/(K B) + M (1 + w sqrt(K/P))^e / (N DC) + kP · P/K
+//
+// P pixels, M triangles, w the typical screen box edge (pixels), B the intra-cluster
+// bandwidth, C the per-node compositing rate (pixels/ms), DC the node triangle rate,
+// b = 32 bits/pixel and e = 3 for ILCA (slabs overlap in depth as well), b = 64 and e = 2
+// for depth compositing. Two terms are ours, both calibrated: t0, the fixed cost of one
+// render call, and kP · P/K, the per-pixel cost of a software rasterizer (clear, scan
+// conversion and readback of the node's tile). Sort-first (n = 1) has no compositing terms.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sortboth/pipeline.hpp"
+#include "sortboth/virtual_cluster.hpp"
+
+namespace sb {
+
+/// The calibrated constants.
+struct PerformanceModel {
+  double msPerTriangle = 1e-4;     ///< 1 / DC
+  double msPerTilePixel = 0;       ///< kP
+  double fixedMs = 1.0;            ///< t0
+  double pixelsPerMs = 1e5;        ///< C (compositing, per node)
+  double boxEdgePixels = 20;       ///< w at the calibration size
+  uint32_t calibrationWidth = 1280, calibrationHeight = 960;
+  std::string device;
+
+  /// Server time (ms) of mode with K clusters over N nodes, P = width x height, M triangles.
+  double serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
+                  const NetworkModel& network) const;
+};
+
+/// One observation for the fit: a virtual frame and what it rendered.
+struct ModelSample {
+  PipelineMode mode;
+  VirtualFrame frame;
+};
+
+/// Fits t0, 1/DC and kP by least squares on every node's (triangles, tile pixels, render
+/// ms), C from every compositing node's (tile pixels / composite ms), w from the
+/// partition's mean box size. Throws sb::Error(InvalidArgument) with too few samples.
+PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, uint32_t width, uint32_t height);
+
+/// Writes / reads the model as JSON.
+void savePerformanceModel(const std::string& path, const PerformanceModel& model);
+PerformanceModel loadPerformanceModel(const std::string& path);
+
+/// T(K) for every K that divides N, and the best.
+struct LayoutPlan {
+  struct Option {
+    uint32_t clusters;
+    double serverMs;
+  };
+  std::vector<Option> options;  ///< ascending K; K = 1 is sort-last, K = N sort-first
+  uint32_t bestClusters = 1;
+  ClusterLayout layout() const;
+  uint32_t nodes = 0;
+};
+
+/// Evaluates the model for sort-both at every K | N (sort-last at K = 1, sort-first at K = N).
+LayoutPlan planLayout(const PerformanceModel& model, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
+                      const NetworkModel& network);
+
+/// Constants measured on lavapipe (LP_NUM_THREADS=0) on the development machine, used by
+/// `--layout auto` when no calibration file is given (see README, "Planner").
+PerformanceModel defaultLavapipeModel();
+
+}  // namespace sb

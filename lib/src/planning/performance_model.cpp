@@ -1,0 +1,108 @@
+// The analytical model (eqs. 6.3.4 / 6.3.5 plus two calibrated lavapipe terms) and its fit.
+#include "sortboth/performance_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "sortboth/error.hpp"
+#include "sortboth/partition.hpp"
+
+namespace sb {
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height,
+                                  uint64_t triangles, const NetworkModel& network) const {
+  if (clusters == 0 || nodes == 0 || nodes % clusters != 0) {
+    throw Error(ErrorCode::InvalidArgument, "performance model: K must divide N");
+  }
+  const double P = double(width) * height, K = clusters, N = nodes, n = N / K;
+  // Screen boxes grow with the resolution: w was measured at the calibration size.
+  const double w = boxEdgePixels * std::sqrt(P / (double(calibrationWidth) * calibrationHeight));
+  const bool depth = usesDepthCompositing(mode);
+  const double e = n == 1 || depth ? 2.0 : 3.0;  // ILCA slabs overlap in depth as well as on screen
+  const double overlap = std::pow(1.0 + w * std::sqrt(K / P), e);
+  const double render = fixedMs + double(triangles) * overlap / N * msPerTriangle + msPerTilePixel * P / K;
+  if (n == 1) return render;
+  const double bitsPerPixel = depth ? 64.0 : 32.0;
+  const double composite = P / (K * pixelsPerMs);
+  // Each node sends (n - 1) / n of its tile-sized layer, one piece per peer, on its own link.
+  const double transfer = P * bitsPerPixel / (K * network.intra.bitsPerSecond) * 1e3 * (n - 1) / n + (n - 1) * network.intra.latencyMs;
+  return render + composite + transfer;
+}
+
+PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, uint32_t width, uint32_t height) {
+  std::vector<CostSample> renders;
+  std::vector<double> rates, boxes;
+  for (const ModelSample& s : samples) {
+    const VirtualFrame& f = s.frame;
+    for (size_t j = 0; j < f.nodeRenderMs.size(); ++j) {
+      renders.push_back({double(f.nodeTriangles[j]), f.tilePixels, f.nodeRenderMs[j]});
+      if (j < f.nodeCompositeMs.size() && f.nodeCompositeMs[j] > 0 && !usesDepthCompositing(s.mode)) {
+        rates.push_back(f.tilePixels / f.nodeCompositeMs[j]);
+      }
+    }
+    if (f.partition.meanBoxWidth > 0) boxes.push_back(std::sqrt(f.partition.meanBoxWidth * f.partition.meanBoxHeight));
+  }
+  if (renders.size() < 3 || rates.empty()) {
+    throw Error(ErrorCode::InvalidArgument, "performance model: calibration needs frames with and without compositing");
+  }
+  const CostCalibration fit = fitCostModel(renders);
+  PerformanceModel model;
+  model.msPerTriangle = std::max(fit.msPerTriangle, 1e-9);
+  model.msPerTilePixel = std::max(fit.msPerPixel, 0.0);
+  model.fixedMs = std::max(fit.fixedMs, 0.0);
+  model.pixelsPerMs = median(rates);
+  model.boxEdgePixels = boxes.empty() ? 0 : median(boxes);
+  model.calibrationWidth = width, model.calibrationHeight = height;
+  model.device = fit.device;
+  return model;
+}
+
+void savePerformanceModel(const std::string& path, const PerformanceModel& m) {
+  const nlohmann::json j{{"ms_per_triangle", m.msPerTriangle}, {"ms_per_tile_pixel", m.msPerTilePixel}, {"fixed_ms", m.fixedMs},
+                         {"composite_pixels_per_ms", m.pixelsPerMs}, {"box_edge_pixels", m.boxEdgePixels},
+                         {"calibration_size", {m.calibrationWidth, m.calibrationHeight}}, {"device", m.device}};
+  std::ofstream out(path);
+  out << j.dump(2) << "\n";
+  if (!out) throw Error(ErrorCode::Io, "cannot write " + path);
+}
+
+PerformanceModel loadPerformanceModel(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorCode::Io, "cannot read the performance model " + path);
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    PerformanceModel m;
+    m.msPerTriangle = j.at("ms_per_triangle"), m.msPerTilePixel = j.at("ms_per_tile_pixel"), m.fixedMs = j.at("fixed_ms");
+    m.pixelsPerMs = j.at("composite_pixels_per_ms"), m.boxEdgePixels = j.at("box_edge_pixels");
+    m.calibrationWidth = j.at("calibration_size").at(0), m.calibrationHeight = j.at("calibration_size").at(1);
+    m.device = j.value("device", "");
+    if (!(m.msPerTriangle > 0) || !(m.pixelsPerMs > 0)) throw Error(ErrorCode::Load, path + ": rates must be positive");
+    return m;
+  } catch (const nlohmann::json::exception& e) {
+    throw LoadError(path, std::string("not a performance model: ") + e.what());
+  }
+}
+
+PerformanceModel defaultLavapipeModel() {
+  PerformanceModel m;  // sortboth-bench plan --save on the 2-core development machine (README, "Planner")
+  m.msPerTriangle = 1.1e-4;
+  m.msPerTilePixel = 2.0e-6;
+  m.fixedMs = 1.0;
+  m.pixelsPerMs = 2.0e5;
+  m.boxEdgePixels = 20;
+  m.device = "lavapipe (built-in)";
+  return m;
+}
+
+}  // namespace sb
