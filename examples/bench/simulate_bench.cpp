@@ -21,6 +21,8 @@ struct SimulateOptions {
   std::string nodes = "4,8,16,32,64";
   std::string sizes = "640x480,800x600,1024x768,1280x960";
   std::string capabilities = "1,1,2,4";
+  std::string mode = "sort-both";
+  std::string layout = "2x2";
 };
 
 // Table 6.1 of the dissertation (speedups at 1280x960), for the closest model.
@@ -257,6 +259,15 @@ int partitionOverFrames(const SimulateOptions& o, bool overlap) {
   return 0;
 }
 
+// One configuration, one JSON line per network on stdout (scripts/check-simulator).
+int single(const SimulateOptions& o) {
+  VirtualBench bench(o.v);
+  JsonLines out(o.v.json);
+  for (const auto& j : runConfigs(bench, o.v, {{parsePipelineMode(o.mode), ClusterLayout::parse(o.layout)}}, out, "run"))
+    fmt::print("{}\n", j.dump());
+  return 0;
+}
+
 }  // namespace
 
 void addSimulateBench(CLI::App& app, int& exitCode) {
@@ -279,6 +290,9 @@ void addSimulateBench(CLI::App& app, int& exitCode) {
       true, true);
   add("heterogeneous", "Imbalance of render time / capability with uneven nodes", [o] { return heterogeneous(*o); })
       ->add_option("--capabilities", o->capabilities, "Capability pattern, repeated over the nodes")->capture_default_str();
+  auto* one = add("run", "One mode and layout; prints its JSON line per network", [o] { return single(*o); }, false);
+  one->add_option("--mode", o->mode, "Pipeline mode")->capture_default_str();
+  one->add_option("--layout", o->layout, "KxN or a,b,c")->capture_default_str();
   add("imbalance", "Fig. 4.9: DPBP load imbalance over the frames of an orbit (partition only)", [o] { return partitionOverFrames(*o, false); });
   add("overlap", "Fig. 4.11: measured vs predicted overlap factor vs number of tiles (partition only)",
       [o] { return partitionOverFrames(*o, true); }, false);

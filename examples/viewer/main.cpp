@@ -29,6 +29,7 @@
 #include "sortboth/composite.hpp"
 #include "sortboth/mpi_transport.hpp"
 #include "sortboth/partition.hpp"
+#include "sortboth/performance_model.hpp"
 #include "sortboth/pipeline.hpp"
 #include "sortboth/sortboth.hpp"
 
@@ -62,6 +63,9 @@ struct Options {
   std::string stats;
   std::string camera = "orbit";
   bool overlay = false;
+  std::string network = "modern";
+  bool pingPong = false;
+  std::string calibration;
 };
 
 // A distinct colour per index (golden-ratio hues), for the overlay.
@@ -233,13 +237,36 @@ int runSingle(const Options& o, const sb::cli::CameraPath& path, const sb::Scene
   return 0;
 }
 
+// Calibrates the virtual cluster's network against this transport: rank 0 and 1 bounce
+// small and large messages; prints {"latency_us", "gbps"} (one way).
+int pingPong(sb::Transport& world) {
+  if (world.size() < 2) throw sb::Error(sb::ErrorCode::InvalidArgument, "--ping-pong needs at least 2 ranks");
+  auto roundTripMs = [&](size_t bytes, int repeats) {
+    std::vector<uint8_t> buffer(bytes, 1);
+    const auto start = Clock::now();
+    for (int i = 0; i < repeats; ++i) {
+      if (world.rank() == 0) world.send(1, 50, buffer), world.recv(1, 51, buffer);
+      if (world.rank() == 1) world.recv(0, 50, buffer), world.send(0, 51, buffer);
+    }
+    return msSince(start) / repeats;
+  };
+  roundTripMs(8, 20);  // warm-up
+  const double small = roundTripMs(8, 500) / 2, large = roundTripMs(4 << 20, 20) / 2;
+  if (world.rank() == 0) {
+    const double gbps = double(4 << 20) * 8 / ((large - small) * 1e-3) / 1e9;
+    fmt::print("{}\n", nlohmann::json{{"latency_us", small * 1e3}, {"gbps", gbps}, {"ranks", world.size()}}.dump());
+  }
+  return 0;
+}
+
 int run(sb::MpiSession& mpi, const Options& o) {
   std::unique_ptr<sb::Transport> world = mpi.world();
+  if (o.pingPong) return pingPong(*world);
   const int rank = world->rank(), worldSize = world->size();
   const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
   const sb::PipelineMode mode = sb::parsePipelineMode(o.mode);
   if (std::string(o.out).find('%') == std::string::npos) throw sb::Error(sb::ErrorCode::InvalidArgument, "--out needs a %d-style frame number, e.g. out/frame_%04d.exr");
-  if (o.layout.empty() && worldSize > 1) throw sb::Error(sb::ErrorCode::InvalidArgument, "several ranks need --layout KxN");
+  if (o.layout.empty() && worldSize > 1) throw sb::Error(sb::ErrorCode::InvalidArgument, "several ranks need --layout KxN (or --layout auto)");
   const sb::cli::CameraPath path = sb::cli::CameraPath::parse(o.camera);
 
   // The scene on every rank; a failure anywhere stops everyone together.
@@ -257,7 +284,18 @@ int run(sb::MpiSession& mpi, const Options& o) {
   if (o.layout.empty()) return runSingle(o, path, *scene, size);
 
   // Clusters by mode: sort-first = one node per cluster, sort-last = one cluster.
-  const sb::ClusterLayout layout = sb::ClusterLayout::parse(o.layout).forMode(mode);
+  sb::ClusterLayout requested;
+  if (o.layout == "auto") {  // the planner: the K that minimises the modelled server time
+    const sb::PerformanceModel model = o.calibration.empty() ? sb::defaultLavapipeModel() : sb::loadPerformanceModel(o.calibration);
+    const auto nodes = static_cast<uint32_t>(std::max(worldSize - 1, 1));
+    const sb::LayoutPlan plan = sb::planLayout(model, nodes, size.width, size.height, scene->triangleCount(), sb::NetworkModel::preset(o.network));
+    requested = plan.layout();
+    if (rank == 0) fmt::print("sortboth-viewer: --layout auto chose {} for {} render nodes (network {}, model {})\n", requested.text(), nodes,
+                              o.network, o.calibration.empty() ? "built-in lavapipe" : o.calibration);
+  } else {
+    requested = sb::ClusterLayout::parse(o.layout);
+  }
+  const sb::ClusterLayout layout = requested.forMode(mode);
   const std::vector<uint32_t>& clusters = layout.sizes;
   const uint32_t nodes = layout.nodes();
   if (static_cast<uint32_t>(worldSize) != nodes + 1) {
@@ -403,7 +441,10 @@ int main(int argc, char** argv) {
   CLI::App app{"sortboth-viewer: sort-both distributed rendering over MPI into an EXR sequence"};
   Options o;
   sb::cli::addModelOptions(app, o.model);
-  app.add_option("--layout", o.layout, "KxN (K clusters of N nodes) or a,b,c (uneven clusters); world size = nodes + 1");
+  app.add_option("--layout", o.layout, "KxN (K clusters of N nodes), a,b,c (uneven clusters) or auto (the planner); world size = nodes + 1");
+  app.add_option("--network", o.network, "--layout auto: network preset the planner assumes (2004, modern)")->capture_default_str();
+  app.add_flag("--ping-pong", o.pingPong, "Measure this transport's latency and bandwidth between ranks 0 and 1 (for the virtual cluster) and exit");
+  app.add_option("--calibration", o.calibration, "--layout auto: performance model from sortboth-bench plan --save");
   app.add_option("--weights", o.weights, "Node capabilities w1,w2,... (one per render node)");
   app.add_option("--mode", o.mode, "sort-both, sort-first, sort-last, sort-last-depth or sort-both-depth")->capture_default_str();
   app.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();

@@ -49,10 +49,11 @@ struct NetworkModel {
 };
 
 /// Per-node programs of computation and messages, replayed on a network model. A send
-/// is posted without blocking the node; it starts when the sender's outgoing link and
-/// the receiver's incoming link are both free (each node has one full-duplex link, so a
-/// node sending to several peers serialises them), occupies both for bytes / bandwidth
-/// and arrives one latency later. A receive waits for its message. Nodes are stepped in
+/// is posted without blocking the node; it takes the earliest time at or after posting
+/// when the sender's outgoing link and the receiver's incoming link are both free (each
+/// node has one full-duplex link, so a node sending to several peers serialises them,
+/// and so does one receiving from several), occupies both for bytes / bandwidth and
+/// arrives one latency later. A receive waits for its message. Nodes are stepped in
 /// order of their clocks, so links are granted first come, first served.
 class Timeline {
  public:

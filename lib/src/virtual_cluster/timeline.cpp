@@ -3,6 +3,7 @@
 // in time order; a node whose next receive has no posted message yet waits.
 #include <algorithm>
 #include <limits>
+#include <map>
 #include <unordered_map>
 
 #include "sortboth/error.hpp"
@@ -40,7 +41,19 @@ Timeline::Result Timeline::run(const NetworkModel& network, const std::function<
   result.computeMs.resize(n);
   std::vector<size_t> next(n, 0);
   std::vector<double>& clock = result.finishMs;
-  std::vector<double> outFree(n, 0), inFree(n, 0);
+  // Each node's outgoing and incoming link as a calendar of busy intervals (start -> end):
+  // a transfer takes the earliest gap both links have, so a late reservation does not
+  // block an earlier free slot.
+  std::vector<std::map<double, double>> outBusy(n), inBusy(n);
+  auto overlapEnd = [](const std::map<double, double>& busy, double t, double d) {
+    auto it = busy.upper_bound(t);
+    if (it != busy.begin()) {
+      auto prev = std::prev(it);
+      if (prev->second > t) return prev->second;
+    }
+    if (it != busy.end() && it->first < t + d) return it->second;
+    return -1.0;
+  };
   std::unordered_map<uint64_t, double> arrival;  // posted messages
 
   auto runnable = [&](size_t node) {
@@ -63,9 +76,17 @@ Timeline::Result Timeline::run(const NetworkModel& network, const std::function<
         const auto to = static_cast<size_t>(op.peer);
         const LinkClass c = linkOf(int(pick), op.peer);
         const LinkModel& link = network.link(c);
-        const double start = std::max({clock[pick], outFree[pick], inFree[to]});
-        const double end = start + link.serialMs(op.bytes);
-        outFree[pick] = inFree[to] = end;
+        const double d = link.serialMs(op.bytes);
+        double start = clock[pick];
+        for (bool moved = true; moved && d > 0;) {
+          moved = false;
+          for (const auto* busy : {&outBusy[pick], &inBusy[to]}) {
+            const double later = overlapEnd(*busy, start, d);
+            if (later >= 0) start = later, moved = true;
+          }
+        }
+        const double end = start + d;
+        if (d > 0) outBusy[pick][start] = end, inBusy[to][start] = end;
         arrival[op.message] = end + link.latencyMs;
         result.bytes[c == LinkClass::InsideCluster ? 0 : 1] += op.bytes;
         break;
