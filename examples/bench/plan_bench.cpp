@@ -3,7 +3,9 @@
 // and the planner's choice against the best layout the virtual cluster finds.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "bench/benches.hpp"
@@ -21,10 +23,6 @@ struct PlanOptions {
   bool modelOnly = false;
 };
 
-PipelineMode modeFor(uint32_t k, uint32_t n) {
-  return k == 1 ? PipelineMode::SortLast : k == n ? PipelineMode::SortFirst : PipelineMode::SortBoth;
-}
-
 int plan(const PlanOptions& o) {
   const NetworkModel network = networks(o.v).at(0);
   VirtualBench bench(o.v);
@@ -37,7 +35,7 @@ int plan(const PlanOptions& o) {
     const std::vector<uint32_t> ks = divisors(n);
     for (size_t i = 0; i < ks.size(); ++i) {
       showProgress(fmt::format("plan: virtual cluster K={}", ks[i]), i, ks.size());
-      virtualFrames[ks[i]] = bench.run(modeFor(ks[i], n), ClusterLayout::parse(fmt::format("{}x{}", ks[i], n / ks[i])));
+      virtualFrames[ks[i]] = bench.run(layoutMode(ks[i], n), ClusterLayout::parse(fmt::format("{}x{}", ks[i], n / ks[i])));
     }
     showProgress("plan: virtual cluster done", ks.size(), ks.size());
   }
@@ -45,12 +43,12 @@ int plan(const PlanOptions& o) {
   if (!o.calibration.empty()) {
     model = loadPerformanceModel(o.calibration);
   } else if (!o.modelOnly) {
-    // Calibrate on the two extremes only (sort-last K = 1, sort-first K = N, and K = 2);
-    // the layouts in between are then predictions, not fits.
+    // Calibrate on sort-last (K = 1), K = 2 and sort-first (K = N) only: the layouts in
+    // between are then predictions, not fits.
     std::vector<ModelSample> samples;
     for (uint32_t k : {1u, 2u, n})
       if (virtualFrames.count(k))
-        for (const VirtualFrame& f : virtualFrames[k]) samples.push_back({modeFor(k, n), f});
+        for (const VirtualFrame& f : virtualFrames[k]) samples.push_back({layoutMode(k, n), f});
     model = fitPerformanceModel(samples, w, h);
   } else {
     model = defaultLavapipeModel();
@@ -61,31 +59,31 @@ int plan(const PlanOptions& o) {
   const LayoutPlan planned = planLayout(model, n, w, h, triangles, network);
   fmt::print("{:>4} {:>8} {:<12} {:>12} {:>14} {:>8}   (MODELLED; N = {}, {}x{}, {} triangles)\n", "K", "layout", "mode", "model ms",
              "virtual ms", "error", n, w, h, triangles);
-  uint32_t bestVirtual = 0;
-  double bestVirtualMs = 1e300;
+  // The virtual cluster's median server time per K on this network (re-timed once each).
+  std::map<uint32_t, double> virtualMs;
+  for (auto& [k, frames] : virtualFrames) {
+    std::vector<double> server;
+    for (VirtualFrame& f : frames) {
+      f.retime(network);
+      server.push_back(f.serverMs);
+    }
+    virtualMs[k] = median(server);
+  }
   for (const LayoutPlan::Option& option : planned.options) {
     const uint32_t k = option.clusters;
-    double virtualMs = std::nan("");
-    if (virtualFrames.count(k)) {
-      std::vector<double> server;
-      for (const VirtualFrame& f : virtualFrames[k]) server.push_back(f.timedOn(network).serverMs);
-      virtualMs = median(server);
-      if (virtualMs < bestVirtualMs) bestVirtualMs = virtualMs, bestVirtual = k;
-    }
-    const double error = (option.serverMs - virtualMs) / virtualMs;
-    fmt::print("{:>4} {:>8} {:<12} {:>12.2f} {:>14.2f} {:>7.1f}%\n", k, fmt::format("{}x{}", k, n / k), pipelineModeName(modeFor(k, n)),
-               option.serverMs, virtualMs, 100 * error);
+    const double measured = virtualMs.count(k) ? virtualMs[k] : std::nan("");
+    fmt::print("{:>4} {:>8} {:<12} {:>12.2f} {:>14.2f} {:>7.1f}%\n", k, fmt::format("{}x{}", k, n / k), pipelineModeName(layoutMode(k, n)),
+               option.serverMs, measured, 100 * (option.serverMs - measured) / measured);
     out.write(nlohmann::json{{"experiment", "plan"}, {"nodes", n}, {"clusters", k}, {"model_ms", option.serverMs},
-                             {"virtual_ms", std::isnan(virtualMs) ? nlohmann::json() : nlohmann::json(virtualMs)},
+                             {"virtual_ms", std::isnan(measured) ? nlohmann::json() : nlohmann::json(measured)},
                              {"network", network.name}, {"triangles", triangles}, {"size", fmt::format("{}x{}", w, h)}, {"modelled", true}}
                   .dump());
   }
   fmt::print("planner: {} ({} clusters of {})", planned.layout().text(), planned.bestClusters, n / planned.bestClusters);
-  if (bestVirtual) {
-    std::vector<double> server;
-    for (const VirtualFrame& f : virtualFrames[planned.bestClusters]) server.push_back(f.timedOn(network).serverMs);
-    fmt::print("; virtual cluster's best: {}x{} ({:.2f} ms); planner's layout is {:.1f}% slower", bestVirtual, n / bestVirtual, bestVirtualMs,
-               100 * (median(server) / bestVirtualMs - 1));
+  if (!virtualMs.empty()) {
+    const auto best = std::min_element(virtualMs.begin(), virtualMs.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    fmt::print("; virtual cluster's best: {}x{} ({:.2f} ms); planner's layout is {:.1f}% slower", best->first, n / best->first, best->second,
+               100 * (virtualMs[planned.bestClusters] / best->second - 1));
   }
   fmt::print("\n");
   return 0;

@@ -167,9 +167,14 @@ int layouts(const SimulateOptions& o) {
   const std::vector<nlohmann::json> rows = runConfigs(bench, o.v, modesFor(uint32_t(nodes[0]), true), out, "layouts");
   printHeader();
   for (const auto& j : rows) printRow(j);
+  auto megabytes = [&](const char* mode) {
+    const auto row = std::find_if(rows.begin(), rows.end(), [&](const nlohmann::json& j) { return j["mode"] == mode; });
+    return (*row)["pixel_bytes"].get<double>() / 1e6;
+  };
   fmt::print("\nBytes per frame, dissertation accounting (every layer leaves its node once): sort-first {:.1f} MB, "
-             "sort-last-depth {:.1f} MB, and per K below (dissertation, 32 nodes 1024x768: 3.1 / 200 / 25 (depth) / 12.5 (ILCA) MB)\n",
-             rows[0]["pixel_bytes"].get<double>() / 1e6, rows[2 * networks(o.v).size()]["pixel_bytes"].get<double>() / 1e6);
+             "sort-last-depth {:.1f} MB, sort-both and sort-both-depth per K above (dissertation, 32 nodes 1024x768: "
+             "3.1 / 200 / 25 (depth) / 12.5 (ILCA) MB)\n",
+             megabytes("sort-first"), megabytes("sort-last-depth"));
   return 0;
 }
 
@@ -203,10 +208,9 @@ int compositing(const SimulateOptions& o, bool acrossK) {
 }
 
 int heterogeneous(const SimulateOptions& o) {
+  const std::vector<float> pattern = cli::parseWeightList(o.capabilities);  // before the long load
   VirtualBench bench(o.v);
   JsonLines out(o.v.json);
-  std::vector<float> pattern;
-  for (const std::string& w : CLI::detail::split(o.capabilities, ',')) pattern.push_back(std::stof(w));
   std::vector<nlohmann::json> rows;
   for (uint64_t n : cli::parseCountList(o.nodes)) {
     std::vector<float> capability(n);
@@ -227,7 +231,7 @@ int heterogeneous(const SimulateOptions& o) {
 
 // Partition-only experiments: no rendering, so many frames are cheap.
 int partitionOverFrames(const SimulateOptions& o, bool overlap) {
-  VirtualOptions v = o.v;
+  const VirtualOptions& v = o.v;
   const cli::FrameSize size = cli::parseSize(v.size);
   const Scene scene = cli::loadScene(v.model);
   JsonLines out(v.json);

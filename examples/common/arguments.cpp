@@ -93,4 +93,15 @@ std::vector<uint64_t> parseCountList(const std::string& text) {
   return values;
 }
 
+std::vector<float> parseWeightList(const std::string& text) {
+  std::vector<float> values;
+  for (const std::string& part : split(text, ',')) {
+    const float v = parseFloat(part, "weight list", text);
+    if (!(v > 0.0f)) fail("weight list (values must be positive)", text);
+    values.push_back(v);
+  }
+  if (values.empty()) fail("weight list", text);
+  return values;
+}
+
 }  // namespace sb::cli

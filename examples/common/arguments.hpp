@@ -28,4 +28,7 @@ OrbitView parseView(const std::string& text);
 /// "1,2,3" -> {1, 2, 3}.
 std::vector<uint64_t> parseCountList(const std::string& text);
 
+/// "1,2,0.5": positive finite weights (node capabilities).
+std::vector<float> parseWeightList(const std::string& text);
+
 }  // namespace sb::cli

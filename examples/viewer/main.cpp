@@ -20,7 +20,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numeric>
-#include <sstream>
 
 #include "common/arguments.hpp"
 #include "common/camera_path.hpp"
@@ -304,9 +303,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
   }
   std::vector<float> weights(nodes, 1.0f);
   if (!o.weights.empty()) {
-    std::stringstream stream(o.weights);
-    weights.clear();
-    for (std::string w; std::getline(stream, w, ',');) weights.push_back(std::stof(w));
+    weights = sb::cli::parseWeightList(o.weights);
     if (weights.size() != nodes) throw sb::Error(sb::ErrorCode::InvalidArgument, fmt::format("--weights needs {} values", nodes));
   }
   // World rank of node j is j + 1; cluster k holds nodes [first[k], first[k] + clusters[k]).

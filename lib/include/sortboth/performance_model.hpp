@@ -49,6 +49,10 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
 void savePerformanceModel(const std::string& path, const PerformanceModel& model);
 PerformanceModel loadPerformanceModel(const std::string& path);
 
+/// The mode a layout of K clusters over N nodes runs: sort-last at K = 1, sort-first at
+/// K = N, sort-both between.
+PipelineMode layoutMode(uint32_t clusters, uint32_t nodes);
+
 /// T(K) for every K that divides N, and the best.
 struct LayoutPlan {
   struct Option {

@@ -133,6 +133,8 @@ struct VirtualFrame {
   ClusterLayout layout;
   /// This frame with every modelled time and byte count recomputed for network.
   VirtualFrame timedOn(const NetworkModel& other) const;
+  /// The same in place (no copy of the image).
+  void retime(const NetworkModel& other);
 };
 
 /// The executor. Owns one renderer for the scene; virtual nodes take turns on it.

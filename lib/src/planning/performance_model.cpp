@@ -95,12 +95,14 @@ PerformanceModel loadPerformanceModel(const std::string& path) {
 }
 
 PerformanceModel defaultLavapipeModel() {
-  PerformanceModel m;  // sortboth-bench plan --save on the 2-core development machine (README, "Planner")
-  m.msPerTriangle = 1.1e-4;
-  m.msPerTilePixel = 2.0e-6;
-  m.fixedMs = 1.0;
-  m.pixelsPerMs = 2.0e5;
-  m.boxEdgePixels = 20;
+  // `sortboth-bench plan --triangles 1453290 --nodes 32 --network modern --save` on the
+  // 2-core development machine (results/model_modern.json), rounded.
+  PerformanceModel m;
+  m.msPerTriangle = 1.4e-4;
+  m.msPerTilePixel = 1.26e-5;
+  m.fixedMs = 0.0;
+  m.pixelsPerMs = 4.0e5;
+  m.boxEdgePixels = 78;
   m.device = "lavapipe (built-in)";
   return m;
 }

@@ -27,9 +27,9 @@ LinkClass linkBetween(const ClusterLayout& layout, int a, int b) {
 
 }  // namespace
 
-VirtualFrame VirtualFrame::timedOn(const NetworkModel& other) const {
+void VirtualFrame::retime(const NetworkModel& other) {
   if (!timeline) throw Error(ErrorCode::InvalidArgument, "virtual frame: no timeline recorded");
-  VirtualFrame f = *this;
+  VirtualFrame& f = *this;
   f.network = other;
   const Timeline::Result result = timeline->run(other, [&](int a, int b) { return linkBetween(layout, a, b); });
   f.frameMs = result.endMs();
@@ -50,6 +50,11 @@ VirtualFrame VirtualFrame::timedOn(const NetworkModel& other) const {
     if (const auto c = work.find("composite"); c != work.end()) f.nodeCompositeMs[j] = c->second;
     f.compositeMsMax = std::max(f.compositeMsMax, f.nodeCompositeMs[j]);
   }
+}
+
+VirtualFrame VirtualFrame::timedOn(const NetworkModel& other) const {
+  VirtualFrame f = *this;
+  f.retime(other);
   return f;
 }
 
@@ -209,7 +214,7 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
   frame.imbalanceRenderTime = sum > 0 ? (hi - lo) * nodes / sum : 0;
   frame.layout = layout;
   frame.timeline = recorded;
-  frame = frame.timedOn(s.config.network);
+  frame.retime(s.config.network);
   return frame;
 }
 
