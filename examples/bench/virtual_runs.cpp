@@ -60,6 +60,10 @@ VirtualBench::VirtualBench(const VirtualOptions& o) : options_(o) {
   const cli::CameraPath path = cli::CameraPath::parse("orbit");
   for (uint32_t f = 0; f < o.frames; ++f) cameras_.push_back(path.at(scene_, f, std::max(o.frames, 8u), float(width_) / float(height_)));
   vulkan_ = std::make_unique<Vulkan>(scene_);
+  // Warm-up before anything is timed: pipeline creation and first-touch memory.
+  vulkan_->renderer.render(cameras_[0], {.frameWidth = width_, .frameHeight = height_});
+  vulkan_->renderer.render(cameras_[0], {.frameWidth = width_, .frameHeight = height_, .tile = Rect{0, 0, 1, 1},
+                                         .slab = DepthSlab{0.5f, 0.6f}});  // the culled-index path
   std::fprintf(stderr, "simulate: %llu triangles, %zu groups, %ux%u, LP_NUM_THREADS=%s; every time below is MODELLED\n",
                static_cast<unsigned long long>(scene_.triangleCount()), scene_.groups.size(), width_, height_, std::getenv("LP_NUM_THREADS"));
 }
@@ -72,7 +76,6 @@ const std::vector<double>& VirtualBench::singleNodeMs() {
   if (single_.empty()) {
     VirtualCluster one(vulkan_->renderer, scene_, {.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("1x1"),
                                                    .width = width_, .height = height_});
-    one.singleNodeMs(cameras_[0]);  // warm-up: first-touch memory and pipeline creation
     for (const Camera& c : cameras_) single_.push_back(one.singleNodeMs(c));
   }
   return single_;
