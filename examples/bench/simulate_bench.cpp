@@ -56,6 +56,7 @@ nlohmann::json frameJson(PipelineMode mode, const ClusterLayout& layout, const s
           {"bytes_inter", medianOf(frames, [](const VirtualFrame& f) { return f.bytesInter; })},
           {"pixel_bytes", medianOf(frames, [](const VirtualFrame& f) { return f.pixelBytes(); })},
           {"imbalance_render", medianOf(frames, [](const VirtualFrame& f) { return f.imbalanceRenderTime; })},
+          {"imbalance_cost", medianOf(frames, [](const VirtualFrame& f) { return f.partition.imbalanceCost; })},
           {"overlap", medianOf(frames, [](const VirtualFrame& f) { return f.partition.overlapMeasured; })},
           {"single_node_ms", singleMs},
           {"frames", frames.size()},
@@ -220,12 +221,14 @@ int heterogeneous(const SimulateOptions& o) {
     if (n >= 4) configs.push_back({PipelineMode::SortBoth, ClusterLayout::parse(fmt::format("{}x{}", n / 2, 2))});
     for (auto& j : runConfigs(bench, o.v, configs, out, "heterogeneous", 0, 0, capability)) rows.push_back(j);
   }
-  fmt::print("capabilities cycle {}; imbalance = (max - min) * N / sum of render time / capability (MODELLED times)\n", o.capabilities);
-  fmt::print("{:<8} {:<12} {:>6} {:>8} {:>12}\n", "network", "mode", "nodes", "layout", "imbalance");
+  fmt::print("capabilities cycle {}, cost k = {}; imbalance = (max - min) * J / sum over the J tiles of estimated cost / capacity "
+             "(DPBP's), and over the N nodes of render time / capability (MODELLED)\n", o.capabilities, o.v.costK);
+  fmt::print("{:<8} {:<12} {:>6} {:>8} {:>16} {:>16}\n", "network", "mode", "nodes", "layout", "imbalance cost", "imbalance time");
   for (const auto& j : rows)
     if (j["network"] == networks(o.v)[0].name)
-      fmt::print("{:<8} {:<12} {:>6} {:>8} {:>11.1f}%\n", j["network"].get<std::string>(), j["mode"].get<std::string>(),
-                 j["nodes"].get<uint32_t>(), j["layout"].get<std::string>(), 100 * j["imbalance_render"].get<double>());
+      fmt::print("{:<8} {:<12} {:>6} {:>8} {:>15.1f}% {:>15.1f}%\n", j["network"].get<std::string>(), j["mode"].get<std::string>(),
+                 j["nodes"].get<uint32_t>(), j["layout"].get<std::string>(), 100 * j["imbalance_cost"].get<double>(),
+                 100 * j["imbalance_render"].get<double>());
   return 0;
 }
 

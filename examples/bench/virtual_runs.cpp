@@ -22,6 +22,8 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
   c.add_option("--frames", o.frames, "Frames of the orbit per configuration (medians are reported)")->capture_default_str()->check(CLI::PositiveNumber);
   c.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
   c.add_flag("--sparse", o.sparse, "Active-pixel encoding of layer pieces inside clusters");
+  c.add_option("--cost-k", o.costK, "DPBP cost model k (triangles + k * pixels; see sortboth-bench calibrate)")->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   c.add_option("--json", o.json, "Write one JSON line per result to FILE");
   c.add_option("--intra-gbps", o.intraGbps, "Custom intra-cluster bandwidth (Gbit/s)");
   c.add_option("--intra-latency-us", o.intraLatencyUs, "Custom intra-cluster latency (us)");
@@ -85,7 +87,8 @@ std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayo
                                             uint32_t width, uint32_t height) {
   VirtualClusterConfig config{.mode = mode, .layout = layout, .capability = capability, .schedule = options_.schedule,
                               .sparse = options_.sparse, .network = networks(options_)[0],
-                              .width = width ? width : width_, .height = height ? height : height_};
+                              .width = width ? width : width_, .height = height ? height : height_,
+                              .partition = {.cost = {.k = options_.costK}}};
   VirtualCluster cluster(vulkan_->renderer, scene_, config);
   std::vector<VirtualFrame> frames;
   const float aspect = float(config.width) / float(config.height);

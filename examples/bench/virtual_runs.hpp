@@ -21,6 +21,7 @@ struct VirtualOptions {
   uint32_t frames = 3;
   std::string schedule = "ilca";
   bool sparse = false;
+  double costK = 0;  ///< DPBP's cost model: triangles + k * pixels (0 = the dissertation's primitive balance)
   std::string json;
   // Custom link values (override the preset where given).
   double intraGbps = 0, intraLatencyUs = -1, interGbps = 0, interLatencyUs = -1;

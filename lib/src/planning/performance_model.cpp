@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numeric>
 
 #include "sortboth/error.hpp"
 #include "sortboth/partition.hpp"
@@ -31,38 +32,69 @@ double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t
   const bool depth = usesDepthCompositing(mode);
   const double e = n == 1 || depth ? 2.0 : 3.0;  // ILCA slabs overlap in depth as well as on screen
   const double overlap = std::pow(1.0 + w * std::sqrt(K / P), e);
-  const double render = fixedMs + double(triangles) * overlap / N * msPerTriangle + msPerTilePixel * P / K;
+  const double render = renderImbalance * (fixedMs + double(triangles) * overlap / N * msPerTriangle + msPerTilePixel * P / K);
   if (n == 1) return render;
   const double bitsPerPixel = depth ? 64.0 : 32.0;
   const double composite = P / (K * pixelsPerMs);
   // Each node sends (n - 1) / n of its tile-sized layer, one piece per peer, on its own link.
-  const double transfer = P * bitsPerPixel / (K * network.intra.bitsPerSecond) * 1e3 * (n - 1) / n + (n - 1) * network.intra.latencyMs;
+  const double transfer =
+      byteFraction * P * bitsPerPixel / (K * network.intra.bitsPerSecond) * 1e3 * (n - 1) / n + (n - 1) * network.intra.latencyMs;
   return render + composite + transfer;
 }
 
 PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, uint32_t width, uint32_t height) {
   std::vector<CostSample> renders;
-  std::vector<double> rates, boxes;
+  std::vector<double> rates, boxes, drawnEdges, imbalances, fractions;
   for (const ModelSample& s : samples) {
     const VirtualFrame& f = s.frame;
+    double sum = 0, slowest = 0;
+    for (double ms : f.nodeRenderMs) sum += ms, slowest = std::max(slowest, ms);
+    if (sum > 0) imbalances.push_back(slowest * double(f.nodeRenderMs.size()) / sum);
+    // Dense bytes inside clusters: every node sends (n - 1) / n of its tile-sized layer.
+    double dense = 0;
+    for (uint32_t k = 0; k < f.layout.clusters(); ++k) {
+      const double n = f.layout.sizes[k];
+      dense += (n - 1) * f.tilePixels * (usesDepthCompositing(s.mode) ? 8 : 4);
+    }
+    if (dense > 0) fractions.push_back(double(f.bytesInsideClusters) / dense);
     for (size_t j = 0; j < f.nodeRenderMs.size(); ++j) {
       renders.push_back({double(f.nodeTriangles[j]), f.tilePixels, f.nodeRenderMs[j]});
       if (j < f.nodeCompositeMs.size() && f.nodeCompositeMs[j] > 0 && !usesDepthCompositing(s.mode)) {
         rates.push_back(f.tilePixels / f.nodeCompositeMs[j]);
       }
     }
+    // w from the overlap the nodes really drew (after culling), solving the overlap term
+    // for the sort-first runs; the group boxes' size where there is none.
+    const uint32_t clusters = f.layout.clusters();
+    const double drawn = std::accumulate(f.nodeTriangles.begin(), f.nodeTriangles.end(), 0.0);
+    if (clusters > 1 && f.layout.nodes() == clusters && f.partition.trianglesInFrame > 0 && drawn > 0) {
+      const double e = 2.0;  // tiles only: in sort-both runs the slabs' own overlap would be read as w
+      const double overlap = std::max(1.0, drawn / double(f.partition.trianglesInFrame));
+      drawnEdges.push_back((std::pow(overlap, 1.0 / e) - 1.0) / std::sqrt(double(clusters) / (double(width) * height)));
+    }
     if (f.partition.meanBoxWidth > 0) boxes.push_back(std::sqrt(f.partition.meanBoxWidth * f.partition.meanBoxHeight));
   }
   if (renders.size() < 3 || rates.empty()) {
     throw Error(ErrorCode::InvalidArgument, "performance model: calibration needs frames with and without compositing");
   }
-  const CostCalibration fit = fitCostModel(renders);
+  CostCalibration fit = fitCostModel(renders);
+  if (fit.fixedMs < 0) {
+    // A negative intercept is noise, not a saving: refit through the origin (2x2 normal
+    // equations) instead of clamping, which would bias both slopes.
+    double tt = 0, tp = 0, pp = 0, tm = 0, pm = 0;
+    for (const CostSample& r : renders)
+      tt += r.triangles * r.triangles, tp += r.triangles * r.pixels, pp += r.pixels * r.pixels, tm += r.triangles * r.ms, pm += r.pixels * r.ms;
+    const double det = tt * pp - tp * tp;
+    if (det > 0) fit.msPerTriangle = (tm * pp - pm * tp) / det, fit.msPerPixel = (pm * tt - tm * tp) / det, fit.fixedMs = 0;
+  }
   PerformanceModel model;
   model.msPerTriangle = std::max(fit.msPerTriangle, 1e-9);
   model.msPerTilePixel = std::max(fit.msPerPixel, 0.0);
   model.fixedMs = std::max(fit.fixedMs, 0.0);
   model.pixelsPerMs = median(rates);
-  model.boxEdgePixels = boxes.empty() ? 0 : median(boxes);
+  model.boxEdgePixels = !drawnEdges.empty() ? median(drawnEdges) : boxes.empty() ? 0 : median(boxes);
+  model.renderImbalance = imbalances.empty() ? 1.0 : median(imbalances);
+  model.byteFraction = fractions.empty() ? 1.0 : median(fractions);
   model.calibrationWidth = width, model.calibrationHeight = height;
   model.device = fit.device;
   return model;
@@ -71,6 +103,7 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
 void savePerformanceModel(const std::string& path, const PerformanceModel& m) {
   const nlohmann::json j{{"ms_per_triangle", m.msPerTriangle}, {"ms_per_tile_pixel", m.msPerTilePixel}, {"fixed_ms", m.fixedMs},
                          {"composite_pixels_per_ms", m.pixelsPerMs}, {"box_edge_pixels", m.boxEdgePixels},
+                         {"render_imbalance", m.renderImbalance}, {"byte_fraction", m.byteFraction},
                          {"calibration_size", {m.calibrationWidth, m.calibrationHeight}}, {"device", m.device}};
   std::ofstream out(path);
   out << j.dump(2) << "\n";
@@ -85,6 +118,7 @@ PerformanceModel loadPerformanceModel(const std::string& path) {
     PerformanceModel m;
     m.msPerTriangle = j.at("ms_per_triangle"), m.msPerTilePixel = j.at("ms_per_tile_pixel"), m.fixedMs = j.at("fixed_ms");
     m.pixelsPerMs = j.at("composite_pixels_per_ms"), m.boxEdgePixels = j.at("box_edge_pixels");
+    m.renderImbalance = j.value("render_imbalance", 1.0), m.byteFraction = j.value("byte_fraction", 1.0);
     m.calibrationWidth = j.at("calibration_size").at(0), m.calibrationHeight = j.at("calibration_size").at(1);
     m.device = j.value("device", "");
     if (!(m.msPerTriangle > 0) || !(m.pixelsPerMs > 0)) throw Error(ErrorCode::Load, path + ": rates must be positive");
