@@ -16,6 +16,7 @@ add_library(sortboth SHARED
   src/scene/normals.cpp
   src/scene/molecule_geometry.cpp
   src/scene/builtin_molecule.cpp
+  src/scene/bundled_molecule.cpp
   src/transport/in_process_transport.cpp
   src/composite/pieces.cpp
   src/composite/schedule.cpp
@@ -63,6 +64,13 @@ add_library(sortboth SHARED
   src/planning/layout_planner.cpp
 )
 add_library(sortboth::sortboth ALIAS sortboth)
+
+# The bundled default molecule as a raw string literal (re-generated when the file changes).
+set(bundled_pdb ${CMAKE_CURRENT_SOURCE_DIR}/data/1hpv.pdb)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${bundled_pdb})
+file(READ ${bundled_pdb} bundled_pdb_text)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/bundled_1hpv.inc
+     "constexpr const char* kBundled1hpv = R\"sbpdb(${bundled_pdb_text})sbpdb\";\n")
 set_target_properties(sortboth PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME sortboth)
@@ -72,7 +80,8 @@ target_include_directories(sortboth
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE
-    ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    ${CMAKE_CURRENT_SOURCE_DIR}/src
+    ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_features(sortboth PUBLIC cxx_std_20)
 # glm is in public headers (camera, scene); everything else stays private.
 target_compile_definitions(sortboth PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)

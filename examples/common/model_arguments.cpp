@@ -9,9 +9,12 @@ namespace sb::cli {
 
 void addModelOptions(CLI::App& app, ModelArguments& a) {
   app.add_option("model", a.model, "Model file: .gltf, .glb, .pdb, .ent, .cif, .mmcif (molecules also .gz); default: --builtin");
-  app.add_option("--builtin", a.builtin, "Built-in scene when no MODEL is given: molecule or translucent")->capture_default_str();
+  app.add_option("--builtin", a.builtin,
+                 "Built-in scene when no MODEL is given: 1hpv (the bundled molecule), molecule or translucent (synthetic)")
+      ->capture_default_str();
   app.add_option("--triangles", a.triangles,
-                 "Built-in: target triangle count (default 200000). Molecule file: pick the sphere detail whose total is closest");
+                 "Target triangle count (default: 1000000 for 1hpv, 200000 for the synthetic scenes); molecule files are "
+                 "tessellated to about this many (atoms split between two sphere levels)");
   app.add_option("--detail", a.detail, "Molecule sphere detail 0..5: 20 * 4^L triangles per atom (default 1)")->check(CLI::Range(0, 5));
   app.add_option("--radius-scale", a.radiusScale, "Molecule: atom radius = scale * van der Waals radius")->capture_default_str();
   app.add_flag("--no-waters", a.noWaters, "Molecule: drop water molecules");
@@ -24,7 +27,8 @@ void addModelOptions(CLI::App& app, ModelArguments& a) {
 
 Scene loadScene(const ModelArguments& a) {
   if (a.model.empty()) {
-    return makeBuiltinScene(a.builtin, {.triangles = a.triangles.value_or(200000), .seed = a.seed, .groupSize = a.groupSize});
+    const uint64_t triangles = a.triangles.value_or(a.builtin == "1hpv" ? 1000000 : 200000);
+    return makeBuiltinScene(a.builtin, {.triangles = triangles, .seed = a.seed, .groupSize = a.groupSize});
   }
   ModelOptions options;
   options.groupSize = a.groupSize;

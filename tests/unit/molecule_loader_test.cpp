@@ -60,7 +60,13 @@ TEST(MoleculeLoader, TessellationByDetailOrClosestTotal) {
   EXPECT_EQ(sphereDetailForTriangles(16755, 1340000), 1u);  // the dissertation's 1kx5 at 80 per atom
   EXPECT_EQ(sphereDetailForTriangles(58870, 1180000), 0u);  // 1aon at 20 per atom
   EXPECT_EQ(sphereDetailForTriangles(1631, 520000), 2u);    // 1hpv at 320 per atom
-  EXPECT_EQ(loadMolecule(data("1hpv.pdb"), {.triangles = 520000}).triangleCount(), 1631u * 320u);
+  EXPECT_EQ(loadMolecule(data("1hpv.pdb"), {.triangles = 1631 * 320}).triangleCount(), 1631u * 320u);  // a pure level
+  // Between levels 2 and 3 the atoms split so the total lands within one atom's difference.
+  const Scene mixed = loadMolecule(data("1hpv.pdb"), {.triangles = 1000000});
+  EXPECT_NEAR(double(mixed.triangleCount()), 1e6, 1280 - 320);
+  EXPECT_EQ(mixed.atomCount, 1631u);
+  // Outside the range the nearest pure level is used: level 0 below, level 5 above.
+  EXPECT_EQ(loadMolecule(data("1hpv.pdb"), {.triangles = 1000}).triangleCount(), 1631u * 20u);
   EXPECT_THROW(loadMolecule(data("tiny_nmr.pdb"), {.detail = 6}), Error);
   EXPECT_THROW(loadMolecule(data("tiny_nmr.pdb"), {.radiusScale = 0.0f}), Error);
 }

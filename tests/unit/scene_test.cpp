@@ -3,10 +3,12 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/error.hpp"
+#include "sortboth/model_loading.hpp"
 
 namespace sb {
 namespace {
@@ -26,6 +28,15 @@ TEST(BuiltinScenes, TriangleTotalIsTheClosestMultipleOfTheSphere) {
   EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 100039}).triangleCount(), 100000u);
   EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 1009}).triangleCount(), 1000u);         // 20 per atom
   EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 1}).triangleCount(), 20u);
+}
+
+TEST(BuiltinScenes, TheBundledMoleculeIsThe1hpvFile) {
+  const Scene bundled = makeBuiltinScene("1hpv", {.triangles = 100000, .groupSize = 1024});
+  const Scene file = loadMolecule(std::filesystem::path(SORTBOTH_TEST_DATA) / "molecules" / "1hpv.pdb", {.triangles = 100000}, 1024);
+  EXPECT_EQ(bundled.atomCount, 1631u);
+  ASSERT_EQ(bundled.indices, file.indices);
+  ASSERT_EQ(bundled.vertices.size(), file.vertices.size());
+  for (size_t i = 0; i < bundled.vertices.size(); ++i) ASSERT_EQ(bundled.vertices[i].position, file.vertices[i].position);
 }
 
 TEST(BuiltinScenes, UnknownNameAndZeroTrianglesAreRejected) {

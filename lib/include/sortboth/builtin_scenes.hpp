@@ -1,5 +1,5 @@
 #pragma once
-// Deterministic synthetic scenes for tests, benchmarks and the default demo.
+// Built-in scenes: the bundled default molecule and deterministic synthetic ones for tests and benchmarks.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -15,8 +15,9 @@ struct BuiltinSceneOptions {
   uint32_t groupSize = kDefaultGroupSize;  ///< triangles per draw group
 };
 
-/// Names accepted by makeBuiltinScene: "molecule" (opaque atoms in uneven clusters) and
-/// "translucent" (the same, with every other cluster at alpha 0.5).
+/// Names accepted by makeBuiltinScene: "1hpv" (the bundled HIV-1 protease, 1631 atoms,
+/// tessellated to about `triangles`), "molecule" (synthetic opaque atoms in uneven
+/// clusters) and "translucent" (the same, with every other cluster at alpha 0.5).
 std::vector<std::string> builtinSceneNames();
 
 /// Builds a built-in scene; throws sb::Error(InvalidArgument) for an unknown name or a

@@ -13,7 +13,7 @@ namespace sb {
 /// How atoms become triangles.
 struct MoleculeOptions {
   std::optional<uint32_t> detail;     ///< icosphere level: 20 * 4^detail triangles per atom
-  std::optional<uint64_t> triangles;  ///< else: the level whose total is closest to this
+  std::optional<uint64_t> triangles;  ///< else: about this many, atoms split between two adjacent levels (larger atoms finer)
   float radiusScale = 1.0f;           ///< times the van der Waals radius
   bool dropWaters = false;
   bool dropHydrogens = false;
@@ -43,6 +43,10 @@ uint32_t sphereDetailForTriangles(uint64_t atoms, uint64_t triangles);
 
 /// Loads a model by its extension; throws sb::LoadError (or InvalidArgument for options).
 Scene loadModel(const std::filesystem::path& path, const ModelOptions& options = {});
+
+/// A molecule from PDB text in memory (name is used in messages and as the scene name).
+Scene loadMoleculeFromPdbText(std::string text, const std::string& name, const MoleculeOptions& options = {},
+                              uint32_t groupSize = kDefaultGroupSize);
 
 /// Loads the default scene (or the first) of a glTF 2.0 file.
 Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize = kDefaultGroupSize, LoadTimings* timings = nullptr);

@@ -5,6 +5,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <algorithm>
+#include <numeric>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -88,6 +90,11 @@ void blankLegacyColumns(char* data, size_t size) {
   }
 }
 
+gemmi::Structure structureFromPdbText(std::string text, const std::string& name) {
+  blankLegacyColumns(text.data(), text.size());
+  return gemmi::read_pdb_from_memory(text.data(), text.size(), name);
+}
+
 gemmi::Structure readStructure(const std::filesystem::path& path) {
   gemmi::MaybeGzipped input(path.string());
   if (!isPdbName(path)) return gemmi::read_structure(input);
@@ -100,18 +107,12 @@ gemmi::Structure readStructure(const std::filesystem::path& path) {
     text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
     if (!file && !file.eof()) throw std::runtime_error("cannot read the file");
   }
-  blankLegacyColumns(text.data(), text.size());
-  return gemmi::read_pdb_from_memory(text.data(), text.size(), path.string());
+  return structureFromPdbText(std::move(text), path.string());
 }
 
-std::vector<AtomRecord> readAtoms(const std::filesystem::path& path, const MoleculeOptions& options) {
-  gemmi::Structure structure;
-  try {
-    structure = readStructure(path);
-  } catch (const std::exception& e) {
-    throw LoadError(path.string(), std::string("not a readable PDB/mmCIF file: ") + e.what());
-  }
-  if (structure.models.empty()) throw LoadError(path.string(), "the file holds no model");
+// The atoms to draw; `name` is the file (or bundled model) for error messages.
+std::vector<AtomRecord> atomsOf(const gemmi::Structure& structure, const std::string& name, const MoleculeOptions& options) {
+  if (structure.models.empty()) throw LoadError(name, "the file holds no model");
   std::vector<AtomRecord> atoms;
   const size_t models = options.allModels ? structure.models.size() : 1;
   for (size_t m = 0; m < models; ++m) {
@@ -123,7 +124,7 @@ std::vector<AtomRecord> readAtoms(const std::filesystem::path& path, const Molec
           if (atom.altloc != '\0' && atom.altloc != 'A') continue;  // first conformer only
           const glm::vec3 p(static_cast<float>(atom.pos.x), static_cast<float>(atom.pos.y), static_cast<float>(atom.pos.z));
           if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-            throw LoadError(path.string(), "atom " + atom.name + " of residue " + residue.name + " " +
+            throw LoadError(name, "atom " + atom.name + " of residue " + residue.name + " " +
                                                residue.seqid.str() + " has a non-finite position");
           }
           atoms.push_back({p, atom.element.elem, m});
@@ -131,7 +132,7 @@ std::vector<AtomRecord> readAtoms(const std::filesystem::path& path, const Molec
       }
     }
   }
-  if (atoms.empty()) throw LoadError(path.string(), "no atoms left to draw (after the water/hydrogen filters)");
+  if (atoms.empty()) throw LoadError(name, "no atoms left to draw (after the water/hydrogen filters)");
   return atoms;
 }
 
@@ -178,31 +179,52 @@ uint32_t sphereDetailForTriangles(uint64_t atoms, uint64_t triangles) {
   return best;
 }
 
-Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options, uint32_t groupSize,
-                   LoadTimings* timings) {
-  detail::Stopwatch clock;
+namespace {
+
+void checkOptions(const MoleculeOptions& options) {
   if (!(options.radiusScale > 0.0f) || !std::isfinite(options.radiusScale)) {
     throw Error(ErrorCode::InvalidArgument, "radius scale must be a positive number");
   }
   if (options.detail && *options.detail > 5) throw Error(ErrorCode::InvalidArgument, "sphere detail must be 0..5");
-  if (!std::filesystem::is_regular_file(path)) throw LoadError(path.string(), "no such file");
-  const std::vector<AtomRecord> atoms = readAtoms(path, options);
-  const double parseMs = clock.lap();
-  const uint32_t level = options.detail      ? *options.detail
-                         : options.triangles ? sphereDetailForTriangles(atoms.size(), *options.triangles)
-                                             : kDefaultSphereDetail;
-  const detail::UnitSphere sphere = detail::makeIcosphere(level);
+}
+
+// Sphere level per atom. With a triangle target (and no fixed detail), the atoms are
+// split between the two adjacent levels that bracket it, the larger atoms getting the
+// finer one, so the total lands within one atom's difference of the target.
+std::vector<uint32_t> sphereLevels(const std::vector<AtomRecord>& atoms, const MoleculeOptions& options) {
+  if (options.detail || !options.triangles) return std::vector<uint32_t>(atoms.size(), options.detail.value_or(kDefaultSphereDetail));
+  const auto perAtom = [](uint32_t level) { return 20.0 * std::pow(4.0, level); };
+  const double target = double(*options.triangles), n = double(atoms.size());
+  uint32_t coarse = 0;
+  while (coarse < 4 && n * perAtom(coarse + 1) <= target) ++coarse;
+  const double finer = std::clamp((target - n * perAtom(coarse)) / (perAtom(coarse + 1) - perAtom(coarse)), 0.0, n);
+  std::vector<uint32_t> order(atoms.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    return gemmi::vdw_radius(atoms[a].element) > gemmi::vdw_radius(atoms[b].element);
+  });
+  std::vector<uint32_t> levels(atoms.size(), coarse);
+  for (size_t i = 0; i < static_cast<size_t>(std::llround(finer)); ++i) levels[order[i]] = coarse + 1;
+  return levels;
+}
+
+Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& name, const MoleculeOptions& options,
+                    uint32_t groupSize, LoadTimings* timings, detail::Stopwatch& clock, double parseMs) {
+  const std::vector<uint32_t> levels = sphereLevels(atoms, options);
+  std::vector<detail::UnitSphere> spheres;
+  for (uint32_t level = 0; level <= *std::max_element(levels.begin(), levels.end()); ++level) spheres.push_back(detail::makeIcosphere(level));
   Scene scene;
-  scene.name = path.filename().string();
+  scene.name = name;
   scene.atomCount = atoms.size();
-  const uint64_t vertexCount = atoms.size() * sphere.vertices.size();
+  uint64_t vertexCount = 0, indexCount = 0;
+  for (uint32_t level : levels) vertexCount += spheres[level].vertices.size(), indexCount += spheres[level].indices.size();
   if (vertexCount > UINT32_MAX / 2) throw Error(ErrorCode::InvalidArgument, "too many triangles: lower the sphere detail");
   scene.vertices.reserve(vertexCount);
-  scene.indices.reserve(atoms.size() * sphere.indices.size());
+  scene.indices.reserve(indexCount);
   std::vector<uint32_t> colors(atoms.size());
   for (size_t i = 0; i < atoms.size(); ++i) {
     colors[i] = packColor(glm::vec4(cpkColor(atoms[i].element), 1.0f));
-    detail::appendSphere(scene, sphere, atoms[i].position, gemmi::vdw_radius(atoms[i].element) * options.radiusScale, colors[i]);
+    detail::appendSphere(scene, spheres[levels[i]], atoms[i].position, gemmi::vdw_radius(atoms[i].element) * options.radiusScale, colors[i]);
   }
   if (options.bonds) {
     for (auto [i, j] : findBonds(atoms)) {
@@ -216,6 +238,38 @@ Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& opt
   buildSpatialGroups(scene, groupSize);
   if (timings) *timings = {parseMs, tessellateMs, clock.lap()};
   return scene;
+}
+
+}  // namespace
+
+Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options, uint32_t groupSize,
+                   LoadTimings* timings) {
+  detail::Stopwatch clock;
+  checkOptions(options);
+  if (!std::filesystem::is_regular_file(path)) throw LoadError(path.string(), "no such file");
+  gemmi::Structure structure;
+  try {
+    structure = readStructure(path);
+  } catch (const std::exception& e) {
+    throw LoadError(path.string(), std::string("not a readable PDB/mmCIF file: ") + e.what());
+  }
+  const std::vector<AtomRecord> atoms = atomsOf(structure, path.string(), options);
+  const double parseMs = clock.lap();
+  return moleculeScene(atoms, path.filename().string(), options, groupSize, timings, clock, parseMs);
+}
+
+Scene loadMoleculeFromPdbText(std::string text, const std::string& name, const MoleculeOptions& options, uint32_t groupSize) {
+  detail::Stopwatch clock;
+  checkOptions(options);
+  gemmi::Structure structure;
+  try {
+    structure = structureFromPdbText(std::move(text), name);
+  } catch (const std::exception& e) {
+    throw LoadError(name, std::string("not a readable PDB text: ") + e.what());
+  }
+  const std::vector<AtomRecord> atoms = atomsOf(structure, name, options);
+  const double parseMs = clock.lap();
+  return moleculeScene(atoms, name, options, groupSize, nullptr, clock, parseMs);
 }
 
 }  // namespace sb

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "scene/icosphere.hpp"
+#include "scene/bundled_molecule.hpp"
 #include "scene/molecule_geometry.hpp"
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/error.hpp"
@@ -107,13 +108,14 @@ Scene makeMolecule(const std::string& name, const BuiltinSceneOptions& options, 
 
 }  // namespace
 
-std::vector<std::string> builtinSceneNames() { return {"molecule", "translucent"}; }
+std::vector<std::string> builtinSceneNames() { return {"1hpv", "molecule", "translucent"}; }
 
 Scene makeBuiltinScene(const std::string& name, const BuiltinSceneOptions& options) {
   if (options.triangles == 0) throw Error(ErrorCode::InvalidArgument, "builtin scene: triangle count must be positive");
+  if (name == "1hpv") return detail::bundledMolecule(options);
   if (name == "molecule") return makeMolecule(name, options, false);
   if (name == "translucent") return makeMolecule(name, options, true);
-  throw Error(ErrorCode::InvalidArgument, "unknown builtin scene '" + name + "' (known: molecule, translucent)");
+  throw Error(ErrorCode::InvalidArgument, "unknown builtin scene '" + name + "' (known: 1hpv, molecule, translucent)");
 }
 
 }  // namespace sb
