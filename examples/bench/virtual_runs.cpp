@@ -22,6 +22,8 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
   c.add_option("--frames", o.frames, "Frames of the orbit per configuration (medians are reported)")->capture_default_str()->check(CLI::PositiveNumber);
   c.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
   c.add_flag("--sparse", o.sparse, "Active-pixel encoding of layer pieces inside clusters");
+  c.add_option("--pieces", o.pieces, "DPBP: cut each group box into PxP pieces sharing its weight (1 = whole groups)")
+      ->capture_default_str()->check(CLI::Range(1, 16));
   c.add_option("--cost-k", o.costK, "DPBP cost model k (triangles + k * pixels; see sortboth-bench calibrate)")->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   c.add_option("--json", o.json, "Write one JSON line per result to FILE");
@@ -88,7 +90,9 @@ std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayo
   VirtualClusterConfig config{.mode = mode, .layout = layout, .capability = capability, .schedule = options_.schedule,
                               .sparse = options_.sparse, .network = networks(options_)[0],
                               .width = width ? width : width_, .height = height ? height : height_,
-                              .partition = {.cost = {.k = options_.costK}}};
+                              .partition = pipelinePartitionOptions()};
+  config.partition.cost.k = options_.costK;
+  config.partition.piecesPerAxis = options_.pieces;
   VirtualCluster cluster(vulkan_->renderer, scene_, config);
   std::vector<VirtualFrame> frames;
   const float aspect = float(config.width) / float(config.height);

@@ -21,6 +21,7 @@ struct VirtualOptions {
   uint32_t frames = 3;
   std::string schedule = "ilca";
   bool sparse = false;
+  uint32_t pieces = pipelinePartitionOptions().piecesPerAxis;  ///< DPBP pieces per axis of a group box
   double costK = 0;  ///< DPBP's cost model: triangles + k * pixels (0 = the dissertation's primitive balance)
   std::string json;
   // Custom link values (override the preset where given).

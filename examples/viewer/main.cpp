@@ -332,7 +332,8 @@ int run(sb::MpiSession& mpi, const Options& o) {
       const auto frameStart = Clock::now();
       sb::setMpiFrameId(*world, f + 1);
       const sb::Camera camera = frameCamera(path, *scene, f, o.frames, size);
-      sb::PartitionRequest request{.frameWidth = size.width, .frameHeight = size.height, .camera = &camera, .scene = &*scene, .weights = capacity};
+      sb::PartitionRequest request{.frameWidth = size.width, .frameHeight = size.height, .camera = &camera, .scene = &*scene,
+                                   .weights = capacity, .options = sb::pipelinePartitionOptions()};
       const sb::Partition partition = dpbp->partition(request);
       uint64_t clientBytes = 0, displayBytes = 0;
       for (size_t k = 0; k < clusters.size(); ++k) {

@@ -110,6 +110,30 @@ TEST(Partitioners, TilesCoverTheFrameAndListsAreExact) {
   }
 }
 
+TEST(Partitioners, PiecesOfGroupBoxesKeepTheListsExact) {
+  // Cutting boxes into pieces changes where cuts go, never which groups a region gets:
+  // a group goes to a region exactly when its whole box touches it.
+  const Frame f = makeFrame(161, 121);
+  for (const std::string& algo : kCpuAlgorithms) {
+    for (uint32_t pieces : {2u, 4u}) {
+      for (uint32_t n : {2u, 5u, 16u}) {
+        PartitionRequest request = requestFor(f, n);
+        request.options.piecesPerAxis = pieces;
+        const Partition p = makePartitioner(algo)->partition(request);
+        expectCoverAndExactLists(p, f, request.options, algo + " pieces=" + std::to_string(pieces) + " n=" + std::to_string(n));
+        const Partition whole = makePartitioner(algo)->partition(requestFor(f, n));
+        EXPECT_EQ(p.metrics.trianglesInFrame, whole.metrics.trianglesInFrame) << algo;  // pieces of one group count once
+        EXPECT_EQ(p.metrics.unitsInFrame, whole.metrics.unitsInFrame) << algo;
+        for (const NodeWork& node : p.nodes) {
+          uint64_t triangles = 0;
+          for (uint32_t g : node.groups) triangles += f.scene.groups[g].triangleCount();
+          EXPECT_EQ(node.triangles, triangles) << algo;
+        }
+      }
+    }
+  }
+}
+
 TEST(Partitioners, OneNodeGetsTheWholeFrameAndEveryVisibleGroup) {
   const Frame f = makeFrame(100, 80);
   const Partition p = makePartitioner("dpbp")->partition(requestFor(f, 1));

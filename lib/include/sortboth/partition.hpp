@@ -72,6 +72,12 @@ struct PartitionOptions {
   uint32_t granularity = 4;
   /// mahd: mesh cell size in pixels.
   uint32_t meshCell = 8;
+  /// > 1: every unit's screen box is cut into p x p pieces that share its weight, so a
+  /// unit crossing a cut costs each side its share instead of its whole weight. Right for
+  /// a renderer that culls inside groups (sb::Renderer does, per run of triangles); 1 is
+  /// the dissertation's whole-group accounting. Group lists are unchanged (a group goes
+  /// to every region any of its pieces touches).
+  uint32_t piecesPerAxis = 1;
 };
 
 /// One frame to partition.

@@ -9,6 +9,7 @@
 
 #include "sortboth/camera.hpp"
 #include "sortboth/geometry.hpp"
+#include "sortboth/partition.hpp"
 #include "sortboth/scene.hpp"
 #include "sortboth/slabs.hpp"
 
@@ -69,6 +70,12 @@ struct SlabAssignment {
   std::vector<uint8_t> encode() const;
   static SlabAssignment decode(std::span<const uint8_t> bytes);
 };
+
+/// DPBP's options in the pipeline: group boxes cut into 4 x 4 pieces, because the
+/// renderer culls runs of triangles inside groups (a group crossing a tile border costs
+/// each side only its share). Measured on 32 tiles of 1.45M triangles: slowest node
+/// 15.7 -> 9.9 ms, client 1.0 -> 3.2 ms.
+PartitionOptions pipelinePartitionOptions();
 
 /// Phase 2 at a head: the tile's groups split among the cluster's nodes by capability,
 /// as depth slabs (ILCA) or, for the depth modes, contiguous runs of groups (object split).

@@ -101,7 +101,7 @@ struct VirtualClusterConfig {
   bool sparse = false;              ///< active-pixel pieces inside clusters
   NetworkModel network = NetworkModel::preset("2004");
   uint32_t width = 1280, height = 960;
-  PartitionOptions partition;       ///< DPBP tunables (cost model k, feedback passes)
+  PartitionOptions partition = pipelinePartitionOptions();  ///< DPBP tunables (cost model k, pieces, feedback passes)
 };
 
 /// One modelled frame. Times are on the virtual timeline, in ms from the frame's start.

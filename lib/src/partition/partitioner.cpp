@@ -36,6 +36,22 @@ std::vector<std::vector<uint32_t>> assignByOverlap(const std::vector<std::vector
   return items;
 }
 
+// Each interval as p x p pieces of its box sharing its weight (at least 1 each).
+std::vector<ScreenInterval> cutIntoPieces(const std::vector<ScreenInterval>& intervals, uint32_t p) {
+  std::vector<ScreenInterval> pieces;
+  pieces.reserve(intervals.size() * p * p);
+  for (const ScreenInterval& s : intervals) {
+    const uint32_t w = s.x1 - s.x0 + 1, h = s.y1 - s.y0 + 1;
+    const uint32_t px = std::min(p, w), py = std::min(p, h);
+    const uint32_t weight = std::max(1u, s.weight / (px * py));
+    for (uint32_t j = 0; j < py; ++j)
+      for (uint32_t i = 0; i < px; ++i) {
+        pieces.push_back({s.unit, s.x0 + w * i / px, s.x0 + w * (i + 1) / px - 1, s.y0 + h * j / py, s.y0 + h * (j + 1) / py - 1, weight});
+      }
+  }
+  return pieces;
+}
+
 double imbalance(const std::vector<double>& load, const std::vector<float>& capability) {
   double lo = std::numeric_limits<double>::max(), hi = 0, sum = 0;
   for (size_t j = 0; j < load.size(); ++j) {
@@ -59,8 +75,10 @@ Partition Partitioner::partition(const PartitionRequest& original) {
                                                 " frame is too small for " + std::to_string(n) + " tiles");
   }
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<ScreenInterval> intervals = projectUnits(*request.scene, *request.camera, request.frameWidth,
+  const std::vector<ScreenInterval> projected = projectUnits(*request.scene, *request.camera, request.frameWidth,
                                                              request.frameHeight, request.options);
+  const uint32_t pieces = request.options.piecesPerAxis;
+  const std::vector<ScreenInterval> intervals = pieces > 1 ? cutIntoPieces(projected, pieces) : projected;
   const std::vector<std::vector<Rect>> rects = regions(request, intervals);
   const auto* bisection = dynamic_cast<const detail::ListingPartitioner*>(this);
   const std::vector<ScreenInterval>& working = bisection ? bisection->workingIntervals() : intervals;
@@ -75,22 +93,22 @@ Partition Partitioner::partition(const PartitionRequest& original) {
     for (uint32_t i : items[j]) {
       const GroupNode& unit = scene.groupTree[working[i].unit];
       for (uint32_t g = unit.firstGroup; g < unit.firstGroup + unit.groupCount; ++g) work.groups.push_back(g);
-      work.triangles += unit.triangles;
       work.cost += working[i].weight;
     }
     std::sort(work.groups.begin(), work.groups.end());
     work.groups.erase(std::unique(work.groups.begin(), work.groups.end()), work.groups.end());
+    for (uint32_t g : work.groups) work.triangles += scene.groups[g].triangleCount();  // pieces of one unit count once
   }
   PartitionMetrics& m = result.metrics;
   m.partitionMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
-  m.unitsInFrame = static_cast<uint32_t>(intervals.size());
-  for (const ScreenInterval& s : intervals) {
+  m.unitsInFrame = static_cast<uint32_t>(projected.size());
+  for (const ScreenInterval& s : projected) {
     m.trianglesInFrame += scene.groupTree[s.unit].triangles;
     m.meanBoxWidth += s.x1 - s.x0 + 1;
     m.meanBoxHeight += s.y1 - s.y0 + 1;
   }
-  if (!intervals.empty()) m.meanBoxWidth /= double(intervals.size()), m.meanBoxHeight /= double(intervals.size());
+  if (!projected.empty()) m.meanBoxWidth /= double(projected.size()), m.meanBoxHeight /= double(projected.size());
   std::vector<double> triangles(n), cost(n);
   double sumTriangles = 0, predicted = 0;
   for (size_t j = 0; j < n; ++j) {

@@ -50,6 +50,12 @@ SlabAssignment SlabAssignment::decode(std::span<const uint8_t> bytes) {
           std::vector<uint32_t>(w.begin() + 6, w.end())};
 }
 
+PartitionOptions pipelinePartitionOptions() {
+  PartitionOptions options;
+  options.piecesPerAxis = 4;
+  return options;
+}
+
 std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
                                       const TileAssignment& tile, const std::vector<float>& nodeWeights, PipelineMode mode) {
   const size_t n = nodeWeights.size();
