@@ -70,6 +70,9 @@ sortboth_viewer_test(sort_both_molecule_file 5 "--layout 2x2"
 # Translucent: slabs round per slab and again when composited (<= 2/255 here), and the
 # single render's group sort disagrees with per-pixel depth at a few pixels (README).
 sortboth_viewer_test(sort_both_translucent_2x2 5 "--layout 2x2" REFERENCE_ARGS "--builtin translucent" TOLERANCE "2 0.003")
+# The planner picks the layout (K of 4 nodes); whatever it picks must still be exact.
+sortboth_viewer_test(layout_auto_4 5 "--layout auto --network 2004")
+sortboth_viewer_test(layout_auto_bad_calibration 3 "--layout auto --calibration /no/such/model.json" EXPECT_FAILURE "cannot read the performance model")
 sortboth_viewer_test(wrong_world_size 4 "--layout 2x2" EXPECT_FAILURE "needs 5 ranks")
 sortboth_viewer_test(bad_model 3 "/no/such/model.pdb --layout 1x2" EXPECT_FAILURE "no such file")
 add_test(NAME mpi.viewer.render_rank_killed
