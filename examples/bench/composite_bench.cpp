@@ -109,8 +109,24 @@ int run(const CompositeBenchOptions& o) {
     copy.push_back(nowMs() - start);
     if (out.width() == 0) return 1;
   }
-  fmt::print("over kernel (one-pass C++), 8 x 1280x960 RGBA8: {:.2f} ms; memcpy of the same 39 MB {:.2f} ms; ratio {:.2f}\n",
+  fmt::print("over kernel (one-pass C++), 8 x 1280x960 RGBA8 opaque layers: {:.2f} ms; memcpy of the same 39 MB {:.2f} ms; ratio {:.2f}\n",
              median(over), median(copy), median(over) / median(copy));
+  // The same layers at alpha 128 (premultiplied): every pixel takes the full arithmetic.
+  for (Image& layer : eight)
+    for (uint64_t i = 0; i < layer.pixelCount(); ++i) {
+      uint8_t* p = layer.bytes().data() + 4 * i;
+      for (int c = 0; c < 3; ++c) p[c] = uint8_t(p[c] / 2);
+      p[3] = 128;
+    }
+  std::vector<double> translucent;
+  for (uint32_t r = 0; r < o.repeats; ++r) {
+    const double start = nowMs();
+    const Image out = compositeBackToFront(eight);
+    translucent.push_back(nowMs() - start);
+    if (out.width() == 0) return 1;
+  }
+  fmt::print("over kernel, the same layers at alpha 128: {:.2f} ms; ratio to memcpy {:.2f}\n", median(translucent),
+             median(translucent) / median(copy));
   VulkanDevice device;
   GpuLayerCompositor gpu(device);
   std::vector<double> kernel;

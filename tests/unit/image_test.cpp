@@ -155,6 +155,17 @@ TEST(Over, OnePassKernelEqualsPairwiseOverBitForBit) {
     for (size_t i = layers.size() - 1; i-- > 0;) pairwise = compositeOver(layers[i], pairwise);
     EXPECT_TRUE(compareImages(compositeBackToFront(layers), pairwise).identical()) << n;
   }
+  // Every alpha against many channel and back values, including non-premultiplied ones
+  // (channel > alpha) where the sum saturates: the vector kernel's lanes and its tail.
+  Image front(256, 257), back(256, 257);
+  for (uint32_t y = 0; y < 257; ++y)
+    for (uint32_t x = 0; x < 256; ++x) {
+      uint8_t* f = front.pixel(x, y);
+      uint8_t* b = back.pixel(x, y);
+      f[0] = uint8_t(x), f[1] = uint8_t(y), f[2] = uint8_t(x + y), f[3] = uint8_t(y);
+      b[0] = uint8_t(x * 7 + y * 13), b[1] = uint8_t(255 - x), b[2] = 255, b[3] = uint8_t(x ^ y);
+    }
+  EXPECT_TRUE(compareImages(compositeBackToFront(std::vector<Image>{front, back}), compositeOver(front, back)).identical());
 }
 
 }  // namespace

@@ -2,6 +2,10 @@
 // wins). GPU kernels are tested against exactly these results.
 #include <algorithm>
 #include <cstring>
+#include <span>
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 #include "image/half.hpp"
 #include "sortboth/error.hpp"
@@ -54,40 +58,88 @@ Image compositeOver(const Image& front, const Image& back) {
   return out;
 }
 
-// The same arithmetic as overRgba8 applied back to front, but one pass over memory: a
-// chunk of pixels stays in cache while every layer is composited into it, so each layer
-// is read once (the memory floor) and the result is bit-identical to pairwise compositing.
-// Cloned for AVX2 where the CPU has it (the build targets baseline x86-64).
+namespace {
+
+// acc = front over acc for `bytes` bytes of RGBA8: the arithmetic of overRgba8, in 16-bit
+// lanes (x = t * a + 128 <= 65153; (x + (x >> 8)) >> 8 = round(t * a / 255); the clamped
+// sum is a saturating byte add).
+void overIntoGeneric(const uint8_t* front, uint8_t* acc, size_t bytes) {
+  for (size_t k = 0; k < bytes; k += 4) {
+    const uint16_t t = static_cast<uint16_t>(255u - front[k + 3]);
+    for (size_t c = k; c < k + 4; ++c) {
+      const uint16_t x = static_cast<uint16_t>(t * acc[c] + 128u);
+      const uint16_t sum = static_cast<uint16_t>(front[c] + ((x + (x >> 8)) >> 8));
+      acc[c] = static_cast<uint8_t>(sum > 255u ? 255u : sum);
+    }
+  }
+}
+
 #if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target_clones("avx2", "default")))
+// The same with AVX2 intrinsics, 8 pixels per step (the build targets baseline x86-64, so
+// this is chosen at run time).
+// round(t * a / 255) in 16-bit lanes.
+__attribute__((target("avx2"))) inline __m256i roundedProductAvx2(__m256i t, __m256i a, __m256i half) {
+  const __m256i x = _mm256_add_epi16(_mm256_mullo_epi16(t, a), half);
+  return _mm256_srli_epi16(_mm256_add_epi16(x, _mm256_srli_epi16(x, 8)), 8);
+}
+
+__attribute__((target("avx2"))) void overIntoAvx2(const uint8_t* front, uint8_t* acc, size_t bytes) {
+  const __m256i alpha = _mm256_setr_epi8(3, 3, 3, 3, 7, 7, 7, 7, 11, 11, 11, 11, 15, 15, 15, 15,  //
+                                         3, 3, 3, 3, 7, 7, 7, 7, 11, 11, 11, 11, 15, 15, 15, 15);
+  const __m256i zero = _mm256_setzero_si256(), ones = _mm256_set1_epi8(-1), half = _mm256_set1_epi16(128);
+  size_t k = 0;
+  for (; k + 32 <= bytes; k += 32) {
+    const __m256i f = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(front + k));
+    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(acc + k));
+    const __m256i t = _mm256_xor_si256(_mm256_shuffle_epi8(f, alpha), ones);  // 255 - alpha, per channel
+    // Rendered layers are mostly opaque or empty pixels: t = 0 gives f exactly, t = 255
+    // gives f + a exactly (round(255 a / 255) = a), both without the 16-bit products.
+    const int opaque = _mm256_movemask_epi8(_mm256_cmpeq_epi8(t, zero));
+    if (opaque == -1) {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + k), f);
+      continue;
+    }
+    if (_mm256_movemask_epi8(_mm256_cmpeq_epi8(t, ones)) == -1) {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + k), _mm256_adds_epu8(f, a));
+      continue;
+    }
+    const __m256i low = roundedProductAvx2(_mm256_unpacklo_epi8(t, zero), _mm256_unpacklo_epi8(a, zero), half);
+    const __m256i high = roundedProductAvx2(_mm256_unpackhi_epi8(t, zero), _mm256_unpackhi_epi8(a, zero), half);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + k), _mm256_adds_epu8(f, _mm256_packus_epi16(low, high)));
+  }
+  overIntoGeneric(front + k, acc + k, bytes - k);
+}
 #endif
-static Image compositeRgba8Layers(std::span<const Image> layers) {
-  constexpr size_t kChunk = 512;  // pixels
+
+using OverInto = void (*)(const uint8_t*, uint8_t*, size_t);
+
+OverInto chooseOverInto() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx2")) return overIntoAvx2;
+#endif
+  return overIntoGeneric;
+}
+
+// overRgba8 applied back to front in one pass over memory: a chunk of pixels stays in
+// cache while every layer is composited into it, so each layer is read once (the memory
+// floor) and the result is bit-identical to pairwise compositing.
+Image compositeRgba8Layers(std::span<const Image> layers) {
+  static const OverInto overInto = chooseOverInto();  // the CPU does not change
+  constexpr size_t kChunk = 1024;  // pixels: every layer's chunk and the accumulator fit in L1/L2
   const Image& back = layers.back();
   Image out(back.width(), back.height(), PixelFormat::Rgba8);
   const uint64_t pixels = back.pixelCount();
   alignas(64) uint8_t acc[kChunk * 4];
-  alignas(64) uint8_t transmit[kChunk * 4];
   for (uint64_t start = 0; start < pixels; start += kChunk) {
-    const size_t count = static_cast<size_t>(std::min<uint64_t>(kChunk, pixels - start));
-    const size_t bytes = count * 4;
+    const size_t bytes = static_cast<size_t>(std::min<uint64_t>(kChunk, pixels - start)) * 4;
     std::memcpy(acc, back.bytes().data() + start * 4, bytes);
-    for (size_t l = layers.size() - 1; l-- > 0;) {
-      const uint8_t* front = layers[l].bytes().data() + start * 4;
-      for (size_t p = 0; p < count; ++p) {
-        const uint8_t t = static_cast<uint8_t>(255u - front[4 * p + 3]);
-        transmit[4 * p] = transmit[4 * p + 1] = transmit[4 * p + 2] = transmit[4 * p + 3] = t;
-      }
-      for (size_t k = 0; k < bytes; ++k) {  // vectorised by the compiler: 16-bit lanes
-        const uint16_t x = static_cast<uint16_t>(transmit[k] * acc[k] + 128u);
-        const uint16_t sum = static_cast<uint16_t>(front[k] + ((x + (x >> 8)) >> 8));
-        acc[k] = static_cast<uint8_t>(sum > 255u ? 255u : sum);
-      }
-    }
+    for (size_t l = layers.size() - 1; l-- > 0;) overInto(layers[l].bytes().data() + start * 4, acc, bytes);
     std::memcpy(out.bytes().data() + start * 4, acc, bytes);
   }
   return out;
 }
+
+}  // namespace
 
 Image compositeBackToFront(std::span<const Image> layersFrontToBack) {
   if (layersFrontToBack.empty()) throw Error(ErrorCode::InvalidArgument, "compositeBackToFront: no layers");
