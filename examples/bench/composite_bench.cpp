@@ -11,6 +11,7 @@
 
 #include "bench/benches.hpp"
 #include "bench/child_runs.hpp"
+#include "bench/synthetic_layer.hpp"
 #include "common/arguments.hpp"
 #include "sortboth/composite.hpp"
 #include "sortboth/process_tuning.hpp"
@@ -29,22 +30,6 @@ struct CompositeBenchOptions {
   uint32_t repeats = 5;
   std::string json;
 };
-
-Image syntheticLayer(uint32_t w, uint32_t h, uint32_t index, double coverage) {
-  Image image(w, h);
-  std::vector<float>& depth = image.depth();
-  uint64_t state = 0x9e3779b97f4a7c15ULL * (index + 7);
-  const uint32_t bandStart = static_cast<uint32_t>(h * 0.5 * (1.0 - coverage)), bandEnd = bandStart + static_cast<uint32_t>(h * coverage);
-  for (uint32_t y = bandStart; y < bandEnd && y < h; ++y) {
-    for (uint32_t x = 0; x < w; ++x) {
-      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-      uint8_t* p = image.pixel(x, y);
-      p[0] = uint8_t(state >> 40), p[1] = uint8_t(state >> 48), p[2] = uint8_t(state >> 56), p[3] = 255;
-      depth[uint64_t{y} * w + x] = float((state >> 20) & 0xffff) / 65536.0f;
-    }
-  }
-  return image;
-}
 
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> parts;

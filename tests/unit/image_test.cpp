@@ -165,7 +165,14 @@ TEST(Over, OnePassKernelEqualsPairwiseOverBitForBit) {
       f[0] = uint8_t(x), f[1] = uint8_t(y), f[2] = uint8_t(x + y), f[3] = uint8_t(y);
       b[0] = uint8_t(x * 7 + y * 13), b[1] = uint8_t(255 - x), b[2] = 255, b[3] = uint8_t(x ^ y);
     }
-  EXPECT_TRUE(compareImages(compositeBackToFront(std::vector<Image>{front, back}), compositeOver(front, back)).identical());
+  // Against the formula itself: out = min(255, f + round((255 - f.a) * b / 255)).
+  Image expected(256, 257);
+  for (uint64_t i = 0; i < expected.bytes().size(); ++i) {
+    const uint32_t f = front.bytes()[i], t = 255u - front.bytes()[i / 4 * 4 + 3], b = back.bytes()[i];
+    expected.bytes()[i] = uint8_t(std::min<long>(255, long(f) + std::lround(double(t * b) / 255.0)));
+  }
+  EXPECT_TRUE(compareImages(compositeOver(front, back), expected).identical());
+  EXPECT_TRUE(compareImages(compositeBackToFront(std::vector<Image>{front, back}), expected).identical());
 }
 
 }  // namespace

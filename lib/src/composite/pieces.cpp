@@ -1,6 +1,8 @@
 #include "composite/pieces.hpp"
+#include "image/depth_merge.hpp"
 
 #include <cstring>
+#include <span>
 
 #include "sortboth/error.hpp"
 
@@ -41,15 +43,8 @@ Image combine(const Image& front, const Image& back, CompositeMode mode) {
     throw Error(ErrorCode::InvalidArgument, "composite: pieces differ in size or format");
   }
   Image out = front;
-  const uint32_t bpp = bytesPerPixel(out.format());
-  std::vector<float>& depth = out.depth();
-  const std::vector<float>& backDepth = back.depth();
-  for (uint64_t i = 0; i < out.pixelCount(); ++i) {
-    if (backDepth[i] < depth[i]) {  // strictly nearer: ties keep the front piece
-      depth[i] = backDepth[i];
-      std::memcpy(out.bytes().data() + i * bpp, back.bytes().data() + i * bpp, bpp);
-    }
-  }
+  detail::mergeNearer(out.bytes().data(), out.depth().data(), back.bytes().data(), back.depth().data(), out.pixelCount(),
+                      bytesPerPixel(out.format()));  // ties keep the front piece
   return out;
 }
 
@@ -119,17 +114,31 @@ Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t r
 
 void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode, bool sparse) {
   if (count == 0) return;
-  const Image piece = rowsOf(image, first, count, mode);
-  t.send(to, tag, sparse ? encodeSparse(piece, mode) : encode(piece, mode));
+  if (sparse) {
+    t.send(to, tag, encodeSparse(rowsOf(image, first, count, mode), mode));
+    return;
+  }
+  // Dense rows are contiguous in the image: colour goes straight from it; depth mode
+  // appends the rows' depth in one assembly copy (the wire format of encode()).
+  const std::span<const uint8_t> colour = image.bytes().subspan(uint64_t{first} * image.rowBytes(), uint64_t{count} * image.rowBytes());
+  t.send(to, tag, colour);
+  if (mode == CompositeMode::Depth) {  // the rows' depth as a second message, also straight from the image
+    const auto* depth = reinterpret_cast<const uint8_t*>(image.depth().data() + uint64_t{first} * image.width());
+    t.send(to, tag + kDepthTagOffset, {depth, uint64_t{count} * image.width() * sizeof(float)});
+  }
 }
 
 Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format, CompositeMode mode,
                   bool sparse) {
   if (count == 0) return {};
   if (sparse) return decodeSparse(t.recvMessage(from, tag), width, count, format, mode);
-  std::vector<uint8_t> bytes(wireBytes(width, count, format, mode));
-  t.recv(from, tag, bytes);
-  return decode(bytes, width, count, format, mode);
+  Image piece(width, count, format);  // received straight into
+  t.recv(from, tag, piece.bytes());
+  if (mode == CompositeMode::Depth) {
+    std::vector<float>& depth = piece.depth();
+    t.recv(from, tag + kDepthTagOffset, {reinterpret_cast<uint8_t*>(depth.data()), depth.size() * sizeof(float)});
+  }
+  return piece;
 }
 
 }  // namespace sb::detail

@@ -30,6 +30,10 @@ Image combine(const Image& front, const Image& back, CompositeMode mode);
 std::vector<uint8_t> encodeSparse(const Image& piece, CompositeMode mode);
 Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, PixelFormat format, CompositeMode mode);
 
+/// Dense depth-mode rows travel as two messages: colour with the schedule's tag, depth
+/// with tag + kDepthTagOffset (so both go straight from and into images).
+inline constexpr int kDepthTagOffset = 20000;
+
 /// Sends rows of image to `to` / receives rows from `from` (row counts agreed by both
 /// sides); sparse uses the active-pixel encoding, so message sizes vary.
 void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode,

@@ -7,6 +7,7 @@
 #include <immintrin.h>
 #endif
 
+#include "image/depth_merge.hpp"
 #include "image/half.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/image.hpp"
@@ -17,18 +18,6 @@ namespace {
 void requireSameShape(const Image& a, const Image& b, const char* what) {
   if (a.width() != b.width() || a.height() != b.height() || a.format() != b.format()) {
     throw Error(ErrorCode::InvalidArgument, std::string(what) + ": layers differ in size or format");
-  }
-}
-
-// round(x / 255) for x in [0, 65025], exact, with integer operations only.
-inline uint32_t divideBy255(uint32_t x) { return (x + 128 + ((x + 128) >> 8)) >> 8; }
-
-void overRgba8(const uint8_t* front, const uint8_t* back, uint8_t* out, uint64_t pixels) {
-  for (uint64_t i = 0; i < pixels; ++i, front += 4, back += 4, out += 4) {
-    const uint32_t transmit = 255u - front[3];
-    for (int c = 0; c < 4; ++c) {
-      out[c] = static_cast<uint8_t>(std::min<uint32_t>(255u, front[c] + divideBy255(transmit * back[c])));
-    }
   }
 }
 
@@ -47,21 +36,10 @@ void overRgba16F(const uint8_t* front, const uint8_t* back, uint8_t* out, uint64
 
 }  // namespace
 
-Image compositeOver(const Image& front, const Image& back) {
-  requireSameShape(front, back, "compositeOver");
-  Image out(front.width(), front.height(), front.format());
-  if (front.format() == PixelFormat::Rgba8) {
-    overRgba8(front.bytes().data(), back.bytes().data(), out.bytes().data(), front.pixelCount());
-  } else {
-    overRgba16F(front.bytes().data(), back.bytes().data(), out.bytes().data(), front.pixelCount());
-  }
-  return out;
-}
-
 namespace {
 
-// acc = front over acc for `bytes` bytes of RGBA8: the arithmetic of overRgba8, in 16-bit
-// lanes (x = t * a + 128 <= 65153; (x + (x >> 8)) >> 8 = round(t * a / 255); the clamped
+// acc = front over acc for `bytes` bytes of RGBA8: out = min(255, f + round((255 - f.a) * b
+// / 255)), exact integer arithmetic in 16-bit lanes (x = t * a + 128 <= 65153; (x + (x >> 8)) >> 8 = round(t * a / 255); the clamped
 // sum is a saturating byte add).
 void overIntoGeneric(const uint8_t* front, uint8_t* acc, size_t bytes) {
   for (size_t k = 0; k < bytes; k += 4) {
@@ -120,11 +98,16 @@ OverInto chooseOverInto() {
   return overIntoGeneric;
 }
 
-// overRgba8 applied back to front in one pass over memory: a chunk of pixels stays in
+OverInto overIntoChosen() {
+  static const OverInto chosen = chooseOverInto();  // the CPU does not change
+  return chosen;
+}
+
+// Over applied back to front in one pass over memory: a chunk of pixels stays in
 // cache while every layer is composited into it, so each layer is read once (the memory
 // floor) and the result is bit-identical to pairwise compositing.
 Image compositeRgba8Layers(std::span<const Image> layers) {
-  static const OverInto overInto = chooseOverInto();  // the CPU does not change
+  const OverInto overInto = overIntoChosen();
   constexpr size_t kChunk = 1024;  // pixels: every layer's chunk and the accumulator fit in L1/L2
   const Image& back = layers.back();
   Image out(back.width(), back.height(), PixelFormat::Rgba8);
@@ -140,6 +123,19 @@ Image compositeRgba8Layers(std::span<const Image> layers) {
 }
 
 }  // namespace
+
+Image compositeOver(const Image& front, const Image& back) {
+  requireSameShape(front, back, "compositeOver");
+  if (front.format() == PixelFormat::Rgba8) {  // the one-pass kernel's arithmetic, into a copy of back
+    Image out(back);
+    out.clearDepth();
+    overIntoChosen()(front.bytes().data(), out.bytes().data(), out.bytes().size());
+    return out;
+  }
+  Image out(front.width(), front.height(), front.format());
+  overRgba16F(front.bytes().data(), back.bytes().data(), out.bytes().data(), front.pixelCount());
+  return out;
+}
 
 Image compositeBackToFront(std::span<const Image> layersFrontToBack) {
   if (layersFrontToBack.empty()) throw Error(ErrorCode::InvalidArgument, "compositeBackToFront: no layers");
@@ -164,18 +160,9 @@ Image compositeByDepth(std::span<const Image> layers) {
     if (!layer.hasDepth()) throw Error(ErrorCode::InvalidArgument, "compositeByDepth: a layer has no depth");
   }
   Image out = layers[0];
-  const uint32_t bpp = bytesPerPixel(out.format());
-  auto& depth = out.depth();
-  for (size_t l = 1; l < layers.size(); ++l) {
-    const auto& d = layers[l].depth();
-    const uint8_t* src = layers[l].bytes().data();
-    uint8_t* dst = out.bytes().data();
-    for (uint64_t i = 0; i < out.pixelCount(); ++i) {
-      if (d[i] < depth[i]) {  // strictly nearer: ties keep the lower layer index
-        depth[i] = d[i];
-        std::memcpy(dst + i * bpp, src + i * bpp, bpp);
-      }
-    }
+  for (size_t l = 1; l < layers.size(); ++l) {  // strictly nearer wins: ties keep the lower layer index
+    detail::mergeNearer(out.bytes().data(), out.depth().data(), layers[l].bytes().data(), layers[l].depth().data(), out.pixelCount(),
+                        bytesPerPixel(out.format()));
   }
   return out;
 }

@@ -65,13 +65,14 @@ class MpiTransport final : public Transport {
   void send(int to, int tag, std::span<const uint8_t> bytes) override {
     reap();
     Pending p;
-    p.buffer.resize(sizeof(Header) + bytes.size());
+    p.size = sizeof(Header) + bytes.size();
+    p.buffer.reset(new uint8_t[p.size]);  // not zero-filled: every byte is written next
     const Header h{kMagic, kVersion, static_cast<uint16_t>(tag), frame_, 0, bytes.size()};
-    std::memcpy(p.buffer.data(), &h, sizeof h);
-    if (!bytes.empty()) std::memcpy(p.buffer.data() + sizeof h, bytes.data(), bytes.size());
+    std::memcpy(p.buffer.get(), &h, sizeof h);
+    if (!bytes.empty()) std::memcpy(p.buffer.get() + sizeof h, bytes.data(), bytes.size());
     sends_.push_back(std::move(p));
     Pending& last = sends_.back();
-    check(MPI_Isend(last.buffer.data(), static_cast<int>(last.buffer.size()), MPI_BYTE, to, tag, comm_, &last.request), "MPI_Isend");
+    check(MPI_Isend(last.buffer.get(), static_cast<int>(last.size), MPI_BYTE, to, tag, comm_, &last.request), "MPI_Isend");
     counters_->add(worldRank(rank_), worldRank(to), bytes.size());
   }
 
@@ -132,7 +133,8 @@ class MpiTransport final : public Transport {
 
  private:
   struct Pending {
-    std::vector<uint8_t> buffer;
+    std::unique_ptr<uint8_t[]> buffer;  // header + payload, alive until the send completes
+    size_t size = 0;
     MPI_Request request = MPI_REQUEST_NULL;
   };
 
