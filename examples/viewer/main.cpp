@@ -318,6 +318,11 @@ int run(sb::MpiSession& mpi, const Options& o) {
     if (comm) myCluster = int(k);
     clusterComms.push_back(std::move(comm));
   }
+  // The client and the cluster heads: tile assignments go down it and tiles come back up
+  // (head of cluster k is rank k + 1 in it); per-node stats use the world.
+  std::vector<int> clientAndHeads{0};
+  for (uint32_t k = 0; k < layout.clusters(); ++k) clientAndHeads.push_back(int(first[k] + 1));
+  const std::unique_ptr<sb::Transport> heads = world->subgroup(clientAndHeads);
   std::ofstream stats = rank == 0 ? openStats(o.stats) : std::ofstream();
 
   if (rank == 0) {
@@ -331,6 +336,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
     for (uint32_t f = 0; f < o.frames; ++f) {
       const auto frameStart = Clock::now();
       sb::setMpiFrameId(*world, f + 1);
+      sb::setMpiFrameId(*heads, f + 1);
       const sb::Camera camera = frameCamera(path, *scene, f, o.frames, size);
       sb::PartitionRequest request{.frameWidth = size.width, .frameHeight = size.height, .camera = &camera, .scene = &*scene,
                                    .weights = capacity, .options = sb::pipelinePartitionOptions()};
@@ -339,19 +345,19 @@ int run(sb::MpiSession& mpi, const Options& o) {
       for (size_t k = 0; k < clusters.size(); ++k) {
         const sb::NodeWork& work = partition.nodes[k];
         const std::vector<uint8_t> message = sb::TileAssignment{work.rects[0], work.groups}.encode();
-        world->send(int(first[k] + 1), kAssignTag, message);
+        heads->send(int(k + 1), kAssignTag, message);
         clientBytes += message.size();  // to the head only
       }
       sb::Image frame(size.width, size.height), overlay(size.width, size.height);
       for (size_t k = 0; k < clusters.size(); ++k) {
         const sb::Rect tile = partition.nodes[k].rects[0];
         sb::Image piece(tile.width, tile.height);
-        world->recv(int(first[k] + 1), kTileTag, piece.bytes());
+        heads->recv(int(k + 1), kTileTag, piece.bytes());
         displayBytes += piece.bytes().size();
         sb::pasteTile(frame, piece, tile.x, tile.y);
         if (o.overlay) {  // node colour where geometry is, the cluster's colour (dimmed) elsewhere
           sb::Image owners(tile.width, tile.height);
-          world->recv(int(first[k] + 1), kOverlayTag, owners.bytes());
+          heads->recv(int(k + 1), kOverlayTag, owners.bytes());
           const glm::vec3 cluster = falseColour(uint32_t(k) + 101) * 0.35f;
           for (uint32_t y = 0; y < tile.height; ++y)
             for (uint32_t x = 0; x < tile.width; ++x) {
@@ -391,13 +397,14 @@ int run(sb::MpiSession& mpi, const Options& o) {
   const bool depthMode = sb::usesDepthCompositing(mode);
   for (uint32_t f = 0; f < o.frames; ++f) {
     sb::setMpiFrameId(*world, f + 1);
+    if (heads) sb::setMpiFrameId(*heads, f + 1);
     const sb::Camera camera = frameCamera(path, *scene, f, o.frames, size);
     // Phase 2: the head gets (tile, groups) from the client, splits them into slabs (or an
     // object split in depth mode) and sends every node its (tile, front, back, groups).
     uint64_t headBytes = 0;
     sb::SlabAssignment mine;
     if (index == 0) {
-      const sb::TileAssignment tile = sb::TileAssignment::decode(world->recvMessage(0, kAssignTag));
+      const sb::TileAssignment tile = sb::TileAssignment::decode(heads->recvMessage(0, kAssignTag));
       std::vector<sb::SlabAssignment> split = sb::splitTile(*scene, camera, size.width, size.height, tile, clusterWeights, mode);
       for (uint32_t j = 1; j < split.size(); ++j) {
         const std::vector<uint8_t> message = split[j].encode();
@@ -419,13 +426,13 @@ int run(sb::MpiSession& mpi, const Options& o) {
     sb::CompositeResult result = schedule->run(cluster, job);
     report.compositeMs = result.compositeMs + result.gatherMs;
     report.bytesInCluster = cluster.counters().sentBy(cluster.worldRank(cluster.rank())) - sentBefore;
-    if (index == 0) world->send(0, kTileTag, result.image->bytes());
+    if (index == 0) heads->send(0, kTileTag, result.image->bytes());
     if (o.overlay) {  // the same schedule over the owner layers tells which node made each pixel
       sb::Image ids = ownerLayer(layer, first[size_t(myCluster)] + index);
       if (depthMode) ids.depth() = layer.depth();
       const sb::CompositeJob idJob{.layer = &ids, .mode = job.mode, .gatherRank = 0};
       sb::CompositeResult owners = schedule->run(cluster, idJob);
-      if (index == 0) world->send(0, kOverlayTag, owners.image->bytes());
+      if (index == 0) heads->send(0, kOverlayTag, owners.image->bytes());
     }
     world->send(0, kNodeStatsTag, {reinterpret_cast<const uint8_t*>(&report), sizeof report});
   }
