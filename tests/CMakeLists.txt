@@ -34,6 +34,12 @@ target_compile_definitions(sortboth_cli_tests PRIVATE SORTBOTH_RENDER_EXE="$<TAR
 add_dependencies(sortboth_cli_tests sortboth-render)
 gtest_discover_tests(sortboth_cli_tests TEST_PREFIX "cli." PROPERTIES LABELS vulkan ENVIRONMENT "${vulkan_env}")
 
+add_executable(sortboth_bench_cli_tests cli/bench_cli_test.cpp)
+target_link_libraries(sortboth_bench_cli_tests PRIVATE sortboth_test_support nlohmann_json::nlohmann_json sortboth_warnings)
+target_compile_definitions(sortboth_bench_cli_tests PRIVATE SORTBOTH_BENCH_EXE="$<TARGET_FILE:sortboth-bench>")
+add_dependencies(sortboth_bench_cli_tests sortboth-bench)
+gtest_discover_tests(sortboth_bench_cli_tests TEST_PREFIX "cli." PROPERTIES LABELS vulkan ENVIRONMENT "${vulkan_env}")
+
 # consumer: install into a temporary prefix, build examples/host-app with
 # find_package(sortboth) against it, and run it — the way a host application would.
 add_test(NAME consumer.install_and_build_host_app

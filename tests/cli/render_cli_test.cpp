@@ -1,7 +1,6 @@
 // sortboth-render as a user runs it: outputs that match the library, and bad arguments
 // that give a clear message, exit code 2 and no output file.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -10,6 +9,7 @@
 
 #include "sortboth/image_io.hpp"
 #include "support/image_expectations.hpp"
+#include "support/run_command.hpp"
 #include "support/temp_folder.hpp"
 
 namespace sb::test {
@@ -17,25 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exitCode;
-  std::string stderrText;
-};
-
 class RenderCli : public TempFolderTest {
  protected:
-  RunResult run(const std::string& args) {
-    const fs::path err = folder_ / "stderr.txt";
-    const std::string command = "SB_VALIDATION=1 LP_NUM_THREADS=0 '" + std::string(SORTBOTH_RENDER_EXE) + "' " + args + " > '" +
-                                (folder_ / "stdout.txt").string() + "' 2> '" + err.string() + "'";
-    const int status = std::system(command.c_str());
-    std::ifstream in(err);
-    std::stringstream text;
-    text << in.rdbuf();
-    fs::remove(err);
-    fs::remove(folder_ / "stdout.txt");
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
-  }
+  RunResult run(const std::string& args) { return runTool(SORTBOTH_RENDER_EXE, args, folder_); }
 };
 
 constexpr const char* kScene = "--triangles 20000 --size 101x77 --view 20,10,0.9";
