@@ -6,7 +6,7 @@ struct Interval { uint x0; uint x1; uint y0; uint y1; uint weight; };
 // One slot of one level: a rate-tree node that splits (kind 1) or a finished leaf carried
 // down unchanged (kind 0).
 struct Slot { uint kind; uint parent; uint side; uint child0; uint child1; uint leftLeaves; uint rightLeaves; uint leftWeight;
-              uint rightWeight; uint pad0; uint pad1; uint pad2; };
+              uint rightWeight; uint axis; uint pad1; uint pad2; };  // axis: 0 longer side, 1 x, 2 y
 struct Region { uint x; uint y; uint w; uint h; uint alongX; uint span; uint minCut; uint maxCut; uint proportional; uint cut;
                 uint pad0; uint pad1; };
 

@@ -25,9 +25,10 @@ void main() {
   }
   r.alongX = 0u; r.span = 0u; r.minCut = 0u; r.maxCut = 0u; r.proportional = 0u; r.cut = 0u; r.pad0 = 0u; r.pad1 = 0u;
   if (slot.kind == 1u) {
-    // The longer side; the other when the longer cannot hold both children.
+    // The hinted side (0: the longer); the other when it cannot hold both children.
+    bool first = slot.axis == 0u ? (r.w >= r.h) : (slot.axis == 1u);
     for (int attempt = 0; attempt < 2; ++attempt) {
-      bool alongX = (attempt == 0) ? (r.w >= r.h) : (r.w < r.h);
+      bool alongX = (attempt == 0) ? first : !first;
       uint span = alongX ? r.w : r.h;
       uint across = alongX ? r.h : r.w;
       uint minCut = (slot.leftLeaves + across - 1u) / across;

@@ -53,12 +53,14 @@ double leafImbalance(const std::vector<RateTreeNode>&, const std::vector<float>&
   return sum > 0 ? (hi - lo) * double(loads.size()) / sum : 0.0;
 }
 
-constexpr double kFeedbackGain = 0.5;
+namespace {
 
-SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights, const SplitRatios& ratios,
-                            const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals) {
+// How far each subtree pair is from equal load per capability: log(left / right) per
+// inner rate-tree node (0 for leaves, and for pairs where one side got nothing).
+std::vector<double> logLoadRatios(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights,
+                                  const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals) {
   const std::vector<double> loads = loadsPerNode(items, intervals);
-  SplitRatios next = ratios;
+  std::vector<double> out(tree.size(), 0.0);
   for (size_t i = 0; i < tree.size(); ++i) {
     const RateTreeNode& node = tree[i];
     if (node.leafCount <= 1) continue;
@@ -69,41 +71,74 @@ SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const std::ve
     };
     const double pl = perCapability(tree[static_cast<size_t>(node.children[0])]);
     const double pr = perCapability(tree[static_cast<size_t>(node.children[1])]);
-    if (!(pl > 0.0) || !(pr > 0.0)) continue;
-    // Scale the left share by sqrt(pr / pl): damped, so passes converge instead of oscillating.
-    const double share = double(ratios[i]) / double(kRatioScale);
-    const double scaled = share * std::pow(pr / pl, kFeedbackGain);
-    const double corrected = scaled / (scaled + (1.0 - share));
-    next[i] = std::clamp<uint64_t>(static_cast<uint64_t>(std::llround(corrected * double(kRatioScale))), 1, kRatioScale - 1);
+    if (pl > 0.0 && pr > 0.0) out[i] = std::log(pl / pr);
+  }
+  return out;
+}
+
+double logOdds(uint64_t ratio) { return std::log(double(ratio) / double(kRatioScale - ratio)); }
+
+uint64_t ratioFromLogOdds(double x) {
+  const double share = 1.0 / (1.0 + std::exp(-x));
+  return std::clamp<uint64_t>(static_cast<uint64_t>(std::llround(share * double(kRatioScale))), 1, kRatioScale - 1);
+}
+
+}  // namespace
+
+// Each node's left share moves in log-odds by -gain * y, y = log(left / right load per
+// capability): gain 1 would be exact if the subtrees' overlap did not change with the cut.
+// Per node the gain grows while y keeps its sign and halves when it flips, so nodes
+// sitting on a jump in the bucket sums (many units starting at one pixel) settle instead
+// of swinging and shaking every cut below them.
+SplitRatios correctedRatios(const SplitRatios& ratios, const std::vector<double>& y, std::vector<double>& gains,
+                            const std::vector<double>& previousY) {
+  constexpr double kMaxStep = 1.0, kGrow = 1.2, kShrink = 0.5, kMaxGain = 1.0;
+  SplitRatios next = ratios;
+  for (size_t i = 0; i < ratios.size(); ++i) {
+    if (y[i] == 0.0) continue;
+    if (!previousY.empty()) {
+      if ((y[i] > 0) != (previousY[i] > 0)) gains[i] *= kShrink;
+      else gains[i] = std::min(gains[i] * kGrow, kMaxGain);
+    }
+    next[i] = ratioFromLogOdds(logOdds(ratios[i]) + std::clamp(-gains[i] * y[i], -kMaxStep, kMaxStep));
   }
   return next;
 }
 
-PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
-                             const std::function<PassResult(const SplitRatios&)>& pass) {
+PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, const PassFunction& pass) {
   constexpr double kGoodEnough = 0.01;  // passes stop once the nodes are this close to balanced
+  constexpr double kStartGain = 0.5;
   SplitRatios ratios = initialRatios(tree);
-  PassResult best = pass(ratios);
+  PassResult best = pass(ratios, CutAxes(tree.size(), CutAxis::LongerSide));
+  // Later passes cut each region along the axis the first pass chose: with "the longer
+  // side" a near-square region flips axis when its parent's cut moves by a pixel, and its
+  // loads jump, which the feedback cannot follow.
+  const CutAxes axes = best.axes;
   double bestImbalance = leafImbalance(tree, request.weights, best.items, best.intervals);
-  PassResult last = best;
+  std::vector<double> y = logLoadRatios(tree, request.weights, best.items, best.intervals), previousY;
+  std::vector<double> gains(tree.size(), kStartGain);
   for (uint32_t p = 0; p < request.options.feedbackPasses && bestImbalance > kGoodEnough; ++p) {
-    ratios = correctedRatios(tree, request.weights, ratios, last.items, last.intervals);
-    last = pass(ratios);
+    ratios = correctedRatios(ratios, y, gains, previousY);
+    previousY = std::move(y);
+    PassResult last = pass(ratios, axes);
     const double imbalance = leafImbalance(tree, request.weights, last.items, last.intervals);
-    if (imbalance < bestImbalance) best = last, bestImbalance = imbalance;
+    y = logLoadRatios(tree, request.weights, last.items, last.intervals);
+    if (imbalance < bestImbalance) best = std::move(last), bestImbalance = imbalance;
   }
   return best;
 }
 
 std::vector<std::vector<Rect>> BisectionPartitioner::regions(const PartitionRequest& request,
                                                              const std::vector<ScreenInterval>& intervals) {
-  return bisect(request, intervals, initialRatios(buildPartitionRateTree(request.weights)));
+  const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.weights);
+  return bisect(request, intervals, initialRatios(tree), CutAxes(tree.size(), CutAxis::LongerSide));
 }
 
 std::vector<std::vector<Rect>> BisectionPartitioner::bisect(const PartitionRequest& request,
                                                             const std::vector<ScreenInterval>& intervals,
-                                                            const SplitRatios& ratios) {
+                                                            const SplitRatios& ratios, const CutAxes& axes) {
   const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.weights);
+  axesUsed_.assign(tree.size(), CutAxis::LongerSide);
   request_ = &request;
   working_ = intervals;
   beginFrame(intervals);
@@ -111,11 +146,11 @@ std::vector<std::vector<Rect>> BisectionPartitioner::bisect(const PartitionReque
   std::vector<std::vector<Rect>> out(request.weights.size());
   std::vector<uint32_t> all(intervals.size());
   for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
-  split(tree, ratios, 0, Rect{0, 0, request.frameWidth, request.frameHeight}, std::move(all), out);
+  split(tree, ratios, axes, 0, Rect{0, 0, request.frameWidth, request.frameHeight}, std::move(all), out);
   return out;
 }
 
-void BisectionPartitioner::split(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, int32_t node,
+void BisectionPartitioner::split(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, const CutAxes& axes, int32_t node,
                                  const Rect& region, std::vector<uint32_t> items, std::vector<std::vector<Rect>>& out) {
   const RateTreeNode& t = tree[static_cast<size_t>(node)];
   if (t.leafCount == 1) {
@@ -126,13 +161,16 @@ void BisectionPartitioner::split(const std::vector<RateTreeNode>& tree, const Sp
   const uint32_t leftLeaves = leavesOf(tree, t.children[0]), rightLeaves = leavesOf(tree, t.children[1]);
   CutProblem p{};
   p.region = region;
-  // The longer side; the other one when the longer cannot hold both children.
-  for (const bool alongX : {region.width >= region.height, region.width < region.height}) {
+  // The hinted side (default: the longer); the other one when it cannot hold both children.
+  const CutAxis hint = axes[static_cast<size_t>(node)];
+  const bool first = hint == CutAxis::LongerSide ? region.width >= region.height : hint == CutAxis::X;
+  for (const bool alongX : {first, !first}) {
     const uint32_t length = alongX ? region.width : region.height, across = alongX ? region.height : region.width;
     const uint32_t minCut = (leftLeaves + across - 1) / across;  // left area c * across >= leftLeaves
     const uint32_t rightMin = (rightLeaves + across - 1) / across;
     if (length < minCut + rightMin || minCut == 0) continue;
     p.alongX = alongX, p.length = length, p.minCut = minCut, p.maxCut = length - rightMin;
+    axesUsed_[static_cast<size_t>(node)] = alongX ? CutAxis::X : CutAxis::Y;
     break;
   }
   if (p.length == 0) {
@@ -159,8 +197,8 @@ void BisectionPartitioner::split(const std::vector<RateTreeNode>& tree, const Sp
   } else {
     l.height = cut, r.y = region.y + cut, r.height = region.height - cut;
   }
-  split(tree, ratios, t.children[0], l, std::move(left), out);
-  split(tree, ratios, t.children[1], r, std::move(right), out);
+  split(tree, ratios, axes, t.children[0], l, std::move(left), out);
+  split(tree, ratios, axes, t.children[1], r, std::move(right), out);
 }
 
 }  // namespace sb::detail

@@ -48,35 +48,42 @@ constexpr uint64_t kRatioScale = 1u << 20;
 
 /// The split ratio (left share of 2^20) every rate-tree node uses in one DPBP pass.
 using SplitRatios = std::vector<uint64_t>;
+/// Which way each rate-tree node cuts its region (the other way if that side is too short).
+enum class CutAxis : uint8_t { LongerSide = 0, X = 1, Y = 2 };
+using CutAxes = std::vector<CutAxis>;
 /// The capability ratios of the tree (the first pass).
 SplitRatios initialRatios(const std::vector<RateTreeNode>& tree);
 /// Load per capability of each node's items, and the imbalance of that.
 double leafImbalance(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights,
                      const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals);
-/// The next pass's ratios: each inner node's left share moved towards equal load per
-/// capability of its two subtrees (damped), from the loads the last pass produced.
-SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights, const SplitRatios& ratios,
-                            const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals);
+/// The next pass's ratios from this pass's ratios and per-node y = log(left / right load
+/// per capability); gains are per node and adapt to the sign of y against previousY
+/// (empty on the first step).
+SplitRatios correctedRatios(const SplitRatios& ratios, const std::vector<double>& y, std::vector<double>& gains,
+                            const std::vector<double>& previousY);
 
 /// One DPBP pass: rects and units per node, and the intervals the units index.
 struct PassResult {
   std::vector<std::vector<Rect>> rects;
   std::vector<std::vector<uint32_t>> items;
   std::vector<ScreenInterval> intervals;
+  CutAxes axes;  ///< the axis each inner rate-tree node actually cut along
 };
+using PassFunction = std::function<PassResult(const SplitRatios&, const CutAxes&)>;
 
-/// The feedback loop shared by dpbp and dpbp-gpu: a pass with the capability ratios, then
-/// up to request.options.feedbackPasses passes with corrected ratios; returns the pass
-/// with the least imbalance (stopping early below 1 %).
-PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
-                             const std::function<PassResult(const SplitRatios&)>& pass);
+/// The feedback loop shared by dpbp and dpbp-gpu: a pass with the capability ratios and
+/// longer-side cuts, then up to request.options.feedbackPasses passes with corrected
+/// ratios and the first pass's axes; returns the pass with the least imbalance (stopping
+/// early below 1 %).
+PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, const PassFunction& pass);
 
 class BisectionPartitioner : public ListingPartitioner {
  protected:
   std::vector<std::vector<Rect>> regions(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) override;
-  /// One bisection pass with the given split ratios.
+  /// One bisection pass with the given split ratios and axes; axesUsed() tells which it took.
   std::vector<std::vector<Rect>> bisect(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals,
-                                        const SplitRatios& ratios);
+                                        const SplitRatios& ratios, const CutAxes& axes);
+  const CutAxes& axesUsed() const { return axesUsed_; }
   /// Called at the start of every regions() call with the frame's intervals.
   virtual void beginFrame(const std::vector<ScreenInterval>&) {}
   /// The cut c in [minCut, maxCut]: the left child gets length c.
@@ -92,12 +99,13 @@ class BisectionPartitioner : public ListingPartitioner {
   const std::vector<ScreenInterval>& workingIntervals() const override { return working_; }
 
  private:
-  void split(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, int32_t node, const Rect& region,
+  void split(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, const CutAxes& axes, int32_t node, const Rect& region,
              std::vector<uint32_t> items, std::vector<std::vector<Rect>>& out);
 
  protected:
   std::vector<std::vector<uint32_t>> nodeItems_;
   std::vector<ScreenInterval> working_;
+  CutAxes axesUsed_;
 };
 
 }  // namespace sb::detail

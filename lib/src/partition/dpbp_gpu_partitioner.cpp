@@ -29,7 +29,7 @@ struct GpuInterval {
   uint32_t x0, x1, y0, y1, weight;
 };
 struct GpuSlot {
-  uint32_t kind, parent, side, child0, child1, leftLeaves, rightLeaves, leftWeight, rightWeight, pad[3];
+  uint32_t kind, parent, side, child0, child1, leftLeaves, rightLeaves, leftWeight, rightWeight, axis, pad[2];
 };
 struct GpuRegion {
   uint32_t x, y, w, h, alongX, length, minCut, maxCut, proportional, cut, pad[2];
@@ -50,7 +50,7 @@ struct LevelTable {
   std::vector<std::vector<uint32_t>> treeNodes;  // rate-tree node of each slot
 };
 
-LevelTable buildLevels(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios) {
+LevelTable buildLevels(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, const CutAxes& axes) {
   LevelTable t;
   t.levels.push_back({});
   t.treeNodes.push_back({0});
@@ -71,6 +71,7 @@ LevelTable buildLevels(const std::vector<RateTreeNode>& tree, const SplitRatios&
         s.rightLeaves = tree[static_cast<size_t>(node.children[1])].leafCount;
         s.leftWeight = static_cast<uint32_t>(ratios[n]);
         s.rightWeight = static_cast<uint32_t>(kRatioScale - s.leftWeight);
+        s.axis = static_cast<uint32_t>(axes[n]);
         next.push_back(static_cast<uint32_t>(node.children[0]));
         next.push_back(static_cast<uint32_t>(node.children[1]));
       } else {
@@ -134,17 +135,17 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
       return cpuFallback(request, intervals);
     }
     // The same feedback passes as the C++ DPBP, with the same host-side corrections.
-    PassResult best = runFeedbackPasses(tree, request, [&](const SplitRatios& ratios) {
-      std::vector<std::vector<Rect>> rects = pass(request, tree, ratios, intervals);
-      return PassResult{std::move(rects), items_, intervals};
+    PassResult best = runFeedbackPasses(tree, request, [&](const SplitRatios& ratios, const CutAxes& axes) {
+      std::vector<std::vector<Rect>> rects = pass(request, tree, ratios, axes, intervals);
+      return PassResult{std::move(rects), items_, intervals, axesUsed_};
     });
     items_ = std::move(best.items);
     return std::move(best.rects);
   }
 
   std::vector<std::vector<Rect>> pass(const PartitionRequest& request, const std::vector<RateTreeNode>& tree,
-                                      const SplitRatios& ratios, const std::vector<ScreenInterval>& intervals) {
-    const LevelTable table = buildLevels(tree, ratios);
+                                      const SplitRatios& ratios, const CutAxes& axes, const std::vector<ScreenInterval>& intervals) {
+    const LevelTable table = buildLevels(tree, ratios, axes);
     while (true) {
       items_.assign(request.weights.size(), {});
       const auto result = translateVulkanErrors("running dpbp-gpu", [&] { return run(request, table, tree, intervals, capacity_); });
@@ -256,6 +257,10 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     const uint32_t last = levels - 1;
     const auto* finalPairs = static_cast<const uint32_t*>(buffers_[last % 2 == 0 ? 1 : 2].mapped);
     const auto* regions = static_cast<const GpuRegion*>(buffers_[5].mapped);
+    axesUsed_.assign(tree.size(), CutAxis::LongerSide);
+    for (uint32_t l = 0; l < last; ++l)
+      for (uint32_t s = 0; s < table.levels[l].size(); ++s)
+        if (table.levels[l][s].kind == 1) axesUsed_[table.treeNodes[l][s]] = regions[l * maxSlots + s].alongX ? CutAxis::X : CutAxis::Y;
     std::vector<std::vector<Rect>> rects(maxSlots);
     std::vector<uint32_t> leafOfSlot(table.levels[last].size());
     for (uint32_t s = 0; s < table.levels[last].size(); ++s) {
@@ -274,6 +279,7 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   std::array<HostBuffer, kBindings> buffers_;
   std::vector<std::vector<uint32_t>> items_;
   std::vector<ScreenInterval> intervals_;
+  CutAxes axesUsed_;
   uint64_t capacity_ = 1 << 16;  // pairs per buffer; grows when a frame needs more
 };
 
