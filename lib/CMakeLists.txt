@@ -33,6 +33,7 @@ add_library(sortboth SHARED
   src/partition/partition_rate_tree.cpp
   src/partition/bisection.cpp
   src/partition/dpbp_cut.cpp
+  src/partition/cut_search.cpp
   src/partition/dpbp_partitioner.cpp
   src/partition/dpbp_gpu_partitioner.cpp
   src/partition/static_partitioner.cpp

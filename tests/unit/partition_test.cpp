@@ -203,6 +203,34 @@ TEST(Dpbp, BeatsEveryBaselineOnImbalance) {
   }
 }
 
+TEST(Dpbp, CutSearchNeverRaisesTheImbalanceAndStaysExact) {
+  const Frame f = makeFrame(640, 480, 200000, 256, {20, 10, 1.0f});
+  for (uint32_t n : {5u, 16u, 32u}) {
+    PartitionRequest plain = requestFor(f, n);
+    plain.options.cutSearchMoves = 0;
+    PartitionRequest searched = plain;
+    searched.options.cutSearchMoves = 4;
+    const Partition a = makePartitioner("dpbp")->partition(plain);
+    const Partition b = makePartitioner("dpbp")->partition(searched);
+    EXPECT_LE(b.metrics.imbalanceTriangles, a.metrics.imbalanceTriangles) << n;
+    // With 16 and more tiles the dense middle's tiles are small enough to gain (here 3.5
+    // -> 2.9 % and 5.8 -> 4.9 %).
+    if (n >= 16) EXPECT_LT(b.metrics.imbalanceTriangles, a.metrics.imbalanceTriangles) << n;
+    // The moved cuts still tile the frame, and every listed group touches its tile.
+    uint64_t area = 0;
+    for (const NodeWork& node : b.nodes) area += uint64_t{node.rects[0].width} * node.rects[0].height;
+    EXPECT_EQ(area, uint64_t{640} * 480) << n;
+    const std::vector<ScreenInterval> units = projectUnits(f.scene, f.camera, f.width, f.height, {});
+    for (const NodeWork& node : b.nodes) {
+      const Rect& r = node.rects[0];
+      std::set<uint32_t> touching;
+      for (const ScreenInterval& s : units)
+        if (s.x1 >= r.x && s.x0 < r.x + r.width && s.y1 >= r.y && s.y0 < r.y + r.height) touching.insert(f.scene.groupTree[s.unit].firstGroup);
+      EXPECT_EQ(std::set<uint32_t>(node.groups.begin(), node.groups.end()), touching) << n;
+    }
+  }
+}
+
 TEST(Dpbp, RefiningCoarseUnitsAtCutsReducesOverlap) {
   const Frame f = makeFrame(640, 480, 200000, 256);
   PartitionRequest coarse = requestFor(f, 16);

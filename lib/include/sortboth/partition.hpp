@@ -68,6 +68,10 @@ struct PartitionOptions {
   /// down makes them drift), and the best pass is kept; passes stop early below 1 %
   /// imbalance. 0 = the dissertation's single pass.
   uint32_t feedbackPasses = 8;
+  /// DPBP: after the passes, up to this many moves per node of single cuts of small
+  /// subtrees (<= 8 tiles) that lower the imbalance; the lever against pixel quantisation
+  /// in dense tiles. 0 = off (the dissertation's rule).
+  uint32_t cutSearchMoves = 2;
   /// interleaved: tiles per node (granularity ratio g).
   uint32_t granularity = 4;
   /// mahd: mesh cell size in pixels.

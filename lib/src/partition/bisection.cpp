@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "partition/cut_search.hpp"
 #include "sortboth/error.hpp"
 
 namespace sb::detail {
@@ -110,6 +111,7 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
   constexpr double kStartGain = 0.5;
   SplitRatios ratios = initialRatios(tree);
   PassResult best = pass(ratios, CutAxes(tree.size(), CutAxis::LongerSide));
+  best.ratios = ratios;
   // Later passes cut each region along the axis the first pass chose: with "the longer
   // side" a near-square region flips axis when its parent's cut moves by a pixel, and its
   // loads jump, which the feedback cannot follow.
@@ -121,11 +123,59 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
     ratios = correctedRatios(ratios, y, gains, previousY);
     previousY = std::move(y);
     PassResult last = pass(ratios, axes);
+    last.ratios = ratios;
     const double imbalance = leafImbalance(tree, request.weights, last.items, last.intervals);
     y = logLoadRatios(tree, request.weights, last.items, last.intervals);
     if (imbalance < bestImbalance) best = std::move(last), bestImbalance = imbalance;
   }
+  if (request.options.coarseLevels == 0 || request.options.refineDepth == 0) searchCuts(tree, request, best);
   return best;
+}
+
+CutProblem cutProblem(const std::vector<RateTreeNode>& tree, size_t node, const Rect& region, CutAxis hint, const SplitRatios& ratios) {
+  const RateTreeNode& t = tree[node];
+  const uint32_t leftLeaves = leavesOf(tree, t.children[0]), rightLeaves = leavesOf(tree, t.children[1]);
+  CutProblem p{};
+  p.region = region;
+  // The hinted side (default: the longer); the other one when it cannot hold both children.
+  const bool first = hint == CutAxis::LongerSide ? region.width >= region.height : hint == CutAxis::X;
+  for (const bool alongX : {first, !first}) {
+    const uint32_t length = alongX ? region.width : region.height, across = alongX ? region.height : region.width;
+    const uint32_t minCut = (leftLeaves + across - 1) / across;  // left area c * across >= leftLeaves
+    const uint32_t rightMin = (rightLeaves + across - 1) / across;
+    if (length < minCut + rightMin || minCut == 0) continue;
+    p.alongX = alongX, p.length = length, p.minCut = minCut, p.maxCut = length - rightMin;
+    break;
+  }
+  if (p.length == 0) {
+    throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(region.width) + "x" + std::to_string(region.height) +
+                                                " region cannot be split into " + std::to_string(t.leafCount) + " tiles");
+  }
+  p.leftWeight = ratios[node];
+  p.rightWeight = kRatioScale - p.leftWeight;
+  return p;
+}
+
+std::pair<Rect, Rect> childRegions(const CutProblem& p, uint32_t cut) {
+  Rect l = p.region, r = p.region;
+  if (p.alongX) {
+    l.width = cut, r.x = p.region.x + cut, r.width = p.region.width - cut;
+  } else {
+    l.height = cut, r.y = p.region.y + cut, r.height = p.region.height - cut;
+  }
+  return {l, r};
+}
+
+std::pair<std::vector<uint32_t>, std::vector<uint32_t>> childItems(const CutProblem& p, uint32_t cut,
+                                                                   const std::vector<ScreenInterval>& intervals,
+                                                                   const std::vector<uint32_t>& items) {
+  std::vector<uint32_t> left, right;
+  for (uint32_t i : items) {
+    const auto [a, b] = extentAlong(intervals[i], p);
+    if (a < cut) left.push_back(i);
+    if (b >= cut) right.push_back(i);
+  }
+  return {std::move(left), std::move(right)};
 }
 
 std::vector<std::vector<Rect>> BisectionPartitioner::regions(const PartitionRequest& request,
@@ -158,45 +208,16 @@ void BisectionPartitioner::split(const std::vector<RateTreeNode>& tree, const Sp
     nodeItems_[t.firstLeaf] = std::move(items);
     return;
   }
-  const uint32_t leftLeaves = leavesOf(tree, t.children[0]), rightLeaves = leavesOf(tree, t.children[1]);
-  CutProblem p{};
-  p.region = region;
-  // The hinted side (default: the longer); the other one when it cannot hold both children.
-  const CutAxis hint = axes[static_cast<size_t>(node)];
-  const bool first = hint == CutAxis::LongerSide ? region.width >= region.height : hint == CutAxis::X;
-  for (const bool alongX : {first, !first}) {
-    const uint32_t length = alongX ? region.width : region.height, across = alongX ? region.height : region.width;
-    const uint32_t minCut = (leftLeaves + across - 1) / across;  // left area c * across >= leftLeaves
-    const uint32_t rightMin = (rightLeaves + across - 1) / across;
-    if (length < minCut + rightMin || minCut == 0) continue;
-    p.alongX = alongX, p.length = length, p.minCut = minCut, p.maxCut = length - rightMin;
-    axesUsed_[static_cast<size_t>(node)] = alongX ? CutAxis::X : CutAxis::Y;
-    break;
-  }
-  if (p.length == 0) {
-    throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(region.width) + "x" + std::to_string(region.height) +
-                                                " region cannot be split into " + std::to_string(t.leafCount) + " tiles");
-  }
-  p.leftWeight = ratios[static_cast<size_t>(node)];
-  p.rightWeight = kRatioScale - p.leftWeight;
+  CutProblem p = cutProblem(tree, static_cast<size_t>(node), region, axes[static_cast<size_t>(node)], ratios);
+  axesUsed_[static_cast<size_t>(node)] = p.alongX ? CutAxis::X : CutAxis::Y;
   p.items = &items;
   uint32_t cut = chooseCut(p, working_);
   cut = std::clamp(refine(p, cut, working_, items), p.minCut, p.maxCut);
 
-  std::vector<uint32_t> left, right;
-  for (uint32_t i : items) {
-    const auto [a, b] = extentAlong(working_[i], p);
-    if (a < cut) left.push_back(i);
-    if (b >= cut) right.push_back(i);
-  }
+  auto [l, r] = childRegions(p, cut);
+  auto [left, right] = childItems(p, cut, working_, items);
   items.clear();
   items.shrink_to_fit();
-  Rect l = region, r = region;
-  if (p.alongX) {
-    l.width = cut, r.x = region.x + cut, r.width = region.width - cut;
-  } else {
-    l.height = cut, r.y = region.y + cut, r.height = region.height - cut;
-  }
   split(tree, ratios, axes, t.children[0], l, std::move(left), out);
   split(tree, ratios, axes, t.children[1], r, std::move(right), out);
 }

@@ -53,6 +53,16 @@ enum class CutAxis : uint8_t { LongerSide = 0, X = 1, Y = 2 };
 using CutAxes = std::vector<CutAxis>;
 /// The capability ratios of the tree (the first pass).
 SplitRatios initialRatios(const std::vector<RateTreeNode>& tree);
+/// The cut of rate-tree node `node` over `region`: along the hinted axis when that side can
+/// hold both children's leaves, else the other; throws when neither can.
+CutProblem cutProblem(const std::vector<RateTreeNode>& tree, size_t node, const Rect& region, CutAxis hint, const SplitRatios& ratios);
+/// The two children's rectangles for a cut c (the left/top one gets length c).
+std::pair<Rect, Rect> childRegions(const CutProblem& p, uint32_t cut);
+/// The units reaching each child (a unit crossing the cut goes to both), in input order.
+std::pair<std::vector<uint32_t>, std::vector<uint32_t>> childItems(const CutProblem& p, uint32_t cut,
+                                                                   const std::vector<ScreenInterval>& intervals,
+                                                                   const std::vector<uint32_t>& items);
+
 /// Load per capability of each node's items, and the imbalance of that.
 double leafImbalance(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights,
                      const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals);
@@ -67,7 +77,8 @@ struct PassResult {
   std::vector<std::vector<Rect>> rects;
   std::vector<std::vector<uint32_t>> items;
   std::vector<ScreenInterval> intervals;
-  CutAxes axes;  ///< the axis each inner rate-tree node actually cut along
+  CutAxes axes;        ///< the axis each inner rate-tree node actually cut along
+  SplitRatios ratios;  ///< the ratios the pass ran with (set by runFeedbackPasses)
 };
 using PassFunction = std::function<PassResult(const SplitRatios&, const CutAxes&)>;
 

@@ -1,0 +1,169 @@
+// After the feedback passes: a local search that moves single cuts to shrink the gap
+// between the most and the least loaded node, the imbalance metric itself. The passes
+// balance sums of subtrees; at high n what is left is pixel quantisation (one column of
+// a dense tile holds several percent of its load), which only a direct search on the
+// extremes can trade off. Host code over the pass's intervals, so the CPU and GPU paths
+// end identical.
+#include "partition/cut_search.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <optional>
+
+#include "partition/dpbp_cut.hpp"
+
+namespace sb::detail {
+namespace {
+
+// Cuts higher up move many tiles at once and each try re-cuts a big subtree; the passes
+// already balance those sums well.
+constexpr uint32_t kMaxSubtreeLeaves = 8;
+
+// One rate-tree node as the search sees it. The tree is in pre-order, so a subtree is the
+// index range [i, i + 2 * leafCount - 1).
+struct NodeState {
+  Rect region{};
+  CutProblem problem{};
+  uint32_t cut = 0;
+  std::vector<uint32_t> items;
+};
+
+class CutSearch {
+ public:
+  CutSearch(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights, const SplitRatios& ratios,
+            const CutAxes& axes, const std::vector<ScreenInterval>& intervals, uint32_t width, uint32_t height)
+      : tree_(tree), weights_(weights), ratios_(ratios), axes_(axes), intervals_(intervals), nodes_(tree.size()),
+        loads_(weights.size(), 0.0), parent_(tree.size(), -1) {
+    for (size_t i = 0; i < tree.size(); ++i)
+      for (int32_t c : tree[i].children)
+        if (c >= 0) parent_[static_cast<size_t>(c)] = static_cast<int32_t>(i);
+    std::vector<uint32_t> all(intervals.size());
+    for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+    nodes_[0].region = Rect{0, 0, width, height};
+    nodes_[0].items = std::move(all);
+    resplit(0, std::nullopt);
+  }
+
+  double imbalance() const {
+    double lo = std::numeric_limits<double>::max(), hi = 0, sum = 0;
+    for (size_t j = 0; j < loads_.size(); ++j) {
+      const double v = loads_[j] / weights_[j];
+      lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
+    }
+    return sum > 0 ? (hi - lo) * double(loads_.size()) / sum : 0.0;
+  }
+
+  // Greedy: move a cut above the most (least) loaded node so its side shrinks (grows),
+  // nearest ancestor first, steps of 1, 2, 4, 8 pixels; keep the first move that lowers the
+  // imbalance; stop when none does or after maxMoves.
+  void run(uint32_t maxMoves) {
+    double current = imbalance();
+    for (uint32_t move = 0; move < maxMoves; ++move) {
+      const auto [minLeaf, maxLeaf] = extremes();
+      bool improved = false;
+      for (const auto& [leaf, shrink] : {std::pair{maxLeaf, true}, std::pair{minLeaf, false}}) {
+        for (int32_t child = leafNode(leaf), a = parent_[static_cast<size_t>(child)];
+             a >= 0 && !improved && tree_[static_cast<size_t>(a)].leafCount <= kMaxSubtreeLeaves;
+             child = a, a = parent_[static_cast<size_t>(a)]) {
+          const bool inLeft = tree_[static_cast<size_t>(a)].children[0] == child;
+          const int32_t direction = (inLeft == shrink) ? -1 : +1;
+          for (uint32_t step : {1u, 2u, 4u, 8u}) {
+            if (tryMove(static_cast<size_t>(a), direction * static_cast<int32_t>(step), current)) {
+              improved = true;
+              break;
+            }
+          }
+        }
+        if (improved) break;
+      }
+      if (!improved) return;
+    }
+  }
+
+  void writeTo(PassResult& pass) const {
+    for (size_t i = 0; i < tree_.size(); ++i) {
+      if (tree_[i].leafCount != 1) continue;
+      pass.rects[tree_[i].firstLeaf] = {nodes_[i].region};
+      pass.items[tree_[i].firstLeaf] = nodes_[i].items;
+    }
+  }
+
+ private:
+  std::pair<uint32_t, uint32_t> extremes() const {
+    uint32_t lo = 0, hi = 0;
+    for (uint32_t j = 1; j < loads_.size(); ++j) {
+      if (loads_[j] / weights_[j] < loads_[lo] / weights_[lo]) lo = j;
+      if (loads_[j] / weights_[j] > loads_[hi] / weights_[hi]) hi = j;
+    }
+    return {lo, hi};
+  }
+
+  int32_t leafNode(uint32_t leaf) const {
+    for (size_t i = 0; i < tree_.size(); ++i)
+      if (tree_[i].leafCount == 1 && tree_[i].firstLeaf == leaf) return static_cast<int32_t>(i);
+    return 0;
+  }
+
+  size_t subtreeEnd(size_t i) const { return i + 2 * tree_[i].leafCount - 1; }
+
+  bool tryMove(size_t node, int32_t delta, double& current) {
+    const NodeState& n = nodes_[node];
+    const int64_t cut = int64_t{n.cut} + delta;
+    if (cut < n.problem.minCut || cut > n.problem.maxCut) return false;
+    const std::vector<NodeState> saved(nodes_.begin() + static_cast<ptrdiff_t>(node),
+                                       nodes_.begin() + static_cast<ptrdiff_t>(subtreeEnd(node)));
+    const std::vector<double> savedLoads = loads_;
+    resplit(node, static_cast<uint32_t>(cut));
+    const double candidate = imbalance();
+    if (candidate < current) {
+      current = candidate;
+      return true;
+    }
+    std::copy(saved.begin(), saved.end(), nodes_.begin() + static_cast<ptrdiff_t>(node));
+    loads_ = savedLoads;
+    return false;
+  }
+
+  // Re-cuts the subtree under `node` from its region and items: `cut` for the node itself
+  // when given, DPBP cuts with the pass's ratios and axes below.
+  void resplit(size_t node, std::optional<uint32_t> cut) {
+    NodeState& n = nodes_[node];
+    const RateTreeNode& t = tree_[node];
+    if (t.leafCount == 1) {
+      double load = 0;
+      for (uint32_t i : n.items) load += intervals_[i].weight;
+      loads_[t.firstLeaf] = load;
+      return;
+    }
+    n.problem = cutProblem(tree_, node, n.region, axes_[node], ratios_);
+    n.problem.items = &n.items;
+    n.cut = cut ? *cut : dpbpCut(n.problem, intervals_, n.items);
+    const auto [l, r] = childRegions(n.problem, n.cut);
+    auto [left, right] = childItems(n.problem, n.cut, intervals_, n.items);
+    const auto a = static_cast<size_t>(t.children[0]), b = static_cast<size_t>(t.children[1]);
+    nodes_[a].region = l, nodes_[a].items = std::move(left);
+    nodes_[b].region = r, nodes_[b].items = std::move(right);
+    resplit(a, std::nullopt);
+    resplit(b, std::nullopt);
+  }
+
+  const std::vector<RateTreeNode>& tree_;
+  const std::vector<float>& weights_;
+  const SplitRatios& ratios_;
+  const CutAxes& axes_;
+  const std::vector<ScreenInterval>& intervals_;
+  std::vector<NodeState> nodes_;
+  std::vector<double> loads_;
+  std::vector<int32_t> parent_;
+};
+
+}  // namespace
+
+void searchCuts(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, PassResult& pass) {
+  if (tree.size() < 3 || pass.intervals.empty() || request.options.cutSearchMoves == 0) return;
+  CutSearch search(tree, request.weights, pass.ratios, pass.axes, pass.intervals, request.frameWidth, request.frameHeight);
+  search.run(request.options.cutSearchMoves * static_cast<uint32_t>(request.weights.size()));
+  search.writeTo(pass);
+}
+
+}  // namespace sb::detail
