@@ -119,6 +119,12 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
   double bestImbalance = leafImbalance(tree, request.weights, best.items, best.intervals);
   std::vector<double> y = logLoadRatios(tree, request.weights, best.items, best.intervals), previousY;
   std::vector<double> gains(tree.size(), kStartGain);
+  // The three best passes: each is a start for the cut search, which ends in a different
+  // local minimum from each (on 1aon, G = 256, n = 64: median 3.5 % from one start, 3.1 %
+  // from three; nine give no more).
+  constexpr size_t kSearchStarts = 3;
+  std::vector<std::pair<double, PassResult>> starts;
+  starts.emplace_back(bestImbalance, best);
   for (uint32_t p = 0; p < request.options.feedbackPasses && bestImbalance > kGoodEnough; ++p) {
     ratios = correctedRatios(ratios, y, gains, previousY);
     previousY = std::move(y);
@@ -126,9 +132,18 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
     last.ratios = ratios;
     const double imbalance = leafImbalance(tree, request.weights, last.items, last.intervals);
     y = logLoadRatios(tree, request.weights, last.items, last.intervals);
-    if (imbalance < bestImbalance) best = std::move(last), bestImbalance = imbalance;
+    if (imbalance < bestImbalance) best = last, bestImbalance = imbalance;
+    starts.emplace_back(imbalance, std::move(last));
+    std::sort(starts.begin(), starts.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+    if (starts.size() > kSearchStarts) starts.pop_back();
   }
-  if (request.options.coarseLevels == 0 || request.options.refineDepth == 0) searchCuts(tree, request, best);
+  if (request.options.coarseLevels > 0 && request.options.refineDepth > 0) return best;
+  double bestSearched = std::numeric_limits<double>::max();
+  for (auto& [imbalance, start] : starts) {
+    searchCuts(tree, request, start);
+    const double searched = leafImbalance(tree, request.weights, start.items, start.intervals);
+    if (searched < bestSearched) best = std::move(start), bestSearched = searched;
+  }
   return best;
 }
 
