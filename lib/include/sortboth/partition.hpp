@@ -69,7 +69,7 @@ struct PartitionOptions {
   /// imbalance. 0 = the dissertation's single pass.
   uint32_t feedbackPasses = 8;
   /// DPBP: after the passes, up to this many moves per node of single cuts of small
-  /// subtrees (<= 8 tiles) that lower the imbalance; the lever against pixel quantisation
+  /// subtrees (<= n / 4 tiles, 2..8) that lower the imbalance; the lever against pixel quantisation
   /// in dense tiles. 0 = off (the dissertation's rule).
   uint32_t cutSearchMoves = 2;
   /// interleaved: tiles per node (granularity ratio g).

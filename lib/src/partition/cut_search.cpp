@@ -16,8 +16,9 @@ namespace sb::detail {
 namespace {
 
 // Cuts higher up move many tiles at once and each try re-cuts a big subtree; the passes
-// already balance those sums well.
-constexpr uint32_t kMaxSubtreeLeaves = 8;
+// already balance those sums well. Subtrees of up to n / 4 tiles (2..8): a try then
+// re-cuts at most a quarter of the frame's units.
+uint32_t maxSubtreeLeaves(size_t nodes) { return std::clamp<uint32_t>(static_cast<uint32_t>(nodes) / 4, 2, 8); }
 
 // One rate-tree node as the search sees it. The tree is in pre-order, so a subtree is the
 // index range [i, i + 2 * leafCount - 1).
@@ -63,7 +64,7 @@ class CutSearch {
       bool improved = false;
       for (const auto& [leaf, shrink] : {std::pair{maxLeaf, true}, std::pair{minLeaf, false}}) {
         for (int32_t child = leafNode(leaf), a = parent_[static_cast<size_t>(child)];
-             a >= 0 && !improved && tree_[static_cast<size_t>(a)].leafCount <= kMaxSubtreeLeaves;
+             a >= 0 && !improved && tree_[static_cast<size_t>(a)].leafCount <= maxSubtreeLeaves(loads_.size());
              child = a, a = parent_[static_cast<size_t>(a)]) {
           const bool inLeft = tree_[static_cast<size_t>(a)].children[0] == child;
           const int32_t direction = (inLeft == shrink) ? -1 : +1;
