@@ -29,6 +29,7 @@ struct PartitionBenchOptions {
   std::string partitionDevice = "cpu";
   uint32_t coarseLevels = 0;
   uint32_t refineDepth = 2;
+  PartitionOptions dpbp;  // feedback passes and cut search
   uint32_t granularity = 4;
   std::string json;
 };
@@ -67,7 +68,8 @@ int run(const PartitionBenchOptions& o) {
         throw Error(ErrorCode::InvalidArgument, fmt::format("--weights has {} values but n = {}", request.weights.size(), n));
       }
       request.options = {.cost = {k}, .coarseLevels = o.coarseLevels, .refineDepth = o.refineDepth,
-                         .granularity = o.granularity};
+                         .feedbackPasses = o.dpbp.feedbackPasses, .cutSearchMoves = o.dpbp.cutSearchMoves,
+                         .cutSearchEscalate = o.dpbp.cutSearchEscalate, .granularity = o.granularity};
       for (uint32_t f = 0; f < o.frames + 1; ++f) {
         const Camera camera = Camera::orbit(scene.bounds, {30.0f + 360.0f * float(f) / float(o.frames), 20.0f, 1.0f},
                                             float(size.width) / float(size.height));
@@ -122,6 +124,12 @@ void addPartitionBench(CLI::App& app, int& exitCode) {
   sub->add_option("--cost-file", o->costFile, "Take k from a calibration written by `sortboth-bench calibrate`");
   sub->add_option("--coarse-levels", o->coarseLevels, "Start from tree nodes this many levels above the groups")->capture_default_str();
   sub->add_option("--refine-depth", o->refineDepth, "DPBP: refine coarse units crossing a cut this deep")->capture_default_str();
+  sub->add_option("--feedback-passes", o->dpbp.feedbackPasses, "DPBP: feedback passes after the first (0 = the dissertation's single pass)")
+      ->capture_default_str();
+  sub->add_option("--cut-search-moves", o->dpbp.cutSearchMoves, "DPBP: cut-search moves per node after the passes (0 = off)")
+      ->capture_default_str();
+  sub->add_flag("--cut-search-escalate", o->dpbp.cutSearchEscalate,
+                "DPBP: when the cut search is stuck, also move cuts of larger subtrees (slower, better at high n)");
   sub->add_option("--granularity", o->granularity, "interleaved: tiles per node")->capture_default_str();
   sub->add_option("--json", o->json, "One JSON line per (algo, n, frame)");
   sub->callback([o, &exitCode] { exitCode = run(*o); });

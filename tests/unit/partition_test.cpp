@@ -216,6 +216,9 @@ TEST(Dpbp, CutSearchNeverRaisesTheImbalanceAndStaysExact) {
     // With 16 and more tiles the dense middle's tiles are small enough to gain (here 3.5
     // -> 2.9 % and 5.8 -> 4.9 %).
     if (n >= 16) EXPECT_LT(b.metrics.imbalanceTriangles, a.metrics.imbalanceTriangles) << n;
+    PartitionRequest escalated = searched;
+    escalated.options.cutSearchEscalate = true;
+    EXPECT_LE(makePartitioner("dpbp")->partition(escalated).metrics.imbalanceTriangles, b.metrics.imbalanceTriangles) << n;
     // The moved cuts still tile the frame, and every listed group touches its tile.
     uint64_t area = 0;
     for (const NodeWork& node : b.nodes) area += uint64_t{node.rects[0].width} * node.rects[0].height;

@@ -124,7 +124,7 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
   // from three; nine give no more).
   constexpr size_t kSearchStarts = 3;
   std::vector<std::pair<double, PassResult>> starts;
-  starts.emplace_back(bestImbalance, best);
+  starts.emplace_back(bestImbalance, std::move(best));
   for (uint32_t p = 0; p < request.options.feedbackPasses && bestImbalance > kGoodEnough; ++p) {
     ratios = correctedRatios(ratios, y, gains, previousY);
     previousY = std::move(y);
@@ -132,19 +132,15 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
     last.ratios = ratios;
     const double imbalance = leafImbalance(tree, request.weights, last.items, last.intervals);
     y = logLoadRatios(tree, request.weights, last.items, last.intervals);
-    if (imbalance < bestImbalance) best = last, bestImbalance = imbalance;
+    bestImbalance = std::min(bestImbalance, imbalance);
     starts.emplace_back(imbalance, std::move(last));
     std::sort(starts.begin(), starts.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
     if (starts.size() > kSearchStarts) starts.pop_back();
   }
-  if (request.options.coarseLevels > 0 && request.options.refineDepth > 0) return best;
-  double bestSearched = std::numeric_limits<double>::max();
-  for (auto& [imbalance, start] : starts) {
-    searchCuts(tree, request, start);
-    const double searched = leafImbalance(tree, request.weights, start.items, start.intervals);
-    if (searched < bestSearched) best = std::move(start), bestSearched = searched;
-  }
-  return best;
+  if (request.options.coarseLevels > 0 && request.options.refineDepth > 0) return std::move(starts.front().second);
+  std::vector<PassResult> ordered;
+  for (auto& start : starts) ordered.push_back(std::move(start.second));
+  return searchCuts(tree, request, std::move(ordered));
 }
 
 CutProblem cutProblem(const std::vector<RateTreeNode>& tree, size_t node, const Rect& region, CutAxis hint, const SplitRatios& ratios) {

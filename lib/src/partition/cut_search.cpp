@@ -8,9 +8,11 @@
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "partition/dpbp_cut.hpp"
+#include "sortboth/error.hpp"
 
 namespace sb::detail {
 namespace {
@@ -40,45 +42,53 @@ class CutSearch {
         if (c >= 0) parent_[static_cast<size_t>(c)] = static_cast<int32_t>(i);
     std::vector<uint32_t> all(intervals.size());
     for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+    uint32_t treeHeight = 0;
+    for (uint32_t leaves = static_cast<uint32_t>(weights.size()); leaves > 1; leaves = (leaves + 1) / 2) ++treeHeight;
+    scratch_.resize(treeHeight + 1);
     nodes_[0].region = Rect{0, 0, width, height};
     nodes_[0].items = std::move(all);
     resplit(0, std::nullopt);
   }
 
-  double imbalance() const {
+  double imbalance() const { return imbalanceOf(loads_); }
+
+  double imbalanceOf(const std::vector<double>& loads) const {
     double lo = std::numeric_limits<double>::max(), hi = 0, sum = 0;
-    for (size_t j = 0; j < loads_.size(); ++j) {
-      const double v = loads_[j] / weights_[j];
+    for (size_t j = 0; j < loads.size(); ++j) {
+      const double v = loads[j] / weights_[j];
       lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
     }
-    return sum > 0 ? (hi - lo) * double(loads_.size()) / sum : 0.0;
+    return sum > 0 ? (hi - lo) * double(loads.size()) / sum : 0.0;
   }
 
   // Greedy: move a cut above the most (least) loaded node so its side shrinks (grows),
   // nearest ancestor first, steps of 1, 2, 4, 8 pixels; keep the first move that lowers the
   // imbalance; stop when none does or after maxMoves.
-  void run(uint32_t maxMoves) {
+  // escalate: when no move of a small subtree helps, try the larger ones above before
+  // giving up (each such try re-cuts up to the whole frame).
+  void run(uint32_t maxMoves, bool escalate) {
     double current = imbalance();
+    const uint32_t small = maxSubtreeLeaves(loads_.size()), all = static_cast<uint32_t>(loads_.size());
     for (uint32_t move = 0; move < maxMoves; ++move) {
-      const auto [minLeaf, maxLeaf] = extremes();
-      bool improved = false;
-      for (const auto& [leaf, shrink] : {std::pair{maxLeaf, true}, std::pair{minLeaf, false}}) {
-        for (int32_t child = leafNode(leaf), a = parent_[static_cast<size_t>(child)];
-             a >= 0 && !improved && tree_[static_cast<size_t>(a)].leafCount <= maxSubtreeLeaves(loads_.size());
-             child = a, a = parent_[static_cast<size_t>(a)]) {
-          const bool inLeft = tree_[static_cast<size_t>(a)].children[0] == child;
-          const int32_t direction = (inLeft == shrink) ? -1 : +1;
-          for (uint32_t step : {1u, 2u, 4u, 8u}) {
-            if (tryMove(static_cast<size_t>(a), direction * static_cast<int32_t>(step), current)) {
-              improved = true;
-              break;
-            }
-          }
-        }
-        if (improved) break;
-      }
-      if (!improved) return;
+      if (moveOnce(small, current)) continue;
+      if (!escalate || small >= all || !moveOnce(all, current, small)) return;
     }
+  }
+
+  // One improving move of a cut above an extreme tile, in subtrees of (above, limit] tiles.
+  bool moveOnce(uint32_t limit, double& current, uint32_t above = 0) {
+    const auto [minLeaf, maxLeaf] = extremes();
+    for (const auto& [leaf, shrink] : {std::pair{maxLeaf, true}, std::pair{minLeaf, false}}) {
+      for (int32_t child = leafNode(leaf), a = parent_[static_cast<size_t>(child)];
+           a >= 0 && tree_[static_cast<size_t>(a)].leafCount <= limit; child = a, a = parent_[static_cast<size_t>(a)]) {
+        if (tree_[static_cast<size_t>(a)].leafCount <= above) continue;
+        const bool inLeft = tree_[static_cast<size_t>(a)].children[0] == child;
+        const int32_t direction = (inLeft == shrink) ? -1 : +1;
+        for (uint32_t step : {1u, 2u, 4u, 8u})
+          if (tryMove(static_cast<size_t>(a), direction * static_cast<int32_t>(step), current)) return true;
+      }
+    }
+    return false;
   }
 
   void writeTo(PassResult& pass) const {
@@ -107,22 +117,48 @@ class CutSearch {
 
   size_t subtreeEnd(size_t i) const { return i + 2 * tree_[i].leafCount - 1; }
 
+  // Tries the move on scratch lists first (no state touched); only a kept move is applied.
   bool tryMove(size_t node, int32_t delta, double& current) {
     const NodeState& n = nodes_[node];
     const int64_t cut = int64_t{n.cut} + delta;
     if (cut < n.problem.minCut || cut > n.problem.maxCut) return false;
-    const std::vector<NodeState> saved(nodes_.begin() + static_cast<ptrdiff_t>(node),
-                                       nodes_.begin() + static_cast<ptrdiff_t>(subtreeEnd(node)));
-    const std::vector<double> savedLoads = loads_;
-    resplit(node, static_cast<uint32_t>(cut));
-    const double candidate = imbalance();
-    if (candidate < current) {
-      current = candidate;
-      return true;
+    trialLoads_ = loads_;
+    try {
+      loadsBelow(node, n.region, n.items, static_cast<uint32_t>(cut), 0);
+    } catch (const Error&) {
+      return false;  // a child region the tree cannot split: not a move to make
     }
-    std::copy(saved.begin(), saved.end(), nodes_.begin() + static_cast<ptrdiff_t>(node));
-    loads_ = savedLoads;
-    return false;
+    const double candidate = imbalanceOf(trialLoads_);
+    if (!(candidate < current)) return false;
+    resplit(node, static_cast<uint32_t>(cut));
+    current = candidate;
+    return true;
+  }
+
+  // The leaf loads under `node` for this region and these items, into trialLoads_, with
+  // per-depth scratch lists so a try allocates nothing once the lists have grown.
+  void loadsBelow(size_t node, const Rect& region, const std::vector<uint32_t>& items, std::optional<uint32_t> cut,
+                  size_t depth) {
+    const RateTreeNode& t = tree_[node];
+    if (t.leafCount == 1) {
+      double load = 0;
+      for (uint32_t i : items) load += intervals_[i].weight;
+      trialLoads_[t.firstLeaf] = load;
+      return;
+    }
+    CutProblem p = cutProblem(tree_, node, region, axes_[node], ratios_);
+    p.items = &items;
+    const uint32_t c = cut ? *cut : dpbpCut(p, intervals_, items);
+    const auto [l, r] = childRegions(p, c);
+    auto& [left, right] = scratch_[depth];  // sized to the tree's height up front: never reallocates here
+    left.clear(), right.clear();
+    for (uint32_t i : items) {
+      const auto [a, b] = extentAlong(intervals_[i], p);
+      if (a < c) left.push_back(i);
+      if (b >= c) right.push_back(i);
+    }
+    loadsBelow(static_cast<size_t>(t.children[0]), l, left, std::nullopt, depth + 1);
+    loadsBelow(static_cast<size_t>(t.children[1]), r, right, std::nullopt, depth + 1);
   }
 
   // Re-cuts the subtree under `node` from its region and items: `cut` for the node itself
@@ -156,15 +192,30 @@ class CutSearch {
   std::vector<NodeState> nodes_;
   std::vector<double> loads_;
   std::vector<int32_t> parent_;
+  std::vector<double> trialLoads_;
+  std::vector<std::pair<std::vector<uint32_t>, std::vector<uint32_t>>> scratch_;
 };
 
 }  // namespace
 
-void searchCuts(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, PassResult& pass) {
-  if (tree.size() < 3 || pass.intervals.empty() || request.options.cutSearchMoves == 0) return;
-  CutSearch search(tree, request.weights, pass.ratios, pass.axes, pass.intervals, request.frameWidth, request.frameHeight);
-  search.run(request.options.cutSearchMoves * static_cast<uint32_t>(request.weights.size()));
-  search.writeTo(pass);
+PassResult searchCuts(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, std::vector<PassResult> starts) {
+  const uint32_t moves = request.options.cutSearchMoves * static_cast<uint32_t>(request.weights.size());
+  std::unique_ptr<CutSearch> best;
+  size_t bestStart = 0;
+  for (size_t i = 0; i < starts.size(); ++i) {
+    const PassResult& start = starts[i];
+    if (tree.size() < 3 || start.intervals.empty() || moves == 0) break;
+    auto search = std::make_unique<CutSearch>(tree, request.weights, start.ratios, start.axes, start.intervals,
+                                              request.frameWidth, request.frameHeight);
+    search->run(moves, false);
+    if (!best || search->imbalance() < best->imbalance()) best = std::move(search), bestStart = i;
+  }
+  PassResult& out = starts[bestStart];
+  if (best) {
+    if (request.options.cutSearchEscalate) best->run(moves, true);
+    best->writeTo(out);
+  }
+  return std::move(out);
 }
 
 }  // namespace sb::detail
