@@ -30,14 +30,14 @@ class IlcaSchedule final : public CompositingSchedule {
       if (rows == 0) continue;
       Image piece = receiveRows(t, order[from], kStepTag + int(j), layer.width(), rows, layer.format(), job.mode, job.sparse);
       if (from > i) {
-        far = combine(far, piece, job.mode);  // the new layer lies behind the run
+        far = combine(std::move(far), piece, job.mode);  // the new layer lies behind the run
       } else {
-        near = near ? combine(*near, piece, job.mode) : std::move(piece);
+        near = near ? combine(std::move(*near), piece, job.mode) : std::move(piece);
       }
     }
     CompositeResult result;
     result.firstRow = first;
-    if (rows > 0) result.strip = near ? combine(*near, far, job.mode) : std::move(far);
+    if (rows > 0) result.strip = near ? combine(std::move(*near), far, job.mode) : std::move(far);
     return result;
   }
 };

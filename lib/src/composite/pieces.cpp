@@ -36,16 +36,15 @@ Image decode(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, P
   return piece;
 }
 
-Image combine(const Image& front, const Image& back, CompositeMode mode) {
+Image combine(Image front, const Image& back, CompositeMode mode) {
   if (mode == CompositeMode::Over) return compositeOver(front, back);
   // compositeByDepth's rule for two layers, without copying both into a vector first.
   if (front.width() != back.width() || front.height() != back.height() || front.format() != back.format()) {
     throw Error(ErrorCode::InvalidArgument, "composite: pieces differ in size or format");
   }
-  Image out = front;
-  detail::mergeNearer(out.bytes().data(), out.depth().data(), back.bytes().data(), back.depth().data(), out.pixelCount(),
-                      bytesPerPixel(out.format()));  // ties keep the front piece
-  return out;
+  detail::mergeNearer(front.bytes().data(), front.depth().data(), back.bytes().data(), back.depth().data(), front.pixelCount(),
+                      bytesPerPixel(front.format()));  // ties keep the front piece
+  return front;
 }
 
 std::vector<uint8_t> encodeSparse(const Image& piece, CompositeMode mode) {

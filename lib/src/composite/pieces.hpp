@@ -23,7 +23,9 @@ std::vector<uint8_t> encode(const Image& piece, CompositeMode mode);
 Image decode(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, PixelFormat format, CompositeMode mode);
 
 /// front over back (over mode) or the nearer of the two (depth mode; ties keep front).
-Image combine(const Image& front, const Image& back, CompositeMode mode);
+/// front over / nearer-than back. `front` is taken by value: depth mode merges into it in
+/// place, so callers that move their accumulator in copy nothing.
+Image combine(Image front, const Image& back, CompositeMode mode);
 
 /// Active-pixel encoding: [runs][(empty, active) pixel counts per run][active pixels only].
 /// Empty = all colour bytes zero (and depth 1.0 in depth mode).

@@ -42,16 +42,16 @@ class RingSchedule final : public CompositingSchedule {
       const Image piece = rowsOf(layer, a, b - a, job.mode);
       if (b > a) {
         if (p > k) {
-          back = combine(back, piece, job.mode);  // before the wrap: behind the run
+          back = combine(std::move(back), piece, job.mode);  // before the wrap: behind the run
         } else {
-          front = front ? combine(*front, piece, job.mode) : piece;  // after it: in front
+          front = front ? combine(std::move(*front), piece, job.mode) : piece;  // after it: in front
         }
       }
       if (s + 1 < n) {
         send(t, next, kHopTag + int(s), back, front, p < k, job.mode);
       } else {
         result.firstRow = a;
-        if (b > a) result.strip = front ? combine(*front, back, job.mode) : std::move(back);
+        if (b > a) result.strip = front ? combine(std::move(*front), back, job.mode) : std::move(back);
       }
     }
     return result;

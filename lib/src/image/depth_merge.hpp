@@ -3,13 +3,39 @@
 // the kept one when strictly nearer (ties keep the kept one, i.e. the lower layer).
 #include <cstdint>
 #include <cstring>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace sb::detail {
 
+#if defined(__x86_64__)
+// 8 RGBA8 pixels per step: one ordered less-than (false for NaN, like the scalar rule) and
+// two blends. The scalar select below is not vectorised by the compiler at -O2.
+__attribute__((target("avx2"))) inline uint64_t mergeNearerRgba8Avx2(uint8_t* colour, float* depth, const uint8_t* otherColour,
+                                                                     const float* otherDepth, uint64_t pixels) {
+  uint64_t i = 0;
+  for (; i + 8 <= pixels; i += 8) {
+    const __m256 mine = _mm256_loadu_ps(depth + i), theirs = _mm256_loadu_ps(otherDepth + i);
+    const __m256 nearer = _mm256_cmp_ps(theirs, mine, _CMP_LT_OQ);
+    _mm256_storeu_ps(depth + i, _mm256_blendv_ps(mine, theirs, nearer));
+    auto* c = reinterpret_cast<__m256i*>(colour + 4 * i);
+    const __m256i kept = _mm256_loadu_si256(c);
+    const __m256i other = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(otherColour + 4 * i));
+    _mm256_storeu_si256(c, _mm256_blendv_epi8(kept, other, _mm256_castps_si256(nearer)));
+  }
+  return i;
+}
+#endif
+
 inline void mergeNearer(uint8_t* colour, float* depth, const uint8_t* otherColour, const float* otherDepth, uint64_t pixels,
                         uint32_t bytesPerPixel) {
-  if (bytesPerPixel == 4) {  // RGBA8 as 32-bit words (memcpy: no aliasing): a branch-free select the compiler vectorises
-    for (uint64_t i = 0; i < pixels; ++i) {
+  if (bytesPerPixel == 4) {  // RGBA8 as 32-bit words (memcpy: no aliasing), a branch-free select
+    uint64_t start = 0;
+#if defined(__x86_64__)
+    if (__builtin_cpu_supports("avx2")) start = mergeNearerRgba8Avx2(colour, depth, otherColour, otherDepth, pixels);
+#endif
+    for (uint64_t i = start; i < pixels; ++i) {
       const bool nearer = otherDepth[i] < depth[i];
       uint32_t mine, theirs;
       std::memcpy(&mine, colour + 4 * i, 4);

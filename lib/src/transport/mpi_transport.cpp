@@ -77,10 +77,11 @@ class MpiTransport final : public Transport {
   }
 
   void recv(int from, int tag, std::span<uint8_t> into) override {
-    std::vector<uint8_t> buffer(sizeof(Header) + into.size());
+    const size_t size = sizeof(Header) + into.size();
+    const std::unique_ptr<uint8_t[]> buffer(new uint8_t[size]);  // not zero-filled: MPI writes it
     MPI_Status status;
-    check(MPI_Recv(buffer.data(), static_cast<int>(buffer.size()), MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
-    unpack(buffer, status, from, tag, into);
+    check(MPI_Recv(buffer.get(), static_cast<int>(size), MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
+    unpack({buffer.get(), size}, status, from, tag, into);
   }
 
   std::vector<uint8_t> recvMessage(int from, int tag) override {
@@ -104,18 +105,20 @@ class MpiTransport final : public Transport {
       MpiTransport* self;
       int from, tag;
       std::span<uint8_t> into;
-      std::vector<uint8_t> buffer;
+      std::unique_ptr<uint8_t[]> buffer;
+      size_t size = 0;
       MPI_Request request;
       void wait() override {
         MPI_Status status;
         check(MPI_Wait(&request, &status), "MPI_Wait");
-        self->unpack(buffer, status, from, tag, into);
+        self->unpack({buffer.get(), size}, status, from, tag, into);
       }
     };
     auto r = std::make_unique<Receive>();
     r->self = this, r->from = from, r->tag = tag, r->into = into;
-    r->buffer.resize(sizeof(Header) + into.size());
-    check(MPI_Irecv(r->buffer.data(), static_cast<int>(r->buffer.size()), MPI_BYTE, from, tag, comm_, &r->request), "MPI_Irecv");
+    r->size = sizeof(Header) + into.size();
+    r->buffer.reset(new uint8_t[r->size]);  // not zero-filled: MPI writes it
+    check(MPI_Irecv(r->buffer.get(), static_cast<int>(r->size), MPI_BYTE, from, tag, comm_, &r->request), "MPI_Irecv");
     return r;
   }
 
@@ -159,7 +162,7 @@ class MpiTransport final : public Transport {
     if (h.size != size) fail(from, tag, "a " + std::to_string(h.size) + "-byte message where " + std::to_string(size) + " were expected");
   }
 
-  void unpack(const std::vector<uint8_t>& buffer, const MPI_Status& status, int from, int tag, std::span<uint8_t> into) const {
+  void unpack(std::span<const uint8_t> buffer, const MPI_Status& status, int from, int tag, std::span<uint8_t> into) const {
     int count = 0;
     MPI_Get_count(&status, MPI_BYTE, &count);
     if (size_t(count) < sizeof(Header)) fail(from, tag, "a message shorter than its header");
