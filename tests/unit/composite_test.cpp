@@ -101,6 +101,10 @@ TEST(Compositing, TranslucentLayersStayWithinOneStep) {
       std::iota(order.begin(), order.end(), 0);
       const Image actual = runSchedule({schedule, CompositeMode::Over, n, 17, 9, Content::Translucent}, layers, order);
       const ImageDifference d = compareImages(compositeReference(layers, CompositeMode::Over), actual);
+      if (schedule != "ring") {  // active-pixel pieces composite exactly like dense ones (ring has none)
+        const Image sparse = runSchedule({schedule, CompositeMode::Over, n, 17, 9, Content::Translucent}, layers, order, nullptr, true);
+        EXPECT_TRUE(compareImages(actual, sparse).identical()) << schedule << " sparse n " << n;
+      }
       const bool sameOrder = schedule == "serial" || schedule == "direct-send";
       if (sameOrder) {
         EXPECT_TRUE(d.identical()) << schedule << " n " << n;

@@ -28,11 +28,12 @@ class IlcaSchedule final : public CompositingSchedule {
       const auto [sendFirst, sendEnd] = stripRows(layer.height(), n, to);
       sendRows(t, order[to], kStepTag + int(j), layer, sendFirst, sendEnd - sendFirst, job.mode, job.sparse);
       if (rows == 0) continue;
-      Image piece = receiveRows(t, order[from], kStepTag + int(j), layer.width(), rows, layer.format(), job.mode, job.sparse);
       if (from > i) {
-        far = combine(std::move(far), piece, job.mode);  // the new layer lies behind the run
+        receiveBehind(t, order[from], kStepTag + int(j), far, job.mode, job.sparse);  // the new layer lies behind the run
+      } else if (near) {
+        receiveBehind(t, order[from], kStepTag + int(j), *near, job.mode, job.sparse);
       } else {
-        near = near ? combine(std::move(*near), piece, job.mode) : std::move(piece);
+        near = receiveRows(t, order[from], kStepTag + int(j), layer.width(), rows, layer.format(), job.mode, job.sparse);
       }
     }
     CompositeResult result;

@@ -1,5 +1,6 @@
 #include "composite/pieces.hpp"
 #include "image/depth_merge.hpp"
+#include "image/over_kernel.hpp"
 
 #include <cstring>
 #include <span>
@@ -52,31 +53,48 @@ std::vector<uint8_t> encodeSparse(const Image& piece, CompositeMode mode) {
   const bool depth = mode == CompositeMode::Depth;
   const uint64_t pixels = piece.pixelCount();
   const uint8_t* colour = piece.bytes().data();
+  const float* z = depth ? piece.depth().data() : nullptr;
+  // Empty: all colour bytes zero (and, in depth mode, at the far plane). RGBA8 and RGBA16F
+  // pixels are read as one 32- or 64-bit word.
   auto empty = [&](uint64_t i) {
-    for (uint32_t b = 0; b < bpp; ++b)
-      if (colour[i * bpp + b] != 0) return false;
-    return !depth || piece.depth()[i] == 1.0f;
+    bool clear;
+    if (bpp == 4) {
+      uint32_t word;
+      std::memcpy(&word, colour + i * 4, 4);
+      clear = word == 0;
+    } else {
+      uint64_t word;
+      std::memcpy(&word, colour + i * 8, 8);
+      clear = word == 0;
+    }
+    return clear && (!depth || z[i] == 1.0f);
   };
   std::vector<uint32_t> runs;  // alternating empty, active counts
-  std::vector<uint8_t> active;
-  uint64_t i = 0;
+  std::vector<uint64_t> starts;
+  uint64_t activePixels = 0, i = 0;
   while (i < pixels) {
     uint32_t e = 0, a = 0;
     while (i < pixels && empty(i)) ++e, ++i;
-    const uint64_t start = i;
+    starts.push_back(i);
     while (i < pixels && !empty(i)) ++a, ++i;
     runs.push_back(e), runs.push_back(a);
-    active.insert(active.end(), colour + start * bpp, colour + i * bpp);
-    if (depth) {
-      const auto* d = reinterpret_cast<const uint8_t*>(piece.depth().data() + start);
-      active.insert(active.end(), d, d + a * sizeof(float));
-    }
+    activePixels += a;
   }
-  std::vector<uint8_t> bytes(4 + runs.size() * 4);
   const auto count = static_cast<uint32_t>(runs.size() / 2);
+  const uint64_t header = 4 + runs.size() * 4;
+  std::vector<uint8_t> bytes(header + activePixels * (bpp + (depth ? 4 : 0)));
   std::memcpy(bytes.data(), &count, 4);
   std::memcpy(bytes.data() + 4, runs.data(), runs.size() * 4);
-  bytes.insert(bytes.end(), active.begin(), active.end());
+  uint8_t* out = bytes.data() + header;
+  for (uint32_t r = 0; r < count; ++r) {
+    const uint64_t a = runs[2 * r + 1], start = starts[r];
+    std::memcpy(out, colour + start * bpp, a * bpp);
+    out += a * bpp;
+    if (depth) {
+      std::memcpy(out, z + start, a * 4);
+      out += a * 4;
+    }
+  }
   return bytes;
 }
 
@@ -138,6 +156,46 @@ Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t coun
     t.recv(from, tag + kDepthTagOffset, {reinterpret_cast<uint8_t*>(depth.data()), depth.size() * sizeof(float)});
   }
   return piece;
+}
+
+void receiveBehind(Transport& t, int from, int tag, Image& front, CompositeMode mode, bool sparse) {
+  if (!sparse || front.format() != PixelFormat::Rgba8) {
+    front = combine(std::move(front), receiveRows(t, from, tag, front.width(), front.height(), front.format(), mode, sparse), mode);
+    return;
+  }
+  const std::vector<uint8_t> bytes = t.recvMessage(from, tag);
+  const bool depth = mode == CompositeMode::Depth;
+  auto corrupt = [] { throw Error(ErrorCode::InvalidArgument, "composite: corrupt active-pixel message"); };
+  if (bytes.size() < 4) corrupt();
+  uint32_t count = 0;
+  std::memcpy(&count, bytes.data(), 4);
+  if (uint64_t{count} * 8 + 4 > bytes.size()) corrupt();
+  const uint8_t* data = bytes.data() + 4 + uint64_t{count} * 8;
+  const uint8_t* end = bytes.data() + bytes.size();
+  std::vector<uint8_t> behind;  // over: the run's back pixels, composited under front
+  std::vector<float> runDepth;  // depth: the run's depths (the message is not float-aligned)
+  uint8_t* colour = front.bytes().data();
+  float* z = depth ? front.depth().data() : nullptr;
+  uint64_t pixel = 0;
+  for (uint32_t r = 0; r < count; ++r) {
+    uint32_t e, a;
+    std::memcpy(&e, bytes.data() + 4 + 8 * r, 4);
+    std::memcpy(&a, bytes.data() + 8 + 8 * r, 4);
+    pixel += e;  // empty pixels behind front change nothing, in either mode
+    if (pixel + a > front.pixelCount() || data + uint64_t{a} * (depth ? 8 : 4) > end) corrupt();
+    if (depth) {
+      runDepth.resize(a);
+      std::memcpy(runDepth.data(), data + uint64_t{a} * 4, uint64_t{a} * 4);
+      mergeNearer(colour + pixel * 4, z + pixel, data, runDepth.data(), a, 4);  // ties keep front
+      data += uint64_t{a} * 8;
+    } else {
+      behind.assign(data, data + uint64_t{a} * 4);
+      overRgba8Into(colour + pixel * 4, behind.data(), behind.size());
+      std::memcpy(colour + pixel * 4, behind.data(), behind.size());
+      data += uint64_t{a} * 4;
+    }
+    pixel += a;
+  }
 }
 
 }  // namespace sb::detail

@@ -22,8 +22,7 @@ uint64_t wireBytes(uint32_t width, uint32_t rows, PixelFormat format, CompositeM
 std::vector<uint8_t> encode(const Image& piece, CompositeMode mode);
 Image decode(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, PixelFormat format, CompositeMode mode);
 
-/// front over back (over mode) or the nearer of the two (depth mode; ties keep front).
-/// front over / nearer-than back. `front` is taken by value: depth mode merges into it in
+/// front over back (over mode) or the nearer of the two (depth mode; ties keep front). `front` is taken by value: depth mode merges into it in
 /// place, so callers that move their accumulator in copy nothing.
 Image combine(Image front, const Image& back, CompositeMode mode);
 
@@ -42,5 +41,10 @@ void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first,
               bool sparse = false);
 Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format, CompositeMode mode,
                   bool sparse = false);
+
+/// Receives rows from `from` (as receiveRows) that lie behind `front` and composites them
+/// into it. Sparse RGBA8 messages are merged run by run straight from the message, so
+/// empty pixels cost nothing; everything else is received whole and combined.
+void receiveBehind(Transport& t, int from, int tag, Image& front, CompositeMode mode, bool sparse);
 
 }  // namespace sb::detail

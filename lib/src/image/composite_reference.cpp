@@ -9,6 +9,7 @@
 
 #include "image/depth_merge.hpp"
 #include "image/half.hpp"
+#include "image/over_kernel.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/image.hpp"
 
@@ -167,4 +168,9 @@ Image compositeByDepth(std::span<const Image> layers) {
   return out;
 }
 
+namespace detail {
+
+void overRgba8Into(const uint8_t* front, uint8_t* acc, size_t bytes) { overIntoChosen()(front, acc, bytes); }
+
+}  // namespace detail
 }  // namespace sb

@@ -89,15 +89,14 @@ class MpiTransport final : public Transport {
     check(MPI_Probe(from, tag, comm_, &status), "MPI_Probe");
     int count = 0;
     MPI_Get_count(&status, MPI_BYTE, &count);
-    std::vector<uint8_t> buffer(size_t(std::max(count, 0)));
-    check(MPI_Recv(buffer.data(), count, MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
-    if (buffer.size() < sizeof(Header)) fail(from, tag, "a message shorter than its header");
+    const auto size = size_t(std::max(count, 0));
+    const std::unique_ptr<uint8_t[]> buffer(new uint8_t[std::max<size_t>(size, 1)]);  // not zero-filled: MPI writes it
+    check(MPI_Recv(buffer.get(), count, MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
+    if (size < sizeof(Header)) fail(from, tag, "a message shorter than its header");
     Header h;
-    std::memcpy(&h, buffer.data(), sizeof h);
-    std::vector<uint8_t> payload(buffer.size() - sizeof h);
-    validate(h, from, tag, payload.size());
-    std::memcpy(payload.data(), buffer.data() + sizeof h, payload.size());
-    return payload;
+    std::memcpy(&h, buffer.get(), sizeof h);
+    validate(h, from, tag, size - sizeof h);
+    return std::vector<uint8_t>(buffer.get() + sizeof h, buffer.get() + size);
   }
 
   std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) override {

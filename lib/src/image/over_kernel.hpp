@@ -1,0 +1,12 @@
+#pragma once
+// The RGBA8 over kernel of the reference (AVX2 when the CPU has it), for code that
+// composites runs of pixels in place.
+#include <cstddef>
+#include <cstdint>
+
+namespace sb::detail {
+
+/// acc = front over acc for `bytes` bytes of premultiplied RGBA8 (exact, as compositeOver).
+void overRgba8Into(const uint8_t* front, uint8_t* acc, size_t bytes);
+
+}  // namespace sb::detail
