@@ -11,8 +11,10 @@ namespace sb::detail {
 
 Image rowsOf(const Image& image, uint32_t first, uint32_t count, CompositeMode mode) {
   if (count == 0) return {};
-  Image piece = cropImage(image, {0, first, image.width(), count});
-  if (mode == CompositeMode::Over) piece.clearDepth();
+  if (mode == CompositeMode::Depth) return cropImage(image, {0, first, image.width(), count});
+  Image piece(image.width(), count, image.format());  // colour only: over mode never reads depth
+  const auto rows = image.bytes().subspan(uint64_t{first} * image.rowBytes(), uint64_t{count} * image.rowBytes());
+  std::memcpy(piece.bytes().data(), rows.data(), rows.size());
   return piece;
 }
 

@@ -67,7 +67,7 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
   if (transport.rank() != job.gatherRank) {
     const uint32_t header[2] = {result.firstRow, rows};
     transport.send(job.gatherRank, kGatherHeaderTag, {reinterpret_cast<const uint8_t*>(header), sizeof header});
-    if (rows > 0) transport.send(job.gatherRank, kGatherDataTag, detail::encode(*result.strip, CompositeMode::Over));
+    if (rows > 0) transport.send(job.gatherRank, kGatherDataTag, result.strip->bytes());  // straight from the strip
   } else {
     Image image(layer.width(), layer.height(), layer.format());
     if (rows > 0) pasteTile(image, *result.strip, 0, result.firstRow);  // strips keep the layer's format
@@ -76,8 +76,11 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
       uint32_t header[2];
       transport.recv(r, kGatherHeaderTag, {reinterpret_cast<uint8_t*>(header), sizeof header});
       if (header[1] == 0) continue;
-      const Image piece = detail::receiveRows(transport, r, kGatherDataTag, layer.width(), header[1], layer.format(), CompositeMode::Over);
-      pasteTile(image, piece, 0, header[0]);
+      if (uint64_t{header[0]} + header[1] > layer.height()) {
+        throw Error(ErrorCode::InvalidArgument, "composite: rank " + std::to_string(r) + " reported rows outside the image");
+      }
+      // Strips are whole rows, so they are received straight into the image.
+      transport.recv(r, kGatherDataTag, image.bytes().subspan(uint64_t{header[0]} * image.rowBytes(), uint64_t{header[1]} * image.rowBytes()));
     }
     result.image = std::move(image);
   }
