@@ -19,6 +19,7 @@ add_library(sortboth SHARED
   src/scene/bundled_molecule.cpp
   src/transport/in_process_transport.cpp
   src/composite/pieces.cpp
+  src/composite/active_pixels.cpp
   src/composite/schedule.cpp
   src/composite/serial_schedule.cpp
   src/composite/direct_send_schedule.cpp

@@ -250,3 +250,41 @@ TEST(Compositing, BadJobsAreErrors) {
 
 }  // namespace
 }  // namespace sb
+
+namespace sb {
+namespace {
+
+// Runs of empty pixels that start and end on and around the 64-pixel words of the mask.
+TEST(ActivePixels, RunsAcrossMaskWordsRoundTripExactly) {
+  for (CompositeMode mode : {CompositeMode::Over, CompositeMode::Depth}) {
+    for (uint32_t width : {1u, 63u, 64u, 65u, 200u}) {
+      Image piece(width, 3, PixelFormat::Rgba8);
+      std::vector<float>& depth = piece.depth();
+      uint64_t state = width * 7919u + 1;
+      uint64_t pixel = 0;
+      bool active = false;
+      while (pixel < piece.pixelCount()) {  // alternating runs of 1..130 pixels
+        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+        const uint64_t length = 1 + (state >> 33) % 130;
+        for (uint64_t i = pixel; i < std::min<uint64_t>(pixel + length, piece.pixelCount()); ++i) {
+          if (!active) continue;
+          piece.bytes()[4 * i + (i % 4)] = uint8_t(1 + i % 250);  // one non-zero channel is enough to be active
+          depth[i] = 0.25f + float(i % 7) * 0.1f;
+        }
+        pixel += length, active = !active;
+      }
+      if (mode == CompositeMode::Depth) depth[0] = 0.5f;  // colour zero but nearer than far: active in depth mode
+      const std::vector<uint8_t> bytes = detail::encodeSparse(piece, mode);
+      const Image back = detail::decodeSparse(bytes, width, 3, PixelFormat::Rgba8, mode);
+      Image expected = piece;
+      if (mode == CompositeMode::Over) expected.clearDepth();
+      EXPECT_TRUE(compareImages(expected, back).identical()) << width << " mode " << int(mode);
+      if (mode == CompositeMode::Depth) {
+        EXPECT_EQ(back.depth(), piece.depth()) << width;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sb

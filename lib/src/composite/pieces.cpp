@@ -1,6 +1,7 @@
 #include "composite/pieces.hpp"
 #include "image/depth_merge.hpp"
 #include "image/over_kernel.hpp"
+#include "composite/active_pixels.hpp"
 
 #include <cstring>
 #include <span>
@@ -51,53 +52,13 @@ Image combine(Image front, const Image& back, CompositeMode mode) {
 }
 
 std::vector<uint8_t> encodeSparse(const Image& piece, CompositeMode mode) {
-  const uint32_t bpp = bytesPerPixel(piece.format());
-  const bool depth = mode == CompositeMode::Depth;
-  const uint64_t pixels = piece.pixelCount();
-  const uint8_t* colour = piece.bytes().data();
-  const float* z = depth ? piece.depth().data() : nullptr;
-  // Empty: all colour bytes zero (and, in depth mode, at the far plane). RGBA8 and RGBA16F
-  // pixels are read as one 32- or 64-bit word.
-  auto empty = [&](uint64_t i) {
-    bool clear;
-    if (bpp == 4) {
-      uint32_t word;
-      std::memcpy(&word, colour + i * 4, 4);
-      clear = word == 0;
-    } else {
-      uint64_t word;
-      std::memcpy(&word, colour + i * 8, 8);
-      clear = word == 0;
-    }
-    return clear && (!depth || z[i] == 1.0f);
-  };
-  std::vector<uint32_t> runs;  // alternating empty, active counts
-  std::vector<uint64_t> starts;
-  uint64_t activePixels = 0, i = 0;
-  while (i < pixels) {
-    uint32_t e = 0, a = 0;
-    while (i < pixels && empty(i)) ++e, ++i;
-    starts.push_back(i);
-    while (i < pixels && !empty(i)) ++a, ++i;
-    runs.push_back(e), runs.push_back(a);
-    activePixels += a;
+  if (mode == CompositeMode::Depth && !piece.hasDepth()) {  // no depth written: all at the far plane
+    Image withDepth = piece;
+    withDepth.depth();
+    return encodeSparse(withDepth, mode);
   }
-  const auto count = static_cast<uint32_t>(runs.size() / 2);
-  const uint64_t header = 4 + runs.size() * 4;
-  std::vector<uint8_t> bytes(header + activePixels * (bpp + (depth ? 4 : 0)));
-  std::memcpy(bytes.data(), &count, 4);
-  std::memcpy(bytes.data() + 4, runs.data(), runs.size() * 4);
-  uint8_t* out = bytes.data() + header;
-  for (uint32_t r = 0; r < count; ++r) {
-    const uint64_t a = runs[2 * r + 1], start = starts[r];
-    std::memcpy(out, colour + start * bpp, a * bpp);
-    out += a * bpp;
-    if (depth) {
-      std::memcpy(out, z + start, a * 4);
-      out += a * 4;
-    }
-  }
-  return bytes;
+  return encodeActivePixels(piece.bytes().data(), mode == CompositeMode::Depth ? piece.depth().data() : nullptr, piece.pixelCount(),
+                            bytesPerPixel(piece.format()));
 }
 
 Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, PixelFormat format, CompositeMode mode) {
@@ -133,8 +94,15 @@ Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t r
 
 void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode, bool sparse) {
   if (count == 0) return;
-  if (sparse) {
-    t.send(to, tag, encodeSparse(rowsOf(image, first, count, mode), mode));
+  if (sparse) {  // encoded straight from the image's rows
+    const uint64_t offset = uint64_t{first} * image.width();
+    const float* depth = mode == CompositeMode::Depth && image.hasDepth() ? image.depth().data() + offset : nullptr;
+    if (mode == CompositeMode::Depth && !depth) {
+      t.send(to, tag, encodeSparse(rowsOf(image, first, count, mode), mode));  // no depth yet: all at the far plane
+      return;
+    }
+    t.send(to, tag, encodeActivePixels(image.bytes().data() + offset * bytesPerPixel(image.format()), depth,
+                                       uint64_t{count} * image.width(), bytesPerPixel(image.format())));
     return;
   }
   // Dense rows are contiguous in the image: colour goes straight from it; depth mode

@@ -1,0 +1,16 @@
+#pragma once
+// Which pixels of a run of rows are empty, found 8 at a time, and the active-pixel
+// encoding built from that (the wire format of encodeSparse in pieces.hpp).
+#include <cstdint>
+#include <vector>
+
+namespace sb::detail {
+
+/// Bit i of word i / 64 is set when pixel i is empty: every colour byte zero and, when
+/// depth is given, depth exactly 1.0 (the far plane). bytesPerPixel is 4 or 8.
+std::vector<uint64_t> emptyPixelMask(const uint8_t* colour, const float* depth, uint64_t pixels, uint32_t bytesPerPixel);
+
+/// [run count][(empty, active) pixel counts per run][active colour, then depth, per run].
+std::vector<uint8_t> encodeActivePixels(const uint8_t* colour, const float* depth, uint64_t pixels, uint32_t bytesPerPixel);
+
+}  // namespace sb::detail
