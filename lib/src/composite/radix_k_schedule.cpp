@@ -41,7 +41,8 @@ class RadixKSchedule final : public CompositingSchedule {
     }
     const uint32_t pos = positionOfRank(order, t.rank());
     uint32_t first = 0, rows = layer.height();
-    Image mine = rowsOf(layer, 0, rows, job.mode);
+    Image mine;                    // my composited rows after a round
+    const Image* source = &layer;  // what this round sends from: the layer itself in round 0
     uint32_t stride = 1;
     for (size_t round = 0; round < k.size(); ++round) {
       const uint32_t g = k[round];
@@ -50,22 +51,24 @@ class RadixKSchedule final : public CompositingSchedule {
       for (uint32_t d = 0; d < g; ++d) {  // my piece of every other member's part
         if (d == digit) continue;
         const auto [a, b] = stripRows(rows, g, d);
-        sendRows(t, order[base + d * stride], tag, mine, a, b - a, job.mode, job.sparse);
+        sendRows(t, order[base + d * stride], tag, *source, a, b - a, job.mode, job.sparse);
       }
       const auto [a, b] = stripRows(rows, g, digit);
       std::vector<Image> pieces(g);
       if (b > a) {
         for (uint32_t d = 0; d < g; ++d) {
-          pieces[d] = d == digit ? rowsOf(mine, a, b - a, job.mode)
+          pieces[d] = d == digit ? rowsOf(*source, a, b - a, job.mode)
                                  : receiveRows(t, order[base + d * stride], tag, layer.width(), b - a, layer.format(), job.mode, job.sparse);
         }
         mine = compositeReference(pieces, job.mode);  // members in depth order: d = 0 is nearest
       } else {
         mine = {};
       }
+      source = &mine;
       first += a, rows = b - a;
       stride *= g;
     }
+    if (source == &layer) mine = rowsOf(layer, 0, rows, job.mode);  // one rank: no rounds ran
     CompositeResult result;
     result.firstRow = first;
     if (rows > 0) result.strip = std::move(mine);
