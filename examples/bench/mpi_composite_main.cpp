@@ -54,7 +54,6 @@ int run(sb::MpiSession& mpi, const Options& o) {
     for (sb::CompositeMode mode : modes) {
       for (const auto& schedule : schedules) {
         for (bool sparse : {false, true}) {
-          if (sparse && std::string(schedule->name()) == "ring") continue;  // ring has no sparse pieces
           std::vector<double> ms;
           for (uint32_t r = 0; r < o.repeats + 1; ++r) {
             mpi.allSucceeded(true);  // a barrier: every rank starts together

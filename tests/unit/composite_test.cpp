@@ -101,10 +101,9 @@ TEST(Compositing, TranslucentLayersStayWithinOneStep) {
       std::iota(order.begin(), order.end(), 0);
       const Image actual = runSchedule({schedule, CompositeMode::Over, n, 17, 9, Content::Translucent}, layers, order);
       const ImageDifference d = compareImages(compositeReference(layers, CompositeMode::Over), actual);
-      if (schedule != "ring") {  // active-pixel pieces composite exactly like dense ones (ring has none)
-        const Image sparse = runSchedule({schedule, CompositeMode::Over, n, 17, 9, Content::Translucent}, layers, order, nullptr, true);
-        EXPECT_TRUE(compareImages(actual, sparse).identical()) << schedule << " sparse n " << n;
-      }
+      // Active-pixel pieces composite exactly like dense ones.
+      const Image sparse = runSchedule({schedule, CompositeMode::Over, n, 17, 9, Content::Translucent}, layers, order, nullptr, true);
+      EXPECT_TRUE(compareImages(actual, sparse).identical()) << schedule << " sparse n " << n;
       const bool sameOrder = schedule == "serial" || schedule == "direct-send";
       if (sameOrder) {
         EXPECT_TRUE(d.identical()) << schedule << " n " << n;
@@ -185,7 +184,7 @@ TEST(Transport, MessagesSubgroupsAndFailures) {
 }
 
 TEST(Compositing, SparseEncodingSendsFewerBytesForMostlyEmptyLayers) {
-  for (const char* schedule : {"direct-send", "ilca", "binary-swap", "radix-k", "serial"}) {
+  for (const std::string& schedule : scheduleNames()) {
     std::vector<Image> layers;
     for (uint32_t p = 0; p < 4; ++p) {
       Image layer = makeLayer(64, 48, p, Content::Opaque, false);

@@ -31,14 +31,14 @@ class RingSchedule final : public CompositingSchedule {
     // Step 0: start my strip with my own piece as the back run.
     {
       const auto [a, b] = rowsOfStrip(p);
-      send(t, next, kHopTag, rowsOf(layer, a, b - a, job.mode), std::nullopt, false, job.mode);
+      send(t, next, kHopTag, rowsOf(layer, a, b - a, job.mode), std::nullopt, false, job.mode, job.sparse);
     }
     for (uint32_t s = 1; s < n; ++s) {
       const uint32_t k = (p + n - s) % n;  // the strip arriving now
       const auto [a, b] = rowsOfStrip(k);
       // A front run exists once the strip has passed position n-1, i.e. when the sender lies before k.
       const bool hasFront = (p + n - 1) % n < k;
-      auto [back, front] = receive(t, previous, kHopTag + int(s - 1), layer.width(), b - a, layer.format(), job.mode, hasFront);
+      auto [back, front] = receive(t, previous, kHopTag + int(s - 1), layer.width(), b - a, layer.format(), job.mode, hasFront, job.sparse);
       const Image piece = rowsOf(layer, a, b - a, job.mode);
       if (b > a) {
         if (p > k) {
@@ -48,7 +48,7 @@ class RingSchedule final : public CompositingSchedule {
         }
       }
       if (s + 1 < n) {
-        send(t, next, kHopTag + int(s), back, front, p < k, job.mode);
+        send(t, next, kHopTag + int(s), back, front, p < k, job.mode, job.sparse);
       } else {
         result.firstRow = a;
         if (b > a) result.strip = front ? combine(std::move(*front), back, job.mode) : std::move(back);
@@ -58,32 +58,57 @@ class RingSchedule final : public CompositingSchedule {
   }
 
  private:
-  // A hop: a flag byte (front run present), then the back run, then the front run.
+  // A hop: a flag byte (front run present), then the back run, then the front run; dense
+  // runs have known sizes, sparse (active-pixel) ones are preceded by their byte count.
   // hasFront comes from the topology (the sender lies before the strip), so empty strips agree too.
   static void send(Transport& t, int to, int tag, const Image& back, const std::optional<Image>& front, bool hasFront,
-                   CompositeMode mode) {
+                   CompositeMode mode, bool sparse) {
     std::vector<uint8_t> bytes{static_cast<uint8_t>(hasFront ? 1 : 0)};
-    if (back.pixelCount() > 0) {
-      const auto b = encode(back, mode);
-      bytes.insert(bytes.end(), b.begin(), b.end());
-      if (front) {
-        const auto f = encode(*front, mode);
-        bytes.insert(bytes.end(), f.begin(), f.end());
+    auto append = [&](const Image& run, bool sized) {
+      const std::vector<uint8_t> b = sparse ? encodeSparse(run, mode) : encode(run, mode);
+      if (sized) {
+        const uint64_t size = b.size();
+        const auto* s = reinterpret_cast<const uint8_t*>(&size);
+        bytes.insert(bytes.end(), s, s + sizeof size);
       }
+      bytes.insert(bytes.end(), b.begin(), b.end());
+    };
+    if (back.pixelCount() > 0) {
+      append(back, sparse);
+      if (front) append(*front, false);
     }
     t.send(to, tag, bytes);
   }
 
   static std::pair<Image, std::optional<Image>> receive(Transport& t, int from, int tag, uint32_t width, uint32_t rows,
-                                                        PixelFormat format, CompositeMode mode, bool hasFront) {
-    const uint64_t one = rows > 0 ? wireBytes(width, rows, format, mode) : 0;
-    std::vector<uint8_t> bytes(1 + one * (hasFront ? 2 : 1));
-    t.recv(from, tag, bytes);
-    if (bytes[0] != (hasFront ? 1 : 0)) throw Error(ErrorCode::InvalidArgument, "ring: unexpected message layout");
+                                                        PixelFormat format, CompositeMode mode, bool hasFront, bool sparse) {
+    auto corrupt = [] { throw Error(ErrorCode::InvalidArgument, "ring: unexpected message layout"); };
+    std::vector<uint8_t> bytes;
+    if (sparse) {
+      bytes = t.recvMessage(from, tag);
+    } else {
+      const uint64_t one = rows > 0 ? wireBytes(width, rows, format, mode) : 0;
+      bytes.resize(1 + one * (hasFront ? 2 : 1));
+      t.recv(from, tag, bytes);
+    }
+    if (bytes.empty() || bytes[0] != (hasFront ? 1 : 0)) corrupt();
     if (rows == 0) return {Image{}, std::nullopt};
-    Image back = decode({bytes.begin() + 1, bytes.begin() + 1 + static_cast<std::ptrdiff_t>(one)}, width, rows, format, mode);
+    // Where the back run ends: its byte count (sparse) or its known size (dense).
+    uint64_t backBegin = 1, backSize = wireBytes(width, rows, format, mode);
+    if (sparse) {
+      if (bytes.size() < 1 + sizeof backSize) corrupt();
+      std::memcpy(&backSize, bytes.data() + 1, sizeof backSize);
+      backBegin += sizeof backSize;
+    }
+    if (backBegin + backSize > bytes.size()) corrupt();
+    const auto at = [&](uint64_t offset) { return bytes.begin() + static_cast<std::ptrdiff_t>(offset); };
+    const std::vector<uint8_t> backBytes(at(backBegin), at(backBegin + backSize));
+    Image back = sparse ? decodeSparse(backBytes, width, rows, format, mode) : decode(backBytes, width, rows, format, mode);
     std::optional<Image> front;
-    if (hasFront) front = decode({bytes.begin() + 1 + static_cast<std::ptrdiff_t>(one), bytes.end()}, width, rows, format, mode);
+    if (hasFront) {
+      const std::vector<uint8_t> frontBytes(at(backBegin + backSize), bytes.end());
+      front = sparse ? decodeSparse(frontBytes, width, rows, format, mode) : decode(frontBytes, width, rows, format, mode);
+    }
     return {std::move(back), std::move(front)};
   }
 };
