@@ -37,6 +37,21 @@ TEST_F(SortBoth, SlabPartitionsOfAFrameCompositeExactly) {
       layers.push_back(renderer.render(camera, r));
     }
     EXPECT_IMAGES_EQUAL(full, compositeBackToFront(layers), "slab_partition_" + std::to_string(weights.size()));
+    // Every schedule, dense and active-pixel, over the ranks of an in-process transport.
+    for (const std::string& schedule : scheduleNames()) {
+      for (const bool sparse : {false, true}) {
+        Image composed;
+        std::mutex m;
+        runInProcess(static_cast<int>(layers.size()), [&](Transport& t) {
+          CompositeResult r = makeSchedule(schedule)->run(t, {.layer = &layers[size_t(t.rank())], .gatherRank = 0, .sparse = sparse});
+          if (t.rank() == 0) {
+            std::lock_guard lock(m);
+            composed = std::move(*r.image);
+          }
+        });
+        EXPECT_IMAGES_EQUAL(full, composed, "slabs_" + schedule + (sparse ? "_sparse_" : "_") + std::to_string(weights.size()));
+      }
+    }
   }
 }
 
