@@ -128,8 +128,8 @@ void addPartitionBench(CLI::App& app, int& exitCode) {
       ->capture_default_str();
   sub->add_option("--cut-search-moves", o->dpbp.cutSearchMoves, "DPBP: cut-search moves per node after the passes (0 = off)")
       ->capture_default_str();
-  sub->add_flag("--cut-search-escalate", o->dpbp.cutSearchEscalate,
-                "DPBP: when the cut search is stuck, also move cuts of larger subtrees (slower, better at high n)");
+  sub->add_flag("--cut-search-escalate,!--no-cut-search-escalate", o->dpbp.cutSearchEscalate,
+                "DPBP: when the cut search is stuck, also move cuts of larger subtrees (default; slower, better at high n)");
   sub->add_option("--granularity", o->granularity, "interleaved: tiles per node")->capture_default_str();
   sub->add_option("--json", o->json, "One JSON line per (algo, n, frame)");
   sub->callback([o, &exitCode] { exitCode = run(*o); });

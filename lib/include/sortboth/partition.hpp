@@ -72,10 +72,10 @@ struct PartitionOptions {
   /// subtrees (<= n / 4 tiles, 2..8) that lower the imbalance; the lever against pixel quantisation
   /// in dense tiles. 0 = off (the dissertation's rule).
   uint32_t cutSearchMoves = 2;
-  /// DPBP: when the cut search is stuck, let it also move cuts of larger subtrees (each try
-  /// re-cuts up to the whole frame: on 1aon, G = 256, n = 64 the median imbalance goes from
-  /// 3.1 to 2.9 % and DPBP from ~10 to ~20 ms).
-  bool cutSearchEscalate = false;
+  /// DPBP: when the cut search is stuck, let the best start also move cuts of larger
+  /// subtrees (one or two pixels; each try re-cuts up to the whole frame). On 1aon,
+  /// G = 512, n = 64: median imbalance 3.3 -> 2.9 %, DPBP ~5.6 -> 7.6 ms.
+  bool cutSearchEscalate = true;
   /// interleaved: tiles per node (granularity ratio g).
   uint32_t granularity = 4;
   /// mahd: mesh cell size in pixels.

@@ -84,8 +84,11 @@ class CutSearch {
         if (tree_[static_cast<size_t>(a)].leafCount <= above) continue;
         const bool inLeft = tree_[static_cast<size_t>(a)].children[0] == child;
         const int32_t direction = (inLeft == shrink) ? -1 : +1;
-        for (uint32_t step : {1u, 2u, 4u, 8u})
-          if (tryMove(static_cast<size_t>(a), direction * static_cast<int32_t>(step), current)) return true;
+        // Cuts of large subtrees (escalation) try the two smallest steps only: each try
+        // re-cuts much of the frame, and big moves there are what the passes already did.
+        const uint32_t steps = above > 0 ? 2 : 4;
+        for (uint32_t s = 0; s < steps; ++s)
+          if (tryMove(static_cast<size_t>(a), direction * (int32_t{1} << s), current)) return true;
       }
     }
     return false;
@@ -148,7 +151,7 @@ class CutSearch {
     }
     CutProblem p = cutProblem(tree_, node, region, axes_[node], ratios_);
     p.items = &items;
-    const uint32_t c = cut ? *cut : dpbpCut(p, intervals_, items);
+    const uint32_t c = cut ? *cut : dpbpCut(p, intervals_, items, cutScratch_);
     const auto [l, r] = childRegions(p, c);
     auto& [left, right] = scratch_[depth];  // sized to the tree's height up front: never reallocates here
     left.clear(), right.clear();
@@ -174,7 +177,7 @@ class CutSearch {
     }
     n.problem = cutProblem(tree_, node, n.region, axes_[node], ratios_);
     n.problem.items = &n.items;
-    n.cut = cut ? *cut : dpbpCut(n.problem, intervals_, n.items);
+    n.cut = cut ? *cut : dpbpCut(n.problem, intervals_, n.items, cutScratch_);
     const auto [l, r] = childRegions(n.problem, n.cut);
     auto [left, right] = childItems(n.problem, n.cut, intervals_, n.items);
     const auto a = static_cast<size_t>(t.children[0]), b = static_cast<size_t>(t.children[1]);
@@ -193,6 +196,7 @@ class CutSearch {
   std::vector<double> loads_;
   std::vector<int32_t> parent_;
   std::vector<double> trialLoads_;
+  DpbpCutScratch cutScratch_;
   std::vector<std::pair<std::vector<uint32_t>, std::vector<uint32_t>>> scratch_;
 };
 

@@ -6,16 +6,20 @@
 
 namespace sb::detail {
 
-uint32_t dpbpCut(const CutProblem& p, const std::vector<ScreenInterval>& intervals, const std::vector<uint32_t>& items) {
+uint32_t dpbpCut(const CutProblem& p, const std::vector<ScreenInterval>& intervals, const std::vector<uint32_t>& items,
+                 DpbpCutScratch& scratch) {
   // start[x]: weight of units whose first column is x; end[x]: whose last column is x.
-  std::vector<uint64_t> start(p.length, 0), end(p.length, 0);
+  std::vector<uint64_t>& start = scratch.start;
+  std::vector<uint64_t>& end = scratch.end;
+  start.assign(p.length, 0), end.assign(p.length, 0);
   for (uint32_t i : items) {
     const auto [a, b] = extentAlong(intervals[i], p);
     start[a] += intervals[i].weight;
     end[b] += intervals[i].weight;
   }
   // L(c) = sum start[0..c-1] touches the left child [0, c); R(c) = sum end[c..] the right.
-  std::vector<uint64_t> right(p.length + 1, 0);
+  std::vector<uint64_t>& right = scratch.right;
+  right.assign(p.length + 1, 0);
   for (uint32_t x = p.length; x-- > 0;) right[x] = right[x + 1] + end[x];
   uint64_t left = 0;
   for (uint32_t x = 0; x < p.minCut; ++x) left += start[x];

@@ -5,7 +5,13 @@
 
 namespace sb::detail {
 
-uint32_t dpbpCut(const CutProblem& p, const std::vector<ScreenInterval>& intervals, const std::vector<uint32_t>& items);
+/// Bucket arrays kept between cuts, so a partition does not allocate them per region.
+struct DpbpCutScratch {
+  std::vector<uint64_t> start, end, right;
+};
+
+uint32_t dpbpCut(const CutProblem& p, const std::vector<ScreenInterval>& intervals, const std::vector<uint32_t>& items,
+                 DpbpCutScratch& scratch);
 
 
 }  // namespace sb::detail

@@ -37,7 +37,7 @@ class DpbpPartitioner final : public BisectionPartitioner {
   }
 
   uint32_t chooseCut(const CutProblem& p, const std::vector<ScreenInterval>& intervals) override {
-    return dpbpCut(p, intervals, *p.items);
+    return dpbpCut(p, intervals, *p.items, scratch_);
   }
 
   uint32_t refine(const CutProblem& p, uint32_t cut, std::vector<ScreenInterval>& intervals, std::vector<uint32_t>& items) override {
@@ -78,9 +78,11 @@ class DpbpPartitioner final : public BisectionPartitioner {
     }
     if (!changed) return cut;
     items = std::move(refined);
-    return dpbpCut(p, intervals, items);
+    return dpbpCut(p, intervals, items, scratch_);
   }
 
+ private:
+  DpbpCutScratch scratch_;
 };
 
 }  // namespace

@@ -53,6 +53,9 @@ SlabAssignment SlabAssignment::decode(std::span<const uint8_t> bytes) {
 PartitionOptions pipelinePartitionOptions() {
   PartitionOptions options;
   options.piecesPerAxis = 4;
+  // No cut search at the client: with pieces it took 64 virtual nodes' DPBP from 4.4 to
+  // 8 ms for a cost imbalance of 5.4 instead of 7.2 %, and no render time that showed it.
+  options.cutSearchMoves = 0;
   return options;
 }
 
