@@ -1,7 +1,7 @@
 // ilca: the dissertation's Algorithm 2 (peer-to-peer direct send with two accumulators).
-// Position i owns strip i. In step j = 1..n-1 it sends strip (i-j) mod n of its layer to
-// position (i-j) mod n and receives strip i of layer (i+j) mod n, so layers arrive as
-// i+1, ..., n-1 (behind it: the far accumulator) and then 0, ..., i-1 (in front: the near
+// Position i owns strip i. For j = 1..n-1 it sends strip (i-j) mod n of its layer to
+// position (i-j) mod n (all sends first) and receives strip i of layer (i+j) mod n, so
+// layers arrive as i+1, ..., n-1 (behind it: the far accumulator) and then 0, ..., i-1 (in front: the near
 // accumulator); the two runs are joined at the end. Only contiguous runs are combined.
 #include "composite/pieces.hpp"
 
@@ -23,10 +23,17 @@ class IlcaSchedule final : public CompositingSchedule {
     const uint32_t rows = end - first;
     Image far = rowsOf(layer, first, rows, job.mode);  // the run i .. (behind)
     std::optional<Image> near;                          // the run 0 .. i-1 (in front)
+    // Every piece is sent before the first receive: sends do not wait (the transport
+    // buffers them), so no rank's sending waits on another's receiving. With a send and a
+    // receive per step, a late rank held up every rank that needed its piece, then every
+    // rank that needed theirs: after the slowest render of 32 the steps ran as a chain.
     for (uint32_t j = 1; j < n; ++j) {
-      const uint32_t to = (i + n - j) % n, from = (i + j) % n;
+      const uint32_t to = (i + n - j) % n;
       const auto [sendFirst, sendEnd] = stripRows(layer.height(), n, to);
       sendRows(t, order[to], kStepTag + int(j), layer, sendFirst, sendEnd - sendFirst, job.mode, job.sparse);
+    }
+    for (uint32_t j = 1; j < n; ++j) {
+      const uint32_t from = (i + j) % n;
       if (rows == 0) continue;
       if (from > i) {
         receiveBehind(t, order[from], kStepTag + int(j), far, job.mode, job.sparse);  // the new layer lies behind the run
