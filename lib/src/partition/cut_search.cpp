@@ -22,8 +22,7 @@ namespace {
 // re-cuts at most a quarter of the frame's units.
 uint32_t maxSubtreeLeaves(size_t nodes) { return std::clamp<uint32_t>(static_cast<uint32_t>(nodes) / 4, 2, 8); }
 
-// One rate-tree node as the search sees it. The tree is in pre-order, so a subtree is the
-// index range [i, i + 2 * leafCount - 1).
+// One rate-tree node as the search sees it: its region, its cut and the units reaching it.
 struct NodeState {
   Rect region{};
   CutProblem problem{};
@@ -117,8 +116,6 @@ class CutSearch {
       if (tree_[i].leafCount == 1 && tree_[i].firstLeaf == leaf) return static_cast<int32_t>(i);
     return 0;
   }
-
-  size_t subtreeEnd(size_t i) const { return i + 2 * tree_[i].leafCount - 1; }
 
   // Tries the move on scratch lists first (no state touched); only a kept move is applied.
   bool tryMove(size_t node, int32_t delta, double& current) {
