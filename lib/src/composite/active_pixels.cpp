@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+
+#include "sortboth/error.hpp"
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -98,6 +100,29 @@ std::vector<uint8_t> encodeActivePixels(const uint8_t* colour, const float* dept
     }
   }
   return bytes;
+}
+
+void forEachActiveRun(const std::vector<uint8_t>& bytes, uint64_t pixels, uint32_t bytesPerPixel, bool withDepth,
+                      const std::function<void(const ActiveRun&)>& visit) {
+  auto corrupt = [] { throw Error(ErrorCode::InvalidArgument, "composite: corrupt active-pixel message"); };
+  if (bytes.size() < 4) corrupt();
+  uint32_t count = 0;
+  std::memcpy(&count, bytes.data(), 4);
+  if (uint64_t{count} * 8 + 4 > bytes.size()) corrupt();
+  const uint8_t* data = bytes.data() + 4 + uint64_t{count} * 8;
+  const uint8_t* end = bytes.data() + bytes.size();
+  uint64_t pixel = 0;
+  for (uint32_t r = 0; r < count; ++r) {
+    uint32_t e, a;
+    std::memcpy(&e, bytes.data() + 4 + 8 * r, 4);
+    std::memcpy(&a, bytes.data() + 8 + 8 * r, 4);
+    pixel += e;
+    const uint64_t colourBytes = uint64_t{a} * bytesPerPixel, depthBytes = withDepth ? uint64_t{a} * 4 : 0;
+    if (pixel + a > pixels || uint64_t(end - data) < colourBytes + depthBytes) corrupt();
+    visit({pixel, a, data, withDepth ? data + colourBytes : nullptr});
+    data += colourBytes + depthBytes;
+    pixel += a;
+  }
 }
 
 }  // namespace sb::detail

@@ -66,29 +66,10 @@ Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t r
   const bool depth = mode == CompositeMode::Depth;
   if (depth) piece.depth();  // cleared to 1.0 = empty
   const uint32_t bpp = bytesPerPixel(format);
-  auto corrupt = [] { throw Error(ErrorCode::InvalidArgument, "composite: corrupt active-pixel message"); };
-  if (bytes.size() < 4) corrupt();
-  uint32_t count = 0;
-  std::memcpy(&count, bytes.data(), 4);
-  if (uint64_t{count} * 8 + 4 > bytes.size()) corrupt();
-  const uint8_t* data = bytes.data() + 4 + uint64_t{count} * 8;
-  const uint8_t* end = bytes.data() + bytes.size();
-  uint64_t pixel = 0;
-  for (uint32_t r = 0; r < count; ++r) {
-    uint32_t e, a;
-    std::memcpy(&e, bytes.data() + 4 + 8 * r, 4);
-    std::memcpy(&a, bytes.data() + 8 + 8 * r, 4);
-    pixel += e;
-    const uint64_t need = uint64_t{a} * (bpp + (depth ? 4 : 0));
-    if (pixel + a > piece.pixelCount() || data + need > end) corrupt();
-    std::memcpy(piece.bytes().data() + pixel * bpp, data, uint64_t{a} * bpp);
-    data += uint64_t{a} * bpp;
-    if (depth) {
-      std::memcpy(piece.depth().data() + pixel, data, uint64_t{a} * 4);
-      data += uint64_t{a} * 4;
-    }
-    pixel += a;
-  }
+  forEachActiveRun(bytes, piece.pixelCount(), bpp, depth, [&](const ActiveRun& run) {
+    std::memcpy(piece.bytes().data() + run.pixel * bpp, run.colour, run.count * bpp);
+    if (depth) std::memcpy(piece.depth().data() + run.pixel, run.depth, run.count * 4);
+  });
   return piece;
 }
 
@@ -133,39 +114,23 @@ void receiveBehind(Transport& t, int from, int tag, Image& front, CompositeMode 
     front = combine(std::move(front), receiveRows(t, from, tag, front.width(), front.height(), front.format(), mode, sparse), mode);
     return;
   }
-  const std::vector<uint8_t> bytes = t.recvMessage(from, tag);
   const bool depth = mode == CompositeMode::Depth;
-  auto corrupt = [] { throw Error(ErrorCode::InvalidArgument, "composite: corrupt active-pixel message"); };
-  if (bytes.size() < 4) corrupt();
-  uint32_t count = 0;
-  std::memcpy(&count, bytes.data(), 4);
-  if (uint64_t{count} * 8 + 4 > bytes.size()) corrupt();
-  const uint8_t* data = bytes.data() + 4 + uint64_t{count} * 8;
-  const uint8_t* end = bytes.data() + bytes.size();
   std::vector<uint8_t> behind;  // over: the run's back pixels, composited under front
   std::vector<float> runDepth;  // depth: the run's depths (the message is not float-aligned)
   uint8_t* colour = front.bytes().data();
   float* z = depth ? front.depth().data() : nullptr;
-  uint64_t pixel = 0;
-  for (uint32_t r = 0; r < count; ++r) {
-    uint32_t e, a;
-    std::memcpy(&e, bytes.data() + 4 + 8 * r, 4);
-    std::memcpy(&a, bytes.data() + 8 + 8 * r, 4);
-    pixel += e;  // empty pixels behind front change nothing, in either mode
-    if (pixel + a > front.pixelCount() || data + uint64_t{a} * (depth ? 8 : 4) > end) corrupt();
+  // Empty pixels behind front change nothing, in either mode: only active runs are visited.
+  forEachActiveRun(t.recvMessage(from, tag), front.pixelCount(), 4, depth, [&](const ActiveRun& run) {
     if (depth) {
-      runDepth.resize(a);
-      std::memcpy(runDepth.data(), data + uint64_t{a} * 4, uint64_t{a} * 4);
-      mergeNearer(colour + pixel * 4, z + pixel, data, runDepth.data(), a, 4);  // ties keep front
-      data += uint64_t{a} * 8;
+      runDepth.resize(run.count);
+      std::memcpy(runDepth.data(), run.depth, run.count * 4);
+      mergeNearer(colour + run.pixel * 4, z + run.pixel, run.colour, runDepth.data(), run.count, 4);  // ties keep front
     } else {
-      behind.assign(data, data + uint64_t{a} * 4);
-      overRgba8Into(colour + pixel * 4, behind.data(), behind.size());
-      std::memcpy(colour + pixel * 4, behind.data(), behind.size());
-      data += uint64_t{a} * 4;
+      behind.assign(run.colour, run.colour + run.count * 4);
+      overRgba8Into(colour + run.pixel * 4, behind.data(), behind.size());
+      std::memcpy(colour + run.pixel * 4, behind.data(), behind.size());
     }
-    pixel += a;
-  }
+  });
 }
 
 }  // namespace sb::detail

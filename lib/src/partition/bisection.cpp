@@ -43,12 +43,10 @@ std::vector<double> loadsPerNode(const std::vector<std::vector<uint32_t>>& items
 
 }  // namespace
 
-double leafImbalance(const std::vector<RateTreeNode>&, const std::vector<float>& weights,
-                     const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals) {
-  const std::vector<double> loads = loadsPerNode(items, intervals);
+double loadImbalance(const std::vector<double>& loads, const std::vector<float>& capability) {
   double lo = std::numeric_limits<double>::max(), hi = 0, sum = 0;
   for (size_t j = 0; j < loads.size(); ++j) {
-    const double v = loads[j] / weights[j];
+    const double v = loads[j] / capability[j];
     lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
   }
   return sum > 0 ? (hi - lo) * double(loads.size()) / sum : 0.0;
@@ -59,8 +57,7 @@ namespace {
 // How far each subtree pair is from equal load per capability: log(left / right) per
 // inner rate-tree node (0 for leaves, and for pairs where one side got nothing).
 std::vector<double> logLoadRatios(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights,
-                                  const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals) {
-  const std::vector<double> loads = loadsPerNode(items, intervals);
+                                  const std::vector<double>& loads) {
   std::vector<double> out(tree.size(), 0.0);
   for (size_t i = 0; i < tree.size(); ++i) {
     const RateTreeNode& node = tree[i];
@@ -110,28 +107,30 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
   constexpr double kGoodEnough = 0.01;  // passes stop once the nodes are this close to balanced
   constexpr double kStartGain = 0.5;
   SplitRatios ratios = initialRatios(tree);
-  PassResult best = pass(ratios, CutAxes(tree.size(), CutAxis::LongerSide));
-  best.ratios = ratios;
+  PassResult first = pass(ratios, CutAxes(tree.size(), CutAxis::LongerSide));
+  first.ratios = ratios;
   // Later passes cut each region along the axis the first pass chose: with "the longer
   // side" a near-square region flips axis when its parent's cut moves by a pixel, and its
   // loads jump, which the feedback cannot follow.
-  const CutAxes axes = best.axes;
-  double bestImbalance = leafImbalance(tree, request.weights, best.items, best.intervals);
-  std::vector<double> y = logLoadRatios(tree, request.weights, best.items, best.intervals), previousY;
+  const CutAxes axes = first.axes;
+  std::vector<double> loads = loadsPerNode(first.items, first.intervals);
+  double bestImbalance = loadImbalance(loads, request.weights);
+  std::vector<double> y = logLoadRatios(tree, request.weights, loads), previousY;
   std::vector<double> gains(tree.size(), kStartGain);
   // The three best passes: each is a start for the cut search, which ends in a different
   // local minimum from each (on 1aon, G = 256, n = 64: median 3.5 % from one start, 3.1 %
   // from three; nine give no more).
   constexpr size_t kSearchStarts = 3;
   std::vector<std::pair<double, PassResult>> starts;
-  starts.emplace_back(bestImbalance, std::move(best));
+  starts.emplace_back(bestImbalance, std::move(first));
   for (uint32_t p = 0; p < request.options.feedbackPasses && bestImbalance > kGoodEnough; ++p) {
     ratios = correctedRatios(ratios, y, gains, previousY);
     previousY = std::move(y);
     PassResult last = pass(ratios, axes);
     last.ratios = ratios;
-    const double imbalance = leafImbalance(tree, request.weights, last.items, last.intervals);
-    y = logLoadRatios(tree, request.weights, last.items, last.intervals);
+    loads = loadsPerNode(last.items, last.intervals);
+    const double imbalance = loadImbalance(loads, request.weights);
+    y = logLoadRatios(tree, request.weights, loads);
     bestImbalance = std::min(bestImbalance, imbalance);
     starts.emplace_back(imbalance, std::move(last));
     std::sort(starts.begin(), starts.end(), [](const auto& u, const auto& v) { return u.first < v.first; });

@@ -63,9 +63,8 @@ std::pair<std::vector<uint32_t>, std::vector<uint32_t>> childItems(const CutProb
                                                                    const std::vector<ScreenInterval>& intervals,
                                                                    const std::vector<uint32_t>& items);
 
-/// Load per capability of each node's items, and the imbalance of that.
-double leafImbalance(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights,
-                     const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals);
+/// The dissertation's load imbalance: (max - min) * J / sum of load / capability.
+double loadImbalance(const std::vector<double>& loads, const std::vector<float>& capability);
 /// The next pass's ratios from this pass's ratios and per-node y = log(left / right load
 /// per capability); gains are per node and adapt to the sign of y against previousY
 /// (empty on the first step).

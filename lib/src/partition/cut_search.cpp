@@ -7,7 +7,6 @@
 #include "partition/cut_search.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <memory>
 #include <optional>
 
@@ -35,10 +34,12 @@ class CutSearch {
   CutSearch(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights, const SplitRatios& ratios,
             const CutAxes& axes, const std::vector<ScreenInterval>& intervals, uint32_t width, uint32_t height)
       : tree_(tree), weights_(weights), ratios_(ratios), axes_(axes), intervals_(intervals), nodes_(tree.size()),
-        loads_(weights.size(), 0.0), parent_(tree.size(), -1) {
-    for (size_t i = 0; i < tree.size(); ++i)
+        loads_(weights.size(), 0.0), parent_(tree.size(), -1), leafNode_(weights.size(), 0) {
+    for (size_t i = 0; i < tree.size(); ++i) {
       for (int32_t c : tree[i].children)
         if (c >= 0) parent_[static_cast<size_t>(c)] = static_cast<int32_t>(i);
+      if (tree[i].leafCount == 1) leafNode_[tree[i].firstLeaf] = static_cast<int32_t>(i);
+    }
     std::vector<uint32_t> all(intervals.size());
     for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
     uint32_t treeHeight = 0;
@@ -49,16 +50,7 @@ class CutSearch {
     resplit(0, std::nullopt);
   }
 
-  double imbalance() const { return imbalanceOf(loads_); }
-
-  double imbalanceOf(const std::vector<double>& loads) const {
-    double lo = std::numeric_limits<double>::max(), hi = 0, sum = 0;
-    for (size_t j = 0; j < loads.size(); ++j) {
-      const double v = loads[j] / weights_[j];
-      lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
-    }
-    return sum > 0 ? (hi - lo) * double(loads.size()) / sum : 0.0;
-  }
+  double imbalance() const { return loadImbalance(loads_, weights_); }
 
   // Greedy: move a cut above the most (least) loaded node so its side shrinks (grows),
   // nearest ancestor first, steps of 1, 2, 4, 8 pixels; keep the first move that lowers the
@@ -78,7 +70,7 @@ class CutSearch {
   bool moveOnce(uint32_t limit, double& current, uint32_t above = 0) {
     const auto [minLeaf, maxLeaf] = extremes();
     for (const auto& [leaf, shrink] : {std::pair{maxLeaf, true}, std::pair{minLeaf, false}}) {
-      for (int32_t child = leafNode(leaf), a = parent_[static_cast<size_t>(child)];
+      for (int32_t child = leafNode_[leaf], a = parent_[static_cast<size_t>(child)];
            a >= 0 && tree_[static_cast<size_t>(a)].leafCount <= limit; child = a, a = parent_[static_cast<size_t>(a)]) {
         if (tree_[static_cast<size_t>(a)].leafCount <= above) continue;
         const bool inLeft = tree_[static_cast<size_t>(a)].children[0] == child;
@@ -111,12 +103,6 @@ class CutSearch {
     return {lo, hi};
   }
 
-  int32_t leafNode(uint32_t leaf) const {
-    for (size_t i = 0; i < tree_.size(); ++i)
-      if (tree_[i].leafCount == 1 && tree_[i].firstLeaf == leaf) return static_cast<int32_t>(i);
-    return 0;
-  }
-
   // Tries the move on scratch lists first (no state touched); only a kept move is applied.
   bool tryMove(size_t node, int32_t delta, double& current) {
     const NodeState& n = nodes_[node];
@@ -128,7 +114,7 @@ class CutSearch {
     } catch (const Error&) {
       return false;  // a child region the tree cannot split: not a move to make
     }
-    const double candidate = imbalanceOf(trialLoads_);
+    const double candidate = loadImbalance(trialLoads_, weights_);
     if (!(candidate < current)) return false;
     resplit(node, static_cast<uint32_t>(cut));
     current = candidate;
@@ -192,6 +178,7 @@ class CutSearch {
   std::vector<NodeState> nodes_;
   std::vector<double> loads_;
   std::vector<int32_t> parent_;
+  std::vector<int32_t> leafNode_;  // rate-tree node of each leaf (node index)
   std::vector<double> trialLoads_;
   DpbpCutScratch cutScratch_;
   std::vector<std::pair<std::vector<uint32_t>, std::vector<uint32_t>>> scratch_;

@@ -52,14 +52,6 @@ std::vector<ScreenInterval> cutIntoPieces(const std::vector<ScreenInterval>& int
   return pieces;
 }
 
-double imbalance(const std::vector<double>& load, const std::vector<float>& capability) {
-  double lo = std::numeric_limits<double>::max(), hi = 0, sum = 0;
-  for (size_t j = 0; j < load.size(); ++j) {
-    const double v = load[j] / capability[j];
-    lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
-  }
-  return sum > 0 ? (hi - lo) * static_cast<double>(load.size()) / sum : 0.0;
-}
 
 }  // namespace
 
@@ -121,8 +113,8 @@ Partition Partitioner::partition(const PartitionRequest& original) {
   }
   m.overlapMeasured = m.trianglesInFrame ? sumTriangles / double(m.trianglesInFrame) : 1.0;
   m.overlapPredicted = predicted / (double(request.frameWidth) * double(request.frameHeight));
-  m.imbalanceTriangles = imbalance(triangles, request.weights);
-  m.imbalanceCost = imbalance(cost, request.weights);
+  m.imbalanceTriangles = detail::loadImbalance(triangles, request.weights);
+  m.imbalanceCost = detail::loadImbalance(cost, request.weights);
   return result;
 }
 
