@@ -42,6 +42,7 @@ double nowMs() { return std::chrono::duration<double, std::milli>(std::chrono::s
 
 int run(const CompositeBenchOptions& o) {
   keepFreedMemoryMapped();  // as a rendering rank would (its VulkanDevice does this)
+  const std::vector<CompositeMode> modes = cli::parseCompositeModes(o.modes);  // bad input fails before any work
   std::ofstream json;
   if (!o.json.empty()) json.open(o.json);
   fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10} {:>10} {:>12}\n", "schedule", "mode", "layers", "size", "ms median", "MB total", "MB max rank");
@@ -50,8 +51,8 @@ int run(const CompositeBenchOptions& o) {
     for (uint64_t n : cli::parseCountList(o.layers)) {
       std::vector<Image> layers;
       for (uint32_t i = 0; i < n; ++i) layers.push_back(syntheticLayer(size.width, size.height, i, o.coverage));
-      for (const std::string& modeName : split(o.modes)) {
-        const CompositeMode mode = modeName == "depth" ? CompositeMode::Depth : CompositeMode::Over;
+      for (const CompositeMode mode : modes) {
+        const char* modeName = mode == CompositeMode::Depth ? "depth" : "over";
         for (const std::string& name : split(o.schedules)) {
           std::vector<double> ms;
           uint64_t total = 0, busiest = 0;

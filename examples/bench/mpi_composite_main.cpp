@@ -33,11 +33,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
   std::unique_ptr<sb::Transport> world = mpi.world();
   const int rank = world->rank(), ranks = world->size();
   const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
-  std::vector<sb::CompositeMode> modes;
-  for (const std::string& m : CLI::detail::split(o.modes, ',')) {
-    if (m != "over" && m != "depth") throw sb::Error(sb::ErrorCode::InvalidArgument, "unknown mode '" + m + "' (over, depth)");
-    modes.push_back(m == "depth" ? sb::CompositeMode::Depth : sb::CompositeMode::Over);
-  }
+  const std::vector<sb::CompositeMode> modes = sb::cli::parseCompositeModes(o.modes);
   std::vector<std::unique_ptr<sb::CompositingSchedule>> schedules;
   for (const std::string& name : CLI::detail::split(o.schedules, ',')) schedules.push_back(sb::makeSchedule(name));
   std::ofstream json;

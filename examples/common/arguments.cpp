@@ -93,6 +93,16 @@ std::vector<uint64_t> parseCountList(const std::string& text) {
   return values;
 }
 
+std::vector<CompositeMode> parseCompositeModes(const std::string& text) {
+  std::vector<CompositeMode> modes;
+  for (const std::string& part : split(text, ',')) {
+    if (part != "over" && part != "depth") fail("mode list (each mode is over or depth)", text);
+    modes.push_back(part == "depth" ? CompositeMode::Depth : CompositeMode::Over);
+  }
+  if (modes.empty()) fail("mode list", text);
+  return modes;
+}
+
 std::vector<float> parseWeightList(const std::string& text) {
   std::vector<float> values;
   for (const std::string& part : split(text, ',')) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "sortboth/camera.hpp"
+#include "sortboth/composite.hpp"
 #include "sortboth/geometry.hpp"
 
 namespace sb::cli {
@@ -27,6 +28,9 @@ std::pair<float, float> parseFloatPair(const std::string& text);
 OrbitView parseView(const std::string& text);
 /// "1,2,3" -> {1, 2, 3}.
 std::vector<uint64_t> parseCountList(const std::string& text);
+
+/// "over,depth" -> compositing modes (each "over" or "depth").
+std::vector<CompositeMode> parseCompositeModes(const std::string& text);
 
 /// "1,2,0.5": positive finite weights (node capabilities).
 std::vector<float> parseWeightList(const std::string& text);

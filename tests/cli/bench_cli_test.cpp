@@ -63,6 +63,9 @@ TEST_F(BenchCli, BadInputFailsWithOneClearMessage) {
     EXPECT_NE(r.exitCode, 0) << args;
     EXPECT_NE(r.stderrText.find(expected), std::string::npos) << args << " printed: " << r.stderrText;
   }
+  const RunResult composite = run("composite --mode sideways --layers 2 --size 64x48");  // was silently run as over
+  EXPECT_NE(composite.exitCode, 0);
+  EXPECT_NE(composite.stderrText.find("invalid mode list"), std::string::npos) << composite.stderrText;
 }
 
 }  // namespace
