@@ -101,6 +101,8 @@ sortboth_compile_shaders(TARGET sortboth
     ${PROJECT_SOURCE_DIR}/shaders/dpbp_cut.comp
     ${PROJECT_SOURCE_DIR}/shaders/dpbp_assign.comp
     ${PROJECT_SOURCE_DIR}/shaders/dpbp_indirect.comp
+    ${PROJECT_SOURCE_DIR}/shaders/dpbp_loads.comp
+    ${PROJECT_SOURCE_DIR}/shaders/dpbp_feedback.comp
     ${PROJECT_SOURCE_DIR}/shaders/composite_over_rgba8.comp
     ${PROJECT_SOURCE_DIR}/shaders/composite_over_rgba16f.comp
     ${PROJECT_SOURCE_DIR}/shaders/composite_depth.comp

@@ -4,9 +4,11 @@
 
 struct Interval { uint x0; uint x1; uint y0; uint y1; uint weight; };
 // One slot of one level: a rate-tree node that splits (kind 1) or a finished leaf carried
-// down unchanged (kind 0).
+// down unchanged (kind 0). leftWeight : rightWeight is this pass's split ratio; target,
+// gain and lastSign are the feedback's state (partition/bisection.hpp FeedbackState).
 struct Slot { uint kind; uint parent; uint side; uint child0; uint child1; uint leftLeaves; uint rightLeaves; uint leftWeight;
-              uint rightWeight; uint axis; uint pad1; uint pad2; };  // axis: 0 longer side, 1 x, 2 y
+              uint rightWeight; uint axis; uint firstLeaf; uint target; uint gain; int lastSign; uint pad0; uint pad1; };
+              // axis: 0 longer side, 1 x, 2 y
 struct Region { uint x; uint y; uint w; uint h; uint alongX; uint span; uint minCut; uint maxCut; uint proportional; uint cut;
                 uint pad0; uint pad1; };
 
@@ -14,11 +16,12 @@ layout(std430, binding = 0) readonly buffer Intervals { Interval intervals[]; };
 layout(std430, binding = 1) buffer PairsA { uvec2 pairsA[]; };   // (interval, slot)
 layout(std430, binding = 2) buffer PairsB { uvec2 pairsB[]; };
 layout(std430, binding = 3) buffer Counters { uint pairCount[16]; uint failed; uint overflow; };
-layout(std430, binding = 4) readonly buffer Slots { Slot slots[]; };      // [level * maxSlots + slot]
+layout(std430, binding = 4) buffer Slots { Slot slots[]; };               // [level * maxSlots + slot]
 layout(std430, binding = 5) buffer Regions { Region regions[]; };         // [level * maxSlots + slot]
 layout(std430, binding = 6) buffer HistStart { uint64_t histStart[]; };  // [slot * maxLength + x]
 layout(std430, binding = 7) buffer HistEnd { uint64_t histEnd[]; };
 layout(std430, binding = 8) buffer Indirect { uvec4 dispatchArgs[]; };   // per level: x, y, z, unused
+layout(std430, binding = 9) buffer Loads { uint64_t loads[]; };         // per leaf (node): weight of its units
 
 layout(push_constant) uniform DpbpPush {
   uint level;
@@ -29,6 +32,7 @@ layout(push_constant) uniform DpbpPush {
   uint inputIsA;      // this level reads pairsA (and writes pairsB), or the other way round
   uint frameWidth;
   uint frameHeight;
+  uint firstPass;     // dpbp_feedback: also fix each node's cut axis to the one this pass took
 } push;
 
 uvec2 readPair(uint i) { return push.inputIsA != 0 ? pairsA[i] : pairsB[i]; }

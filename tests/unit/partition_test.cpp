@@ -205,7 +205,7 @@ TEST(Dpbp, BeatsEveryBaselineOnImbalance) {
 
 TEST(Dpbp, CutSearchNeverRaisesTheImbalanceAndStaysExact) {
   const Frame f = makeFrame(640, 480, 200000, 256, {20, 10, 1.0f});
-  for (uint32_t n : {5u, 16u, 32u}) {
+  for (uint32_t n : {5u, 16u, 24u, 32u}) {
     PartitionRequest plain = requestFor(f, n);
     plain.options.cutSearchMoves = 0;
     PartitionRequest searched = plain;
@@ -213,9 +213,9 @@ TEST(Dpbp, CutSearchNeverRaisesTheImbalanceAndStaysExact) {
     const Partition a = makePartitioner("dpbp")->partition(plain);
     const Partition b = makePartitioner("dpbp")->partition(searched);
     EXPECT_LE(b.metrics.imbalanceTriangles, a.metrics.imbalanceTriangles) << n;
-    // With 16 and more tiles the dense middle's tiles are small enough to gain (here 3.5
-    // -> 2.9 % and 5.8 -> 4.9 %).
-    if (n >= 16) EXPECT_LT(b.metrics.imbalanceTriangles, a.metrics.imbalanceTriangles) << n;
+    // From about 24 tiles the dense middle's tiles are small enough to gain (here 5.0 ->
+    // 4.3 % and 5.8 -> 4.9 %; at 16 the passes' 2.9 % is already a local minimum).
+    if (n >= 24) EXPECT_LT(b.metrics.imbalanceTriangles, a.metrics.imbalanceTriangles) << n;
     PartitionRequest escalated = searched;
     escalated.options.cutSearchEscalate = true;
     EXPECT_LE(makePartitioner("dpbp")->partition(escalated).metrics.imbalanceTriangles, b.metrics.imbalanceTriangles) << n;

@@ -34,8 +34,8 @@ SplitRatios initialRatios(const std::vector<RateTreeNode>& tree) {
 
 namespace {
 
-std::vector<double> loadsPerNode(const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals) {
-  std::vector<double> loads(items.size(), 0.0);
+std::vector<uint64_t> loadsPerNode(const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals) {
+  std::vector<uint64_t> loads(items.size(), 0);
   for (size_t j = 0; j < items.size(); ++j)
     for (uint32_t i : items[j]) loads[j] += intervals[i].weight;
   return loads;
@@ -54,58 +54,64 @@ double loadImbalance(const std::vector<double>& loads, const std::vector<float>&
 
 namespace {
 
-// How far each subtree pair is from equal load per capability: log(left / right) per
-// inner rate-tree node (0 for leaves, and for pairs where one side got nothing).
-std::vector<double> logLoadRatios(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights,
-                                  const std::vector<double>& loads) {
-  std::vector<double> out(tree.size(), 0.0);
-  for (size_t i = 0; i < tree.size(); ++i) {
-    const RateTreeNode& node = tree[i];
-    if (node.leafCount <= 1) continue;
-    auto perCapability = [&](const RateTreeNode& child) {
-      double load = 0, capability = 0;
-      for (uint32_t j = child.firstLeaf; j < child.firstLeaf + child.leafCount; ++j) load += loads[j], capability += weights[j];
-      return load / capability;
-    };
-    const double pl = perCapability(tree[static_cast<size_t>(node.children[0])]);
-    const double pr = perCapability(tree[static_cast<size_t>(node.children[1])]);
-    if (pl > 0.0 && pr > 0.0) out[i] = std::log(pl / pr);
-  }
-  return out;
+uint64_t leafLoadSum(const std::vector<uint64_t>& loads, uint32_t first, uint32_t count) {
+  uint64_t sum = 0;
+  for (uint32_t j = first; j < first + count; ++j) sum += loads[j];
+  return sum;
 }
 
-double logOdds(uint64_t ratio) { return std::log(double(ratio) / double(kRatioScale - ratio)); }
-
-uint64_t ratioFromLogOdds(double x) {
-  const double share = 1.0 / (1.0 + std::exp(-x));
-  return std::clamp<uint64_t>(static_cast<uint64_t>(std::llround(share * double(kRatioScale))), 1, kRatioScale - 1);
+// Brings a and b below 2^bits by the same right shift, keeping both at least 1.
+void normalizePair(uint64_t& a, uint64_t& b, uint32_t bits) {
+  while (std::max(a, b) >> bits) a >>= 1, b >>= 1;
+  a = std::max<uint64_t>(a, 1), b = std::max<uint64_t>(b, 1);
 }
 
 }  // namespace
 
-// Each node's left share moves in log-odds by -gain * y, y = log(left / right load per
-// capability): gain 1 would be exact if the subtrees' overlap did not change with the cut.
-// Per node the gain grows while y keeps its sign and halves when it flips, so nodes
-// sitting on a jump in the bucket sums (many units starting at one pixel) settle instead
-// of swinging and shaking every cut below them.
-SplitRatios correctedRatios(const SplitRatios& ratios, const std::vector<double>& y, std::vector<double>& gains,
-                            const std::vector<double>& previousY) {
-  constexpr double kMaxStep = 1.0, kGrow = 1.2, kShrink = 0.5, kMaxGain = 1.0;
+// The full step sets the odds r : (S - r) to r * P : (S - r) * Q, with P = right load *
+// target and Q = left load * (S - target): exact if the subtrees' overlap did not change
+// with the cut. Per node the gain grows while the sign of Q - P holds and halves when it
+// flips, so nodes sitting on a jump in the bucket sums (many units starting at one pixel)
+// settle instead of swinging and shaking every cut below them. Integer only, so that
+// shaders/dpbp_feedback.comp gives the same ratios bit for bit.
+uint64_t correctedRatio(uint64_t ratio, uint64_t target, uint64_t leftLoad, uint64_t rightLoad, FeedbackState& state) {
+  if (leftLoad == 0 || rightLoad == 0) return ratio;
+  normalizePair(leftLoad, rightLoad, 24);
+  uint64_t p = rightLoad * target, q = leftLoad * (kRatioScale - target);
+  if (p == q) return ratio;
+  const int32_t sign = q > p ? 1 : -1;  // +1: the left side carries too much
+  if (state.lastSign != 0) {
+    state.gain = sign != state.lastSign ? state.gain / 2 : std::min(state.gain * 5 / 4, kFullGain);
+  }
+  state.lastSign = sign;
+  // At most a factor 11/4 (about e) in the odds per pass.
+  if (4 * p > 11 * q) p = 11 * q, q = 4 * q;
+  else if (4 * q > 11 * p) q = 11 * p, p = 4 * p;
+  normalizePair(p, q, 22);
+  const uint64_t x = ratio * p, sum = x + (kRatioScale - ratio) * q;
+  const uint64_t full = (kRatioScale * x + sum / 2) / sum;
+  const uint64_t next = full >= ratio ? ratio + state.gain * (full - ratio) / kFullGain : ratio - state.gain * (ratio - full) / kFullGain;
+  return std::clamp<uint64_t>(next, 1, kRatioScale - 1);
+}
+
+SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, const std::vector<uint64_t>& loads,
+                            std::vector<FeedbackState>& states) {
   SplitRatios next = ratios;
-  for (size_t i = 0; i < ratios.size(); ++i) {
-    if (y[i] == 0.0) continue;
-    if (!previousY.empty()) {
-      if ((y[i] > 0) != (previousY[i] > 0)) gains[i] *= kShrink;
-      else gains[i] = std::min(gains[i] * kGrow, kMaxGain);
-    }
-    next[i] = ratioFromLogOdds(logOdds(ratios[i]) + std::clamp(-gains[i] * y[i], -kMaxStep, kMaxStep));
+  for (size_t i = 0; i < tree.size(); ++i) {
+    const RateTreeNode& node = tree[i];
+    if (node.leafCount <= 1) continue;
+    const uint32_t leftLeaves = tree[static_cast<size_t>(node.children[0])].leafCount;
+    next[i] = correctedRatio(ratios[i], quantizedLeftWeight(tree, node), leafLoadSum(loads, node.firstLeaf, leftLeaves),
+                             leafLoadSum(loads, node.firstLeaf + leftLeaves, node.leafCount - leftLeaves), states[i]);
   }
   return next;
 }
 
 PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, const PassFunction& pass) {
   constexpr double kGoodEnough = 0.01;  // passes stop once the nodes are this close to balanced
-  constexpr double kStartGain = 0.5;
+  const auto imbalanceOf = [&](const std::vector<uint64_t>& loads) {
+    return loadImbalance(std::vector<double>(loads.begin(), loads.end()), request.weights);
+  };
   SplitRatios ratios = initialRatios(tree);
   PassResult first = pass(ratios, CutAxes(tree.size(), CutAxis::LongerSide));
   first.ratios = ratios;
@@ -113,10 +119,9 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
   // side" a near-square region flips axis when its parent's cut moves by a pixel, and its
   // loads jump, which the feedback cannot follow.
   const CutAxes axes = first.axes;
-  std::vector<double> loads = loadsPerNode(first.items, first.intervals);
-  double bestImbalance = loadImbalance(loads, request.weights);
-  std::vector<double> y = logLoadRatios(tree, request.weights, loads), previousY;
-  std::vector<double> gains(tree.size(), kStartGain);
+  std::vector<uint64_t> loads = loadsPerNode(first.items, first.intervals);
+  double bestImbalance = imbalanceOf(loads);
+  std::vector<FeedbackState> states(tree.size());
   // The three best passes: each is a start for the cut search, which ends in a different
   // local minimum from each (on 1aon, G = 256, n = 64: median 3.5 % from one start, 3.1 %
   // from three; nine give no more).
@@ -124,16 +129,14 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
   std::vector<std::pair<double, PassResult>> starts;
   starts.emplace_back(bestImbalance, std::move(first));
   for (uint32_t p = 0; p < request.options.feedbackPasses && bestImbalance > kGoodEnough; ++p) {
-    ratios = correctedRatios(ratios, y, gains, previousY);
-    previousY = std::move(y);
+    ratios = correctedRatios(tree, ratios, loads, states);
     PassResult last = pass(ratios, axes);
     last.ratios = ratios;
     loads = loadsPerNode(last.items, last.intervals);
-    const double imbalance = loadImbalance(loads, request.weights);
-    y = logLoadRatios(tree, request.weights, loads);
+    const double imbalance = imbalanceOf(loads);
     bestImbalance = std::min(bestImbalance, imbalance);
     starts.emplace_back(imbalance, std::move(last));
-    std::sort(starts.begin(), starts.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+    std::stable_sort(starts.begin(), starts.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
     if (starts.size() > kSearchStarts) starts.pop_back();
   }
   if (request.options.coarseLevels > 0 && request.options.refineDepth > 0) return std::move(starts.front().second);

@@ -65,11 +65,18 @@ std::pair<std::vector<uint32_t>, std::vector<uint32_t>> childItems(const CutProb
 
 /// The dissertation's load imbalance: (max - min) * J / sum of load / capability.
 double loadImbalance(const std::vector<double>& loads, const std::vector<float>& capability);
-/// The next pass's ratios from this pass's ratios and per-node y = log(left / right load
-/// per capability); gains are per node and adapt to the sign of y against previousY
-/// (empty on the first step).
-SplitRatios correctedRatios(const SplitRatios& ratios, const std::vector<double>& y, std::vector<double>& gains,
-                            const std::vector<double>& previousY);
+/// What the feedback keeps per rate-tree node between passes.
+constexpr uint32_t kFullGain = 4096;  ///< gain 1 in the fixed point of FeedbackState::gain
+struct FeedbackState {
+  uint32_t gain = kFullGain * 9 / 16;  ///< fixed point, kFullGain = 1
+  int32_t lastSign = 0;  ///< sign of the last correction (+1: left too heavy), 0 before the first
+};
+/// One node's next split ratio from its left and right subtree loads, the capability share
+/// `target` (both in units of kRatioScale); integer only, mirrored by shaders/dpbp_feedback.comp.
+uint64_t correctedRatio(uint64_t ratio, uint64_t target, uint64_t leftLoad, uint64_t rightLoad, FeedbackState& state);
+/// correctedRatio for every inner node of the tree, from the per-leaf loads of one pass.
+SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, const std::vector<uint64_t>& loads,
+                            std::vector<FeedbackState>& states);
 
 /// One DPBP pass: rects and units per node, and the intervals the units index.
 struct PassResult {

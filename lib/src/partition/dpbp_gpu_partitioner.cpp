@@ -1,17 +1,23 @@
 // dpbp-gpu: DPBP on Vulkan compute. All regions of one recursion level are processed
-// by one dispatch per kernel (setup -> histogram -> scan + cut -> assign), every level
-// recorded into a single command buffer (one submit per frame; pair counts stay on the
-// GPU and drive indirect dispatches). It consumes the same host-projected intervals as
-// the C++ reference and uses the same integer cut rule, so tiles and lists are identical.
-// Coarse units are not refined here (refinement needs the scene tree on the GPU).
+// by one dispatch per kernel (setup -> histogram -> scan + cut -> assign). After the
+// last level, the leaves' loads are summed and the feedback kernel corrects every split
+// ratio for the next pass, so all passes of a frame are recorded into one command buffer
+// (one submit per frame; pair counts stay on the GPU and drive indirect dispatches).
+// Each pass's regions and pairs are copied aside; the host then replays the feedback loop
+// of the C++ DPBP over them (which passes it keeps, and the cut search). Both consume the
+// same host-projected intervals and use the same integer cut and correction rules, so
+// tiles and lists are identical. Coarse units are not refined here (refinement needs the
+// scene tree on the GPU).
 #include <algorithm>
 #include <cstring>
 #include <string>
 
 #include "dpbp_assign.comp.spv.h"
 #include "dpbp_cut.comp.spv.h"
+#include "dpbp_feedback.comp.spv.h"
 #include "dpbp_histogram.comp.spv.h"
 #include "dpbp_indirect.comp.spv.h"
+#include "dpbp_loads.comp.spv.h"
 #include "dpbp_setup.comp.spv.h"
 #include "partition/bisection.hpp"
 #include "partition/dpbp.hpp"
@@ -29,7 +35,9 @@ struct GpuInterval {
   uint32_t x0, x1, y0, y1, weight;
 };
 struct GpuSlot {
-  uint32_t kind, parent, side, child0, child1, leftLeaves, rightLeaves, leftWeight, rightWeight, axis, pad[2];
+  uint32_t kind, parent, side, child0, child1, leftLeaves, rightLeaves, leftWeight, rightWeight, axis, firstLeaf, target, gain;
+  int32_t lastSign;
+  uint32_t pad[2];
 };
 struct GpuRegion {
   uint32_t x, y, w, h, alongX, length, minCut, maxCut, proportional, cut, pad[2];
@@ -40,9 +48,9 @@ struct GpuCounters {
   uint32_t overflow;
 };
 struct DpbpPush {
-  uint32_t level, slotCount, maxSlots, maxLength, capacity, inputIsA, frameWidth, frameHeight;
+  uint32_t level, slotCount, maxSlots, maxLength, capacity, inputIsA, frameWidth, frameHeight, firstPass;
 };
-constexpr uint32_t kBindings = 9;
+constexpr uint32_t kBindings = 10;
 
 // The rate tree laid out level by level: finished leaves are carried down as kind 0.
 struct LevelTable {
@@ -62,6 +70,7 @@ LevelTable buildLevels(const std::vector<RateTreeNode>& tree, const SplitRatios&
     for (uint32_t n : nodes) {
       const RateTreeNode& node = tree[n];
       GpuSlot s{};
+      s.firstLeaf = node.firstLeaf;
       if (node.leafCount > 1) {
         anySplit = true;
         s.kind = 1;
@@ -72,6 +81,9 @@ LevelTable buildLevels(const std::vector<RateTreeNode>& tree, const SplitRatios&
         s.leftWeight = static_cast<uint32_t>(ratios[n]);
         s.rightWeight = static_cast<uint32_t>(kRatioScale - s.leftWeight);
         s.axis = static_cast<uint32_t>(axes[n]);
+        s.target = static_cast<uint32_t>(quantizedLeftWeight(tree, node));
+        s.gain = FeedbackState{}.gain;
+        s.lastSign = FeedbackState{}.lastSign;
         next.push_back(static_cast<uint32_t>(node.children[0]));
         next.push_back(static_cast<uint32_t>(node.children[1]));
       } else {
@@ -100,6 +112,11 @@ LevelTable buildLevels(const std::vector<RateTreeNode>& tree, const SplitRatios&
   return t;
 }
 
+// The buffers one frame's passes leave behind, pass p at slice p.
+struct PassArchive {
+  HostBuffer pairs, regions, slots, counters;
+};
+
 class DpbpGpuPartitioner final : public ListingPartitioner {
  public:
   explicit DpbpGpuPartitioner(VulkanDevice& device) : device_(device.impl()) {
@@ -107,11 +124,13 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
       throw Error(ErrorCode::Vulkan, "dpbp-gpu needs shaderInt64 and shaderBufferInt64Atomics, which '" + device_.name + "' lacks");
     }
     translateVulkanErrors("creating the DPBP kernels", [&] {
-      setup_.emplace(device_, setup(), kBindings, sizeof(DpbpPush));
-      histogram_.emplace(device_, histogram(), kBindings, sizeof(DpbpPush));
-      cut_.emplace(device_, cut(), kBindings, sizeof(DpbpPush));
-      assign_.emplace(device_, assign(), kBindings, sizeof(DpbpPush));
-      indirect_.emplace(device_, indirect(), kBindings, sizeof(DpbpPush));
+      setup_.emplace(device_, dpbp_setup_comp_spv, kBindings, sizeof(DpbpPush));
+      histogram_.emplace(device_, dpbp_histogram_comp_spv, kBindings, sizeof(DpbpPush));
+      cut_.emplace(device_, dpbp_cut_comp_spv, kBindings, sizeof(DpbpPush));
+      assign_.emplace(device_, dpbp_assign_comp_spv, kBindings, sizeof(DpbpPush));
+      indirect_.emplace(device_, dpbp_indirect_comp_spv, kBindings, sizeof(DpbpPush));
+      loads_.emplace(device_, dpbp_loads_comp_spv, kBindings, sizeof(DpbpPush));
+      feedback_.emplace(device_, dpbp_feedback_comp_spv, kBindings, sizeof(DpbpPush));
       submission_.emplace(device_);
     });
   }
@@ -134,33 +153,21 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
       // Nothing to count on the device: the cuts are the proportional ones (as on the CPU).
       return cpuFallback(request, intervals);
     }
-    // The same feedback passes as the C++ DPBP, with the same host-side corrections.
+    // Every pass in one submission, then the C++ DPBP's feedback loop replayed over them.
+    const uint32_t passes = request.options.feedbackPasses + 1;
+    const LevelTable table = buildLevels(tree, initialRatios(tree), CutAxes(tree.size(), CutAxis::LongerSide));
+    while (!translateVulkanErrors("running dpbp-gpu", [&] { return runPasses(request, table, intervals, passes, capacity_); })) {
+      capacity_ *= 2;  // a level produced more pairs than fit: run again with room
+    }
+    uint32_t next = 0;
     PassResult best = runFeedbackPasses(tree, request, [&](const SplitRatios& ratios, const CutAxes& axes) {
-      std::vector<std::vector<Rect>> rects = pass(request, tree, ratios, axes, intervals);
-      return PassResult{std::move(rects), items_, intervals, axesUsed_};
+      return archivedPass(request, tree, table, next++, ratios, axes);
     });
     items_ = std::move(best.items);
     return std::move(best.rects);
   }
 
-  std::vector<std::vector<Rect>> pass(const PartitionRequest& request, const std::vector<RateTreeNode>& tree,
-                                      const SplitRatios& ratios, const CutAxes& axes, const std::vector<ScreenInterval>& intervals) {
-    const LevelTable table = buildLevels(tree, ratios, axes);
-    while (true) {
-      items_.assign(request.weights.size(), {});
-      const auto result = translateVulkanErrors("running dpbp-gpu", [&] { return run(request, table, tree, intervals, capacity_); });
-      if (result) return *result;
-      capacity_ *= 2;  // a level produced more pairs than fit: run again with room
-    }
-  }
-
  private:
-  static std::span<const uint32_t> setup() { return dpbp_setup_comp_spv; }
-  static std::span<const uint32_t> histogram() { return dpbp_histogram_comp_spv; }
-  static std::span<const uint32_t> cut() { return dpbp_cut_comp_spv; }
-  static std::span<const uint32_t> assign() { return dpbp_assign_comp_spv; }
-  static std::span<const uint32_t> indirect() { return dpbp_indirect_comp_spv; }
-
   // n = 1 or nothing on screen: no counting to do on the device; the C++ DPBP on the same
   // intervals gives the identical answer without projecting the frame again.
   std::vector<std::vector<Rect>> cpuFallback(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) {
@@ -174,112 +181,180 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     if (buffer.size >= bytes) return;
     buffer.buffer = nullptr;
     buffer = createHostBuffer(device_, bytes, vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eTransferDst |
-                                                  vk::BufferUsageFlagBits::eIndirectBuffer);
+                                                  vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eIndirectBuffer);
   }
 
-  std::optional<std::vector<std::vector<Rect>>> run(const PartitionRequest& request, const LevelTable& table,
-                                                    const std::vector<RateTreeNode>& tree,
-                                                    const std::vector<ScreenInterval>& intervals, uint64_t capacity) {
+  // Records and submits every pass; false when some level ran out of pair capacity.
+  bool runPasses(const PartitionRequest& request, const LevelTable& table, const std::vector<ScreenInterval>& intervals,
+                 uint32_t passes, uint64_t capacity) {
     const auto levels = static_cast<uint32_t>(table.levels.size());  // the last holds only leaves
     if (levels > 16) throw Error(ErrorCode::InvalidArgument, "dpbp-gpu supports up to 2^15 nodes");
     const auto maxSlots = static_cast<uint32_t>(request.weights.size());
     const uint32_t maxLength = std::max(request.frameWidth, request.frameHeight);
     const auto m = static_cast<uint32_t>(intervals.size());
+    const vk::DeviceSize pairBytes = capacity * 8, slotBytes = uint64_t{levels} * maxSlots * sizeof(GpuSlot);
+    const vk::DeviceSize regionBytes = uint64_t{levels} * maxSlots * sizeof(GpuRegion);
     ensure(buffers_[0], m * sizeof(GpuInterval));
-    ensure(buffers_[1], capacity * 8);
-    ensure(buffers_[2], capacity * 8);
+    ensure(buffers_[1], pairBytes);
+    ensure(buffers_[2], pairBytes);
     ensure(buffers_[3], sizeof(GpuCounters));
-    ensure(buffers_[4], uint64_t{levels} * maxSlots * sizeof(GpuSlot));
-    ensure(buffers_[5], uint64_t{levels} * maxSlots * sizeof(GpuRegion));
+    ensure(buffers_[4], slotBytes);
+    ensure(buffers_[5], regionBytes);
     const vk::DeviceSize histogramBytes = uint64_t{maxSlots} * maxLength * sizeof(uint64_t);
     ensure(buffers_[6], histogramBytes);
     ensure(buffers_[7], histogramBytes);
     ensure(buffers_[8], 16 * 16);
+    ensure(buffers_[9], uint64_t{maxSlots} * sizeof(uint64_t));
+    ensure(firstPairs_, uint64_t{m} * 8);
+    ensure(firstCounters_, sizeof(GpuCounters));
+    ensure(archive_.pairs, passes * pairBytes);
+    ensure(archive_.regions, passes * regionBytes);
+    ensure(archive_.slots, passes * slotBytes);
+    ensure(archive_.counters, passes * sizeof(GpuCounters));
 
     auto* gpuIntervals = static_cast<GpuInterval*>(buffers_[0].mapped);
-    auto* pairs = static_cast<uint32_t*>(buffers_[1].mapped);
+    auto* pairs = static_cast<uint32_t*>(firstPairs_.mapped);
     for (uint32_t i = 0; i < m; ++i) {
       const ScreenInterval& s = intervals[i];
       gpuIntervals[i] = {s.x0, s.x1, s.y0, s.y1, s.weight};
       pairs[2 * i] = i, pairs[2 * i + 1] = 0;
     }
-    auto* counters = static_cast<GpuCounters*>(buffers_[3].mapped);
+    auto* counters = static_cast<GpuCounters*>(firstCounters_.mapped);
     std::memset(counters, 0, sizeof(GpuCounters));
     counters->pairCount[0] = m;
     auto* slots = static_cast<GpuSlot*>(buffers_[4].mapped);
+    std::memset(slots, 0, slotBytes);
     for (uint32_t l = 0; l < levels; ++l)
       for (uint32_t s = 0; s < table.levels[l].size(); ++s) slots[l * maxSlots + s] = table.levels[l][s];
 
     std::vector<vk::Buffer> handles;
     for (const HostBuffer& b : buffers_) handles.push_back(*b.buffer);
-    for (ComputeKernel* k : {&*setup_, &*histogram_, &*cut_, &*assign_, &*indirect_}) k->bindBuffers(handles);
+    for (ComputeKernel* k : {&*setup_, &*histogram_, &*cut_, &*assign_, &*indirect_, &*loads_, &*feedback_}) k->bindBuffers(handles);
 
     const vk::raii::CommandBuffer& cmd = submission_->begin();
+    using Stage = vk::PipelineStageFlagBits2;
+    using Access = vk::AccessFlagBits2;
     auto barrier = [&](vk::PipelineStageFlags2 srcStage, vk::AccessFlags2 srcAccess, vk::PipelineStageFlags2 dstStage,
                        vk::AccessFlags2 dstAccess) {
       const vk::MemoryBarrier2 b{.srcStageMask = srcStage, .srcAccessMask = srcAccess, .dstStageMask = dstStage, .dstAccessMask = dstAccess};
       cmd.pipelineBarrier2({.memoryBarrierCount = 1, .pMemoryBarriers = &b});
     };
-    using Stage = vk::PipelineStageFlagBits2;
-    using Access = vk::AccessFlagBits2;
-    const auto computeToCompute = [&] {
-      barrier(Stage::eComputeShader, Access::eShaderWrite, Stage::eComputeShader | Stage::eDrawIndirect,
-              Access::eShaderRead | Access::eShaderWrite | Access::eIndirectCommandRead);
+    // Between any two steps: kernels, fills and copies all read what the previous wrote,
+    // and overwrite buffers earlier steps read (pairs and histograms are reused).
+    const auto step = [&] {
+      barrier(Stage::eComputeShader | Stage::eClear | Stage::eCopy, Access::eShaderWrite | Access::eTransferWrite,
+              Stage::eComputeShader | Stage::eDrawIndirect | Stage::eClear | Stage::eCopy,
+              Access::eShaderRead | Access::eShaderWrite | Access::eIndirectCommandRead | Access::eTransferRead |
+                  Access::eTransferWrite);
+    };
+    const auto copy = [&](const HostBuffer& from, const HostBuffer& to, vk::DeviceSize bytes, vk::DeviceSize toOffset) {
+      cmd.copyBuffer(*from.buffer, *to.buffer, vk::BufferCopy{0, toOffset, bytes});
     };
     const auto groups = [](uint32_t count) { return (count + 63) / 64; };
-    for (uint32_t level = 0; level < levels; ++level) {
-      const auto slotCount = static_cast<uint32_t>(table.levels[level].size());
-      DpbpPush push{level, slotCount, maxSlots, maxLength, static_cast<uint32_t>(capacity), level % 2 == 0 ? 1u : 0u,
-                    request.frameWidth, request.frameHeight};
-      setup_->record(cmd, &push, groups(slotCount));
-      computeToCompute();
-      if (level + 1 == levels) break;  // the last level only needs its rectangles
-      cmd.fillBuffer(*buffers_[6].buffer, 0, histogramBytes, 0);
-      cmd.fillBuffer(*buffers_[7].buffer, 0, histogramBytes, 0);
-      barrier(Stage::eClear | Stage::eCopy, Access::eTransferWrite, Stage::eComputeShader, Access::eShaderRead | Access::eShaderWrite);
-      indirect_->record(cmd, &push, 1);
-      computeToCompute();
-      histogram_->recordIndirect(cmd, &push, *buffers_[8].buffer, level * 16);
-      computeToCompute();
-      cut_->record(cmd, &push, slotCount);
-      computeToCompute();
-      assign_->recordIndirect(cmd, &push, *buffers_[8].buffer, level * 16);
-      computeToCompute();
+    const uint32_t last = levels - 1;
+    for (uint32_t pass = 0; pass < passes; ++pass) {
+      copy(firstPairs_, buffers_[1], uint64_t{m} * 8, 0);
+      copy(firstCounters_, buffers_[3], sizeof(GpuCounters), 0);
+      step();
+      for (uint32_t level = 0; level < levels; ++level) {
+        const auto slotCount = static_cast<uint32_t>(table.levels[level].size());
+        const DpbpPush push{level, slotCount, maxSlots, maxLength, static_cast<uint32_t>(capacity), level % 2 == 0 ? 1u : 0u,
+                            request.frameWidth, request.frameHeight, pass == 0 ? 1u : 0u};
+        setup_->record(cmd, &push, groups(slotCount));
+        step();
+        indirect_->record(cmd, &push, 1);
+        step();
+        if (level == last) {  // the leaves: their loads, for the feedback
+          cmd.fillBuffer(*buffers_[9].buffer, 0, VK_WHOLE_SIZE, 0);
+          step();
+          loads_->recordIndirect(cmd, &push, *buffers_[8].buffer, level * 16);
+          break;
+        }
+        cmd.fillBuffer(*buffers_[6].buffer, 0, histogramBytes, 0);
+        cmd.fillBuffer(*buffers_[7].buffer, 0, histogramBytes, 0);
+        step();
+        histogram_->recordIndirect(cmd, &push, *buffers_[8].buffer, level * 16);
+        step();
+        cut_->record(cmd, &push, slotCount);
+        step();
+        assign_->recordIndirect(cmd, &push, *buffers_[8].buffer, level * 16);
+        step();
+      }
+      // This pass, set aside before the feedback rewrites the ratios in the slots.
+      step();
+      copy(buffers_[last % 2 == 0 ? 1 : 2], archive_.pairs, pairBytes, pass * pairBytes);
+      copy(buffers_[5], archive_.regions, regionBytes, pass * regionBytes);
+      copy(buffers_[4], archive_.slots, slotBytes, pass * slotBytes);
+      copy(buffers_[3], archive_.counters, sizeof(GpuCounters), pass * sizeof(GpuCounters));
+      step();
+      if (pass + 1 < passes) {
+        const DpbpPush push{last, last * maxSlots, maxSlots, maxLength, static_cast<uint32_t>(capacity), 0, request.frameWidth,
+                            request.frameHeight, pass == 0 ? 1u : 0u};
+        feedback_->record(cmd, &push, groups(last * maxSlots));
+        step();
+      }
     }
-    barrier(Stage::eComputeShader, Access::eShaderWrite, Stage::eHost, Access::eHostRead);
+    barrier(Stage::eComputeShader | Stage::eCopy, Access::eShaderWrite | Access::eTransferWrite, Stage::eHost, Access::eHostRead);
     submission_->submitAndWait();
 
-    if (counters->failed) {
+    const auto* archived = static_cast<const GpuCounters*>(archive_.counters.mapped);
+    for (uint32_t pass = 0; pass < passes; ++pass) {
+      if (archived[pass].failed) break;  // passes after a failed one never reach the host
+      if (archived[pass].overflow) return false;
+    }
+    return true;
+  }
+
+  // Pass `pass` read back from the archive; `ratios` and `axes` are what the host's loop
+  // expects it to have run with, a check that both sides' feedback agree.
+  PassResult archivedPass(const PartitionRequest& request, const std::vector<RateTreeNode>& tree, const LevelTable& table,
+                          uint32_t pass, const SplitRatios& ratios, const CutAxes& axes) {
+    const auto levels = static_cast<uint32_t>(table.levels.size());
+    const auto maxSlots = static_cast<uint32_t>(request.weights.size());
+    const uint32_t last = levels - 1;
+    const auto& counters = static_cast<const GpuCounters*>(archive_.counters.mapped)[pass];
+    if (counters.failed) {
       throw Error(ErrorCode::InvalidArgument, "a region of the " + std::to_string(request.frameWidth) + "x" +
                                                   std::to_string(request.frameHeight) + " frame cannot be split further");
     }
-    if (counters->overflow) return std::nullopt;
-    const uint32_t last = levels - 1;
-    const auto* finalPairs = static_cast<const uint32_t*>(buffers_[last % 2 == 0 ? 1 : 2].mapped);
-    const auto* regions = static_cast<const GpuRegion*>(buffers_[5].mapped);
-    axesUsed_.assign(tree.size(), CutAxis::LongerSide);
-    for (uint32_t l = 0; l < last; ++l)
-      for (uint32_t s = 0; s < table.levels[l].size(); ++s)
-        if (table.levels[l][s].kind == 1) axesUsed_[table.treeNodes[l][s]] = regions[l * maxSlots + s].alongX ? CutAxis::X : CutAxis::Y;
-    std::vector<std::vector<Rect>> rects(maxSlots);
+    const auto* regions = static_cast<const GpuRegion*>(archive_.regions.mapped) + uint64_t{pass} * levels * maxSlots;
+    const auto* slots = static_cast<const GpuSlot*>(archive_.slots.mapped) + uint64_t{pass} * levels * maxSlots;
+    const auto* finalPairs = static_cast<const uint32_t*>(archive_.pairs.mapped) + 2 * uint64_t{pass} * capacity_;
+    PassResult result;
+    result.intervals = intervals_;
+    result.axes.assign(tree.size(), CutAxis::LongerSide);
+    for (uint32_t l = 0; l < last; ++l) {
+      for (uint32_t s = 0; s < table.levels[l].size(); ++s) {
+        if (table.levels[l][s].kind != 1) continue;
+        const uint32_t node = table.treeNodes[l][s];
+        const GpuSlot& slot = slots[l * maxSlots + s];
+        if (slot.leftWeight != ratios[node] || static_cast<CutAxis>(slot.axis) != axes[node]) {
+          throw Error(ErrorCode::Vulkan, "dpbp-gpu's feedback kernel disagrees with the C++ reference");
+        }
+        result.axes[node] = regions[l * maxSlots + s].alongX ? CutAxis::X : CutAxis::Y;
+      }
+    }
+    result.rects.assign(maxSlots, {});
+    result.items.assign(maxSlots, {});
     std::vector<uint32_t> leafOfSlot(table.levels[last].size());
     for (uint32_t s = 0; s < table.levels[last].size(); ++s) {
       leafOfSlot[s] = tree[table.treeNodes[last][s]].firstLeaf;
       const GpuRegion& r = regions[last * maxSlots + s];
-      rects[leafOfSlot[s]].push_back({r.x, r.y, r.w, r.h});
+      result.rects[leafOfSlot[s]].push_back({r.x, r.y, r.w, r.h});
     }
-    for (uint32_t i = 0; i < counters->pairCount[last]; ++i) items_[leafOfSlot[finalPairs[2 * i + 1]]].push_back(finalPairs[2 * i]);
-    for (auto& list : items_) std::sort(list.begin(), list.end());  // the CPU keeps input order
-    return rects;
+    for (uint32_t i = 0; i < counters.pairCount[last]; ++i) result.items[leafOfSlot[finalPairs[2 * i + 1]]].push_back(finalPairs[2 * i]);
+    for (auto& list : result.items) std::sort(list.begin(), list.end());  // the CPU keeps input order
+    return result;
   }
 
   VulkanDevice::Impl& device_;
-  std::optional<ComputeKernel> setup_, histogram_, cut_, assign_, indirect_;
+  std::optional<ComputeKernel> setup_, histogram_, cut_, assign_, indirect_, loads_, feedback_;
   std::optional<CommandSubmission> submission_;
   std::array<HostBuffer, kBindings> buffers_;
+  HostBuffer firstPairs_, firstCounters_;  // what every pass starts from
+  PassArchive archive_;
   std::vector<std::vector<uint32_t>> items_;
   std::vector<ScreenInterval> intervals_;
-  CutAxes axesUsed_;
   uint64_t capacity_ = 1 << 16;  // pairs per buffer; grows when a frame needs more
 };
 
