@@ -68,8 +68,9 @@ int run(const PartitionBenchOptions& o) {
         throw Error(ErrorCode::InvalidArgument, fmt::format("--weights has {} values but n = {}", request.weights.size(), n));
       }
       request.options = {.cost = {k}, .coarseLevels = o.coarseLevels, .refineDepth = o.refineDepth,
-                         .feedbackPasses = o.dpbp.feedbackPasses, .cutSearchMoves = o.dpbp.cutSearchMoves,
-                         .cutSearchEscalate = o.dpbp.cutSearchEscalate, .granularity = o.granularity};
+                         .feedbackPasses = o.dpbp.feedbackPasses,
+                         .warmStart = o.dpbp.warmStart, .cutSearchMoves = o.dpbp.cutSearchMoves, .cutSearchEscalate = o.dpbp.cutSearchEscalate,
+                         .granularity = o.granularity, .piecesPerAxis = o.dpbp.piecesPerAxis};
       for (uint32_t f = 0; f < o.frames + 1; ++f) {
         const Camera camera = Camera::orbit(scene.bounds, {30.0f + 360.0f * float(f) / float(o.frames), 20.0f, 1.0f},
                                             float(size.width) / float(size.height));
@@ -130,6 +131,11 @@ void addPartitionBench(CLI::App& app, int& exitCode) {
       ->capture_default_str();
   sub->add_flag("--cut-search-escalate,!--no-cut-search-escalate", o->dpbp.cutSearchEscalate,
                 "DPBP: when the cut search is stuck, also move cuts of larger subtrees (default; slower, better at high n)");
+  sub->add_flag("--warm-start", o->dpbp.warmStart,
+                "DPBP: start each frame from the previous frame's split ratios and cut axes (the viewer's client does)");
+  sub->add_option("--pieces", o->dpbp.piecesPerAxis, "Cut every group's screen box into P x P pieces sharing its weight (the viewer's client: 4)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16));
   sub->add_option("--granularity", o->granularity, "interleaved: tiles per node")->capture_default_str();
   sub->add_option("--json", o->json, "One JSON line per (algo, n, frame)");
   sub->callback([o, &exitCode] { exitCode = run(*o); });

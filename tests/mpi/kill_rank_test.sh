@@ -14,7 +14,11 @@ for _ in $(seq 1 120); do
   if ls "$work"/f_000002.exr > /dev/null 2>&1; then break; fi
   sleep 0.5
 done
-victim=$(pgrep -f "sortboth-viewer.*frames 100000" | tail -n 1)
+# A rank, not the launcher (whose command line matches too): the newest viewer process.
+victim=""
+for pid in $(pgrep -f "sortboth-viewer.*frames 100000"); do
+  [ "$(cat /proc/"$pid"/comm 2> /dev/null)" = "sortboth-viewer" ] && victim=$pid
+done
 if [ -z "$victim" ]; then echo "FAIL: viewer not running"; cat "$work/log.txt"; exit 1; fi
 kill -9 "$victim"
 for _ in $(seq 1 60); do

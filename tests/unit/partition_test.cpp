@@ -234,6 +234,42 @@ TEST(Dpbp, CutSearchNeverRaisesTheImbalanceAndStaysExact) {
   }
 }
 
+TEST(Dpbp, WarmStartCarriesTheFeedbackOverCoherentFrames) {
+  // A slow orbit, one pass per frame: cold, every frame starts from the capability ratios;
+  // warm, from the ratios the previous frame's loads called for.
+  Frame f = makeFrame(640, 480, 200000, 256);
+  std::vector<double> cold, warm;
+  auto coldDpbp = makePartitioner("dpbp"), warmDpbp = makePartitioner("dpbp");
+  for (int frame = 0; frame < 12; ++frame) {
+    f.camera = Camera::orbit(f.scene.bounds, {40.0f + 2.0f * float(frame), 25, 0.9f}, 640.0f / 480.0f);
+    PartitionRequest request = requestFor(f, 16);
+    request.options.feedbackPasses = 0;
+    request.options.cutSearchMoves = 0;
+    cold.push_back(coldDpbp->partition(request).metrics.imbalanceTriangles);
+    request.options.warmStart = true;
+    const Partition p = warmDpbp->partition(request);
+    warm.push_back(p.metrics.imbalanceTriangles);
+    expectCoverAndExactLists(p, f, request.options, "warm frame " + std::to_string(frame));
+  }
+  EXPECT_EQ(warm[0], cold[0]);  // nothing to start from yet
+  std::sort(cold.begin() + 1, cold.end());
+  std::sort(warm.begin() + 1, warm.end());
+  EXPECT_LT(warm[6], 0.7 * cold[6]) << "median warm " << warm[6] << " vs cold " << cold[6];
+}
+
+TEST(Dpbp, WarmStartIgnoresAStartFoundForOtherNodes) {
+  const Frame f = makeFrame(320, 240, 30000, 300);
+  PartitionRequest four = requestFor(f, 4, {1, 2, 3, 4});
+  four.options.warmStart = true;
+  PartitionRequest other = four;
+  other.weights = {4, 3, 2, 1};
+  auto dpbp = makePartitioner("dpbp");
+  dpbp->partition(four);
+  const Partition a = dpbp->partition(other);
+  const Partition b = makePartitioner("dpbp")->partition(other);
+  for (size_t j = 0; j < 4; ++j) EXPECT_EQ(a.nodes[j].rects, b.nodes[j].rects) << j;
+}
+
 TEST(Dpbp, RefiningCoarseUnitsAtCutsReducesOverlap) {
   const Frame f = makeFrame(640, 480, 200000, 256);
   PartitionRequest coarse = requestFor(f, 16);

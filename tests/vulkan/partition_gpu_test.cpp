@@ -46,6 +46,26 @@ TEST_F(DpbpGpu, EqualsTheCppReference) {
   EXPECT_EQ(compared, 54);
 }
 
+TEST_F(DpbpGpu, EqualsTheCppReferenceWithWarmStartOverFrames) {
+  // The warm start is kept by each partitioner; over an orbit both must carry the same.
+  const Scene scene = makeBuiltinScene("molecule", {.triangles = 40000, .seed = 3, .groupSize = 150});
+  auto gpu = makePartitioner("dpbp-gpu", &device());
+  auto cpu = makePartitioner("dpbp");
+  for (int frame = 0; frame < 6; ++frame) {
+    const Camera camera = Camera::orbit(scene.bounds, {10.0f + 7.0f * float(frame), 20, 0.9f}, 400.0f / 300.0f);
+    PartitionRequest request{.frameWidth = 400, .frameHeight = 300, .camera = &camera, .scene = &scene};
+    request.weights = {1, 1, 2, 1, 3, 1, 1, 2, 1, 1, 1};
+    request.options.warmStart = true;
+    request.options.feedbackPasses = 2;
+    const Partition a = cpu->partition(request);
+    const Partition b = gpu->partition(request);
+    for (size_t j = 0; j < request.weights.size(); ++j) {
+      ASSERT_EQ(a.nodes[j].rects, b.nodes[j].rects) << "frame " << frame << " node " << j;
+      ASSERT_EQ(a.nodes[j].groups, b.nodes[j].groups) << "frame " << frame << " node " << j;
+    }
+  }
+}
+
 TEST_F(DpbpGpu, AutoTimesBothThenKeepsOneWithTheSameResult) {
   const Scene scene = smallMolecule();
   const Camera camera = cameraFor(scene, 200, 150);

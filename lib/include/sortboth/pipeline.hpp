@@ -73,8 +73,9 @@ struct SlabAssignment {
 
 /// DPBP's options in the pipeline: group boxes cut into 4 x 4 pieces, because the
 /// renderer culls runs of triangles inside groups (a group crossing a tile border costs
-/// each side only its share). Measured on 32 tiles of 1.45M triangles: slowest node
-/// 15.7 -> 9.9 ms, client 1.0 -> 3.2 ms.
+/// each side only its share; measured on 32 tiles of 1.45M triangles: slowest node
+/// 15.7 -> 9.9 ms); one pass per frame with the feedback carried over from the previous
+/// frame (warmStart) and no cut search, because the partition is on the critical path.
 PartitionOptions pipelinePartitionOptions();
 
 /// Phase 2 at a head: the tile's groups split among the cluster's nodes by capability,

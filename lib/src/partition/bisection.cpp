@@ -107,13 +107,29 @@ SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const SplitRa
   return next;
 }
 
-PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, const PassFunction& pass) {
+namespace {
+
+bool warmStartFits(const PartitionRequest& request, const std::optional<FeedbackStart>& warm) {
+  return request.options.warmStart && warm && warm->weights == request.weights && warm->frameWidth == request.frameWidth &&
+         warm->frameHeight == request.frameHeight;
+}
+
+}  // namespace
+
+std::pair<SplitRatios, CutAxes> firstPassSettings(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
+                                                  const std::optional<FeedbackStart>& warm) {
+  if (warmStartFits(request, warm)) return {warm->ratios, CutAxes(tree.size(), CutAxis::LongerSide)};
+  return {initialRatios(tree), CutAxes(tree.size(), CutAxis::LongerSide)};
+}
+
+PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, const PassFunction& pass,
+                             std::optional<FeedbackStart>& warm) {
   constexpr double kGoodEnough = 0.01;  // passes stop once the nodes are this close to balanced
   const auto imbalanceOf = [&](const std::vector<uint64_t>& loads) {
     return loadImbalance(std::vector<double>(loads.begin(), loads.end()), request.weights);
   };
-  SplitRatios ratios = initialRatios(tree);
-  PassResult first = pass(ratios, CutAxes(tree.size(), CutAxis::LongerSide));
+  auto [ratios, firstAxes] = firstPassSettings(tree, request, warm);
+  PassResult first = pass(ratios, firstAxes);
   first.ratios = ratios;
   // Later passes cut each region along the axis the first pass chose: with "the longer
   // side" a near-square region flips axis when its parent's cut moves by a pixel, and its
@@ -138,6 +154,11 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
     starts.emplace_back(imbalance, std::move(last));
     std::stable_sort(starts.begin(), starts.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
     if (starts.size() > kSearchStarts) starts.pop_back();
+  }
+  if (request.options.warmStart) {
+    // The next frame goes on from the last pass as if it were one more pass of this one.
+    const SplitRatios next = correctedRatios(tree, ratios, loads, states);
+    warm = FeedbackStart{next, axes, std::move(states), request.weights, request.frameWidth, request.frameHeight};
   }
   if (request.options.coarseLevels > 0 && request.options.refineDepth > 0) return std::move(starts.front().second);
   std::vector<PassResult> ordered;
@@ -182,12 +203,15 @@ std::pair<Rect, Rect> childRegions(const CutProblem& p, uint32_t cut) {
 std::pair<std::vector<uint32_t>, std::vector<uint32_t>> childItems(const CutProblem& p, uint32_t cut,
                                                                    const std::vector<ScreenInterval>& intervals,
                                                                    const std::vector<uint32_t>& items) {
-  std::vector<uint32_t> left, right;
+  // Sized for the worst case and trimmed after: cheaper than growing both lists.
+  std::vector<uint32_t> left(items.size()), right(items.size());
+  size_t l = 0, r = 0;
   for (uint32_t i : items) {
     const auto [a, b] = extentAlong(intervals[i], p);
-    if (a < cut) left.push_back(i);
-    if (b >= cut) right.push_back(i);
+    left[l] = i, right[r] = i;
+    l += a < cut, r += b >= cut;
   }
+  left.resize(l), right.resize(r);
   return {std::move(left), std::move(right)};
 }
 

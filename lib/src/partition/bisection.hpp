@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "sortboth/partition.hpp"
@@ -88,11 +89,25 @@ struct PassResult {
 };
 using PassFunction = std::function<PassResult(const SplitRatios&, const CutAxes&)>;
 
-/// The feedback loop shared by dpbp and dpbp-gpu: a pass with the capability ratios and
-/// longer-side cuts, then up to request.options.feedbackPasses passes with corrected
-/// ratios and the first pass's axes; returns the pass with the least imbalance (stopping
-/// early below 1 %).
-PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, const PassFunction& pass);
+/// Where the last frame's feedback ended, for PartitionOptions::warmStart: the ratios its
+/// last pass's loads call for, the axes its passes kept, and the gains.
+struct FeedbackStart {
+  SplitRatios ratios;
+  CutAxes axes;
+  std::vector<FeedbackState> states;
+  std::vector<float> weights;  ///< the capabilities it was found for
+  uint32_t frameWidth = 0, frameHeight = 0;
+};
+/// The first pass's ratios and axes: the warm start when it fits the request, else the
+/// capability ratios and longer-side cuts.
+std::pair<SplitRatios, CutAxes> firstPassSettings(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
+                                                  const std::optional<FeedbackStart>& warm);
+/// The feedback loop shared by dpbp and dpbp-gpu: a pass with firstPassSettings(), then up
+/// to request.options.feedbackPasses passes with corrected ratios and the first pass's
+/// axes; returns the pass with the least imbalance (stopping early below 1 %), and with
+/// warmStart leaves in `warm` where the next frame's first pass should start.
+PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, const PassFunction& pass,
+                             std::optional<FeedbackStart>& warm);
 
 class BisectionPartitioner : public ListingPartitioner {
  protected:

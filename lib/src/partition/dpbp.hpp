@@ -1,6 +1,7 @@
 #pragma once
 // DPBP on intervals the caller made (the depth-slab split maps eye-space depth onto one
 // axis and reuses the whole machinery: buckets, prefix sums, rate tree, feedback).
+#include <optional>
 #include <vector>
 
 #include "sortboth/partition.hpp"
@@ -12,8 +13,14 @@ struct IntervalPartition {
   std::vector<std::vector<uint32_t>> items;     ///< per node: indices into the intervals
 };
 
+struct FeedbackStart;
+
 /// Runs DPBP over intervals in a request.frameWidth x request.frameHeight space (no
-/// refinement: request.options.coarseLevels must be 0).
+/// refinement: request.options.coarseLevels must be 0); `warm` is the warm-start state
+/// it reads and updates (PartitionOptions::warmStart).
+IntervalPartition dpbpOnIntervals(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals,
+                                  std::optional<FeedbackStart>& warm);
+/// The same without a warm start kept between calls.
 IntervalPartition dpbpOnIntervals(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals);
 
 }  // namespace sb::detail

@@ -155,14 +155,15 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     }
     // Every pass in one submission, then the C++ DPBP's feedback loop replayed over them.
     const uint32_t passes = request.options.feedbackPasses + 1;
-    const LevelTable table = buildLevels(tree, initialRatios(tree), CutAxes(tree.size(), CutAxis::LongerSide));
+    const auto [firstRatios, firstAxes] = firstPassSettings(tree, request, warm_);
+    const LevelTable table = buildLevels(tree, firstRatios, firstAxes);
     while (!translateVulkanErrors("running dpbp-gpu", [&] { return runPasses(request, table, intervals, passes, capacity_); })) {
       capacity_ *= 2;  // a level produced more pairs than fit: run again with room
     }
     uint32_t next = 0;
     PassResult best = runFeedbackPasses(tree, request, [&](const SplitRatios& ratios, const CutAxes& axes) {
       return archivedPass(request, tree, table, next++, ratios, axes);
-    });
+    }, warm_);
     items_ = std::move(best.items);
     return std::move(best.rects);
   }
@@ -171,7 +172,7 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   // n = 1 or nothing on screen: no counting to do on the device; the C++ DPBP on the same
   // intervals gives the identical answer without projecting the frame again.
   std::vector<std::vector<Rect>> cpuFallback(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) {
-    IntervalPartition cpu = dpbpOnIntervals(request, intervals);
+    IntervalPartition cpu = dpbpOnIntervals(request, intervals, warm_);
     items_ = std::move(cpu.items);
     intervals_ = intervals;
     return std::move(cpu.rects);
@@ -356,6 +357,7 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   std::vector<std::vector<uint32_t>> items_;
   std::vector<ScreenInterval> intervals_;
   uint64_t capacity_ = 1 << 16;  // pairs per buffer; grows when a frame needs more
+  std::optional<FeedbackStart> warm_;  // PartitionOptions::warmStart
 };
 
 }  // namespace

@@ -30,7 +30,7 @@ class DpbpPartitioner final : public BisectionPartitioner {
     PassResult best = runFeedbackPasses(buildPartitionRateTree(request.weights), request, [&](const SplitRatios& ratios, const CutAxes& axes) {
       std::vector<std::vector<Rect>> rects = bisect(request, intervals, ratios, axes);
       return PassResult{std::move(rects), nodeItems_, working_, axesUsed()};
-    });
+    }, warm_);
     nodeItems_ = std::move(best.items);
     working_ = std::move(best.intervals);
     return std::move(best.rects);
@@ -83,15 +83,27 @@ class DpbpPartitioner final : public BisectionPartitioner {
 
  private:
   DpbpCutScratch scratch_;
+
+ public:
+  std::optional<FeedbackStart> warm_;  // PartitionOptions::warmStart
 };
 
 }  // namespace
 
 std::unique_ptr<Partitioner> makeDpbpPartitioner() { return std::make_unique<DpbpPartitioner>(); }
 
-IntervalPartition dpbpOnIntervals(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) {
+IntervalPartition dpbpOnIntervals(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals,
+                                  std::optional<FeedbackStart>& warm) {
   DpbpPartitioner dpbp;
-  return dpbp.onIntervals(request, intervals);
+  dpbp.warm_ = std::move(warm);
+  IntervalPartition out = dpbp.onIntervals(request, intervals);
+  warm = std::move(dpbp.warm_);
+  return out;
+}
+
+IntervalPartition dpbpOnIntervals(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) {
+  std::optional<FeedbackStart> none;
+  return dpbpOnIntervals(request, intervals, none);
 }
 
 }  // namespace sb::detail

@@ -74,22 +74,29 @@ Partition Partitioner::partition(const PartitionRequest& original) {
   const std::vector<std::vector<Rect>> rects = regions(request, intervals);
   const auto* bisection = dynamic_cast<const detail::ListingPartitioner*>(this);
   const std::vector<ScreenInterval>& working = bisection ? bisection->workingIntervals() : intervals;
-  const std::vector<std::vector<uint32_t>> items = bisection ? bisection->nodeItems() : assignByOverlap(rects, intervals);
+  std::vector<std::vector<uint32_t>> overlapItems;
+  if (!bisection) overlapItems = assignByOverlap(rects, intervals);
+  const std::vector<std::vector<uint32_t>>& items = bisection ? bisection->nodeItems() : overlapItems;
 
   Partition result;
   result.nodes.resize(n);
   const Scene& scene = *request.scene;
+  // listedBy[g] = j + 1 once group g is in node j's list: pieces of one unit (and
+  // overlapping units) list a group once without sorting the duplicates.
+  std::vector<uint32_t> listedBy(scene.groups.size(), 0);
   for (size_t j = 0; j < n; ++j) {
     NodeWork& work = result.nodes[j];
     work.rects = rects[j];
+    const auto mark = static_cast<uint32_t>(j + 1);
     for (uint32_t i : items[j]) {
       const GroupNode& unit = scene.groupTree[working[i].unit];
-      for (uint32_t g = unit.firstGroup; g < unit.firstGroup + unit.groupCount; ++g) work.groups.push_back(g);
+      for (uint32_t g = unit.firstGroup; g < unit.firstGroup + unit.groupCount; ++g) {
+        if (listedBy[g] != mark) listedBy[g] = mark, work.groups.push_back(g);
+      }
       work.cost += working[i].weight;
     }
     std::sort(work.groups.begin(), work.groups.end());
-    work.groups.erase(std::unique(work.groups.begin(), work.groups.end()), work.groups.end());
-    for (uint32_t g : work.groups) work.triangles += scene.groups[g].triangleCount();  // pieces of one unit count once
+    for (uint32_t g : work.groups) work.triangles += scene.groups[g].triangleCount();
   }
   PartitionMetrics& m = result.metrics;
   m.partitionMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

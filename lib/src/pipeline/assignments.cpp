@@ -53,8 +53,12 @@ SlabAssignment SlabAssignment::decode(std::span<const uint8_t> bytes) {
 PartitionOptions pipelinePartitionOptions() {
   PartitionOptions options;
   options.piecesPerAxis = 4;
-  // No cut search at the client: with pieces it took 64 virtual nodes' DPBP from 4.4 to
-  // 8 ms for a cost imbalance of 5.4 instead of 7.2 %, and no render time that showed it.
+  // One DPBP pass per frame, the feedback carried from frame to frame, no cut search: the
+  // client's partition is on the frame's critical path, and in the virtual cluster (1.45M
+  // triangles, 16-64 nodes) 8 passes per frame gave the same server time within noise for
+  // 5x the client time (64 sort-first nodes: 4.4 vs 0.84 ms of a 45-48 ms modern frame).
+  options.feedbackPasses = 0;
+  options.warmStart = true;
   options.cutSearchMoves = 0;
   return options;
 }
