@@ -26,6 +26,8 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
       ->capture_default_str()->check(CLI::Range(1, 16));
   c.add_option("--cost-k", o.costK, "DPBP cost model k (triangles + k * pixels; see sortboth-bench calibrate)")->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  c.add_option("--render-repeats", o.renderRepeats, "Time each node's render this many times, the fastest counts (filters interference)")
+      ->capture_default_str()->check(CLI::Range(1, 16));
   c.add_option("--json", o.json, "Write one JSON line per result to FILE");
   c.add_option("--intra-gbps", o.intraGbps, "Custom intra-cluster bandwidth (Gbit/s)");
   c.add_option("--intra-latency-us", o.intraLatencyUs, "Custom intra-cluster latency (us)");
@@ -79,7 +81,7 @@ Renderer& VirtualBench::renderer() { return vulkan_->renderer; }
 const std::vector<double>& VirtualBench::singleNodeMs() {
   if (single_.empty()) {
     VirtualCluster one(vulkan_->renderer, scene_, {.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("1x1"),
-                                                   .width = width_, .height = height_});
+                                                   .width = width_, .height = height_, .renderRepeats = options_.renderRepeats});
     for (const Camera& c : cameras_) single_.push_back(one.singleNodeMs(c));
   }
   return single_;
@@ -93,6 +95,7 @@ std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayo
                               .partition = pipelinePartitionOptions()};
   config.partition.cost.k = options_.costK;
   config.partition.piecesPerAxis = options_.pieces;
+  config.renderRepeats = options_.renderRepeats;
   VirtualCluster cluster(vulkan_->renderer, scene_, config);
   std::vector<VirtualFrame> frames;
   const float aspect = float(config.width) / float(config.height);

@@ -22,6 +22,7 @@ struct VirtualOptions {
   std::string schedule = "ilca";
   bool sparse = false;
   uint32_t pieces = pipelinePartitionOptions().piecesPerAxis;  ///< DPBP pieces per axis of a group box
+  uint32_t renderRepeats = 2;  ///< fastest of this many renders per node (VirtualClusterConfig::renderRepeats)
   double costK = 0;  ///< DPBP's cost model: triangles + k * pixels (0 = the dissertation's primitive balance)
   std::string json;
   // Custom link values (override the preset where given).

@@ -2,6 +2,7 @@
 // samples, T(K) follows the equation's terms, and the plan is the model's argmin.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "sortboth/error.hpp"
@@ -38,6 +39,25 @@ TEST(PerformanceModel, FitRecoversTheConstantsThatMadeTheSamples) {
   EXPECT_THROW(fitPerformanceModel({samples[1]}, 1280, 960), Error);  // no compositing: C unknown
 }
 
+TEST(PerformanceModel, FitReadsTheSlabOverlapFromWhatTheSlabsDrew) {
+  // Sort-first at K = 4 drew 1.15x; sort-last over 4 slabs drew 1.6x the frame's triangles
+  // (K = 1 tile overlap (1 + w sqrt(1/P))^2 on top of 1 + 3z).
+  std::vector<ModelSample> samples{
+      {PipelineMode::SortLast, syntheticFrame("1x4", 1280.0 * 960, {160000, 160000, 160000, 160000}, 6.0)},
+      {PipelineMode::SortFirst, syntheticFrame("4x1", 1280.0 * 960 / 4, {120000, 100000, 130000, 110000}, 0.0)}};
+  const PerformanceModel m = fitPerformanceModel(samples, 1280, 960);
+  const double tiles = std::pow(1 + m.boxEdgePixels / std::sqrt(1280.0 * 960), 2.0);
+  EXPECT_NEAR(m.slabOverlap, (1.6 / tiles - 1) / 3, 1e-9);
+  // Depth compositing splits objects: no slab overlap in its server time.
+  const NetworkModel net = NetworkModel::preset("2004");
+  PerformanceModel flat = m;
+  flat.slabOverlap = 0;
+  EXPECT_GT(m.serverMs(PipelineMode::SortLast, 1, 4, 1280, 960, 400000, net), flat.serverMs(PipelineMode::SortLast, 1, 4, 1280, 960, 400000, net));
+  EXPECT_DOUBLE_EQ(m.serverMs(PipelineMode::SortLastDepth, 1, 4, 1280, 960, 400000, net),
+                   flat.serverMs(PipelineMode::SortLastDepth, 1, 4, 1280, 960, 400000, net));
+  EXPECT_DOUBLE_EQ(m.serverMs(PipelineMode::SortFirst, 4, 4, 1280, 960, 400000, net), flat.serverMs(PipelineMode::SortFirst, 4, 4, 1280, 960, 400000, net));
+}
+
 TEST(PerformanceModel, ServerTimeFollowsTheEquationsTerms) {
   PerformanceModel m;
   m.msPerTriangle = 1e-4, m.msPerTilePixel = 0, m.fixedMs = 1, m.pixelsPerMs = 1e5, m.boxEdgePixels = 0;
@@ -47,6 +67,10 @@ TEST(PerformanceModel, ServerTimeFollowsTheEquationsTerms) {
   // Sort-last over 4 nodes: + P / C + (n-1)/n of P * 32 bits over 1 Gbit/s + 3 latencies.
   const double expected = 26 + 1e6 / 1e5 + 0.75 * 1e6 * 32 / 1e9 * 1e3 + 3 * 0.1;
   EXPECT_NEAR(m.serverMs(PipelineMode::SortLast, 1, 4, 1000, 1000, 1000000, net), expected, 1e-9);
+  // ILCA's slabs overlap in depth: z = 0.1 draws 1 + 3 * 0.1 of the triangles over 4 slabs.
+  PerformanceModel slabbed = m;
+  slabbed.slabOverlap = 0.1;
+  EXPECT_NEAR(slabbed.serverMs(PipelineMode::SortLast, 1, 4, 1000, 1000, 1000000, net) - expected, 0.3 * 25, 1e-9);
   // Depth compositing sends 64 bits per pixel.
   EXPECT_NEAR(m.serverMs(PipelineMode::SortLastDepth, 1, 4, 1000, 1000, 1000000, net) - expected, 0.75 * 1e6 * 32 / 1e9 * 1e3, 1e-9);
   EXPECT_THROW(m.serverMs(PipelineMode::SortBoth, 3, 4, 1000, 1000, 1000, net), Error);
@@ -77,12 +101,13 @@ TEST(LayoutPlanner, EvaluatesEveryDivisorAndPicksTheArgmin) {
 TEST(PerformanceModel, SavesAndLoads) {
   const auto path = std::filesystem::temp_directory_path() / "sortboth_model_test.json";
   PerformanceModel m = defaultLavapipeModel();
-  m.renderImbalance = 1.25, m.byteFraction = 0.5;
+  m.renderImbalance = 1.25, m.byteFraction = 0.5, m.slabOverlap = 0.07;
   savePerformanceModel(path.string(), m);
   const PerformanceModel back = loadPerformanceModel(path.string());
   EXPECT_DOUBLE_EQ(back.msPerTriangle, m.msPerTriangle);
   EXPECT_DOUBLE_EQ(back.renderImbalance, 1.25);
   EXPECT_DOUBLE_EQ(back.byteFraction, 0.5);
+  EXPECT_DOUBLE_EQ(back.slabOverlap, 0.07);
   std::filesystem::remove(path);
   EXPECT_THROW(loadPerformanceModel("/no/such/model.json"), Error);
 }

@@ -2,12 +2,15 @@
 // The analytical performance model of §6.3.2 / §6.3.6 (eqs. 6.3.4, 6.3.5) and the
 // resource-mapping planner built on it: for N nodes, which K clusters of n = N / K.
 //
-//   T(K, N) = beta (t0 + M (1 + w sqrt(K/P))^e / (N DC) + kP · P/K) + P/(K C) + sigma P b/(K B)
+//   T(K, N) = beta (t0 + M (1 + w sqrt(K/P))^2 (1 + z (n - 1)) / (N DC) + kP · P/K) + P/(K C) + sigma P b/(K B)
 //
-// P pixels, M triangles, w the typical screen box edge (pixels), B the intra-cluster
-// bandwidth, C the per-node compositing rate (pixels/ms), DC the node triangle rate,
-// b = 32 bits/pixel and e = 3 for ILCA (slabs overlap in depth as well), b = 64 and e = 2
-// for depth compositing. Two terms are ours, both calibrated: t0, the fixed cost of one
+// P pixels, M triangles, n = N / K, w the typical screen box edge (pixels), B the
+// intra-cluster bandwidth, C the per-node compositing rate (pixels/ms), DC the node
+// triangle rate, b = 32 bits/pixel for ILCA and 64 for depth compositing. z is the depth
+// overlap of ILCA's slabs: each extra slab of a tile adds z of its triangles (groups
+// crossing a slab boundary are drawn by both slabs); the depth modes split objects, z = 0.
+// (The dissertation's (1 + w sqrt(K/P))^3 treats depth like a third screen axis cut K
+// ways; the slabs are n per tile, and measured here 32 slabs drew 2.8x the triangles.) Two terms are ours, both calibrated: t0, the fixed cost of one
 // render call, and kP · P/K, the per-pixel cost of a software rasterizer (clear, scan
 // conversion and readback of the node's tile). The dissertation's model assumes perfect
 // balance and dense layers; two calibrated factors say how far from that the runs are:
@@ -30,6 +33,7 @@ struct PerformanceModel {
   double fixedMs = 1.0;            ///< t0
   double pixelsPerMs = 1e5;        ///< C (compositing, per node)
   double boxEdgePixels = 20;       ///< w at the calibration size: from the overlap the nodes drew
+  double slabOverlap = 0;          ///< z: extra triangles per extra ILCA slab, as a fraction
   double renderImbalance = 1.0;    ///< beta: slowest / mean node render
   double byteFraction = 1.0;       ///< sigma: bytes sent / dense layer bytes inside clusters
   uint32_t calibrationWidth = 1280, calibrationHeight = 960;
@@ -49,7 +53,8 @@ struct ModelSample {
 /// Fits t0, 1/DC and kP by least squares on every node's (triangles, tile pixels, render
 /// ms), C from every compositing node's (tile pixels / composite ms), w by solving the
 /// overlap term for the triangles the sort-first runs' nodes drew (the groups' mean box
-/// size without one), beta and sigma as medians over the frames. Throws sb::Error(InvalidArgument) with too few samples.
+/// size without one), z from what the ILCA slab runs drew beyond that, beta and sigma as
+/// medians over the frames. Throws sb::Error(InvalidArgument) with too few samples.
 PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, uint32_t width, uint32_t height);
 
 /// Writes / reads the model as JSON.

@@ -102,6 +102,10 @@ struct VirtualClusterConfig {
   NetworkModel network = NetworkModel::preset("2004");
   uint32_t width = 1280, height = 960;
   PartitionOptions partition = pipelinePartitionOptions();  ///< DPBP tunables (cost model k, pieces, feedback passes)
+  /// Each node's render (and the single-node reference) is timed this many times and the
+  /// fastest counts: the frame waits for its slowest node, so one render slowed by another
+  /// process on a shared machine would otherwise set the whole frame's time.
+  uint32_t renderRepeats = 1;
 };
 
 /// One modelled frame. Times are on the virtual timeline, in ms from the frame's start.

@@ -30,8 +30,8 @@ double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t
   // Screen boxes grow with the resolution: w was measured at the calibration size.
   const double w = boxEdgePixels * std::sqrt(P / (double(calibrationWidth) * calibrationHeight));
   const bool depth = usesDepthCompositing(mode);
-  const double e = n == 1 || depth ? 2.0 : 3.0;  // ILCA slabs overlap in depth as well as on screen
-  const double overlap = std::pow(1.0 + w * std::sqrt(K / P), e);
+  const double slabs = depth ? 1.0 : 1.0 + slabOverlap * (n - 1);  // ILCA slabs overlap in depth as well
+  const double overlap = std::pow(1.0 + w * std::sqrt(K / P), 2.0) * slabs;
   const double render = renderImbalance * (fixedMs + double(triangles) * overlap / N * msPerTriangle + msPerTilePixel * P / K);
   if (n == 1) return render;
   const double bitsPerPixel = depth ? 64.0 : 32.0;
@@ -45,6 +45,10 @@ double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t
 PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, uint32_t width, uint32_t height) {
   std::vector<CostSample> renders;
   std::vector<double> rates, boxes, drawnEdges, imbalances, fractions;
+  struct SlabRun {
+    double clusters, nodesPerCluster, drawnOverFrame;
+  };
+  std::vector<SlabRun> slabRuns;
   for (const ModelSample& s : samples) {
     const VirtualFrame& f = s.frame;
     double sum = 0, slowest = 0;
@@ -72,6 +76,9 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
       const double overlap = std::max(1.0, drawn / double(f.partition.trianglesInFrame));
       drawnEdges.push_back((std::pow(overlap, 1.0 / e) - 1.0) / std::sqrt(double(clusters) / (double(width) * height)));
     }
+    if (!usesDepthCompositing(s.mode) && f.layout.nodes() > clusters && f.partition.trianglesInFrame > 0 && drawn > 0) {
+      slabRuns.push_back({double(clusters), double(f.layout.nodes()) / clusters, drawn / double(f.partition.trianglesInFrame)});
+    }
     if (f.partition.meanBoxWidth > 0) boxes.push_back(std::sqrt(f.partition.meanBoxWidth * f.partition.meanBoxHeight));
   }
   if (renders.size() < 3 || rates.empty()) {
@@ -93,6 +100,13 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
   model.fixedMs = std::max(fit.fixedMs, 0.0);
   model.pixelsPerMs = median(rates);
   model.boxEdgePixels = !drawnEdges.empty() ? median(drawnEdges) : boxes.empty() ? 0 : median(boxes);
+  // z: what the slab runs drew beyond the tiles' overlap, per extra slab.
+  std::vector<double> slabOverlaps;
+  for (const SlabRun& r : slabRuns) {
+    const double tiles = std::pow(1.0 + model.boxEdgePixels * std::sqrt(r.clusters / (double(width) * height)), 2.0);
+    slabOverlaps.push_back(std::max(0.0, (r.drawnOverFrame / tiles - 1.0) / (r.nodesPerCluster - 1.0)));
+  }
+  model.slabOverlap = median(slabOverlaps);
   model.renderImbalance = imbalances.empty() ? 1.0 : median(imbalances);
   model.byteFraction = fractions.empty() ? 1.0 : median(fractions);
   model.calibrationWidth = width, model.calibrationHeight = height;
@@ -102,7 +116,7 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
 
 void savePerformanceModel(const std::string& path, const PerformanceModel& m) {
   const nlohmann::json j{{"ms_per_triangle", m.msPerTriangle}, {"ms_per_tile_pixel", m.msPerTilePixel}, {"fixed_ms", m.fixedMs},
-                         {"composite_pixels_per_ms", m.pixelsPerMs}, {"box_edge_pixels", m.boxEdgePixels},
+                         {"composite_pixels_per_ms", m.pixelsPerMs}, {"box_edge_pixels", m.boxEdgePixels}, {"slab_overlap", m.slabOverlap},
                          {"render_imbalance", m.renderImbalance}, {"byte_fraction", m.byteFraction},
                          {"calibration_size", {m.calibrationWidth, m.calibrationHeight}}, {"device", m.device}};
   std::ofstream out(path);
@@ -118,6 +132,7 @@ PerformanceModel loadPerformanceModel(const std::string& path) {
     PerformanceModel m;
     m.msPerTriangle = j.at("ms_per_triangle"), m.msPerTilePixel = j.at("ms_per_tile_pixel"), m.fixedMs = j.at("fixed_ms");
     m.pixelsPerMs = j.at("composite_pixels_per_ms"), m.boxEdgePixels = j.at("box_edge_pixels");
+    m.slabOverlap = j.value("slab_overlap", 0.0);
     m.renderImbalance = j.value("render_imbalance", 1.0), m.byteFraction = j.value("byte_fraction", 1.0);
     m.calibrationWidth = j.at("calibration_size").at(0), m.calibrationHeight = j.at("calibration_size").at(1);
     m.device = j.value("device", "");
@@ -137,6 +152,7 @@ PerformanceModel defaultLavapipeModel() {
   m.fixedMs = 0.0;
   m.pixelsPerMs = 4.0e5;
   m.boxEdgePixels = 78;
+  m.slabOverlap = 0.049;  // the same run after the slab term was added
   m.device = "lavapipe (built-in)";
   return m;
 }

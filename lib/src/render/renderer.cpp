@@ -235,7 +235,10 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
   const uint64_t pixels = uint64_t{tile.width} * tile.height;
   detail::translateVulkanErrors("rendering", [&] {
     impl_->targets.prepare(request.frameWidth, request.frameHeight, vulkanFormat(request.format));
-    impl_->targets.prepareReadback(pixels * bpp, request.readDepth ? pixels * sizeof(float) : 0);
+    // Sized for the whole frame, so tiles that change size every frame never re-create
+    // (and page-fault) the readback buffers.
+    const uint64_t framePixels = uint64_t{request.frameWidth} * request.frameHeight;
+    impl_->targets.prepareReadback(framePixels * bpp, request.readDepth ? framePixels * sizeof(float) : 0);
     impl_->record(camera, request, tile, draws, culled);
     stats.recordMs = millisecondsSince(start);
     const auto executeStart = Clock::now();

@@ -4,6 +4,7 @@
 // node 0 is the client and display; virtual node j is timeline node j + 1.
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <numeric>
 #include <optional>
 
@@ -91,6 +92,16 @@ struct VirtualCluster::Impl {
     schedule = makeSchedule(config.schedule);
   }
 
+  // The fastest of config.renderRepeats renders (the images are identical).
+  double timedRender(const Camera& camera, const RenderRequest& request, Image& image) {
+    double fastest = std::numeric_limits<double>::max();
+    for (uint32_t r = 0; r < std::max(1u, config.renderRepeats); ++r) {
+      image = renderer.render(camera, request);
+      fastest = std::min(fastest, renderer.lastStats().totalMs);
+    }
+    return fastest;
+  }
+
   float clusterCapacity(uint32_t k) const {
     const auto begin = config.capability.begin() + layout.firstNode(k);
     return std::accumulate(begin, begin + layout.sizes[k], 0.0f);
@@ -117,8 +128,7 @@ struct VirtualCluster::Impl {
     for (uint32_t j = 0; j < n; ++j) {
       RenderRequest request{.frameWidth = config.width, .frameHeight = config.height, .tile = split[j].tile,
                             .slab = split[j].slab, .readDepth = depth, .groups = split[j].groups};
-      layers[j] = renderer.render(camera, request);
-      const double ms = renderer.lastStats().totalMs / double(config.capability[first + j]);
+      const double ms = timedRender(camera, request, layers[j]) / double(config.capability[first + j]);
       timeline.compute(head + int(j), ms, "render");
       frame.nodeRenderMs[first + j] = ms;
       frame.nodeTriangles[first + j] = renderer.lastStats().trianglesDrawn;
@@ -220,9 +230,10 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
 
 double VirtualCluster::singleNodeMs(const Camera& camera, Image* image) {
   Impl& s = *impl_;
-  Image full = s.renderer.render(camera, {.frameWidth = s.config.width, .frameHeight = s.config.height});
+  Image full;
+  const double ms = s.timedRender(camera, {.frameWidth = s.config.width, .frameHeight = s.config.height}, full);
   if (image) *image = std::move(full);
-  return s.renderer.lastStats().totalMs;
+  return ms;
 }
 
 }  // namespace sb
