@@ -55,8 +55,9 @@ int plan(const PlanOptions& o) {
   }
   if (!o.save.empty()) savePerformanceModel(o.save, model);
   fmt::print("model: t0 {:.2f} ms, DC {:.0f} triangles/ms, kP {:.2e} ms/pixel, C {:.0f} pixels/ms, w {:.1f} px, z {:.3f}, "
-             "beta {:.2f}, sigma {:.2f}; network {}\n", model.fixedMs, 1.0 / model.msPerTriangle, model.msPerTilePixel,
-             model.pixelsPerMs, model.boxEdgePixels, model.slabOverlap, model.renderImbalance, model.byteFraction, network.name);
+             "beta {:.2f} (slabs {:.2f}), sigma {:.2f}; network {}\n", model.fixedMs, 1.0 / model.msPerTriangle, model.msPerTilePixel,
+             model.pixelsPerMs, model.boxEdgePixels, model.slabOverlap, model.renderImbalance, model.slabImbalance, model.byteFraction,
+             network.name);
   const LayoutPlan planned = planLayout(model, n, w, h, triangles, network);
   fmt::print("{:>4} {:>8} {:<12} {:>12} {:>14} {:>8}   (MODELLED; N = {}, {}x{}, {} triangles)\n", "K", "layout", "mode", "model ms",
              "virtual ms", "error", n, w, h, triangles);

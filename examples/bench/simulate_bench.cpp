@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <nlohmann/json.hpp>
 
 #include "bench/benches.hpp"
@@ -58,6 +59,13 @@ nlohmann::json frameJson(PipelineMode mode, const ClusterLayout& layout, const s
           {"imbalance_render", medianOf(frames, [](const VirtualFrame& f) { return f.imbalanceRenderTime; })},
           {"imbalance_cost", medianOf(frames, [](const VirtualFrame& f) { return f.partition.imbalanceCost; })},
           {"overlap", medianOf(frames, [](const VirtualFrame& f) { return f.partition.overlapMeasured; })},
+          // What the nodes really drew (after culling) and rendered in all: the work the layout costs.
+          {"triangles_drawn", medianOf(frames, [](const VirtualFrame& f) {
+             return std::accumulate(f.nodeTriangles.begin(), f.nodeTriangles.end(), 0.0);
+           })},
+          {"render_ms_sum", medianOf(frames, [](const VirtualFrame& f) {
+             return std::accumulate(f.nodeRenderMs.begin(), f.nodeRenderMs.end(), 0.0);
+           })},
           {"single_node_ms", singleMs},
           {"frames", frames.size()},
           {"modelled", true}};

@@ -33,7 +33,13 @@ TEST(PerformanceModel, FitRecoversTheConstantsThatMadeTheSamples) {
   EXPECT_NEAR(m.msPerTilePixel, 2e-6, 1e-8);
   EXPECT_NEAR(m.fixedMs, 0.5, 1e-3);
   EXPECT_NEAR(m.pixelsPerMs, 1280.0 * 960 / 6.0, 1.0);  // the median of the compositing nodes' rates
-  EXPECT_GT(m.renderImbalance, 1.0);                     // the slowest node is slower than the mean
+  // The slowest node over the mean: sort-first frames for tiles, the others for slabs.
+  const auto ms = [](double t, double pixels) { return 0.5 + 1e-4 * t + 2e-6 * pixels; };
+  const double tilePixels = 1280.0 * 960 / 4;
+  const double sortFirstMean = (ms(120000, tilePixels) + ms(100000, tilePixels) + ms(130000, tilePixels) + ms(110000, tilePixels)) / 4;
+  EXPECT_NEAR(m.renderImbalance, ms(130000, tilePixels) / sortFirstMean, 1e-9);
+  EXPECT_GT(m.slabImbalance, 1.0);
+  EXPECT_NE(m.slabImbalance, m.renderImbalance);
   // Sort-first nodes drew 460k of 400k on-screen triangles: overlap 1.15 = (1 + w sqrt(4/P))^2.
   EXPECT_NEAR(m.boxEdgePixels, (std::sqrt(1.15) - 1) / std::sqrt(4.0 / (1280 * 960)), 1e-6);
   EXPECT_THROW(fitPerformanceModel({samples[1]}, 1280, 960), Error);  // no compositing: C unknown
@@ -101,13 +107,14 @@ TEST(LayoutPlanner, EvaluatesEveryDivisorAndPicksTheArgmin) {
 TEST(PerformanceModel, SavesAndLoads) {
   const auto path = std::filesystem::temp_directory_path() / "sortboth_model_test.json";
   PerformanceModel m = defaultLavapipeModel();
-  m.renderImbalance = 1.25, m.byteFraction = 0.5, m.slabOverlap = 0.07;
+  m.renderImbalance = 1.25, m.slabImbalance = 1.4, m.byteFraction = 0.5, m.slabOverlap = 0.07;
   savePerformanceModel(path.string(), m);
   const PerformanceModel back = loadPerformanceModel(path.string());
   EXPECT_DOUBLE_EQ(back.msPerTriangle, m.msPerTriangle);
   EXPECT_DOUBLE_EQ(back.renderImbalance, 1.25);
   EXPECT_DOUBLE_EQ(back.byteFraction, 0.5);
   EXPECT_DOUBLE_EQ(back.slabOverlap, 0.07);
+  EXPECT_DOUBLE_EQ(back.slabImbalance, 1.4);
   std::filesystem::remove(path);
   EXPECT_THROW(loadPerformanceModel("/no/such/model.json"), Error);
 }

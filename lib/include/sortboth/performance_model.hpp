@@ -10,13 +10,14 @@
 // overlap of ILCA's slabs: each extra slab of a tile adds z of its triangles (groups
 // crossing a slab boundary are drawn by both slabs); the depth modes split objects, z = 0.
 // (The dissertation's (1 + w sqrt(K/P))^3 treats depth like a third screen axis cut K
-// ways; the slabs are n per tile, and measured here 32 slabs drew 2.8x the triangles.) Two terms are ours, both calibrated: t0, the fixed cost of one
-// render call, and kP · P/K, the per-pixel cost of a software rasterizer (clear, scan
-// conversion and readback of the node's tile). The dissertation's model assumes perfect
-// balance and dense layers; two calibrated factors say how far from that the runs are:
-// beta, the slowest node's render over the mean, and sigma, the bytes actually sent over
-// the dense count (below 1 with active-pixel pieces). Sort-first (n = 1) has no
-// compositing terms.
+// ways; the slabs are n per tile, and measured here 32 slabs drew 2.8x the triangles.)
+// Two terms are ours, both calibrated: t0, the fixed cost of one render call, and
+// kP · P/K, the per-pixel cost of a software rasterizer (clear, scan conversion and
+// readback of the node's tile). The dissertation's model assumes perfect balance and
+// dense layers; calibrated factors say how far from that the runs are: beta, the slowest
+// node's render over the mean (one value for one node per tile, one for slabs, whose
+// split adds its own imbalance), and sigma, the bytes actually sent over the dense count
+// (below 1 with active-pixel pieces). Sort-first (n = 1) has no compositing terms.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,7 +35,8 @@ struct PerformanceModel {
   double pixelsPerMs = 1e5;        ///< C (compositing, per node)
   double boxEdgePixels = 20;       ///< w at the calibration size: from the overlap the nodes drew
   double slabOverlap = 0;          ///< z: extra triangles per extra ILCA slab, as a fraction
-  double renderImbalance = 1.0;    ///< beta: slowest / mean node render
+  double renderImbalance = 1.0;    ///< beta: slowest / mean node render, one node per tile (sort-first)
+  double slabImbalance = 1.0;      ///< beta_s: the same with slabs, which split each tile's cost again
   double byteFraction = 1.0;       ///< sigma: bytes sent / dense layer bytes inside clusters
   uint32_t calibrationWidth = 1280, calibrationHeight = 960;
   std::string device;

@@ -32,7 +32,7 @@ double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t
   const bool depth = usesDepthCompositing(mode);
   const double slabs = depth ? 1.0 : 1.0 + slabOverlap * (n - 1);  // ILCA slabs overlap in depth as well
   const double overlap = std::pow(1.0 + w * std::sqrt(K / P), 2.0) * slabs;
-  const double render = renderImbalance * (fixedMs + double(triangles) * overlap / N * msPerTriangle + msPerTilePixel * P / K);
+  const double render = (n == 1 ? renderImbalance : slabImbalance) * (fixedMs + double(triangles) * overlap / N * msPerTriangle + msPerTilePixel * P / K);
   if (n == 1) return render;
   const double bitsPerPixel = depth ? 64.0 : 32.0;
   const double composite = P / (K * pixelsPerMs);
@@ -44,7 +44,7 @@ double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t
 
 PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, uint32_t width, uint32_t height) {
   std::vector<CostSample> renders;
-  std::vector<double> rates, boxes, drawnEdges, imbalances, fractions;
+  std::vector<double> rates, boxes, drawnEdges, imbalances, slabImbalances, fractions;
   struct SlabRun {
     double clusters, nodesPerCluster, drawnOverFrame;
   };
@@ -53,7 +53,7 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     const VirtualFrame& f = s.frame;
     double sum = 0, slowest = 0;
     for (double ms : f.nodeRenderMs) sum += ms, slowest = std::max(slowest, ms);
-    if (sum > 0) imbalances.push_back(slowest * double(f.nodeRenderMs.size()) / sum);
+    if (sum > 0) (f.layout.nodes() == f.layout.clusters() ? imbalances : slabImbalances).push_back(slowest * double(f.nodeRenderMs.size()) / sum);
     // Dense bytes inside clusters: every node sends (n - 1) / n of its tile-sized layer.
     double dense = 0;
     for (uint32_t k = 0; k < f.layout.clusters(); ++k) {
@@ -107,7 +107,8 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     slabOverlaps.push_back(std::max(0.0, (r.drawnOverFrame / tiles - 1.0) / (r.nodesPerCluster - 1.0)));
   }
   model.slabOverlap = median(slabOverlaps);
-  model.renderImbalance = imbalances.empty() ? 1.0 : median(imbalances);
+  model.slabImbalance = slabImbalances.empty() ? (imbalances.empty() ? 1.0 : median(imbalances)) : median(slabImbalances);
+  model.renderImbalance = imbalances.empty() ? model.slabImbalance : median(imbalances);
   model.byteFraction = fractions.empty() ? 1.0 : median(fractions);
   model.calibrationWidth = width, model.calibrationHeight = height;
   model.device = fit.device;
@@ -117,7 +118,7 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
 void savePerformanceModel(const std::string& path, const PerformanceModel& m) {
   const nlohmann::json j{{"ms_per_triangle", m.msPerTriangle}, {"ms_per_tile_pixel", m.msPerTilePixel}, {"fixed_ms", m.fixedMs},
                          {"composite_pixels_per_ms", m.pixelsPerMs}, {"box_edge_pixels", m.boxEdgePixels}, {"slab_overlap", m.slabOverlap},
-                         {"render_imbalance", m.renderImbalance}, {"byte_fraction", m.byteFraction},
+                         {"render_imbalance", m.renderImbalance}, {"slab_imbalance", m.slabImbalance}, {"byte_fraction", m.byteFraction},
                          {"calibration_size", {m.calibrationWidth, m.calibrationHeight}}, {"device", m.device}};
   std::ofstream out(path);
   out << j.dump(2) << "\n";
@@ -133,7 +134,8 @@ PerformanceModel loadPerformanceModel(const std::string& path) {
     m.msPerTriangle = j.at("ms_per_triangle"), m.msPerTilePixel = j.at("ms_per_tile_pixel"), m.fixedMs = j.at("fixed_ms");
     m.pixelsPerMs = j.at("composite_pixels_per_ms"), m.boxEdgePixels = j.at("box_edge_pixels");
     m.slabOverlap = j.value("slab_overlap", 0.0);
-    m.renderImbalance = j.value("render_imbalance", 1.0), m.byteFraction = j.value("byte_fraction", 1.0);
+    m.renderImbalance = j.value("render_imbalance", 1.0),
+    m.slabImbalance = j.value("slab_imbalance", m.renderImbalance), m.byteFraction = j.value("byte_fraction", 1.0);
     m.calibrationWidth = j.at("calibration_size").at(0), m.calibrationHeight = j.at("calibration_size").at(1);
     m.device = j.value("device", "");
     if (!(m.msPerTriangle > 0) || !(m.pixelsPerMs > 0)) throw Error(ErrorCode::Load, path + ": rates must be positive");
@@ -144,15 +146,18 @@ PerformanceModel loadPerformanceModel(const std::string& path) {
 }
 
 PerformanceModel defaultLavapipeModel() {
-  // `sortboth-bench plan --triangles 1453290 --nodes 32 --network modern --save` on the
-  // 2-core development machine (results/model_modern.json), rounded.
+  // `sortboth-bench plan --triangles 1453290 --nodes 32 --network modern --sparse --save`
+  // on the 2-core development machine (results/model_modern.json), rounded; sigma is left
+  // at 1 (dense layers), since the viewer's default is dense.
   PerformanceModel m;
-  m.msPerTriangle = 1.4e-4;
-  m.msPerTilePixel = 1.26e-5;
+  m.msPerTriangle = 9.1e-5;
+  m.msPerTilePixel = 9.1e-6;
   m.fixedMs = 0.0;
-  m.pixelsPerMs = 4.0e5;
-  m.boxEdgePixels = 78;
-  m.slabOverlap = 0.049;  // the same run after the slab term was added
+  m.pixelsPerMs = 1.1e6;
+  m.boxEdgePixels = 81;
+  m.slabOverlap = 0.049;
+  m.renderImbalance = 1.25;
+  m.slabImbalance = 1.24;
   m.device = "lavapipe (built-in)";
   return m;
 }
