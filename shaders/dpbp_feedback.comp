@@ -39,7 +39,7 @@ void main() {
   if (p == q) return;
   int sign = q > p ? 1 : -1;
   uint gain = slot.gain;
-  if (slot.lastSign != 0) gain = sign != slot.lastSign ? gain / 2u : min(gain * 5u / 4u, kFullGain);
+  if (slot.lastSign != 0) gain = sign != slot.lastSign ? gain / 2u : min(gain + max(gain / 4u, 1u), kFullGain);
   if (4ul * p > 11ul * q) { p = 11ul * q; q = 4ul * q; }
   else if (4ul * q > 11ul * p) { q = 11ul * p; p = 4ul * p; }
   normalizePair(p, q, 22u);

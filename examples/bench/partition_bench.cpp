@@ -132,7 +132,7 @@ void addPartitionBench(CLI::App& app, int& exitCode) {
   sub->add_flag("--cut-search-escalate,!--no-cut-search-escalate", o->dpbp.cutSearchEscalate,
                 "DPBP: when the cut search is stuck, also move cuts of larger subtrees (default; slower, better at high n)");
   sub->add_flag("--warm-start", o->dpbp.warmStart,
-                "DPBP: start each frame from the previous frame's split ratios and cut axes (the viewer's client does)");
+                "DPBP: start each frame from the split ratios the previous frame's loads called for (the viewer's client does)");
   sub->add_option("--pieces", o->dpbp.piecesPerAxis, "Cut every group's screen box into P x P pieces sharing its weight (the viewer's client: 4)")
       ->capture_default_str()
       ->check(CLI::Range(1, 16));

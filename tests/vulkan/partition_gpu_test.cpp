@@ -2,7 +2,11 @@
 // cameras and weights; and sort-first frames from the lists are exact.
 #include <gtest/gtest.h>
 
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "partition/dpbp.hpp"
 #include "sortboth/builtin_scenes.hpp"
+#include "sortboth/error.hpp"
 #include "sortboth/partition.hpp"
 #include "support/image_expectations.hpp"
 #include "support/test_scenes.hpp"
@@ -47,21 +51,50 @@ TEST_F(DpbpGpu, EqualsTheCppReference) {
 }
 
 TEST_F(DpbpGpu, EqualsTheCppReferenceWithWarmStartOverFrames) {
-  // The warm start is kept by each partitioner; over an orbit both must carry the same.
+  // The warm start is kept by each partitioner; over an orbit both must carry the same,
+  // also across frames with nothing on screen and frames that fail.
   const Scene scene = makeBuiltinScene("molecule", {.triangles = 40000, .seed = 3, .groupSize = 150});
   auto gpu = makePartitioner("dpbp-gpu", &device());
   auto cpu = makePartitioner("dpbp");
-  for (int frame = 0; frame < 6; ++frame) {
-    const Camera camera = Camera::orbit(scene.bounds, {10.0f + 7.0f * float(frame), 20, 0.9f}, 400.0f / 300.0f);
-    PartitionRequest request{.frameWidth = 400, .frameHeight = 300, .camera = &camera, .scene = &scene};
-    request.weights = {1, 1, 2, 1, 3, 1, 1, 2, 1, 1, 1};
+  for (int frame = 0; frame < 8; ++frame) {
+    Camera camera = Camera::orbit(scene.bounds, {10.0f + 7.0f * float(frame), 20, 0.9f}, 400.0f / 300.0f);
+    if (frame == 3 || frame == 5) {  // nothing on screen
+      camera.view = glm::rotate(glm::mat4(1.0f), glm::radians(180.0f), glm::vec3(0, 1, 0)) * camera.view;
+    }
+    // Frame 5 also has 9 pixels for 9 tiles, which the cuts cannot make (an error inside DPBP).
+    const uint32_t width = frame == 5 ? 3 : 400, height = frame == 5 ? 3 : 300;
+    PartitionRequest request{.frameWidth = width, .frameHeight = height, .camera = &camera, .scene = &scene};
+    request.weights = {1, 1, 2, 1, 3, 1, 1, 2, 1};
     request.options.warmStart = true;
     request.options.feedbackPasses = 2;
+    if (frame == 5) {
+      EXPECT_THROW(cpu->partition(request), Error);
+      EXPECT_THROW(gpu->partition(request), Error);
+      continue;
+    }
     const Partition a = cpu->partition(request);
     const Partition b = gpu->partition(request);
     for (size_t j = 0; j < request.weights.size(); ++j) {
       ASSERT_EQ(a.nodes[j].rects, b.nodes[j].rects) << "frame " << frame << " node " << j;
       ASSERT_EQ(a.nodes[j].groups, b.nodes[j].groups) << "frame " << frame << " node " << j;
+    }
+  }
+}
+
+TEST_F(DpbpGpu, PassesInSeveralSubmissionsAndRegrownPairBuffersGiveTheSameResult) {
+  // A budget of one byte makes every pass its own submission; a camera close to the scene
+  // makes boxes span many tiles, so pairs outgrow 4 per unit and the frame restarts.
+  const Scene scene = makeBuiltinScene("molecule", {.triangles = 60000, .seed = 9, .groupSize = 60});
+  auto gpu = detail::makeDpbpGpuPartitioner(device(), 1, 1);
+  auto cpu = makePartitioner("dpbp");
+  for (const float distance : {0.9f, 0.25f}) {
+    const Camera camera = Camera::orbit(scene.bounds, {35, 15, distance}, 640.0f / 480.0f);
+    PartitionRequest request{.frameWidth = 640, .frameHeight = 480, .camera = &camera, .scene = &scene, .nodes = 64};
+    const Partition a = cpu->partition(request);
+    const Partition b = gpu->partition(request);
+    for (size_t j = 0; j < 64; ++j) {
+      ASSERT_EQ(a.nodes[j].rects, b.nodes[j].rects) << "distance " << distance << " node " << j;
+      ASSERT_EQ(a.nodes[j].groups, b.nodes[j].groups) << "distance " << distance << " node " << j;
     }
   }
 }

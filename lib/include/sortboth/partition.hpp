@@ -68,10 +68,10 @@ struct PartitionOptions {
   /// down makes them drift), and the best pass is kept; passes stop early below 1 %
   /// imbalance. 0 = the dissertation's single pass.
   uint32_t feedbackPasses = 8;
-  /// DPBP: the first pass starts from the split ratios and cut axes of the previous
-  /// call's best pass (same capabilities and frame size) instead of the capability
-  /// ratios, so coherent frames carry the feedback on and need fewer passes. The result
-  /// then depends on the frames before; the partitioner object keeps that state.
+  /// DPBP: the first pass starts from the split ratios the previous call's last pass
+  /// called for (same capabilities and frame size) instead of the capability ratios, so
+  /// coherent frames carry the feedback on and need fewer passes. The result then depends
+  /// on the frames before; the partitioner object keeps that state.
   bool warmStart = false;
   /// DPBP: after the passes, up to this many moves per node of single cuts of small
   /// subtrees (<= n / 4 tiles, 2..8) that lower the imbalance; the lever against pixel quantisation

@@ -81,7 +81,8 @@ uint64_t correctedRatio(uint64_t ratio, uint64_t target, uint64_t leftLoad, uint
   if (p == q) return ratio;
   const int32_t sign = q > p ? 1 : -1;  // +1: the left side carries too much
   if (state.lastSign != 0) {
-    state.gain = sign != state.lastSign ? state.gain / 2 : std::min(state.gain * 5 / 4, kFullGain);
+    // Grows by a quarter (at least 1, so a small gain does not freeze), halves on a flip.
+    state.gain = sign != state.lastSign ? state.gain / 2 : std::min(state.gain + std::max(state.gain / 4, 1u), kFullGain);
   }
   state.lastSign = sign;
   // At most a factor 11/4 (about e) in the odds per pass.
@@ -158,7 +159,7 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
   if (request.options.warmStart) {
     // The next frame goes on from the last pass as if it were one more pass of this one.
     const SplitRatios next = correctedRatios(tree, ratios, loads, states);
-    warm = FeedbackStart{next, axes, std::move(states), request.weights, request.frameWidth, request.frameHeight};
+    warm = FeedbackStart{next, request.weights, request.frameWidth, request.frameHeight};
   }
   if (request.options.coarseLevels > 0 && request.options.refineDepth > 0) return std::move(starts.front().second);
   std::vector<PassResult> ordered;

@@ -90,11 +90,10 @@ struct PassResult {
 using PassFunction = std::function<PassResult(const SplitRatios&, const CutAxes&)>;
 
 /// Where the last frame's feedback ended, for PartitionOptions::warmStart: the ratios its
-/// last pass's loads call for, the axes its passes kept, and the gains.
+/// last pass's loads call for (the gains restart and the first pass cuts the longer sides:
+/// keeping the axes and gains as well was worse).
 struct FeedbackStart {
   SplitRatios ratios;
-  CutAxes axes;
-  std::vector<FeedbackState> states;
   std::vector<float> weights;  ///< the capabilities it was found for
   uint32_t frameWidth = 0, frameHeight = 0;
 };

@@ -2,7 +2,8 @@
 // by one dispatch per kernel (setup -> histogram -> scan + cut -> assign). After the
 // last level, the leaves' loads are summed and the feedback kernel corrects every split
 // ratio for the next pass, so all passes of a frame are recorded into one command buffer
-// (one submit per frame; pair counts stay on the GPU and drive indirect dispatches).
+// (one submit per frame unless the passes' archive would pass 1 GiB, then a few; pair
+// counts stay on the GPU and drive indirect dispatches).
 // Each pass's regions and pairs are copied aside; the host then replays the feedback loop
 // of the C++ DPBP over them (which passes it keeps, and the cut search). Both consume the
 // same host-projected intervals and use the same integer cut and correction rules, so
@@ -112,14 +113,15 @@ LevelTable buildLevels(const std::vector<RateTreeNode>& tree, const SplitRatios&
   return t;
 }
 
-// The buffers one frame's passes leave behind, pass p at slice p.
+// The buffers the passes of one submission leave behind, one slice per pass.
 struct PassArchive {
   HostBuffer pairs, regions, slots, counters;
 };
 
 class DpbpGpuPartitioner final : public ListingPartitioner {
  public:
-  explicit DpbpGpuPartitioner(VulkanDevice& device) : device_(device.impl()) {
+  DpbpGpuPartitioner(VulkanDevice& device, uint64_t archiveBytes, uint64_t pairCapacity)
+      : device_(device.impl()), archiveBytes_(archiveBytes), capacity_(pairCapacity) {
     if (!device_.int64Atomics) {
       throw Error(ErrorCode::Vulkan, "dpbp-gpu needs shaderInt64 and shaderBufferInt64Atomics, which '" + device_.name + "' lacks");
     }
@@ -148,24 +150,41 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.weights);
     const auto n = static_cast<uint32_t>(request.weights.size());
     items_.assign(n, {});
-    capacity_ = std::max<uint64_t>(capacity_, intervals.size() * 4);
+    capacity_ = std::clamp<uint64_t>(intervals.size() * 4, capacity_, UINT32_MAX);  // the first guess; overflow doubles it
     if (n == 1 || intervals.empty()) {
       // Nothing to count on the device: the cuts are the proportional ones (as on the CPU).
       return cpuFallback(request, intervals);
     }
-    // Every pass in one submission, then the C++ DPBP's feedback loop replayed over them.
+    // The passes run on the GPU in one submission (in chunks only when their archive would
+    // pass archiveBytes_), submitted when the C++ DPBP's feedback loop, replayed on the
+    // host, first asks for one of them.
     const uint32_t passes = request.options.feedbackPasses + 1;
     const auto [firstRatios, firstAxes] = firstPassSettings(tree, request, warm_);
     const LevelTable table = buildLevels(tree, firstRatios, firstAxes);
-    while (!translateVulkanErrors("running dpbp-gpu", [&] { return runPasses(request, table, intervals, passes, capacity_); })) {
-      capacity_ *= 2;  // a level produced more pairs than fit: run again with room
+    while (true) {
+      const auto chunk = static_cast<uint32_t>(std::clamp<uint64_t>(archiveBytes_ / (capacity_ * 8), 1, passes));
+      uint32_t next = 0, chunkStart = 0, chunkEnd = 0;
+      try {
+        PassResult best = runFeedbackPasses(tree, request, [&](const SplitRatios& ratios, const CutAxes& axes) {
+          if (next >= chunkEnd) {
+            chunkStart = next, chunkEnd = std::min(passes, next + chunk);
+            const bool fitted = translateVulkanErrors(
+                "running dpbp-gpu", [&] { return runPasses(request, table, intervals, chunkStart, chunkEnd - chunkStart, passes, capacity_); });
+            if (!fitted) throw CapacityExceeded{};
+          }
+          return archivedPass(request, tree, table, next++ - chunkStart, ratios, axes);
+        }, warm_);
+        items_ = std::move(best.items);
+        return std::move(best.rects);
+      } catch (const CapacityExceeded&) {
+        // A level produced more pairs than fit: the whole frame again with room (the
+        // warm start is only updated by a loop that finished).
+        if (capacity_ * 2 > UINT32_MAX) {
+          throw Error(ErrorCode::InvalidArgument, "dpbp-gpu: the frame needs more than 2^32 unit-tile pairs");
+        }
+        capacity_ *= 2;
+      }
     }
-    uint32_t next = 0;
-    PassResult best = runFeedbackPasses(tree, request, [&](const SplitRatios& ratios, const CutAxes& axes) {
-      return archivedPass(request, tree, table, next++, ratios, axes);
-    }, warm_);
-    items_ = std::move(best.items);
-    return std::move(best.rects);
   }
 
  private:
@@ -185,9 +204,13 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
                                                   vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eIndirectBuffer);
   }
 
-  // Records and submits every pass; false when some level ran out of pair capacity.
+  // Thrown from the replay when a pass ran out of pair capacity (rare; the frame restarts).
+  struct CapacityExceeded {};
+  // Records and submits passes [firstPass, firstPass + count) of totalPasses into archive
+  // slices 0..count-1; the slot table carries the feedback from one call to the next.
+  // False when some level of a pass that can reach the host ran out of pair capacity.
   bool runPasses(const PartitionRequest& request, const LevelTable& table, const std::vector<ScreenInterval>& intervals,
-                 uint32_t passes, uint64_t capacity) {
+                 uint32_t firstPass, uint32_t count, uint32_t totalPasses, uint64_t capacity) {
     const auto levels = static_cast<uint32_t>(table.levels.size());  // the last holds only leaves
     if (levels > 16) throw Error(ErrorCode::InvalidArgument, "dpbp-gpu supports up to 2^15 nodes");
     const auto maxSlots = static_cast<uint32_t>(request.weights.size());
@@ -208,10 +231,10 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     ensure(buffers_[9], uint64_t{maxSlots} * sizeof(uint64_t));
     ensure(firstPairs_, uint64_t{m} * 8);
     ensure(firstCounters_, sizeof(GpuCounters));
-    ensure(archive_.pairs, passes * pairBytes);
-    ensure(archive_.regions, passes * regionBytes);
-    ensure(archive_.slots, passes * slotBytes);
-    ensure(archive_.counters, passes * sizeof(GpuCounters));
+    ensure(archive_.pairs, count * pairBytes);
+    ensure(archive_.regions, count * regionBytes);
+    ensure(archive_.slots, count * slotBytes);
+    ensure(archive_.counters, count * sizeof(GpuCounters));
 
     auto* gpuIntervals = static_cast<GpuInterval*>(buffers_[0].mapped);
     auto* pairs = static_cast<uint32_t*>(firstPairs_.mapped);
@@ -223,10 +246,12 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     auto* counters = static_cast<GpuCounters*>(firstCounters_.mapped);
     std::memset(counters, 0, sizeof(GpuCounters));
     counters->pairCount[0] = m;
-    auto* slots = static_cast<GpuSlot*>(buffers_[4].mapped);
-    std::memset(slots, 0, slotBytes);
-    for (uint32_t l = 0; l < levels; ++l)
-      for (uint32_t s = 0; s < table.levels[l].size(); ++s) slots[l * maxSlots + s] = table.levels[l][s];
+    if (firstPass == 0) {  // later chunks go on from the ratios the last feedback wrote
+      auto* slots = static_cast<GpuSlot*>(buffers_[4].mapped);
+      std::memset(slots, 0, slotBytes);
+      for (uint32_t l = 0; l < levels; ++l)
+        for (uint32_t s = 0; s < table.levels[l].size(); ++s) slots[l * maxSlots + s] = table.levels[l][s];
+    }
 
     std::vector<vk::Buffer> handles;
     for (const HostBuffer& b : buffers_) handles.push_back(*b.buffer);
@@ -253,7 +278,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     };
     const auto groups = [](uint32_t count) { return (count + 63) / 64; };
     const uint32_t last = levels - 1;
-    for (uint32_t pass = 0; pass < passes; ++pass) {
+    for (uint32_t slice = 0; slice < count; ++slice) {
+      const uint32_t pass = firstPass + slice;
       copy(firstPairs_, buffers_[1], uint64_t{m} * 8, 0);
       copy(firstCounters_, buffers_[3], sizeof(GpuCounters), 0);
       step();
@@ -283,12 +309,12 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
       }
       // This pass, set aside before the feedback rewrites the ratios in the slots.
       step();
-      copy(buffers_[last % 2 == 0 ? 1 : 2], archive_.pairs, pairBytes, pass * pairBytes);
-      copy(buffers_[5], archive_.regions, regionBytes, pass * regionBytes);
-      copy(buffers_[4], archive_.slots, slotBytes, pass * slotBytes);
-      copy(buffers_[3], archive_.counters, sizeof(GpuCounters), pass * sizeof(GpuCounters));
+      copy(buffers_[last % 2 == 0 ? 1 : 2], archive_.pairs, pairBytes, slice * pairBytes);
+      copy(buffers_[5], archive_.regions, regionBytes, slice * regionBytes);
+      copy(buffers_[4], archive_.slots, slotBytes, slice * slotBytes);
+      copy(buffers_[3], archive_.counters, sizeof(GpuCounters), slice * sizeof(GpuCounters));
       step();
-      if (pass + 1 < passes) {
+      if (pass + 1 < totalPasses) {
         const DpbpPush push{last, last * maxSlots, maxSlots, maxLength, static_cast<uint32_t>(capacity), 0, request.frameWidth,
                             request.frameHeight, pass == 0 ? 1u : 0u};
         feedback_->record(cmd, &push, groups(last * maxSlots));
@@ -299,14 +325,14 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     submission_->submitAndWait();
 
     const auto* archived = static_cast<const GpuCounters*>(archive_.counters.mapped);
-    for (uint32_t pass = 0; pass < passes; ++pass) {
-      if (archived[pass].failed) break;  // passes after a failed one never reach the host
-      if (archived[pass].overflow) return false;
+    for (uint32_t slice = 0; slice < count; ++slice) {
+      if (archived[slice].failed) break;  // passes after a failed one never reach the host
+      if (archived[slice].overflow) return false;
     }
     return true;
   }
 
-  // Pass `pass` read back from the archive; `ratios` and `axes` are what the host's loop
+  // The pass in archive slice `pass`; `ratios` and `axes` are what the host's loop
   // expects it to have run with, a check that both sides' feedback agree.
   PassResult archivedPass(const PartitionRequest& request, const std::vector<RateTreeNode>& tree, const LevelTable& table,
                           uint32_t pass, const SplitRatios& ratios, const CutAxes& axes) {
@@ -349,6 +375,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   }
 
   VulkanDevice::Impl& device_;
+  uint64_t archiveBytes_;  // all passes of a frame in one submission while their pairs fit
+  uint64_t capacity_;      // pairs per buffer; at least 4 per interval, grows when a frame needs more
   std::optional<ComputeKernel> setup_, histogram_, cut_, assign_, indirect_, loads_, feedback_;
   std::optional<CommandSubmission> submission_;
   std::array<HostBuffer, kBindings> buffers_;
@@ -356,12 +384,17 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   PassArchive archive_;
   std::vector<std::vector<uint32_t>> items_;
   std::vector<ScreenInterval> intervals_;
-  uint64_t capacity_ = 1 << 16;  // pairs per buffer; grows when a frame needs more
   std::optional<FeedbackStart> warm_;  // PartitionOptions::warmStart
 };
 
 }  // namespace
 
-std::unique_ptr<Partitioner> makeDpbpGpuPartitioner(VulkanDevice& device) { return std::make_unique<DpbpGpuPartitioner>(device); }
+std::unique_ptr<Partitioner> makeDpbpGpuPartitioner(VulkanDevice& device, uint64_t archiveBytes, uint64_t pairCapacity) {
+  return std::make_unique<DpbpGpuPartitioner>(device, archiveBytes, pairCapacity);
+}
+
+std::unique_ptr<Partitioner> makeDpbpGpuPartitioner(VulkanDevice& device) {
+  return makeDpbpGpuPartitioner(device, kDpbpGpuArchiveBytes, uint64_t{1} << 16);
+}
 
 }  // namespace sb::detail

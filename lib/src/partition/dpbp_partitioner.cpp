@@ -96,9 +96,14 @@ IntervalPartition dpbpOnIntervals(const PartitionRequest& request, const std::ve
                                   std::optional<FeedbackStart>& warm) {
   DpbpPartitioner dpbp;
   dpbp.warm_ = std::move(warm);
-  IntervalPartition out = dpbp.onIntervals(request, intervals);
-  warm = std::move(dpbp.warm_);
-  return out;
+  try {
+    IntervalPartition out = dpbp.onIntervals(request, intervals);
+    warm = std::move(dpbp.warm_);
+    return out;
+  } catch (...) {
+    warm = std::move(dpbp.warm_);  // a frame that failed leaves the state as it was
+    throw;
+  }
 }
 
 IntervalPartition dpbpOnIntervals(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) {
