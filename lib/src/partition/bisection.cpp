@@ -117,10 +117,9 @@ bool warmStartFits(const PartitionRequest& request, const std::optional<Feedback
 
 }  // namespace
 
-std::pair<SplitRatios, CutAxes> firstPassSettings(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
-                                                  const std::optional<FeedbackStart>& warm) {
-  if (warmStartFits(request, warm)) return {warm->ratios, CutAxes(tree.size(), CutAxis::LongerSide)};
-  return {initialRatios(tree), CutAxes(tree.size(), CutAxis::LongerSide)};
+SplitRatios firstPassRatios(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
+                            const std::optional<FeedbackStart>& warm) {
+  return warmStartFits(request, warm) ? warm->ratios : initialRatios(tree);
 }
 
 PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, const PassFunction& pass,
@@ -129,8 +128,8 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
   const auto imbalanceOf = [&](const std::vector<uint64_t>& loads) {
     return loadImbalance(std::vector<double>(loads.begin(), loads.end()), request.weights);
   };
-  auto [ratios, firstAxes] = firstPassSettings(tree, request, warm);
-  PassResult first = pass(ratios, firstAxes);
+  SplitRatios ratios = firstPassRatios(tree, request, warm);
+  PassResult first = pass(ratios, CutAxes(tree.size(), CutAxis::LongerSide));
   first.ratios = ratios;
   // Later passes cut each region along the axis the first pass chose: with "the longer
   // side" a near-square region flips axis when its parent's cut moves by a pixel, and its

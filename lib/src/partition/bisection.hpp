@@ -97,11 +97,11 @@ struct FeedbackStart {
   std::vector<float> weights;  ///< the capabilities it was found for
   uint32_t frameWidth = 0, frameHeight = 0;
 };
-/// The first pass's ratios and axes: the warm start when it fits the request, else the
-/// capability ratios and longer-side cuts.
-std::pair<SplitRatios, CutAxes> firstPassSettings(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
-                                                  const std::optional<FeedbackStart>& warm);
-/// The feedback loop shared by dpbp and dpbp-gpu: a pass with firstPassSettings(), then up
+/// The first pass's ratios: the warm start when it fits the request, else the capability
+/// ratios. The first pass always cuts the longer sides.
+SplitRatios firstPassRatios(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
+                            const std::optional<FeedbackStart>& warm);
+/// The feedback loop shared by dpbp and dpbp-gpu: a pass with firstPassRatios(), then up
 /// to request.options.feedbackPasses passes with corrected ratios and the first pass's
 /// axes; returns the pass with the least imbalance (stopping early below 1 %), and with
 /// warmStart leaves in `warm` where the next frame's first pass should start.

@@ -59,7 +59,9 @@ struct LevelTable {
   std::vector<std::vector<uint32_t>> treeNodes;  // rate-tree node of each slot
 };
 
-LevelTable buildLevels(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, const CutAxes& axes) {
+// Slots for the first pass: every node cuts its longer side (axis 0) until the feedback
+// kernel fixes the axes that pass took.
+LevelTable buildLevels(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios) {
   LevelTable t;
   t.levels.push_back({});
   t.treeNodes.push_back({0});
@@ -81,7 +83,7 @@ LevelTable buildLevels(const std::vector<RateTreeNode>& tree, const SplitRatios&
         s.rightLeaves = tree[static_cast<size_t>(node.children[1])].leafCount;
         s.leftWeight = static_cast<uint32_t>(ratios[n]);
         s.rightWeight = static_cast<uint32_t>(kRatioScale - s.leftWeight);
-        s.axis = static_cast<uint32_t>(axes[n]);
+        s.axis = static_cast<uint32_t>(CutAxis::LongerSide);
         s.target = static_cast<uint32_t>(quantizedLeftWeight(tree, node));
         s.gain = FeedbackState{}.gain;
         s.lastSign = FeedbackState{}.lastSign;
@@ -159,8 +161,7 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     // pass archiveBytes_), submitted when the C++ DPBP's feedback loop, replayed on the
     // host, first asks for one of them.
     const uint32_t passes = request.options.feedbackPasses + 1;
-    const auto [firstRatios, firstAxes] = firstPassSettings(tree, request, warm_);
-    const LevelTable table = buildLevels(tree, firstRatios, firstAxes);
+    const LevelTable table = buildLevels(tree, firstPassRatios(tree, request, warm_));
     while (true) {
       const auto chunk = static_cast<uint32_t>(std::clamp<uint64_t>(archiveBytes_ / (capacity_ * 8), 1, passes));
       uint32_t next = 0, chunkStart = 0, chunkEnd = 0;
@@ -193,7 +194,6 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   std::vector<std::vector<Rect>> cpuFallback(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) {
     IntervalPartition cpu = dpbpOnIntervals(request, intervals, warm_);
     items_ = std::move(cpu.items);
-    intervals_ = intervals;
     return std::move(cpu.rects);
   }
 
@@ -276,7 +276,7 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     const auto copy = [&](const HostBuffer& from, const HostBuffer& to, vk::DeviceSize bytes, vk::DeviceSize toOffset) {
       cmd.copyBuffer(*from.buffer, *to.buffer, vk::BufferCopy{0, toOffset, bytes});
     };
-    const auto groups = [](uint32_t count) { return (count + 63) / 64; };
+    const auto groups = [](uint32_t invocations) { return (invocations + 63) / 64; };
     const uint32_t last = levels - 1;
     for (uint32_t slice = 0; slice < count; ++slice) {
       const uint32_t pass = firstPass + slice;

@@ -15,6 +15,12 @@ namespace {
 
 class DpbpPartitioner final : public BisectionPartitioner {
  public:
+  DpbpPartitioner() : warm_(ownWarm_) {}
+  /// With the warm-start state kept by the caller (dpbpOnIntervals).
+  explicit DpbpPartitioner(std::optional<FeedbackStart>& warm) : warm_(warm) {}
+  DpbpPartitioner(const DpbpPartitioner&) = delete;
+  DpbpPartitioner& operator=(const DpbpPartitioner&) = delete;
+
   const char* name() const override { return "dpbp"; }
 
   IntervalPartition onIntervals(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) {
@@ -83,9 +89,9 @@ class DpbpPartitioner final : public BisectionPartitioner {
 
  private:
   DpbpCutScratch scratch_;
-
- public:
-  std::optional<FeedbackStart> warm_;  // PartitionOptions::warmStart
+  // PartitionOptions::warmStart: runFeedbackPasses updates it only when a frame finishes.
+  std::optional<FeedbackStart> ownWarm_;
+  std::optional<FeedbackStart>& warm_;
 };
 
 }  // namespace
@@ -94,16 +100,8 @@ std::unique_ptr<Partitioner> makeDpbpPartitioner() { return std::make_unique<Dpb
 
 IntervalPartition dpbpOnIntervals(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals,
                                   std::optional<FeedbackStart>& warm) {
-  DpbpPartitioner dpbp;
-  dpbp.warm_ = std::move(warm);
-  try {
-    IntervalPartition out = dpbp.onIntervals(request, intervals);
-    warm = std::move(dpbp.warm_);
-    return out;
-  } catch (...) {
-    warm = std::move(dpbp.warm_);  // a frame that failed leaves the state as it was
-    throw;
-  }
+  DpbpPartitioner dpbp(warm);
+  return dpbp.onIntervals(request, intervals);
 }
 
 IntervalPartition dpbpOnIntervals(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) {

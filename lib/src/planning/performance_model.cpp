@@ -134,8 +134,9 @@ PerformanceModel loadPerformanceModel(const std::string& path) {
     m.msPerTriangle = j.at("ms_per_triangle"), m.msPerTilePixel = j.at("ms_per_tile_pixel"), m.fixedMs = j.at("fixed_ms");
     m.pixelsPerMs = j.at("composite_pixels_per_ms"), m.boxEdgePixels = j.at("box_edge_pixels");
     m.slabOverlap = j.value("slab_overlap", 0.0);
-    m.renderImbalance = j.value("render_imbalance", 1.0),
-    m.slabImbalance = j.value("slab_imbalance", m.renderImbalance), m.byteFraction = j.value("byte_fraction", 1.0);
+    m.renderImbalance = j.value("render_imbalance", 1.0);
+    m.slabImbalance = j.value("slab_imbalance", m.renderImbalance);
+    m.byteFraction = j.value("byte_fraction", 1.0);
     m.calibrationWidth = j.at("calibration_size").at(0), m.calibrationHeight = j.at("calibration_size").at(1);
     m.device = j.value("device", "");
     if (!(m.msPerTriangle > 0) || !(m.pixelsPerMs > 0)) throw Error(ErrorCode::Load, path + ": rates must be positive");
