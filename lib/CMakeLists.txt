@@ -31,6 +31,7 @@ add_library(sortboth SHARED
   src/partition/equal_slabs.cpp
   src/partition/depth_slabs.cpp
   src/partition/screen_projection.cpp
+  src/partition/screen_cost_map.cpp
   src/partition/partition_rate_tree.cpp
   src/partition/bisection.cpp
   src/partition/dpbp_cut.cpp
@@ -58,6 +59,7 @@ add_library(sortboth SHARED
   src/render/renderer.cpp
   src/pipeline/cluster_layout.cpp
   src/pipeline/assignments.cpp
+  src/pipeline/slab_shares.cpp
   src/virtual_cluster/network_model.cpp
   src/virtual_cluster/timeline.cpp
   src/virtual_cluster/tracing_transport.cpp

@@ -13,7 +13,8 @@ set(vulkan_env "SB_VALIDATION=1;LP_NUM_THREADS=0;SB_TEST_OUTPUT=${test_output}")
 # unit: no Vulkan, no MPI.
 add_executable(sortboth_unit_tests
   unit/image_test.cpp unit/image_io_test.cpp unit/scene_test.cpp unit/slabs_test.cpp unit/arguments_test.cpp
-  unit/gltf_loader_test.cpp unit/molecule_loader_test.cpp unit/partition_test.cpp unit/composite_test.cpp unit/timeline_test.cpp unit/performance_model_test.cpp)
+  unit/gltf_loader_test.cpp unit/molecule_loader_test.cpp unit/partition_test.cpp unit/composite_test.cpp unit/timeline_test.cpp unit/performance_model_test.cpp
+  unit/render_feedback_test.cpp)
 target_link_libraries(sortboth_unit_tests PRIVATE sortboth_test_support sortboth_cli_common sortboth_warnings)
 target_include_directories(sortboth_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # internal pieces (composite wire format)
 gtest_discover_tests(sortboth_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit ENVIRONMENT "SB_TEST_OUTPUT=${test_output}")

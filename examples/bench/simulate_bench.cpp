@@ -37,7 +37,10 @@ const std::map<uint32_t, std::array<double, 3>>* dissertationRow(uint64_t triang
   return nullptr;
 }
 
+// Speedups per frame against the reference render timed next to it (VirtualFrame::referenceMs,
+// else singleMs), then the median: the machine's speed drifts by 20-40 % over minutes.
 nlohmann::json frameJson(PipelineMode mode, const ClusterLayout& layout, const std::vector<VirtualFrame>& frames, double singleMs) {
+  auto reference = [singleMs](const VirtualFrame& f) { return f.referenceMs > 0 ? f.referenceMs : singleMs; };
   const double server = medianOf(frames, [](const VirtualFrame& f) { return f.serverMs; });
   const double render = medianOf(frames, [](const VirtualFrame& f) { return f.renderMsMax; });
   return {{"mode", pipelineModeName(mode)},
@@ -45,8 +48,8 @@ nlohmann::json frameJson(PipelineMode mode, const ClusterLayout& layout, const s
           {"clusters", layout.clusters()},
           {"layout", layout.text()},
           {"network", frames[0].network.name},
-          {"speedup", singleMs / server},
-          {"speedup_end_to_end", singleMs / medianOf(frames, [](const VirtualFrame& f) { return f.frameMs; })},
+          {"speedup", medianOf(frames, [&](const VirtualFrame& f) { return reference(f) / f.serverMs; })},
+          {"speedup_end_to_end", medianOf(frames, [&](const VirtualFrame& f) { return reference(f) / f.frameMs; })},
           {"server_ms", server},
           {"frame_ms", medianOf(frames, [](const VirtualFrame& f) { return f.frameMs; })},
           {"client_ms", medianOf(frames, [](const VirtualFrame& f) { return f.clientMs; })},
@@ -66,7 +69,7 @@ nlohmann::json frameJson(PipelineMode mode, const ClusterLayout& layout, const s
           {"render_ms_sum", medianOf(frames, [](const VirtualFrame& f) {
              return std::accumulate(f.nodeRenderMs.begin(), f.nodeRenderMs.end(), 0.0);
            })},
-          {"single_node_ms", singleMs},
+          {"single_node_ms", medianOf(frames, reference)},
           {"frames", frames.size()},
           {"modelled", true}};
 }

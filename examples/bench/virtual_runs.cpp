@@ -24,10 +24,18 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
   c.add_flag("--sparse", o.sparse, "Active-pixel encoding of layer pieces inside clusters");
   c.add_option("--pieces", o.pieces, "DPBP: cut each group box into PxP pieces sharing its weight (1 = whole groups)")
       ->capture_default_str()->check(CLI::Range(1, 16));
+  c.add_option("--cost-cells", o.costCells, "DPBP: weigh groups by their cost cells' boxes instead of pieces of the group box (on/off)")
+      ->capture_default_str();
   c.add_option("--cost-k", o.costK, "DPBP cost model k (triangles + k * pixels; see sortboth-bench calibrate)")->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   c.add_option("--render-repeats", o.renderRepeats, "Time each node's render this many times, the fastest counts (filters interference)")
       ->capture_default_str()->check(CLI::Range(1, 16));
+  c.add_option("--render-feedback", o.renderFeedback,
+               "DPBP learns a screen cost map from each frame's measured render times (on/off)")->capture_default_str();
+  c.add_option("--warmup-frames", o.warmupFrames,
+               "Untimed frames before each timed one, 1 degree of orbit apart and leading up to it (the coherent "
+               "history of an interactive session: warm-started DPBP and --render-feedback learn from it)")
+      ->capture_default_str()->check(CLI::Range(0, 16));
   c.add_option("--json", o.json, "Write one JSON line per result to FILE");
   c.add_option("--intra-gbps", o.intraGbps, "Custom intra-cluster bandwidth (Gbit/s)");
   c.add_option("--intra-latency-us", o.intraLatencyUs, "Custom intra-cluster latency (us)");
@@ -95,14 +103,21 @@ std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayo
                               .partition = pipelinePartitionOptions()};
   config.partition.cost.k = options_.costK;
   config.partition.piecesPerAxis = options_.pieces;
+  config.partition.costCells = options_.costCells;
   config.renderRepeats = options_.renderRepeats;
+  config.renderFeedback = options_.renderFeedback;
   VirtualCluster cluster(vulkan_->renderer, scene_, config);
   std::vector<VirtualFrame> frames;
   const float aspect = float(config.width) / float(config.height);
   const cli::CameraPath path = cli::CameraPath::parse("orbit");
   for (uint32_t f = 0; f < cameras_.size(); ++f) {
-    const Camera camera = width ? path.at(scene_, f, std::max(options_.frames, 8u), aspect) : cameras_[f];
+    const uint32_t orbitFrames = std::max(options_.frames, 8u);
+    const Camera camera = width ? path.at(scene_, f, orbitFrames, aspect) : cameras_[f];
+    for (uint32_t w = options_.warmupFrames; w > 0; --w) {
+      cluster.renderFrame(path.at(scene_, f, orbitFrames, aspect, -float(w) * kWarmupStepDegrees));
+    }
     frames.push_back(cluster.renderFrame(camera));
+    frames.back().referenceMs = cluster.singleNodeMs(camera);  // timed next to the frame: this machine drifts
   }
   return frames;
 }

@@ -22,12 +22,18 @@ struct VirtualOptions {
   std::string schedule = "ilca";
   bool sparse = false;
   uint32_t pieces = pipelinePartitionOptions().piecesPerAxis;  ///< DPBP pieces per axis of a group box
+  bool costCells = pipelinePartitionOptions().costCells;  ///< PartitionOptions::costCells
+  bool renderFeedback = false;    ///< VirtualClusterConfig::renderFeedback
+  uint32_t warmupFrames = 0;    ///< untimed frames before each timed one (kWarmupStepDegrees apart)
   uint32_t renderRepeats = 2;  ///< fastest of this many renders per node (VirtualClusterConfig::renderRepeats)
   double costK = 0;  ///< DPBP's cost model: triangles + k * pixels (0 = the dissertation's primitive balance)
   std::string json;
   // Custom link values (override the preset where given).
   double intraGbps = 0, intraLatencyUs = -1, interGbps = 0, interLatencyUs = -1;
 };
+
+/// Orbit step between the untimed frames that lead up to a timed one.
+constexpr float kWarmupStepDegrees = 1.0f;
 
 /// Registers the shared options on a subcommand.
 void addVirtualOptions(CLI::App& command, VirtualOptions& o);

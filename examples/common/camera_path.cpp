@@ -41,10 +41,10 @@ CameraPath CameraPath::parse(const std::string& spec) {
   return path;
 }
 
-Camera CameraPath::at(const Scene& scene, uint32_t frame, uint32_t frames, float aspect) const {
+Camera CameraPath::at(const Scene& scene, uint32_t frame, uint32_t frames, float aspect, float orbitOffsetDeg) const {
   switch (kind_) {
     case Kind::Orbit: {
-      const float azimuth = 30.0f + 360.0f * float(frame) / float(std::max(frames, 1u));
+      const float azimuth = 30.0f + 360.0f * float(frame) / float(std::max(frames, 1u)) + orbitOffsetDeg;
       return Camera::orbit(scene.bounds, {azimuth, 20.0f, 1.0f}, aspect);
     }
     case Kind::SceneCamera:

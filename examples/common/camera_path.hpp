@@ -16,8 +16,8 @@ class CameraPath {
   /// Throws sb::Error(InvalidArgument) or sb::LoadError with the reason.
   static CameraPath parse(const std::string& spec);
 
-  /// The camera of frame f of `frames`.
-  Camera at(const Scene& scene, uint32_t frame, uint32_t frames, float aspect) const;
+  /// The camera of frame f of `frames` (an orbit turned orbitOffsetDeg further).
+  Camera at(const Scene& scene, uint32_t frame, uint32_t frames, float aspect, float orbitOffsetDeg = 0) const;
 
  private:
   enum class Kind { Orbit, KeyFrames, SceneCamera } kind_ = Kind::Orbit;

@@ -3,6 +3,7 @@
 // honoured, DPBP beats the baselines and refinement reduces overlap.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <glm/gtc/matrix_transform.hpp>
@@ -131,6 +132,47 @@ TEST(Partitioners, PiecesOfGroupBoxesKeepTheListsExact) {
         }
       }
     }
+  }
+}
+
+TEST(Partitioners, CostCellsKeepTheListsExact) {
+  // A group goes to a region exactly when one of its cells' boxes touches it; a node's
+  // cost is then the triangles of the cells it touches.
+  const Frame f = makeFrame(161, 121, 30000, 1000);
+  for (const std::string& algo : kCpuAlgorithms) {
+    for (uint32_t n : {2u, 5u, 16u}) {
+      PartitionRequest request = requestFor(f, n);
+      request.options.costCells = true;
+      request.options.piecesPerAxis = 4;  // cut only from units without cells: here none
+      const Partition p = makePartitioner(algo)->partition(request);
+      expectCoverAndExactLists(p, f, request.options, algo + " cells n=" + std::to_string(n));
+      const Partition whole = makePartitioner(algo)->partition(requestFor(f, n));
+      EXPECT_EQ(p.metrics.trianglesInFrame, whole.metrics.trianglesInFrame) << algo;  // cells of one group count once
+      EXPECT_EQ(p.metrics.unitsInFrame, whole.metrics.unitsInFrame) << algo;
+    }
+  }
+}
+
+TEST(CostCells, OneIntervalPerCellOnScreenWeighingItsTriangles) {
+  const Frame f = makeFrame(161, 121, 30000, 1000);
+  PartitionOptions options;
+  const std::vector<ScreenInterval> groups = projectUnits(f.scene, f.camera, f.width, f.height, options);
+  options.costCells = true;
+  const std::vector<ScreenInterval> cells = projectUnits(f.scene, f.camera, f.width, f.height, options);
+  EXPECT_EQ(cells.size(), f.scene.costCells.size());  // the whole molecule is in view
+  uint64_t groupWeight = 0, cellWeight = 0;
+  for (const ScreenInterval& s : groups) groupWeight += s.weight;
+  for (const ScreenInterval& s : cells) cellWeight += s.weight;
+  EXPECT_EQ(cellWeight, groupWeight);
+  // Each cell's interval lies inside its group's (boxes of fewer vertices, same margins),
+  // up to a pixel of rounding.
+  for (const ScreenInterval& c : cells) {
+    const auto g = std::find_if(groups.begin(), groups.end(), [&](const ScreenInterval& s) { return s.unit == c.unit; });
+    ASSERT_NE(g, groups.end());
+    EXPECT_GE(int(c.x0) + 1, int(g->x0));
+    EXPECT_LE(c.x1, g->x1 + 1);
+    EXPECT_GE(int(c.y0) + 1, int(g->y0));
+    EXPECT_LE(c.y1, g->y1 + 1);
   }
 }
 

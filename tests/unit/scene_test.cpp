@@ -87,6 +87,37 @@ TEST(SpatialGroups, GroupsAreSpatiallyCompact) {
   EXPECT_LT(meanExtent, 0.5 * glm::length(s.bounds.extent()));
 }
 
+TEST(SpatialGroups, CostCellsSplitEachGroupIntoSmallCompactCells) {
+  const Scene s = makeBuiltinScene("molecule", {.triangles = 60000, .groupSize = 2000});
+  uint32_t nextCell = 0;
+  double cellExtent = 0, groupExtent = 0;
+  for (const DrawGroup& g : s.groups) {
+    ASSERT_EQ(g.firstCell, nextCell) << "cells follow group order";
+    ASSERT_GE(g.cellCount, 1u);
+    nextCell += g.cellCount;
+    uint64_t triangles = 0;
+    Aabb cover;
+    for (uint32_t c = g.firstCell; c < g.firstCell + g.cellCount; ++c) {
+      const CostCell& cell = s.costCells[c];
+      EXPECT_LE(cell.triangles, kCostCellTriangles);
+      if (g.triangleCount() > kCostCellTriangles) EXPECT_GE(cell.triangles, kCostCellTriangles / 2 - 1);
+      triangles += cell.triangles;
+      cover.extend(cell.bounds);
+      cellExtent += glm::length(cell.bounds.extent());
+    }
+    EXPECT_EQ(triangles, g.triangleCount());
+    // Together the cells hold exactly the group's vertices: the same box.
+    EXPECT_EQ(cover.min, g.bounds.min);
+    EXPECT_EQ(cover.max, g.bounds.max);
+    groupExtent += glm::length(g.bounds.extent());
+  }
+  EXPECT_EQ(nextCell, s.costCells.size());
+  EXPECT_LT(cellExtent / double(s.costCells.size()), 0.6 * groupExtent / double(s.groups.size()));
+  Scene broken = s;
+  broken.groups.back().cellCount += 1;
+  EXPECT_THROW(broken.validate(), Error);
+}
+
 TEST(SceneValidation, CatchesBadIndicesNanPositionsAndBrokenGroups) {
   Scene s = makeBuiltinScene("molecule", {.triangles = 100});
   Scene badIndex = s;

@@ -2,8 +2,10 @@
 // bit for bit, for regular and uneven grids, at even and odd frame sizes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
+#include "sortboth/partition.hpp"
 #include "support/image_expectations.hpp"
 #include "support/test_scenes.hpp"
 #include "support/vulkan_test.hpp"
@@ -73,6 +75,36 @@ INSTANTIATE_TEST_SUITE_P(
                       TileCase{"3x5_translucent", 161, 121, evenCuts(161, 3), evenCuts(121, 5), PixelFormat::Rgba8,
                                "translucent"}),
     [](const ::testing::TestParamInfo<TileCase>& p) { return p.param.name; });
+
+// What the cost cells are for: a tile's estimated cost follows the triangles the renderer
+// keeps after culling runs to the tile, far closer than pieces of whole group boxes do.
+TEST_F(VulkanTest, CostCellsPredictTheTrianglesATileDraws) {
+  const Scene scene = makeBuiltinScene("molecule", {.triangles = 120000, .seed = 3, .groupSize = 2000});
+  const uint32_t w = 320, h = 240;
+  const Camera camera = cameraFor(scene, w, h);
+  Renderer renderer(device(), scene);
+  // The spread (coefficient of variation) of drawn / estimated over the tiles: a constant
+  // bias would not unbalance anything, a spread does.
+  auto spread = [&](bool cells) {
+    PartitionRequest request{.frameWidth = w, .frameHeight = h, .camera = &camera, .scene = &scene, .nodes = 16};
+    request.options.costCells = cells;
+    request.options.piecesPerAxis = 4;
+    const Partition p = makePartitioner("dpbp")->partition(request);
+    double sum = 0, squares = 0;
+    for (const NodeWork& node : p.nodes) {
+      RenderRequest r = frameRequest(w, h);
+      r.tile = node.rects[0];
+      r.groups = node.groups;
+      renderer.render(camera, r);
+      const double ratio = double(renderer.lastStats().trianglesDrawn) / node.cost;
+      sum += ratio, squares += ratio * ratio;
+    }
+    const double mean = sum / double(p.nodes.size());
+    return std::sqrt(std::max(0.0, squares / double(p.nodes.size()) - mean * mean)) / mean;
+  };
+  const double pieces = spread(false), cells = spread(true);
+  EXPECT_LT(cells, 0.5 * pieces) << "cells " << cells << ", pieces " << pieces;
+}
 
 }  // namespace
 }  // namespace sb::test

@@ -43,6 +43,28 @@ TEST_F(VirtualClusterTest, FramesEqualTheSingleNodeRenderInEveryMode) {
   }
 }
 
+TEST_F(VirtualClusterTest, FramesStayExactWhileRenderFeedbackMovesTheSplits) {
+  // The cost map and slab shares learnt from measured times move tiles and slab
+  // boundaries from frame to frame; every frame must still equal the single render.
+  const Scene scene = smallMolecule("molecule", 40000);
+  const uint32_t w = 157, h = 113;
+  for (const Case& c : {Case{PipelineMode::SortBoth, "2,3", {1, 2, 1, 1, 3}, "ilca"},
+                        Case{PipelineMode::SortFirst, "1x4", {}, "ilca"},
+                        Case{PipelineMode::SortBothDepth, "2x2", {}, "direct-send"}}) {
+    VirtualClusterConfig config{.mode = c.mode, .layout = ClusterLayout::parse(c.layout), .capability = c.capability,
+                                .schedule = c.schedule, .width = w, .height = h, .renderFeedback = true};
+    VirtualCluster cluster(device(), scene, config);
+    for (int f = 0; f < 3; ++f) {
+      const Camera camera = Camera::orbit(scene.bounds, {30.0f + 2.0f * float(f), 20.0f, 1.0f}, float(w) / float(h));
+      Image reference;
+      cluster.singleNodeMs(camera, &reference);
+      const VirtualFrame frame = cluster.renderFrame(camera);
+      const std::string name = std::string(pipelineModeName(c.mode)) + "_" + c.layout + "_feedback_" + std::to_string(f);
+      EXPECT_IMAGES_EQUAL(reference, frame.image, "virtual_" + name);
+    }
+  }
+}
+
 TEST_F(VirtualClusterTest, BytesFollowTheLayout) {
   const Scene scene = smallMolecule("molecule", 30000);
   const uint32_t w = 128, h = 96;

@@ -13,6 +13,7 @@
 #include "sortboth/camera.hpp"
 #include "sortboth/geometry.hpp"
 #include "sortboth/scene.hpp"
+#include "sortboth/screen_cost_map.hpp"
 
 namespace sb {
 
@@ -91,6 +92,12 @@ struct PartitionOptions {
   /// the dissertation's whole-group accounting. Group lists are unchanged (a group goes
   /// to every region any of its pieces touches).
   uint32_t piecesPerAxis = 1;
+  /// Units that are draw groups with cost cells (Scene::costCells) are projected as one
+  /// interval per cell instead: each cell's own box and triangles, so a region's cost
+  /// follows the cells that reach it, which is what sb::Renderer draws after culling runs.
+  /// Pieces are then cut only from units without cells. Group lists are unchanged in kind
+  /// (a group goes to every region any of its cells touches).
+  bool costCells = false;
 };
 
 /// One frame to partition.
@@ -102,6 +109,9 @@ struct PartitionRequest {
   std::vector<float> weights;  ///< one capability per node (> 0); empty = n equal nodes
   uint32_t nodes = 0;          ///< n, used when weights is empty
   PartitionOptions options;
+  /// Measured cost corrections from earlier frames (same frame size, else ignored): each
+  /// unit's weight is multiplied by the factor at the centre of its interval.
+  const ScreenCostMap* costMap = nullptr;
 };
 
 /// What one node (or cluster) gets.
@@ -162,7 +172,8 @@ std::unique_ptr<Partitioner> makeDpbpPartitioner(PartitionDevice where, VulkanDe
 std::vector<std::string> partitionerNames();
 
 /// Projects the units (tree nodes coarseLevels above the leaves) to clipped pixel
-/// intervals; units entirely off-screen or outside near/far are dropped.
+/// intervals; units entirely off-screen or outside near/far are dropped. With
+/// options.costCells a leaf with cells gives one interval per on-screen cell.
 std::vector<ScreenInterval> projectUnits(const Scene& scene, const Camera& camera, uint32_t width, uint32_t height,
                                          const PartitionOptions& options);
 

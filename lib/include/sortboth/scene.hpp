@@ -50,7 +50,17 @@ struct DrawGroup {
   Aabb bounds;              ///< world AABB of the group's vertices
   OrientedBox box;          ///< oriented box (principal axes) containing every vertex
   bool translucent = false; ///< some vertex has alpha < 1: drawn after opaque, back to front
+  uint32_t firstCell = 0;   ///< into Scene::costCells
+  uint32_t cellCount = 0;   ///< 0: the group has no cells (a hand-built scene)
   uint32_t triangleCount() const { return indexCount / 3; }
+};
+
+/// A compact piece of one draw group, for cost estimation only (it is never drawn on
+/// its own): the renderer culls runs of triangles inside a group to the tile and slab, so
+/// what a node draws follows the cells that reach its region, not whole group boxes.
+struct CostCell {
+  Aabb bounds;             ///< world AABB of the cell's triangles
+  uint32_t triangles = 0;
 };
 
 /// A node of the group tree: the leaf groups [firstGroup, firstGroup + groupCount) and
@@ -73,6 +83,7 @@ struct Scene {
   std::vector<uint32_t> indices;
   std::vector<DrawGroup> groups;      ///< leaves, in draw (index) order
   std::vector<GroupNode> groupTree;   ///< node 0 is the root; leaves map 1:1 to groups
+  std::vector<CostCell> costCells;    ///< every group's cells, in group order (DrawGroup::firstCell)
   std::vector<Material> materials;
   std::vector<SceneCamera> cameras;
   Aabb bounds;
@@ -90,8 +101,14 @@ struct Scene {
 /// Reorders the triangles of scene into groups of about groupSize triangles by recursive
 /// median splits of triangle centroids along the longest axis (opaque and translucent
 /// triangles never share a group), keeping input order inside a group, then fills
-/// groups (with AABB and oriented box), the group tree and the scene bounds.
+/// groups (with AABB and oriented box), the group tree, the scene bounds and, by the same
+/// splits continued inside each group, its cost cells of at most kCostCellTriangles.
 void buildSpatialGroups(Scene& scene, uint32_t groupSize);
+
+/// Triangles per cost cell: a few atoms of a molecule. Smaller cells predict a node's
+/// drawn triangles more closely and cost the client more projections (see README,
+/// "Cost cells").
+constexpr uint32_t kCostCellTriangles = 256;
 
 /// The measured default group size (see README, "Primitive groups").
 constexpr uint32_t kDefaultGroupSize = 4096;

@@ -18,6 +18,7 @@
 #include "sortboth/image.hpp"
 #include "sortboth/partition.hpp"
 #include "sortboth/pipeline.hpp"
+#include "sortboth/slab_shares.hpp"
 #include "sortboth/scene.hpp"
 
 namespace sb {
@@ -106,6 +107,10 @@ struct VirtualClusterConfig {
   /// fastest counts: the frame waits for its slowest node, so one render slowed by another
   /// process on a shared machine would otherwise set the whole frame's time.
   uint32_t renderRepeats = 1;
+  /// Learn from each frame's measured render times (what a real client and cluster heads
+  /// learn from the times their nodes report): a ScreenCostMap for the next frame's DPBP
+  /// and, per cluster, SlabShares for the next split of its tile.
+  bool renderFeedback = false;
 };
 
 /// One modelled frame. Times are on the virtual timeline, in ms from the frame's start.
@@ -131,6 +136,9 @@ struct VirtualFrame {
   double tilePixels = 0;           ///< mean tile area (pixels)
   std::vector<double> nodeCompositeMs;  ///< compositing work per node (CPU time)
   NetworkModel network;            ///< what the times above were modelled with
+  /// The single-node render of the same camera, measured next to this frame by whoever
+  /// asked (0 = not measured): speedups from it are immune to the machine's drift.
+  double referenceMs = 0;
 
   /// The recorded work and messages; timedOn() replays them on another network.
   std::shared_ptr<const Timeline> timeline;

@@ -38,24 +38,46 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   for (uint32_t u : detail::selectUnits(scene, 0))
     if (wanted[scene.groupTree[u].firstGroup]) units.push_back(u);
   const glm::mat4 viewProjection = camera.viewProjection();
+  // A unit with cost cells gives one item per cell that reaches the tile (its own depth
+  // range and triangles, whole); others give one item of the unit, cut into pieces below.
   struct Item {
     uint32_t unit;
     float near, far;
     uint32_t weight;
+    uint64_t triangles;
+    uint32_t pieces;
   };
   std::vector<Item> items;
   float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+  auto reachesTile = [&](const ScreenInterval& s) {
+    return !(s.x1 < tile.x || s.x0 >= tile.x + tile.width || s.y1 < tile.y || s.y0 >= tile.y + tile.height);
+  };
+  auto addItem = [&](uint32_t unit, glm::vec2 range, uint32_t weight, uint64_t triangles, uint32_t pieces) {
+    range = {std::max(range.x, camera.nearPlane), std::min(range.y, camera.farPlane)};
+    items.push_back({unit, range.x, range.y, weight, triangles, pieces});
+    lo = std::min(lo, range.x), hi = std::max(hi, range.y);
+  };
+  std::vector<ScreenInterval> cellIntervals;
+  std::vector<uint32_t> cellIndices;
   for (uint32_t u : units) {
+    if (detail::hasCostCells(scene, u)) {
+      cellIntervals.clear(), cellIndices.clear();
+      detail::projectCostCells(scene, u, viewProjection, frameWidth, frameHeight, 0.0, cellIntervals, &cellIndices);
+      for (size_t i = 0; i < cellIntervals.size(); ++i) {
+        if (!reachesTile(cellIntervals[i])) continue;
+        const CostCell& cell = scene.costCells[cellIndices[i]];
+        addItem(u, camera.eyeDistanceRange(cell.bounds), cellIntervals[i].weight, cell.triangles, 1);
+      }
+      continue;
+    }
     const auto s = detail::projectUnit(scene, u, viewProjection, frameWidth, frameHeight, 0.0);
-    if (!s || s->x1 < tile.x || s->x0 >= tile.x + tile.width || s->y1 < tile.y || s->y0 >= tile.y + tile.height) continue;
+    if (!s || !reachesTile(*s)) continue;
     glm::vec2 range{std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest()};
     for (int c = 0; c < 8; ++c) {
       const float d = -(camera.view * glm::vec4(scene.groupTree[u].box.corner(c), 1.0f)).z;
       range = {std::min(range.x, d), std::max(range.y, d)};
     }
-    range = {std::max(range.x, camera.nearPlane), std::min(range.y, camera.farPlane)};
-    items.push_back({u, range.x, range.y, s->weight});
-    lo = std::min(lo, range.x), hi = std::max(hi, range.y);
+    addItem(u, range, s->weight, scene.groupTree[u].triangles, kPiecesPerGroup);
   }
 
   SlabPartition out;
@@ -69,8 +91,10 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
     for (const Item& it : items) {
       const GroupNode& node = scene.groupTree[it.unit];
       for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) out.groups[0].push_back(g);
-      out.triangles[0] += node.triangles;
+      out.triangles[0] += it.triangles;
     }
+    std::sort(out.groups[0].begin(), out.groups[0].end());
+    out.groups[0].erase(std::unique(out.groups[0].begin(), out.groups[0].end()), out.groups[0].end());
     out.trianglesInTile = out.triangles[0];
     return out;
   }
@@ -80,16 +104,17 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   auto bucket = [&](float d) {
     return static_cast<uint32_t>(std::clamp((d - lo) * scale, 0.0f, float(kDepthBuckets - 1)));
   };
-  // Each group's depth range is cut into kPiecesPerGroup pieces sharing its weight: the
+  // A group item's depth range is cut into kPiecesPerGroup pieces sharing its weight: the
   // renderer culls runs of triangles per slab, so a group costs a slab only the part of
-  // it that lies inside. A group still goes to every slab any of its pieces reaches.
+  // it that lies inside. A group still goes to every slab any of its pieces (or cells) reaches.
   std::vector<ScreenInterval> intervals;
   std::vector<uint32_t> itemOfPiece;
   for (size_t i = 0; i < items.size(); ++i) {
-    const float step = (items[i].far - items[i].near) / float(kPiecesPerGroup);
-    const uint32_t weight = std::max(1u, items[i].weight / kPiecesPerGroup);
-    for (uint32_t p = 0; p < kPiecesPerGroup; ++p) {
-      const float near = items[i].near + step * float(p), far = p + 1 == kPiecesPerGroup ? items[i].far : near + step;
+    const uint32_t pieces = items[i].pieces;
+    const float step = (items[i].far - items[i].near) / float(pieces);
+    const uint32_t weight = std::max(1u, items[i].weight / pieces);
+    for (uint32_t p = 0; p < pieces; ++p) {
+      const float near = items[i].near + step * float(p), far = p + 1 == pieces ? items[i].far : near + step;
       intervals.push_back({static_cast<uint32_t>(intervals.size()), bucket(near - margin), bucket(far + margin), 0, 0, weight});
       itemOfPiece.push_back(static_cast<uint32_t>(i));
     }
@@ -116,8 +141,9 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
     std::vector<uint32_t> reached;
     double pieceTriangles = 0;  // what the renderer draws after culling runs: the pieces inside
     for (uint32_t piece : split.items[j]) {
+      const Item& item = items[itemOfPiece[intervals[piece].unit]];
       reached.push_back(itemOfPiece[intervals[piece].unit]);
-      pieceTriangles += double(scene.groupTree[items[reached.back()].unit].triangles) / kPiecesPerGroup;
+      pieceTriangles += double(item.triangles) / item.pieces;
     }
     std::sort(reached.begin(), reached.end());
     reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
@@ -127,10 +153,11 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
     }
     out.triangles[j] = static_cast<uint64_t>(std::llround(pieceTriangles));
     std::sort(out.groups[j].begin(), out.groups[j].end());
+    out.groups[j].erase(std::unique(out.groups[j].begin(), out.groups[j].end()), out.groups[j].end());
     sum += double(out.triangles[j]);
     predicted += (double(spans[j].second - spans[j].first) / scale + meanDepth) / double(hi - lo);
   }
-  for (const Item& it : items) out.trianglesInTile += scene.groupTree[it.unit].triangles;
+  for (const Item& it : items) out.trianglesInTile += it.triangles;
   out.overlapMeasured = out.trianglesInTile ? sum / double(out.trianglesInTile) : 1.0;
   out.overlapPredicted = predicted;
   double minLoad = std::numeric_limits<double>::max(), maxLoad = 0, total = 0;

@@ -2,9 +2,12 @@
 // the registry that picks an algorithm by name.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "partition/bisection.hpp"
+#include "partition/screen_projection.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/partition.hpp"
 
@@ -36,11 +39,17 @@ std::vector<std::vector<uint32_t>> assignByOverlap(const std::vector<std::vector
   return items;
 }
 
-// Each interval as p x p pieces of its box sharing its weight (at least 1 each).
-std::vector<ScreenInterval> cutIntoPieces(const std::vector<ScreenInterval>& intervals, uint32_t p) {
+// Each interval as p x p pieces of its box sharing its weight (at least 1 each); the
+// intervals of cost cells stay whole.
+std::vector<ScreenInterval> cutIntoPieces(const Scene& scene, const std::vector<ScreenInterval>& intervals, uint32_t p,
+                                          bool costCells) {
   std::vector<ScreenInterval> pieces;
   pieces.reserve(intervals.size() * p * p);
   for (const ScreenInterval& s : intervals) {
+    if (costCells && detail::hasCostCells(scene, s.unit)) {
+      pieces.push_back(s);
+      continue;
+    }
     const uint32_t w = s.x1 - s.x0 + 1, h = s.y1 - s.y0 + 1;
     const uint32_t px = std::min(p, w), py = std::min(p, h);
     const uint32_t weight = std::max(1u, s.weight / (px * py));
@@ -67,10 +76,18 @@ Partition Partitioner::partition(const PartitionRequest& original) {
                                                 " frame is too small for " + std::to_string(n) + " tiles");
   }
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<ScreenInterval> projected = projectUnits(*request.scene, *request.camera, request.frameWidth,
-                                                             request.frameHeight, request.options);
+  std::vector<ScreenInterval> projected = projectUnits(*request.scene, *request.camera, request.frameWidth,
+                                                       request.frameHeight, request.options);
+  if (const ScreenCostMap* map = request.costMap;
+      map && map->frameWidth() == request.frameWidth && map->frameHeight() == request.frameHeight) {
+    for (ScreenInterval& s : projected) {
+      const double weight = std::round(double(s.weight) * map->factorAt((s.x0 + s.x1) / 2, (s.y0 + s.y1) / 2));
+      s.weight = static_cast<uint32_t>(std::clamp(weight, 1.0, double(UINT32_MAX / 64)));
+    }
+  }
   const uint32_t pieces = request.options.piecesPerAxis;
-  const std::vector<ScreenInterval> intervals = pieces > 1 ? cutIntoPieces(projected, pieces) : projected;
+  const std::vector<ScreenInterval> intervals =
+      pieces > 1 ? cutIntoPieces(*request.scene, projected, pieces, request.options.costCells) : projected;
   const std::vector<std::vector<Rect>> rects = regions(request, intervals);
   const auto* bisection = dynamic_cast<const detail::ListingPartitioner*>(this);
   const std::vector<ScreenInterval>& working = bisection ? bisection->workingIntervals() : intervals;
@@ -101,13 +118,18 @@ Partition Partitioner::partition(const PartitionRequest& original) {
   PartitionMetrics& m = result.metrics;
   m.partitionMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
-  m.unitsInFrame = static_cast<uint32_t>(projected.size());
-  for (const ScreenInterval& s : projected) {
+  // Per unit on screen, whole boxes: Eq. 4.1.6 predicts the overlap of group lists.
+  PartitionOptions wholeUnits = request.options;
+  wholeUnits.costCells = false;
+  const std::vector<ScreenInterval> units =
+      request.options.costCells ? projectUnits(scene, *request.camera, request.frameWidth, request.frameHeight, wholeUnits) : projected;
+  m.unitsInFrame = static_cast<uint32_t>(units.size());
+  for (const ScreenInterval& s : units) {
     m.trianglesInFrame += scene.groupTree[s.unit].triangles;
     m.meanBoxWidth += s.x1 - s.x0 + 1;
     m.meanBoxHeight += s.y1 - s.y0 + 1;
   }
-  if (!projected.empty()) m.meanBoxWidth /= double(projected.size()), m.meanBoxHeight /= double(projected.size());
+  if (!units.empty()) m.meanBoxWidth /= double(units.size()), m.meanBoxHeight /= double(units.size());
   std::vector<double> triangles(n), cost(n);
   double sumTriangles = 0, predicted = 0;
   for (size_t j = 0; j < n; ++j) {

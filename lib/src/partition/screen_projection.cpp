@@ -2,6 +2,7 @@
 // definition every partitioner, CPU or GPU, consumes.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "partition/screen_projection.hpp"
 #include "sortboth/partition.hpp"
@@ -9,24 +10,31 @@
 namespace sb {
 namespace detail {
 
-std::optional<ScreenInterval> projectUnit(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width,
-                                          uint32_t height, double k) {
-  const GroupNode& node = scene.groupTree[unit];
+namespace {
+
+// The clipped pixel interval of a box given by its eight corners in clip space (weight
+// left 0), or nothing when it is off-screen.
+template <class ClipCorner>
+std::optional<ScreenInterval> projectClipBox(ClipCorner clipCorner, uint32_t unit, uint32_t width, uint32_t height) {
+  float x[8], y[8], z[8], w[8];
+  for (int i = 0; i < 8; ++i) {
+    const glm::vec4 clip = clipCorner(i);
+    x[i] = clip.x, y[i] = clip.y, z[i] = clip.z, w[i] = clip.w;
+  }
   float minX = std::numeric_limits<float>::max(), maxX = std::numeric_limits<float>::lowest();
   float minY = minX, maxY = maxX, minZ = minX, maxZ = maxX;
-  bool crossesEyePlane = false;
   int behind = 0;
-  for (int i = 0; i < 8; ++i) {
-    const glm::vec4 clip = viewProjection * glm::vec4(node.box.corner(i), 1.0f);
-    if (clip.w <= 1e-6f) {
-      crossesEyePlane = true;
-      ++behind;
-      continue;
+  for (int i = 0; i < 8; ++i) behind += w[i] <= 1e-6f ? 1 : 0;
+  const bool crossesEyePlane = behind > 0;
+  if (!crossesEyePlane) {
+    // The common case without branches, so that the compiler can vectorise it.
+    for (int i = 0; i < 8; ++i) {
+      const float inverse = 1.0f / w[i];
+      const float nx = x[i] * inverse, ny = y[i] * inverse, nz = z[i] * inverse;
+      minX = std::min(minX, nx), maxX = std::max(maxX, nx);
+      minY = std::min(minY, ny), maxY = std::max(maxY, ny);
+      minZ = std::min(minZ, nz), maxZ = std::max(maxZ, nz);
     }
-    const glm::vec3 ndc = glm::vec3(clip) / clip.w;
-    minX = std::min(minX, ndc.x), maxX = std::max(maxX, ndc.x);
-    minY = std::min(minY, ndc.y), maxY = std::max(maxY, ndc.y);
-    minZ = std::min(minZ, ndc.z), maxZ = std::max(maxZ, ndc.z);
   }
   if (behind == 8) return std::nullopt;  // entirely behind the eye
   ScreenInterval s{unit, 0, width - 1, 0, height - 1, 0};
@@ -42,10 +50,49 @@ std::optional<ScreenInterval> projectUnit(const Scene& scene, uint32_t unit, con
     s.y0 = static_cast<uint32_t>(std::clamp(std::floor(y0) - 1.0f, 0.0f, h - 1.0f));
     s.y1 = static_cast<uint32_t>(std::clamp(std::ceil(y1), 0.0f, h - 1.0f));
   }
-  const double pixels = double(s.x1 - s.x0 + 1) * double(s.y1 - s.y0 + 1);
-  const double weight = static_cast<double>(node.triangles) + std::round(k * pixels);
-  s.weight = static_cast<uint32_t>(std::min(weight, double(UINT32_MAX / 64)));  // sums stay in 32 bits on the GPU
   return s;
+}
+
+// triangles + k * pixels of the interval, saturated so that sums stay in 32 bits on the GPU.
+uint32_t intervalWeight(const ScreenInterval& s, uint64_t triangles, double k) {
+  const double pixels = double(s.x1 - s.x0 + 1) * double(s.y1 - s.y0 + 1);
+  const double weight = static_cast<double>(triangles) + std::round(k * pixels);
+  return static_cast<uint32_t>(std::min(weight, double(UINT32_MAX / 64)));
+}
+
+
+}  // namespace
+
+std::optional<ScreenInterval> projectUnit(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width,
+                                          uint32_t height, double k) {
+  const GroupNode& node = scene.groupTree[unit];
+  auto s = projectClipBox([&](int c) { return viewProjection * glm::vec4(node.box.corner(c), 1.0f); }, unit, width, height);
+  if (s) s->weight = intervalWeight(*s, node.triangles, k);
+  return s;
+}
+
+void projectCostCells(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width, uint32_t height,
+                      double k, std::vector<ScreenInterval>& out, std::vector<uint32_t>* cells) {
+  const DrawGroup& group = scene.groups[scene.groupTree[unit].firstGroup];
+  for (uint32_t c = group.firstCell; c < group.firstCell + group.cellCount; ++c) {
+    const CostCell& cell = scene.costCells[c];
+    // Corners in clip space from one transformed corner plus the three scaled edges: the
+    // client projects every cell of the frame, so 4 matrix products instead of 8.
+    const glm::vec4 base = viewProjection * glm::vec4(cell.bounds.min, 1.0f);
+    const glm::vec3 size = cell.bounds.max - cell.bounds.min;
+    const glm::vec4 ex = viewProjection[0] * size.x, ey = viewProjection[1] * size.y, ez = viewProjection[2] * size.z;
+    auto s = projectClipBox([&](int i) { return base + (i & 1 ? ex : glm::vec4(0)) + (i & 2 ? ey : glm::vec4(0)) + (i & 4 ? ez : glm::vec4(0)); },
+                            unit, width, height);
+    if (!s) continue;
+    s->weight = intervalWeight(*s, cell.triangles, k);
+    out.push_back(*s);
+    if (cells) cells->push_back(c);
+  }
+}
+
+bool hasCostCells(const Scene& scene, uint32_t unit) {
+  const GroupNode& node = scene.groupTree[unit];
+  return node.isLeaf() && scene.groups[node.firstGroup].cellCount > 0;
 }
 
 std::vector<uint32_t> selectUnits(const Scene& scene, uint32_t coarseLevels) {
@@ -81,7 +128,11 @@ std::vector<ScreenInterval> projectUnits(const Scene& scene, const Camera& camer
   const glm::mat4 viewProjection = camera.viewProjection();
   std::vector<ScreenInterval> intervals;
   for (uint32_t unit : detail::selectUnits(scene, options.coarseLevels)) {
-    if (auto s = detail::projectUnit(scene, unit, viewProjection, width, height, options.cost.k)) intervals.push_back(*s);
+    if (options.costCells && detail::hasCostCells(scene, unit)) {
+      detail::projectCostCells(scene, unit, viewProjection, width, height, options.cost.k, intervals);
+    } else if (auto s = detail::projectUnit(scene, unit, viewProjection, width, height, options.cost.k)) {
+      intervals.push_back(*s);
+    }
   }
   return intervals;
 }

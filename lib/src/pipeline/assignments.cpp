@@ -52,7 +52,8 @@ SlabAssignment SlabAssignment::decode(std::span<const uint8_t> bytes) {
 
 PartitionOptions pipelinePartitionOptions() {
   PartitionOptions options;
-  options.piecesPerAxis = 4;
+  options.piecesPerAxis = 4;  // for scenes without cost cells
+  options.costCells = true;
   // One DPBP pass per frame, the feedback carried from frame to frame, no cut search: the
   // client's partition is on the frame's critical path, and in the virtual cluster (1.45M
   // triangles, 16-64 nodes) 8 passes per frame gave the same server time within noise for

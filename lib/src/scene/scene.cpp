@@ -41,11 +41,17 @@ void Scene::validate() const {
     next += groups[g].indexCount;
   }
   if (next != indices.size()) fail("draw groups cover " + std::to_string(next) + " of " + std::to_string(indices.size()) + " indices");
+  for (size_t g = 0; g < groups.size(); ++g) {
+    if (uint64_t{groups[g].firstCell} + groups[g].cellCount > costCells.size()) {
+      fail("draw group " + std::to_string(g) + " refers past the last cost cell");
+    }
+  }
 }
 
 uint64_t Scene::memoryBytes() const {
   return vertices.capacity() * sizeof(Vertex) + indices.capacity() * sizeof(uint32_t) +
-         groups.capacity() * sizeof(DrawGroup) + groupTree.capacity() * sizeof(GroupNode);
+         groups.capacity() * sizeof(DrawGroup) + groupTree.capacity() * sizeof(GroupNode) +
+         costCells.capacity() * sizeof(CostCell);
 }
 
 }  // namespace sb

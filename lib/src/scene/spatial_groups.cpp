@@ -61,6 +61,9 @@ class GroupBuilder {
     node.triangles = end - begin;
     node.firstGroup = static_cast<uint32_t>(ranges_.size());
     if (end - begin <= groupSize_) {
+      const auto firstCell = static_cast<uint32_t>(cells_.size());
+      cutCells(begin, end);
+      cellRanges_.emplace_back(firstCell, static_cast<uint32_t>(cells_.size()) - firstCell);
       // Back to input order inside a group: triangles that share vertices stay adjacent,
       // which keeps the rasterizer's post-transform vertex cache effective (spatially
       // shuffled triangles made lavapipe shade every vertex ~6 times).
@@ -68,22 +71,44 @@ class GroupBuilder {
       ranges_.emplace_back(begin, end);
       node.groupCount = 1;
     } else {
-      Aabb box;
-      for (uint32_t i = begin; i < end; ++i) box.extend(centroids_[order_[i]]);
-      const glm::vec3 e = box.extent();
-      const int axis = e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
-      const uint32_t mid = begin + (end - begin) / 2;
-      // Ties broken by triangle id so the result never depends on the sort's internals.
-      std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](uint32_t a, uint32_t b) {
-        const float ca = centroids_[a][axis], cb = centroids_[b][axis];
-        return ca < cb || (ca == cb && a < b);
-      });
+      const uint32_t mid = medianSplit(begin, end);
       node.children[0] = split(begin, mid);
       node.children[1] = split(mid, end);
       node.groupCount = static_cast<uint32_t>(ranges_.size()) - node.firstGroup;
     }
     nodes_[static_cast<size_t>(index)] = node;
     return index;
+  }
+
+  // Puts the smaller half of order_[begin, end) along the centroids' longest axis first
+  // and returns where the second half starts.
+  uint32_t medianSplit(uint32_t begin, uint32_t end) {
+    Aabb box;
+    for (uint32_t i = begin; i < end; ++i) box.extend(centroids_[order_[i]]);
+    const glm::vec3 e = box.extent();
+    const int axis = e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
+    const uint32_t mid = begin + (end - begin) / 2;
+    // Ties broken by triangle id so the result never depends on the sort's internals.
+    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](uint32_t a, uint32_t b) {
+      const float ca = centroids_[a][axis], cb = centroids_[b][axis];
+      return ca < cb || (ca == cb && a < b);
+    });
+    return mid;
+  }
+
+  // The same splits inside one group, down to cost cells of at most kCostCellTriangles.
+  void cutCells(uint32_t begin, uint32_t end) {
+    if (end - begin > kCostCellTriangles) {
+      const uint32_t mid = medianSplit(begin, end);
+      cutCells(begin, mid);
+      cutCells(mid, end);
+      return;
+    }
+    CostCell cell;
+    cell.triangles = end - begin;
+    for (uint32_t i = begin; i < end; ++i)
+      for (int k = 0; k < 3; ++k) cell.bounds.extend(scene_.vertices[scene_.indices[3 * order_[i] + k]].position);
+    cells_.push_back(cell);
   }
 
   // Writes the reordered indices, the groups and every node's boxes into the scene.
@@ -93,8 +118,11 @@ class GroupBuilder {
     scene_.groups.clear();
     scene_.bounds = Aabb{};
     std::vector<glm::vec3> points;
-    for (auto [begin, end] : ranges_) {
+    for (size_t r = 0; r < ranges_.size(); ++r) {
+      const auto [begin, end] = ranges_[r];
       DrawGroup group;
+      group.firstCell = cellRanges_[r].first;
+      group.cellCount = cellRanges_[r].second;
       group.firstIndex = static_cast<uint32_t>(indices.size());
       group.indexCount = (end - begin) * 3;
       group.translucent = translucent_[order_[begin]] != 0;
@@ -123,6 +151,7 @@ class GroupBuilder {
       node.box = node.groupCount == 1 ? scene_.groups[node.firstGroup].box : fitOrientedBox(points);
     }
     scene_.groupTree = std::move(nodes_);
+    scene_.costCells = std::move(cells_);
   }
 
   Scene& scene_;
@@ -131,6 +160,8 @@ class GroupBuilder {
   std::vector<uint8_t> translucent_;
   std::vector<uint32_t> order_;
   std::vector<std::pair<uint32_t, uint32_t>> ranges_;      // leaf groups: [begin, end) into order_
+  std::vector<std::pair<uint32_t, uint32_t>> cellRanges_;  // per leaf group: first cell, cell count
+  std::vector<CostCell> cells_;
   std::vector<GroupNode> nodes_;
 };
 

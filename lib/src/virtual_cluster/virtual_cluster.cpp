@@ -67,6 +67,9 @@ struct VirtualCluster::Impl {
   Renderer& renderer;
   std::unique_ptr<Partitioner> dpbp = makePartitioner("dpbp");
   std::unique_ptr<CompositingSchedule> schedule;
+  // With config.renderFeedback, learnt over the frames.
+  std::optional<ScreenCostMap> costMap;
+  std::vector<SlabShares> slabShares;  // per cluster
 
   Impl(VulkanDevice& device, const Scene& s, VirtualClusterConfig c)
       : config(std::move(c)), scene(s), ownRenderer(std::in_place, device, s), renderer(*ownRenderer) {
@@ -90,6 +93,10 @@ struct VirtualCluster::Impl {
       throw Error(ErrorCode::InvalidArgument, "virtual cluster: the frame is smaller than the number of tiles");
     }
     schedule = makeSchedule(config.schedule);
+    if (config.renderFeedback) {
+      costMap.emplace(config.width, config.height);
+      for (uint32_t k = 0; k < layout.clusters(); ++k) slabShares.emplace_back(layout.sizes[k]);
+    }
   }
 
   // The fastest of config.renderRepeats renders (the images are identical).
@@ -113,7 +120,8 @@ struct VirtualCluster::Impl {
     const uint32_t first = layout.firstNode(k), n = layout.sizes[k];
     const int head = int(first) + 1;
     const bool depth = usesDepthCompositing(config.mode);
-    const std::vector<float> weights(config.capability.begin() + first, config.capability.begin() + first + n);
+    const std::vector<float> capability(config.capability.begin() + first, config.capability.begin() + first + n);
+    const std::vector<float> weights = slabShares.empty() ? capability : slabShares[k].weights(capability);
 
     const auto splitStart = Clock::now();
     const std::vector<SlabAssignment> split = splitTile(scene, camera, config.width, config.height, tile, weights, config.mode);
@@ -132,6 +140,9 @@ struct VirtualCluster::Impl {
       timeline.compute(head + int(j), ms, "render");
       frame.nodeRenderMs[first + j] = ms;
       frame.nodeTriangles[first + j] = renderer.lastStats().trianglesDrawn;
+    }
+    if (!slabShares.empty()) {
+      slabShares[k].learn(std::vector<double>(frame.nodeRenderMs.begin() + first, frame.nodeRenderMs.begin() + first + n));
     }
     if (n == 1) {
       timeline.mark(head, kStripsFinished);
@@ -181,7 +192,7 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
 
   // Phase 1 at the client: DPBP over the clusters' capacities.
   PartitionRequest request{.frameWidth = s.config.width, .frameHeight = s.config.height, .camera = &camera, .scene = &s.scene,
-                           .options = s.config.partition};
+                           .options = s.config.partition, .costMap = s.costMap ? &*s.costMap : nullptr};
   for (uint32_t k = 0; k < clusters; ++k) request.weights.push_back(s.clusterCapacity(k));
   const auto partitionStart = Clock::now();
   const Partition partition = s.dpbp->partition(request);
@@ -213,6 +224,21 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
     pasteMs += msSince(pasteStart);
   }
   timeline.compute(0, pasteMs, "display");
+
+  if (s.costMap) {
+    // Each cluster's render work at reference speed against its estimated cost.
+    std::vector<std::vector<Rect>> regions;
+    std::vector<double> estimated, measured;
+    for (uint32_t k = 0; k < clusters; ++k) {
+      double work = 0;
+      for (uint32_t j = layout.firstNode(k); j < layout.firstNode(k) + layout.sizes[k]; ++j)
+        work += frame.nodeRenderMs[j] * s.config.capability[j];
+      regions.push_back(partition.nodes[k].rects);
+      estimated.push_back(partition.nodes[k].cost);
+      measured.push_back(work);
+    }
+    s.costMap->learn(regions, estimated, measured);
+  }
 
   double tileArea = 0;
   for (const TileAssignment& t : tiles) tileArea += double(t.tile.width) * t.tile.height;
