@@ -23,8 +23,8 @@ struct VirtualOptions {
   bool sparse = false;
   uint32_t pieces = pipelinePartitionOptions().piecesPerAxis;  ///< DPBP pieces per axis of a group box
   bool costCells = pipelinePartitionOptions().costCells;  ///< PartitionOptions::costCells
-  bool renderFeedback = false;    ///< VirtualClusterConfig::renderFeedback
-  uint32_t warmupFrames = 0;    ///< untimed frames before each timed one (kWarmupStepDegrees apart)
+  bool renderFeedback = true;     ///< VirtualClusterConfig::renderFeedback
+  uint32_t warmupFrames = 2;    ///< untimed frames before each timed one (kWarmupStepDegrees apart)
   uint32_t renderRepeats = 2;  ///< fastest of this many renders per node (VirtualClusterConfig::renderRepeats)
   double costK = 0;  ///< DPBP's cost model: triangles + k * pixels (0 = the dissertation's primitive balance)
   std::string json;

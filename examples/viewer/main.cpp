@@ -30,6 +30,7 @@
 #include "sortboth/partition.hpp"
 #include "sortboth/performance_model.hpp"
 #include "sortboth/pipeline.hpp"
+#include "sortboth/slab_shares.hpp"
 #include "sortboth/sortboth.hpp"
 
 namespace {
@@ -40,6 +41,7 @@ constexpr int kSlabTag = 15;
 constexpr int kTileTag = 20;
 constexpr int kOverlayTag = 30;
 constexpr int kNodeStatsTag = 40;
+constexpr int kRenderTimeTag = 45;  // node -> its head: this frame's render ms (slab shares)
 
 // What a render node reports to rank 0 after each frame.
 struct NodeStats {
@@ -65,6 +67,7 @@ struct Options {
   std::string network = "modern";
   bool pingPong = false;
   std::string calibration;
+  bool renderFeedback = true;
 };
 
 // A distinct colour per index (golden-ratio hues), for the overlay.
@@ -330,6 +333,8 @@ int run(sb::MpiSession& mpi, const Options& o) {
     std::vector<float> capacity;
     for (size_t k = 0; k < clusters.size(); ++k)
       capacity.push_back(std::accumulate(weights.begin() + first[k], weights.begin() + first[k] + clusters[k], 0.0f));
+    // Learnt from the times the nodes report (--render-feedback): the next frame's tiles.
+    sb::ScreenCostMap costMap(size.width, size.height);
     const auto start = Clock::now();
     std::vector<double> frameMs;
     FrameWriter writer;
@@ -339,7 +344,8 @@ int run(sb::MpiSession& mpi, const Options& o) {
       sb::setMpiFrameId(*heads, f + 1);
       const sb::Camera camera = frameCamera(path, *scene, f, o.frames, size);
       sb::PartitionRequest request{.frameWidth = size.width, .frameHeight = size.height, .camera = &camera, .scene = &*scene,
-                                   .weights = capacity, .options = sb::pipelinePartitionOptions()};
+                                   .weights = capacity, .options = sb::pipelinePartitionOptions(),
+                                   .costMap = o.renderFeedback ? &costMap : nullptr};
       const sb::Partition partition = dpbp->partition(request);
       uint64_t clientBytes = 0, displayBytes = 0;
       for (size_t k = 0; k < clusters.size(); ++k) {
@@ -375,6 +381,19 @@ int run(sb::MpiSession& mpi, const Options& o) {
       for (uint32_t j = 0; j < nodes; ++j) {
         world->recv(int(j + 1), kNodeStatsTag, {reinterpret_cast<uint8_t*>(&nodeStats[j]), sizeof(NodeStats)});
       }
+      if (o.renderFeedback) {
+        // Each cluster's render work at reference speed against the cost DPBP gave it.
+        std::vector<std::vector<sb::Rect>> regions;
+        std::vector<double> estimated, measured;
+        for (size_t k = 0; k < clusters.size(); ++k) {
+          double work = 0;
+          for (uint32_t j = first[k]; j < first[k] + clusters[k]; ++j) work += nodeStats[j].renderMs * weights[j];
+          regions.push_back(partition.nodes[k].rects);
+          estimated.push_back(partition.nodes[k].cost);
+          measured.push_back(work);
+        }
+        costMap.learn(regions, estimated, measured);
+      }
       frameMs.push_back(msSince(frameStart));
       writeStats(stats, f, frameMs.back(), &partition.metrics, nodeStats, clientBytes, displayBytes);
       progress(f + 1, o.frames, start);
@@ -395,6 +414,9 @@ int run(sb::MpiSession& mpi, const Options& o) {
   sb::Renderer renderer(device, *scene);
   auto schedule = sb::makeSchedule(o.schedule);
   const bool depthMode = sb::usesDepthCompositing(mode);
+  // The head learns its nodes' slab shares from the render times they send it (--render-feedback).
+  sb::SlabShares slabShares(static_cast<uint32_t>(clusterWeights.size()));
+  const bool learnShares = o.renderFeedback && clusterWeights.size() > 1;
   for (uint32_t f = 0; f < o.frames; ++f) {
     sb::setMpiFrameId(*world, f + 1);
     if (heads) sb::setMpiFrameId(*heads, f + 1);
@@ -405,7 +427,8 @@ int run(sb::MpiSession& mpi, const Options& o) {
     sb::SlabAssignment mine;
     if (index == 0) {
       const sb::TileAssignment tile = sb::TileAssignment::decode(heads->recvMessage(0, kAssignTag));
-      std::vector<sb::SlabAssignment> split = sb::splitTile(*scene, camera, size.width, size.height, tile, clusterWeights, mode);
+      std::vector<sb::SlabAssignment> split = sb::splitTile(*scene, camera, size.width, size.height, tile,
+                                                            learnShares ? slabShares.weights(clusterWeights) : clusterWeights, mode);
       for (uint32_t j = 1; j < split.size(); ++j) {
         const std::vector<uint8_t> message = split[j].encode();
         cluster.send(int(j), kSlabTag, message);
@@ -427,6 +450,16 @@ int run(sb::MpiSession& mpi, const Options& o) {
     report.compositeMs = result.compositeMs + result.gatherMs;
     report.bytesInCluster = cluster.counters().sentBy(cluster.worldRank(cluster.rank())) - sentBefore;
     if (index == 0) heads->send(0, kTileTag, result.image->bytes());
+    if (learnShares) {
+      if (index == 0) {
+        std::vector<double> times(clusterWeights.size(), 0.0);
+        times[0] = report.renderMs;
+        for (uint32_t j = 1; j < times.size(); ++j) cluster.recv(int(j), kRenderTimeTag, {reinterpret_cast<uint8_t*>(&times[j]), sizeof(double)});
+        slabShares.learn(times);
+      } else {
+        cluster.send(0, kRenderTimeTag, {reinterpret_cast<const uint8_t*>(&report.renderMs), sizeof(double)});
+      }
+    }
     if (o.overlay) {  // the same schedule over the owner layers tells which node made each pixel
       sb::Image ids = ownerLayer(layer, first[size_t(myCluster)] + index);
       if (depthMode) ids.depth() = layer.depth();
@@ -451,6 +484,9 @@ int main(int argc, char** argv) {
   app.add_flag("--ping-pong", o.pingPong, "Measure this transport's latency and bandwidth between ranks 0 and 1 (for the virtual cluster) and exit");
   app.add_option("--calibration", o.calibration, "--layout auto: performance model from sortboth-bench plan --save");
   app.add_option("--weights", o.weights, "Node capabilities w1,w2,... (one per render node)");
+  app.add_option("--render-feedback", o.renderFeedback,
+                 "Balance by measured render times: the client's DPBP learns a screen cost map, heads learn slab shares (on/off)")
+      ->capture_default_str();
   app.add_option("--mode", o.mode, "sort-both, sort-first, sort-last, sort-last-depth or sort-both-depth")->capture_default_str();
   app.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
   app.add_option("--size", o.size, "Frame size WxH")->capture_default_str();

@@ -110,7 +110,7 @@ struct VirtualClusterConfig {
   /// Learn from each frame's measured render times (what a real client and cluster heads
   /// learn from the times their nodes report): a ScreenCostMap for the next frame's DPBP
   /// and, per cluster, SlabShares for the next split of its tile.
-  bool renderFeedback = false;
+  bool renderFeedback = true;
 };
 
 /// One modelled frame. Times are on the virtual timeline, in ms from the frame's start.
