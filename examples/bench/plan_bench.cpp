@@ -23,6 +23,20 @@ struct PlanOptions {
   bool modelOnly = false;
 };
 
+// The frame as if the machine had run at the speed it had when `reference` ms was the
+// single-node render: this machine's speed drifts 20-40 % between the runs of one plan, so
+// each frame's measured work is scaled by reference / the render timed next to it. (Its
+// network part is scaled too; it is small in the server time wherever the error matters.)
+VirtualFrame atReferenceSpeed(VirtualFrame f, double reference) {
+  if (!(f.referenceMs > 0) || !(reference > 0)) return f;
+  const double scale = reference / f.referenceMs;
+  for (double& ms : f.nodeRenderMs) ms *= scale;
+  for (double& ms : f.nodeCompositeMs) ms *= scale;
+  f.renderMsMax *= scale, f.serverMs *= scale, f.compositeMsMax *= scale;
+  f.referenceMs = reference;
+  return f;
+}
+
 int plan(const PlanOptions& o) {
   const NetworkModel network = networks(o.v).at(0);
   VirtualBench bench(o.v);
@@ -39,6 +53,11 @@ int plan(const PlanOptions& o) {
     }
     showProgress("plan: virtual cluster done", ks.size(), ks.size());
   }
+  std::vector<double> references;
+  for (const auto& [k, frames] : virtualFrames)
+    for (const VirtualFrame& f : frames)
+      if (f.referenceMs > 0) references.push_back(f.referenceMs);
+  const double reference = references.empty() ? 0 : median(references);
   PerformanceModel model;
   if (!o.calibration.empty()) {
     model = loadPerformanceModel(o.calibration);
@@ -48,16 +67,18 @@ int plan(const PlanOptions& o) {
     std::vector<ModelSample> samples;
     for (uint32_t k : {1u, 2u, n})
       if (virtualFrames.count(k))
-        for (const VirtualFrame& f : virtualFrames[k]) samples.push_back({layoutMode(k, n), f});
+        for (const VirtualFrame& f : virtualFrames[k]) samples.push_back({layoutMode(k, n), atReferenceSpeed(f, reference)});
     model = fitPerformanceModel(samples, w, h);
   } else {
     model = defaultLavapipeModel();
   }
   if (!o.save.empty()) savePerformanceModel(o.save, model);
-  fmt::print("model: t0 {:.2f} ms, DC {:.0f} triangles/ms, kP {:.2e} ms/pixel, C {:.0f} pixels/ms, w {:.1f} px, z {:.3f}, "
-             "beta {:.2f} (slabs {:.2f}), sigma {:.2f}; network {}\n", model.fixedMs, 1.0 / model.msPerTriangle, model.msPerTilePixel,
-             model.pixelsPerMs, model.boxEdgePixels, model.slabOverlap, model.renderImbalance, model.slabImbalance, model.byteFraction,
-             network.name);
+  fmt::print("model: t0 {:.2f} ms, DC {:.0f} triangles/ms, e {:.2f}, kP {:.2e} ms/pixel, C {:.0f} pixels/ms, w {:.1f} px, z {:.3f}, "
+             "beta {:.2f} (slabs {:.2f}), sigma {:.2f}, tau {:.2f} ms; network {}; times at the speed of a {:.1f} ms single-node render\n",
+             model.fixedMs, 1.0 / model.msPerTriangle,
+             model.msPerExtraTriangle > 0 ? model.msPerExtraTriangle / model.msPerTriangle : 1.0, model.msPerTilePixel, model.pixelsPerMs,
+             model.boxEdgePixels, model.slabOverlap, model.renderImbalance, model.slabImbalance, model.byteFraction, model.perPeerMs,
+             network.name, reference);
   const LayoutPlan planned = planLayout(model, n, w, h, triangles, network);
   fmt::print("{:>4} {:>8} {:<12} {:>12} {:>14} {:>8}   (MODELLED; N = {}, {}x{}, {} triangles)\n", "K", "layout", "mode", "model ms",
              "virtual ms", "error", n, w, h, triangles);
@@ -67,7 +88,7 @@ int plan(const PlanOptions& o) {
     std::vector<double> server;
     for (VirtualFrame& f : frames) {
       f.retime(network);
-      server.push_back(f.serverMs);
+      server.push_back(atReferenceSpeed(f, reference).serverMs);
     }
     virtualMs[k] = median(server);
   }

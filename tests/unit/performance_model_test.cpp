@@ -11,15 +11,26 @@
 namespace sb {
 namespace {
 
-// A frame whose nodes took exactly t0 + a * triangles + b * tile pixels.
+constexpr double kOnScreen = 400000;  // the frame's triangles
+
+// A node that drew t of the frame's drawn triangles in all: its share of the frame's own
+// triangles costs 1e-4 ms each, the rest (overlap copies) 2.5e-5, plus t0 = 0.5 ms and
+// 2e-6 ms per tile pixel.
+double nodeMs(double t, double drawnInAll, double tilePixels) {
+  const double own = t * kOnScreen / drawnInAll;
+  return 0.5 + 1e-4 * own + 2.5e-5 * (t - own) + 2e-6 * tilePixels;
+}
+
 VirtualFrame syntheticFrame(const char* layout, double tilePixels, std::vector<uint64_t> triangles, double compositeMs) {
   VirtualFrame f;
   f.layout = ClusterLayout::parse(layout);
   f.tilePixels = tilePixels;
   f.nodeTriangles = triangles;
-  for (uint64_t t : triangles) f.nodeRenderMs.push_back(0.5 + 1e-4 * double(t) + 2e-6 * tilePixels);
+  double drawn = 0;
+  for (uint64_t t : triangles) drawn += double(t);
+  for (uint64_t t : triangles) f.nodeRenderMs.push_back(nodeMs(double(t), drawn, tilePixels));
   f.nodeCompositeMs.assign(triangles.size(), compositeMs);
-  f.partition.trianglesInFrame = 400000;
+  f.partition.trianglesInFrame = uint64_t(kOnScreen);
   return f;
 }
 
@@ -29,20 +40,42 @@ TEST(PerformanceModel, FitRecoversTheConstantsThatMadeTheSamples) {
       {PipelineMode::SortFirst, syntheticFrame("4x1", 1280.0 * 960 / 4, {120000, 100000, 130000, 110000}, 0.0)},
       {PipelineMode::SortBoth, syntheticFrame("2x2", 1280.0 * 960 / 2, {100000, 140000, 90000, 115000}, 3.0)}};
   const PerformanceModel m = fitPerformanceModel(samples, 1280, 960);
-  EXPECT_NEAR(m.msPerTriangle, 1e-4, 1e-7);
-  EXPECT_NEAR(m.msPerTilePixel, 2e-6, 1e-8);
-  EXPECT_NEAR(m.fixedMs, 0.5, 1e-3);
+  // Every calibration frame has 4 nodes, so their 4 t0 fold into the own triangles' rate.
+  EXPECT_NEAR(m.msPerTriangle, 1e-4 + 4 * 0.5 / kOnScreen, 1e-10);
+  EXPECT_NEAR(m.msPerExtraTriangle, 2.5e-5, 1e-10);
+  EXPECT_NEAR(m.msPerTilePixel, 2e-6, 1e-11);
+  EXPECT_EQ(m.fixedMs, 0.0);
   EXPECT_NEAR(m.pixelsPerMs, 1280.0 * 960 / 6.0, 1.0);  // the median of the compositing nodes' rates
   // The slowest node over the mean: sort-first frames for tiles, the others for slabs.
-  const auto ms = [](double t, double pixels) { return 0.5 + 1e-4 * t + 2e-6 * pixels; };
-  const double tilePixels = 1280.0 * 960 / 4;
-  const double sortFirstMean = (ms(120000, tilePixels) + ms(100000, tilePixels) + ms(130000, tilePixels) + ms(110000, tilePixels)) / 4;
-  EXPECT_NEAR(m.renderImbalance, ms(130000, tilePixels) / sortFirstMean, 1e-9);
+  const double tilePixels = 1280.0 * 960 / 4, drawn = 460000;
+  const double sortFirstMean =
+      (nodeMs(120000, drawn, tilePixels) + nodeMs(100000, drawn, tilePixels) + nodeMs(130000, drawn, tilePixels) + nodeMs(110000, drawn, tilePixels)) / 4;
+  EXPECT_NEAR(m.renderImbalance, nodeMs(130000, drawn, tilePixels) / sortFirstMean, 1e-9);
   EXPECT_GT(m.slabImbalance, 1.0);
   EXPECT_NE(m.slabImbalance, m.renderImbalance);
   // Sort-first nodes drew 460k of 400k on-screen triangles: overlap 1.15 = (1 + w sqrt(4/P))^2.
   EXPECT_NEAR(m.boxEdgePixels, (std::sqrt(1.15) - 1) / std::sqrt(4.0 / (1280 * 960)), 1e-6);
   EXPECT_THROW(fitPerformanceModel({samples[1]}, 1280, 960), Error);  // no compositing: C unknown
+}
+
+TEST(PerformanceModel, FitReadsThePerPeerTimeFromWhatTheExchangeTookAfterTheSlowestRender) {
+  std::vector<ModelSample> samples{
+      {PipelineMode::SortLast, syntheticFrame("1x4", 1280.0 * 960, {90000, 110000, 100000, 120000}, 6.0)},
+      {PipelineMode::SortFirst, syntheticFrame("4x1", 1280.0 * 960 / 4, {120000, 100000, 130000, 110000}, 0.0)},
+      {PipelineMode::SortBoth, syntheticFrame("2x2", 1280.0 * 960 / 2, {100000, 140000, 90000, 115000}, 3.0)}};
+  const double compositeMs[3] = {6.0, 0, 3.0};
+  for (int i : {0, 2}) {
+    VirtualFrame& f = samples[size_t(i)].frame;
+    const double n = double(f.layout.nodes()) / f.layout.clusters();
+    f.bytesInsideClusters = uint64_t(0.25 * f.tilePixels * 4 * (n - 1) * f.layout.clusters());  // sigma = 1/4
+    PerformanceModel even;
+    even.byteFraction = 0.25;
+    f.renderMsMax = 40;
+    f.serverMs = f.renderMsMax + compositeMs[i] + even.evenExchangeMs(f.tilePixels, n, 32, f.network) + 0.4 * (n - 1);
+  }
+  const PerformanceModel m = fitPerformanceModel(samples, 1280, 960);
+  EXPECT_NEAR(m.byteFraction, 0.25, 1e-9);
+  EXPECT_NEAR(m.perPeerMs, 0.4, 1e-9);
 }
 
 TEST(PerformanceModel, FitReadsTheSlabOverlapFromWhatTheSlabsDrew) {
@@ -80,6 +113,14 @@ TEST(PerformanceModel, ServerTimeFollowsTheEquationsTerms) {
   // Depth compositing sends 64 bits per pixel.
   EXPECT_NEAR(m.serverMs(PipelineMode::SortLastDepth, 1, 4, 1000, 1000, 1000000, net) - expected, 0.75 * 1e6 * 32 / 1e9 * 1e3, 1e-9);
   EXPECT_THROW(m.serverMs(PipelineMode::SortBoth, 3, 4, 1000, 1000, 1000, net), Error);
+  // Overlap copies at their own rate: w = 1000 gives (1 + 1000 sqrt(4 / 1e6))^2 = 9 = 1 + 8 copies.
+  PerformanceModel copies = m;
+  copies.boxEdgePixels = 1000, copies.calibrationWidth = 1000, copies.calibrationHeight = 1000, copies.msPerExtraTriangle = 2e-5;
+  EXPECT_NEAR(copies.serverMs(PipelineMode::SortFirst, 4, 4, 1000, 1000, 1000000, net), 1 + 250000 * (1e-4 + 8 * 2e-5), 1e-9);
+  // tau adds per peer.
+  PerformanceModel waiting = m;
+  waiting.perPeerMs = 0.5;
+  EXPECT_NEAR(waiting.serverMs(PipelineMode::SortLast, 1, 4, 1000, 1000, 1000000, net) - expected, 3 * 0.5, 1e-9);
 }
 
 TEST(LayoutPlanner, EvaluatesEveryDivisorAndPicksTheArgmin) {
@@ -108,6 +149,7 @@ TEST(PerformanceModel, SavesAndLoads) {
   const auto path = std::filesystem::temp_directory_path() / "sortboth_model_test.json";
   PerformanceModel m = defaultLavapipeModel();
   m.renderImbalance = 1.25, m.slabImbalance = 1.4, m.byteFraction = 0.5, m.slabOverlap = 0.07;
+  m.msPerExtraTriangle = 3e-5, m.perPeerMs = 0.55;
   savePerformanceModel(path.string(), m);
   const PerformanceModel back = loadPerformanceModel(path.string());
   EXPECT_DOUBLE_EQ(back.msPerTriangle, m.msPerTriangle);
@@ -115,6 +157,8 @@ TEST(PerformanceModel, SavesAndLoads) {
   EXPECT_DOUBLE_EQ(back.byteFraction, 0.5);
   EXPECT_DOUBLE_EQ(back.slabOverlap, 0.07);
   EXPECT_DOUBLE_EQ(back.slabImbalance, 1.4);
+  EXPECT_DOUBLE_EQ(back.msPerExtraTriangle, 3e-5);
+  EXPECT_DOUBLE_EQ(back.perPeerMs, 0.55);
   std::filesystem::remove(path);
   EXPECT_THROW(loadPerformanceModel("/no/such/model.json"), Error);
 }

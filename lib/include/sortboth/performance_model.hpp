@@ -2,7 +2,8 @@
 // The analytical performance model of §6.3.2 / §6.3.6 (eqs. 6.3.4, 6.3.5) and the
 // resource-mapping planner built on it: for N nodes, which K clusters of n = N / K.
 //
-//   T(K, N) = beta (t0 + M (1 + w sqrt(K/P))^2 (1 + z (n - 1)) / (N DC) + kP · P/K) + P/(K C) + sigma P b/(K B)
+//   T(K, N) = beta (t0 + M (1 + e (O - 1)) / (N DC) + kP · P/K) + P/(K C) + sigma P b/(K B) (n - 1)/n + (n - 1) (L + tau)
+//   O = (1 + w sqrt(K/P))^2 (1 + z (n - 1))
 //
 // P pixels, M triangles, n = N / K, w the typical screen box edge (pixels), B the
 // intra-cluster bandwidth, C the per-node compositing rate (pixels/ms), DC the node
@@ -11,9 +12,11 @@
 // crossing a slab boundary are drawn by both slabs); the depth modes split objects, z = 0.
 // (The dissertation's (1 + w sqrt(K/P))^3 treats depth like a third screen axis cut K
 // ways; the slabs are n per tile, and measured here 32 slabs drew 2.8x the triangles.)
-// Two terms are ours, both calibrated: t0, the fixed cost of one render call, and
+// Three terms are ours, all calibrated: t0, the fixed cost of one render call,
 // kP · P/K, the per-pixel cost of a software rasterizer (clear, scan conversion and
-// readback of the node's tile). The dissertation's model assumes perfect balance and
+// readback of the node's tile), and e, the cost of an overlap copy of a triangle
+// relative to a triangle of the node's own share: the renderer culls runs of triangles
+// to the tile, and what it still draws outside the tile the scissor rejects cheaply. The dissertation's model assumes perfect balance and
 // dense layers; calibrated factors say how far from that the runs are: beta, the slowest
 // node's render over the mean (one value for one node per tile, one for slabs, whose
 // split adds its own imbalance), and sigma, the bytes actually sent over the dense count
@@ -29,7 +32,11 @@ namespace sb {
 
 /// The calibrated constants.
 struct PerformanceModel {
-  double msPerTriangle = 1e-4;     ///< 1 / DC
+  double msPerTriangle = 1e-4;     ///< 1 / DC: a triangle of the node's share of the frame
+  /// A triangle drawn beyond that share (the overlap copies of tiles and slabs), which the
+  /// scissor or the slab test mostly rejects: lavapipe spends ~23 ns on one it rejects
+  /// and 100-130 ns on one it rasterises. 0 = the same as msPerTriangle.
+  double msPerExtraTriangle = 0;
   double msPerTilePixel = 0;       ///< kP
   double fixedMs = 1.0;            ///< t0
   double pixelsPerMs = 1e5;        ///< C (compositing, per node)
@@ -38,12 +45,19 @@ struct PerformanceModel {
   double renderImbalance = 1.0;    ///< beta: slowest / mean node render, one node per tile (sort-first)
   double slabImbalance = 1.0;      ///< beta_s: the same with slabs, which split each tile's cost again
   double byteFraction = 1.0;       ///< sigma: bytes sent / dense layer bytes inside clusters
+  /// tau: what a compositing node spends per peer after the slowest render beyond the
+  /// even exchange and its compositing work: it takes the pieces in a fixed order, waits
+  /// for each, and ILCA's equal-row strips give the nodes that own the geometry's rows most
+  /// of the active pixels. Measured here 0.5-0.6 ms per peer on both networks.
+  double perPeerMs = 0;
   uint32_t calibrationWidth = 1280, calibrationHeight = 960;
   std::string device;
 
   /// Server time (ms) of mode with K clusters over N nodes, P = width x height, M triangles.
   double serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
                   const NetworkModel& network) const;
+  /// sigma P b/(K B) (n - 1)/n + (n - 1) latency: the exchange with its bytes spread evenly.
+  double evenExchangeMs(double tilePixels, double n, double bitsPerPixel, const NetworkModel& network) const;
 };
 
 /// One observation for the fit: a virtual frame and what it rendered.
@@ -52,11 +66,12 @@ struct ModelSample {
   VirtualFrame frame;
 };
 
-/// Fits t0, 1/DC and kP by least squares on every node's (triangles, tile pixels, render
-/// ms), C from every compositing node's (tile pixels / composite ms), w by solving the
+/// Fits 1/DC, e and kP by least squares on every frame's summed render ms against its
+/// triangles on screen, the triangles drawn beyond them and the pixels of all its nodes'
+/// tiles (t0 from a per-node fit; with one N per calibration it folds into 1/DC), C from every compositing node's (tile pixels / composite ms), w by solving the
 /// overlap term for the triangles the sort-first runs' nodes drew (the groups' mean box
-/// size without one), z from what the ILCA slab runs drew beyond that, beta and sigma as
-/// medians over the frames. Throws sb::Error(InvalidArgument) with too few samples.
+/// size without one), z from what the ILCA slab runs drew beyond that, beta, sigma and
+/// tau as medians over the frames. Throws sb::Error(InvalidArgument) with too few samples.
 PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, uint32_t width, uint32_t height);
 
 /// Writes / reads the model as JSON.

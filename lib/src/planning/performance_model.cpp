@@ -1,4 +1,4 @@
-// The analytical model (eqs. 6.3.4 / 6.3.5 plus two calibrated lavapipe terms) and its fit.
+// The analytical model (eqs. 6.3.4 / 6.3.5 plus calibrated lavapipe terms) and its fit.
 #include "sortboth/performance_model.hpp"
 
 #include <algorithm>
@@ -19,6 +19,29 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// Solves A x = y by Gaussian elimination with partial pivoting; false when singular.
+bool solve3(double A[3][3], double y[3], double x[3]) {
+  for (int c = 0; c < 3; ++c) {
+    int pivot = c;
+    for (int r = c + 1; r < 3; ++r)
+      if (std::abs(A[r][c]) > std::abs(A[pivot][c])) pivot = r;
+    if (std::abs(A[pivot][c]) < 1e-300) return false;
+    std::swap(A[c], A[pivot]), std::swap(y[c], y[pivot]);
+    for (int r = c + 1; r < 3; ++r) {
+      const double f = A[r][c] / A[c][c];
+      for (int k = c; k < 3; ++k) A[r][k] -= f * A[c][k];
+      y[r] -= f * y[c];
+    }
+  }
+  for (int r = 2; r >= 0; --r) {
+    double v = y[r];
+    for (int k = r + 1; k < 3; ++k) v -= A[r][k] * x[k];
+    x[r] = v / A[r][r];
+  }
+  // Relative to the largest pivot, a tiny one means the columns are (nearly) dependent.
+  return std::abs(A[2][2]) > 1e-12 * std::max({std::abs(A[0][0]), std::abs(A[1][1]), 1e-300});
+}
+
 }  // namespace
 
 double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height,
@@ -32,14 +55,18 @@ double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t
   const bool depth = usesDepthCompositing(mode);
   const double slabs = depth ? 1.0 : 1.0 + slabOverlap * (n - 1);  // ILCA slabs overlap in depth as well
   const double overlap = std::pow(1.0 + w * std::sqrt(K / P), 2.0) * slabs;
-  const double render = (n == 1 ? renderImbalance : slabImbalance) * (fixedMs + double(triangles) * overlap / N * msPerTriangle + msPerTilePixel * P / K);
+  const double extra = msPerExtraTriangle > 0 ? msPerExtraTriangle : msPerTriangle;
+  const double drawnMs = double(triangles) / N * (msPerTriangle + (overlap - 1.0) * extra);
+  const double render = (n == 1 ? renderImbalance : slabImbalance) * (fixedMs + drawnMs + msPerTilePixel * P / K);
   if (n == 1) return render;
   const double bitsPerPixel = depth ? 64.0 : 32.0;
   const double composite = P / (K * pixelsPerMs);
   // Each node sends (n - 1) / n of its tile-sized layer, one piece per peer, on its own link.
-  const double transfer =
-      byteFraction * P * bitsPerPixel / (K * network.intra.bitsPerSecond) * 1e3 * (n - 1) / n + (n - 1) * network.intra.latencyMs;
-  return render + composite + transfer;
+  return render + composite + evenExchangeMs(P / K, n, bitsPerPixel, network) + (n - 1) * perPeerMs;
+}
+
+double PerformanceModel::evenExchangeMs(double tilePixels, double n, double bitsPerPixel, const NetworkModel& network) const {
+  return byteFraction * tilePixels * bitsPerPixel / network.intra.bitsPerSecond * 1e3 * (n - 1) / n + (n - 1) * network.intra.latencyMs;
 }
 
 PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, uint32_t width, uint32_t height) {
@@ -49,6 +76,11 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     double clusters, nodesPerCluster, drawnOverFrame;
   };
   std::vector<SlabRun> slabRuns;
+  // Per frame: summed render ms against (triangles on screen, drawn beyond them, tile pixels of all nodes).
+  struct FrameWork {
+    double onScreen, extra, pixels, ms;
+  };
+  std::vector<FrameWork> work;
   for (const ModelSample& s : samples) {
     const VirtualFrame& f = s.frame;
     double sum = 0, slowest = 0;
@@ -80,6 +112,10 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
       slabRuns.push_back({double(clusters), double(f.layout.nodes()) / clusters, drawn / double(f.partition.trianglesInFrame)});
     }
     if (f.partition.meanBoxWidth > 0) boxes.push_back(std::sqrt(f.partition.meanBoxWidth * f.partition.meanBoxHeight));
+    if (f.partition.trianglesInFrame > 0 && sum > 0) {
+      const double onScreen = double(f.partition.trianglesInFrame);
+      work.push_back({onScreen, std::max(0.0, drawn - onScreen), f.tilePixels * double(f.nodeRenderMs.size()), sum});
+    }
   }
   if (renders.size() < 3 || rates.empty()) {
     throw Error(ErrorCode::InvalidArgument, "performance model: calibration needs frames with and without compositing");
@@ -98,6 +134,24 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
   model.msPerTriangle = std::max(fit.msPerTriangle, 1e-9);
   model.msPerTilePixel = std::max(fit.msPerPixel, 0.0);
   model.fixedMs = std::max(fit.fixedMs, 0.0);
+  // The frames' work, where the layouts differ in how much they draw beyond the frame's
+  // triangles: ms - N t0 = a onScreen + b extra + kP pixels (3x3 normal equations).
+  if (work.size() >= 3) {
+    double A[3][3] = {}, y[3] = {};
+    for (const FrameWork& fw : work) {
+      const double x[3] = {fw.onScreen, fw.extra, fw.pixels};
+      const double ms = fw.ms;
+      for (int r = 0; r < 3; ++r) {
+        y[r] += x[r] * ms;
+        for (int c = 0; c < 3; ++c) A[r][c] += x[r] * x[c];
+      }
+    }
+    double solution[3];
+    if (solve3(A, y, solution) && solution[0] > 0 && solution[1] > 0 && solution[2] >= 0) {
+      model.msPerTriangle = solution[0], model.msPerExtraTriangle = solution[1], model.msPerTilePixel = solution[2];
+      model.fixedMs = 0;  // folded into msPerTriangle: every calibration frame has the same N
+    }
+  }
   model.pixelsPerMs = median(rates);
   model.boxEdgePixels = !drawnEdges.empty() ? median(drawnEdges) : boxes.empty() ? 0 : median(boxes);
   // z: what the slab runs drew beyond the tiles' overlap, per extra slab.
@@ -110,6 +164,18 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
   model.slabImbalance = slabImbalances.empty() ? (imbalances.empty() ? 1.0 : median(imbalances)) : median(slabImbalances);
   model.renderImbalance = imbalances.empty() ? model.slabImbalance : median(imbalances);
   model.byteFraction = fractions.empty() ? 1.0 : median(fractions);
+  // tau: what the compositing frames spent after their slowest render beyond compositing
+  // and the even exchange, per peer.
+  std::vector<double> exchanges;
+  for (const ModelSample& s : samples) {
+    const VirtualFrame& f = s.frame;
+    const double n = double(f.layout.nodes()) / f.layout.clusters();
+    if (n < 2 || f.layout.sizes.empty()) continue;
+    const double even = model.evenExchangeMs(f.tilePixels, n, usesDepthCompositing(s.mode) ? 64.0 : 32.0, f.network);
+    const double spent = f.serverMs - f.renderMsMax - f.tilePixels / model.pixelsPerMs;
+    exchanges.push_back(std::max(0.0, spent - even) / (n - 1));
+  }
+  model.perPeerMs = exchanges.empty() ? 0.0 : median(exchanges);
   model.calibrationWidth = width, model.calibrationHeight = height;
   model.device = fit.device;
   return model;
@@ -119,6 +185,7 @@ void savePerformanceModel(const std::string& path, const PerformanceModel& m) {
   const nlohmann::json j{{"ms_per_triangle", m.msPerTriangle}, {"ms_per_tile_pixel", m.msPerTilePixel}, {"fixed_ms", m.fixedMs},
                          {"composite_pixels_per_ms", m.pixelsPerMs}, {"box_edge_pixels", m.boxEdgePixels}, {"slab_overlap", m.slabOverlap},
                          {"render_imbalance", m.renderImbalance}, {"slab_imbalance", m.slabImbalance}, {"byte_fraction", m.byteFraction},
+                         {"ms_per_extra_triangle", m.msPerExtraTriangle}, {"per_peer_ms", m.perPeerMs},
                          {"calibration_size", {m.calibrationWidth, m.calibrationHeight}}, {"device", m.device}};
   std::ofstream out(path);
   out << j.dump(2) << "\n";
@@ -137,6 +204,8 @@ PerformanceModel loadPerformanceModel(const std::string& path) {
     m.renderImbalance = j.value("render_imbalance", 1.0);
     m.slabImbalance = j.value("slab_imbalance", m.renderImbalance);
     m.byteFraction = j.value("byte_fraction", 1.0);
+    m.msPerExtraTriangle = j.value("ms_per_extra_triangle", 0.0);
+    m.perPeerMs = j.value("per_peer_ms", 0.0);
     m.calibrationWidth = j.at("calibration_size").at(0), m.calibrationHeight = j.at("calibration_size").at(1);
     m.device = j.value("device", "");
     if (!(m.msPerTriangle > 0) || !(m.pixelsPerMs > 0)) throw Error(ErrorCode::Load, path + ": rates must be positive");
@@ -151,14 +220,16 @@ PerformanceModel defaultLavapipeModel() {
   // on the 2-core development machine (results/model_modern.json), rounded; sigma is left
   // at 1 (dense layers), since the viewer's default is dense.
   PerformanceModel m;
-  m.msPerTriangle = 9.1e-5;
-  m.msPerTilePixel = 9.1e-6;
+  m.msPerTriangle = 8.5e-5;
+  m.msPerExtraTriangle = 7.0e-5;
+  m.msPerTilePixel = 8.7e-6;
   m.fixedMs = 0.0;
-  m.pixelsPerMs = 1.1e6;
-  m.boxEdgePixels = 81;
-  m.slabOverlap = 0.049;
-  m.renderImbalance = 1.25;
-  m.slabImbalance = 1.24;
+  m.pixelsPerMs = 1.3e6;
+  m.boxEdgePixels = 82;
+  m.slabOverlap = 0.054;
+  m.renderImbalance = 1.11;
+  m.slabImbalance = 1.20;
+  m.perPeerMs = 0.48;
   m.device = "lavapipe (built-in)";
   return m;
 }
