@@ -1,6 +1,7 @@
 // The in-process network: one thread per rank, a mailbox per (context, from, to, tag).
 // Used by unit tests and by anything that wants the distributed code paths without MPI.
 #include <condition_variable>
+#include <algorithm>
 #include <deque>
 #include <exception>
 #include <map>
@@ -34,7 +35,7 @@ using MailboxKey = std::tuple<uint64_t, int, int, int>;  // context, world from,
 // Shared by all ranks of one runInProcess call.
 class Network {
  public:
-  explicit Network(int size, LinkCounters& counters) : size_(size), counters_(counters) {}
+  explicit Network(int size, LinkCounters& counters) : size_(size), counters_(counters), arrived_(size_t(std::max(size, 0))) {}
 
   void post(const MailboxKey& key, std::vector<uint8_t> bytes) {
     counters_.add(std::get<1>(key), std::get<2>(key), bytes.size());
@@ -42,12 +43,15 @@ class Network {
       std::lock_guard lock(mutex_);
       boxes_[key].push_back(std::move(bytes));
     }
-    arrived_.notify_all();
+    // Only the receiver's thread waits for it: waking every rank on every message cost each
+    // of 64 ranks thousands of wake-ups per frame, which the virtual cluster then timed
+    // as compositing work.
+    arrived_[size_t(std::get<2>(key))].notify_all();
   }
 
   std::vector<uint8_t> take(const MailboxKey& key) {
     std::unique_lock lock(mutex_);
-    arrived_.wait(lock, [&] { return failed_ || (boxes_.count(key) && !boxes_[key].empty()); });
+    arrived_[size_t(std::get<2>(key))].wait(lock, [&] { return failed_ || (boxes_.count(key) && !boxes_[key].empty()); });
     if (failed_ && (!boxes_.count(key) || boxes_[key].empty())) {
       throw Error(ErrorCode::InvalidArgument, "in-process transport: another rank failed");
     }
@@ -62,7 +66,7 @@ class Network {
       std::lock_guard lock(mutex_);
       failed_ = true;
     }
-    arrived_.notify_all();
+    for (std::condition_variable& c : arrived_) c.notify_all();
   }
 
   int size() const { return size_; }
@@ -72,7 +76,7 @@ class Network {
   int size_;
   LinkCounters& counters_;
   std::mutex mutex_;
-  std::condition_variable arrived_;
+  std::vector<std::condition_variable> arrived_;  // per world rank: its messages
   std::map<MailboxKey, std::deque<std::vector<uint8_t>>> boxes_;
   bool failed_ = false;
 };
