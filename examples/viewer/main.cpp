@@ -453,11 +453,12 @@ int run(sb::MpiSession& mpi, const Options& o) {
     if (learnShares) {
       if (index == 0) {
         std::vector<double> times(clusterWeights.size(), 0.0);
-        times[0] = report.renderMs;
+        times[0] = report.trianglesDrawn > 0 ? report.renderMs : 0.0;  // an empty slab teaches nothing
         for (uint32_t j = 1; j < times.size(); ++j) cluster.recv(int(j), kRenderTimeTag, {reinterpret_cast<uint8_t*>(&times[j]), sizeof(double)});
         slabShares.learn(times);
       } else {
-        cluster.send(0, kRenderTimeTag, {reinterpret_cast<const uint8_t*>(&report.renderMs), sizeof(double)});
+        const double time = report.trianglesDrawn > 0 ? report.renderMs : 0.0;  // an empty slab teaches nothing
+        cluster.send(0, kRenderTimeTag, {reinterpret_cast<const uint8_t*>(&time), sizeof(double)});
       }
     }
     if (o.overlay) {  // the same schedule over the owner layers tells which node made each pixel

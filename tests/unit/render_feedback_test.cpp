@@ -38,6 +38,19 @@ TEST(ScreenCostMap, SlowRegionsWeighMoreFastOnesLessAndTheRestIsLeftAlone) {
   EXPECT_EQ(map.factorAt(5, 5), 1.0f);
 }
 
+TEST(ScreenCostMap, PartialEdgeCellsAndRegionsSmallerThanACellLearnToo) {
+  ScreenCostMap map(40, 40, 16);  // 3 x 3 cells, the last ones 8 pixels wide
+  map.learn({{Rect{0, 0, 32, 40}}, {Rect{32, 0, 8, 40}}}, {100, 100}, {10, 30}, 1.0);
+  EXPECT_FLOAT_EQ(map.factorAt(39, 39), 1.5f);  // the 8-pixel column's centre is inside the frame
+  EXPECT_FLOAT_EQ(map.factorAt(0, 0), 0.5f);
+  // A 3x3-pixel region holds no cell centre: the cell under its own centre moves too,
+  // on top of the move of the neighbour that holds the centre (1.5 x 0.5).
+  ScreenCostMap small(64, 64, 16);
+  small.learn({{Rect{0, 0, 3, 3}}, {Rect{3, 0, 61, 64}, Rect{0, 3, 3, 61}}}, {100, 100}, {30, 10}, 1.0);
+  EXPECT_FLOAT_EQ(small.factorAt(1, 1), 0.75f);
+  EXPECT_FLOAT_EQ(small.factorAt(40, 40), 0.5f);
+}
+
 TEST(ScreenCostMap, RegionsWithoutEstimateOrTimeTeachNothingAndBadInputIsRefused) {
   ScreenCostMap map(64, 32, 16);
   const std::vector<std::vector<Rect>> regions{{Rect{0, 0, 32, 32}}, {Rect{32, 0, 32, 32}}};

@@ -27,7 +27,8 @@ class ScreenCostMap {
   /// (with this map's factors already applied) and took measured[j] ms of render work on
   /// reference-speed nodes (the sum over a cluster's nodes; capability taken out). Each
   /// region's cells move by (its ms per cost unit / the frame's)^gain, so a region that was
-  /// slower than its estimate weighs more next frame. Regions with no estimate or no time
+  /// slower than its estimate weighs more next frame (the cells whose centre it holds, or,
+  /// for a region smaller than a cell, the cell under its centre). Regions with no estimate or no time
   /// teach nothing. Factors stay in [1/16, 16]. Throws sb::Error(InvalidArgument) when the
   /// three lists differ in length or a value is negative or not finite.
   void learn(const std::vector<std::vector<Rect>>& regions, const std::vector<double>& estimated,

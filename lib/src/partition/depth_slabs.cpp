@@ -54,6 +54,7 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   };
   auto addItem = [&](uint32_t unit, glm::vec2 range, uint32_t weight, uint64_t triangles, uint32_t pieces) {
     range = {std::max(range.x, camera.nearPlane), std::min(range.y, camera.farPlane)};
+    if (range.x > range.y) return;  // wholly before near or beyond far: no fragments
     items.push_back({unit, range.x, range.y, weight, triangles, pieces});
     lo = std::min(lo, range.x), hi = std::max(hi, range.y);
   };

@@ -48,19 +48,28 @@ void ScreenCostMap::learn(const std::vector<std::vector<Rect>>& regions, const s
   for (size_t j = 0; j < regions.size(); ++j) {
     if (!(estimated[j] > 0 && measured[j] > 0)) continue;
     const auto step = static_cast<float>(std::pow(measured[j] / estimated[j] / frameRate, gain));
-    // Cells whose centre lies in the region (regions are disjoint, so each cell moves once).
+    // Cells whose centre (of the part inside the frame) lies in the region; regions are
+    // disjoint, so each cell moves once. A region too small to hold a centre moves the
+    // cell under its own centre instead.
     for (const Rect& r : regions[j]) {
+      bool moved = false;
       const uint32_t c0 = r.x / cell_, c1 = std::min(columns_, (r.x + r.width + cell_ - 1) / cell_);
       const uint32_t r0 = r.y / cell_, r1 = std::min(rows_, (r.y + r.height + cell_ - 1) / cell_);
       for (uint32_t row = r0; row < r1; ++row) {
-        const uint32_t cy = row * cell_ + cell_ / 2;
+        const uint32_t cy = (row * cell_ + std::min((row + 1) * cell_, height_)) / 2;
         if (cy < r.y || cy >= r.y + r.height) continue;
         for (uint32_t column = c0; column < c1; ++column) {
-          const uint32_t cx = column * cell_ + cell_ / 2;
+          const uint32_t cx = (column * cell_ + std::min((column + 1) * cell_, width_)) / 2;
           if (cx < r.x || cx >= r.x + r.width) continue;
           float& f = factors_[size_t{row} * columns_ + column];
           f = std::clamp(f * step, kMinFactor, kMaxFactor);
+          moved = true;
         }
+      }
+      if (!moved && !r.empty()) {
+        const uint32_t column = std::min((r.x + r.width / 2) / cell_, columns_ - 1), row = std::min((r.y + r.height / 2) / cell_, rows_ - 1);
+        float& f = factors_[size_t{row} * columns_ + column];
+        f = std::clamp(f * step, kMinFactor, kMaxFactor);
       }
     }
   }

@@ -19,27 +19,39 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Solves A x = y by Gaussian elimination with partial pivoting; false when singular.
+// Solves A x = y (normal equations) by Gaussian elimination with partial pivoting, on
+// columns scaled to a unit diagonal; false when any pivot is tiny against its diagonal
+// (the columns are nearly dependent and the solution would be noise).
 bool solve3(double A[3][3], double y[3], double x[3]) {
+  double scale[3];
+  for (int c = 0; c < 3; ++c) {
+    if (!(A[c][c] > 0)) return false;
+    scale[c] = 1.0 / std::sqrt(A[c][c]);
+  }
+  double M[3][3], b[3];
+  for (int r = 0; r < 3; ++r) {
+    b[r] = y[r] * scale[r];
+    for (int c = 0; c < 3; ++c) M[r][c] = A[r][c] * scale[r] * scale[c];
+  }
   for (int c = 0; c < 3; ++c) {
     int pivot = c;
     for (int r = c + 1; r < 3; ++r)
-      if (std::abs(A[r][c]) > std::abs(A[pivot][c])) pivot = r;
-    if (std::abs(A[pivot][c]) < 1e-300) return false;
-    std::swap(A[c], A[pivot]), std::swap(y[c], y[pivot]);
+      if (std::abs(M[r][c]) > std::abs(M[pivot][c])) pivot = r;
+    if (std::abs(M[pivot][c]) < 1e-9) return false;  // the scaled diagonal is 1
+    std::swap(M[c], M[pivot]), std::swap(b[c], b[pivot]);
     for (int r = c + 1; r < 3; ++r) {
-      const double f = A[r][c] / A[c][c];
-      for (int k = c; k < 3; ++k) A[r][k] -= f * A[c][k];
-      y[r] -= f * y[c];
+      const double f = M[r][c] / M[c][c];
+      for (int k = c; k < 3; ++k) M[r][k] -= f * M[c][k];
+      b[r] -= f * b[c];
     }
   }
   for (int r = 2; r >= 0; --r) {
-    double v = y[r];
-    for (int k = r + 1; k < 3; ++k) v -= A[r][k] * x[k];
-    x[r] = v / A[r][r];
+    double v = b[r];
+    for (int k = r + 1; k < 3; ++k) v -= M[r][k] * x[k];
+    x[r] = v / M[r][r];
   }
-  // Relative to the largest pivot, a tiny one means the columns are (nearly) dependent.
-  return std::abs(A[2][2]) > 1e-12 * std::max({std::abs(A[0][0]), std::abs(A[1][1]), 1e-300});
+  for (int c = 0; c < 3; ++c) x[c] *= scale[c];
+  return true;
 }
 
 }  // namespace

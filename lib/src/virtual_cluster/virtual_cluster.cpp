@@ -142,7 +142,10 @@ struct VirtualCluster::Impl {
       frame.nodeTriangles[first + j] = renderer.lastStats().trianglesDrawn;
     }
     if (!slabShares.empty()) {
-      slabShares[k].learn(std::vector<double>(frame.nodeRenderMs.begin() + first, frame.nodeRenderMs.begin() + first + n));
+      // Nodes that drew nothing (an empty slab) teach nothing: their time is only clear and readback.
+      std::vector<double> times(n, 0.0);
+      for (uint32_t j = 0; j < n; ++j) times[j] = frame.nodeTriangles[first + j] > 0 ? frame.nodeRenderMs[first + j] : 0.0;
+      slabShares[k].learn(times);
     }
     if (n == 1) {
       timeline.mark(head, kStripsFinished);
