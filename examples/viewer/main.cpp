@@ -29,6 +29,7 @@
 #include "sortboth/mpi_transport.hpp"
 #include "sortboth/partition.hpp"
 #include "sortboth/performance_model.hpp"
+#include "sortboth/screen_cost_map.hpp"
 #include "sortboth/pipeline.hpp"
 #include "sortboth/slab_shares.hpp"
 #include "sortboth/sortboth.hpp"
@@ -383,16 +384,9 @@ int run(sb::MpiSession& mpi, const Options& o) {
       }
       if (o.renderFeedback) {
         // Each cluster's render work at reference speed against the cost DPBP gave it.
-        std::vector<std::vector<sb::Rect>> regions;
-        std::vector<double> estimated, measured;
-        for (size_t k = 0; k < clusters.size(); ++k) {
-          double work = 0;
-          for (uint32_t j = first[k]; j < first[k] + clusters[k]; ++j) work += nodeStats[j].renderMs * weights[j];
-          regions.push_back(partition.nodes[k].rects);
-          estimated.push_back(partition.nodes[k].cost);
-          measured.push_back(work);
-        }
-        costMap.learn(regions, estimated, measured);
+        std::vector<double> work(clusters.size(), 0.0);
+        for (uint32_t j = 0; j < nodes; ++j) work[layout.clusterOf(j)] += nodeStats[j].renderMs * weights[j];
+        costMap.learn(partition, work);
       }
       frameMs.push_back(msSince(frameStart));
       writeStats(stats, f, frameMs.back(), &partition.metrics, nodeStats, clientBytes, displayBytes);

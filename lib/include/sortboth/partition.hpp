@@ -13,11 +13,11 @@
 #include "sortboth/camera.hpp"
 #include "sortboth/geometry.hpp"
 #include "sortboth/scene.hpp"
-#include "sortboth/screen_cost_map.hpp"
 
 namespace sb {
 
 class VulkanDevice;
+class ScreenCostMap;  // sortboth/screen_cost_map.hpp
 
 /// The cost model of §4.1.1: cost = N_prim + k * N_pixel. k = 0 is pure primitive balance.
 struct CostModel {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sortboth/geometry.hpp"
+#include "sortboth/partition.hpp"
 
 namespace sb {
 
@@ -33,6 +34,9 @@ class ScreenCostMap {
   /// three lists differ in length or a value is negative or not finite.
   void learn(const std::vector<std::vector<Rect>>& regions, const std::vector<double>& estimated,
              const std::vector<double>& measured, double gain = 0.75);
+  /// The same for the regions of a partition and their NodeWork::cost, with measured[j]
+  /// the render work of region j (its cluster's nodes' ms times their capabilities).
+  void learn(const Partition& partition, const std::vector<double>& measured, double gain = 0.75);
 
   /// Back to all 1.
   void reset();

@@ -10,6 +10,7 @@
 #include "partition/screen_projection.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/partition.hpp"
+#include "sortboth/screen_cost_map.hpp"
 
 namespace sb {
 namespace detail {

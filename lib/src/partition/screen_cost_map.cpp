@@ -75,4 +75,11 @@ void ScreenCostMap::learn(const std::vector<std::vector<Rect>>& regions, const s
   }
 }
 
+void ScreenCostMap::learn(const Partition& partition, const std::vector<double>& measured, double gain) {
+  std::vector<std::vector<Rect>> regions;
+  std::vector<double> estimated;
+  for (const NodeWork& node : partition.nodes) regions.push_back(node.rects), estimated.push_back(node.cost);
+  learn(regions, estimated, measured, gain);
+}
+
 }  // namespace sb

@@ -10,6 +10,7 @@
 
 #include "sortboth/error.hpp"
 #include "sortboth/renderer.hpp"
+#include "sortboth/screen_cost_map.hpp"
 #include "sortboth/virtual_cluster.hpp"
 #include "virtual_cluster/tracing_transport.hpp"
 
@@ -230,17 +231,9 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
 
   if (s.costMap) {
     // Each cluster's render work at reference speed against its estimated cost.
-    std::vector<std::vector<Rect>> regions;
-    std::vector<double> estimated, measured;
-    for (uint32_t k = 0; k < clusters; ++k) {
-      double work = 0;
-      for (uint32_t j = layout.firstNode(k); j < layout.firstNode(k) + layout.sizes[k]; ++j)
-        work += frame.nodeRenderMs[j] * s.config.capability[j];
-      regions.push_back(partition.nodes[k].rects);
-      estimated.push_back(partition.nodes[k].cost);
-      measured.push_back(work);
-    }
-    s.costMap->learn(regions, estimated, measured);
+    std::vector<double> work(clusters, 0.0);
+    for (uint32_t j = 0; j < nodes; ++j) work[layout.clusterOf(j)] += frame.nodeRenderMs[j] * s.config.capability[j];
+    s.costMap->learn(partition, work);
   }
 
   double tileArea = 0;
