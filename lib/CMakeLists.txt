@@ -97,6 +97,7 @@ target_link_libraries(sortboth
 sortboth_compile_shaders(TARGET sortboth
   SOURCES
     ${PROJECT_SOURCE_DIR}/shaders/mesh.vert
+    ${PROJECT_SOURCE_DIR}/shaders/mesh_slab.vert
     ${PROJECT_SOURCE_DIR}/shaders/mesh.frag
     ${PROJECT_SOURCE_DIR}/shaders/dpbp_setup.comp
     ${PROJECT_SOURCE_DIR}/shaders/dpbp_histogram.comp

@@ -6,4 +6,5 @@ layout(push_constant) uniform MeshPush {
   vec4 viewRow2;
   vec2 slab;            // keep fragments with slab.x <= window depth < slab.y
   float ambient;        // share of ambient light in the headlight shading
+  float slabCullMargin; // mesh_slab.vert: cull triangles wholly this far (window depth) outside the slab
 } push;

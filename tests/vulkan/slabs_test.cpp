@@ -141,3 +141,40 @@ TEST_F(ScheduledSlabs, EverySchedulesCompositeOfRenderedSlabsEqualsTheFullRender
 
 }  // namespace
 }  // namespace sb::test
+
+namespace sb::test {
+namespace {
+
+class SlabWork : public VulkanTest {};
+
+// What a slab render leaves out must not change it: runs wholly inside the slab skip the
+// fragment test, triangles wholly outside it are culled before rasterisation, and both
+// the single slabs and their composite stay bit for bit.
+TEST_F(SlabWork, InsideRunsSkipTheFragmentTestOutsideTrianglesAreCulledAndNothingChanges) {
+  const Scene scene = smallMolecule("molecule", 120000);
+  Renderer renderer(device(), scene);
+  const Camera camera = cameraFor(scene, 161, 121);
+  RenderRequest request = frameRequest(161, 121);
+  const Image full = renderer.render(camera, request);
+  EXPECT_EQ(renderer.lastStats().trianglesSlabTested, 0u) << "a whole-frame render has no slab test";
+  for (uint32_t count : {2u, 5u}) {
+    std::vector<Image> layers;
+    uint64_t drawn = 0, tested = 0;
+    for (uint32_t i = 0; i < count; ++i) {
+      request.slab = equalSlab(camera, scene.bounds, i, count);
+      request.cullOutsideSlab = false;
+      const Image unculled = renderer.render(camera, request);
+      request.cullOutsideSlab = true;
+      layers.push_back(renderer.render(camera, request));
+      drawn += renderer.lastStats().trianglesDrawn;
+      tested += renderer.lastStats().trianglesSlabTested;
+      EXPECT_IMAGES_EQUAL(unculled, layers.back(), "slab_cull_" + std::to_string(count) + "_" + std::to_string(i));
+    }
+    EXPECT_GT(tested, 0u) << "runs across the boundaries need the test";
+    EXPECT_LT(tested, drawn) << "stretches of runs inside one slab skip it";
+    EXPECT_IMAGES_EQUAL(full, compositeBackToFront(layers), "slab_work_" + std::to_string(count));
+  }
+}
+
+}  // namespace
+}  // namespace sb::test

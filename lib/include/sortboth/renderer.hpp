@@ -26,6 +26,10 @@ struct RenderRequest {
   bool readDepth = false;    ///< also read back window depth (1.0 where empty)
   std::optional<std::vector<uint32_t>> groups;  ///< group IDs to draw; default: all
   float ambient = 0.25f;     ///< ambient share of the headlight shading
+  /// Slab renders: drop triangles wholly in front of or behind the slab before they are
+  /// rasterised (cull distances, where the device has them). The image is the same either
+  /// way; off only to measure what it saves.
+  bool cullOutsideSlab = true;
 };
 
 /// Timings and counts of the last render call (milliseconds, wall clock).
@@ -39,6 +43,9 @@ struct RenderStats {
   uint32_t groupsDrawn = 0;
   uint32_t drawCalls = 0;
   uint64_t trianglesDrawn = 0;
+  /// Of those, drawn with the fragment slab test; the rest lie wholly inside the slab and
+  /// keep early depth tests (0 for renders that are not depth slabs).
+  uint64_t trianglesSlabTested = 0;
 };
 
 /// Renders one scene on one VulkanDevice. Tiles are exact: the target is frame-sized,

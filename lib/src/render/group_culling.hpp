@@ -17,6 +17,9 @@ namespace sb::detail {
 struct DrawRange {
   uint32_t firstIndex;
   uint32_t indexCount;
+  /// Needs the fragment slab test: some triangle may reach past a slab boundary. Ranges
+  /// wholly inside the slab skip it and keep early depth tests (the test would pass anyway).
+  bool slabTest = true;
 };
 
 /// The draws of one frame: opaque in scene order (merged where contiguous), then

@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "mesh.frag.spv.h"
+#include "mesh_slab.vert.spv.h"
 #include "mesh.vert.spv.h"
 #include "sortboth/scene.hpp"
 
@@ -24,6 +25,8 @@ MeshPipelines::MeshPipelines(VulkanDevice::Impl& device, vk::Format colorFormat,
   layout_ = vk::raii::PipelineLayout(device.device, {.pushConstantRangeCount = 1, .pPushConstantRanges = &pushRange});
 
   const vk::raii::ShaderModule vertex = makeModule(device, mesh_vert_spv);
+  // Slab renders cull what lies wholly outside the slab, where the device has cull distances.
+  const vk::raii::ShaderModule slabVertex = device.cullDistance ? makeModule(device, mesh_slab_vert_spv) : vk::raii::ShaderModule(nullptr);
   const vk::raii::ShaderModule fragment = makeModule(device, mesh_frag_spv);
 
   const vk::VertexInputBindingDescription binding{.binding = 0, .stride = sizeof(Vertex), .inputRate = vk::VertexInputRate::eVertex};
@@ -60,7 +63,7 @@ MeshPipelines::MeshPipelines(VulkanDevice::Impl& device, vk::Format colorFormat,
       const vk::SpecializationInfo specialization{
           .mapEntryCount = 2, .pMapEntries = entries.data(), .dataSize = sizeof constants, .pData = constants.data()};
       const std::array<vk::PipelineShaderStageCreateInfo, 2> stages{{
-          {.stage = vk::ShaderStageFlagBits::eVertex, .module = *vertex, .pName = "main"},
+          {.stage = vk::ShaderStageFlagBits::eVertex, .module = (slabTest && device.cullDistance) ? *slabVertex : *vertex, .pName = "main"},
           {.stage = vk::ShaderStageFlagBits::eFragment, .module = *fragment, .pName = "main", .pSpecializationInfo = &specialization},
       }};
       const vk::PipelineDepthStencilStateCreateInfo depth{

@@ -1,6 +1,7 @@
 #pragma once
 // The graphics pipelines that draw scene meshes: opaque (depth write) and translucent
-// (premultiplied over blending, no depth write), each with and without the slab test.
+// (premultiplied over blending, no depth write), each with and without the slab test
+// (which also culls whole triangles outside the slab where the device has cull distances).
 #include <array>
 #include <glm/glm.hpp>
 
@@ -16,7 +17,7 @@ struct MeshPushConstants {
   glm::vec4 viewRow2;
   glm::vec2 slab;
   float ambient;
-  float padding;
+  float slabCullMargin;  // mesh_slab.vert culls triangles this far outside the slab
 };
 static_assert(sizeof(MeshPushConstants) == 128);
 

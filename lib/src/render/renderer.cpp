@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "render/frame_targets.hpp"
@@ -20,6 +21,12 @@ namespace sb {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Slab renders cull triangles whose every vertex lies this far (window depth) outside the
+// slab; far wider than an interpolated depth's rounding, so only invisible ones go.
+constexpr float kSlabCullMargin = 1.0f / 65536.0f;
+// A margin that culls nothing the frame can show (window depth lies in [0, 1]).
+constexpr float kNoSlabCull = 4.0f;
 
 double millisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -170,17 +177,24 @@ struct Renderer::Impl {
         .viewRow2 = {v[0][2], v[1][2], v[2][2], 0},
         .slab = {request.slab.front, request.slab.back},
         .ambient = request.ambient,
-        .padding = 0};
+        .slabCullMargin = request.cullOutsideSlab ? kSlabCullMargin : kNoSlabCull};
     commands.bindVertexBuffers(0, {*vertices.buffer}, {vk::DeviceSize{0}});
     commands.bindIndexBuffer(culled ? *keptIndices.buffer : *indices.buffer, 0, vk::IndexType::eUint32);
     const bool slabTest = request.slab.limited();
     for (const bool translucent : {false, true}) {
       const auto& ranges = translucent ? draws.translucent : draws.opaque;
       if (ranges.empty()) continue;
-      commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *meshPipelines.pipeline(translucent, slabTest));
       commands.pushConstants<detail::MeshPushConstants>(*meshPipelines.layout(),
                                                         vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, 0, push);
-      for (const detail::DrawRange& r : ranges) commands.drawIndexed(r.indexCount, 1, r.firstIndex, 0, 0);
+      // Draw order is kept; only the pipeline changes where runs leave or enter the slab's
+      // inside (push constants stay valid: every variant shares the layout).
+      std::optional<bool> bound;
+      for (const detail::DrawRange& r : ranges) {
+        const bool test = slabTest && r.slabTest;
+        if (bound != test) commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *meshPipelines.pipeline(translucent, test));
+        bound = test;
+        commands.drawIndexed(r.indexCount, 1, r.firstIndex, 0, 0);
+      }
     }
     commands.endRendering();
 
@@ -230,6 +244,11 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
   stats.groupsDrawn = draws.groups;
   stats.drawCalls = static_cast<uint32_t>(draws.opaque.size() + draws.translucent.size());
   stats.trianglesDrawn = draws.triangles;
+  if (request.slab.limited()) {
+    for (const auto* ranges : {&draws.opaque, &draws.translucent}) {
+      for (const detail::DrawRange& r : *ranges) stats.trianglesSlabTested += r.slabTest ? r.indexCount / 3 : 0;
+    }
+  }
 
   const uint32_t bpp = bytesPerPixel(request.format);
   const uint64_t pixels = uint64_t{tile.width} * tile.height;

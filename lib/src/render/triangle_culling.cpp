@@ -9,6 +9,29 @@ namespace {
 constexpr float kPixelMargin = 2.0f;  // as group culling: conservative against GPU rounding
 constexpr float kDepthMargin = 1e-5f;
 
+// A draw call costs lavapipe more than the slab test saves on a short stretch: only this
+// many consecutive inside triangles are drawn without the test. Measured on 1.45M
+// triangles, 2 / 4 / 16 slabs: 512, 2048 and 8192 are within 3 %; one draw per run of
+// 64 triangles (17,500 draws for 4 slabs) was 14 % slower than never skipping the test.
+constexpr uint32_t kMinInsideTriangles = 2048;
+
+// Short inside stretches take the slab test, and neighbours with the same test join
+// (ranges are consecutive in the compacted buffer, so joining keeps the draw order).
+void settleSlabTests(std::vector<DrawRange>& ranges) {
+  constexpr uint32_t minIndices = 3 * kMinInsideTriangles;
+  std::vector<DrawRange> settled;
+  for (DrawRange r : ranges) {
+    if (!r.slabTest && r.indexCount < minIndices) r.slabTest = true;
+    if (!settled.empty() && settled.back().slabTest == r.slabTest &&
+        settled.back().firstIndex + settled.back().indexCount == r.firstIndex) {
+      settled.back().indexCount += r.indexCount;
+    } else {
+      settled.push_back(r);
+    }
+  }
+  ranges = std::move(settled);
+}
+
 }  // namespace
 
 TriangleCuller::TriangleCuller(const std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices,
@@ -51,41 +74,54 @@ DrawList TriangleCuller::compact(const DrawList& draws, const CullRegion& r, uin
   DrawList result;
   result.groups = draws.groups;
   uint32_t written = 0;
-  auto reaches = [&](const Aabb& box) {
+  // Window depths that are wholly inside the slab, narrowed by the margin.
+  const float inner0 = r.slab.front + kDepthMargin, inner1 = r.slab.back - kDepthMargin;
+  struct Reach {
+    bool reaches, inside;
+  };
+  auto reach = [&](const Aabb& box) -> Reach {
     float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
     float hi[3] = {std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest()};
     for (int c = 0; c < 8; ++c) {
       const glm::vec4 p(c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y, c & 4 ? box.max.z : box.min.z, 1.0f);
       const float cw = glm::dot(rowW, p);
-      if (cw <= 1e-6f) return true;  // reaches behind the eye: let the clipper decide
+      if (cw <= 1e-6f) return {true, false};  // reaches behind the eye: let the clipper decide
       const float inv = 1.0f / cw;
       const float ndc[3] = {glm::dot(rowX, p) * inv, glm::dot(rowY, p) * inv, glm::dot(rowZ, p) * inv};
       for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], ndc[a]), hi[a] = std::max(hi[a], ndc[a]);
     }
-    return hi[0] >= x0 && lo[0] <= x1 && hi[1] >= y0 && lo[1] <= y1 && hi[2] >= z0 && lo[2] < z1;
+    return {hi[0] >= x0 && lo[0] <= x1 && hi[1] >= y0 && lo[1] <= y1 && hi[2] >= z0 && lo[2] < z1,
+            lo[2] >= inner0 && hi[2] < inner1};
   };
   auto compactRanges = [&](const std::vector<DrawRange>& in, std::vector<DrawRange>& to, bool merge) {
     for (const DrawRange& range : in) {
       const uint32_t start = written;
+      bool joinable = merge;  // opaque runs stay in order: one draw per stretch of the same test
       // The runs of this range (ranges start and end on group, hence run, boundaries).
       auto run = std::lower_bound(runs_.begin(), runs_.end(), range.firstIndex,
                                   [](const Run& r, uint32_t index) { return r.firstIndex < index; });
       for (; run != runs_.end() && run->firstIndex < range.firstIndex + range.indexCount; ++run) {
-        if (!reaches(run->box)) continue;
+        const Reach reached = reach(run->box);
+        if (!reached.reaches) continue;
+        const bool slabTest = !reached.inside;
+        if (joinable && !to.empty() && to.back().slabTest == slabTest) {
+          to.back().indexCount += run->indexCount;
+        } else {
+          to.push_back({written, run->indexCount, slabTest});
+        }
+        joinable = true;  // a translucent group's own runs join each other, never the group before
         std::copy_n(indices_.begin() + run->firstIndex, run->indexCount, out + written);
         written += run->indexCount;
-      }
-      if (written == start) continue;
-      if (merge && !to.empty()) {
-        to.back().indexCount += written - start;  // opaque runs stay in order: one draw
-      } else {
-        to.push_back({start, written - start});
       }
       result.triangles += (written - start) / 3;
     }
   };
   compactRanges(draws.opaque, result.opaque, true);
   compactRanges(draws.translucent, result.translucent, false);
+  if (r.slab.limited()) {
+    settleSlabTests(result.opaque);
+    settleSlabTests(result.translucent);
+  }
   return result;
 }
 

@@ -5,7 +5,9 @@
 // draw list's ranges are compacted into a second index buffer that keeps, in their
 // original order, only the runs whose box can reach the region (the same conservative
 // test as group culling), so the image is unchanged (a culled run has no fragment in the
-// region) and the work follows the region rather than the groups.
+// region) and the work follows the region rather than the groups. For a slab, each kept
+// run is also marked whether its box lies wholly inside the slab: those are drawn without
+// the fragment slab test (which disables early depth tests and costs about a fifth more).
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <vector>

@@ -29,6 +29,7 @@ void createDevice(VulkanDevice::Impl& impl) {
   const auto& supported12 = features.get<vk::PhysicalDeviceVulkan12Features>();
   // 64-bit integers and atomics for the DPBP kernels' exact sums, where the device has them.
   impl.int64Atomics = features.get<vk::PhysicalDeviceFeatures2>().features.shaderInt64 && supported12.shaderBufferInt64Atomics;
+  impl.cullDistance = features.get<vk::PhysicalDeviceFeatures2>().features.shaderCullDistance;
   // maintenance4: glslang's Vulkan 1.3 SPIR-V declares compute sizes with LocalSizeId.
   if (!supported13.dynamicRendering || !supported13.synchronization2 || !supported13.maintenance4) {
     throw Error(ErrorCode::Vulkan,
@@ -39,6 +40,7 @@ void createDevice(VulkanDevice::Impl& impl) {
   vk::PhysicalDeviceVulkan12Features enabled12{.pNext = &enabled13, .shaderBufferInt64Atomics = impl.int64Atomics ? VK_TRUE : VK_FALSE};
   vk::PhysicalDeviceFeatures2 enabled{.pNext = &enabled12};
   enabled.features.shaderInt64 = impl.int64Atomics ? VK_TRUE : VK_FALSE;
+  enabled.features.shaderCullDistance = impl.cullDistance ? VK_TRUE : VK_FALSE;
   const float priority = 1.0f;
   const vk::DeviceQueueCreateInfo queueInfo{.queueFamilyIndex = impl.queueFamily, .queueCount = 1, .pQueuePriorities = &priority};
   const vk::DeviceCreateInfo info{.pNext = &enabled, .queueCreateInfoCount = 1, .pQueueCreateInfos = &queueInfo};

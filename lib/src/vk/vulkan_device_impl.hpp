@@ -20,6 +20,7 @@ struct VulkanDevice::Impl {
   uint32_t queueFamily = 0;
   vk::PhysicalDeviceMemoryProperties memoryProperties;
   bool int64Atomics = false;  // shaderInt64 + shaderBufferInt64Atomics enabled
+  bool cullDistance = false;  // shaderCullDistance enabled (slab renders cull whole triangles outside the slab)
   vk::raii::Device device{nullptr};
   vk::raii::Queue queue{nullptr};
   vk::raii::CommandPool commandPool{nullptr};
