@@ -21,6 +21,7 @@ add_library(sortboth SHARED
   src/composite/pieces.cpp
   src/composite/active_pixels.cpp
   src/composite/schedule.cpp
+  src/composite/strip_split.cpp
   src/composite/serial_schedule.cpp
   src/composite/direct_send_schedule.cpp
   src/composite/ilca_schedule.cpp

@@ -22,6 +22,9 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
   c.add_option("--frames", o.frames, "Frames of the orbit per configuration (medians are reported)")->capture_default_str()->check(CLI::PositiveNumber);
   c.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
   c.add_flag("--sparse", o.sparse, "Active-pixel encoding of layer pieces inside clusters");
+  c.add_option("--balanced-strips", o.balancedStrips,
+               "Compositing strips split where the layers' active pixels are equal, not into equal rows (on/off)")
+      ->capture_default_str();
   c.add_option("--pieces", o.pieces, "DPBP: cut each group box into PxP pieces sharing its weight (1 = whole groups)")
       ->capture_default_str()->check(CLI::Range(1, 16));
   c.add_option("--cost-cells", o.costCells, "DPBP: weigh groups by their cost cells' boxes instead of pieces of the group box (on/off)")
@@ -106,6 +109,7 @@ std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayo
   config.partition.costCells = options_.costCells;
   config.renderRepeats = options_.renderRepeats;
   config.renderFeedback = options_.renderFeedback;
+  config.balanceRows = options_.balancedStrips;
   VirtualCluster cluster(vulkan_->renderer, scene_, config);
   std::vector<VirtualFrame> frames;
   const float aspect = float(config.width) / float(config.height);

@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "composite/pieces.hpp"
+#include "composite/strip_split.hpp"
 #include "sortboth/composite.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/transport.hpp"
@@ -200,6 +201,58 @@ TEST(Compositing, SparseEncodingSendsFewerBytesForMostlyEmptyLayers) {
       bytes[sparse] = counters.total();
     }
     EXPECT_LT(bytes[1], bytes[0] * 3 / 4) << schedule;
+  }
+}
+
+TEST(StripSplit, BalancedBoundariesFollowTheWeight) {
+  using detail::balancedBoundaries;
+  // Two heavy bands in the middle: two strips cut between them, four give each a strip.
+  const std::vector<uint64_t> middle{0, 0, 0, 10, 10, 0, 0, 0};
+  EXPECT_EQ(balancedBoundaries(middle, 8, 2), (std::vector<uint32_t>{0, 4, 8}));
+  EXPECT_EQ(balancedBoundaries(middle, 8, 4), (std::vector<uint32_t>{0, 3, 4, 4, 8}));
+  // Nothing active: equal rows, as stripRows.
+  EXPECT_EQ(balancedBoundaries(std::vector<uint64_t>(8, 0), 8, 3), (std::vector<uint32_t>{0, 2, 5, 8}));
+  // Bands of several rows: boundaries fall on band starts, ordered, from 0 to the last row.
+  std::vector<uint64_t> ramp(256);
+  std::iota(ramp.begin(), ramp.end(), uint64_t{1});
+  const std::vector<uint32_t> b = balancedBoundaries(ramp, 1000, 5);
+  ASSERT_EQ(b.size(), 6u);
+  EXPECT_EQ(b.front(), 0u);
+  EXPECT_EQ(b.back(), 1000u);
+  EXPECT_TRUE(std::is_sorted(b.begin(), b.end()));
+  EXPECT_GT(b[1] - b[0], b[4] - b[3]) << "the light top gets the taller strip";
+}
+
+TEST(Compositing, BalancedStripsMatchTheReferenceAndEvenOutWhatRanksReceive) {
+  // Geometry only in the top quarter of the rows: equal rows give rank 0 nearly all of it.
+  const uint32_t n = 4, w = 64, h = 96;
+  std::vector<Image> layers;
+  for (uint32_t p = 0; p < n; ++p) {
+    Image layer = makeLayer(w, h, p, Content::Opaque, false);
+    for (uint32_t y = h / 4; y < h; ++y) std::memset(layer.pixel(0, y), 0, layer.rowBytes());
+    layers.push_back(layer);
+  }
+  const Image reference = compositeReference(layers, CompositeMode::Over);
+  for (const std::string schedule : {"ilca", "direct-send"}) {
+    uint64_t busiest[2] = {0, 0};
+    for (const bool balance : {false, true}) {
+      LinkCounters counters{int(n)};
+      Image assembled(w, h);
+      std::mutex m;
+      runInProcess(int(n), [&](Transport& t) {
+        const CompositeJob job{.layer = &layers[size_t(t.rank())], .gatherRank = -1, .sparse = true, .balanceRows = balance};
+        CompositeResult r = makeSchedule(schedule)->run(t, job);
+        std::lock_guard lock(m);
+        if (r.strip) pasteTile(assembled, *r.strip, 0, r.firstRow);
+      }, &counters);
+      EXPECT_TRUE(compareImages(reference, assembled).identical()) << schedule << " balance " << balance;
+      for (int to = 0; to < int(n); ++to) {
+        uint64_t received = 0;
+        for (int from = 0; from < int(n); ++from) received += from == to ? 0 : counters.between(from, to);
+        busiest[balance] = std::max(busiest[balance], received);
+      }
+    }
+    EXPECT_LT(busiest[1], busiest[0] / 2) << schedule << ": the busiest rank receives less than half as much";
   }
 }
 

@@ -100,6 +100,7 @@ struct VirtualClusterConfig {
                                     ///< a node of capability c renders in measured / c ms
   std::string schedule = "ilca";
   bool sparse = false;              ///< active-pixel pieces inside clusters
+  bool balanceRows = false;         ///< CompositeJob::balanceRows: strips split by active pixels
   NetworkModel network = NetworkModel::preset("2004");
   uint32_t width = 1280, height = 960;
   PartitionOptions partition = pipelinePartitionOptions();  ///< DPBP tunables (cost model k, pieces, feedback passes)

@@ -2,6 +2,7 @@
 // each strip of its layer straight to the strip's owner, which composites the n pieces
 // back to front (the same order, hence the same rounding, as the serial reference).
 #include "composite/pieces.hpp"
+#include "composite/strip_split.hpp"
 
 namespace sb::detail {
 namespace {
@@ -17,12 +18,12 @@ class DirectSendSchedule final : public CompositingSchedule {
     const Image& layer = *job.layer;
     const auto n = static_cast<uint32_t>(t.size());
     const uint32_t mine = positionOfRank(order, t.rank());
+    const std::vector<uint32_t> strips = stripBoundaries(t, job);
     for (uint32_t q = 0; q < n; ++q) {  // my piece of every other strip
       if (q == mine) continue;
-      const auto [first, end] = stripRows(layer.height(), n, q);
-      sendRows(t, order[q], kPieceTag, layer, first, end - first, job.mode, job.sparse);
+      sendRows(t, order[q], kPieceTag, layer, strips[q], strips[q + 1] - strips[q], job.mode, job.sparse);
     }
-    const auto [first, end] = stripRows(layer.height(), n, mine);
+    const uint32_t first = strips[mine], end = strips[mine + 1];
     CompositeResult result;
     result.firstRow = first;
     if (end == first) return result;

@@ -4,6 +4,7 @@
 // layers arrive as i+1, ..., n-1 (behind it: the far accumulator) and then 0, ..., i-1 (in front: the near
 // accumulator); the two runs are joined at the end. Only contiguous runs are combined.
 #include "composite/pieces.hpp"
+#include "composite/strip_split.hpp"
 
 namespace sb::detail {
 namespace {
@@ -19,8 +20,8 @@ class IlcaSchedule final : public CompositingSchedule {
     const Image& layer = *job.layer;
     const auto n = static_cast<uint32_t>(t.size());
     const uint32_t i = positionOfRank(order, t.rank());
-    const auto [first, end] = stripRows(layer.height(), n, i);
-    const uint32_t rows = end - first;
+    const std::vector<uint32_t> strips = stripBoundaries(t, job);
+    const uint32_t first = strips[i], rows = strips[i + 1] - strips[i];
     Image far = rowsOf(layer, first, rows, job.mode);  // the run i .. (behind)
     std::optional<Image> near;                          // the run 0 .. i-1 (in front)
     // Every piece is sent before the first receive: sends do not wait (the transport
@@ -29,8 +30,7 @@ class IlcaSchedule final : public CompositingSchedule {
     // rank that needed theirs: after the slowest render of 32 the steps ran as a chain.
     for (uint32_t j = 1; j < n; ++j) {
       const uint32_t to = (i + n - j) % n;
-      const auto [sendFirst, sendEnd] = stripRows(layer.height(), n, to);
-      sendRows(t, order[to], kStepTag + int(j), layer, sendFirst, sendEnd - sendFirst, job.mode, job.sparse);
+      sendRows(t, order[to], kStepTag + int(j), layer, strips[to], strips[to + 1] - strips[to], job.mode, job.sparse);
     }
     for (uint32_t j = 1; j < n; ++j) {
       const uint32_t from = (i + j) % n;

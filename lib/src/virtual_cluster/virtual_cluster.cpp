@@ -162,7 +162,8 @@ struct VirtualCluster::Impl {
     runInProcess(int(n), [&](Transport& world) {
       detail::TracingTransport traced(world.subgroup(everyone), timeline, nodeOfRank, "composite");
       const CompositeJob job{.layer = &layers[size_t(world.rank())], .mode = depth ? CompositeMode::Depth : CompositeMode::Over,
-                             .gatherRank = 0, .sparse = config.sparse};
+                             .gatherRank = 0, .sparse = config.sparse,
+                             .balanceRows = config.balanceRows};
       CompositeResult result = schedule->run(traced, job);
       traced.flush();
       exchange[size_t(world.rank())] = traced.exchangeBytes(), gather[size_t(world.rank())] = traced.gatherBytes();
