@@ -1,6 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "mesh_interface.glsl"
+
 #include "mesh_vertex.glsl"
 
 void main() { shadeVertex(); }

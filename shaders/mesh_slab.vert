@@ -8,6 +8,9 @@
 // triangle whose three vertices are all negative and leaves every other one untouched (no
 // clipping, so the kept triangles rasterise exactly as without it). In clip space
 // "window depth < d" is the half-space z - d * w < 0, so the test needs no division.
+// The position must match mesh.vert's bit for bit (both run mesh_vertex.glsl's code;
+// the exactness tests check it on the device). `invariant` would say so, but glslang puts
+// it on the block member, which the SPIR-V validator rejects.
 out gl_PerVertex {
   vec4 gl_Position;
   float gl_CullDistance[2];
@@ -18,9 +21,10 @@ out gl_PerVertex {
 void main() {
   shadeVertex();
   // Open ends are infinite; window depth lies in [0, 1], so -1 and 2 cut nothing and keep
-  // the distances finite (with an infinity, lavapipe culled everything). The margin is far
-  // wider than the rounding of an interpolated window depth (a few ulp), so a triangle with
-  // any fragment inside the slab keeps a vertex inside the widened slab.
+  // the distances finite (with an infinity, lavapipe culled everything). The margin (2^-16,
+  // the CPU run culling's 1e-5 rounded to a power of two) is far wider than the rounding
+  // of an interpolated window depth in the exactness tests, so a triangle with a fragment
+  // inside the slab keeps a vertex inside the widened slab.
   const float front = max(push.slab.x, -1.0) - push.slabCullMargin;
   const float back = min(push.slab.y, 2.0) + push.slabCullMargin;
   gl_CullDistance[0] = gl_Position.z - front * gl_Position.w;  // negative: in front of the slab

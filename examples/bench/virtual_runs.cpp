@@ -23,7 +23,7 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
   c.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
   c.add_flag("--sparse", o.sparse, "Active-pixel encoding of layer pieces inside clusters");
   c.add_option("--balanced-strips", o.balancedStrips,
-               "Compositing strips split where the layers' active pixels are equal, not into equal rows (on/off)")
+               "With --sparse: compositing strips split where the layers' active pixels are equal, not into equal rows (on/off)")
       ->capture_default_str();
   c.add_option("--pieces", o.pieces, "DPBP: cut each group box into PxP pieces sharing its weight (1 = whole groups)")
       ->capture_default_str()->check(CLI::Range(1, 16));

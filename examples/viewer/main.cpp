@@ -69,7 +69,6 @@ struct Options {
   bool pingPong = false;
   std::string calibration;
   bool renderFeedback = true;
-  bool balancedStrips = false;
 };
 
 // A distinct colour per index (golden-ratio hues), for the overlay.
@@ -440,8 +439,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
     NodeStats report{.renderMs = renderer.lastStats().totalMs, .trianglesDrawn = renderer.lastStats().trianglesDrawn,
                    .bytesHeadToNodes = headBytes};
     const uint64_t sentBefore = cluster.counters().sentBy(cluster.worldRank(cluster.rank()));
-    sb::CompositeJob job{.layer = &layer, .mode = depthMode ? sb::CompositeMode::Depth : sb::CompositeMode::Over, .gatherRank = 0,
-                         .balanceRows = o.balancedStrips};
+    sb::CompositeJob job{.layer = &layer, .mode = depthMode ? sb::CompositeMode::Depth : sb::CompositeMode::Over, .gatherRank = 0};
     sb::CompositeResult result = schedule->run(cluster, job);
     report.compositeMs = result.compositeMs + result.gatherMs;
     report.bytesInCluster = cluster.counters().sentBy(cluster.worldRank(cluster.rank())) - sentBefore;
@@ -483,9 +481,6 @@ int main(int argc, char** argv) {
   app.add_option("--weights", o.weights, "Node capabilities w1,w2,... (one per render node)");
   app.add_option("--render-feedback", o.renderFeedback,
                  "Balance by measured render times: the client's DPBP learns a screen cost map, heads learn slab shares (on/off)")
-      ->capture_default_str();
-  app.add_option("--balanced-strips", o.balancedStrips,
-                 "ilca / direct-send: strips split where the nodes' active pixels are equal, not into equal rows (on/off)")
       ->capture_default_str();
   app.add_option("--mode", o.mode, "sort-both, sort-first, sort-last, sort-last-depth or sort-both-depth")->capture_default_str();
   app.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <mutex>
 #include <numeric>
@@ -221,6 +222,19 @@ TEST(StripSplit, BalancedBoundariesFollowTheWeight) {
   EXPECT_EQ(b.back(), 1000u);
   EXPECT_TRUE(std::is_sorted(b.begin(), b.end()));
   EXPECT_GT(b[1] - b[0], b[4] - b[3]) << "the light top gets the taller strip";
+  // Cuts fall on band starts (rows * k / 256) and each strip is within one band of a fifth.
+  const uint64_t total = 256 * 257 / 2;
+  for (uint32_t s = 0; s < 5; ++s) {
+    const uint32_t firstBand = (b[s] * 256 + 999) / 1000, endBand = (b[s + 1] * 256 + 999) / 1000;
+    EXPECT_EQ(uint64_t{firstBand} * 1000 / 256, b[s]) << "boundary " << s << " is a band start";
+    uint64_t weight = 0;
+    for (uint32_t k = firstBand; k < endBand; ++k) weight += ramp[k];
+    EXPECT_LE(std::abs(double(weight) - double(total) / 5), 256.0) << "strip " << s;
+  }
+  // More strips than rows: some strips are empty, none is inverted.
+  const std::vector<uint32_t> many = balancedBoundaries({1, 1, 1}, 3, 7);
+  EXPECT_TRUE(std::is_sorted(many.begin(), many.end()));
+  EXPECT_EQ(many.back(), 3u);
 }
 
 TEST(Compositing, BalancedStripsMatchTheReferenceAndEvenOutWhatRanksReceive) {
@@ -238,13 +252,18 @@ TEST(Compositing, BalancedStripsMatchTheReferenceAndEvenOutWhatRanksReceive) {
     for (const bool balance : {false, true}) {
       LinkCounters counters{int(n)};
       Image assembled(w, h);
+      std::memset(assembled.bytes().data(), 0x5a, assembled.bytes().size());  // a row nobody owns would show
+      std::vector<uint32_t> owners(h, 0);
       std::mutex m;
       runInProcess(int(n), [&](Transport& t) {
         const CompositeJob job{.layer = &layers[size_t(t.rank())], .gatherRank = -1, .sparse = true, .balanceRows = balance};
         CompositeResult r = makeSchedule(schedule)->run(t, job);
         std::lock_guard lock(m);
-        if (r.strip) pasteTile(assembled, *r.strip, 0, r.firstRow);
+        if (!r.strip) return;
+        pasteTile(assembled, *r.strip, 0, r.firstRow);
+        for (uint32_t y = r.firstRow; y < r.firstRow + r.strip->height(); ++y) ++owners[y];
       }, &counters);
+      EXPECT_TRUE(std::all_of(owners.begin(), owners.end(), [](uint32_t o) { return o == 1; })) << "every row has one owner";
       EXPECT_TRUE(compareImages(reference, assembled).identical()) << schedule << " balance " << balance;
       for (int to = 0; to < int(n); ++to) {
         uint64_t received = 0;
@@ -254,6 +273,12 @@ TEST(Compositing, BalancedStripsMatchTheReferenceAndEvenOutWhatRanksReceive) {
     }
     EXPECT_LT(busiest[1], busiest[0] / 2) << schedule << ": the busiest rank receives less than half as much";
   }
+  // Dense pieces cost their rows: the option leaves equal rows alone.
+  runInProcess(int(n), [&](Transport& t) {
+    const CompositeJob job{.layer = &layers[size_t(t.rank())], .gatherRank = -1, .balanceRows = true};
+    const CompositeResult r = makeSchedule("ilca")->run(t, job);
+    EXPECT_EQ(r.firstRow, stripRows(h, n, uint32_t(t.rank())).first);
+  });
 }
 
 TEST(Compositing, SparseEncodingRoundTripsAndRejectsCorruptMessages) {
@@ -261,7 +286,9 @@ TEST(Compositing, SparseEncodingRoundTripsAndRejectsCorruptMessages) {
     const Image layer = makeLayer(23, 7, 3, Content::Translucent, mode == CompositeMode::Depth);
     const Image back = detail::decodeSparse(detail::encodeSparse(layer, mode), 23, 7, PixelFormat::Rgba8, mode);
     EXPECT_TRUE(compareImages(layer, back).identical());
-    if (mode == CompositeMode::Depth) EXPECT_EQ(compareImages(layer, back).depthDifferingPixels, 0u);
+    if (mode == CompositeMode::Depth) {
+      EXPECT_EQ(compareImages(layer, back).depthDifferingPixels, 0u);
+    }
   }
   const std::vector<std::vector<uint8_t>> corrupt{
       {},                                       // no header

@@ -165,14 +165,32 @@ TEST_F(SlabWork, InsideRunsSkipTheFragmentTestOutsideTrianglesAreCulledAndNothin
       request.cullOutsideSlab = false;
       const Image unculled = renderer.render(camera, request);
       request.cullOutsideSlab = true;
-      layers.push_back(renderer.render(camera, request));
+      request.readDepth = true;
+      Image layer = renderer.render(camera, request);
+      request.readDepth = false;
       drawn += renderer.lastStats().trianglesDrawn;
       tested += renderer.lastStats().trianglesSlabTested;
-      EXPECT_IMAGES_EQUAL(unculled, layers.back(), "slab_cull_" + std::to_string(count) + "_" + std::to_string(i));
+      // A run wrongly taken as inside would leave fragments outside the slab.
+      uint64_t outside = 0;
+      for (float z : layer.depth()) outside += z != 1.0f && (z < request.slab.front || z >= request.slab.back);
+      EXPECT_EQ(outside, 0u) << "slab " << i << " of " << count;
+      layer.depth().clear();
+      EXPECT_IMAGES_EQUAL(unculled, layer, "slab_cull_" + std::to_string(count) + "_" + std::to_string(i));
+      layers.push_back(std::move(layer));
     }
     EXPECT_GT(tested, 0u) << "runs across the boundaries need the test";
     EXPECT_LT(tested, drawn) << "stretches of runs inside one slab skip it";
     EXPECT_IMAGES_EQUAL(full, compositeBackToFront(layers), "slab_work_" + std::to_string(count));
+  }
+  // Translucent slabs blend in the same order either way: bit for bit too.
+  const Scene translucent = smallMolecule("translucent", 120000);
+  Renderer blended(device(), translucent);
+  for (uint32_t i = 0; i < 3; ++i) {
+    request.slab = equalSlab(camera, translucent.bounds, i, 3);
+    request.cullOutsideSlab = false;
+    const Image unculled = blended.render(camera, request);
+    request.cullOutsideSlab = true;
+    EXPECT_IMAGES_EQUAL(unculled, blended.render(camera, request), "translucent_slab_cull_" + std::to_string(i));
   }
 }
 

@@ -28,11 +28,12 @@ struct CompositeJob {
   CompositeMode mode = CompositeMode::Over;
   int gatherRank = 0;              ///< where the full image is assembled; -1 = no gather
   bool sparse = false;             ///< active-pixel encoding of pieces (runs of empty pixels are not sent; ring ignores it)
-  /// ilca and direct-send: split the strips where the ranks' summed active pixels are
-  /// equal instead of into equal rows, so no rank receives most of the geometry's pixels.
+  /// ilca and direct-send with sparse pieces: split the strips where the ranks' summed
+  /// active pixels are equal instead of into equal rows, so no rank receives most of the
+  /// geometry's pixels (dense pieces cost their rows: ignored without sparse).
   /// Costs one extra message per peer first (per-band counts, at most 1 KiB), and that
   /// exchange waits for every rank's layer: no rank sends pieces while another still
-  /// renders. Measured in the virtual cluster (README): a gain with 2-16 nodes per cluster
+  /// renders. Measured in the virtual cluster (README, "Sort-last"): a gain with 2-16 nodes per cluster
   /// on slow links, a loss for 16-64 nodes that finish at different times.
   bool balanceRows = false;
 };

@@ -21,9 +21,10 @@ std::vector<uint32_t> balancedBoundaries(const std::vector<uint64_t>& bandWeight
 /// Active pixels of each band of layer (a pixel is active when any colour byte is not 0).
 std::vector<uint64_t> activePixelsPerBand(const Image& layer);
 
-/// The strips of this composite, agreed by all ranks: stripRows without
-/// job.balanceRows; with it, every rank sends its per-band counts to every other (one
-/// message each) and all split the summed counts with balancedBoundaries.
+/// The strips of this composite, agreed by all ranks: stripRows, unless job.balanceRows
+/// and job.sparse (dense pieces cost their rows, so equal rows are balanced already):
+/// then every rank sends its per-band counts to every other (one message each) and all
+/// split the summed counts with balancedBoundaries.
 std::vector<uint32_t> stripBoundaries(Transport& t, const CompositeJob& job);
 
 }  // namespace sb::detail

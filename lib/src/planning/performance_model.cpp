@@ -229,19 +229,21 @@ PerformanceModel loadPerformanceModel(const std::string& path) {
 
 PerformanceModel defaultLavapipeModel() {
   // `sortboth-bench plan --triangles 1453290 --nodes 32 --network modern --sparse --save`
-  // on the 2-core development machine (results/model_modern.json), rounded; sigma is left
-  // at 1 (dense layers), since the viewer's default is dense.
+  // on the 2-core development machine (results/model_modern.json; the 2004 fit of the same
+  // run agrees within 20 % on every term), rounded; sigma is left at 1 (dense layers),
+  // since the viewer's default is dense. e = 0.25: a triangle beyond the node's share
+  // costs a quarter of one it rasterises (the scissor or the slab cull drops it early).
   PerformanceModel m;
-  m.msPerTriangle = 8.5e-5;
-  m.msPerExtraTriangle = 7.0e-5;
-  m.msPerTilePixel = 8.7e-6;
+  m.msPerTriangle = 1.4e-4;
+  m.msPerExtraTriangle = 3.5e-5;
+  m.msPerTilePixel = 3.9e-6;
   m.fixedMs = 0.0;
-  m.pixelsPerMs = 1.3e6;
+  m.pixelsPerMs = 1.4e6;
   m.boxEdgePixels = 82;
-  m.slabOverlap = 0.054;
-  m.renderImbalance = 1.11;
-  m.slabImbalance = 1.20;
-  m.perPeerMs = 0.48;
+  m.slabOverlap = 0.050;
+  m.renderImbalance = 1.19;
+  m.slabImbalance = 1.14;
+  m.perPeerMs = 0.60;
   m.device = "lavapipe (built-in)";
   return m;
 }

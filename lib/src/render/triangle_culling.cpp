@@ -15,21 +15,25 @@ constexpr float kDepthMargin = 1e-5f;
 // 64 triangles (17,500 draws for 4 slabs) was 14 % slower than never skipping the test.
 constexpr uint32_t kMinInsideTriangles = 2048;
 
-// Short inside stretches take the slab test, and neighbours with the same test join
-// (ranges are consecutive in the compacted buffer, so joining keeps the draw order).
-void settleSlabTests(std::vector<DrawRange>& ranges) {
-  constexpr uint32_t minIndices = 3 * kMinInsideTriangles;
-  std::vector<DrawRange> settled;
-  for (DrawRange r : ranges) {
-    if (!r.slabTest && r.indexCount < minIndices) r.slabTest = true;
-    if (!settled.empty() && settled.back().slabTest == r.slabTest &&
-        settled.back().firstIndex + settled.back().indexCount == r.firstIndex) {
-      settled.back().indexCount += r.indexCount;
+// Neighbours with the same test join (ranges are consecutive in the compacted buffer, so
+// joining keeps the draw order).
+void joinRanges(std::vector<DrawRange>& ranges) {
+  std::vector<DrawRange> joined;
+  for (const DrawRange& r : ranges) {
+    if (!joined.empty() && joined.back().slabTest == r.slabTest && joined.back().firstIndex + joined.back().indexCount == r.firstIndex) {
+      joined.back().indexCount += r.indexCount;
     } else {
-      settled.push_back(r);
+      joined.push_back(r);
     }
   }
-  ranges = std::move(settled);
+  ranges = std::move(joined);
+}
+
+// Inside stretches (once joined) shorter than kMinInsideTriangles take the slab test.
+void settleSlabTests(std::vector<DrawRange>& ranges) {
+  joinRanges(ranges);
+  for (DrawRange& r : ranges) r.slabTest = r.slabTest || r.indexCount < 3 * kMinInsideTriangles;
+  joinRanges(ranges);
 }
 
 }  // namespace
@@ -99,11 +103,11 @@ DrawList TriangleCuller::compact(const DrawList& draws, const CullRegion& r, uin
       bool joinable = merge;  // opaque runs stay in order: one draw per stretch of the same test
       // The runs of this range (ranges start and end on group, hence run, boundaries).
       auto run = std::lower_bound(runs_.begin(), runs_.end(), range.firstIndex,
-                                  [](const Run& r, uint32_t index) { return r.firstIndex < index; });
+                                  [](const Run& candidate, uint32_t index) { return candidate.firstIndex < index; });
       for (; run != runs_.end() && run->firstIndex < range.firstIndex + range.indexCount; ++run) {
         const Reach reached = reach(run->box);
         if (!reached.reaches) continue;
-        const bool slabTest = !reached.inside;
+        const bool slabTest = r.slab.limited() && !reached.inside;
         if (joinable && !to.empty() && to.back().slabTest == slabTest) {
           to.back().indexCount += run->indexCount;
         } else {
