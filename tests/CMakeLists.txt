@@ -69,6 +69,8 @@ sortboth_viewer_test(sort_both_2x2 5 "--layout 2x2 --mode sort-both --overlay")
 sortboth_viewer_test(sort_both_uneven_2_3 6 "--layout 2,3 --mode sort-both --weights 1,2,1,1,3 --schedule radix-k")
 sortboth_viewer_test(sort_first_4 5 "--layout 1x4 --mode sort-first --weights 1,2,3,1")
 sortboth_viewer_test(sort_last_4 5 "--layout 4x1 --mode sort-last --schedule binary-swap")
+sortboth_viewer_test(sort_last_4_dense 5 "--layout 4x1 --mode sort-last --sparse off")
+sortboth_viewer_test(sort_both_2x2_balanced_strips 5 "--layout 2x2 --mode sort-both --balanced-strips on --schedule direct-send")
 sortboth_viewer_test(sort_last_depth_3 4 "--layout 1x3 --mode sort-last-depth --schedule direct-send")
 sortboth_viewer_test(sort_both_2x3_keyframes 7 "--layout 2x3 --weights 1,2,1,2,1,1"
   REFERENCE_ARGS "--camera ${CMAKE_CURRENT_SOURCE_DIR}/data/camera_path.json")

@@ -69,6 +69,8 @@ struct Options {
   bool pingPong = false;
   std::string calibration;
   bool renderFeedback = true;
+  bool sparse = true;
+  bool balancedStrips = false;
 };
 
 // A distinct colour per index (golden-ratio hues), for the overlay.
@@ -439,7 +441,8 @@ int run(sb::MpiSession& mpi, const Options& o) {
     NodeStats report{.renderMs = renderer.lastStats().totalMs, .trianglesDrawn = renderer.lastStats().trianglesDrawn,
                    .bytesHeadToNodes = headBytes};
     const uint64_t sentBefore = cluster.counters().sentBy(cluster.worldRank(cluster.rank()));
-    sb::CompositeJob job{.layer = &layer, .mode = depthMode ? sb::CompositeMode::Depth : sb::CompositeMode::Over, .gatherRank = 0};
+    sb::CompositeJob job{.layer = &layer, .mode = depthMode ? sb::CompositeMode::Depth : sb::CompositeMode::Over, .gatherRank = 0,
+                         .sparse = o.sparse, .balanceRows = o.balancedStrips};
     sb::CompositeResult result = schedule->run(cluster, job);
     report.compositeMs = result.compositeMs + result.gatherMs;
     report.bytesInCluster = cluster.counters().sentBy(cluster.worldRank(cluster.rank())) - sentBefore;
@@ -481,6 +484,13 @@ int main(int argc, char** argv) {
   app.add_option("--weights", o.weights, "Node capabilities w1,w2,... (one per render node)");
   app.add_option("--render-feedback", o.renderFeedback,
                  "Balance by measured render times: the client's DPBP learns a screen cost map, heads learn slab shares (on/off)")
+      ->capture_default_str();
+  app.add_option("--sparse", o.sparse,
+                 "Send layer pieces inside clusters in the active-pixel encoding: empty pixels are not sent (on/off)")
+      ->capture_default_str();
+  app.add_option("--balanced-strips", o.balancedStrips,
+                 "With --sparse, ilca / direct-send: strips split where the nodes' active pixels are equal, not into equal "
+                 "rows (one extra exchange of per-row counts first, which waits for every node's render) (on/off)")
       ->capture_default_str();
   app.add_option("--mode", o.mode, "sort-both, sort-first, sort-last, sort-last-depth or sort-both-depth")->capture_default_str();
   app.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
