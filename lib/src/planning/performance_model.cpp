@@ -151,8 +151,13 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
   if (work.size() >= 3) {
     double A[3][3] = {}, y[3] = {};
     for (const FrameWork& fw : work) {
-      const double x[3] = {fw.onScreen, fw.extra, fw.pixels};
-      const double ms = fw.ms;
+      // Relative errors: each frame's equation divided by its time, so sort-last's frames
+      // (several times sort-first's summed work) do not decide the fit alone. On the same
+      // frames this moved the sort-first prediction from +4.8 to +2.9 % (2004) and from
+      // +8.1 to +6.9 % (modern), the other layouts by under 1 %.
+      const double weight = 1.0 / fw.ms;
+      const double x[3] = {fw.onScreen * weight, fw.extra * weight, fw.pixels * weight};
+      const double ms = fw.ms * weight;
       for (int r = 0; r < 3; ++r) {
         y[r] += x[r] * ms;
         for (int c = 0; c < 3; ++c) A[r][c] += x[r] * x[c];
