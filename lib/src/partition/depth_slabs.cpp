@@ -121,6 +121,11 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
     }
   }
   PartitionRequest request{.frameWidth = kDepthBuckets, .frameHeight = 1, .weights = weights};
+  // No cut search: on one axis it bought little (64 slabs of 1.45M triangles: estimated
+  // imbalance 5.1 -> 4.1 %, which the heads' slab shares correct anyway) for most of the
+  // split's time (8 -> 23 ms; a 2-slab tile 0.7 -> 1.0 ms), and the heads split inside
+  // the frame's critical path.
+  request.options.cutSearchMoves = 0;
   const detail::IntervalPartition split = detail::dpbpOnIntervals(request, intervals);
 
   // Slab j covers buckets [x, x + width); boundaries as window depths, computed once each.
