@@ -21,8 +21,8 @@ out gl_PerVertex {
 void main() {
   shadeVertex();
   // Open ends are infinite; window depth lies in [0, 1], so -1 and 2 cut nothing and keep
-  // the distances finite (with an infinity, lavapipe culled everything). The margin (2^-16,
-  // the CPU run culling's 1e-5 rounded to a power of two) is far wider than the rounding
+  // the distances finite (with an infinity, lavapipe culled everything). The margin (the
+  // CPU culling's kCullDepthMargin, 1e-5) is far wider than the rounding
   // of an interpolated window depth in the exactness tests, so a triangle with a fragment
   // inside the slab keeps a vertex inside the widened slab.
   const float front = max(push.slab.x, -1.0) - push.slabCullMargin;

@@ -83,6 +83,7 @@ sortboth_viewer_test(sort_both_translucent_2x2 5 "--layout 2x2" REFERENCE_ARGS "
 sortboth_viewer_test(layout_auto_4 5 "--layout auto --network 2004")
 sortboth_viewer_test(layout_auto_bad_calibration 3 "--layout auto --calibration /no/such/model.json" EXPECT_FAILURE "cannot read the performance model")
 sortboth_viewer_test(wrong_world_size 4 "--layout 2x2" EXPECT_FAILURE "needs 5 ranks")
+sortboth_viewer_test(balanced_strips_dense 5 "--layout 2x2 --balanced-strips on --sparse off" EXPECT_FAILURE "needs --sparse on")
 sortboth_viewer_test(bad_model 3 "/no/such/model.pdb --layout 1x2" EXPECT_FAILURE "no such file")
 add_test(NAME mpi.viewer.render_rank_killed
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/kill_rank_test.sh $<TARGET_FILE:sortboth-viewer> ${MPIEXEC_EXECUTABLE}

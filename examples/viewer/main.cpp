@@ -271,6 +271,9 @@ int run(sb::MpiSession& mpi, const Options& o) {
   const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
   const sb::PipelineMode mode = sb::parsePipelineMode(o.mode);
   if (std::string(o.out).find('%') == std::string::npos) throw sb::Error(sb::ErrorCode::InvalidArgument, "--out needs a %d-style frame number, e.g. out/frame_%04d.exr");
+  if (o.balancedStrips && !o.sparse) {
+    throw sb::Error(sb::ErrorCode::InvalidArgument, "--balanced-strips on needs --sparse on (dense pieces cost their rows)");
+  }
   if (o.layout.empty() && worldSize > 1) throw sb::Error(sb::ErrorCode::InvalidArgument, "several ranks need --layout KxN (or --layout auto)");
   const sb::cli::CameraPath path = sb::cli::CameraPath::parse(o.camera);
 

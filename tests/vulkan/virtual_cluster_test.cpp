@@ -100,6 +100,7 @@ TEST_F(VirtualClusterTest, ImpossibleConfigurationsAreRefused) {
   EXPECT_THROW(make(zeroCapability), Error);
   EXPECT_THROW(make(tooManyNodes), Error);
   EXPECT_THROW(make(unknownSchedule), Error);
+  EXPECT_THROW(make({.layout = twoByTwo, .balanceRows = true}), Error) << "balanced strips without sparse pieces do nothing";
 }
 
 }  // namespace

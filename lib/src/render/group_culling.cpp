@@ -8,10 +8,6 @@
 namespace sb::detail {
 namespace {
 
-// Margins that keep the CPU estimate conservative against GPU rounding.
-constexpr float kPixelMargin = 2.0f;
-constexpr float kDepthMargin = 1e-5f;
-
 bool reaches(const OrientedBox& box, const CullRegion& r) {
   float minX = std::numeric_limits<float>::max(), maxX = std::numeric_limits<float>::lowest();
   float minY = minX, maxY = maxX, minZ = minX, maxZ = maxX;
@@ -24,12 +20,12 @@ bool reaches(const OrientedBox& box, const CullRegion& r) {
     minZ = std::min(minZ, ndc.z), maxZ = std::max(maxZ, ndc.z);
   }
   const auto w = static_cast<float>(r.frameWidth), h = static_cast<float>(r.frameHeight);
-  const float x0 = (minX * 0.5f + 0.5f) * w - kPixelMargin, x1 = (maxX * 0.5f + 0.5f) * w + kPixelMargin;
-  const float y0 = (minY * 0.5f + 0.5f) * h - kPixelMargin, y1 = (maxY * 0.5f + 0.5f) * h + kPixelMargin;
+  const float x0 = (minX * 0.5f + 0.5f) * w - kCullPixelMargin, x1 = (maxX * 0.5f + 0.5f) * w + kCullPixelMargin;
+  const float y0 = (minY * 0.5f + 0.5f) * h - kCullPixelMargin, y1 = (maxY * 0.5f + 0.5f) * h + kCullPixelMargin;
   if (x1 < static_cast<float>(r.tile.x) || x0 > static_cast<float>(r.tile.x + r.tile.width)) return false;
   if (y1 < static_cast<float>(r.tile.y) || y0 > static_cast<float>(r.tile.y + r.tile.height)) return false;
-  if (maxZ < -kDepthMargin || minZ > 1.0f + kDepthMargin) return false;  // outside near/far
-  if (maxZ + kDepthMargin < r.slab.front || minZ - kDepthMargin >= r.slab.back) return false;
+  if (maxZ < -kCullDepthMargin || minZ > 1.0f + kCullDepthMargin) return false;  // outside near/far
+  if (maxZ + kCullDepthMargin < r.slab.front || minZ - kCullDepthMargin >= r.slab.back) return false;
   return true;
 }
 

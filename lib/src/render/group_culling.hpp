@@ -13,6 +13,11 @@
 
 namespace sb::detail {
 
+/// Margins that keep every culling stage (groups, runs, the slab pipelines' cull
+/// distances) conservative against GPU rounding: screen pixels and window depth.
+inline constexpr float kCullPixelMargin = 2.0f;
+inline constexpr float kCullDepthMargin = 1e-5f;
+
 /// One draw call: a contiguous index range.
 struct DrawRange {
   uint32_t firstIndex;

@@ -23,8 +23,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // Slab renders cull triangles whose every vertex lies this far (window depth) outside the
-// slab; far wider than an interpolated depth's rounding, so only invisible ones go.
-constexpr float kSlabCullMargin = 1.0f / 65536.0f;
+// slab: the CPU culling's margin, so only invisible ones go.
+constexpr float kSlabCullMargin = detail::kCullDepthMargin;
 // A margin that culls nothing the frame can show (window depth lies in [0, 1]).
 constexpr float kNoSlabCull = 4.0f;
 

@@ -6,34 +6,30 @@
 namespace sb::detail {
 namespace {
 
-constexpr float kPixelMargin = 2.0f;  // as group culling: conservative against GPU rounding
-constexpr float kDepthMargin = 1e-5f;
-
 // A draw call costs lavapipe more than the slab test saves on a short stretch: only this
 // many consecutive inside triangles are drawn without the test. Measured on 1.45M
 // triangles, 2 / 4 / 16 slabs: 512, 2048 and 8192 are within 3 %; one draw per run of
 // 64 triangles (17,500 draws for 4 slabs) was 14 % slower than never skipping the test.
 constexpr uint32_t kMinInsideTriangles = 2048;
 
-// Neighbours with the same test join (ranges are consecutive in the compacted buffer, so
-// joining keeps the draw order).
-void joinRanges(std::vector<DrawRange>& ranges) {
-  std::vector<DrawRange> joined;
-  for (const DrawRange& r : ranges) {
-    if (!joined.empty() && joined.back().slabTest == r.slabTest && joined.back().firstIndex + joined.back().indexCount == r.firstIndex) {
-      joined.back().indexCount += r.indexCount;
-    } else {
-      joined.push_back(r);
-    }
+// Appends a range that follows the last one in the compacted buffer; neighbours with the
+// same test join (one draw keeps their order).
+void appendRange(std::vector<DrawRange>& ranges, DrawRange r) {
+  if (!ranges.empty() && ranges.back().slabTest == r.slabTest) {
+    ranges.back().indexCount += r.indexCount;
+  } else {
+    ranges.push_back(r);
   }
-  ranges = std::move(joined);
 }
 
-// Inside stretches (once joined) shorter than kMinInsideTriangles take the slab test.
+// Inside stretches shorter than kMinInsideTriangles take the slab test after all.
 void settleSlabTests(std::vector<DrawRange>& ranges) {
-  joinRanges(ranges);
-  for (DrawRange& r : ranges) r.slabTest = r.slabTest || r.indexCount < 3 * kMinInsideTriangles;
-  joinRanges(ranges);
+  std::vector<DrawRange> settled;
+  for (DrawRange r : ranges) {
+    r.slabTest = r.slabTest || r.indexCount < 3 * kMinInsideTriangles;
+    appendRange(settled, r);
+  }
+  ranges = std::move(settled);
 }
 
 }  // namespace
@@ -71,15 +67,15 @@ DrawList TriangleCuller::compact(const DrawList& draws, const CullRegion& r, uin
   const glm::vec4 rowZ(m[0][2], m[1][2], m[2][2], m[3][2]), rowW(m[0][3], m[1][3], m[2][3], m[3][3]);
   const auto w = static_cast<float>(r.frameWidth), h = static_cast<float>(r.frameHeight);
   // The region in NDC, widened by the margins.
-  const float x0 = (float(r.tile.x) - kPixelMargin) / w * 2 - 1, x1 = (float(r.tile.x + r.tile.width) + kPixelMargin) / w * 2 - 1;
-  const float y0 = (float(r.tile.y) - kPixelMargin) / h * 2 - 1, y1 = (float(r.tile.y + r.tile.height) + kPixelMargin) / h * 2 - 1;
-  const float z0 = std::max(r.slab.front, 0.0f) - kDepthMargin, z1 = std::min(r.slab.back, 1.0f) + kDepthMargin;
+  const float x0 = (float(r.tile.x) - kCullPixelMargin) / w * 2 - 1, x1 = (float(r.tile.x + r.tile.width) + kCullPixelMargin) / w * 2 - 1;
+  const float y0 = (float(r.tile.y) - kCullPixelMargin) / h * 2 - 1, y1 = (float(r.tile.y + r.tile.height) + kCullPixelMargin) / h * 2 - 1;
+  const float z0 = std::max(r.slab.front, 0.0f) - kCullDepthMargin, z1 = std::min(r.slab.back, 1.0f) + kCullDepthMargin;
 
   DrawList result;
   result.groups = draws.groups;
   uint32_t written = 0;
   // Window depths that are wholly inside the slab, narrowed by the margin.
-  const float inner0 = r.slab.front + kDepthMargin, inner1 = r.slab.back - kDepthMargin;
+  const float inner0 = r.slab.front + kCullDepthMargin, inner1 = r.slab.back - kCullDepthMargin;
   struct Reach {
     bool reaches, inside;
   };
@@ -97,31 +93,26 @@ DrawList TriangleCuller::compact(const DrawList& draws, const CullRegion& r, uin
     return {hi[0] >= x0 && lo[0] <= x1 && hi[1] >= y0 && lo[1] <= y1 && hi[2] >= z0 && lo[2] < z1,
             lo[2] >= inner0 && hi[2] < inner1};
   };
-  auto compactRanges = [&](const std::vector<DrawRange>& in, std::vector<DrawRange>& to, bool merge) {
+  // Kept runs are written one after another, so consecutive draws of one list always abut:
+  // opaque runs and translucent groups (already back to front) keep their order.
+  auto compactRanges = [&](const std::vector<DrawRange>& in, std::vector<DrawRange>& to) {
     for (const DrawRange& range : in) {
       const uint32_t start = written;
-      bool joinable = merge;  // opaque runs stay in order: one draw per stretch of the same test
       // The runs of this range (ranges start and end on group, hence run, boundaries).
       auto run = std::lower_bound(runs_.begin(), runs_.end(), range.firstIndex,
                                   [](const Run& candidate, uint32_t index) { return candidate.firstIndex < index; });
       for (; run != runs_.end() && run->firstIndex < range.firstIndex + range.indexCount; ++run) {
         const Reach reached = reach(run->box);
         if (!reached.reaches) continue;
-        const bool slabTest = r.slab.limited() && !reached.inside;
-        if (joinable && !to.empty() && to.back().slabTest == slabTest) {
-          to.back().indexCount += run->indexCount;
-        } else {
-          to.push_back({written, run->indexCount, slabTest});
-        }
-        joinable = true;  // a translucent group's own runs join each other, never the group before
+        appendRange(to, {written, run->indexCount, r.slab.limited() && !reached.inside});
         std::copy_n(indices_.begin() + run->firstIndex, run->indexCount, out + written);
         written += run->indexCount;
       }
       result.triangles += (written - start) / 3;
     }
   };
-  compactRanges(draws.opaque, result.opaque, true);
-  compactRanges(draws.translucent, result.translucent, false);
+  compactRanges(draws.opaque, result.opaque);
+  compactRanges(draws.translucent, result.translucent);
   if (r.slab.limited()) {
     settleSlabTests(result.opaque);
     settleSlabTests(result.translucent);

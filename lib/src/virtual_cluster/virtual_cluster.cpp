@@ -83,6 +83,9 @@ struct VirtualCluster::Impl {
     const uint32_t n = layout.nodes();
     if (n == 0) throw Error(ErrorCode::InvalidArgument, "virtual cluster: the layout has no nodes");
     if (n > 256) throw Error(ErrorCode::InvalidArgument, "virtual cluster: at most 256 virtual nodes");
+    if (config.balanceRows && !config.sparse) {
+      throw Error(ErrorCode::InvalidArgument, "virtual cluster: balanced strips need sparse pieces (dense ones cost their rows)");
+    }
     if (config.capability.empty()) config.capability.assign(n, 1.0f);
     if (config.capability.size() != n) {
       throw Error(ErrorCode::InvalidArgument, "virtual cluster: " + std::to_string(config.capability.size()) +
