@@ -451,13 +451,13 @@ int run(sb::MpiSession& mpi, const Options& o) {
     report.bytesInCluster = cluster.counters().sentBy(cluster.worldRank(cluster.rank())) - sentBefore;
     if (index == 0) heads->send(0, kTileTag, result.image->bytes());
     if (learnShares) {
+      const double time = report.trianglesDrawn > 0 ? report.renderMs : 0.0;  // an empty slab teaches nothing
       if (index == 0) {
         std::vector<double> times(clusterWeights.size(), 0.0);
-        times[0] = report.trianglesDrawn > 0 ? report.renderMs : 0.0;  // an empty slab teaches nothing
+        times[0] = time;
         for (uint32_t j = 1; j < times.size(); ++j) cluster.recv(int(j), kRenderTimeTag, {reinterpret_cast<uint8_t*>(&times[j]), sizeof(double)});
         slabShares.learn(times);
       } else {
-        const double time = report.trianglesDrawn > 0 ? report.renderMs : 0.0;  // an empty slab teaches nothing
         cluster.send(0, kRenderTimeTag, {reinterpret_cast<const uint8_t*>(&time), sizeof(double)});
       }
     }

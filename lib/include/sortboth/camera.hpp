@@ -31,6 +31,7 @@ struct Camera {
 
   /// [nearest, farthest] eye distance of the box's corners (may be negative = behind).
   glm::vec2 eyeDistanceRange(const Aabb& box) const;
+  glm::vec2 eyeDistanceRange(const OrientedBox& box) const;
 
   /// A camera orbiting the box's centre, with near/far hugging its bounding sphere.
   static Camera orbit(const Aabb& bounds, const OrbitView& view, float aspect, float fovyDeg = 40.0f);

@@ -49,9 +49,6 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   };
   std::vector<Item> items;
   float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
-  auto reachesTile = [&](const ScreenInterval& s) {
-    return !(s.x1 < tile.x || s.x0 >= tile.x + tile.width || s.y1 < tile.y || s.y0 >= tile.y + tile.height);
-  };
   auto addItem = [&](uint32_t unit, glm::vec2 range, uint32_t weight, uint64_t triangles, uint32_t pieces) {
     range = {std::max(range.x, camera.nearPlane), std::min(range.y, camera.farPlane)};
     if (range.x > range.y) return;  // wholly before near or beyond far: no fragments
@@ -65,20 +62,15 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
       cellIntervals.clear(), cellIndices.clear();
       detail::projectCostCells(scene, u, viewProjection, frameWidth, frameHeight, 0.0, cellIntervals, &cellIndices);
       for (size_t i = 0; i < cellIntervals.size(); ++i) {
-        if (!reachesTile(cellIntervals[i])) continue;
+        if (!detail::touches(cellIntervals[i], tile)) continue;
         const CostCell& cell = scene.costCells[cellIndices[i]];
         addItem(u, camera.eyeDistanceRange(cell.bounds), cellIntervals[i].weight, cell.triangles, 1);
       }
       continue;
     }
     const auto s = detail::projectUnit(scene, u, viewProjection, frameWidth, frameHeight, 0.0);
-    if (!s || !reachesTile(*s)) continue;
-    glm::vec2 range{std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest()};
-    for (int c = 0; c < 8; ++c) {
-      const float d = -(camera.view * glm::vec4(scene.groupTree[u].box.corner(c), 1.0f)).z;
-      range = {std::min(range.x, d), std::max(range.y, d)};
-    }
-    addItem(u, range, s->weight, scene.groupTree[u].triangles, kPiecesPerGroup);
+    if (!s || !detail::touches(*s, tile)) continue;
+    addItem(u, camera.eyeDistanceRange(scene.groupTree[u].box), s->weight, scene.groupTree[u].triangles, kPiecesPerGroup);
   }
 
   SlabPartition out;

@@ -73,8 +73,7 @@ class DpbpPartitioner final : public BisectionPartitioner {
         }
         if (auto s = projectUnit(scene, n, viewProjection, request_->frameWidth, request_->frameHeight, request_->options.cost.k)) {
           // Only keep it if it still reaches this region.
-          const Rect& r = p.region;
-          if (s->x1 >= r.x && s->x0 < r.x + r.width && s->y1 >= r.y && s->y0 < r.y + r.height) {
+          if (touches(*s, p.region)) {
             refined.push_back(static_cast<uint32_t>(intervals.size()));
             intervals.push_back(*s);
           }

@@ -24,17 +24,13 @@ std::unique_ptr<Partitioner> makeDpbpGpuPartitioner(VulkanDevice& device);
 
 namespace {
 
-bool touches(const ScreenInterval& s, const Rect& r) {
-  return s.x1 >= r.x && s.x0 < r.x + r.width && s.y1 >= r.y && s.y0 < r.y + r.height;
-}
-
 // Units per node when the algorithm did not track them: every unit touching a rect.
 std::vector<std::vector<uint32_t>> assignByOverlap(const std::vector<std::vector<Rect>>& rects,
                                                    const std::vector<ScreenInterval>& intervals) {
   std::vector<std::vector<uint32_t>> items(rects.size());
   for (size_t j = 0; j < rects.size(); ++j) {
     for (uint32_t i = 0; i < intervals.size(); ++i) {
-      if (std::any_of(rects[j].begin(), rects[j].end(), [&](const Rect& r) { return touches(intervals[i], r); })) items[j].push_back(i);
+      if (std::any_of(rects[j].begin(), rects[j].end(), [&](const Rect& r) { return detail::touches(intervals[i], r); })) items[j].push_back(i);
     }
   }
   return items;

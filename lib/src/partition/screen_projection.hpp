@@ -7,6 +7,11 @@
 
 namespace sb::detail {
 
+/// Whether an interval's pixel box reaches rect r.
+inline bool touches(const ScreenInterval& s, const Rect& r) {
+  return s.x1 >= r.x && s.x0 < r.x + r.width && s.y1 >= r.y && s.y0 < r.y + r.height;
+}
+
 /// The interval of one tree node, or nothing when it is off-screen.
 std::optional<ScreenInterval> projectUnit(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width,
                                           uint32_t height, double k);

@@ -147,7 +147,7 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
   model.msPerTilePixel = std::max(fit.msPerPixel, 0.0);
   model.fixedMs = std::max(fit.fixedMs, 0.0);
   // The frames' work, where the layouts differ in how much they draw beyond the frame's
-  // triangles: ms - N t0 = a onScreen + b extra + kP pixels (3x3 normal equations).
+  // triangles: ms = a onScreen + b extra + kP pixels (3x3 normal equations; t0 folds into a).
   if (work.size() >= 3) {
     double A[3][3] = {}, y[3] = {};
     for (const FrameWork& fw : work) {

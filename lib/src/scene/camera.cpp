@@ -12,7 +12,10 @@ float Camera::windowDepth(float eyeDistance) const {
   return clip.z / clip.w;
 }
 
-glm::vec2 Camera::eyeDistanceRange(const Aabb& box) const {
+namespace {
+
+template <typename Box>
+glm::vec2 cornerEyeDistances(const glm::mat4& view, const Box& box) {
   glm::vec2 range{std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest()};
   for (int i = 0; i < 8; ++i) {
     const float d = -(view * glm::vec4(box.corner(i), 1.0f)).z;
@@ -20,6 +23,11 @@ glm::vec2 Camera::eyeDistanceRange(const Aabb& box) const {
   }
   return range;
 }
+
+}  // namespace
+
+glm::vec2 Camera::eyeDistanceRange(const Aabb& box) const { return cornerEyeDistances(view, box); }
+glm::vec2 Camera::eyeDistanceRange(const OrientedBox& box) const { return cornerEyeDistances(view, box); }
 
 Camera Camera::orbit(const Aabb& bounds, const OrbitView& orbitView, float aspect, float fovyDeg) {
   const glm::vec3 center = bounds.empty() ? glm::vec3(0.0f) : bounds.center();
