@@ -17,4 +17,9 @@ target_link_libraries(sortboth-viewer PRIVATE sortboth_cli_common sortboth::mpi 
 add_executable(sortboth-bench-mpi bench/mpi_composite_main.cpp bench/synthetic_layer.cpp bench/child_runs.cpp)
 target_link_libraries(sortboth-bench-mpi PRIVATE sortboth_cli_common sortboth::mpi CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json sortboth_warnings)
 
+# examples/cluster-app, built here for the mpi tests; the consumer test builds it again
+# against the installed package.
+add_executable(sortboth-cluster-app cluster-app/main.cpp)
+target_link_libraries(sortboth-cluster-app PRIVATE sortboth::sortboth sortboth::mpi nlohmann_json::nlohmann_json sortboth_warnings)
+
 install(TARGETS sortboth-render sortboth-bench sortboth-viewer sortboth-bench-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

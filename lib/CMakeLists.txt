@@ -4,6 +4,7 @@ add_library(sortboth SHARED
   src/io/atomic_file.cpp
   src/io/process_tuning.cpp
   src/io/image_io.cpp
+  src/io/frame_writer.cpp
   src/io/gltf_loader.cpp
   src/io/gltf_schema_check.cpp
   src/io/molecule_loader.cpp
@@ -29,6 +30,7 @@ add_library(sortboth SHARED
   src/composite/ring_schedule.cpp
   src/composite/radix_k_schedule.cpp
   src/composite/gpu_layer_compositor.cpp
+  src/composite/merger_choice.cpp
   src/partition/equal_slabs.cpp
   src/partition/depth_slabs.cpp
   src/partition/screen_projection.cpp
@@ -44,6 +46,7 @@ add_library(sortboth SHARED
   src/partition/median_cut_partitioner.cpp
   src/partition/mahd_partitioner.cpp
   src/partition/partitioner.cpp
+  src/partition/partitioner_registry.cpp
   src/partition/cost_calibration.cpp
   src/partition/dpbp_device_choice.cpp
   src/vk/validation_log.cpp
@@ -61,6 +64,13 @@ add_library(sortboth SHARED
   src/pipeline/cluster_layout.cpp
   src/pipeline/assignments.cpp
   src/pipeline/slab_shares.cpp
+  src/pipeline/frame_messages.cpp
+  src/pipeline/frame_stats.cpp
+  src/pipeline/owner_overlay.cpp
+  src/pipeline/client_role.cpp
+  src/pipeline/head_role.cpp
+  src/pipeline/node_role.cpp
+  src/pipeline/cluster_renderer.cpp
   src/virtual_cluster/network_model.cpp
   src/virtual_cluster/timeline.cpp
   src/virtual_cluster/tracing_transport.cpp

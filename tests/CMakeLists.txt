@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)
 include(GoogleTest)
 
 add_library(sortboth_test_support STATIC support/image_expectations.cpp support/gltf_writer.cpp)
@@ -23,7 +24,7 @@ gtest_discover_tests(sortboth_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS u
 add_executable(sortboth_vulkan_tests
   vulkan/render_basic_test.cpp vulkan/tiles_test.cpp vulkan/slabs_test.cpp vulkan/depth_composite_test.cpp
   vulkan/validation_test.cpp vulkan/compute_kernel_test.cpp vulkan/partition_gpu_test.cpp vulkan/sort_both_test.cpp
-  vulkan/gpu_compositor_test.cpp vulkan/virtual_cluster_test.cpp)
+  vulkan/gpu_compositor_test.cpp vulkan/virtual_cluster_test.cpp vulkan/cluster_renderer_test.cpp)
 sortboth_compile_shaders(TARGET sortboth_vulkan_tests SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/shaders/scale_add.comp)
 target_include_directories(sortboth_vulkan_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # internal vk/ headers
 target_link_libraries(sortboth_vulkan_tests PRIVATE sortboth_test_support Vulkan::Vulkan PkgConfig::Imath sortboth_warnings)
@@ -49,11 +50,13 @@ add_test(NAME consumer.install_and_build_host_app
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/host-app
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
     -DGENERATOR=${CMAKE_GENERATOR}
+    -DCLUSTER_APP_DIR=${PROJECT_SOURCE_DIR}/examples/cluster-app
+    -DMPIEXEC=${MPIEXEC_EXECUTABLE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-set_tests_properties(consumer.install_and_build_host_app PROPERTIES LABELS "vulkan;consumer" ENVIRONMENT "${vulkan_env}" TIMEOUT 600)
 
 # mpi: the viewer under mpirun against the single-process render, frame by frame.
-find_package(MPI REQUIRED COMPONENTS CXX)
+set_tests_properties(consumer.install_and_build_host_app PROPERTIES LABELS "vulkan;consumer"
+  ENVIRONMENT "${vulkan_env};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" TIMEOUT 600 RUN_SERIAL TRUE)
 add_executable(compare_images tools/compare_images.cpp)
 target_link_libraries(compare_images PRIVATE sortboth::sortboth)
 set(mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;LP_NUM_THREADS=0;SB_VALIDATION=0")
@@ -66,8 +69,8 @@ function(sortboth_viewer_test name np args)
   set_tests_properties(mpi.viewer.${name} PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 400 RUN_SERIAL TRUE)
 endfunction()
 sortboth_viewer_test(sort_both_2x2 5 "--layout 2x2 --mode sort-both --overlay")
-sortboth_viewer_test(sort_both_uneven_2_3 6 "--layout 2,3 --mode sort-both --weights 1,2,1,1,3 --schedule radix-k")
-sortboth_viewer_test(sort_first_4 5 "--layout 1x4 --mode sort-first --weights 1,2,3,1")
+sortboth_viewer_test(sort_both_uneven_2_3 6 "--layout 2,3 --mode sort-both --capability 1,2,1,1,3 --schedule radix-k")
+sortboth_viewer_test(sort_first_4 5 "--layout 1x4 --mode sort-first --capability 1,2,3,1")
 sortboth_viewer_test(sort_last_4 5 "--layout 4x1 --mode sort-last --schedule binary-swap")
 sortboth_viewer_test(sort_last_4_dense 5 "--layout 4x1 --mode sort-last --sparse off")
 sortboth_viewer_test(sort_both_2x2_balanced_strips 5 "--layout 2x2 --mode sort-both --balanced-strips on --schedule direct-send")
@@ -83,7 +86,7 @@ sortboth_viewer_test(sort_both_translucent_2x2 5 "--layout 2x2" REFERENCE_ARGS "
 sortboth_viewer_test(layout_auto_4 5 "--layout auto --network 2004")
 sortboth_viewer_test(layout_auto_bad_calibration 3 "--layout auto --calibration /no/such/model.json" EXPECT_FAILURE "cannot read the performance model")
 sortboth_viewer_test(wrong_world_size 4 "--layout 2x2" EXPECT_FAILURE "needs 5 ranks")
-sortboth_viewer_test(balanced_strips_dense 5 "--layout 2x2 --balanced-strips on --sparse off" EXPECT_FAILURE "needs --sparse on")
+sortboth_viewer_test(balanced_strips_dense 5 "--layout 2x2 --balanced-strips on --sparse off" EXPECT_FAILURE "balanced strips need sparse pieces")
 sortboth_viewer_test(bad_model 3 "/no/such/model.pdb --layout 1x2" EXPECT_FAILURE "no such file")
 add_test(NAME mpi.viewer.render_rank_killed
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/kill_rank_test.sh $<TARGET_FILE:sortboth-viewer> ${MPIEXEC_EXECUTABLE}
@@ -93,3 +96,21 @@ add_test(NAME mpi.viewer.stats_add_up
   COMMAND ${CMAKE_COMMAND} -DVIEWER=$<TARGET_FILE:sortboth-viewer> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mpi-stats -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/stats_test.cmake)
 set_tests_properties(mpi.viewer.stats_add_up PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 300 RUN_SERIAL TRUE)
+add_test(NAME mpi.cluster_app.cameras_and_sizes_from_stdin
+  COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:sortboth-cluster-app> -DRENDER=$<TARGET_FILE:sortboth-render>
+    -DCOMPARE=$<TARGET_FILE:compare_images> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mpi-cluster-app
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/cluster_app_test.cmake)
+set_tests_properties(mpi.cluster_app.cameras_and_sizes_from_stdin PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 300 RUN_SERIAL TRUE)
+add_test(NAME mpi.cluster_app.idle_ranks_do_not_spin
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/idle_ranks_test.sh $<TARGET_FILE:sortboth-cluster-app> ${MPIEXEC_EXECUTABLE}
+          ${CMAKE_CURRENT_BINARY_DIR}/mpi-idle)
+set_tests_properties(mpi.cluster_app.idle_ranks_do_not_spin PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 120 RUN_SERIAL TRUE)
+add_executable(cluster_failure_program mpi/cluster_failure_main.cpp)
+target_include_directories(cluster_failure_program PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cluster_failure_program PRIVATE sortboth::sortboth sortboth::mpi)
+foreach(failing 0 2)
+  add_test(NAME mpi.cluster.failure_on_rank_${failing}_reaches_every_rank
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:cluster_failure_program> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DFAILING=${failing}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/cluster_failure_test.cmake)
+  set_tests_properties(mpi.cluster.failure_on_rank_${failing}_reaches_every_rank PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 90 RUN_SERIAL TRUE)
+endforeach()

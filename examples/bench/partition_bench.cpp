@@ -12,6 +12,7 @@
 #include "common/arguments.hpp"
 #include "common/model_arguments.hpp"
 #include "sortboth/sortboth.hpp"
+#include "sortboth/frame_stats.hpp"
 #include "sortboth/partition.hpp"
 
 namespace sb::bench {
@@ -58,7 +59,7 @@ int run(const PartitionBenchOptions& o) {
   std::stringstream algoList(o.algos);
   for (std::string algo; std::getline(algoList, algo, ',');) {
     if ((algo == "dpbp-gpu" || (algo == "dpbp" && o.partitionDevice != "cpu")) && !device) device.emplace();
-    auto partitioner = algo == "dpbp" ? makeDpbpPartitioner(parsePartitionDevice(o.partitionDevice), device ? &*device : nullptr)
+    auto partitioner = algo == "dpbp" ? makeDpbpPartitioner(parseComputeDevice(o.partitionDevice), device ? &*device : nullptr)
                                       : makePartitioner(algo, device ? &*device : nullptr);
     for (uint64_t n : cli::parseCountList(o.counts)) {
       std::vector<double> imbalance, costImbalance, overlap, predicted, ms, bytes, box;
@@ -91,12 +92,9 @@ int run(const PartitionBenchOptions& o) {
             tiles.push_back({{"x", r.x}, {"y", r.y}, {"w", r.width}, {"h", r.height}, {"rects", rects}, {"groups", w.groups.size()},
                              {"triangles", w.triangles}, {"cost", w.cost}});
           }
-          json << nlohmann::json{{"algo", algo}, {"n", n}, {"frame", f - 1}, {"width", size.width}, {"height", size.height},
-                                 {"triangles_in_frame", m.trianglesInFrame}, {"overlap_measured", m.overlapMeasured},
-                                 {"overlap_predicted", m.overlapPredicted}, {"imbalance", m.imbalanceTriangles},
-                                 {"imbalance_cost", m.imbalanceCost}, {"time_ms", m.partitionMs}, {"list_bytes", m.listBytes},
-                                 {"tiles", tiles}}
-                      .dump()
+          nlohmann::json line{{"algo", algo}, {"n", n}, {"frame", f - 1}, {"width", size.width}, {"height", size.height}, {"tiles", tiles}};
+          line.update(nlohmann::json::parse(partitionMetricsJson(m)));  // the names every tool writes
+          json << line.dump()
                << "\n";
         }
       }

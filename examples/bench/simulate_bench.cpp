@@ -12,6 +12,7 @@
 #include "bench/virtual_runs.hpp"
 #include "common/arguments.hpp"
 #include "sortboth/error.hpp"
+#include "sortboth/frame_stats.hpp"
 #include "sortboth/partition.hpp"
 
 namespace sb::bench {
@@ -220,7 +221,7 @@ int compositing(const SimulateOptions& o, bool acrossK) {
 }
 
 int heterogeneous(const SimulateOptions& o) {
-  const std::vector<float> pattern = cli::parseWeightList(o.capabilities);  // before the long load
+  const std::vector<float> pattern = cli::parseCapabilityList(o.capabilities);  // before the long load
   VirtualBench bench(o.v);
   JsonLines out(o.v.json);
   std::vector<nlohmann::json> rows;
@@ -261,9 +262,8 @@ int partitionOverFrames(const SimulateOptions& o, bool overlap) {
                                            .nodes = uint32_t(n)});
       a.push_back(overlap ? p.metrics.overlapMeasured : p.metrics.imbalanceTriangles);
       b.push_back(p.metrics.overlapPredicted);
-      nlohmann::json j{{"experiment", overlap ? "overlap" : "imbalance"}, {"tiles", n}, {"frame", f},
-                       {"imbalance", p.metrics.imbalanceTriangles}, {"overlap_measured", p.metrics.overlapMeasured},
-                       {"overlap_predicted", p.metrics.overlapPredicted}, {"triangles", scene.triangleCount()}};
+      nlohmann::json j{{"experiment", overlap ? "overlap" : "imbalance"}, {"tiles", n}, {"frame", f}, {"triangles", scene.triangleCount()}};
+      j.update(nlohmann::json::parse(partitionMetricsJson(p.metrics)));  // the names every tool writes
       out.write(j.dump());
     }
     if (overlap) {

@@ -1,5 +1,6 @@
 #include "common/arguments.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <sstream>
 
@@ -103,7 +104,7 @@ std::vector<CompositeMode> parseCompositeModes(const std::string& text) {
   return modes;
 }
 
-std::vector<float> parseWeightList(const std::string& text) {
+std::vector<float> parseCapabilityList(const std::string& text) {
   std::vector<float> values;
   for (const std::string& part : split(text, ',')) {
     const float v = parseFloat(part, "weight list", text);
@@ -112,6 +113,38 @@ std::vector<float> parseWeightList(const std::string& text) {
   }
   if (values.empty()) fail("weight list", text);
   return values;
+}
+
+std::string frameFileName(const std::string& pattern, uint32_t frame) {
+  auto bad = [&](const std::string& why) {
+    return Error(ErrorCode::InvalidArgument, "the output pattern '" + pattern + "' " + why + " (use one %d, e.g. out/frame_%04d.exr)");
+  };
+  std::string out;
+  int conversions = 0;
+  for (size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] != '%') {
+      out += pattern[i];
+      continue;
+    }
+    if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+      out += '%', ++i;
+      continue;
+    }
+    size_t j = i + 1;
+    const bool zeros = j < pattern.size() && pattern[j] == '0';
+    if (zeros) ++j;
+    size_t width = 0, digits = 0;
+    for (; j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])) && digits < 3; ++j, ++digits) width = width * 10 + size_t(pattern[j] - '0');
+    if (digits > 2) throw bad("has a field width over 99");
+    if (j >= pattern.size() || pattern[j] != 'd') throw bad("has a conversion other than %d");
+    std::string number = std::to_string(frame);
+    if (number.size() < width) number.insert(0, width - number.size(), zeros ? '0' : ' ');
+    out += number;
+    ++conversions;
+    i = j;
+  }
+  if (conversions != 1) throw bad(conversions == 0 ? "has no frame number" : "has more than one frame number");
+  return out;
 }
 
 }  // namespace sb::cli

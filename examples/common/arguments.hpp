@@ -32,7 +32,12 @@ std::vector<uint64_t> parseCountList(const std::string& text);
 /// "over,depth" -> compositing modes (each "over" or "depth").
 std::vector<CompositeMode> parseCompositeModes(const std::string& text);
 
-/// "1,2,0.5": positive finite weights (node capabilities).
-std::vector<float> parseWeightList(const std::string& text);
+/// "1,2,0.5": positive finite node capabilities.
+std::vector<float> parseCapabilityList(const std::string& text);
+
+/// A frame's file name from a pattern holding exactly one %d conversion (flags "0" and a
+/// width of at most 2 digits allowed; "%%" is a literal %), e.g. out/frame_%04d.exr.
+/// Throws sb::Error(InvalidArgument) for any other conversion (%s, %n, ...) or none.
+std::string frameFileName(const std::string& pattern, uint32_t frame);
 
 }  // namespace sb::cli

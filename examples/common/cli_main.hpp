@@ -1,6 +1,7 @@
 #pragma once
 // The one way every sortboth tool turns parse results and errors into exit codes:
-// 0 success, 1 failure, 2 bad arguments; messages go to stderr prefixed by the tool.
+// 0 success, 1 failure, 2 bad arguments; messages go to stderr prefixed by the tool,
+// and a broken invariant (ErrorCode::Internal) says that it is a bug.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
@@ -25,7 +26,7 @@ inline int runTool(const char* tool, CLI::App& app, int argc, char** argv, const
     app.exit(e);
     return 2;
   } catch (const Error& e) {
-    fmt::print(stderr, "{}: {}\n", tool, e.what());
+    fmt::print(stderr, "{}: {}{}\n", tool, e.what(), e.code() == ErrorCode::Internal ? " (this is a bug in sortboth: please report it)" : "");
     if (onUnexpected && e.code() != ErrorCode::InvalidArgument && e.code() != ErrorCode::Load) onUnexpected();
     return e.code() == ErrorCode::InvalidArgument ? 2 : 1;
   } catch (const std::exception& e) {

@@ -273,12 +273,27 @@ TEST(Compositing, BalancedStripsMatchTheReferenceAndEvenOutWhatRanksReceive) {
     }
     EXPECT_LT(busiest[1], busiest[0] / 2) << schedule << ": the busiest rank receives less than half as much";
   }
-  // Dense pieces cost their rows: the option leaves equal rows alone.
-  runInProcess(int(n), [&](Transport& t) {
-    const CompositeJob job{.layer = &layers[size_t(t.rank())], .gatherRank = -1, .balanceRows = true};
-    const CompositeResult r = makeSchedule("ilca")->run(t, job);
-    EXPECT_EQ(r.firstRow, stripRows(h, n, uint32_t(t.rank())).first);
-  });
+  // Dense pieces cost their rows, and the other schedules cannot balance: both are
+  // refused by name instead of silently running equal rows.
+  for (const ScheduleInfo& info : scheduleRegistry()) {
+    for (const bool sparse : {false, true}) {
+      const bool can = info.capabilities.balancedRows && sparse;
+      const CompositeJob job{.layer = &layers[0], .gatherRank = -1, .sparse = sparse, .balanceRows = true};
+      if (can) {
+        EXPECT_NO_THROW(checkScheduleCanRun(info.name, job)) << info.name;
+        continue;
+      }
+      try {
+        runInProcess(int(n), [&](Transport& t) { makeSchedule(info.name)->run(t, {.layer = &layers[size_t(t.rank())], .gatherRank = -1, .sparse = sparse, .balanceRows = true}); });
+        ADD_FAILURE() << info.name << " ran balanced rows" << (sparse ? "" : " with dense pieces");
+      } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+        EXPECT_NE(std::string(e.what()).find(info.capabilities.balancedRows ? "need sparse" : "cannot balance"), std::string::npos) << e.what();
+      }
+    }
+  }
+  EXPECT_EQ(makeSchedule("ilca")->capabilities().balancedRows, true);
+  EXPECT_EQ(makeSchedule("ring")->capabilities().balancedRows, false);
 }
 
 TEST(Compositing, SparseEncodingRoundTripsAndRejectsCorruptMessages) {

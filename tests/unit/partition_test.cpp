@@ -370,12 +370,12 @@ TEST(CostCalibration, RecoversKnownCoefficientsAndRoundTrips) {
   EXPECT_THROW(fitCostModel({{1, 2, 1}, {2, 4, 2}, {3, 6, 3}, {4, 8, 4}}), Error) << "pixels proportional to triangles";
 }
 
-TEST(PartitionDevice, NamesAndCpuFallback) {
-  EXPECT_EQ(parsePartitionDevice("auto"), PartitionDevice::Auto);
-  EXPECT_EQ(parsePartitionDevice("gpu"), PartitionDevice::Gpu);
-  EXPECT_THROW(parsePartitionDevice("tpu"), Error);
-  EXPECT_STREQ(makeDpbpPartitioner(PartitionDevice::Auto, nullptr)->name(), "dpbp");
-  EXPECT_THROW(makeDpbpPartitioner(PartitionDevice::Gpu, nullptr), Error);
+TEST(ComputeDevice, NamesAndCpuFallback) {
+  EXPECT_EQ(parseComputeDevice("auto"), ComputeDevice::Auto);
+  EXPECT_EQ(parseComputeDevice("gpu"), ComputeDevice::Gpu);
+  EXPECT_THROW(parseComputeDevice("tpu"), Error);
+  EXPECT_STREQ(makeDpbpPartitioner(ComputeDevice::Auto, nullptr)->name(), "dpbp");
+  EXPECT_THROW(makeDpbpPartitioner(ComputeDevice::Gpu, nullptr), Error);
 }
 
 }  // namespace

@@ -102,7 +102,7 @@ TEST_F(DpbpGpu, PassesInSeveralSubmissionsAndRegrownPairBuffersGiveTheSameResult
 TEST_F(DpbpGpu, AutoTimesBothThenKeepsOneWithTheSameResult) {
   const Scene scene = smallMolecule();
   const Camera camera = cameraFor(scene, 200, 150);
-  auto automatic = makeDpbpPartitioner(PartitionDevice::Auto, &device());
+  auto automatic = makeDpbpPartitioner(ComputeDevice::Auto, &device());
   auto cpu = makePartitioner("dpbp");
   PartitionRequest request{.frameWidth = 200, .frameHeight = 150, .camera = &camera, .scene = &scene, .nodes = 6};
   for (int frame = 0; frame < 5; ++frame) {

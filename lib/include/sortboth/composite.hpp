@@ -21,21 +21,31 @@ enum class CompositeMode {
   Depth,  ///< nearest depth wins, ties to the nearer position (colour + 32-bit depth)
 };
 
+/// Merges whole layers of one size in depth order: what a schedule calls to combine the
+/// pieces it holds when the job names one (CompositeJob::merger).
+class LayerMerger {
+ public:
+  virtual ~LayerMerger() = default;
+  /// Layers front first; over back to front, or nearest depth (ties keep the front).
+  virtual Image merge(const std::vector<Image>& frontToBack, CompositeMode mode) = 0;
+};
+
 /// One rank's part of a composite.
 struct CompositeJob {
   const Image* layer = nullptr;    ///< this rank's layer; all ranks the same size and format
   std::vector<int> rankAtPosition; ///< depth order: rankAtPosition[0] is the nearest layer; empty = rank order
   CompositeMode mode = CompositeMode::Over;
   int gatherRank = 0;              ///< where the full image is assembled; -1 = no gather
-  bool sparse = false;             ///< active-pixel encoding of pieces (runs of empty pixels are not sent; ring ignores it)
-  /// ilca and direct-send with sparse pieces: split the strips where the ranks' summed
-  /// active pixels are equal instead of into equal rows, so no rank receives most of the
-  /// geometry's pixels (dense pieces cost their rows: ignored without sparse).
-  /// Costs one extra message per peer first (per-band counts, at most 1 KiB), and that
-  /// exchange waits for every rank's layer: no rank sends pieces while another still
-  /// renders. Measured in the virtual cluster (README, "Sort-last"): a gain with 2-16 nodes per cluster
-  /// on slow links, a loss for 16-64 nodes that finish at different times.
+  bool sparse = false;             ///< active-pixel encoding of pieces: runs of empty pixels are not sent
+  /// Split the strips where the ranks' summed active pixels are equal instead of into
+  /// equal rows, so no rank receives most of the geometry's pixels. Needs sparse pieces
+  /// (dense pieces cost their rows) and a schedule that can (ScheduleCapabilities); it
+  /// costs one exchange of per-band counts first, which waits for every rank's layer
+  /// (docs/compositing.md).
   bool balanceRows = false;
+  /// Where this rank merges layers: null = the C++ kernels (with a sparse fast path), else
+  /// this merger, e.g. a GpuLayerCompositor (identical results for RGBA8; docs/exactness.md).
+  LayerMerger* merger = nullptr;
 };
 
 /// What a rank ends with.
@@ -50,12 +60,28 @@ struct CompositeResult {
 /// What CompositingSchedule::run notes on the transport when this rank's strip is finished.
 inline constexpr const char* kStripsFinished = "strips-finished";
 
+/// What a compositing schedule can do; a job asking for anything else is refused.
+struct ScheduleCapabilities {
+  bool sparsePieces = true;   ///< CompositeJob::sparse
+  bool balancedRows = false;  ///< CompositeJob::balanceRows
+  bool depthMode = true;      ///< CompositeMode::Depth
+};
+
+/// One row of the schedule registry.
+struct ScheduleInfo {
+  std::string name;
+  ScheduleCapabilities capabilities;
+};
+
 /// A compositing schedule.
 class CompositingSchedule {
  public:
   virtual ~CompositingSchedule() = default;
   virtual const char* name() const = 0;
-  /// Runs on every rank of transport with its job; throws sb::Error on bad input.
+  /// What it can do (from the registry).
+  ScheduleCapabilities capabilities() const;
+  /// Runs on every rank of transport with its job; throws sb::Error(InvalidArgument) on bad
+  /// input or a job the schedule cannot do.
   CompositeResult run(Transport& transport, const CompositeJob& job);
 
  protected:
@@ -68,6 +94,11 @@ std::unique_ptr<CompositingSchedule> makeSchedule(const std::string& name);
 /// radix-k with an explicit k-vector (its product must equal the rank count).
 std::unique_ptr<CompositingSchedule> makeRadixKSchedule(const std::vector<uint32_t>& k);
 std::vector<std::string> scheduleNames();
+/// The registry: every schedule with its capabilities, in the order of scheduleNames().
+const std::vector<ScheduleInfo>& scheduleRegistry();
+/// Throws sb::Error(InvalidArgument) naming the schedule when it cannot do what the job
+/// asks (run() calls it; callers may check a configuration before any frame).
+void checkScheduleCanRun(const std::string& schedule, const CompositeJob& job);
 
 /// Rows [first, end) of strip s of n over `height` rows (strips differ by at most one row).
 std::pair<uint32_t, uint32_t> stripRows(uint32_t height, uint32_t strips, uint32_t s);
@@ -76,15 +107,16 @@ class VulkanDevice;
 
 /// The compositing kernels on Vulkan compute: n layers (front first) in one dispatch,
 /// over (RGBA8 exact to the C++ reference, RGBA16F within 1 ulp of half) or depth.
-class GpuLayerCompositor {
+class GpuLayerCompositor final : public LayerMerger {
  public:
   explicit GpuLayerCompositor(VulkanDevice& device);
-  ~GpuLayerCompositor();
+  ~GpuLayerCompositor() override;
   GpuLayerCompositor(GpuLayerCompositor&&) noexcept;
   GpuLayerCompositor& operator=(GpuLayerCompositor&&) noexcept;
 
   /// Composites equally sized layers; throws sb::Error(InvalidArgument) on mismatches.
   Image composite(const std::vector<Image>& layersFrontToBack, CompositeMode mode);
+  Image merge(const std::vector<Image>& frontToBack, CompositeMode mode) override { return composite(frontToBack, mode); }
   /// Device time of the last dispatch (timestamps), upload and readback excluded.
   double lastKernelMs() const;
 

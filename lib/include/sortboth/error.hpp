@@ -13,6 +13,8 @@ enum class ErrorCode {
   Io,               ///< reading or writing a file failed
   Load,             ///< an input file is malformed
   Validation,       ///< the Vulkan validation layer reported a problem
+  Transport,        ///< a message could not be sent or received, was malformed, or a peer rank failed
+  Internal,         ///< a broken invariant inside sortboth: a bug, not bad input
 };
 
 /// Returns a short lower-case name of the code ("invalid argument", "vulkan", ...).
@@ -48,6 +50,8 @@ inline const char* errorCodeName(ErrorCode code) noexcept {
     case ErrorCode::Io: return "i/o";
     case ErrorCode::Load: return "load";
     case ErrorCode::Validation: return "validation";
+    case ErrorCode::Transport: return "transport";
+    case ErrorCode::Internal: return "internal";
   }
   return "unknown";
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sortboth/camera.hpp"
+#include "sortboth/compute_device.hpp"
 #include "sortboth/geometry.hpp"
 #include "sortboth/scene.hpp"
 
@@ -141,14 +142,30 @@ struct Partition {
   PartitionMetrics metrics;
 };
 
+/// What a partitioning algorithm can do; a request for anything else is refused.
+struct PartitionerCapabilities {
+  bool oneRectPerNode = true;  ///< every node gets one rectangle (what a pipeline tile needs)
+  bool warmStart = false;      ///< PartitionOptions::warmStart (DPBP's carried feedback)
+  bool needsDevice = false;    ///< runs on Vulkan compute: makePartitioner needs a VulkanDevice
+};
+
+/// One row of the partitioner registry.
+struct PartitionerInfo {
+  std::string name;
+  PartitionerCapabilities capabilities;
+};
+
 /// A sort-first partitioning algorithm.
 class Partitioner {
  public:
   virtual ~Partitioner() = default;
   /// The name it is chosen by.
   virtual const char* name() const = 0;
+  /// What it can do (from the registry).
+  virtual PartitionerCapabilities capabilities() const;
   /// Partitions one frame; throws sb::Error(InvalidArgument) for impossible requests
-  /// (frame smaller than n pixels, zero/negative weights, no camera or scene).
+  /// (frame smaller than n pixels, zero/negative weights, no camera or scene, an option
+  /// the algorithm does not have).
   virtual Partition partition(const PartitionRequest& request);
 
  protected:
@@ -159,17 +176,13 @@ class Partitioner {
 
 /// "dpbp", "static", "interleaved", "median-cut", "mahd"; "dpbp-gpu" needs a device.
 std::unique_ptr<Partitioner> makePartitioner(const std::string& name, VulkanDevice* device = nullptr);
-/// Where DPBP runs: cpu (dpbp), gpu (dpbp-gpu), or auto: the first frames run both and
-/// time them, then the faster one is kept (their results are identical). On lavapipe
-/// the C++ path wins (see README); on a discrete GPU the kernels may.
-enum class PartitionDevice { Auto, Cpu, Gpu };
-/// Parses "auto", "cpu" or "gpu".
-PartitionDevice parsePartitionDevice(const std::string& text);
 /// DPBP on the chosen device; Auto without a VulkanDevice is the CPU.
-std::unique_ptr<Partitioner> makeDpbpPartitioner(PartitionDevice where, VulkanDevice* device);
+std::unique_ptr<Partitioner> makeDpbpPartitioner(ComputeDevice where, VulkanDevice* device);
 
 /// Every name makePartitioner accepts.
 std::vector<std::string> partitionerNames();
+/// The registry: every algorithm with its capabilities, in the order of partitionerNames().
+const std::vector<PartitionerInfo>& partitionerRegistry();
 
 /// Projects the units (tree nodes coarseLevels above the leaves) to clipped pixel
 /// intervals; units entirely off-screen or outside near/far are dropped. With

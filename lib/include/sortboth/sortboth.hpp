@@ -2,7 +2,11 @@
 // Umbrella header of the sortboth library.
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/camera.hpp"
+#include "sortboth/cluster_renderer.hpp"
+#include "sortboth/compute_device.hpp"
 #include "sortboth/error.hpp"
+#include "sortboth/frame_stats.hpp"
+#include "sortboth/frame_writer.hpp"
 #include "sortboth/geometry.hpp"
 #include "sortboth/image.hpp"
 #include "sortboth/image_io.hpp"

@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace sb {
@@ -68,10 +69,19 @@ class Transport {
   /// Marks a point of this rank's work (e.g. "strips-finished" between compositing and
   /// the gather); tracing transports record it, the others ignore it.
   virtual void note(const char* /*what*/) {}
+  /// Sets the frame id that outgoing messages carry and incoming ones must match (0 = any);
+  /// transports whose messages carry no header ignore it.
+  virtual void setFrameId(uint32_t /*frame*/) {}
+  /// Tells every rank of the world that this rank failed with `what`. From then on their
+  /// blocking receives (those waiting now included) throw sb::Error(Transport) naming this
+  /// rank and `what`, so a failure inside a frame stops every rank instead of leaving
+  /// peers waiting. Idempotent; a no-op once this rank has seen a peer's failure.
+  virtual void announceFailure(const std::string& what) = 0;
 };
 
 /// Runs fn(transport) on `ranks` threads connected by an in-process network and rethrows
-/// the first exception. Counters cover every message.
+/// the first exception; a rank that throws announces its failure to the others first.
+/// Counters cover every message.
 void runInProcess(int ranks, const std::function<void(Transport&)>& fn, LinkCounters* counters = nullptr);
 
 }  // namespace sb

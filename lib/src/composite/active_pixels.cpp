@@ -104,7 +104,7 @@ std::vector<uint8_t> encodeActivePixels(const uint8_t* colour, const float* dept
 
 void forEachActiveRun(const std::vector<uint8_t>& bytes, uint64_t pixels, uint32_t bytesPerPixel, bool withDepth,
                       const std::function<void(const ActiveRun&)>& visit) {
-  auto corrupt = [] { throw Error(ErrorCode::InvalidArgument, "composite: corrupt active-pixel message"); };
+  auto corrupt = [] { throw Error(ErrorCode::Transport, "composite: corrupt active-pixel message"); };
   if (bytes.size() < 4) corrupt();
   uint32_t count = 0;
   std::memcpy(&count, bytes.data(), 4);

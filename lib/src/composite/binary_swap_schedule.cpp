@@ -32,7 +32,7 @@ class BinarySwapSchedule final : public CompositingSchedule {
         sendRows(t, order[pos - 1], kFoldTag, layer, 0, layer.height(), job.mode, job.sparse);
         return result;  // folded away: owns no rows
       }
-      mine = combine(std::move(mine), receiveRows(t, order[pos + 1], kFoldTag, layer.width(), layer.height(), layer.format(), job.mode, job.sparse), job.mode);
+      mine = combine(std::move(mine), receiveRows(t, order[pos + 1], kFoldTag, layer.width(), layer.height(), layer.format(), job.mode, job.sparse), job);
     }
     const uint32_t v = pos < 2 * extra ? pos / 2 : pos - extra;
     auto rankOf = [&](uint32_t virtualIndex) { return order[virtualIndex < extra ? 2 * virtualIndex : virtualIndex + extra]; };
@@ -49,7 +49,7 @@ class BinarySwapSchedule final : public CompositingSchedule {
       Image kept = rowsOf(mine, keepFirst, keepRows, job.mode);
       if (keepRows > 0) {
         Image theirs = receiveRows(t, rankOf(partner), tag, layer.width(), keepRows, layer.format(), job.mode, job.sparse);
-        kept = v < partner ? combine(std::move(kept), theirs, job.mode) : combine(std::move(theirs), kept, job.mode);
+        kept = v < partner ? combine(std::move(kept), theirs, job) : combine(std::move(theirs), kept, job);
       }
       mine = std::move(kept);
       first += keepFirst, rows = keepRows;

@@ -32,7 +32,7 @@ class DirectSendSchedule final : public CompositingSchedule {
       pieces[p] = p == mine ? rowsOf(layer, first, end - first, job.mode)
                             : receiveRows(t, order[p], kPieceTag, layer.width(), end - first, layer.format(), job.mode, job.sparse);
     }
-    result.strip = compositeReference(pieces, job.mode);
+    result.strip = mergeLayers(pieces, job);
     return result;
   }
 };

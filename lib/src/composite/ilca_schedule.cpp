@@ -36,16 +36,16 @@ class IlcaSchedule final : public CompositingSchedule {
       const uint32_t from = (i + j) % n;
       if (rows == 0) continue;
       if (from > i) {
-        receiveBehind(t, order[from], kStepTag + int(j), far, job.mode, job.sparse);  // the new layer lies behind the run
+        receiveBehind(t, order[from], kStepTag + int(j), far, job);  // the new layer lies behind the run
       } else if (near) {
-        receiveBehind(t, order[from], kStepTag + int(j), *near, job.mode, job.sparse);
+        receiveBehind(t, order[from], kStepTag + int(j), *near, job);
       } else {
         near = receiveRows(t, order[from], kStepTag + int(j), layer.width(), rows, layer.format(), job.mode, job.sparse);
       }
     }
     CompositeResult result;
     result.firstRow = first;
-    if (rows > 0) result.strip = near ? combine(std::move(*near), far, job.mode) : std::move(far);
+    if (rows > 0) result.strip = near ? combine(std::move(*near), far, job) : std::move(far);
     return result;
   }
 };

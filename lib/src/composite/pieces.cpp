@@ -51,6 +51,15 @@ Image combine(Image front, const Image& back, CompositeMode mode) {
   return front;
 }
 
+Image combine(Image front, const Image& back, const CompositeJob& job) {
+  if (job.merger) return job.merger->merge({std::move(front), back}, job.mode);
+  return combine(std::move(front), back, job.mode);
+}
+
+Image mergeLayers(const std::vector<Image>& frontToBack, const CompositeJob& job) {
+  return job.merger ? job.merger->merge(frontToBack, job.mode) : compositeReference(frontToBack, job.mode);
+}
+
 std::vector<uint8_t> encodeSparse(const Image& piece, CompositeMode mode) {
   if (mode == CompositeMode::Depth && !piece.hasDepth()) {  // no depth written: all at the far plane
     Image withDepth = piece;
@@ -109,9 +118,10 @@ Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t coun
   return piece;
 }
 
-void receiveBehind(Transport& t, int from, int tag, Image& front, CompositeMode mode, bool sparse) {
-  if (!sparse || front.format() != PixelFormat::Rgba8) {
-    front = combine(std::move(front), receiveRows(t, from, tag, front.width(), front.height(), front.format(), mode, sparse), mode);
+void receiveBehind(Transport& t, int from, int tag, Image& front, const CompositeJob& job) {
+  const CompositeMode mode = job.mode;
+  if (!job.sparse || front.format() != PixelFormat::Rgba8 || job.merger) {
+    front = combine(std::move(front), receiveRows(t, from, tag, front.width(), front.height(), front.format(), mode, job.sparse), job);
     return;
   }
   const bool depth = mode == CompositeMode::Depth;

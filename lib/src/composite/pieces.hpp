@@ -25,6 +25,10 @@ Image decode(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, P
 /// front over back (over mode) or the nearer of the two (depth mode; ties keep front). `front` is taken by value: depth mode merges into it in
 /// place, so callers that move their accumulator in copy nothing.
 Image combine(Image front, const Image& back, CompositeMode mode);
+/// The same with the job's merger (CompositeJob::merger, else the C++ kernels).
+Image combine(Image front, const Image& back, const CompositeJob& job);
+/// Layers in depth order (front first) merged by the job's merger.
+Image mergeLayers(const std::vector<Image>& frontToBack, const CompositeJob& job);
 
 /// Active-pixel encoding: [runs][(empty, active) pixel counts per run][active pixels only].
 /// Empty = all colour bytes zero (and depth 1.0 in depth mode).
@@ -43,8 +47,8 @@ Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t coun
                   bool sparse = false);
 
 /// Receives rows from `from` (as receiveRows) that lie behind `front` and composites them
-/// into it. Sparse RGBA8 messages are merged run by run straight from the message, so
-/// empty pixels cost nothing; everything else is received whole and combined.
-void receiveBehind(Transport& t, int from, int tag, Image& front, CompositeMode mode, bool sparse);
+/// into it. On the C++ kernels sparse RGBA8 messages are merged run by run straight from
+/// the message, so empty pixels cost nothing; everything else is received whole and combined.
+void receiveBehind(Transport& t, int from, int tag, Image& front, const CompositeJob& job);
 
 }  // namespace sb::detail

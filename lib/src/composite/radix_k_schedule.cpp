@@ -60,7 +60,7 @@ class RadixKSchedule final : public CompositingSchedule {
           pieces[d] = d == digit ? rowsOf(*source, a, b - a, job.mode)
                                  : receiveRows(t, order[base + d * stride], tag, layer.width(), b - a, layer.format(), job.mode, job.sparse);
         }
-        mine = compositeReference(pieces, job.mode);  // members in depth order: d = 0 is nearest
+        mine = mergeLayers(pieces, job);  // members in depth order: d = 0 is nearest
       } else {
         mine = {};
       }

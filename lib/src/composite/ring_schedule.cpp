@@ -42,16 +42,16 @@ class RingSchedule final : public CompositingSchedule {
       const Image piece = rowsOf(layer, a, b - a, job.mode);
       if (b > a) {
         if (p > k) {
-          back = combine(std::move(back), piece, job.mode);  // before the wrap: behind the run
+          back = combine(std::move(back), piece, job);  // before the wrap: behind the run
         } else {
-          front = front ? combine(std::move(*front), piece, job.mode) : piece;  // after it: in front
+          front = front ? combine(std::move(*front), piece, job) : piece;  // after it: in front
         }
       }
       if (s + 1 < n) {
         send(t, next, kHopTag + int(s), back, front, p < k, job.mode, job.sparse);
       } else {
         result.firstRow = a;
-        if (b > a) result.strip = front ? combine(std::move(*front), back, job.mode) : std::move(back);
+        if (b > a) result.strip = front ? combine(std::move(*front), back, job) : std::move(back);
       }
     }
     return result;
@@ -82,7 +82,7 @@ class RingSchedule final : public CompositingSchedule {
 
   static std::pair<Image, std::optional<Image>> receive(Transport& t, int from, int tag, uint32_t width, uint32_t rows,
                                                         PixelFormat format, CompositeMode mode, bool hasFront, bool sparse) {
-    auto corrupt = [] { throw Error(ErrorCode::InvalidArgument, "ring: unexpected message layout"); };
+    auto corrupt = [] { throw Error(ErrorCode::Transport, "ring: unexpected message layout"); };
     std::vector<uint8_t> bytes;
     if (sparse) {
       bytes = t.recvMessage(from, tag);

@@ -53,6 +53,7 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
     seen[size_t(r)] = 1;
   }
   if (job.gatherRank >= n) throw Error(ErrorCode::InvalidArgument, "composite: gather rank out of range");
+  checkScheduleCanRun(name(), job);
 
   const auto start = Clock::now();
   CompositeResult result = compose(transport, job, order);
@@ -77,7 +78,7 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
       transport.recv(r, kGatherHeaderTag, {reinterpret_cast<uint8_t*>(header), sizeof header});
       if (header[1] == 0) continue;
       if (uint64_t{header[0]} + header[1] > layer.height()) {
-        throw Error(ErrorCode::InvalidArgument, "composite: rank " + std::to_string(r) + " reported rows outside the image");
+        throw Error(ErrorCode::Transport, "composite: rank " + std::to_string(r) + " reported rows outside the image");
       }
       // Strips are whole rows, so they are received straight into the image.
       transport.recv(r, kGatherDataTag, image.bytes().subspan(uint64_t{header[0]} * image.rowBytes(), uint64_t{header[1]} * image.rowBytes()));
@@ -88,19 +89,83 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
   return result;
 }
 
-std::vector<std::string> scheduleNames() { return {"serial", "direct-send", "ilca", "binary-swap", "ring", "radix-k"}; }
+namespace {
+
+struct Entry {
+  ScheduleInfo info;
+  std::unique_ptr<CompositingSchedule> (*make)();
+};
+
+const std::vector<Entry>& entries() {
+  static const std::vector<Entry> table{
+      {{"serial", {}}, detail::makeSerialSchedule},
+      {{"direct-send", {.balancedRows = true}}, detail::makeDirectSendSchedule},
+      {{"ilca", {.balancedRows = true}}, detail::makeIlcaSchedule},
+      {{"binary-swap", {}}, detail::makeBinarySwapSchedule},
+      {{"ring", {}}, detail::makeRingSchedule},
+      {{"radix-k", {}}, [] { return detail::makeRadixKSchedule({}); }},
+  };
+  return table;
+}
+
+const Entry* find(const std::string& name) {
+  for (const Entry& e : entries())
+    if (e.info.name == name) return &e;
+  return nullptr;
+}
+
+std::string namesWith(bool (*has)(const ScheduleCapabilities&)) {
+  std::string names;
+  for (const Entry& e : entries())
+    if (has(e.info.capabilities)) names += (names.empty() ? "" : ", ") + e.info.name;
+  return names;
+}
+
+}  // namespace
+
+const std::vector<ScheduleInfo>& scheduleRegistry() {
+  static const std::vector<ScheduleInfo> infos = [] {
+    std::vector<ScheduleInfo> out;
+    for (const Entry& e : entries()) out.push_back(e.info);
+    return out;
+  }();
+  return infos;
+}
+
+std::vector<std::string> scheduleNames() {
+  std::vector<std::string> names;
+  for (const Entry& e : entries()) names.push_back(e.info.name);
+  return names;
+}
+
+ScheduleCapabilities CompositingSchedule::capabilities() const {
+  const Entry* e = find(name());
+  return e ? e->info.capabilities : ScheduleCapabilities{};
+}
+
+void checkScheduleCanRun(const std::string& schedule, const CompositeJob& job) {
+  const Entry* e = find(schedule);
+  if (!e) throw Error(ErrorCode::InvalidArgument, "unknown schedule '" + schedule + "' (known: " + namesWith([](const ScheduleCapabilities&) { return true; }) + ")");
+  const ScheduleCapabilities& can = e->info.capabilities;
+  if (job.sparse && !can.sparsePieces) throw Error(ErrorCode::InvalidArgument, "schedule " + schedule + " cannot send sparse pieces");
+  if (job.mode == CompositeMode::Depth && !can.depthMode) {
+    throw Error(ErrorCode::InvalidArgument, "schedule " + schedule + " cannot composite by depth");
+  }
+  if (job.balanceRows && !can.balancedRows) {
+    throw Error(ErrorCode::InvalidArgument, "schedule " + schedule + " cannot balance its strips by active pixels (these can: " +
+                                                namesWith([](const ScheduleCapabilities& c) { return c.balancedRows; }) + ")");
+  }
+  if (job.balanceRows && !job.sparse) {
+    throw Error(ErrorCode::InvalidArgument, "balanced strips need sparse pieces (dense pieces cost their rows)");
+  }
+}
 
 std::unique_ptr<CompositingSchedule> makeRadixKSchedule(const std::vector<uint32_t>& k) { return detail::makeRadixKSchedule(k); }
 
 std::unique_ptr<CompositingSchedule> makeSchedule(const std::string& name) {
-  if (name == "serial") return detail::makeSerialSchedule();
-  if (name == "direct-send") return detail::makeDirectSendSchedule();
-  if (name == "ilca") return detail::makeIlcaSchedule();
-  if (name == "binary-swap") return detail::makeBinarySwapSchedule();
-  if (name == "ring") return detail::makeRingSchedule();
-  if (name == "radix-k") return detail::makeRadixKSchedule({});
-  throw Error(ErrorCode::InvalidArgument,
-              "unknown schedule '" + name + "' (known: serial, direct-send, ilca, binary-swap, ring, radix-k)");
+  const Entry* e = find(name);
+  if (!e) throw Error(ErrorCode::InvalidArgument, "unknown schedule '" + name + "' (known: " + namesWith([](const ScheduleCapabilities&) { return true; }) + ")");
+  return e->make();
 }
 
 }  // namespace sb

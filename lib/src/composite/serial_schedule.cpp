@@ -27,7 +27,7 @@ class SerialSchedule final : public CompositingSchedule {
       layers[size_t(p)] = r == root ? rowsOf(layer, 0, layer.height(), job.mode)
                                     : receiveRows(t, r, kLayerTag, layer.width(), layer.height(), layer.format(), job.mode, job.sparse);
     }
-    result.strip = compositeReference(layers, job.mode);
+    result.strip = mergeLayers(layers, job);
     return result;
   }
 };

@@ -124,7 +124,7 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   std::vector<std::pair<uint32_t, uint32_t>> spans(n);
   for (uint32_t j = 0; j < n; ++j) spans[j] = {split.rects[j][0].x, split.rects[j][0].x + split.rects[j][0].width};
   if (!std::is_sorted(spans.begin(), spans.end())) {
-    throw Error(ErrorCode::InvalidArgument, "internal: depth slabs out of order");  // the rate tree keeps leaf order
+    throw Error(ErrorCode::Internal, "depth slabs out of order");  // the rate tree keeps leaf order
   }
   std::vector<float> boundary(n + 1);
   boundary[0] = -std::numeric_limits<float>::infinity();

@@ -14,6 +14,7 @@ class MeasuredDpbpPartitioner final : public Partitioner {
   MeasuredDpbpPartitioner(std::unique_ptr<Partitioner> cpu, std::unique_ptr<Partitioner> gpu)
       : cpu_(std::move(cpu)), gpu_(std::move(gpu)) {}
   const char* name() const override { return chosen_ ? chosen_->name() : "dpbp-auto"; }
+  PartitionerCapabilities capabilities() const override { return cpu_->capabilities(); }
 
   // Forwards whole partition calls instead of implementing regions().
   Partition partition(const PartitionRequest& request) override {
@@ -36,7 +37,7 @@ class MeasuredDpbpPartitioner final : public Partitioner {
 
  protected:
   std::vector<std::vector<Rect>> regions(const PartitionRequest&, const std::vector<ScreenInterval>&) override {
-    throw Error(ErrorCode::InvalidArgument, "internal: the measured DPBP forwards whole calls");
+    throw Error(ErrorCode::Internal, "the measured DPBP forwards whole calls");
   }
 
  private:
@@ -48,16 +49,25 @@ class MeasuredDpbpPartitioner final : public Partitioner {
 
 }  // namespace
 
-PartitionDevice parsePartitionDevice(const std::string& text) {
-  if (text == "auto") return PartitionDevice::Auto;
-  if (text == "cpu") return PartitionDevice::Cpu;
-  if (text == "gpu") return PartitionDevice::Gpu;
-  throw Error(ErrorCode::InvalidArgument, "partition device must be auto, cpu or gpu, got '" + text + "'");
+ComputeDevice parseComputeDevice(const std::string& text) {
+  if (text == "auto") return ComputeDevice::Auto;
+  if (text == "cpu") return ComputeDevice::Cpu;
+  if (text == "gpu") return ComputeDevice::Gpu;
+  throw Error(ErrorCode::InvalidArgument, "a compute device must be auto, cpu or gpu, got '" + text + "'");
 }
 
-std::unique_ptr<Partitioner> makeDpbpPartitioner(PartitionDevice where, VulkanDevice* device) {
-  if (where == PartitionDevice::Cpu || (where == PartitionDevice::Auto && device == nullptr)) return makePartitioner("dpbp");
-  if (where == PartitionDevice::Gpu) return makePartitioner("dpbp-gpu", device);
+const char* computeDeviceName(ComputeDevice device) {
+  switch (device) {
+    case ComputeDevice::Auto: return "auto";
+    case ComputeDevice::Cpu: return "cpu";
+    case ComputeDevice::Gpu: return "gpu";
+  }
+  return "auto";
+}
+
+std::unique_ptr<Partitioner> makeDpbpPartitioner(ComputeDevice where, VulkanDevice* device) {
+  if (where == ComputeDevice::Cpu || (where == ComputeDevice::Auto && device == nullptr)) return makePartitioner("dpbp");
+  if (where == ComputeDevice::Gpu) return makePartitioner("dpbp-gpu", device);
   return std::make_unique<MeasuredDpbpPartitioner>(makePartitioner("dpbp"), makePartitioner("dpbp-gpu", device));
 }
 

@@ -13,14 +13,6 @@
 #include "sortboth/screen_cost_map.hpp"
 
 namespace sb {
-namespace detail {
-std::unique_ptr<Partitioner> makeDpbpPartitioner();
-std::unique_ptr<Partitioner> makeStaticPartitioner();
-std::unique_ptr<Partitioner> makeInterleavedPartitioner();
-std::unique_ptr<Partitioner> makeMedianCutPartitioner();
-std::unique_ptr<Partitioner> makeMahdPartitioner();
-std::unique_ptr<Partitioner> makeDpbpGpuPartitioner(VulkanDevice& device);
-}  // namespace detail
 
 namespace {
 
@@ -65,6 +57,9 @@ Partition Partitioner::partition(const PartitionRequest& original) {
   if (!original.camera || !original.scene) throw Error(ErrorCode::InvalidArgument, "partition: camera and scene are required");
   if (original.frameWidth == 0 || original.frameHeight == 0) throw Error(ErrorCode::InvalidArgument, "partition: empty frame");
   PartitionRequest request = original;
+  if (request.options.warmStart && !capabilities().warmStart) {
+    throw Error(ErrorCode::InvalidArgument, std::string("partitioner ") + name() + " cannot warm-start (dpbp and dpbp-gpu can)");
+  }
   if (request.weights.empty()) request.weights.assign(std::max(1u, request.nodes), 1.0f);
   buildPartitionRateTree(request.weights);  // validates the weights
   const uint64_t n = request.weights.size();
@@ -142,22 +137,6 @@ Partition Partitioner::partition(const PartitionRequest& original) {
   m.imbalanceTriangles = detail::loadImbalance(triangles, request.weights);
   m.imbalanceCost = detail::loadImbalance(cost, request.weights);
   return result;
-}
-
-std::vector<std::string> partitionerNames() { return {"dpbp", "dpbp-gpu", "static", "interleaved", "median-cut", "mahd"}; }
-
-std::unique_ptr<Partitioner> makePartitioner(const std::string& name, VulkanDevice* device) {
-  if (name == "dpbp") return detail::makeDpbpPartitioner();
-  if (name == "static") return detail::makeStaticPartitioner();
-  if (name == "interleaved") return detail::makeInterleavedPartitioner();
-  if (name == "median-cut") return detail::makeMedianCutPartitioner();
-  if (name == "mahd") return detail::makeMahdPartitioner();
-  if (name == "dpbp-gpu") {
-    if (!device) throw Error(ErrorCode::InvalidArgument, "dpbp-gpu needs a Vulkan device");
-    return detail::makeDpbpGpuPartitioner(*device);
-  }
-  throw Error(ErrorCode::InvalidArgument, "unknown partitioner '" + name +
-                                              "' (known: dpbp, dpbp-gpu, static, interleaved, median-cut, mahd)");
 }
 
 }  // namespace sb

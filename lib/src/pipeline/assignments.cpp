@@ -18,7 +18,7 @@ std::vector<uint8_t> toBytes(const std::vector<uint32_t>& words) {
 }
 
 std::vector<uint32_t> toWords(std::span<const uint8_t> bytes, size_t headerWords, const char* what) {
-  if (bytes.size() < headerWords * 4 || bytes.size() % 4 != 0) throw Error(ErrorCode::Io, std::string("malformed ") + what);
+  if (bytes.size() < headerWords * 4 || bytes.size() % 4 != 0) throw Error(ErrorCode::Transport, std::string("malformed ") + what);
   std::vector<uint32_t> words(bytes.size() / 4);
   std::memcpy(words.data(), bytes.data(), bytes.size());
   return words;

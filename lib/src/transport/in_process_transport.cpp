@@ -5,6 +5,7 @@
 #include <deque>
 #include <exception>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -51,20 +52,21 @@ class Network {
 
   std::vector<uint8_t> take(const MailboxKey& key) {
     std::unique_lock lock(mutex_);
-    arrived_[size_t(std::get<2>(key))].wait(lock, [&] { return failed_ || (boxes_.count(key) && !boxes_[key].empty()); });
-    if (failed_ && (!boxes_.count(key) || boxes_[key].empty())) {
-      throw Error(ErrorCode::InvalidArgument, "in-process transport: another rank failed");
-    }
+    arrived_[size_t(std::get<2>(key))].wait(lock, [&] { return failure_ || (boxes_.count(key) && !boxes_[key].empty()); });
+    // A failure wins over a message that is there: the frame it belongs to is lost anyway.
+    if (failure_) throw Error(ErrorCode::Transport, *failure_);
     std::vector<uint8_t> bytes = std::move(boxes_[key].front());
     boxes_[key].pop_front();
     return bytes;
   }
 
-  // Wakes every waiting rank when one fails, so no rank hangs on a message that never comes.
-  void fail() {
+  // Wakes every waiting rank when one fails, so no rank hangs on a message that never
+  // comes; the first failure's words are what every rank reports.
+  void fail(int worldRank, const std::string& what) {
     {
       std::lock_guard lock(mutex_);
-      failed_ = true;
+      if (failure_) return;
+      failure_ = "rank " + std::to_string(worldRank) + " failed: " + what;
     }
     for (std::condition_variable& c : arrived_) c.notify_all();
   }
@@ -78,7 +80,7 @@ class Network {
   std::mutex mutex_;
   std::vector<std::condition_variable> arrived_;  // per world rank: its messages
   std::map<MailboxKey, std::deque<std::vector<uint8_t>>> boxes_;
-  bool failed_ = false;
+  std::optional<std::string> failure_;
 };
 
 class InProcessTransport final : public Transport {
@@ -139,6 +141,7 @@ class InProcessTransport final : public Transport {
   }
 
   LinkCounters& counters() override { return network_.counters(); }
+  void announceFailure(const std::string& what) override { network_.fail(world_[size_t(rank_)], what); }
 
  private:
   void check(int r) const {
@@ -172,12 +175,18 @@ void runInProcess(int ranks, const std::function<void(Transport&)>& fn, LinkCoun
       try {
         InProcessTransport transport(network, world, r, 1);
         fn(transport);
+      } catch (const std::exception& e) {
+        {
+          std::lock_guard lock(errorMutex);
+          if (!firstError) firstError = std::current_exception();
+        }
+        network.fail(r, e.what());
       } catch (...) {
         {
           std::lock_guard lock(errorMutex);
           if (!firstError) firstError = std::current_exception();
         }
-        network.fail();
+        network.fail(r, "an exception that is not a std::exception");
       }
     });
   }

@@ -1,13 +1,20 @@
 // sb::Transport over MPI. Sends are non-blocking on an internal copy (MPI_Isend), so a
 // schedule may send before it receives without the rendezvous deadlock that blocking
 // sends of large messages cause; completed sends are reaped as new ones start.
+// Receives poll (MPI_Iprobe / MPI_Test) instead of blocking in MPI: a blocking receive
+// busy-polls a core in OpenMPI, which an idle render rank waiting seconds for the next
+// camera must not do, and a poll can also look for a peer's failure notice.
 #include "sortboth/mpi_transport.hpp"
 
 #include <mpi.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <list>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include "sortboth/error.hpp"
 
@@ -16,6 +23,8 @@ namespace {
 
 constexpr uint32_t kMagic = 0x53425448;  // "SBTH"
 constexpr uint16_t kVersion = 1;
+constexpr int kFailureTag = 1;             // on the failure communicator only
+constexpr size_t kMaxFailureText = 2048;  // small enough to be sent eagerly
 
 struct Header {
   uint32_t magic;
@@ -32,13 +41,88 @@ void check(int code, const char* call) {
     char text[MPI_MAX_ERROR_STRING];
     int length = 0;
     MPI_Error_string(code, text, &length);
-    throw Error(ErrorCode::Io, std::string(call) + " failed: " + std::string(text, size_t(length)));
+    throw Error(ErrorCode::Transport, std::string(call) + " failed: " + std::string(text, size_t(length)));
+  }
+}
+
+// What every transport of one world shares: a duplicate of MPI_COMM_WORLD that carries
+// only failure notices, and the first failure this rank has seen.
+struct FailureChannel {
+  MPI_Comm comm = MPI_COMM_NULL;
+  int worldRank = 0, worldSize = 1;
+  std::optional<std::string> failure;  // set once: a peer's notice, or this rank's own
+  std::list<std::pair<std::string, MPI_Request>> notices;  // this rank's, until sent
+
+  FailureChannel() {
+    check(MPI_Comm_dup(MPI_COMM_WORLD, &comm), "MPI_Comm_dup");
+    MPI_Comm_rank(comm, &worldRank);
+    MPI_Comm_size(comm, &worldSize);
+  }
+  ~FailureChannel() {
+    // Peers that have ended never receive a notice: cancel rather than wait for them.
+    for (auto& [text, request] : notices) {
+      int done = 0;
+      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+      if (!done) MPI_Cancel(&request), MPI_Request_free(&request);
+    }
+    MPI_Comm_free(&comm);
+  }
+
+  // Throws the failure if one is known or a notice has arrived.
+  void poll() {
+    if (!failure) {
+      int arrived = 0;
+      MPI_Status status;
+      MPI_Iprobe(MPI_ANY_SOURCE, kFailureTag, comm, &arrived, &status);
+      if (!arrived) return;
+      int count = 0;
+      MPI_Get_count(&status, MPI_CHAR, &count);
+      std::string text(size_t(std::clamp(count, 0, int(kMaxFailureText))), '\0');
+      MPI_Recv(text.data(), int(text.size()), MPI_CHAR, status.MPI_SOURCE, kFailureTag, comm, MPI_STATUS_IGNORE);
+      failure = text;
+    }
+    throw Error(ErrorCode::Transport, *failure);
+  }
+
+  void announce(const std::string& what) {
+    if (failure) return;
+    failure = ("rank " + std::to_string(worldRank) + " failed: " + what).substr(0, kMaxFailureText);
+    for (int r = 0; r < worldSize; ++r) {
+      if (r == worldRank) continue;
+      notices.emplace_back(*failure, MPI_REQUEST_NULL);
+      auto& [text, request] = notices.back();
+      MPI_Isend(text.data(), int(text.size()), MPI_CHAR, r, kFailureTag, comm, &request);
+    }
+  }
+};
+
+// Waits for ready() to turn true without holding a core: a short spin for messages that
+// are about to arrive (compositing steps), then sleeps that grow to 1 ms, and to 8 ms once
+// the wait has lasted half a second (a render rank waiting for the next camera; each
+// MPI_Iprobe runs OpenMPI's progress engine). Every round looks for failure notices.
+template <typename Ready>
+void pollUntil(FailureChannel& failures, Ready ready) {
+  using namespace std::chrono;
+  constexpr int kSpins = 64;
+  const auto start = steady_clock::now();
+  auto nap = microseconds(20);
+  for (int round = 0;; ++round) {
+    if (ready()) return;
+    failures.poll();
+    if (round < kSpins) {
+      std::this_thread::yield();
+      continue;
+    }
+    std::this_thread::sleep_for(nap);
+    const auto longest = steady_clock::now() - start > milliseconds(500) ? microseconds(8000) : microseconds(1000);
+    nap = std::min(nap * 2, longest);
   }
 }
 
 class MpiTransport final : public Transport {
  public:
-  MpiTransport(MPI_Comm comm, bool owned, std::shared_ptr<LinkCounters> counters) : comm_(comm), owned_(owned), counters_(std::move(counters)) {
+  MpiTransport(MPI_Comm comm, bool owned, std::shared_ptr<LinkCounters> counters, std::shared_ptr<FailureChannel> failures)
+      : comm_(comm), owned_(owned), counters_(std::move(counters)), failures_(std::move(failures)) {
     check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
     check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
     MPI_Group group, worldGroup;
@@ -52,7 +136,17 @@ class MpiTransport final : public Transport {
     world_ = world;
   }
   ~MpiTransport() override {
-    for (auto& pending : sends_) MPI_Wait(&pending.request, MPI_STATUS_IGNORE);
+    for (auto& pending : sends_) {
+      if (!failures_->failure) {
+        MPI_Wait(&pending.request, MPI_STATUS_IGNORE);
+        continue;
+      }
+      // After a failure the receiver may never post its receive: do not wait for it. The
+      // buffer is left to MPI (leaked) since a started transfer may still read it.
+      int done = 0;
+      MPI_Test(&pending.request, &done, MPI_STATUS_IGNORE);
+      if (!done) MPI_Cancel(&pending.request), MPI_Request_free(&pending.request), pending.buffer.release();
+    }
     if (owned_) MPI_Comm_free(&comm_);
   }
 
@@ -60,7 +154,7 @@ class MpiTransport final : public Transport {
   int size() const override { return size_; }
   int worldRank(int r) const override { return world_.at(size_t(r)); }
   LinkCounters& counters() override { return *counters_; }
-  void setFrame(uint32_t frame) { frame_ = frame; }
+  void setFrameId(uint32_t frame) override { frame_ = frame; }
 
   void send(int to, int tag, std::span<const uint8_t> bytes) override {
     reap();
@@ -80,13 +174,14 @@ class MpiTransport final : public Transport {
     const size_t size = sizeof(Header) + into.size();
     const std::unique_ptr<uint8_t[]> buffer(new uint8_t[size]);  // not zero-filled: MPI writes it
     MPI_Status status;
+    probe(from, tag, status);
     check(MPI_Recv(buffer.get(), static_cast<int>(size), MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
     unpack({buffer.get(), size}, status, from, tag, into);
   }
 
   std::vector<uint8_t> recvMessage(int from, int tag) override {
     MPI_Status status;
-    check(MPI_Probe(from, tag, comm_, &status), "MPI_Probe");
+    probe(from, tag, status);
     int count = 0;
     MPI_Get_count(&status, MPI_BYTE, &count);
     const auto size = size_t(std::max(count, 0));
@@ -109,7 +204,11 @@ class MpiTransport final : public Transport {
       MPI_Request request;
       void wait() override {
         MPI_Status status;
-        check(MPI_Wait(&request, &status), "MPI_Wait");
+        pollUntil(*self->failures_, [&] {
+          int done = 0;
+          check(MPI_Test(&request, &done, &status), "MPI_Test");
+          return done != 0;
+        });
         self->unpack({buffer.get(), size}, status, from, tag, into);
       }
     };
@@ -128,10 +227,12 @@ class MpiTransport final : public Transport {
     MPI_Comm sub = MPI_COMM_NULL;
     check(MPI_Comm_split(comm_, index >= 0 ? 0 : MPI_UNDEFINED, index, &sub), "MPI_Comm_split");
     if (sub == MPI_COMM_NULL) return nullptr;
-    auto t = std::make_unique<MpiTransport>(sub, true, counters_);
+    auto t = std::make_unique<MpiTransport>(sub, true, counters_, failures_);
     t->frame_ = frame_;
     return t;
   }
+
+  void announceFailure(const std::string& what) override { failures_->announce(what); }
 
  private:
   struct Pending {
@@ -139,6 +240,15 @@ class MpiTransport final : public Transport {
     size_t size = 0;
     MPI_Request request = MPI_REQUEST_NULL;
   };
+
+  // Waits for a matching message to be there (MPI_Probe would busy-poll a core).
+  void probe(int from, int tag, MPI_Status& status) {
+    pollUntil(*failures_, [&] {
+      int arrived = 0;
+      check(MPI_Iprobe(from, tag, comm_, &arrived, &status), "MPI_Iprobe");
+      return arrived != 0;
+    });
+  }
 
   void reap() {
     for (auto it = sends_.begin(); it != sends_.end();) {
@@ -149,7 +259,7 @@ class MpiTransport final : public Transport {
   }
 
   [[noreturn]] void fail(int from, int tag, const std::string& what) const {
-    throw Error(ErrorCode::Io, "rank " + std::to_string(worldRank(rank_)) + " got " + what + " from rank " +
+ throw Error(ErrorCode::Transport, "rank " + std::to_string(worldRank(rank_)) + " got " + what + " from rank " +
                                    std::to_string(worldRank(from)) + " (kind " + std::to_string(tag) + ")");
   }
 
@@ -175,6 +285,7 @@ class MpiTransport final : public Transport {
   MPI_Comm comm_;
   bool owned_;
   std::shared_ptr<LinkCounters> counters_;
+  std::shared_ptr<FailureChannel> failures_;
   int rank_ = 0, size_ = 1;
   std::vector<int> world_;
   uint32_t frame_ = 0;
@@ -194,7 +305,7 @@ MpiSession::~MpiSession() { MPI_Finalize(); }
 std::unique_ptr<Transport> MpiSession::world() {
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  return std::make_unique<MpiTransport>(MPI_COMM_WORLD, false, std::make_shared<LinkCounters>(size));
+  return std::make_unique<MpiTransport>(MPI_COMM_WORLD, false, std::make_shared<LinkCounters>(size), std::make_shared<FailureChannel>());
 }
 
 void MpiSession::abort(int code) {
@@ -208,8 +319,6 @@ bool MpiSession::allSucceeded(bool ok) {
   return all == 1;
 }
 
-void setMpiFrameId(Transport& transport, uint32_t frame) {
-  if (auto* mpi = dynamic_cast<MpiTransport*>(&transport)) mpi->setFrame(frame);
-}
+void setMpiFrameId(Transport& transport, uint32_t frame) { transport.setFrameId(frame); }
 
 }  // namespace sb

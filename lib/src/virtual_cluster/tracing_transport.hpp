@@ -31,6 +31,8 @@ class TracingTransport final : public Transport {
   std::unique_ptr<Transport> subgroup(const std::vector<int>& members) override;
   LinkCounters& counters() override { return inner_->counters(); }
   void note(const char* what) override;
+  void announceFailure(const std::string& what) override { inner_->announceFailure(what); }
+  void setFrameId(uint32_t frame) override { inner_->setFrameId(frame); }
 
   /// Records the compute since the last call (call at the end of the node's work).
   void flush();

@@ -1,6 +1,7 @@
 // The virtual-cluster executor: one frame of the sort-both pipeline for N virtual nodes,
-// built from the same steps as the MPI viewer (DPBP at the client, splitTile at the
-// heads, Renderer at the nodes, a CompositingSchedule inside each cluster). Timeline
+// run by the same role classes as sb::ClusterRenderer (ClientRole at the client,
+// HeadRole at the heads, the node role's render request and compositing job) with the
+// same feedback rules; only the network between them is simulated. Timeline
 // node 0 is the client and display; virtual node j is timeline node j + 1.
 #include <algorithm>
 #include <chrono>
@@ -8,9 +9,11 @@
 #include <numeric>
 #include <optional>
 
+#include "pipeline/client_role.hpp"
+#include "pipeline/head_role.hpp"
+#include "pipeline/node_role.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/renderer.hpp"
-#include "sortboth/screen_cost_map.hpp"
 #include "sortboth/virtual_cluster.hpp"
 #include "virtual_cluster/tracing_transport.hpp"
 
@@ -66,11 +69,9 @@ struct VirtualCluster::Impl {
   const Scene& scene;
   std::optional<Renderer> ownRenderer;
   Renderer& renderer;
-  std::unique_ptr<Partitioner> dpbp = makePartitioner("dpbp");
   std::unique_ptr<CompositingSchedule> schedule;
-  // With config.renderFeedback, learnt over the frames.
-  std::optional<ScreenCostMap> costMap;
-  std::vector<SlabShares> slabShares;  // per cluster
+  std::optional<detail::ClientRole> client;
+  std::vector<detail::HeadRole> heads;  // per cluster
 
   Impl(VulkanDevice& device, const Scene& s, VirtualClusterConfig c)
       : config(std::move(c)), scene(s), ownRenderer(std::in_place, device, s), renderer(*ownRenderer) {
@@ -83,9 +84,8 @@ struct VirtualCluster::Impl {
     const uint32_t n = layout.nodes();
     if (n == 0) throw Error(ErrorCode::InvalidArgument, "virtual cluster: the layout has no nodes");
     if (n > 256) throw Error(ErrorCode::InvalidArgument, "virtual cluster: at most 256 virtual nodes");
-    if (config.balanceRows && !config.sparse) {
-      throw Error(ErrorCode::InvalidArgument, "virtual cluster: balanced strips need sparse pieces (dense ones cost their rows)");
-    }
+    checkScheduleCanRun(config.schedule, {.mode = usesDepthCompositing(config.mode) ? CompositeMode::Depth : CompositeMode::Over,
+                                          .sparse = config.sparse, .balanceRows = config.balanceRows});
     if (config.capability.empty()) config.capability.assign(n, 1.0f);
     if (config.capability.size() != n) {
       throw Error(ErrorCode::InvalidArgument, "virtual cluster: " + std::to_string(config.capability.size()) +
@@ -97,9 +97,10 @@ struct VirtualCluster::Impl {
       throw Error(ErrorCode::InvalidArgument, "virtual cluster: the frame is smaller than the number of tiles");
     }
     schedule = makeSchedule(config.schedule);
-    if (config.renderFeedback) {
-      costMap.emplace(config.width, config.height);
-      for (uint32_t k = 0; k < layout.clusters(); ++k) slabShares.emplace_back(layout.sizes[k]);
+    client.emplace(scene, layout, config.capability, config.renderFeedback, ComputeDevice::Cpu, nullptr, config.partition);
+    for (uint32_t k = 0; k < layout.clusters(); ++k) {
+      const auto first = config.capability.begin() + layout.firstNode(k);
+      heads.emplace_back(std::vector<float>(first, first + layout.sizes[k]), config.mode, config.renderFeedback);
     }
   }
 
@@ -113,22 +114,13 @@ struct VirtualCluster::Impl {
     return fastest;
   }
 
-  float clusterCapacity(uint32_t k) const {
-    const auto begin = config.capability.begin() + layout.firstNode(k);
-    return std::accumulate(begin, begin + layout.sizes[k], 0.0f);
-  }
-
   // Renders the cluster's layers one node at a time and composites them on one thread per
   // node, recording everything on the timeline. Returns the finished tile.
   Image runCluster(uint32_t k, const Camera& camera, const TileAssignment& tile, Timeline& timeline, VirtualFrame& frame) {
     const uint32_t first = layout.firstNode(k), n = layout.sizes[k];
     const int head = int(first) + 1;
-    const bool depth = usesDepthCompositing(config.mode);
-    const std::vector<float> capability(config.capability.begin() + first, config.capability.begin() + first + n);
-    const std::vector<float> weights = slabShares.empty() ? capability : slabShares[k].weights(capability);
-
     const auto splitStart = Clock::now();
-    const std::vector<SlabAssignment> split = splitTile(scene, camera, config.width, config.height, tile, weights, config.mode);
+    const std::vector<SlabAssignment> split = heads[k].split(scene, camera, config.width, config.height, tile);
     timeline.compute(head, msSince(splitStart), "split");
     for (uint32_t j = 1; j < n; ++j) {
       const uint64_t bytes = split[j].encode().size();
@@ -138,19 +130,14 @@ struct VirtualCluster::Impl {
 
     std::vector<Image> layers(n);
     for (uint32_t j = 0; j < n; ++j) {
-      RenderRequest request{.frameWidth = config.width, .frameHeight = config.height, .tile = split[j].tile,
-                            .slab = split[j].slab, .readDepth = depth, .groups = split[j].groups};
+      const RenderRequest request = detail::slabRenderRequest(config.width, config.height, split[j], config.mode);
       const double ms = timedRender(camera, request, layers[j]) / double(config.capability[first + j]);
       timeline.compute(head + int(j), ms, "render");
       frame.nodeRenderMs[first + j] = ms;
       frame.nodeTriangles[first + j] = renderer.lastStats().trianglesDrawn;
     }
-    if (!slabShares.empty()) {
-      // Nodes that drew nothing (an empty slab) teach nothing: their time is only clear and readback.
-      std::vector<double> times(n, 0.0);
-      for (uint32_t j = 0; j < n; ++j) times[j] = frame.nodeTriangles[first + j] > 0 ? frame.nodeRenderMs[first + j] : 0.0;
-      slabShares[k].learn(times);
-    }
+    heads[k].learn({frame.nodeRenderMs.begin() + first, frame.nodeRenderMs.begin() + first + n},
+                   {frame.nodeTriangles.begin() + first, frame.nodeTriangles.begin() + first + n});
     if (n == 1) {
       timeline.mark(head, kStripsFinished);
       return std::move(layers[0]);
@@ -164,9 +151,8 @@ struct VirtualCluster::Impl {
     std::vector<uint64_t> exchange(n), gather(n);
     runInProcess(int(n), [&](Transport& world) {
       detail::TracingTransport traced(world.subgroup(everyone), timeline, nodeOfRank, "composite");
-      const CompositeJob job{.layer = &layers[size_t(world.rank())], .mode = depth ? CompositeMode::Depth : CompositeMode::Over,
-                             .gatherRank = 0, .sparse = config.sparse,
-                             .balanceRows = config.balanceRows};
+      const CompositeJob job =
+          detail::layerCompositeJob(layers[size_t(world.rank())], config.mode, config.sparse, config.balanceRows, nullptr);
       CompositeResult result = schedule->run(traced, job);
       traced.flush();
       exchange[size_t(world.rank())] = traced.exchangeBytes(), gather[size_t(world.rank())] = traced.gatherBytes();
@@ -199,17 +185,14 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
   Timeline& timeline = *recorded;
 
   // Phase 1 at the client: DPBP over the clusters' capacities.
-  PartitionRequest request{.frameWidth = s.config.width, .frameHeight = s.config.height, .camera = &camera, .scene = &s.scene,
-                           .options = s.config.partition, .costMap = s.costMap ? &*s.costMap : nullptr};
-  for (uint32_t k = 0; k < clusters; ++k) request.weights.push_back(s.clusterCapacity(k));
   const auto partitionStart = Clock::now();
-  const Partition partition = s.dpbp->partition(request);
+  const Partition partition = s.client->partition(camera, s.config.width, s.config.height);
   frame.clientMs = msSince(partitionStart);
   frame.partition = partition.metrics;
   timeline.compute(0, frame.clientMs, "partition");
   std::vector<TileAssignment> tiles;
   for (uint32_t k = 0; k < clusters; ++k) {
-    tiles.push_back({partition.nodes[k].rects.at(0), partition.nodes[k].groups});
+    tiles.push_back(detail::ClientRole::assignment(partition, k));
     const int head = int(layout.firstNode(k)) + 1;
     const uint64_t bytes = tiles.back().encode().size();
     timeline.receive(head, timeline.send(0, head, bytes));
@@ -233,12 +216,7 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
   }
   timeline.compute(0, pasteMs, "display");
 
-  if (s.costMap) {
-    // Each cluster's render work at reference speed against its estimated cost.
-    std::vector<double> work(clusters, 0.0);
-    for (uint32_t j = 0; j < nodes; ++j) work[layout.clusterOf(j)] += frame.nodeRenderMs[j] * s.config.capability[j];
-    s.costMap->learn(partition, work);
-  }
+  s.client->learn(partition, frame.nodeRenderMs);
 
   double tileArea = 0;
   for (const TileAssignment& t : tiles) tileArea += double(t.tile.width) * t.tile.height;

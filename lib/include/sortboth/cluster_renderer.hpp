@@ -1,0 +1,90 @@
+#pragma once
+// sb::ClusterRenderer: the sort-both frame pipeline as an object a host app drives frame
+// by frame. Every rank of a Transport constructs one; rank 0 (client and display) asks
+// for frames with any camera and size, the render ranks serve them until rank 0 closes.
+// The steps of a frame and the files that do them: docs/architecture.md.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sortboth/camera.hpp"
+#include "sortboth/compute_device.hpp"
+#include "sortboth/frame_stats.hpp"
+#include "sortboth/image.hpp"
+#include "sortboth/pipeline.hpp"
+#include "sortboth/scene.hpp"
+#include "sortboth/transport.hpp"
+
+namespace sb {
+
+class VulkanDevice;
+
+/// How the render nodes divide the work; the same on every rank.
+struct ClusterConfig {
+  PipelineMode mode = PipelineMode::SortBoth;
+  ClusterLayout layout;              ///< of the world's render nodes (the mode's forMode is applied)
+  std::vector<float> capability;     ///< per render node (> 0); empty = all 1
+  std::string schedule = "ilca";     ///< compositing schedule inside clusters (scheduleRegistry())
+  bool sparse = true;                ///< layer pieces in the active-pixel encoding
+  bool balanceRows = false;          ///< strips split by active pixels (needs sparse and a schedule that can)
+  /// Balance by measured render times: rank 0 learns a ScreenCostMap for DPBP, the heads
+  /// learn SlabShares (docs/partitioning.md). Images do not change.
+  bool renderFeedback = true;
+  ComputeDevice dpbpDevice = ComputeDevice::Auto;       ///< where rank 0 runs DPBP
+  ComputeDevice compositeDevice = ComputeDevice::Auto;  ///< where the nodes merge layers
+};
+
+/// What rank 0 asks for.
+struct FrameRequest {
+  uint32_t width = 1280, height = 960;  ///< at most kMaxFrameSide each
+  bool overlay = false;  ///< also return which cluster (tile) and node (slab) made each pixel
+};
+
+/// The largest frame side a ClusterRenderer accepts.
+inline constexpr uint32_t kMaxFrameSide = 16384;
+
+/// One finished frame at rank 0.
+struct ClusterFrame {
+  Image image;                  ///< premultiplied RGBA8, alpha 0 where nothing was drawn
+  std::optional<Image> overlay; ///< when asked: each pixel in its node's colour, empty pixels in the cluster's
+  FrameStats stats;
+};
+
+/// The distributed renderer. Collective: every rank of `world` constructs it with the same
+/// scene and config; world size = render nodes + 1. Construction throws
+/// sb::Error(InvalidArgument) on an impossible configuration, on every rank alike.
+/// A failure inside a frame on any rank reaches every rank as an sb::Error (the failing
+/// rank's own, or ErrorCode::Transport naming it); the object cannot render after that.
+class ClusterRenderer {
+ public:
+  /// Render ranks create their own Vulkan device unless `device` is given; rank 0 uses
+  /// one only for DPBP on the GPU (created when the config asks and none is given).
+  ClusterRenderer(Transport& world, const Scene& scene, ClusterConfig config, VulkanDevice* device = nullptr);
+  /// On rank 0 closes the render ranks' serve loops (see close()); never throws.
+  ~ClusterRenderer();
+  ClusterRenderer(const ClusterRenderer&) = delete;
+  ClusterRenderer& operator=(const ClusterRenderer&) = delete;
+
+  /// True on rank 0, which calls renderFrame; the others call serve.
+  bool isClient() const;
+  /// The layout the mode runs (after ClusterLayout::forMode).
+  const ClusterLayout& layout() const;
+  /// Rank 0: one frame of this camera at this size (both may change on every call).
+  /// Throws sb::Error(InvalidArgument) for an empty or too large frame, one smaller than the
+  /// number of tiles, or a non-finite camera, before any rank starts on it.
+  ClusterFrame renderFrame(const Camera& camera, const FrameRequest& request);
+  /// Render ranks: serves frames until rank 0 closes. Waiting ranks do not spin.
+  void serve();
+  /// Rank 0: ends the render ranks' serve loops; later renderFrame calls throw. Idempotent.
+  void close();
+  /// Rank 0: where DPBP runs now ("cpu", "gpu", or "auto" while the first frames time both).
+  const char* dpbpDevice() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sb

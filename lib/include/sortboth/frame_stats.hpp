@@ -1,0 +1,44 @@
+#pragma once
+// What one distributed frame cost: the per-stage times and byte counters that the viewer,
+// the benches and the tests all read, and the one JSON form they all write
+// (field names in docs/architecture.md, "Frame stats").
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sortboth/compute_device.hpp"
+#include "sortboth/partition.hpp"
+
+namespace sb {
+
+/// One render node's part of a frame, as it reports it to rank 0.
+struct NodeFrameStats {
+  double renderMs = 0;              ///< its render, measured on the node
+  double compositeMs = 0;           ///< its schedule plus the gather
+  uint64_t trianglesDrawn = 0;
+  uint64_t bytesInCluster = 0;      ///< sent to cluster peers while compositing
+  uint64_t bytesHeadToNodes = 0;    ///< slab assignments sent (heads only)
+  ComputeDevice compositeDevice = ComputeDevice::Cpu;  ///< where it merged (Auto: still timing both)
+};
+
+/// One frame at rank 0.
+struct FrameStats {
+  uint32_t frame = 0;               ///< 1 for the first frame of a ClusterRenderer
+  uint32_t width = 0, height = 0;
+  double frameMs = 0;               ///< renderFrame end to end: partition, render, composite, display
+  PartitionMetrics partition;       ///< of the clusters' tiles
+  std::string partitioner;          ///< the DPBP that ran ("dpbp", "dpbp-gpu"; "dpbp-auto" while timing both)
+  std::vector<NodeFrameStats> nodes;
+  uint64_t bytesClientToHeads = 0, bytesHeadsToNodes = 0, bytesInsideClusters = 0, bytesToDisplay = 0;
+};
+
+/// The partition's metrics under the names every tool writes: partition_ms, overlap,
+/// overlap_predicted, imbalance, imbalance_cost, triangles_in_frame, list_bytes (a JSON object).
+std::string partitionMetricsJson(const PartitionMetrics& metrics);
+/// One frame as one line of JSON (no newline): frame, width, height, frame_ms, the
+/// partition's fields, partitioner, node_render_ms, node_composite_ms, node_triangles,
+/// node_composite_device, bytes_client_to_heads, bytes_heads_to_nodes,
+/// bytes_inside_clusters, bytes_to_display.
+std::string frameStatsJson(const FrameStats& stats);
+
+}  // namespace sb

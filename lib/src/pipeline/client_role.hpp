@@ -1,0 +1,42 @@
+#pragma once
+// Phase 1 at rank 0: DPBP over the clusters' capabilities gives each cluster a tile and
+// its group list; with render feedback, a ScreenCostMap learnt from the nodes' reported
+// render times corrects the next frame's estimate. The MPI pipeline and the virtual
+// cluster both run this class.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "sortboth/compute_device.hpp"
+#include "sortboth/partition.hpp"
+#include "sortboth/pipeline.hpp"
+#include "sortboth/screen_cost_map.hpp"
+
+namespace sb::detail {
+
+class ClientRole {
+ public:
+  /// capability: per node of the layout. device may be null (DPBP then runs on the CPU).
+  ClientRole(const Scene& scene, const ClusterLayout& layout, const std::vector<float>& capability, bool renderFeedback,
+             ComputeDevice dpbpDevice, VulkanDevice* device, PartitionOptions options = pipelinePartitionOptions());
+
+  /// Tiles and group lists for one frame, one per cluster.
+  Partition partition(const Camera& camera, uint32_t width, uint32_t height);
+  /// What the client sends cluster k's head.
+  static TileAssignment assignment(const Partition& partition, uint32_t cluster);
+  /// Render feedback: node j's measured render time at its own speed (a no-op when off).
+  void learn(const Partition& partition, const std::vector<double>& nodeRenderMs);
+  /// The DPBP that ran last ("dpbp", "dpbp-gpu", "dpbp-auto").
+  const char* partitionerName() const { return dpbp_->name(); }
+
+ private:
+  const Scene& scene_;
+  ClusterLayout layout_;
+  std::vector<float> nodeCapability_, clusterCapability_;
+  bool feedback_;
+  PartitionOptions options_;
+  std::unique_ptr<Partitioner> dpbp_;
+  std::optional<ScreenCostMap> costMap_;  // for the frame size it was learnt at
+};
+
+}  // namespace sb::detail

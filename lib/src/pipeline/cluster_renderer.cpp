@@ -1,0 +1,305 @@
+// ClusterRenderer: sets up the communicators of a layout, then drives one frame at a
+// time: rank 0 sends every render rank the frame command (camera and size), runs the
+// client role and assembles the tiles; render ranks run the head and node roles.
+// docs/architecture.md follows one frame through this file.
+#include "sortboth/cluster_renderer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <new>
+
+#include "composite/merger_choice.hpp"
+#include "pipeline/client_role.hpp"
+#include "pipeline/frame_messages.hpp"
+#include "pipeline/head_role.hpp"
+#include "pipeline/node_role.hpp"
+#include "pipeline/owner_overlay.hpp"
+#include "sortboth/error.hpp"
+#include "sortboth/renderer.hpp"
+#include "sortboth/vulkan_device.hpp"
+
+namespace sb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// The same checks on every rank, so an impossible configuration fails everywhere alike.
+std::vector<float> checkedCapability(const ClusterConfig& config, const ClusterLayout& layout, int worldSize) {
+  const uint32_t nodes = layout.nodes();
+  if (nodes == 0) throw Error(ErrorCode::InvalidArgument, "the layout has no render nodes");
+  if (uint64_t(worldSize) != uint64_t{nodes} + 1) {
+    throw Error(ErrorCode::InvalidArgument, "layout " + config.layout.text() + " needs " + std::to_string(nodes + 1) +
+                                                " ranks (1 client + " + std::to_string(nodes) + " render nodes), the transport has " +
+                                                std::to_string(worldSize));
+  }
+  std::vector<float> capability = config.capability.empty() ? std::vector<float>(nodes, 1.0f) : config.capability;
+  if (capability.size() != nodes) {
+    throw Error(ErrorCode::InvalidArgument, std::to_string(capability.size()) + " capabilities for " + std::to_string(nodes) +
+                                                " render nodes (one per node)");
+  }
+  for (float c : capability)
+    if (!(c > 0) || !std::isfinite(c)) throw Error(ErrorCode::InvalidArgument, "node capabilities must be positive and finite");
+  const CompositeJob job{.mode = usesDepthCompositing(config.mode) ? CompositeMode::Depth : CompositeMode::Over,
+                         .sparse = config.sparse, .balanceRows = config.balanceRows};
+  checkScheduleCanRun(config.schedule, job);
+  return capability;
+}
+
+void checkSlab(const DepthSlab& slab) {
+  if (std::isnan(slab.front) || std::isnan(slab.back) || slab.front > slab.back) {
+    throw Error(ErrorCode::Transport, "slab assignment: the depth slab is not an interval");
+  }
+}
+
+}  // namespace
+
+struct ClusterRenderer::Impl {
+  Transport& world;
+  const Scene& scene;
+  ClusterConfig config;
+  ClusterLayout layout;
+  std::vector<float> capability;
+  std::unique_ptr<Transport> cluster;  // this render rank's cluster (head = rank 0)
+  std::unique_ptr<Transport> heads;    // rank 0 and the heads (head of cluster k = rank k + 1)
+  std::optional<VulkanDevice> ownDevice;
+  VulkanDevice* device = nullptr;
+  uint32_t frame = 0;
+  bool closed = false, failed = false;
+
+  // Rank 0.
+  std::optional<detail::ClientRole> client;
+  // Render ranks.
+  uint32_t node = 0, myCluster = 0;
+  std::optional<Renderer> renderer;
+  std::unique_ptr<CompositingSchedule> schedule;
+  std::optional<detail::HeadRole> head;
+  std::optional<detail::NodeRole> nodeRole;
+  std::optional<detail::MergerChoice> merger;
+
+  Impl(Transport& w, const Scene& s, ClusterConfig c, VulkanDevice* given)
+      : world(w), scene(s), config(std::move(c)), layout(config.layout.forMode(config.mode)), device(given) {
+    capability = checkedCapability(config, layout, world.size());
+    std::vector<int> clientAndHeads{0};
+    for (uint32_t k = 0; k < layout.clusters(); ++k) {
+      std::vector<int> members;
+      for (uint32_t j = 0; j < layout.sizes[k]; ++j) members.push_back(int(layout.firstNode(k) + j + 1));
+      if (auto comm = world.subgroup(members)) cluster = std::move(comm), myCluster = k;
+      clientAndHeads.push_back(int(layout.firstNode(k) + 1));
+    }
+    heads = world.subgroup(clientAndHeads);
+    guarded([&] { world.rank() == 0 ? setUpClient() : setUpNode(); });
+  }
+
+  void setUpClient() {
+    if (config.dpbpDevice != ComputeDevice::Cpu && !device) {
+      try {
+        device = &ownDevice.emplace();
+      } catch (const Error& e) {
+        if (config.dpbpDevice == ComputeDevice::Gpu) throw;  // asked for explicitly
+      }
+    }
+    client.emplace(scene, layout, capability, config.renderFeedback, config.dpbpDevice, device);
+  }
+
+  void setUpNode() {
+    node = uint32_t(world.rank() - 1);
+    if (!device) device = &ownDevice.emplace();
+    renderer.emplace(*device, scene);
+    schedule = makeSchedule(config.schedule);
+    const uint32_t first = layout.firstNode(myCluster);
+    if (cluster->rank() == 0) {
+      head.emplace(std::vector<float>(capability.begin() + first, capability.begin() + first + layout.sizes[myCluster]), config.mode,
+                   config.renderFeedback);
+    }
+    nodeRole.emplace(*renderer, *schedule, config.mode, config.sparse, config.balanceRows, node);
+    merger.emplace(config.compositeDevice, device);
+  }
+
+  // Runs fn; a failure is announced to every rank before it leaves this rank.
+  template <typename Fn>
+  auto guarded(Fn fn) -> decltype(fn()) {
+    try {
+      return fn();
+    } catch (const Error& e) {
+      fail(e.what());
+      throw;
+    } catch (const std::bad_alloc&) {
+      const std::string what = "rank " + std::to_string(world.rank()) + " ran out of memory in frame " + std::to_string(frame);
+      fail(what);
+      throw Error(ErrorCode::InvalidArgument, what);
+    } catch (const std::exception& e) {
+      fail(e.what());
+      throw Error(ErrorCode::Internal, e.what());  // not an sb::Error: nothing sortboth expected
+    }
+  }
+
+  void fail(const std::string& what) {
+    failed = true;
+    world.announceFailure(what);
+  }
+
+  void setFrameIds(uint32_t id) {
+    world.setFrameId(id);
+    if (cluster) cluster->setFrameId(id);
+    if (heads) heads->setFrameId(id);
+  }
+
+  ClusterFrame renderFrame(const Camera& camera, const FrameRequest& request) {
+    if (world.rank() != 0) throw Error(ErrorCode::InvalidArgument, "renderFrame runs on rank 0; render ranks call serve()");
+    if (failed) throw Error(ErrorCode::Transport, "the cluster renderer failed in an earlier frame");
+    if (closed) throw Error(ErrorCode::InvalidArgument, "the cluster renderer is closed");
+    const uint32_t w = request.width, h = request.height;
+    if (w == 0 || h == 0 || w > kMaxFrameSide || h > kMaxFrameSide) {
+      throw Error(ErrorCode::InvalidArgument, "a frame must be 1 to " + std::to_string(kMaxFrameSide) + " pixels on each side, got " +
+                                                  std::to_string(w) + "x" + std::to_string(h));
+    }
+    if (uint64_t{w} * h < layout.clusters()) {
+      throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(w) + "x" + std::to_string(h) + " frame is too small for " +
+                                                  std::to_string(layout.clusters()) + " tiles");
+    }
+    if (!detail::isFinite(camera)) throw Error(ErrorCode::InvalidArgument, "the camera has a value that is not finite");
+    return guarded([&] { return clientFrame(camera, request); });
+  }
+
+  ClusterFrame clientFrame(const Camera& camera, const FrameRequest& request) {
+    const auto start = Clock::now();
+    setFrameIds(++frame);
+    const uint32_t w = request.width, h = request.height;
+    const detail::FrameCommand command{.frame = frame, .width = w, .height = h, .overlay = request.overlay, .camera = camera};
+    const std::vector<uint8_t> commandBytes = command.encode();
+    for (int r = 1; r < world.size(); ++r) world.send(r, detail::tags::kFrameCommand, commandBytes);
+
+    ClusterFrame out;
+    FrameStats& stats = out.stats;
+    const Partition partition = client->partition(camera, w, h);
+    for (uint32_t k = 0; k < layout.clusters(); ++k) {
+      const std::vector<uint8_t> message = detail::ClientRole::assignment(partition, k).encode();
+      heads->send(int(k + 1), detail::tags::kTileAssignment, message);
+      stats.bytesClientToHeads += message.size();
+    }
+    out.image = Image(w, h);
+    if (request.overlay) out.overlay.emplace(w, h);
+    for (uint32_t k = 0; k < layout.clusters(); ++k) {
+      const Rect tile = partition.nodes[k].rects[0];
+      Image piece(tile.width, tile.height);
+      heads->recv(int(k + 1), detail::tags::kTile, piece.bytes());
+      stats.bytesToDisplay += piece.bytes().size();
+      pasteTile(out.image, piece, tile.x, tile.y);
+      if (request.overlay) {
+        heads->recv(int(k + 1), detail::tags::kOverlay, piece.bytes());
+        detail::decorateOwnerTile(piece, k);
+        pasteTile(*out.overlay, piece, tile.x, tile.y);
+      }
+    }
+    std::vector<double> renderMs;
+    for (uint32_t j = 0; j < layout.nodes(); ++j) {
+      stats.nodes.push_back(detail::decodeNodeReport(world.recvMessage(int(j + 1), detail::tags::kNodeReport)));
+      renderMs.push_back(stats.nodes.back().renderMs);
+      stats.bytesInsideClusters += stats.nodes.back().bytesInCluster;
+      stats.bytesHeadsToNodes += stats.nodes.back().bytesHeadToNodes;
+    }
+    client->learn(partition, renderMs);
+    stats.frame = frame, stats.width = w, stats.height = h;
+    stats.partition = partition.metrics;
+    stats.partitioner = client->partitionerName();
+    stats.frameMs = msSince(start);
+    return out;
+  }
+
+  void serve() {
+    if (world.rank() == 0) throw Error(ErrorCode::InvalidArgument, "serve runs on render ranks; rank 0 calls renderFrame()");
+    if (failed) throw Error(ErrorCode::Transport, "the cluster renderer failed in an earlier frame");
+    guarded([&] {
+      while (true) {
+        world.setFrameId(0);  // the command says which frame comes next
+        const detail::FrameCommand command = detail::FrameCommand::decode(world.recvMessage(0, detail::tags::kFrameCommand));
+        if (command.kind == detail::FrameCommand::Kind::Close) return;
+        if (command.frame <= frame) throw Error(ErrorCode::Transport, "frame command " + std::to_string(command.frame) + " after frame " + std::to_string(frame));
+        frame = command.frame;
+        nodeFrame(command);
+      }
+    });
+  }
+
+  void nodeFrame(const detail::FrameCommand& command) {
+    setFrameIds(command.frame);
+    const uint32_t w = command.width, h = command.height;
+    const bool isHead = cluster->rank() == 0;
+    const uint32_t n = layout.sizes[myCluster];
+    SlabAssignment mine;
+    uint64_t headBytes = 0;
+    if (isHead) {
+      const TileAssignment tile = TileAssignment::decode(heads->recvMessage(0, detail::tags::kTileAssignment));
+      detail::checkTileInFrame(tile.tile, w, h, "tile assignment");
+      detail::checkGroupIds(tile.groups, scene.groups.size(), "tile assignment");
+      std::vector<SlabAssignment> split = head->split(scene, command.camera, w, h, tile);
+      for (uint32_t j = 1; j < n; ++j) {
+        const std::vector<uint8_t> message = split[j].encode();
+        cluster->send(int(j), detail::tags::kSlabAssignment, message);
+        headBytes += message.size();
+      }
+      mine = std::move(split[0]);
+    } else {
+      mine = SlabAssignment::decode(cluster->recvMessage(0, detail::tags::kSlabAssignment));
+      detail::checkTileInFrame(mine.tile, w, h, "slab assignment");
+      detail::checkGroupIds(mine.groups, scene.groups.size(), "slab assignment");
+      checkSlab(mine.slab);
+    }
+    const ComputeDevice mergedOn = merger->chosen();
+    detail::NodeOutput out = nodeRole->run(*cluster, command.camera, w, h, mine, command.overlay, merger->forFrame());
+    merger->endFrame();
+    out.report.bytesHeadToNodes = headBytes;
+    out.report.compositeDevice = mergedOn;
+    if (isHead) {
+      heads->send(0, detail::tags::kTile, out.tile->bytes());
+      if (command.overlay) heads->send(0, detail::tags::kOverlay, out.overlay->bytes());
+    }
+    if (config.renderFeedback && n > 1) {  // the head learns its nodes' slab shares
+      if (isHead) {
+        std::vector<double> times{out.report.renderMs};
+        std::vector<uint64_t> triangles{out.report.trianglesDrawn};
+        for (uint32_t j = 1; j < n; ++j) {
+          const NodeFrameStats r = detail::decodeNodeReport(cluster->recvMessage(int(j), detail::tags::kSlabReport));
+          times.push_back(r.renderMs), triangles.push_back(r.trianglesDrawn);
+        }
+        head->learn(times, triangles);
+      } else {
+        cluster->send(0, detail::tags::kSlabReport, detail::encodeNodeReport(out.report));
+      }
+    }
+    world.send(0, detail::tags::kNodeReport, detail::encodeNodeReport(out.report));
+  }
+
+  void close() {
+    if (world.rank() != 0 || closed) return;
+    closed = true;
+    if (failed) return;  // the render ranks have left their loops already
+    const std::vector<uint8_t> bytes = detail::FrameCommand{.kind = detail::FrameCommand::Kind::Close}.encode();
+    for (int r = 1; r < world.size(); ++r) world.send(r, detail::tags::kFrameCommand, bytes);
+  }
+};
+
+ClusterRenderer::ClusterRenderer(Transport& world, const Scene& scene, ClusterConfig config, VulkanDevice* device)
+    : impl_(std::make_unique<Impl>(world, scene, std::move(config), device)) {}
+
+ClusterRenderer::~ClusterRenderer() {
+  try {
+    impl_->close();
+  } catch (...) {  // a destructor must not throw; the render ranks then see the transport end
+  }
+}
+
+bool ClusterRenderer::isClient() const { return impl_->world.rank() == 0; }
+const ClusterLayout& ClusterRenderer::layout() const { return impl_->layout; }
+ClusterFrame ClusterRenderer::renderFrame(const Camera& camera, const FrameRequest& request) { return impl_->renderFrame(camera, request); }
+void ClusterRenderer::serve() { impl_->serve(); }
+void ClusterRenderer::close() { impl_->close(); }
+
+const char* ClusterRenderer::dpbpDevice() const {
+  if (!impl_->client) return "none";
+  const std::string name = impl_->client->partitionerName();
+  return name == "dpbp-gpu" ? "gpu" : name == "dpbp" ? "cpu" : "auto";
+}
+
+}  // namespace sb

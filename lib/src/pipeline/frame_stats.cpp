@@ -1,0 +1,42 @@
+// The JSON form of frame stats: one set of field names for the viewer, the benches and
+// the tests.
+#include "sortboth/frame_stats.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace sb {
+namespace {
+
+nlohmann::json metricsObject(const PartitionMetrics& m) {
+  return {{"partition_ms", m.partitionMs},           {"overlap", m.overlapMeasured},
+          {"overlap_predicted", m.overlapPredicted}, {"imbalance", m.imbalanceTriangles},
+          {"imbalance_cost", m.imbalanceCost},       {"triangles_in_frame", m.trianglesInFrame},
+          {"list_bytes", m.listBytes}};
+}
+
+}  // namespace
+
+std::string partitionMetricsJson(const PartitionMetrics& metrics) { return metricsObject(metrics).dump(); }
+
+std::string frameStatsJson(const FrameStats& s) {
+  nlohmann::json line{{"frame", s.frame}, {"width", s.width}, {"height", s.height}, {"frame_ms", s.frameMs}};
+  line.update(metricsObject(s.partition));
+  line["partitioner"] = s.partitioner;
+  nlohmann::json render = nlohmann::json::array(), composite = nlohmann::json::array(), triangles = nlohmann::json::array(),
+                 devices = nlohmann::json::array();
+  for (const NodeFrameStats& n : s.nodes) {
+    render.push_back(n.renderMs), composite.push_back(n.compositeMs), triangles.push_back(n.trianglesDrawn);
+    devices.push_back(computeDeviceName(n.compositeDevice));
+  }
+  line.update({{"node_render_ms", render},
+               {"node_composite_ms", composite},
+               {"node_triangles", triangles},
+               {"node_composite_device", devices},
+               {"bytes_client_to_heads", s.bytesClientToHeads},
+               {"bytes_heads_to_nodes", s.bytesHeadsToNodes},
+               {"bytes_inside_clusters", s.bytesInsideClusters},
+               {"bytes_to_display", s.bytesToDisplay}});
+  return line.dump();
+}
+
+}  // namespace sb

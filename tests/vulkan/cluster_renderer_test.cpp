@@ -1,0 +1,215 @@
+// sb::ClusterRenderer end to end over the in-process transport (threads, no mpirun):
+// every frame, with a new camera and frame size each time, equals the single-process
+// render of that camera bit for bit, in every mode and on every compute device; a failure
+// on any rank reaches every rank as an sb::Error; impossible configurations are refused
+// on every rank alike.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+
+#include "sortboth/cluster_renderer.hpp"
+#include "sortboth/error.hpp"
+#include "support/failing_transport.hpp"
+#include "support/image_expectations.hpp"
+#include "support/test_scenes.hpp"
+#include "support/vulkan_test.hpp"
+
+namespace sb::test {
+namespace {
+
+struct Shot {
+  OrbitView view;
+  uint32_t width, height;
+};
+
+// Different cameras and sizes, announced to nobody in advance.
+const std::vector<Shot> kShots{{{35, 15, 0.9f}, 160, 120}, {{200, -30, 1.3f}, 97, 131}, {{80, 60, 0.7f}, 211, 64}};
+
+// Runs a ClusterRenderer on ranks threads, each with its own validated device; rank 0
+// renders kShots and the frames come back in order. Validation messages fail the test.
+std::vector<ClusterFrame> renderShots(const Scene& scene, const ClusterConfig& config, int ranks, bool overlay = false) {
+  std::vector<ClusterFrame> frames;
+  std::mutex logMutex;
+  std::vector<std::string> validation;
+  runInProcess(ranks, [&](Transport& world) {
+    ValidationLog log;
+    {
+      VulkanDevice device({.validation = true, .log = &log});
+      ClusterRenderer cluster(world, scene, config, &device);
+      if (cluster.isClient()) {
+        for (const Shot& s : kShots) {
+          const Camera camera = Camera::orbit(scene.bounds, s.view, float(s.width) / float(s.height));
+          frames.push_back(cluster.renderFrame(camera, {.width = s.width, .height = s.height, .overlay = overlay}));
+        }
+        cluster.close();
+      } else {
+        cluster.serve();
+      }
+    }
+    std::lock_guard lock(logMutex);
+    for (const std::string& m : log.messages()) validation.push_back(m);
+  });
+  for (const std::string& m : validation) ADD_FAILURE() << "Vulkan validation: " << m;
+  return frames;
+}
+
+class ClusterRendererTest : public VulkanTest {
+ protected:
+  std::vector<Image> references(const Scene& scene) {
+    Renderer renderer(device(), scene);
+    std::vector<Image> out;
+    for (const Shot& s : kShots) {
+      const Camera camera = Camera::orbit(scene.bounds, s.view, float(s.width) / float(s.height));
+      out.push_back(renderer.render(camera, frameRequest(s.width, s.height)));
+    }
+    return out;
+  }
+  void expectExact(const Scene& scene, const ClusterConfig& config, const std::string& name) {
+    const std::vector<Image> expected = references(scene);
+    const std::vector<ClusterFrame> frames = renderShots(scene, config, int(config.layout.forMode(config.mode).nodes()) + 1);
+    ASSERT_EQ(frames.size(), kShots.size());
+    for (size_t f = 0; f < frames.size(); ++f) {
+      EXPECT_IMAGES_EQUAL(expected[f], frames[f].image, name + "_" + std::to_string(f));
+      EXPECT_EQ(frames[f].stats.frame, f + 1);
+      EXPECT_EQ(frames[f].stats.width, kShots[f].width);
+      EXPECT_EQ(frames[f].stats.nodes.size(), config.layout.forMode(config.mode).nodes());
+      EXPECT_EQ(frames[f].stats.bytesToDisplay, uint64_t{kShots[f].width} * kShots[f].height * 4);
+    }
+  }
+};
+
+TEST_F(ClusterRendererTest, EveryModeMatchesTheSingleRenderAtChangingCamerasAndSizes) {
+  const Scene scene = smallMolecule();
+  expectExact(scene, {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("2x2")}, "sort_both_2x2");
+  expectExact(scene, {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("1,2"), .capability = {2, 1, 3}, .schedule = "radix-k"},
+              "sort_both_uneven");
+  expectExact(scene, {.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("1x3")}, "sort_first_3");
+  expectExact(scene, {.mode = PipelineMode::SortLast, .layout = ClusterLayout::parse("3x1"), .schedule = "binary-swap", .sparse = false},
+              "sort_last_3_dense");
+  expectExact(scene, {.mode = PipelineMode::SortLastDepth, .layout = ClusterLayout::parse("1x3"), .schedule = "direct-send"},
+              "sort_last_depth_3");
+}
+
+TEST_F(ClusterRendererTest, ComputeDevicesGiveTheSameFrames) {
+  const Scene scene = smallMolecule();
+  for (const ComputeDevice d : {ComputeDevice::Cpu, ComputeDevice::Gpu, ComputeDevice::Auto}) {
+    expectExact(scene, {.layout = ClusterLayout::parse("2x2"), .dpbpDevice = d, .compositeDevice = d},
+                std::string("devices_") + computeDeviceName(d));
+  }
+}
+
+TEST_F(ClusterRendererTest, AutoDevicesDecideAfterTheTrialFrames) {
+  const Scene scene = smallMolecule("molecule", 8000);
+  const ClusterConfig config{.layout = ClusterLayout::parse("1x2")};
+  std::vector<ComputeDevice> seen;
+  std::string dpbpAfter;
+  runInProcess(3, [&](Transport& world) {
+    ClusterRenderer cluster(world, scene, config);
+    if (!cluster.isClient()) return cluster.serve();
+    for (int f = 0; f < 5; ++f) {
+      const ClusterFrame frame = cluster.renderFrame(cameraFor(scene, 64, 48), {.width = 64, .height = 48});
+      seen.push_back(frame.stats.nodes[0].compositeDevice);
+    }
+    dpbpAfter = cluster.dpbpDevice();
+  });
+  ASSERT_EQ(seen.size(), 5u);
+  EXPECT_EQ(seen[0], ComputeDevice::Auto);  // the trial frames time both
+  EXPECT_NE(seen[4], ComputeDevice::Auto);
+  EXPECT_NE(dpbpAfter, "auto");
+}
+
+TEST_F(ClusterRendererTest, OverlayShowsEveryClusterAndCoversTheFrame) {
+  const Scene scene = smallMolecule();
+  const std::vector<ClusterFrame> frames = renderShots(scene, {.layout = ClusterLayout::parse("2x2")}, 5, true);
+  for (const ClusterFrame& f : frames) {
+    ASSERT_TRUE(f.overlay);
+    ASSERT_EQ(f.overlay->width(), f.image.width());
+    for (uint32_t y = 0; y < f.overlay->height(); ++y)
+      for (uint32_t x = 0; x < f.overlay->width(); ++x) ASSERT_EQ(f.overlay->pixel(x, y)[3], 255) << "overlay pixel " << x << "," << y;
+  }
+}
+
+TEST_F(ClusterRendererTest, AFailureOnAnyRankReachesEveryRank) {
+  const Scene scene = smallMolecule("molecule", 8000);
+  for (const int failingRank : {0, 1, 3}) {
+    std::mutex m;
+    std::vector<std::string> errors(5);
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_THROW(runInProcess(5,
+                              [&](Transport& world) {
+                                auto sendsLeft = std::make_shared<std::atomic<int>>(world.rank() == failingRank ? 4 : 1 << 30);
+                                FailingTransport faulty(world, sendsLeft);
+                                try {
+                                  ClusterRenderer cluster(faulty, scene, {.layout = ClusterLayout::parse("2x2")});
+                                  if (!cluster.isClient()) return cluster.serve();
+                                  for (int f = 0; f < 4; ++f) cluster.renderFrame(cameraFor(scene, 64, 48), {.width = 64, .height = 48});
+                                } catch (const Error& e) {
+                                  std::lock_guard lock(m);
+                                  errors[size_t(world.rank())] = e.what();
+                                  throw;
+                                }
+                              }),
+                 Error);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(seconds, 30.0);
+    for (int r = 0; r < 5; ++r) {
+      EXPECT_NE(errors[size_t(r)], "") << "rank " << r << " got no sb::Error (failing rank " << failingRank << ")";
+      if (r != failingRank) EXPECT_NE(errors[size_t(r)].find("injected failure"), std::string::npos) << errors[size_t(r)];
+    }
+  }
+}
+
+TEST_F(ClusterRendererTest, ImpossibleConfigurationsAreRefusedOnEveryRank) {
+  const Scene scene = smallMolecule("molecule", 4000);
+  const auto refusedEverywhere = [&](int ranks, const ClusterConfig& config, const std::string& words) {
+    std::atomic<int> refused{0};
+    runInProcess(ranks, [&](Transport& world) {
+      try {
+        ClusterRenderer cluster(world, scene, config);
+      } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+        EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+        ++refused;
+      }
+    });
+    EXPECT_EQ(refused, ranks) << words;
+  };
+  refusedEverywhere(4, {.layout = ClusterLayout::parse("2x2")}, "needs 5 ranks");
+  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .capability = {1}}, "capabilities");
+  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .capability = {1, -1}}, "positive");
+  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .schedule = "ring", .balanceRows = true}, "cannot balance");
+  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .sparse = false, .balanceRows = true}, "sparse");
+  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .schedule = "nope"}, "unknown schedule");
+}
+
+TEST_F(ClusterRendererTest, BadFrameRequestsAreRefusedAndTheClusterGoesOn) {
+  const Scene scene = smallMolecule("molecule", 4000);
+  std::vector<std::string> refusals;
+  Image last;
+  runInProcess(3, [&](Transport& world) {
+    ClusterRenderer cluster(world, scene, {.layout = ClusterLayout::parse("1x2")});
+    if (!cluster.isClient()) return cluster.serve();
+    Camera nan = cameraFor(scene, 64, 48);
+    nan.view[0][0] = std::numeric_limits<float>::quiet_NaN();
+    for (const auto& [camera, request] : std::vector<std::pair<Camera, FrameRequest>>{
+             {cameraFor(scene, 64, 48), {.width = 0, .height = 48}},
+             {cameraFor(scene, 64, 48), {.width = 64, .height = kMaxFrameSide + 1}},
+             {nan, {.width = 64, .height = 48}}}) {
+      try {
+        cluster.renderFrame(camera, request);
+      } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+        refusals.push_back(e.what());
+      }
+    }
+    last = cluster.renderFrame(cameraFor(scene, 64, 48), {.width = 64, .height = 48}).image;
+  });
+  EXPECT_EQ(refusals.size(), 3u);
+  Renderer renderer(device(), scene);
+  EXPECT_IMAGES_EQUAL(renderer.render(cameraFor(scene, 64, 48), frameRequest(64, 48)), last, "after_refusals");
+}
+
+}  // namespace
+}  // namespace sb::test
