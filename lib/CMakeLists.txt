@@ -19,6 +19,7 @@ add_library(sortboth SHARED
   src/scene/builtin_molecule.cpp
   src/scene/bundled_molecule.cpp
   src/transport/in_process_transport.cpp
+  src/transport/link_speed.cpp
   src/composite/pieces.cpp
   src/composite/active_pixels.cpp
   src/composite/schedule.cpp

@@ -15,7 +15,7 @@ set(vulkan_env "SB_VALIDATION=1;LP_NUM_THREADS=0;SB_TEST_OUTPUT=${test_output}")
 add_executable(sortboth_unit_tests
   unit/image_test.cpp unit/image_io_test.cpp unit/scene_test.cpp unit/slabs_test.cpp unit/arguments_test.cpp
   unit/gltf_loader_test.cpp unit/molecule_loader_test.cpp unit/partition_test.cpp unit/composite_test.cpp unit/timeline_test.cpp unit/performance_model_test.cpp
-  unit/render_feedback_test.cpp)
+  unit/render_feedback_test.cpp unit/frame_messages_test.cpp)
 target_link_libraries(sortboth_unit_tests PRIVATE sortboth_test_support sortboth_cli_common sortboth_warnings)
 target_include_directories(sortboth_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # internal pieces (composite wire format)
 gtest_discover_tests(sortboth_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit ENVIRONMENT "SB_TEST_OUTPUT=${test_output}")
@@ -80,7 +80,8 @@ sortboth_viewer_test(sort_both_2x3_keyframes 7 "--layout 2x3 --weights 1,2,1,2,1
 sortboth_viewer_test(sort_both_molecule_file 5 "--layout 2x2"
   REFERENCE_ARGS "${CMAKE_CURRENT_SOURCE_DIR}/data/molecules/1hpv.pdb --detail 0")
 # Translucent: slabs round per slab and again when composited (<= 2/255 here), and the
-# single render's group sort disagrees with per-pixel depth at a few pixels (README).
+# single render's group sort disagrees with per-pixel depth at a few pixels
+# (docs/exactness.md, "Translucent tolerance").
 sortboth_viewer_test(sort_both_translucent_2x2 5 "--layout 2x2" REFERENCE_ARGS "--builtin translucent" TOLERANCE "2 0.003")
 # The planner picks the layout (K of 4 nodes); whatever it picks must still be exact.
 sortboth_viewer_test(layout_auto_4 5 "--layout auto --network 2004")

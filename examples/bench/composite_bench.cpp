@@ -41,11 +41,12 @@ std::vector<std::string> split(const std::string& text) {
 double nowMs() { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 int run(const CompositeBenchOptions& o) {
-  keepFreedMemoryMapped();  // as a rendering rank would (its VulkanDevice does this)
+  keepFreedMemoryMapped();                                                     // as a rendering rank would (its VulkanDevice does this)
   const std::vector<CompositeMode> modes = cli::parseCompositeModes(o.modes);  // bad input fails before any work
   std::ofstream json;
   if (!o.json.empty()) json.open(o.json);
-  fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10} {:>10} {:>12}\n", "schedule", "mode", "layers", "size", "ms median", "MB total", "MB max rank");
+  fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10} {:>10} {:>12}\n", "schedule", "mode", "layers", "size", "ms median", "MB total",
+             "MB max rank");
   for (const std::string& sizeText : split(o.sizes)) {
     const cli::FrameSize size = cli::parseSize(sizeText);
     for (uint64_t n : cli::parseCountList(o.layers)) {
@@ -59,9 +60,12 @@ int run(const CompositeBenchOptions& o) {
           for (uint32_t r = 0; r < o.repeats; ++r) {
             LinkCounters counters(static_cast<int>(n));
             const double start = nowMs();
-            runInProcess(static_cast<int>(n), [&](Transport& t) {
-              makeSchedule(name)->run(t, {.layer = &layers[size_t(t.rank())], .mode = mode, .gatherRank = 0, .sparse = o.sparse});
-            }, &counters);
+            runInProcess(
+                static_cast<int>(n),
+                [&](Transport& t) {
+                  makeSchedule(name)->run(t, {.layer = &layers[size_t(t.rank())], .mode = mode, .gatherRank = 0, .sparse = o.sparse});
+                },
+                &counters);
             ms.push_back(nowMs() - start);
             total = counters.total();
             busiest = 0;
@@ -70,8 +74,9 @@ int run(const CompositeBenchOptions& o) {
           fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10.2f} {:>10.2f} {:>12.2f}\n", name, modeName, n, sizeText, median(ms), total / 1e6,
                      busiest / 1e6);
           if (json) {
-            json << nlohmann::json{{"schedule", name}, {"mode", modeName}, {"layers", n}, {"width", size.width}, {"height", size.height},
-                                   {"sparse", o.sparse}, {"ms", median(ms)}, {"bytes_total", total}, {"bytes_max_rank", busiest}}
+            json << nlohmann::json{{"schedule", name},    {"mode", modeName},      {"layers", n},
+                                   {"width", size.width}, {"height", size.height}, {"sparse", o.sparse},
+                                   {"ms", median(ms)},    {"bytes_total", total},  {"bytes_max_rank", busiest}}
                         .dump()
                  << "\n";
           }
@@ -120,8 +125,8 @@ int run(const CompositeBenchOptions& o) {
     gpu.composite(eight, CompositeMode::Over);
     if (r > 0) kernel.push_back(gpu.lastKernelMs());  // the first dispatch compiles the shader
   }
-  fmt::print("over kernel (GLSL on {}), same layers: {:.2f} ms device time; ratio to memcpy {:.2f}\n", device.deviceName(),
-             median(kernel), median(kernel) / median(copy));
+  fmt::print("over kernel (GLSL on {}), same layers: {:.2f} ms device time; ratio to memcpy {:.2f}\n", device.deviceName(), median(kernel),
+             median(kernel) / median(copy));
   return 0;
 }
 

@@ -28,10 +28,14 @@ void runChild(const LoadBenchOptions& o) {
   const Scene scene = loadModel(o.models.at(0), options);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  const nlohmann::json line{{"model", o.models[0]},          {"triangles", scene.triangleCount()},
-                            {"atoms", scene.atomCount},       {"groups", scene.groups.size()},
-                            {"parse_ms", timings.parseMs},    {"tessellate_ms", timings.tessellateMs},
-                            {"group_ms", timings.groupMs},    {"scene_mb", static_cast<double>(scene.memoryBytes()) / 1e6},
+  const nlohmann::json line{{"model", o.models[0]},
+                            {"triangles", scene.triangleCount()},
+                            {"atoms", scene.atomCount},
+                            {"groups", scene.groups.size()},
+                            {"parse_ms", timings.parseMs},
+                            {"tessellate_ms", timings.tessellateMs},
+                            {"group_ms", timings.groupMs},
+                            {"scene_mb", static_cast<double>(scene.memoryBytes()) / 1e6},
                             {"peak_rss_mb", static_cast<double>(usage.ru_maxrss) / 1024.0}};
   fmt::print("{}\n", line.dump());
 }
@@ -51,9 +55,8 @@ int runParent(const LoadBenchOptions& o) {
   for (const auto& r : rows) {
     fmt::print("{:<28} {:>10} {:>7} {:>7} {:>9.0f} {:>11.0f} {:>9.0f} {:>9.1f} {:>9.1f}\n",
                std::filesystem::path(r["model"].get<std::string>()).filename().string(), r["triangles"].get<uint64_t>(),
-               r["atoms"].get<uint64_t>(), r["groups"].get<uint64_t>(), r["parse_ms"].get<double>(),
-               r["tessellate_ms"].get<double>(), r["group_ms"].get<double>(), r["scene_mb"].get<double>(),
-               r["peak_rss_mb"].get<double>());
+               r["atoms"].get<uint64_t>(), r["groups"].get<uint64_t>(), r["parse_ms"].get<double>(), r["tessellate_ms"].get<double>(),
+               r["group_ms"].get<double>(), r["scene_mb"].get<double>(), r["peak_rss_mb"].get<double>());
   }
   if (!o.json.empty()) {
     std::ofstream file(o.json);

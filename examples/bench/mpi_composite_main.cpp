@@ -62,10 +62,11 @@ int run(sb::MpiSession& mpi, const Options& o) {
           fmt::print("{:<12} {:<6} {:>9.2f} {:>8} {:>10.2f} {:>10.2f}\n", schedule->name(), modeName, coverage, sparse ? "yes" : "no",
                      sb::bench::median(ms), *std::min_element(ms.begin(), ms.end()));
           if (json) {
-            json << nlohmann::json{{"schedule", schedule->name()}, {"mode", modeName}, {"ranks", ranks}, {"width", size.width},
-                                   {"height", size.height}, {"coverage", coverage}, {"sparse", sparse}, {"ms", sb::bench::median(ms)}}
-                        .dump()
-                 << "\n";
+            json
+                << nlohmann::json{{"schedule", schedule->name()}, {"mode", modeName},     {"ranks", ranks},   {"width", size.width},
+                                  {"height", size.height},        {"coverage", coverage}, {"sparse", sparse}, {"ms", sb::bench::median(ms)}}
+                       .dump()
+                << "\n";
           }
         }
       }
@@ -87,5 +88,6 @@ int main(int argc, char** argv) {
   app.add_option("--repeats", o.repeats, "Timed composites per case")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--json", o.json, "One JSON line per case (rank 0)");
   app.footer("Example: mpirun -np 8 --oversubscribe --bind-to none sortboth-bench-mpi --mode over");
-  return sb::cli::runTool("sortboth-bench-mpi", app, argc, argv, [&] { return run(mpi, o); }, [&] { mpi.abort(1); });
+  return sb::cli::runTool(
+      "sortboth-bench-mpi", app, argc, argv, [&] { return run(mpi, o); }, [&] { mpi.abort(1); });
 }

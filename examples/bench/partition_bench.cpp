@@ -64,17 +64,22 @@ int run(const PartitionBenchOptions& o) {
     for (uint64_t n : cli::parseCountList(o.counts)) {
       std::vector<double> imbalance, costImbalance, overlap, predicted, ms, bytes, box;
       PartitionRequest request{.frameWidth = size.width, .frameHeight = size.height, .scene = &scene};
-      request.weights = o.weights.empty() ? std::vector<float>(n, 1.0f) : parseWeights(o.weights);
-      if (request.weights.size() != n) {
-        throw Error(ErrorCode::InvalidArgument, fmt::format("--weights has {} values but n = {}", request.weights.size(), n));
+      request.capability = o.weights.empty() ? std::vector<float>(n, 1.0f) : parseWeights(o.weights);
+      if (request.capability.size() != n) {
+        throw Error(ErrorCode::InvalidArgument, fmt::format("--capability has {} values but n = {}", request.capability.size(), n));
       }
-      request.options = {.cost = {k}, .coarseLevels = o.coarseLevels, .refineDepth = o.refineDepth,
+      request.options = {.cost = {k},
+                         .coarseLevels = o.coarseLevels,
+                         .refineDepth = o.refineDepth,
                          .feedbackPasses = o.dpbp.feedbackPasses,
-                         .warmStart = o.dpbp.warmStart, .cutSearchMoves = o.dpbp.cutSearchMoves, .cutSearchEscalate = o.dpbp.cutSearchEscalate,
-                         .granularity = o.granularity, .piecesPerAxis = o.dpbp.piecesPerAxis};
+                         .warmStart = o.dpbp.warmStart,
+                         .cutSearchMoves = o.dpbp.cutSearchMoves,
+                         .cutSearchEscalate = o.dpbp.cutSearchEscalate,
+                         .granularity = o.granularity,
+                         .piecesPerAxis = o.dpbp.piecesPerAxis};
       for (uint32_t f = 0; f < o.frames + 1; ++f) {
-        const Camera camera = Camera::orbit(scene.bounds, {30.0f + 360.0f * float(f) / float(o.frames), 20.0f, 1.0f},
-                                            float(size.width) / float(size.height));
+        const Camera camera =
+            Camera::orbit(scene.bounds, {30.0f + 360.0f * float(f) / float(o.frames), 20.0f, 1.0f}, float(size.width) / float(size.height));
         request.camera = &camera;
         const Partition p = partitioner->partition(request);
         if (f == 0) continue;  // warm-up (shader compilation on the GPU path)
@@ -89,13 +94,18 @@ int run(const PartitionBenchOptions& o) {
             nlohmann::json rects = nlohmann::json::array();
             for (const Rect& r : w.rects) rects.push_back({r.x, r.y, r.width, r.height});
             const Rect& r = w.rects.front();
-            tiles.push_back({{"x", r.x}, {"y", r.y}, {"w", r.width}, {"h", r.height}, {"rects", rects}, {"groups", w.groups.size()},
-                             {"triangles", w.triangles}, {"cost", w.cost}});
+            tiles.push_back({{"x", r.x},
+                             {"y", r.y},
+                             {"w", r.width},
+                             {"h", r.height},
+                             {"rects", rects},
+                             {"groups", w.groups.size()},
+                             {"triangles", w.triangles},
+                             {"cost", w.cost}});
           }
           nlohmann::json line{{"algo", algo}, {"n", n}, {"frame", f - 1}, {"width", size.width}, {"height", size.height}, {"tiles", tiles}};
           line.update(nlohmann::json::parse(partitionMetricsJson(m)));  // the names every tool writes
-          json << line.dump()
-               << "\n";
+          json << line.dump() << "\n";
         }
       }
       fmt::print("{:<12} {:>4} {:>10.2f} {:>9.2f} {:>10.2f} {:>9.3f} {:>9.3f} {:>10.3f} {:>9.1f} {:>9.1f}\n", algo, n,
@@ -115,7 +125,7 @@ void addPartitionBench(CLI::App& app, int& exitCode) {
   sub->add_option("--algo", o->algos, "Algorithms: dpbp,dpbp-gpu,static,interleaved,median-cut,mahd")->capture_default_str();
   sub->add_option("--n", o->counts, "Node counts, comma separated")->capture_default_str();
   sub->add_option("--size", o->size, "Frame size WxH")->capture_default_str();
-  sub->add_option("--weights", o->weights, "Node capabilities a,b,... (one per node; needs a single --n)");
+  sub->add_option("--capability,--weights", o->weights, "Node capabilities a,b,... (one per node; needs a single --n)");
   sub->add_option("--frames", o->frames, "Orbit frames")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--cost-k", o->k, "Cost = triangles + k * pixels")->capture_default_str();
   sub->add_option("--partition-device", o->partitionDevice, "Where --algo dpbp runs: auto (time both, keep the faster), cpu, gpu")
@@ -131,7 +141,8 @@ void addPartitionBench(CLI::App& app, int& exitCode) {
                 "DPBP: when the cut search is stuck, also move cuts of larger subtrees (default; slower, better at high n)");
   sub->add_flag("--warm-start", o->dpbp.warmStart,
                 "DPBP: start each frame from the split ratios the previous frame's loads called for (the viewer's client does)");
-  sub->add_option("--pieces", o->dpbp.piecesPerAxis, "Cut every group's screen box into P x P pieces sharing its weight (the viewer's client: 4)")
+  sub->add_option("--pieces", o->dpbp.piecesPerAxis,
+                  "Cut every group's screen box into P x P pieces sharing its weight (the viewer's client: 4)")
       ->capture_default_str()
       ->check(CLI::Range(1, 16));
   sub->add_option("--granularity", o->granularity, "interleaved: tiles per node")->capture_default_str();

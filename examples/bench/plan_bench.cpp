@@ -73,12 +73,12 @@ int plan(const PlanOptions& o) {
     model = defaultLavapipeModel();
   }
   if (!o.save.empty()) savePerformanceModel(o.save, model);
-  fmt::print("model: t0 {:.2f} ms, DC {:.0f} triangles/ms, e {:.2f}, kP {:.2e} ms/pixel, C {:.0f} pixels/ms, w {:.1f} px, z {:.3f}, "
-             "beta {:.2f} (slabs {:.2f}), sigma {:.2f}, tau {:.2f} ms; network {}; times at the speed of a {:.1f} ms single-node render\n",
-             model.fixedMs, 1.0 / model.msPerTriangle,
-             model.msPerExtraTriangle > 0 ? model.msPerExtraTriangle / model.msPerTriangle : 1.0, model.msPerTilePixel, model.pixelsPerMs,
-             model.boxEdgePixels, model.slabOverlap, model.renderImbalance, model.slabImbalance, model.byteFraction, model.perPeerMs,
-             network.name, reference);
+  fmt::print(
+      "model: t0 {:.2f} ms, DC {:.0f} triangles/ms, e {:.2f}, kP {:.2e} ms/pixel, C {:.0f} pixels/ms, w {:.1f} px, z {:.3f}, "
+      "beta {:.2f} (slabs {:.2f}), sigma {:.2f}, tau {:.2f} ms; network {}; times at the speed of a {:.1f} ms single-node render\n",
+      model.fixedMs, 1.0 / model.msPerTriangle, model.msPerExtraTriangle > 0 ? model.msPerExtraTriangle / model.msPerTriangle : 1.0,
+      model.msPerTilePixel, model.pixelsPerMs, model.boxEdgePixels, model.slabOverlap, model.renderImbalance, model.slabImbalance,
+      model.byteFraction, model.perPeerMs, network.name, reference);
   const LayoutPlan planned = planLayout(model, n, w, h, triangles, network);
   fmt::print("{:>4} {:>8} {:<12} {:>12} {:>14} {:>8}   (MODELLED; N = {}, {}x{}, {} triangles)\n", "K", "layout", "mode", "model ms",
              "virtual ms", "error", n, w, h, triangles);
@@ -97,16 +97,24 @@ int plan(const PlanOptions& o) {
     const double measured = virtualMs.count(k) ? virtualMs[k] : std::nan("");
     fmt::print("{:>4} {:>8} {:<12} {:>12.2f} {:>14.2f} {:>7.1f}%\n", k, fmt::format("{}x{}", k, n / k), pipelineModeName(layoutMode(k, n)),
                option.serverMs, measured, 100 * (option.serverMs - measured) / measured);
-    out.write(nlohmann::json{{"experiment", "plan"}, {"nodes", n}, {"clusters", k}, {"model_ms", option.serverMs},
-                             {"virtual_ms", std::isnan(measured) ? nlohmann::json() : nlohmann::json(measured)},
-                             {"network", network.name}, {"triangles", triangles}, {"size", fmt::format("{}x{}", w, h)}, {"modelled", true}}
-                  .dump());
+    out.write(nlohmann::json{
+        {"experiment", "plan"},
+        {"nodes", n},
+        {"clusters", k},
+        {"model_ms", option.serverMs},
+        {"virtual_ms", std::isnan(measured) ? nlohmann::json() : nlohmann::json(measured)},
+        {"network", network.name},
+        {"triangles", triangles},
+        {"size", fmt::format("{}x{}", w, h)},
+        {"modelled",
+         true}}.dump());
   }
   fmt::print("planner: {} ({} clusters of {})", planned.layout().text(), planned.bestClusters, n / planned.bestClusters);
   if (!virtualMs.empty()) {
-    const auto best = std::min_element(virtualMs.begin(), virtualMs.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
-    fmt::print("; virtual cluster's best: {}x{} ({:.2f} ms); planner's layout is {:.1f}% slower", best->first, n / best->first, best->second,
-               100 * (virtualMs[planned.bestClusters] / best->second - 1));
+    const auto best =
+        std::min_element(virtualMs.begin(), virtualMs.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    fmt::print("; virtual cluster's best: {}x{} ({:.2f} ms); planner's layout is {:.1f}% slower", best->first, n / best->first,
+               best->second, 100 * (virtualMs[planned.bestClusters] / best->second - 1));
   }
   fmt::print("\n");
   return 0;

@@ -94,19 +94,19 @@ int runParent(const RenderBenchOptions& o) {
   std::vector<nlohmann::json> rows;
   for (uint64_t threads : threadCounts) {
     fmt::print(stderr, "running LP_NUM_THREADS={} ...\n", threads);
-    const auto lines = runChildProcess(
-        fmt::format("LP_NUM_THREADS={}", threads),
-        fmt::format("render --child --builtin {} --triangles {} --size {} --frames {} --warmup {}{}", shellQuote(o.scenes),
-                    shellQuote(o.triangles), shellQuote(o.size), o.frames, o.warmup, models),
-        [](const nlohmann::json& r) {
-          fmt::print(stderr, "  {} {} triangles: {:.1f} ms\n", r["scene"].get<std::string>(), r["triangles"].get<uint64_t>(),
-                     r["ms_median"].get<double>());
-        });
+    const auto lines =
+        runChildProcess(fmt::format("LP_NUM_THREADS={}", threads),
+                        fmt::format("render --child --builtin {} --triangles {} --size {} --frames {} --warmup {}{}", shellQuote(o.scenes),
+                                    shellQuote(o.triangles), shellQuote(o.size), o.frames, o.warmup, models),
+                        [](const nlohmann::json& r) {
+                          fmt::print(stderr, "  {} {} triangles: {:.1f} ms\n", r["scene"].get<std::string>(),
+                                     r["triangles"].get<uint64_t>(), r["ms_median"].get<double>());
+                        });
     rows.insert(rows.end(), lines.begin(), lines.end());
   }
 
-  fmt::print("{:<24} {:>10} {:>10} {:>4} {:>10} {:>9} {:>9} {:>11} {:>9} {:>10}\n", "scene", "triangles", "size", "lp",
-             "ms median", "ms min", "ms max", "readback ms", "readback%", "Mtri/s");
+  fmt::print("{:<24} {:>10} {:>10} {:>4} {:>10} {:>9} {:>9} {:>11} {:>9} {:>10}\n", "scene", "triangles", "size", "lp", "ms median",
+             "ms min", "ms max", "readback ms", "readback%", "Mtri/s");
   for (const auto& r : rows) {
     const double ms = r["ms_median"].get<double>();
     fmt::print("{:<24} {:>10} {:>10} {:>4} {:>10.1f} {:>9.1f} {:>9.1f} {:>11.2f} {:>8.1f}% {:>10.2f}\n",

@@ -64,12 +64,10 @@ nlohmann::json frameJson(PipelineMode mode, const ClusterLayout& layout, const s
           {"imbalance_cost", medianOf(frames, [](const VirtualFrame& f) { return f.partition.imbalanceCost; })},
           {"overlap", medianOf(frames, [](const VirtualFrame& f) { return f.partition.overlapMeasured; })},
           // What the nodes really drew (after culling) and rendered in all: the work the layout costs.
-          {"triangles_drawn", medianOf(frames, [](const VirtualFrame& f) {
-             return std::accumulate(f.nodeTriangles.begin(), f.nodeTriangles.end(), 0.0);
-           })},
-          {"render_ms_sum", medianOf(frames, [](const VirtualFrame& f) {
-             return std::accumulate(f.nodeRenderMs.begin(), f.nodeRenderMs.end(), 0.0);
-           })},
+          {"triangles_drawn",
+           medianOf(frames, [](const VirtualFrame& f) { return std::accumulate(f.nodeTriangles.begin(), f.nodeTriangles.end(), 0.0); })},
+          {"render_ms_sum",
+           medianOf(frames, [](const VirtualFrame& f) { return std::accumulate(f.nodeRenderMs.begin(), f.nodeRenderMs.end(), 0.0); })},
           {"single_node_ms", medianOf(frames, reference)},
           {"frames", frames.size()},
           {"modelled", true}};
@@ -94,17 +92,18 @@ struct Config {
 };
 
 // Runs configs once each and reports them on every network.
-std::vector<nlohmann::json> runConfigs(VirtualBench& bench, const VirtualOptions& o, const std::vector<Config>& configs,
-                                       JsonLines& out, const std::string& experiment, uint32_t w = 0, uint32_t h = 0,
+std::vector<nlohmann::json> runConfigs(VirtualBench& bench, const VirtualOptions& o, const std::vector<Config>& configs, JsonLines& out,
+                                       const std::string& experiment, uint32_t w = 0, uint32_t h = 0,
                                        const std::vector<float>& capability = {}) {
   const double single = median(bench.singleNodeMs());
   std::vector<nlohmann::json> rows;
   size_t done = 0;
   for (const Config& c : configs) {
-    showProgress(fmt::format("{} {} {} {}", experiment, pipelineModeName(c.mode), c.layout.text(), w ? fmt::format("{}x{}", w, h) : ""), done++,
-                 configs.size());
-    const std::vector<VirtualFrame> frames = bench.run(c.mode, c.layout, capability.empty() ? capability
-                                                       : std::vector<float>(capability.begin(), capability.begin() + c.layout.nodes()), w, h);
+    showProgress(fmt::format("{} {} {} {}", experiment, pipelineModeName(c.mode), c.layout.text(), w ? fmt::format("{}x{}", w, h) : ""),
+                 done++, configs.size());
+    const std::vector<VirtualFrame> frames =
+        bench.run(c.mode, c.layout,
+                  capability.empty() ? capability : std::vector<float>(capability.begin(), capability.begin() + c.layout.nodes()), w, h);
     for (const NetworkModel& net : networks(o)) {
       std::vector<VirtualFrame> timed;
       for (const VirtualFrame& f : frames) timed.push_back(f.timedOn(net));
@@ -184,10 +183,11 @@ int layouts(const SimulateOptions& o) {
     const auto row = std::find_if(rows.begin(), rows.end(), [&](const nlohmann::json& j) { return j["mode"] == mode; });
     return (*row)["pixel_bytes"].get<double>() / 1e6;
   };
-  fmt::print("\nBytes per frame, dissertation accounting (every layer leaves its node once): sort-first {:.1f} MB, "
-             "sort-last-depth {:.1f} MB, sort-both and sort-both-depth per K above (dissertation, 32 nodes 1024x768: "
-             "3.1 / 200 / 25 (depth) / 12.5 (ILCA) MB)\n",
-             megabytes("sort-first"), megabytes("sort-last-depth"));
+  fmt::print(
+      "\nBytes per frame, dissertation accounting (every layer leaves its node once): sort-first {:.1f} MB, "
+      "sort-last-depth {:.1f} MB, sort-both and sort-both-depth per K above (dissertation, 32 nodes 1024x768: "
+      "3.1 / 200 / 25 (depth) / 12.5 (ILCA) MB)\n",
+      megabytes("sort-first"), megabytes("sort-last-depth"));
   return 0;
 }
 
@@ -208,7 +208,8 @@ int compositing(const SimulateOptions& o, bool acrossK) {
       configs = {{PipelineMode::SortLast, ClusterLayout::parse(fmt::format("1x{}", n))},
                  {PipelineMode::SortLastDepth, ClusterLayout::parse(fmt::format("1x{}", n))}};
     }
-    for (auto& j : runConfigs(bench, o.v, configs, out, acrossK ? "redistribution" : "compositing", size.width, size.height)) rows.push_back(j);
+    for (auto& j : runConfigs(bench, o.v, configs, out, acrossK ? "redistribution" : "compositing", size.width, size.height))
+      rows.push_back(j);
   }
   fmt::print("{:<8} {:<16} {:>10} {:>8} {:>12} {:>14} {:>10}   (MODELLED)\n", "network", "mode", "size", "layout", "redist ms",
              "composite cpu", "MB pixels");
@@ -233,8 +234,10 @@ int heterogeneous(const SimulateOptions& o) {
     if (n >= 4) configs.push_back({PipelineMode::SortBoth, ClusterLayout::parse(fmt::format("{}x{}", n / 2, 2))});
     for (auto& j : runConfigs(bench, o.v, configs, out, "heterogeneous", 0, 0, capability)) rows.push_back(j);
   }
-  fmt::print("capabilities cycle {}, cost k = {}; imbalance = (max - min) * J / sum over the J tiles of estimated cost / capacity "
-             "(DPBP's), and over the N nodes of render time / capability (MODELLED)\n", o.capabilities, o.v.costK);
+  fmt::print(
+      "capabilities cycle {}, cost k = {}; imbalance = (max - min) * J / sum over the J tiles of estimated cost / capacity "
+      "(DPBP's), and over the N nodes of render time / capability (MODELLED)\n",
+      o.capabilities, o.v.costK);
   fmt::print("{:<8} {:<12} {:>6} {:>8} {:>16} {:>16}\n", "network", "mode", "nodes", "layout", "imbalance cost", "imbalance time");
   for (const auto& j : rows)
     if (j["network"] == networks(o.v)[0].name)
@@ -252,14 +255,15 @@ int partitionOverFrames(const SimulateOptions& o, bool overlap) {
   JsonLines out(v.json);
   auto dpbp = makePartitioner("dpbp");
   const std::vector<uint64_t> tiles = overlap ? std::vector<uint64_t>{2, 4, 8, 16, 32, 64, 128, 256} : cli::parseCountList(o.nodes);
-  fmt::print("{:<6} {:>7} {:>14} {:>14} {:>14}\n", "tiles", "frames", overlap ? "overlap meas." : "imb. median", overlap ? "overlap pred." : "imb. max",
-             overlap ? "ratio" : "imb. mean");
+  fmt::print("{:<6} {:>7} {:>14} {:>14} {:>14}\n", "tiles", "frames", overlap ? "overlap meas." : "imb. median",
+             overlap ? "overlap pred." : "imb. max", overlap ? "ratio" : "imb. mean");
   for (uint64_t n : tiles) {
     std::vector<double> a, b;
     for (uint32_t f = 0; f < v.frames; ++f) {
-      const Camera camera = Camera::orbit(scene.bounds, {360.0f * float(f) / float(v.frames), 20.0f, 0.9f}, float(size.width) / float(size.height));
-      const Partition p = dpbp->partition({.frameWidth = size.width, .frameHeight = size.height, .camera = &camera, .scene = &scene,
-                                           .nodes = uint32_t(n)});
+      const Camera camera =
+          Camera::orbit(scene.bounds, {360.0f * float(f) / float(v.frames), 20.0f, 0.9f}, float(size.width) / float(size.height));
+      const Partition p =
+          dpbp->partition({.frameWidth = size.width, .frameHeight = size.height, .camera = &camera, .scene = &scene, .nodes = uint32_t(n)});
       a.push_back(overlap ? p.metrics.overlapMeasured : p.metrics.imbalanceTriangles);
       b.push_back(p.metrics.overlapPredicted);
       nlohmann::json j{{"experiment", overlap ? "overlap" : "imbalance"}, {"tiles", n}, {"frame", f}, {"triangles", scene.triangleCount()}};
@@ -271,7 +275,8 @@ int partitionOverFrames(const SimulateOptions& o, bool overlap) {
     } else {
       double mean = 0;
       for (double x : a) mean += x / double(a.size());
-      fmt::print("{:<6} {:>7} {:>13.1f}% {:>13.1f}% {:>13.1f}%\n", n, v.frames, 100 * median(a), 100 * *std::max_element(a.begin(), a.end()), 100 * mean);
+      fmt::print("{:<6} {:>7} {:>13.1f}% {:>13.1f}% {:>13.1f}%\n", n, v.frames, 100 * median(a),
+                 100 * *std::max_element(a.begin(), a.end()), 100 * mean);
     }
   }
   return 0;
@@ -302,17 +307,23 @@ void addSimulateBench(CLI::App& app, int& exitCode) {
   };
   add("speedup", "Table 6.1: speedup of sort-first, sort-last and sort-both (every K) per node count", [o] { return speedup(*o); });
   add("layouts", "Fig. 6.10: server time and bytes per frame for every K at one node count", [o] { return layouts(*o); });
-  add("compositing", "Figs. 5.18-5.19: ILCA vs depth compositing time vs resolution (sort-last)", [o] { return compositing(*o, false); },
+  add(
+      "compositing", "Figs. 5.18-5.19: ILCA vs depth compositing time vs resolution (sort-last)", [o] { return compositing(*o, false); },
       true, true);
-  add("redistribution", "Figs. 6.8-6.9: pixel redistribution vs resolution and K (sort-both)", [o] { return compositing(*o, true); },
-      true, true);
+  add(
+      "redistribution", "Figs. 6.8-6.9: pixel redistribution vs resolution and K (sort-both)", [o] { return compositing(*o, true); }, true,
+      true);
   add("heterogeneous", "Imbalance of render time / capability with uneven nodes", [o] { return heterogeneous(*o); })
-      ->add_option("--capabilities", o->capabilities, "Capability pattern, repeated over the nodes")->capture_default_str();
-  auto* one = add("run", "One mode and layout; prints its JSON line per network", [o] { return single(*o); }, false);
+      ->add_option("--capabilities", o->capabilities, "Capability pattern, repeated over the nodes")
+      ->capture_default_str();
+  auto* one = add(
+      "run", "One mode and layout; prints its JSON line per network", [o] { return single(*o); }, false);
   one->add_option("--mode", o->mode, "Pipeline mode")->capture_default_str();
   one->add_option("--layout", o->layout, "KxN or a,b,c")->capture_default_str();
-  add("imbalance", "Fig. 4.9: DPBP load imbalance over the frames of an orbit (partition only)", [o] { return partitionOverFrames(*o, false); });
-  add("overlap", "Fig. 4.11: measured vs predicted overlap factor vs number of tiles (partition only)",
+  add("imbalance", "Fig. 4.9: DPBP load imbalance over the frames of an orbit (partition only)",
+      [o] { return partitionOverFrames(*o, false); });
+  add(
+      "overlap", "Fig. 4.11: measured vs predicted overlap factor vs number of tiles (partition only)",
       [o] { return partitionOverFrames(*o, true); }, false);
 }
 

@@ -19,26 +19,32 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
   cli::addModelOptions(c, o.model);
   c.add_option("--size", o.size, "Frame size WxH")->capture_default_str();
   c.add_option("--network", o.network, "Network preset(s): 2004, modern, or a comma list")->capture_default_str();
-  c.add_option("--frames", o.frames, "Frames of the orbit per configuration (medians are reported)")->capture_default_str()->check(CLI::PositiveNumber);
+  c.add_option("--frames", o.frames, "Frames of the orbit per configuration (medians are reported)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   c.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
   c.add_flag("--sparse", o.sparse, "Active-pixel encoding of layer pieces inside clusters");
   c.add_option("--balanced-strips", o.balancedStrips,
                "With --sparse: compositing strips split where the layers' active pixels are equal, not into equal rows (on/off)")
       ->capture_default_str();
   c.add_option("--pieces", o.pieces, "DPBP: cut each group box into PxP pieces sharing its weight (1 = whole groups)")
-      ->capture_default_str()->check(CLI::Range(1, 16));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16));
   c.add_option("--cost-cells", o.costCells, "DPBP: weigh groups by their cost cells' boxes instead of pieces of the group box (on/off)")
       ->capture_default_str();
-  c.add_option("--cost-k", o.costK, "DPBP cost model k (triangles + k * pixels; see sortboth-bench calibrate)")->capture_default_str()
+  c.add_option("--cost-k", o.costK, "DPBP cost model k (triangles + k * pixels; see sortboth-bench calibrate)")
+      ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   c.add_option("--render-repeats", o.renderRepeats, "Time each node's render this many times, the fastest counts (filters interference)")
-      ->capture_default_str()->check(CLI::Range(1, 16));
-  c.add_option("--render-feedback", o.renderFeedback,
-               "DPBP learns a screen cost map from each frame's measured render times (on/off)")->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16));
+  c.add_option("--render-feedback", o.renderFeedback, "DPBP learns a screen cost map from each frame's measured render times (on/off)")
+      ->capture_default_str();
   c.add_option("--warmup-frames", o.warmupFrames,
                "Untimed frames before each timed one, 1 degree of orbit apart and leading up to it (the coherent "
                "history of an interactive session: warm-started DPBP and --render-feedback learn from it)")
-      ->capture_default_str()->check(CLI::Range(0, 16));
+      ->capture_default_str()
+      ->check(CLI::Range(0, 16));
   c.add_option("--json", o.json, "Write one JSON line per result to FILE");
   c.add_option("--intra-gbps", o.intraGbps, "Custom intra-cluster bandwidth (Gbit/s)");
   c.add_option("--intra-latency-us", o.intraLatencyUs, "Custom intra-cluster latency (us)");
@@ -79,10 +85,12 @@ VirtualBench::VirtualBench(const VirtualOptions& o) : options_(o) {
   vulkan_ = std::make_unique<Vulkan>(scene_);
   // Warm-up before anything is timed: pipeline creation and first-touch memory.
   vulkan_->renderer.render(cameras_[0], {.frameWidth = width_, .frameHeight = height_});
-  vulkan_->renderer.render(cameras_[0], {.frameWidth = width_, .frameHeight = height_, .tile = Rect{0, 0, 1, 1},
-                                         .slab = DepthSlab{0.5f, 0.6f}});  // the culled-index path
+  vulkan_->renderer.render(
+      cameras_[0],
+      {.frameWidth = width_, .frameHeight = height_, .tile = Rect{0, 0, 1, 1}, .slab = DepthSlab{0.5f, 0.6f}});  // the culled-index path
   std::fprintf(stderr, "simulate: %llu triangles, %zu groups, %ux%u, LP_NUM_THREADS=%s; every time below is MODELLED\n",
-               static_cast<unsigned long long>(scene_.triangleCount()), scene_.groups.size(), width_, height_, std::getenv("LP_NUM_THREADS"));
+               static_cast<unsigned long long>(scene_.triangleCount()), scene_.groups.size(), width_, height_,
+               std::getenv("LP_NUM_THREADS"));
 }
 
 VirtualBench::~VirtualBench() = default;
@@ -91,8 +99,12 @@ Renderer& VirtualBench::renderer() { return vulkan_->renderer; }
 
 const std::vector<double>& VirtualBench::singleNodeMs() {
   if (single_.empty()) {
-    VirtualCluster one(vulkan_->renderer, scene_, {.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("1x1"),
-                                                   .width = width_, .height = height_, .renderRepeats = options_.renderRepeats});
+    VirtualCluster one(vulkan_->renderer, scene_,
+                       {.mode = PipelineMode::SortFirst,
+                        .layout = ClusterLayout::parse("1x1"),
+                        .width = width_,
+                        .height = height_,
+                        .renderRepeats = options_.renderRepeats});
     for (const Camera& c : cameras_) single_.push_back(one.singleNodeMs(c));
   }
   return single_;
@@ -100,9 +112,14 @@ const std::vector<double>& VirtualBench::singleNodeMs() {
 
 std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayout& layout, const std::vector<float>& capability,
                                             uint32_t width, uint32_t height) {
-  VirtualClusterConfig config{.mode = mode, .layout = layout, .capability = capability, .schedule = options_.schedule,
-                              .sparse = options_.sparse, .network = networks(options_)[0],
-                              .width = width ? width : width_, .height = height ? height : height_,
+  VirtualClusterConfig config{.mode = mode,
+                              .layout = layout,
+                              .capability = capability,
+                              .schedule = options_.schedule,
+                              .sparse = options_.sparse,
+                              .network = networks(options_)[0],
+                              .width = width ? width : width_,
+                              .height = height ? height : height_,
                               .partition = pipelinePartitionOptions()};
   config.partition.cost.k = options_.costK;
   config.partition.piecesPerAxis = options_.pieces;

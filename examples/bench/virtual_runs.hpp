@@ -21,13 +21,13 @@ struct VirtualOptions {
   uint32_t frames = 3;
   std::string schedule = "ilca";
   bool sparse = false;
-  bool balancedStrips = false;    ///< VirtualClusterConfig::balanceRows
+  bool balancedStrips = false;                                 ///< VirtualClusterConfig::balanceRows
   uint32_t pieces = pipelinePartitionOptions().piecesPerAxis;  ///< DPBP pieces per axis of a group box
-  bool costCells = pipelinePartitionOptions().costCells;  ///< PartitionOptions::costCells
-  bool renderFeedback = true;     ///< VirtualClusterConfig::renderFeedback
-  uint32_t warmupFrames = 2;    ///< untimed frames before each timed one (kWarmupStepDegrees apart)
+  bool costCells = pipelinePartitionOptions().costCells;       ///< PartitionOptions::costCells
+  bool renderFeedback = true;                                  ///< VirtualClusterConfig::renderFeedback
+  uint32_t warmupFrames = 2;                                   ///< untimed frames before each timed one (kWarmupStepDegrees apart)
   uint32_t renderRepeats = 2;  ///< fastest of this many renders per node (VirtualClusterConfig::renderRepeats)
-  double costK = 0;  ///< DPBP's cost model: triangles + k * pixels (0 = the dissertation's primitive balance)
+  double costK = 0;            ///< DPBP's cost model: triangles + k * pixels (0 = the dissertation's primitive balance)
   std::string json;
   // Custom link values (override the preset where given).
   double intraGbps = 0, intraLatencyUs = -1, interGbps = 0, interLatencyUs = -1;

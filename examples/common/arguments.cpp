@@ -134,7 +134,8 @@ std::string frameFileName(const std::string& pattern, uint32_t frame) {
     const bool zeros = j < pattern.size() && pattern[j] == '0';
     if (zeros) ++j;
     size_t width = 0, digits = 0;
-    for (; j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])) && digits < 3; ++j, ++digits) width = width * 10 + size_t(pattern[j] - '0');
+    for (; j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])) && digits < 3; ++j, ++digits)
+      width = width * 10 + size_t(pattern[j] - '0');
     if (digits > 2) throw bad("has a field width over 99");
     if (j >= pattern.size() || pattern[j] != 'd') throw bad("has a conversion other than %d");
     std::string number = std::to_string(frame);

@@ -27,8 +27,7 @@ CameraPath CameraPath::parse(const std::string& spec) {
   try {
     const nlohmann::json j = nlohmann::json::parse(file);
     for (const auto& k : j.at("keyframes")) {
-      Key key{k.at("frame").get<double>(),
-              {k.value("azimuth", 30.0f), k.value("elevation", 20.0f), k.value("distance", 1.0f)}};
+      Key key{k.at("frame").get<double>(), {k.value("azimuth", 30.0f), k.value("elevation", 20.0f), k.value("distance", 1.0f)}};
       if (!(key.view.distanceScale > 0.0f)) throw LoadError(spec, "key frame distance must be positive");
       path.keys_.push_back(key);
     }

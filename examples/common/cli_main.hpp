@@ -26,7 +26,8 @@ inline int runTool(const char* tool, CLI::App& app, int argc, char** argv, const
     app.exit(e);
     return 2;
   } catch (const Error& e) {
-    fmt::print(stderr, "{}: {}{}\n", tool, e.what(), e.code() == ErrorCode::Internal ? " (this is a bug in sortboth: please report it)" : "");
+    fmt::print(stderr, "{}: {}{}\n", tool, e.what(),
+               e.code() == ErrorCode::Internal ? " (this is a bug in sortboth: please report it)" : "");
     if (onUnexpected && e.code() != ErrorCode::InvalidArgument && e.code() != ErrorCode::Load) onUnexpected();
     return e.code() == ErrorCode::InvalidArgument ? 2 : 1;
   } catch (const std::exception& e) {

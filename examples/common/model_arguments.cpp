@@ -43,12 +43,12 @@ Scene loadScene(const ModelArguments& a) {
 }
 
 std::string sceneInfoJson(const ModelArguments& a, const Scene& scene) {
-  nlohmann::json info{{"file", a.model.empty() ? "builtin:" + a.builtin : a.model},
-                      {"triangles", scene.triangleCount()},
-                      {"groups", scene.groups.size()},
-                      {"bounds",
-                       {{scene.bounds.min.x, scene.bounds.min.y, scene.bounds.min.z},
-                        {scene.bounds.max.x, scene.bounds.max.y, scene.bounds.max.z}}}};
+  nlohmann::json info{
+      {"file", a.model.empty() ? "builtin:" + a.builtin : a.model},
+      {"triangles", scene.triangleCount()},
+      {"groups", scene.groups.size()},
+      {"bounds",
+       {{scene.bounds.min.x, scene.bounds.min.y, scene.bounds.min.z}, {scene.bounds.max.x, scene.bounds.max.y, scene.bounds.max.z}}}};
   if (scene.atomCount > 0) info["atoms"] = scene.atomCount;
   if (!scene.cameras.empty()) info["cameras"] = scene.cameras.size();
   info["memory_bytes"] = scene.memoryBytes();

@@ -11,7 +11,7 @@
 namespace sb::cli {
 
 struct ModelArguments {
-  std::string model;                  ///< file; empty = the built-in scene
+  std::string model;  ///< file; empty = the built-in scene
   std::string builtin = "1hpv";
   std::optional<uint64_t> triangles;  ///< built-in size, or molecule tessellation target
   std::optional<uint32_t> detail;

@@ -43,8 +43,7 @@ int run(const Options& o) {
   if (!o.slab.empty()) {
     slabIndex = sb::cli::parseSlabIndex(o.slab);
     if (slabIndex->second == 0 || slabIndex->first >= slabIndex->second) {
-      throw sb::Error(sb::ErrorCode::InvalidArgument,
-                      fmt::format("slab {} is out of range: need K >= 1 and 0 <= I < K", o.slab));
+      throw sb::Error(sb::ErrorCode::InvalidArgument, fmt::format("slab {} is out of range: need K >= 1 and 0 <= I < K", o.slab));
     }
   }
   std::optional<std::pair<float, float>> slabRange;
@@ -73,8 +72,8 @@ int run(const Options& o) {
   sb::Camera camera = sb::Camera::orbit(scene.bounds, view, aspect);
   if (o.cameraIndex) {
     if (*o.cameraIndex >= scene.cameras.size()) {
-      throw sb::Error(sb::ErrorCode::InvalidArgument, fmt::format("--camera-index {}: the model has {} camera(s)",
-                                                                  *o.cameraIndex, scene.cameras.size()));
+      throw sb::Error(sb::ErrorCode::InvalidArgument,
+                      fmt::format("--camera-index {}: the model has {} camera(s)", *o.cameraIndex, scene.cameras.size()));
     }
     camera = sb::Camera::fromSceneCamera(scene.cameras[*o.cameraIndex], scene.bounds, aspect);
   }
@@ -100,9 +99,9 @@ int run(const Options& o) {
       throw;
     }
   }
-  fmt::print("wrote {} ({}x{} {}, '{}' {} triangles, {} drawn in {} draws, {:.1f} ms on {})\n", out.string(),
-             image.width(), image.height(), sb::pixelFormatName(image.format()), scene.name, scene.triangleCount(),
-             stats.trianglesDrawn, stats.drawCalls, stats.totalMs, device.deviceName());
+  fmt::print("wrote {} ({}x{} {}, '{}' {} triangles, {} drawn in {} draws, {:.1f} ms on {})\n", out.string(), image.width(), image.height(),
+             sb::pixelFormatName(image.format()), scene.name, scene.triangleCount(), stats.trianglesDrawn, stats.drawCalls, stats.totalMs,
+             device.deviceName());
   return 0;
 }
 
@@ -123,7 +122,8 @@ int main(int argc, char** argv) {
   app.add_option("--depth-out", o.depthOut, "Also write the window depth as a float EXR (channel Z)");
   app.add_option("--view", o.view, "Camera AZ,EL,DIST: degrees, degrees, multiple of the framing distance")->capture_default_str();
   app.add_option("--format", o.format, "Colour format: rgba8 or rgba16f")->capture_default_str();
-  app.footer("Environment: SB_VALIDATION=1 enables Vulkan validation; SB_VK_DEVICE=<index|name> picks a device;\n"
-             "LP_NUM_THREADS sets lavapipe's rasterizer threads. Exit codes: 0 ok, 1 failure, 2 bad arguments.");
+  app.footer(
+      "Environment: SB_VALIDATION=1 enables Vulkan validation; SB_VK_DEVICE=<index|name> picks a device;\n"
+      "LP_NUM_THREADS sets lavapipe's rasterizer threads. Exit codes: 0 ok, 1 failure, 2 bad arguments.");
   return sb::cli::runTool("sortboth-render", app, argc, argv, [&] { return run(o); });
 }

@@ -67,17 +67,24 @@ void printSummary(const std::vector<double>& frameMs) {
   std::sort(rest.begin(), rest.end());
   const double median = rest.empty() ? frameMs[0] : rest[rest.size() / 2];
   fmt::print("{:<8} {:>14} {:>16} {:>14} {:>8}\n", "frames", "first frame ms", "median frame ms", "max frame ms", "fps");
-  fmt::print("{:<8} {:>14.1f} {:>16.1f} {:>14.1f} {:>8.2f}\n", frameMs.size(), frameMs[0], median,
-             rest.empty() ? frameMs[0] : rest.back(), 1000.0 / median);
+  fmt::print("{:<8} {:>14.1f} {:>16.1f} {:>14.1f} {:>8.2f}\n", frameMs.size(), frameMs[0], median, rest.empty() ? frameMs[0] : rest.back(),
+             1000.0 / median);
 }
+
+// What a run leaves for its summary.
+struct RunSummary {
+  std::vector<double> frameMs;
+  sb::FrameStats last;
+};
 
 // Rank 0's loop, shared by the single process and the cluster: render, write, report.
 template <typename RenderFn>
-void renderSequence(const Options& o, const sb::cli::CameraPath& path, const sb::Scene& scene, RenderFn render) {
+RunSummary renderSequence(const Options& o, const sb::cli::CameraPath& path, const sb::Scene& scene, RenderFn render) {
   const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
   std::ofstream stats = openStats(o.stats);
   sb::FrameWriter writer;
-  std::vector<double> frameMs;
+  RunSummary run;
+  std::vector<double>& frameMs = run.frameMs;
   const auto start = Clock::now();
   for (uint32_t f = 0; f < o.frames; ++f) {
     const auto frameStart = Clock::now();
@@ -91,30 +98,27 @@ void renderSequence(const Options& o, const sb::cli::CameraPath& path, const sb:
     frame.stats.frameMs = frameMs.back();
     if (stats) stats << sb::frameStatsJson(frame.stats) << "\n";
     progress(f + 1, o.frames, start);
+    run.last = std::move(frame.stats);
   }
   writer.finish();
-  printSummary(frameMs);
+  return run;
 }
 
-// Calibrates the virtual cluster's network against this transport: rank 0 and 1 bounce
-// small and large messages; prints {"latency_us", "gbps"} (one way).
-int pingPong(sb::Transport& world) {
-  if (world.size() < 2) throw sb::Error(sb::ErrorCode::InvalidArgument, "--ping-pong needs at least 2 ranks");
-  auto roundTripMs = [&](size_t bytes, int repeats) {
-    std::vector<uint8_t> buffer(bytes, 1);
-    const auto start = Clock::now();
-    for (int i = 0; i < repeats; ++i) {
-      if (world.rank() == 0) world.send(1, 50, buffer), world.recv(1, 51, buffer);
-      if (world.rank() == 1) world.recv(0, 50, buffer), world.send(0, 51, buffer);
-    }
-    return msSince(start) / repeats;
-  };
-  roundTripMs(8, 20);  // warm-up
-  const double small = roundTripMs(8, 500) / 2, large = roundTripMs(4 << 20, 20) / 2;
-  if (world.rank() == 0) {
-    const double gbps = double(4 << 20) * 8 / ((large - small) * 1e-3) / 1e9;
-    fmt::print("{}\n", nlohmann::json{{"latency_us", small * 1e3}, {"gbps", gbps}, {"ranks", world.size()}}.dump());
+// Where the nodes merged layers in the last frame: "cpu", "gpu", "auto" (still timing), or a mix.
+std::string compositeDevices(const sb::FrameStats& stats) {
+  std::string all;
+  for (const sb::NodeFrameStats& n : stats.nodes) {
+    const std::string d = sb::computeDeviceName(n.compositeDevice);
+    if (all.find(d) == std::string::npos) all += (all.empty() ? "" : "+") + d;
   }
+  return all.empty() ? "none" : all;
+}
+
+// --ping-pong: this transport's speed between ranks 0 and 1, for the virtual cluster.
+int pingPong(sb::Transport& world) {
+  const sb::LinkSpeed link = sb::measureLinkSpeed(world);
+  if (world.rank() == 0)
+    fmt::print("{}\n", nlohmann::json{{"latency_us", link.latencyUs}, {"gbps", link.gbps}, {"ranks", world.size()}}.dump());
   return 0;
 }
 
@@ -139,7 +143,8 @@ int run(sb::MpiSession& mpi, const Options& o) {
   const int rank = world->rank();
   const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
   sb::cli::frameFileName(o.out, 0);  // a bad pattern fails before any work, on every rank
-  if (o.layout.empty() && world->size() > 1) throw sb::Error(sb::ErrorCode::InvalidArgument, "several ranks need --layout KxN (or --layout auto)");
+  if (o.layout.empty() && world->size() > 1)
+    throw sb::Error(sb::ErrorCode::InvalidArgument, "several ranks need --layout KxN (or --layout auto)");
   const sb::cli::CameraPath path = sb::cli::CameraPath::parse(o.camera);
 
   // The scene on every rank; a failure anywhere stops everyone together.
@@ -158,18 +163,23 @@ int run(sb::MpiSession& mpi, const Options& o) {
   if (o.layout.empty()) {  // one process: the reference frames
     sb::VulkanDevice device;
     sb::Renderer renderer(device, *scene);
-    renderSequence(o, path, *scene, [&](const sb::Camera& camera, const sb::FrameRequest& r) {
+    const RunSummary run = renderSequence(o, path, *scene, [&](const sb::Camera& camera, const sb::FrameRequest& r) {
       sb::ClusterFrame frame{.image = renderer.render(camera, {.frameWidth = r.width, .frameHeight = r.height})};
       frame.stats.width = r.width, frame.stats.height = r.height;
       return frame;
     });
     fmt::print("sortboth-viewer: {} frames (single process) -> {}\n", o.frames, sb::cli::frameFileName(o.out, 0));
+    printSummary(run.frameMs);
     return 0;
   }
 
-  sb::ClusterConfig config{.mode = sb::parsePipelineMode(o.mode), .layout = chooseLayout(o, world->size(), scene->triangleCount(), rank == 0),
-                           .schedule = o.schedule, .sparse = o.sparse, .balanceRows = o.balancedStrips,
-                           .renderFeedback = o.renderFeedback, .dpbpDevice = sb::parseComputeDevice(o.dpbpDevice),
+  sb::ClusterConfig config{.mode = sb::parsePipelineMode(o.mode),
+                           .layout = chooseLayout(o, world->size(), scene->triangleCount(), rank == 0),
+                           .schedule = o.schedule,
+                           .sparse = o.sparse,
+                           .balanceRows = o.balancedStrips,
+                           .renderFeedback = o.renderFeedback,
+                           .dpbpDevice = sb::parseComputeDevice(o.dpbpDevice),
                            .compositeDevice = sb::parseComputeDevice(o.compositeDevice)};
   if (!o.capability.empty()) config.capability = sb::cli::parseCapabilityList(o.capability);
   sb::ClusterRenderer cluster(*world, *scene, config);
@@ -177,10 +187,13 @@ int run(sb::MpiSession& mpi, const Options& o) {
     cluster.serve();
     return 0;
   }
-  renderSequence(o, path, *scene, [&](const sb::Camera& camera, const sb::FrameRequest& r) { return cluster.renderFrame(camera, r); });
+  const RunSummary run =
+      renderSequence(o, path, *scene, [&](const sb::Camera& camera, const sb::FrameRequest& r) { return cluster.renderFrame(camera, r); });
   const sb::ClusterLayout& layout = cluster.layout();
-  fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes), DPBP on {} -> {}\n", o.frames, o.mode,
-             layout.text(), layout.clusters(), layout.nodes(), cluster.dpbpDevice(), sb::cli::frameFileName(o.out, 0));
+  fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes), DPBP on {}, compositing on {} -> {}\n", o.frames,
+             o.mode, layout.text(), layout.clusters(), layout.nodes(), cluster.dpbpDevice(), compositeDevices(run.last),
+             sb::cli::frameFileName(o.out, 0));
+  printSummary(run.frameMs);
   return 0;
 }
 
@@ -191,9 +204,11 @@ int main(int argc, char** argv) {
   CLI::App app{"sortboth-viewer: sort-both distributed rendering over MPI into an EXR sequence"};
   Options o;
   sb::cli::addModelOptions(app, o.model);
-  app.add_option("--layout", o.layout, "KxN (K clusters of N nodes), a,b,c (uneven clusters) or auto (the planner); world size = nodes + 1");
+  app.add_option("--layout", o.layout,
+                 "KxN (K clusters of N nodes), a,b,c (uneven clusters) or auto (the planner); world size = nodes + 1");
   app.add_option("--network", o.network, "--layout auto: network preset the planner assumes (2004, modern)")->capture_default_str();
-  app.add_flag("--ping-pong", o.pingPong, "Measure this transport's latency and bandwidth between ranks 0 and 1 (for the virtual cluster) and exit");
+  app.add_flag("--ping-pong", o.pingPong,
+               "Measure this transport's latency and bandwidth between ranks 0 and 1 (for the virtual cluster) and exit");
   app.add_option("--calibration", o.calibration, "--layout auto: performance model from sortboth-bench plan --save");
   app.add_option("--capability,--weights", o.capability, "Node capabilities c1,c2,... (one per render node, relative speeds)");
   app.add_option("--render-feedback", o.renderFeedback,
@@ -205,7 +220,8 @@ int main(int argc, char** argv) {
                  "With --sparse, ilca / direct-send: strips split where the nodes' active pixels are equal, not into equal "
                  "rows (one extra exchange of per-row counts first, which waits for every node's render) (on/off)")
       ->capture_default_str();
-  app.add_option("--dpbp-device", o.dpbpDevice, "Where rank 0 runs DPBP: cpu, gpu (Vulkan compute) or auto (times both on the first frames)")
+  app.add_option("--dpbp-device", o.dpbpDevice,
+                 "Where rank 0 runs DPBP: cpu, gpu (Vulkan compute) or auto (times both on the first frames)")
       ->capture_default_str();
   app.add_option("--composite-device", o.compositeDevice,
                  "Where the nodes merge layers: cpu, gpu (Vulkan compute) or auto (times both on the first frames)")
@@ -217,9 +233,11 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "Output pattern (EXR) with one %d, frames numbered from 0")->capture_default_str();
   app.add_option("--stats", o.stats, "One JSON line per frame (rank 0; fields in docs/architecture.md)");
   app.add_flag("--overlay", o.overlay, "Also write <frame>_overlay.png: which cluster (tile, dim colour) and node (slab) made each pixel");
-  app.add_option("--camera", o.camera, "orbit, gltf[:N] (the model's camera N) or a JSON key-frame file "
-                                       "{\"keyframes\":[{\"frame\",\"azimuth\",\"elevation\",\"distance\"}]}")
+  app.add_option("--camera", o.camera,
+                 "orbit, gltf[:N] (the model's camera N) or a JSON key-frame file "
+                 "{\"keyframes\":[{\"frame\",\"azimuth\",\"elevation\",\"distance\"}]}")
       ->capture_default_str();
   app.footer("Example: mpirun -np 5 sortboth-viewer --layout 2x2 --frames 8 --out out/frame_%04d.exr");
-  return sb::cli::runTool("sortboth-viewer", app, argc, argv, [&] { return run(mpi, o); }, [&] { mpi.abort(1); });
+  return sb::cli::runTool(
+      "sortboth-viewer", app, argc, argv, [&] { return run(mpi, o); }, [&] { mpi.abort(1); });
 }

@@ -19,8 +19,8 @@ class BenchCli : public TempFolderTest {
 constexpr const char* kSmall = "--builtin molecule --triangles 8000 --size 96x72 --frames 1";
 
 TEST_F(BenchCli, SimulateRunWritesAModelledLinePerNetwork) {
-  const RunResult r = run(std::string("simulate run ") + kSmall + " --mode sort-both --layout 2x2 --network 2004,modern --json " +
-                          out("run.jsonl"));
+  const RunResult r =
+      run(std::string("simulate run ") + kSmall + " --mode sort-both --layout 2x2 --network 2004,modern --json " + out("run.jsonl"));
   ASSERT_EQ(r.exitCode, 0) << r.stderrText;
   EXPECT_NE(r.stderrText.find("MODELLED"), std::string::npos);
   std::ifstream in(out("run.jsonl"));

@@ -61,7 +61,7 @@ TEST_F(RenderCli, BadArgumentsFailClearlyAndWriteNothing) {
       {"--no-such-flag", "no-such-flag"},
   };
   for (const auto& [args, expected] : cases) {
- const std::string triangles = args.find("--triangles") == std::string::npos ? "--triangles 2000 " : "";
+    const std::string triangles = args.find("--triangles") == std::string::npos ? "--triangles 2000 " : "";
     const RunResult r = run(triangles + args + " --out " + out("bad.exr") + " --depth-out " + out("bad_z.exr"));
     EXPECT_NE(r.exitCode, 0) << args;
     EXPECT_NE(r.stderrText.find(expected), std::string::npos) << args << " printed: " << r.stderrText;
@@ -99,8 +99,8 @@ TEST_F(RenderCli, HelpDocumentsEveryOption) {
   std::ifstream in(out("help.txt"));
   std::stringstream text;
   text << in.rdbuf();
-  for (const char* option : {"--builtin", "--triangles", "--size", "--out", "--tile", "--slab", "--slab-range", "--depth-out",
-                             "--view", "--format", "--info", "--detail", "--no-waters", "--bonds", "SB_VALIDATION"}) {
+  for (const char* option : {"--builtin", "--triangles", "--size", "--out", "--tile", "--slab", "--slab-range", "--depth-out", "--view",
+                             "--format", "--info", "--detail", "--no-waters", "--bonds", "SB_VALIDATION"}) {
     EXPECT_NE(text.str().find(option), std::string::npos) << option;
   }
 }

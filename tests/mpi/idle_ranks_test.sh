@@ -8,9 +8,13 @@ app=$1 mpiexec=$2 work=$3
 idle=${IDLE:-4}
 rm -rf "$work" && mkdir -p "$work"
 camera='{"azimuth": 30, "width": 96, "height": 64}'
-{ echo "$camera"; sleep $((idle + 3)); echo "$camera"; } |
-  "$mpiexec" --oversubscribe --bind-to none -np 3 "$app" 1x2 20000 > "$work/out.jsonl" 2> "$work/err.txt" &
+# Rank 0's stdin is a FIFO this script writes to: the second camera comes only after the
+# measured wait, however long the start took.
+mkfifo "$work/cameras"
+"$mpiexec" --oversubscribe --bind-to none -np 3 "$app" 1x2 20000 < "$work/cameras" > "$work/out.jsonl" 2> "$work/err.txt" &
 job=$!
+exec 3> "$work/cameras"
+echo "$camera" >&3
 for _ in $(seq 600); do [ -s "$work/out.jsonl" ] && break; sleep 0.1; done
 [ -s "$work/out.jsonl" ] || { echo "no first frame"; cat "$work/err.txt"; exit 1; }
 sleep 1  # the first frame's tail (reports) is over
@@ -29,6 +33,8 @@ for p in $pids; do
   awk -v s="$share" 'BEGIN {exit !(s < 5)}' || status=1
 done
 [ "$(echo "$pids" | wc -w)" -eq 3 ] || { echo "expected 3 ranks, found: $pids"; status=1; }
+echo "$camera" >&3
+exec 3>&-
 wait "$job" || { echo "cluster-app failed"; cat "$work/err.txt"; status=1; }
 [ "$(wc -l < "$work/out.jsonl")" -eq 2 ] || { echo "expected 2 frames"; status=1; }
 exit $status

@@ -17,6 +17,15 @@ TEST(Arguments, SizesRectsSlabsAndLists) {
   EXPECT_EQ(parseCountList("100000,500000"), (std::vector<uint64_t>{100000, 500000}));
 }
 
+TEST(Arguments, FrameFileNamesTakeOneIntegerConversionOnly) {
+  EXPECT_EQ(frameFileName("out/frame_%04d.exr", 7), "out/frame_0007.exr");
+  EXPECT_EQ(frameFileName("f%d.png", 12), "f12.png");
+  EXPECT_EQ(frameFileName("f%3d_100%%.exr", 5), "f  5_100%.exr");
+  for (const char* bad : {"out/x_%s.exr", "out/%n.exr", "plain.exr", "%d_%d.exr", "%123d.exr", "%x.exr", "%", "%-5d"}) {
+    EXPECT_THROW(frameFileName(bad, 1), Error) << bad;
+  }
+}
+
 TEST(Arguments, MalformedValuesAreRejected) {
   for (const char* bad : {"0x10", "10x0", "10", "10x", "x10", "-5x5", "10x10x1", "axb", "99999999999x1"}) {
     EXPECT_THROW(parseSize(bad), Error) << bad;
@@ -45,7 +54,8 @@ namespace {
 TEST(CameraPaths, KeyFramesInterpolateAndHold) {
   const Scene scene = makeBuiltinScene("molecule", {.triangles = 1000});
   const auto file = std::filesystem::temp_directory_path() / "sortboth-camera.json";
-  std::ofstream(file) << R"({"keyframes":[{"frame":10,"azimuth":90,"elevation":0,"distance":1},{"frame":0,"azimuth":0,"elevation":0,"distance":1}]})";
+  std::ofstream(file)
+      << R"({"keyframes":[{"frame":10,"azimuth":90,"elevation":0,"distance":1},{"frame":0,"azimuth":0,"elevation":0,"distance":1}]})";
   const CameraPath path = CameraPath::parse(file.string());
   auto same = [](const Camera& a, const Camera& b) { return a.view == b.view && a.projection == b.projection; };
   EXPECT_TRUE(same(path.at(scene, 5, 20, 1.0f), Camera::orbit(scene.bounds, {45, 0, 1}, 1.0f)));

@@ -52,16 +52,19 @@ Image runSchedule(const Case& c, const std::vector<Image>& frontToBack, const st
   Image gathered;
   auto schedule = makeSchedule(c.schedule);
   std::mutex m;
-  runInProcess(static_cast<int>(c.n), [&](Transport& t) {
-    auto own = makeSchedule(c.schedule);  // one instance per rank, as on separate hosts
-    CompositeJob job{.layer = layerOfRank[size_t(t.rank())], .rankAtPosition = rankAtPosition, .mode = c.mode, .gatherRank = 0,
-                     .sparse = sparse};
-    CompositeResult r = own->run(t, job);
-    if (t.rank() == 0) {
-      std::lock_guard lock(m);
-      gathered = std::move(*r.image);
-    }
-  }, counters);
+  runInProcess(
+      static_cast<int>(c.n),
+      [&](Transport& t) {
+        auto own = makeSchedule(c.schedule);  // one instance per rank, as on separate hosts
+        CompositeJob job{
+            .layer = layerOfRank[size_t(t.rank())], .rankAtPosition = rankAtPosition, .mode = c.mode, .gatherRank = 0, .sparse = sparse};
+        CompositeResult r = own->run(t, job);
+        if (t.rank() == 0) {
+          std::lock_guard lock(m);
+          gathered = std::move(*r.image);
+        }
+      },
+      counters);
   return gathered;
 }
 
@@ -143,26 +146,38 @@ TEST(Compositing, OverMovesHalfTheBytesOfDepth) {
   }
 }
 
+TEST(Transport, LinkSpeedIsMeasuredBetweenRanksZeroAndOne) {
+  std::vector<LinkSpeed> speeds(3);
+  runInProcess(3, [&](Transport& t) { speeds[size_t(t.rank())] = measureLinkSpeed(t); });
+  EXPECT_GT(speeds[0].latencyUs, 0);
+  EXPECT_GT(speeds[0].gbps, 0);
+  EXPECT_EQ(speeds[2].gbps, 0);  // not part of the measurement
+  EXPECT_THROW(runInProcess(1, [](Transport& t) { measureLinkSpeed(t); }), Error);
+}
+
 TEST(Transport, MessagesSubgroupsAndFailures) {
   LinkCounters counters(4);
-  runInProcess(4, [](Transport& t) {
-    const uint8_t mine = static_cast<uint8_t>(t.rank());
-    t.send((t.rank() + 1) % 4, 7, {&mine, 1});
-    uint8_t got = 255;
-    t.recv((t.rank() + 3) % 4, 7, {&got, 1});
-    EXPECT_EQ(got, (t.rank() + 3) % 4);
-    auto odd = t.subgroup({1, 3});
-    EXPECT_EQ(odd != nullptr, t.rank() % 2 == 1);
-    if (odd) {
-      EXPECT_EQ(odd->size(), 2);
-      EXPECT_EQ(odd->worldRank(odd->rank()), t.rank());
-      uint8_t ping = 42, pong = 0;
-      auto pending = odd->irecv(1 - odd->rank(), 1, {&pong, 1});
-      odd->send(1 - odd->rank(), 1, {&ping, 1});
-      pending->wait();
-      EXPECT_EQ(pong, 42);
-    }
-  }, &counters);
+  runInProcess(
+      4,
+      [](Transport& t) {
+        const uint8_t mine = static_cast<uint8_t>(t.rank());
+        t.send((t.rank() + 1) % 4, 7, {&mine, 1});
+        uint8_t got = 255;
+        t.recv((t.rank() + 3) % 4, 7, {&got, 1});
+        EXPECT_EQ(got, (t.rank() + 3) % 4);
+        auto odd = t.subgroup({1, 3});
+        EXPECT_EQ(odd != nullptr, t.rank() % 2 == 1);
+        if (odd) {
+          EXPECT_EQ(odd->size(), 2);
+          EXPECT_EQ(odd->worldRank(odd->rank()), t.rank());
+          uint8_t ping = 42, pong = 0;
+          auto pending = odd->irecv(1 - odd->rank(), 1, {&pong, 1});
+          odd->send(1 - odd->rank(), 1, {&ping, 1});
+          pending->wait();
+          EXPECT_EQ(pong, 42);
+        }
+      },
+      &counters);
   EXPECT_EQ(counters.total(), 6u);
   EXPECT_EQ(counters.between(1, 3), 1u);
   EXPECT_EQ(counters.sentBy(0), 1u);
@@ -177,11 +192,14 @@ TEST(Transport, MessagesSubgroupsAndFailures) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("rank 2"), std::string::npos);
   }
-  EXPECT_THROW(runInProcess(2, [](Transport& t) {
-                 uint8_t two[2] = {1, 2}, one;
-                 if (t.rank() == 0) t.send(1, 3, {two, 2});
-                 else t.recv(0, 3, {&one, 1});
-               }),
+  EXPECT_THROW(runInProcess(2,
+                            [](Transport& t) {
+                              uint8_t two[2] = {1, 2}, one;
+                              if (t.rank() == 0)
+                                t.send(1, 3, {two, 2});
+                              else
+                                t.recv(0, 3, {&one, 1});
+                            }),
                Error);
 }
 
@@ -255,14 +273,17 @@ TEST(Compositing, BalancedStripsMatchTheReferenceAndEvenOutWhatRanksReceive) {
       std::memset(assembled.bytes().data(), 0x5a, assembled.bytes().size());  // a row nobody owns would show
       std::vector<uint32_t> owners(h, 0);
       std::mutex m;
-      runInProcess(int(n), [&](Transport& t) {
-        const CompositeJob job{.layer = &layers[size_t(t.rank())], .gatherRank = -1, .sparse = true, .balanceRows = balance};
-        CompositeResult r = makeSchedule(schedule)->run(t, job);
-        std::lock_guard lock(m);
-        if (!r.strip) return;
-        pasteTile(assembled, *r.strip, 0, r.firstRow);
-        for (uint32_t y = r.firstRow; y < r.firstRow + r.strip->height(); ++y) ++owners[y];
-      }, &counters);
+      runInProcess(
+          int(n),
+          [&](Transport& t) {
+            const CompositeJob job{.layer = &layers[size_t(t.rank())], .gatherRank = -1, .sparse = true, .balanceRows = balance};
+            CompositeResult r = makeSchedule(schedule)->run(t, job);
+            std::lock_guard lock(m);
+            if (!r.strip) return;
+            pasteTile(assembled, *r.strip, 0, r.firstRow);
+            for (uint32_t y = r.firstRow; y < r.firstRow + r.strip->height(); ++y) ++owners[y];
+          },
+          &counters);
       EXPECT_TRUE(std::all_of(owners.begin(), owners.end(), [](uint32_t o) { return o == 1; })) << "every row has one owner";
       EXPECT_TRUE(compareImages(reference, assembled).identical()) << schedule << " balance " << balance;
       for (int to = 0; to < int(n); ++to) {
@@ -284,11 +305,14 @@ TEST(Compositing, BalancedStripsMatchTheReferenceAndEvenOutWhatRanksReceive) {
         continue;
       }
       try {
-        runInProcess(int(n), [&](Transport& t) { makeSchedule(info.name)->run(t, {.layer = &layers[size_t(t.rank())], .gatherRank = -1, .sparse = sparse, .balanceRows = true}); });
+        runInProcess(int(n), [&](Transport& t) {
+          makeSchedule(info.name)->run(t, {.layer = &layers[size_t(t.rank())], .gatherRank = -1, .sparse = sparse, .balanceRows = true});
+        });
         ADD_FAILURE() << info.name << " ran balanced rows" << (sparse ? "" : " with dense pieces");
       } catch (const Error& e) {
         EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
-        EXPECT_NE(std::string(e.what()).find(info.capabilities.balancedRows ? "need sparse" : "cannot balance"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(info.capabilities.balancedRows ? "need sparse" : "cannot balance"), std::string::npos)
+            << e.what();
       }
     }
   }
@@ -306,9 +330,9 @@ TEST(Compositing, SparseEncodingRoundTripsAndRejectsCorruptMessages) {
     }
   }
   const std::vector<std::vector<uint8_t>> corrupt{
-      {},                                       // no header
-      {5, 0, 0, 0, 1, 0, 0, 0},                 // 5 runs announced, fewer present
-      {1, 0, 0, 0, 0, 0, 0, 0, 200, 0, 0, 0},   // 200 active pixels, no data
+      {},                                                      // no header
+      {5, 0, 0, 0, 1, 0, 0, 0},                                // 5 runs announced, fewer present
+      {1, 0, 0, 0, 0, 0, 0, 0, 200, 0, 0, 0},                  // 200 active pixels, no data
       {1, 0, 0, 0, 0xff, 0xff, 0, 0, 1, 0, 0, 0, 1, 2, 3, 4},  // run past the end of the piece
   };
   for (const auto& bytes : corrupt) {
@@ -338,7 +362,8 @@ TEST(Compositing, RadixKWithExplicitVectors) {
 TEST(Compositing, BadJobsAreErrors) {
   const Image layer = makeLayer(4, 4, 0, Content::Opaque, false);
   EXPECT_THROW(runInProcess(2, [&](Transport& t) { makeSchedule("ilca")->run(t, {.layer = &layer, .rankAtPosition = {0, 0}}); }), Error);
-  EXPECT_THROW(runInProcess(1, [&](Transport& t) { makeSchedule("ilca")->run(t, {.layer = &layer, .mode = CompositeMode::Depth}); }), Error);
+  EXPECT_THROW(runInProcess(1, [&](Transport& t) { makeSchedule("ilca")->run(t, {.layer = &layer, .mode = CompositeMode::Depth}); }),
+               Error);
   EXPECT_THROW(makeSchedule("tree"), Error);
 }
 

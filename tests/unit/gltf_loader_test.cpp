@@ -119,7 +119,8 @@ TEST_F(GltfLoader, MirroringTransformKeepsFacesOutward) {
   const Scene s = write(doc, "mirrored.gltf");
   for (size_t t = 0; t < s.indices.size(); t += 3) {
     const Vertex& a = s.vertices[s.indices[t]];
-    const glm::vec3 face = glm::cross(s.vertices[s.indices[t + 1]].position - a.position, s.vertices[s.indices[t + 2]].position - a.position);
+    const glm::vec3 face =
+        glm::cross(s.vertices[s.indices[t + 1]].position - a.position, s.vertices[s.indices[t + 2]].position - a.position);
     EXPECT_GT(glm::dot(face, a.normal), 0.0f) << "winding agrees with the normal";
   }
 }
@@ -165,9 +166,9 @@ TEST_F(GltfLoader, MalformedCorpusGivesLoadErrors) {
   }
   // Wrong types only in fields sortboth does not use (names, textures), bad normals
   // (recomputed from the faces): these load, and the result is sound.
-  for (const char* file : {"wrongTypes/badNumber.gltf", "wrongTypes/badString.gltf", "wrongTypes/badUint.gltf",
-                           "wrongTypes/badExtension.gltf", "BoxBadNormals-glTF-Binary/BoxBadNormals.glb",
-                           "issue_3269/texcoord_crash.gltf"}) {
+  for (const char* file :
+       {"wrongTypes/badNumber.gltf", "wrongTypes/badString.gltf", "wrongTypes/badUint.gltf", "wrongTypes/badExtension.gltf",
+        "BoxBadNormals-glTF-Binary/BoxBadNormals.glb", "issue_3269/texcoord_crash.gltf"}) {
     const Scene s = loadModel(corpus / file);
     EXPECT_GT(s.triangleCount(), 0u) << file;
     EXPECT_NO_THROW(s.validate()) << file;

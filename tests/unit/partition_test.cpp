@@ -32,7 +32,7 @@ Frame makeFrame(uint32_t width, uint32_t height, uint64_t triangles = 30000, uin
 
 PartitionRequest requestFor(const Frame& f, uint32_t n, std::vector<float> weights = {}) {
   PartitionRequest r{.frameWidth = f.width, .frameHeight = f.height, .camera = &f.camera, .scene = &f.scene};
-  r.weights = weights.empty() ? std::vector<float>(n, 1.0f) : weights;
+  r.capability = weights.empty() ? std::vector<float>(n, 1.0f) : weights;
   return r;
 }
 
@@ -211,7 +211,7 @@ TEST(Partitioners, ImpossibleRequestsAreClearErrors) {
         ADD_FAILURE() << algo << " accepted bad weights";
       } catch (const Error& e) {
         EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
-        EXPECT_NE(std::string(e.what()).find("weights"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("capabilities"), std::string::npos) << e.what();
       }
     }
   }
@@ -270,7 +270,8 @@ TEST(Dpbp, CutSearchNeverRaisesTheImbalanceAndStaysExact) {
       const Rect& r = node.rects[0];
       std::set<uint32_t> touching;
       for (const ScreenInterval& s : units)
-        if (s.x1 >= r.x && s.x0 < r.x + r.width && s.y1 >= r.y && s.y0 < r.y + r.height) touching.insert(f.scene.groupTree[s.unit].firstGroup);
+        if (s.x1 >= r.x && s.x0 < r.x + r.width && s.y1 >= r.y && s.y0 < r.y + r.height)
+          touching.insert(f.scene.groupTree[s.unit].firstGroup);
       EXPECT_EQ(std::set<uint32_t>(node.groups.begin(), node.groups.end()), touching) << n;
     }
   }
@@ -304,7 +305,7 @@ TEST(Dpbp, WarmStartIgnoresAStartFoundForOtherNodes) {
   PartitionRequest four = requestFor(f, 4, {1, 2, 3, 4});
   four.options.warmStart = true;
   PartitionRequest other = four;
-  other.weights = {4, 3, 2, 1};
+  other.capability = {4, 3, 2, 1};
   auto dpbp = makePartitioner("dpbp");
   dpbp->partition(four);
   const Partition a = dpbp->partition(other);

@@ -48,8 +48,9 @@ TEST(PerformanceModel, FitRecoversTheConstantsThatMadeTheSamples) {
   EXPECT_NEAR(m.pixelsPerMs, 1280.0 * 960 / 6.0, 1.0);  // the median of the compositing nodes' rates
   // The slowest node over the mean: sort-first frames for tiles, the others for slabs.
   const double tilePixels = 1280.0 * 960 / 4, drawn = 460000;
-  const double sortFirstMean =
-      (nodeMs(120000, drawn, tilePixels) + nodeMs(100000, drawn, tilePixels) + nodeMs(130000, drawn, tilePixels) + nodeMs(110000, drawn, tilePixels)) / 4;
+  const double sortFirstMean = (nodeMs(120000, drawn, tilePixels) + nodeMs(100000, drawn, tilePixels) + nodeMs(130000, drawn, tilePixels) +
+                                nodeMs(110000, drawn, tilePixels)) /
+                               4;
   EXPECT_NEAR(m.renderImbalance, nodeMs(130000, drawn, tilePixels) / sortFirstMean, 1e-9);
   EXPECT_GT(m.slabImbalance, 1.0);
   EXPECT_NE(m.slabImbalance, m.renderImbalance);
@@ -91,10 +92,12 @@ TEST(PerformanceModel, FitReadsTheSlabOverlapFromWhatTheSlabsDrew) {
   const NetworkModel net = NetworkModel::preset("2004");
   PerformanceModel flat = m;
   flat.slabOverlap = 0;
-  EXPECT_GT(m.serverMs(PipelineMode::SortLast, 1, 4, 1280, 960, 400000, net), flat.serverMs(PipelineMode::SortLast, 1, 4, 1280, 960, 400000, net));
+  EXPECT_GT(m.serverMs(PipelineMode::SortLast, 1, 4, 1280, 960, 400000, net),
+            flat.serverMs(PipelineMode::SortLast, 1, 4, 1280, 960, 400000, net));
   EXPECT_DOUBLE_EQ(m.serverMs(PipelineMode::SortLastDepth, 1, 4, 1280, 960, 400000, net),
                    flat.serverMs(PipelineMode::SortLastDepth, 1, 4, 1280, 960, 400000, net));
-  EXPECT_DOUBLE_EQ(m.serverMs(PipelineMode::SortFirst, 4, 4, 1280, 960, 400000, net), flat.serverMs(PipelineMode::SortFirst, 4, 4, 1280, 960, 400000, net));
+  EXPECT_DOUBLE_EQ(m.serverMs(PipelineMode::SortFirst, 4, 4, 1280, 960, 400000, net),
+                   flat.serverMs(PipelineMode::SortFirst, 4, 4, 1280, 960, 400000, net));
 }
 
 TEST(PerformanceModel, ServerTimeFollowsTheEquationsTerms) {

@@ -26,7 +26,7 @@ TEST(ScreenCostMap, SlowRegionsWeighMoreFastOnesLessAndTheRestIsLeftAlone) {
   EXPECT_FLOAT_EQ(map.factorAt(31, 31), 1.5f);
   EXPECT_FLOAT_EQ(map.factorAt(40, 3), 0.5f);
   EXPECT_FLOAT_EQ(map.factorAt(63, 15), 0.5f);
-  EXPECT_FLOAT_EQ(map.factorAt(40, 20), 1.0f);  // in no region
+  EXPECT_FLOAT_EQ(map.factorAt(40, 20), 1.0f);      // in no region
   EXPECT_FLOAT_EQ(map.factorAt(1000, 1000), 1.0f);  // clamped into the last cell
   // A gain below 1 moves part of the way; repeated errors compound up to the clamp.
   map.learn(regions, {100, 100}, {30, 10}, 0.5);
@@ -71,7 +71,7 @@ TEST(ScreenCostMap, DpbpGivesSlowRegionsSmallerTiles) {
   const uint32_t w = 160, h = 120;
   const Camera camera = Camera::orbit(scene.bounds, {40, 25, 0.9f}, float(w) / float(h));
   PartitionRequest request{.frameWidth = w, .frameHeight = h, .camera = &camera, .scene = &scene};
-  request.weights = {1, 1};
+  request.capability = {1, 1};
   request.options.feedbackPasses = 0;
   const Partition plain = makePartitioner("dpbp")->partition(request);
   const Rect first = plain.nodes[0].rects[0];

@@ -24,9 +24,9 @@ TEST(BuiltinScenes, SameSeedSameSceneOtherSeedOtherScene) {
 }
 
 TEST(BuiltinScenes, TriangleTotalIsTheClosestMultipleOfTheSphere) {
-  EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 1450000}).triangleCount(), 1450000u);   // 80 per atom
+  EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 1450000}).triangleCount(), 1450000u);  // 80 per atom
   EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 100039}).triangleCount(), 100000u);
-  EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 1009}).triangleCount(), 1000u);         // 20 per atom
+  EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 1009}).triangleCount(), 1000u);  // 20 per atom
   EXPECT_EQ(makeBuiltinScene("molecule", {.triangles = 1}).triangleCount(), 20u);
 }
 

@@ -33,7 +33,7 @@ TEST(Timeline, OneTransferTakesLatencyPlusBytesOverBandwidth) {
   t.receive(1, t.send(0, 1, 3000));  // 3 ms on the wire
   t.compute(1, 0.5, "work");
   const auto r = t.run(slowNetwork(), allIntra);
-  EXPECT_NEAR(r.finishMs[0], 2.0, 1e-9);             // sending does not block the sender
+  EXPECT_NEAR(r.finishMs[0], 2.0, 1e-9);  // sending does not block the sender
   EXPECT_NEAR(r.finishMs[1], 2.0 + 3.0 + 1.0 + 0.5, 1e-9);
   EXPECT_NEAR(r.endMs(), 6.5, 1e-9);
   EXPECT_EQ(r.bytes[0], 3000u);
@@ -66,12 +66,12 @@ TEST(Timeline, HandBuiltPipelineHasTheHandComputedCriticalPath) {
   t.compute(0, 1.0, "partition");
   t.receive(1, t.send(0, 1, 100));  // 1 ms serial + 2 ms latency: head has it at 4
   t.mark(1, "tile");
-  t.compute(1, 0.5, "split");       // 4.5
-  t.receive(2, t.send(1, 2, 400));  // 0.4 + 0.1: node 2 has it at 5.0
-  t.compute(1, 10.0, "render");     // head renders until 14.5
-  t.compute(2, 6.0, "render");      // node 2 renders until 11.0
-  t.receive(1, t.send(2, 1, 2000)); // 2 ms + 0.1: arrives 13.1, head busy until 14.5
-  t.compute(1, 1.0, "composite");   // 15.5
+  t.compute(1, 0.5, "split");        // 4.5
+  t.receive(2, t.send(1, 2, 400));   // 0.4 + 0.1: node 2 has it at 5.0
+  t.compute(1, 10.0, "render");      // head renders until 14.5
+  t.compute(2, 6.0, "render");       // node 2 renders until 11.0
+  t.receive(1, t.send(2, 1, 2000));  // 2 ms + 0.1: arrives 13.1, head busy until 14.5
+  t.compute(1, 1.0, "composite");    // 15.5
   t.mark(1, "done");
   t.receive(0, t.send(1, 0, 300));  // 3 ms + 2 ms: 20.5
   const auto r = t.run(net, link);

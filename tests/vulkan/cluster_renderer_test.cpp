@@ -83,7 +83,8 @@ class ClusterRendererTest : public VulkanTest {
 TEST_F(ClusterRendererTest, EveryModeMatchesTheSingleRenderAtChangingCamerasAndSizes) {
   const Scene scene = smallMolecule();
   expectExact(scene, {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("2x2")}, "sort_both_2x2");
-  expectExact(scene, {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("1,2"), .capability = {2, 1, 3}, .schedule = "radix-k"},
+  expectExact(scene,
+              {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("1,2"), .capability = {2, 1, 3}, .schedule = "radix-k"},
               "sort_both_uneven");
   expectExact(scene, {.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("1x3")}, "sort_first_3");
   expectExact(scene, {.mode = PipelineMode::SortLast, .layout = ClusterLayout::parse("3x1"), .schedule = "binary-swap", .sparse = false},
@@ -156,7 +157,9 @@ TEST_F(ClusterRendererTest, AFailureOnAnyRankReachesEveryRank) {
     EXPECT_LT(seconds, 30.0);
     for (int r = 0; r < 5; ++r) {
       EXPECT_NE(errors[size_t(r)], "") << "rank " << r << " got no sb::Error (failing rank " << failingRank << ")";
-      if (r != failingRank) EXPECT_NE(errors[size_t(r)].find("injected failure"), std::string::npos) << errors[size_t(r)];
+      if (r != failingRank) {
+        EXPECT_NE(errors[size_t(r)].find("injected failure"), std::string::npos) << errors[size_t(r)];
+      }
     }
   }
 }
@@ -193,10 +196,10 @@ TEST_F(ClusterRendererTest, BadFrameRequestsAreRefusedAndTheClusterGoesOn) {
     if (!cluster.isClient()) return cluster.serve();
     Camera nan = cameraFor(scene, 64, 48);
     nan.view[0][0] = std::numeric_limits<float>::quiet_NaN();
-    for (const auto& [camera, request] : std::vector<std::pair<Camera, FrameRequest>>{
-             {cameraFor(scene, 64, 48), {.width = 0, .height = 48}},
-             {cameraFor(scene, 64, 48), {.width = 64, .height = kMaxFrameSide + 1}},
-             {nan, {.width = 64, .height = 48}}}) {
+    for (const auto& [camera, request] :
+         std::vector<std::pair<Camera, FrameRequest>>{{cameraFor(scene, 64, 48), {.width = 0, .height = 48}},
+                                                      {cameraFor(scene, 64, 48), {.width = 64, .height = kMaxFrameSide + 1}},
+                                                      {nan, {.width = 64, .height = 48}}}) {
       try {
         cluster.renderFrame(camera, request);
       } catch (const Error& e) {

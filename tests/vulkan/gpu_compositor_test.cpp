@@ -37,7 +37,8 @@ TEST_F(GpuCompositor, OverRgba8IsExact) {
   GpuLayerCompositor gpu(device());
   for (uint32_t n : {1u, 2u, 3u, 8u}) {
     const auto layers = randomLayers(n, 97, 31, PixelFormat::Rgba8, false, 7 + n);
-    EXPECT_TRUE(compareImages(compositeReference(layers, CompositeMode::Over), gpu.composite(layers, CompositeMode::Over)).identical()) << n;
+    EXPECT_TRUE(compareImages(compositeReference(layers, CompositeMode::Over), gpu.composite(layers, CompositeMode::Over)).identical())
+        << n;
   }
 }
 

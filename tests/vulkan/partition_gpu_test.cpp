@@ -27,15 +27,16 @@ TEST_F(DpbpGpu, EqualsTheCppReference) {
   };
   int compared = 0;
   for (int sceneIndex = 0; sceneIndex < 3; ++sceneIndex) {
-    const Scene scene = makeBuiltinScene(sceneIndex == 2 ? "translucent" : "molecule",
-                                         {.triangles = 20000 + 20000 * uint64_t(sceneIndex), .seed = uint64_t(sceneIndex + 1),
-                                          .groupSize = 120 + 200 * uint32_t(sceneIndex)});
+    const Scene scene = makeBuiltinScene(sceneIndex == 2 ? "translucent" : "molecule", {.triangles = 20000 + 20000 * uint64_t(sceneIndex),
+                                                                                        .seed = uint64_t(sceneIndex + 1),
+                                                                                        .groupSize = 120 + 200 * uint32_t(sceneIndex)});
     for (int view = 0; view < 3; ++view) {
       const uint32_t width = 97 + 211 * uint32_t(view), height = 89 + 97 * uint32_t(view);
-      const Camera camera = Camera::orbit(scene.bounds, {360 * random(), 160 * random() - 80, 0.4f + random()}, float(width) / float(height));
+      const Camera camera =
+          Camera::orbit(scene.bounds, {360 * random(), 160 * random() - 80, 0.4f + random()}, float(width) / float(height));
       for (uint32_t n : {2u, 3u, 5u, 8u, 13u, 64u}) {
         PartitionRequest request{.frameWidth = width, .frameHeight = height, .camera = &camera, .scene = &scene};
-        for (uint32_t j = 0; j < n; ++j) request.weights.push_back(0.5f + 2.5f * random());
+        for (uint32_t j = 0; j < n; ++j) request.capability.push_back(0.5f + 2.5f * random());
         const Partition a = cpu->partition(request);
         const Partition b = gpu->partition(request);
         ASSERT_EQ(a.nodes.size(), b.nodes.size());
@@ -64,7 +65,7 @@ TEST_F(DpbpGpu, EqualsTheCppReferenceWithWarmStartOverFrames) {
     // Frame 5 also has 9 pixels for 9 tiles, which the cuts cannot make (an error inside DPBP).
     const uint32_t width = frame == 5 ? 3 : 400, height = frame == 5 ? 3 : 300;
     PartitionRequest request{.frameWidth = width, .frameHeight = height, .camera = &camera, .scene = &scene};
-    request.weights = {1, 1, 2, 1, 3, 1, 1, 2, 1};
+    request.capability = {1, 1, 2, 1, 3, 1, 1, 2, 1};
     request.options.warmStart = true;
     request.options.feedbackPasses = 2;
     if (frame == 5) {
@@ -74,7 +75,7 @@ TEST_F(DpbpGpu, EqualsTheCppReferenceWithWarmStartOverFrames) {
     }
     const Partition a = cpu->partition(request);
     const Partition b = gpu->partition(request);
-    for (size_t j = 0; j < request.weights.size(); ++j) {
+    for (size_t j = 0; j < request.capability.size(); ++j) {
       ASSERT_EQ(a.nodes[j].rects, b.nodes[j].rects) << "frame " << frame << " node " << j;
       ASSERT_EQ(a.nodes[j].groups, b.nodes[j].groups) << "frame " << frame << " node " << j;
     }
@@ -121,7 +122,7 @@ TEST_F(DpbpGpu, SortFirstFrameFromTheListsEqualsTheFullRender) {
   for (const char* algo : {"dpbp", "dpbp-gpu", "interleaved"}) {
     auto partitioner = makePartitioner(algo, &device());
     PartitionRequest request{.frameWidth = 161, .frameHeight = 121, .camera = &camera, .scene = &scene};
-    request.weights = {1.0f, 2.0f, 1.0f, 3.0f, 1.0f};
+    request.capability = {1.0f, 2.0f, 1.0f, 3.0f, 1.0f};
     const Partition p = partitioner->partition(request);
     Image stitched(161, 121);
     for (const NodeWork& node : p.nodes) {

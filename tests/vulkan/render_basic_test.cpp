@@ -63,7 +63,7 @@ TEST_F(RenderBasic, AllGroupsByListEqualsTheWholeSceneAndNoGroupsIsEmpty) {
   RenderRequest listed = frameRequest(120, 90);
   listed.groups.emplace();
   for (uint32_t id = static_cast<uint32_t>(scene.groups.size()); id-- > 0;) listed.groups->push_back(id);  // any order
-  listed.groups->push_back(0);  // and duplicates
+  listed.groups->push_back(0);                                                                             // and duplicates
   EXPECT_IMAGES_EQUAL(whole, renderer.render(camera, listed), "group_list_all");
   RenderRequest none = frameRequest(120, 90);
   none.groups.emplace();

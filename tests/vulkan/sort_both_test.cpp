@@ -23,7 +23,8 @@ TEST_F(SortBoth, SlabPartitionsOfAFrameCompositeExactly) {
   Renderer renderer(device(), scene);
   const Camera camera = cameraFor(scene, 149, 111);
   const Image full = renderer.render(camera, frameRequest(149, 111));
-  for (const std::vector<float>& weights : {std::vector<float>{1, 1, 1}, std::vector<float>{1, 2, 3, 1}, std::vector<float>{1, 1, 1, 1, 1, 1, 1, 1}}) {
+  for (const std::vector<float>& weights :
+       {std::vector<float>{1, 1, 1}, std::vector<float>{1, 2, 3, 1}, std::vector<float>{1, 1, 1, 1, 1, 1, 1, 1}}) {
     const SlabPartition slabs = partitionSlabs(scene, camera, 149, 111, {0, 0, 149, 111}, weights);
     ASSERT_EQ(slabs.slabs.size(), weights.size());
     for (size_t i = 0; i + 1 < weights.size(); ++i) EXPECT_EQ(slabs.slabs[i].back, slabs.slabs[i + 1].front) << "shared boundary";
@@ -63,7 +64,7 @@ TEST_F(SortBoth, TilesOfSlabsComposedByIlcaEqualTheFullRender) {
   // 3 clusters of 2, 3 and 2 nodes: clusters balanced by capacity, slabs inside.
   const std::vector<std::vector<float>> clusters{{1, 1}, {1, 2, 1}, {2, 1}};
   PartitionRequest tiles{.frameWidth = 163, .frameHeight = 119, .camera = &camera, .scene = &scene};
-  for (const auto& c : clusters) tiles.weights.push_back(float(std::accumulate(c.begin(), c.end(), 0.0f)));
+  for (const auto& c : clusters) tiles.capability.push_back(float(std::accumulate(c.begin(), c.end(), 0.0f)));
   const Partition p = makePartitioner("dpbp")->partition(tiles);
   Image frame(163, 119);
   for (size_t k = 0; k < clusters.size(); ++k) {

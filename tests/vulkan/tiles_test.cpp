@@ -63,18 +63,17 @@ TEST_P(Tiles, StitchedTilesEqualTheFullFrame) {
   EXPECT_GT(culledSomewhere, 0u) << "tile culling should skip groups in some tiles";
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Grids, Tiles,
-    ::testing::Values(TileCase{"2x2_even", 160, 120, evenCuts(160, 2), evenCuts(120, 2)},
-                      TileCase{"2x2_odd", 161, 121, evenCuts(161, 2), evenCuts(121, 2)},
-                      TileCase{"3x5_odd", 161, 121, evenCuts(161, 3), evenCuts(121, 5)},
-                      TileCase{"3x5_even", 160, 120, evenCuts(160, 3), evenCuts(120, 5)},
-                      TileCase{"uneven_odd", 161, 121, {0, 1, 37, 100, 161}, {0, 60, 61, 121}},
-                      TileCase{"uneven_even", 200, 150, {0, 13, 14, 150, 200}, {0, 1, 99, 150}},
-                      TileCase{"2x2_half", 161, 121, evenCuts(161, 2), evenCuts(121, 2), PixelFormat::Rgba16F},
-                      TileCase{"3x5_translucent", 161, 121, evenCuts(161, 3), evenCuts(121, 5), PixelFormat::Rgba8,
-                               "translucent"}),
-    [](const ::testing::TestParamInfo<TileCase>& p) { return p.param.name; });
+INSTANTIATE_TEST_SUITE_P(Grids, Tiles,
+                         ::testing::Values(TileCase{"2x2_even", 160, 120, evenCuts(160, 2), evenCuts(120, 2)},
+                                           TileCase{"2x2_odd", 161, 121, evenCuts(161, 2), evenCuts(121, 2)},
+                                           TileCase{"3x5_odd", 161, 121, evenCuts(161, 3), evenCuts(121, 5)},
+                                           TileCase{"3x5_even", 160, 120, evenCuts(160, 3), evenCuts(120, 5)},
+                                           TileCase{"uneven_odd", 161, 121, {0, 1, 37, 100, 161}, {0, 60, 61, 121}},
+                                           TileCase{"uneven_even", 200, 150, {0, 13, 14, 150, 200}, {0, 1, 99, 150}},
+                                           TileCase{"2x2_half", 161, 121, evenCuts(161, 2), evenCuts(121, 2), PixelFormat::Rgba16F},
+                                           TileCase{"3x5_translucent", 161, 121, evenCuts(161, 3), evenCuts(121, 5), PixelFormat::Rgba8,
+                                                    "translucent"}),
+                         [](const ::testing::TestParamInfo<TileCase>& p) { return p.param.name; });
 
 // What the cost cells are for: a tile's estimated cost follows the triangles the renderer
 // keeps after culling runs to the tile, far closer than pieces of whole group boxes do.

@@ -14,8 +14,10 @@ TEST(Validation, TheLogCatchesAnInvalidCall) {
     VulkanDevice device({.validation = true, .log = &log});
     ASSERT_TRUE(device.validationEnabled());
     // A zero-sized buffer violates VUID-VkBufferCreateInfo-size-00912.
-    const VkBufferCreateInfo info{.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO, .size = 0,
-                                  .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT, .sharingMode = VK_SHARING_MODE_EXCLUSIVE};
+    const VkBufferCreateInfo info{.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO,
+                                  .size = 0,
+                                  .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                  .sharingMode = VK_SHARING_MODE_EXCLUSIVE};
     VkBuffer buffer = VK_NULL_HANDLE;
     const auto& vkd = device.impl().device;
     if (vkd.getDispatcher()->vkCreateBuffer(*vkd, &info, nullptr, &buffer) == VK_SUCCESS) {
@@ -33,8 +35,10 @@ TEST(Validation, TheLogCatchesALeak) {
   {
     VulkanDevice device({.validation = true, .log = &log});
     const auto& vkd = device.impl().device;
-    const VkBufferCreateInfo info{.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO, .size = 64,
-                                  .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT, .sharingMode = VK_SHARING_MODE_EXCLUSIVE};
+    const VkBufferCreateInfo info{.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO,
+                                  .size = 64,
+                                  .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                  .sharingMode = VK_SHARING_MODE_EXCLUSIVE};
     VkBuffer leaked = VK_NULL_HANDLE;
     ASSERT_EQ(vkd.getDispatcher()->vkCreateBuffer(*vkd, &info, nullptr, &leaked), VK_SUCCESS);
   }  // the device is destroyed with the buffer still alive: the layer must report it

@@ -24,13 +24,16 @@ TEST_F(VirtualClusterTest, FramesEqualTheSingleNodeRenderInEveryMode) {
   const Scene scene = smallMolecule("molecule", 40000);
   const uint32_t w = 157, h = 113;
   const Camera camera = cameraFor(scene, w, h);
-  for (const Case& c : {Case{PipelineMode::SortBoth, "2,3", {1, 2, 1, 1, 3}, "ilca"},
-                        Case{PipelineMode::SortBoth, "3x2", {}, "radix-k"},
-                        Case{PipelineMode::SortFirst, "1x5", {1, 2, 3, 1, 1}, "ilca"},
-                        Case{PipelineMode::SortLast, "1x4", {}, "binary-swap"},
-                        Case{PipelineMode::SortLastDepth, "1x3", {}, "direct-send"}}) {
-    VirtualClusterConfig config{.mode = c.mode, .layout = ClusterLayout::parse(c.layout), .capability = c.capability,
-                                .schedule = c.schedule, .width = w, .height = h};
+  for (const Case& c :
+       {Case{PipelineMode::SortBoth, "2,3", {1, 2, 1, 1, 3}, "ilca"}, Case{PipelineMode::SortBoth, "3x2", {}, "radix-k"},
+        Case{PipelineMode::SortFirst, "1x5", {1, 2, 3, 1, 1}, "ilca"}, Case{PipelineMode::SortLast, "1x4", {}, "binary-swap"},
+        Case{PipelineMode::SortLastDepth, "1x3", {}, "direct-send"}}) {
+    VirtualClusterConfig config{.mode = c.mode,
+                                .layout = ClusterLayout::parse(c.layout),
+                                .capability = c.capability,
+                                .schedule = c.schedule,
+                                .width = w,
+                                .height = h};
     VirtualCluster cluster(device(), scene, config);
     Image reference;
     cluster.singleNodeMs(camera, &reference);
@@ -48,11 +51,15 @@ TEST_F(VirtualClusterTest, FramesStayExactWhileRenderFeedbackMovesTheSplits) {
   // boundaries from frame to frame; every frame must still equal the single render.
   const Scene scene = smallMolecule("molecule", 40000);
   const uint32_t w = 157, h = 113;
-  for (const Case& c : {Case{PipelineMode::SortBoth, "2,3", {1, 2, 1, 1, 3}, "ilca"},
-                        Case{PipelineMode::SortFirst, "1x4", {}, "ilca"},
+  for (const Case& c : {Case{PipelineMode::SortBoth, "2,3", {1, 2, 1, 1, 3}, "ilca"}, Case{PipelineMode::SortFirst, "1x4", {}, "ilca"},
                         Case{PipelineMode::SortBothDepth, "2x2", {}, "direct-send"}}) {
-    VirtualClusterConfig config{.mode = c.mode, .layout = ClusterLayout::parse(c.layout), .capability = c.capability,
-                                .schedule = c.schedule, .width = w, .height = h, .renderFeedback = true};
+    VirtualClusterConfig config{.mode = c.mode,
+                                .layout = ClusterLayout::parse(c.layout),
+                                .capability = c.capability,
+                                .schedule = c.schedule,
+                                .width = w,
+                                .height = h,
+                                .renderFeedback = true};
     VirtualCluster cluster(device(), scene, config);
     for (int f = 0; f < 3; ++f) {
       const Camera camera = Camera::orbit(scene.bounds, {30.0f + 2.0f * float(f), 20.0f, 1.0f}, float(w) / float(h));
@@ -70,8 +77,8 @@ TEST_F(VirtualClusterTest, BytesFollowTheLayout) {
   const uint32_t w = 128, h = 96;
   const Camera camera = cameraFor(scene, w, h);
   auto run = [&](PipelineMode mode, const char* layout) {
-    VirtualCluster cluster(device(), scene, {.mode = mode, .layout = ClusterLayout::parse(layout), .schedule = "direct-send",
-                                             .width = w, .height = h});
+    VirtualCluster cluster(device(), scene,
+                           {.mode = mode, .layout = ClusterLayout::parse(layout), .schedule = "direct-send", .width = w, .height = h});
     return cluster.renderFrame(camera);
   };
   const uint64_t frameBytes = uint64_t{w} * h * 4;

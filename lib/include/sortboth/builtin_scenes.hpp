@@ -10,8 +10,8 @@ namespace sb {
 
 /// Parameters of the built-in scenes.
 struct BuiltinSceneOptions {
-  uint64_t triangles = 200000;  ///< target total; the result is the closest reachable total
-  uint64_t seed = 1;            ///< the same seed always gives the same scene
+  uint64_t triangles = 200000;             ///< target total; the result is the closest reachable total
+  uint64_t seed = 1;                       ///< the same seed always gives the same scene
   uint32_t groupSize = kDefaultGroupSize;  ///< triangles per draw group
 };
 

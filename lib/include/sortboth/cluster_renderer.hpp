@@ -24,11 +24,11 @@ class VulkanDevice;
 /// How the render nodes divide the work; the same on every rank.
 struct ClusterConfig {
   PipelineMode mode = PipelineMode::SortBoth;
-  ClusterLayout layout;              ///< of the world's render nodes (the mode's forMode is applied)
-  std::vector<float> capability;     ///< per render node (> 0); empty = all 1
-  std::string schedule = "ilca";     ///< compositing schedule inside clusters (scheduleRegistry())
-  bool sparse = true;                ///< layer pieces in the active-pixel encoding
-  bool balanceRows = false;          ///< strips split by active pixels (needs sparse and a schedule that can)
+  ClusterLayout layout;           ///< of the world's render nodes (the mode's forMode is applied)
+  std::vector<float> capability;  ///< per render node (> 0); empty = all 1
+  std::string schedule = "ilca";  ///< compositing schedule inside clusters (scheduleRegistry())
+  bool sparse = true;             ///< layer pieces in the active-pixel encoding
+  bool balanceRows = false;       ///< strips split by active pixels (needs sparse and a schedule that can)
   /// Balance by measured render times: rank 0 learns a ScreenCostMap for DPBP, the heads
   /// learn SlabShares (docs/partitioning.md). Images do not change.
   bool renderFeedback = true;
@@ -39,7 +39,7 @@ struct ClusterConfig {
 /// What rank 0 asks for.
 struct FrameRequest {
   uint32_t width = 1280, height = 960;  ///< at most kMaxFrameSide each
-  bool overlay = false;  ///< also return which cluster (tile) and node (slab) made each pixel
+  bool overlay = false;                 ///< also return which cluster (tile) and node (slab) made each pixel
 };
 
 /// The largest frame side a ClusterRenderer accepts.
@@ -47,8 +47,8 @@ inline constexpr uint32_t kMaxFrameSide = 16384;
 
 /// One finished frame at rank 0.
 struct ClusterFrame {
-  Image image;                  ///< premultiplied RGBA8, alpha 0 where nothing was drawn
-  std::optional<Image> overlay; ///< when asked: each pixel in its node's colour, empty pixels in the cluster's
+  Image image;                   ///< premultiplied RGBA8, alpha 0 where nothing was drawn
+  std::optional<Image> overlay;  ///< when asked: each pixel in its node's colour, empty pixels in the cluster's
   FrameStats stats;
 };
 

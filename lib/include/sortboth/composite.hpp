@@ -32,11 +32,11 @@ class LayerMerger {
 
 /// One rank's part of a composite.
 struct CompositeJob {
-  const Image* layer = nullptr;    ///< this rank's layer; all ranks the same size and format
-  std::vector<int> rankAtPosition; ///< depth order: rankAtPosition[0] is the nearest layer; empty = rank order
+  const Image* layer = nullptr;     ///< this rank's layer; all ranks the same size and format
+  std::vector<int> rankAtPosition;  ///< depth order: rankAtPosition[0] is the nearest layer; empty = rank order
   CompositeMode mode = CompositeMode::Over;
-  int gatherRank = 0;              ///< where the full image is assembled; -1 = no gather
-  bool sparse = false;             ///< active-pixel encoding of pieces: runs of empty pixels are not sent
+  int gatherRank = 0;   ///< where the full image is assembled; -1 = no gather
+  bool sparse = false;  ///< active-pixel encoding of pieces: runs of empty pixels are not sent
   /// Split the strips where the ranks' summed active pixels are equal instead of into
   /// equal rows, so no rank receives most of the geometry's pixels. Needs sparse pieces
   /// (dense pieces cost their rows) and a schedule that can (ScheduleCapabilities); it
@@ -50,10 +50,10 @@ struct CompositeJob {
 
 /// What a rank ends with.
 struct CompositeResult {
-  uint32_t firstRow = 0;        ///< the rows this rank owns: [firstRow, firstRow + strip.height())
-  std::optional<Image> strip;   ///< finished rows (empty when the rank owns none)
-  std::optional<Image> image;   ///< the whole tile, at the gather rank
-  double compositeMs = 0;       ///< the schedule itself
+  uint32_t firstRow = 0;       ///< the rows this rank owns: [firstRow, firstRow + strip.height())
+  std::optional<Image> strip;  ///< finished rows (empty when the rank owns none)
+  std::optional<Image> image;  ///< the whole tile, at the gather rank
+  double compositeMs = 0;      ///< the schedule itself
   double gatherMs = 0;
 };
 

@@ -6,7 +6,7 @@
 namespace sb {
 
 /// cpu: the C++ code; gpu: the Vulkan compute kernels; auto: the first frames run both and
-/// time them, then the faster one is kept (see docs/performance.md).
+/// time them, then the faster one is kept (docs/performance.md, "CPU or GPU compute").
 enum class ComputeDevice { Auto, Cpu, Gpu };
 
 /// Parses "auto", "cpu" or "gpu"; throws sb::Error(InvalidArgument) on anything else.

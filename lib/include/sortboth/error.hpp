@@ -34,8 +34,7 @@ class Error : public std::runtime_error {
 /// A malformed or unreadable input file; what() names the file and the problem.
 class LoadError : public Error {
  public:
-  LoadError(const std::string& file, const std::string& problem)
-      : Error(ErrorCode::Load, file + ": " + problem), file_(file) {}
+  LoadError(const std::string& file, const std::string& problem) : Error(ErrorCode::Load, file + ": " + problem), file_(file) {}
   /// The file that failed to load.
   const std::string& file() const noexcept { return file_; }
 
@@ -45,13 +44,20 @@ class LoadError : public Error {
 
 inline const char* errorCodeName(ErrorCode code) noexcept {
   switch (code) {
-    case ErrorCode::InvalidArgument: return "invalid argument";
-    case ErrorCode::Vulkan: return "vulkan";
-    case ErrorCode::Io: return "i/o";
-    case ErrorCode::Load: return "load";
-    case ErrorCode::Validation: return "validation";
-    case ErrorCode::Transport: return "transport";
-    case ErrorCode::Internal: return "internal";
+    case ErrorCode::InvalidArgument:
+      return "invalid argument";
+    case ErrorCode::Vulkan:
+      return "vulkan";
+    case ErrorCode::Io:
+      return "i/o";
+    case ErrorCode::Load:
+      return "load";
+    case ErrorCode::Validation:
+      return "validation";
+    case ErrorCode::Transport:
+      return "transport";
+    case ErrorCode::Internal:
+      return "internal";
   }
   return "unknown";
 }

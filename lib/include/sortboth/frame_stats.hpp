@@ -13,21 +13,21 @@ namespace sb {
 
 /// One render node's part of a frame, as it reports it to rank 0.
 struct NodeFrameStats {
-  double renderMs = 0;              ///< its render, measured on the node
-  double compositeMs = 0;           ///< its schedule plus the gather
+  double renderMs = 0;     ///< its render, measured on the node
+  double compositeMs = 0;  ///< its schedule plus the gather
   uint64_t trianglesDrawn = 0;
-  uint64_t bytesInCluster = 0;      ///< sent to cluster peers while compositing
-  uint64_t bytesHeadToNodes = 0;    ///< slab assignments sent (heads only)
+  uint64_t bytesInCluster = 0;                         ///< sent to cluster peers while compositing
+  uint64_t bytesHeadToNodes = 0;                       ///< slab assignments sent (heads only)
   ComputeDevice compositeDevice = ComputeDevice::Cpu;  ///< where it merged (Auto: still timing both)
 };
 
 /// One frame at rank 0.
 struct FrameStats {
-  uint32_t frame = 0;               ///< 1 for the first frame of a ClusterRenderer
+  uint32_t frame = 0;  ///< 1 for the first frame of a ClusterRenderer
   uint32_t width = 0, height = 0;
-  double frameMs = 0;               ///< renderFrame end to end: partition, render, composite, display
-  PartitionMetrics partition;       ///< of the clusters' tiles
-  std::string partitioner;          ///< the DPBP that ran ("dpbp", "dpbp-gpu"; "dpbp-auto" while timing both)
+  double frameMs = 0;          ///< renderFrame end to end: partition, render, composite, display
+  PartitionMetrics partition;  ///< of the clusters' tiles
+  std::string partitioner;     ///< the DPBP that ran ("dpbp", "dpbp-gpu"; "dpbp-auto" while timing both)
   std::vector<NodeFrameStats> nodes;
   uint64_t bytesClientToHeads = 0, bytesHeadsToNodes = 0, bytesInsideClusters = 0, bytesToDisplay = 0;
 };

@@ -1,6 +1,6 @@
 #pragma once
 // sb::FrameWriter: writes a sequence of images on a thread of its own, so encoding a frame
-// (an EXR at 1280x960 takes tens of ms) overlaps rendering the next one.
+// (slow for EXR; docs/performance.md, "Renderer") overlaps rendering the next one.
 #include <condition_variable>
 #include <deque>
 #include <exception>

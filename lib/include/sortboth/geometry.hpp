@@ -45,9 +45,7 @@ struct Aabb {
   glm::vec3 center() const { return (min + max) * 0.5f; }
   glm::vec3 extent() const { return max - min; }
   /// Corner i (bit 0: x, bit 1: y, bit 2: z pick max).
-  glm::vec3 corner(int i) const {
-    return {(i & 1) ? max.x : min.x, (i & 2) ? max.y : min.y, (i & 4) ? max.z : min.z};
-  }
+  glm::vec3 corner(int i) const { return {(i & 1) ? max.x : min.x, (i & 2) ? max.y : min.y, (i & 4) ? max.z : min.z}; }
 };
 
 /// A box with its own orthonormal axes: centre + sum of +-halfExtent[i] * axis[i].

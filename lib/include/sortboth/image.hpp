@@ -41,9 +41,7 @@ class Image {
   std::span<const uint8_t> bytes() const { return pixels_; }
   /// The bytes of pixel (x, y).
   uint8_t* pixel(uint32_t x, uint32_t y) { return pixels_.data() + (uint64_t{y} * width_ + x) * bytesPerPixel(format_); }
-  const uint8_t* pixel(uint32_t x, uint32_t y) const {
-    return pixels_.data() + (uint64_t{y} * width_ + x) * bytesPerPixel(format_);
-  }
+  const uint8_t* pixel(uint32_t x, uint32_t y) const { return pixels_.data() + (uint64_t{y} * width_ + x) * bytesPerPixel(format_); }
   /// Pixel (x, y) as floats in [0, 1] (premultiplied).
   glm::vec4 pixelValue(uint32_t x, uint32_t y) const;
   /// Stores a premultiplied float colour at (x, y), rounding to the image's format.
@@ -91,9 +89,9 @@ Image compositeByDepth(std::span<const Image> layers);
 
 /// How two images differ.
 struct ImageDifference {
-  bool sameShape = true;         ///< same width, height and format
-  uint64_t differingPixels = 0;  ///< pixels with any colour channel different
-  float maxDifference = 0;       ///< largest channel difference, in [0, 1] units
+  bool sameShape = true;              ///< same width, height and format
+  uint64_t differingPixels = 0;       ///< pixels with any colour channel different
+  float maxDifference = 0;            ///< largest channel difference, in [0, 1] units
   uint64_t depthDifferingPixels = 0;  ///< pixels whose depth differs (when both have depth)
   /// True when shapes match and no colour differs.
   bool identical() const { return sameShape && differingPixels == 0; }

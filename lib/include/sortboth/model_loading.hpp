@@ -17,8 +17,8 @@ struct MoleculeOptions {
   float radiusScale = 1.0f;           ///< times the van der Waals radius
   bool dropWaters = false;
   bool dropHydrogens = false;
-  bool allModels = false;             ///< NMR files: every model instead of the first
-  bool bonds = false;                 ///< also draw bonds (distance-based) as cylinders
+  bool allModels = false;  ///< NMR files: every model instead of the first
+  bool bonds = false;      ///< also draw bonds (distance-based) as cylinders
 };
 
 /// Where loading time went (milliseconds), for benchmarks.
@@ -52,7 +52,7 @@ Scene loadMoleculeFromPdbText(std::string text, const std::string& name, const M
 Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize = kDefaultGroupSize, LoadTimings* timings = nullptr);
 
 /// Loads a PDB or mmCIF file (plain or gzip) as spheres with CPK colours.
-Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options = {},
-                   uint32_t groupSize = kDefaultGroupSize, LoadTimings* timings = nullptr);
+Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options = {}, uint32_t groupSize = kDefaultGroupSize,
+                   LoadTimings* timings = nullptr);
 
 }  // namespace sb

@@ -1,7 +1,7 @@
 #pragma once
 // Sort-first partitioning: split a frame into one screen region per render node (or
 // cluster) so that the estimated cost N_prim + k * N_pixel of each region follows the
-// nodes' capability weights, and list the draw groups each region must render.
+// nodes' capabilities, and list the draw groups each region must render.
 // Algorithms (one file each in lib/src/partition/, chosen by name): dpbp (the
 // dissertation's Algorithm 1), dpbp-gpu (the same on Vulkan compute), static,
 // interleaved, median-cut (Whelan) and mahd (Mueller).
@@ -80,8 +80,8 @@ struct PartitionOptions {
   /// in dense tiles. 0 = off (the dissertation's rule).
   uint32_t cutSearchMoves = 2;
   /// DPBP: when the cut search is stuck, let the best start also move cuts of larger
-  /// subtrees (one or two pixels; each try re-cuts up to the whole frame). On 1aon,
-  /// G = 512, n = 64: median imbalance 3.3 -> 2.9 %, DPBP ~5.6 -> 7.6 ms.
+  /// subtrees (one or two pixels; each try re-cuts up to the whole frame): a lower
+  /// imbalance for a longer partition (docs/partitioning.md, "Cut search").
   bool cutSearchEscalate = true;
   /// interleaved: tiles per node (granularity ratio g).
   uint32_t granularity = 4;
@@ -107,8 +107,8 @@ struct PartitionRequest {
   uint32_t frameHeight = 0;
   const Camera* camera = nullptr;
   const Scene* scene = nullptr;
-  std::vector<float> weights;  ///< one capability per node (> 0); empty = n equal nodes
-  uint32_t nodes = 0;          ///< n, used when weights is empty
+  std::vector<float> capability;  ///< one per node (> 0): its relative speed; empty = n equal nodes
+  uint32_t nodes = 0;             ///< n, used when capability is empty
   PartitionOptions options;
   /// Measured cost corrections from earlier frames (same frame size, else ignored): each
   /// unit's weight is multiplied by the factor at the centre of its interval.
@@ -117,23 +117,23 @@ struct PartitionRequest {
 
 /// What one node (or cluster) gets.
 struct NodeWork {
-  std::vector<Rect> rects;        ///< disjoint; one for every algorithm but interleaved
-  std::vector<uint32_t> groups;   ///< draw-group IDs whose box touches the rects, ascending
+  std::vector<Rect> rects;       ///< disjoint; one for every algorithm but interleaved
+  std::vector<uint32_t> groups;  ///< draw-group IDs whose box touches the rects, ascending
   uint64_t triangles = 0;
-  double cost = 0;                ///< estimated: triangles + k * pixels of the touching units
+  double cost = 0;  ///< estimated: triangles + k * pixels of the touching units
 };
 
-/// Per-frame metrics (DESIGN.md §7).
+/// Per-frame metrics (docs/architecture.md, "Metrics and time definitions").
 struct PartitionMetrics {
-  uint64_t trianglesInFrame = 0;     ///< W': triangles of on-screen units
+  uint64_t trianglesInFrame = 0;  ///< W': triangles of on-screen units
   uint32_t unitsInFrame = 0;
-  double overlapMeasured = 0;        ///< sum_j W_j / W'
-  double overlapPredicted = 0;       ///< eq. 4.1.6 with the measured mean box size, mean over regions
-  double imbalanceTriangles = 0;     ///< (max - min) * J / sum of W_j / DC_j
-  double imbalanceCost = 0;          ///< the same over estimated cost
+  double overlapMeasured = 0;     ///< sum_j W_j / W'
+  double overlapPredicted = 0;    ///< eq. 4.1.6 with the measured mean box size, mean over regions
+  double imbalanceTriangles = 0;  ///< (max - min) * J / sum of W_j / DC_j
+  double imbalanceCost = 0;       ///< the same over estimated cost
   double meanBoxWidth = 0, meanBoxHeight = 0;
-  double partitionMs = 0;            ///< the algorithm itself, projection included
-  uint64_t listBytes = 0;            ///< bytes of the group lists sent to nodes (4 per ID + 16 per rect)
+  double partitionMs = 0;  ///< the algorithm itself, projection included
+  uint64_t listBytes = 0;  ///< bytes of the group lists sent to nodes (4 per ID + 16 per rect)
 };
 
 /// The result: node j of the request gets nodes[j].
@@ -164,14 +164,13 @@ class Partitioner {
   /// What it can do (from the registry).
   virtual PartitionerCapabilities capabilities() const;
   /// Partitions one frame; throws sb::Error(InvalidArgument) for impossible requests
-  /// (frame smaller than n pixels, zero/negative weights, no camera or scene, an option
+  /// (frame smaller than n pixels, zero/negative capabilities, no camera or scene, an option
   /// the algorithm does not have).
   virtual Partition partition(const PartitionRequest& request);
 
  protected:
   /// The algorithm: rectangles per node (groups are assigned afterwards, the same way for all).
-  virtual std::vector<std::vector<Rect>> regions(const PartitionRequest& request,
-                                                 const std::vector<ScreenInterval>& intervals) = 0;
+  virtual std::vector<std::vector<Rect>> regions(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) = 0;
 };
 
 /// "dpbp", "static", "interleaved", "median-cut", "mahd"; "dpbp-gpu" needs a device.
@@ -199,6 +198,6 @@ struct RateTreeNode {
   int32_t children[2] = {-1, -1};
   double weight = 0;  ///< sum of the leaves' capabilities
 };
-std::vector<RateTreeNode> buildPartitionRateTree(const std::vector<float>& weights);
+std::vector<RateTreeNode> buildPartitionRateTree(const std::vector<float>& capability);
 
 }  // namespace sb

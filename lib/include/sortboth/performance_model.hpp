@@ -11,7 +11,8 @@
 // overlap of ILCA's slabs: each extra slab of a tile adds z of its triangles (groups
 // crossing a slab boundary are drawn by both slabs); the depth modes split objects, z = 0.
 // (The dissertation's (1 + w sqrt(K/P))^3 treats depth like a third screen axis cut K
-// ways; the slabs are n per tile, and measured here 32 slabs drew 2.8x the triangles.)
+// ways; the slabs are n per tile, and they draw far more overlap than that predicts:
+// docs/virtual-cluster.md, "Performance model".)
 // Three terms are ours, all calibrated: t0, the fixed cost of one render call,
 // kP · P/K, the per-pixel cost of a software rasterizer (clear, scan conversion and
 // readback of the node's tile), and e, the cost of an overlap copy of a triangle
@@ -32,23 +33,23 @@ namespace sb {
 
 /// The calibrated constants.
 struct PerformanceModel {
-  double msPerTriangle = 1e-4;     ///< 1 / DC: a triangle of the node's share of the frame
+  double msPerTriangle = 1e-4;  ///< 1 / DC: a triangle of the node's share of the frame
   /// A triangle drawn beyond that share (the overlap copies of tiles and slabs), which the
-  /// scissor or the slab test mostly rejects: lavapipe spends ~23 ns on one it rejects
-  /// and 100-130 ns on one it rasterises. 0 = the same as msPerTriangle.
+  /// scissor or the slab test mostly rejects, far more cheaply than lavapipe rasterises
+  /// one (docs/partitioning.md, "Render feedback"). 0 = the same as msPerTriangle.
   double msPerExtraTriangle = 0;
-  double msPerTilePixel = 0;       ///< kP
-  double fixedMs = 1.0;            ///< t0
-  double pixelsPerMs = 1e5;        ///< C (compositing, per node)
-  double boxEdgePixels = 20;       ///< w at the calibration size: from the overlap the nodes drew
-  double slabOverlap = 0;          ///< z: extra triangles per extra ILCA slab, as a fraction
-  double renderImbalance = 1.0;    ///< beta: slowest / mean node render, one node per tile (sort-first)
-  double slabImbalance = 1.0;      ///< beta_s: the same with slabs, which split each tile's cost again
-  double byteFraction = 1.0;       ///< sigma: bytes sent / dense layer bytes inside clusters
+  double msPerTilePixel = 0;     ///< kP
+  double fixedMs = 1.0;          ///< t0
+  double pixelsPerMs = 1e5;      ///< C (compositing, per node)
+  double boxEdgePixels = 20;     ///< w at the calibration size: from the overlap the nodes drew
+  double slabOverlap = 0;        ///< z: extra triangles per extra ILCA slab, as a fraction
+  double renderImbalance = 1.0;  ///< beta: slowest / mean node render, one node per tile (sort-first)
+  double slabImbalance = 1.0;    ///< beta_s: the same with slabs, which split each tile's cost again
+  double byteFraction = 1.0;     ///< sigma: bytes sent / dense layer bytes inside clusters
   /// tau: what a compositing node spends per peer after the slowest render beyond the
   /// even exchange and its compositing work: it takes the pieces in a fixed order, waits
   /// for each, and ILCA's equal-row strips give the nodes that own the geometry's rows most
-  /// of the active pixels. Measured here 0.5-0.6 ms per peer on both networks.
+  /// of the active pixels (docs/virtual-cluster.md, "Performance model").
   double perPeerMs = 0;
   uint32_t calibrationWidth = 1280, calibrationHeight = 960;
   std::string device;
@@ -99,7 +100,7 @@ LayoutPlan planLayout(const PerformanceModel& model, uint32_t nodes, uint32_t wi
                       const NetworkModel& network);
 
 /// Constants measured on lavapipe (LP_NUM_THREADS=0) on the development machine, used by
-/// `--layout auto` when no calibration file is given (see README, "Planner").
+/// `--layout auto` when no calibration file is given (docs/virtual-cluster.md, "Planner").
 PerformanceModel defaultLavapipeModel();
 
 }  // namespace sb

@@ -15,7 +15,7 @@
 
 namespace sb {
 
-/// How the nodes divide the work (DESIGN.md §1).
+/// How the nodes divide the work (docs/architecture.md, "Modes").
 enum class PipelineMode {
   SortFirst,      ///< one node per cluster: DPBP tiles only
   SortLast,       ///< one cluster: ILCA depth slabs of the whole frame, over-compositing
@@ -25,9 +25,7 @@ enum class PipelineMode {
 };
 
 /// Whether the mode composites by depth (colour + 32-bit depth per pixel) instead of over.
-inline bool usesDepthCompositing(PipelineMode mode) {
-  return mode == PipelineMode::SortLastDepth || mode == PipelineMode::SortBothDepth;
-}
+inline bool usesDepthCompositing(PipelineMode mode) { return mode == PipelineMode::SortLastDepth || mode == PipelineMode::SortBothDepth; }
 
 /// "sort-first", "sort-last", "sort-last-depth", "sort-both", "sort-both-depth"; throws sb::Error on others.
 PipelineMode parsePipelineMode(const std::string& text);
@@ -71,16 +69,17 @@ struct SlabAssignment {
   static SlabAssignment decode(std::span<const uint8_t> bytes);
 };
 
-/// DPBP's options in the pipeline: group boxes cut into 4 x 4 pieces, because the
-/// renderer culls runs of triangles inside groups (a group crossing a tile border costs
-/// each side only its share; measured on 32 tiles of 1.45M triangles: slowest node
-/// 15.7 -> 9.9 ms); one pass per frame with the feedback carried over from the previous
-/// frame (warmStart) and no cut search, because the partition is on the critical path.
+/// DPBP's options in the pipeline: cost cells, and group boxes cut into 4 x 4 pieces for
+/// scenes without them, because the renderer culls runs of triangles inside groups (a
+/// group crossing a tile border costs each side only its share; docs/partitioning.md,
+/// "Pieces" and "Cost cells"); one pass per frame with the feedback carried over from the
+/// previous frame (warmStart) and no cut search, because the partition is on the critical
+/// path (docs/partitioning.md, "The pipeline's DPBP").
 PartitionOptions pipelinePartitionOptions();
 
 /// Phase 2 at a head: the tile's groups split among the cluster's nodes by capability,
 /// as depth slabs (ILCA) or, for the depth modes, contiguous runs of groups (object split).
 std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
-                                      const TileAssignment& tile, const std::vector<float>& nodeWeights, PipelineMode mode);
+                                      const TileAssignment& tile, const std::vector<float>& nodeCapability, PipelineMode mode);
 
 }  // namespace sb

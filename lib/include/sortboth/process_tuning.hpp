@@ -5,8 +5,8 @@ namespace sb {
 
 /// Keeps freed heap memory mapped (glibc M_TRIM_THRESHOLD / M_MMAP_THRESHOLD): frames,
 /// layers and lavapipe's scene memory are tens of MiB, and by default every free hands
-/// them back to the kernel and every new one faults them in again (measured: 660 instead
-/// of 170 ms per 1.45M-triangle frame on lavapipe; most of a composite's time). A
+/// them back to the kernel and every new one faults them in again, which on lavapipe
+/// costs most of a frame's time and of a composite's (docs/performance.md, "Renderer"). A
 /// VulkanDevice on a CPU device calls this itself (VulkanDeviceOptions opts out).
 void keepFreedMemoryMapped();
 

@@ -18,14 +18,14 @@ class VulkanDevice;
 
 /// What one render call produces.
 struct RenderRequest {
-  uint32_t frameWidth = 0;   ///< the whole frame; the projection always covers it
+  uint32_t frameWidth = 0;  ///< the whole frame; the projection always covers it
   uint32_t frameHeight = 0;
   std::optional<Rect> tile;  ///< the part to draw and read back; default: the whole frame
   DepthSlab slab;            ///< fragments kept: front <= depth < back
   PixelFormat format = PixelFormat::Rgba8;
-  bool readDepth = false;    ///< also read back window depth (1.0 where empty)
+  bool readDepth = false;                       ///< also read back window depth (1.0 where empty)
   std::optional<std::vector<uint32_t>> groups;  ///< group IDs to draw; default: all
-  float ambient = 0.25f;     ///< ambient share of the headlight shading
+  float ambient = 0.25f;                        ///< ambient share of the headlight shading
   /// Slab renders: drop triangles wholly in front of or behind the slab before they are
   /// rasterised (cull distances, where the device has them). The image is the same either
   /// way; off only to measure what it saves.

@@ -36,22 +36,22 @@ struct Material {
 /// A viewpoint that came with the model (glTF cameras).
 struct SceneCamera {
   std::string name;
-  glm::mat4 view{1.0f};     ///< world -> eye
+  glm::mat4 view{1.0f};  ///< world -> eye
   float yfovRadians = 0.8f;
-  float aspectRatio = 0.0f; ///< 0 = use the frame's
+  float aspectRatio = 0.0f;  ///< 0 = use the frame's
   float znear = 0.01f;
-  float zfar = 0.0f;        ///< 0 = infinite in glTF; callers fit far to the scene
+  float zfar = 0.0f;  ///< 0 = infinite in glTF; callers fit far to the scene
 };
 
 /// A run of triangles drawn with one draw call: the unit partitioners hand out.
 struct DrawGroup {
-  uint32_t firstIndex = 0;  ///< into Scene::indices
-  uint32_t indexCount = 0;  ///< 3 per triangle
-  Aabb bounds;              ///< world AABB of the group's vertices
-  OrientedBox box;          ///< oriented box (principal axes) containing every vertex
-  bool translucent = false; ///< some vertex has alpha < 1: drawn after opaque, back to front
-  uint32_t firstCell = 0;   ///< into Scene::costCells
-  uint32_t cellCount = 0;   ///< 0: the group has no cells (a hand-built scene)
+  uint32_t firstIndex = 0;   ///< into Scene::indices
+  uint32_t indexCount = 0;   ///< 3 per triangle
+  Aabb bounds;               ///< world AABB of the group's vertices
+  OrientedBox box;           ///< oriented box (principal axes) containing every vertex
+  bool translucent = false;  ///< some vertex has alpha < 1: drawn after opaque, back to front
+  uint32_t firstCell = 0;    ///< into Scene::costCells
+  uint32_t cellCount = 0;    ///< 0: the group has no cells (a hand-built scene)
   uint32_t triangleCount() const { return indexCount / 3; }
 };
 
@@ -59,7 +59,7 @@ struct DrawGroup {
 /// its own): the renderer culls runs of triangles inside a group to the tile and slab, so
 /// what a node draws follows the cells that reach its region, not whole group boxes.
 struct CostCell {
-  Aabb bounds;             ///< world AABB of the cell's triangles
+  Aabb bounds;  ///< world AABB of the cell's triangles
   uint32_t triangles = 0;
 };
 
@@ -81,9 +81,9 @@ struct Scene {
   std::string name;
   std::vector<Vertex> vertices;
   std::vector<uint32_t> indices;
-  std::vector<DrawGroup> groups;      ///< leaves, in draw (index) order
-  std::vector<GroupNode> groupTree;   ///< node 0 is the root; leaves map 1:1 to groups
-  std::vector<CostCell> costCells;    ///< every group's cells, in group order (DrawGroup::firstCell)
+  std::vector<DrawGroup> groups;     ///< leaves, in draw (index) order
+  std::vector<GroupNode> groupTree;  ///< node 0 is the root; leaves map 1:1 to groups
+  std::vector<CostCell> costCells;   ///< every group's cells, in group order (DrawGroup::firstCell)
   std::vector<Material> materials;
   std::vector<SceneCamera> cameras;
   Aabb bounds;
@@ -106,16 +106,15 @@ struct Scene {
 void buildSpatialGroups(Scene& scene, uint32_t groupSize);
 
 /// Triangles per cost cell: a few atoms of a molecule. Smaller cells predict a node's
-/// drawn triangles more closely and cost the client more projections (see README,
-/// "Cost cells").
+/// drawn triangles more closely and cost the client more projections
+/// (docs/partitioning.md, "Cost cells").
 constexpr uint32_t kCostCellTriangles = 256;
 
-/// The measured default group size (see README, "Primitive groups").
+/// The default group size, chosen by measurement (docs/partitioning.md, "Draw groups").
 constexpr uint32_t kDefaultGroupSize = 4096;
 
 /// Per-vertex normals from the triangles around each vertex (area weighted).
-void computeVertexNormals(std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, uint32_t firstVertex,
-                          uint32_t firstIndex);
+void computeVertexNormals(std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, uint32_t firstVertex, uint32_t firstIndex);
 
 /// The oriented box of points: principal axes of their covariance, extents fitted.
 OrientedBox fitOrientedBox(const std::vector<glm::vec3>& points);

@@ -17,9 +17,7 @@ struct DepthSlab {
   float front = -std::numeric_limits<float>::infinity();
   float back = std::numeric_limits<float>::infinity();
   /// True when the slab removes anything (i.e. is not the whole depth range).
-  bool limited() const {
-    return front != -std::numeric_limits<float>::infinity() || back != std::numeric_limits<float>::infinity();
-  }
+  bool limited() const { return front != -std::numeric_limits<float>::infinity() || back != std::numeric_limits<float>::infinity(); }
 };
 
 /// The sort-last split of a tile (or frame) into depth slabs, one per node.
@@ -28,17 +26,17 @@ struct SlabPartition {
   std::vector<std::vector<uint32_t>> groups;  ///< per slab: the draw groups whose depth range reaches it
   std::vector<uint64_t> triangles;            ///< per slab, estimated: the eighths of each group's depth range inside it
   uint64_t trianglesInTile = 0;
-  double overlapMeasured = 1.0;               ///< sum of slab triangles / triangles in the tile
-  double overlapPredicted = 1.0;              ///< eq. 5.5.5 along depth: sum_i (D_i + d) / D, d = mean group depth
-  double imbalance = 0.0;                     ///< as for tiles, over triangles / capability
+  double overlapMeasured = 1.0;   ///< sum of slab triangles / triangles in the tile
+  double overlapPredicted = 1.0;  ///< eq. 5.5.5 along depth: sum_i (D_i + d) / D, d = mean group depth
+  double imbalance = 0.0;         ///< as for tiles, over triangles / capability
 };
 
 /// Splits the eye-space depth range of the groups (all, or `groups`) that reach `tile`
-/// into weights.size() slabs whose triangle counts follow the weights, with DPBP's
+/// into capability.size() slabs whose triangle counts follow the capabilities, with DPBP's
 /// machinery on the depth axis (buckets, prefix sums, partition-rate tree). A group
 /// crossing a boundary goes to both slabs; the renderer's slab test splits it exactly.
-SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
-                             const Rect& tile, const std::vector<float>& weights, const std::vector<uint32_t>* groups = nullptr);
+SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight, const Rect& tile,
+                             const std::vector<float>& capability, const std::vector<uint32_t>* groups = nullptr);
 
 /// K + 1 window-depth boundaries of K equal eye-space divisions of bounds for camera;
 /// element 0 is -inf and element K is +inf so that the slabs cover everything.

@@ -79,6 +79,17 @@ class Transport {
   virtual void announceFailure(const std::string& what) = 0;
 };
 
+/// One link's speed, one way.
+struct LinkSpeed {
+  double latencyUs = 0;  ///< half the round trip of an 8-byte message
+  double gbps = 0;       ///< from the round trip of a 4 MiB message, latency taken out
+};
+
+/// Measures the link between ranks 0 and 1 by bouncing small and large messages (what the
+/// virtual cluster's network model is calibrated with). Collective on ranks 0 and 1 (the
+/// others return at once, with zeros); throws sb::Error(InvalidArgument) for fewer than 2 ranks.
+LinkSpeed measureLinkSpeed(Transport& transport);
+
 /// Runs fn(transport) on `ranks` threads connected by an in-process network and rethrows
 /// the first exception; a rank that throws announces its failure to the others first.
 /// Counters cover every message.

@@ -69,11 +69,11 @@ class Timeline {
   void mark(int node, const std::string& label);
 
   struct Result {
-    std::vector<double> finishMs;                     ///< per node
-    std::vector<std::map<std::string, double>> marks; ///< per node: label -> clock (first time reached)
+    std::vector<double> finishMs;                          ///< per node
+    std::vector<std::map<std::string, double>> marks;      ///< per node: label -> clock (first time reached)
     std::vector<std::map<std::string, double>> computeMs;  ///< per node: label -> summed work
-    uint64_t bytes[2] = {0, 0};                       ///< per LinkClass
-    double endMs() const;                             ///< the critical path: the last node to finish
+    uint64_t bytes[2] = {0, 0};                            ///< per LinkClass
+    double endMs() const;                                  ///< the critical path: the last node to finish
   };
   /// Replays every program; linkOf(from, to) gives the class of each message's link.
   /// Throws sb::Error(InvalidArgument) when a receive never gets its message.
@@ -95,12 +95,12 @@ class Timeline {
 /// How a virtual cluster is set up.
 struct VirtualClusterConfig {
   PipelineMode mode = PipelineMode::SortBoth;
-  ClusterLayout layout;             ///< of the N nodes (forMode applied by the executor)
-  std::vector<float> capability;    ///< per node (> 0, empty = all 1): partition weights, and
-                                    ///< a node of capability c renders in measured / c ms
+  ClusterLayout layout;           ///< of the N nodes (forMode applied by the executor)
+  std::vector<float> capability;  ///< per node (> 0, empty = all 1): its relative speed, which
+                                  ///< the partitions follow; a node of capability c renders in measured / c ms
   std::string schedule = "ilca";
-  bool sparse = false;              ///< active-pixel pieces inside clusters
-  bool balanceRows = false;         ///< CompositeJob::balanceRows: strips split by active pixels
+  bool sparse = false;       ///< active-pixel pieces inside clusters
+  bool balanceRows = false;  ///< CompositeJob::balanceRows: strips split by active pixels
   NetworkModel network = NetworkModel::preset("2004");
   uint32_t width = 1280, height = 960;
   PartitionOptions partition = pipelinePartitionOptions();  ///< DPBP tunables (cost model k, pieces, feedback passes)
@@ -116,13 +116,13 @@ struct VirtualClusterConfig {
 
 /// One modelled frame. Times are on the virtual timeline, in ms from the frame's start.
 struct VirtualFrame {
-  Image image;                 ///< the assembled frame (real pixels)
-  double clientMs = 0;         ///< phase 1: projection and DPBP at the client
-  double serverMs = 0;         ///< phase 2: from the first head getting its tile to the last strip finished
-  double frameMs = 0;          ///< end to end, display assembly included
-  double renderMsMax = 0;      ///< slowest node's (capability-scaled) render
-  double compositeMsMax = 0;   ///< slowest node's compositing work (CPU time, no waiting)
-  std::vector<double> nodeRenderMs;   ///< capability-scaled
+  Image image;                       ///< the assembled frame (real pixels)
+  double clientMs = 0;               ///< phase 1: projection and DPBP at the client
+  double serverMs = 0;               ///< phase 2: from the first head getting its tile to the last strip finished
+  double frameMs = 0;                ///< end to end, display assembly included
+  double renderMsMax = 0;            ///< slowest node's (capability-scaled) render
+  double compositeMsMax = 0;         ///< slowest node's compositing work (CPU time, no waiting)
+  std::vector<double> nodeRenderMs;  ///< capability-scaled
   std::vector<uint64_t> nodeTriangles;
   uint64_t bytesClientToHeads = 0, bytesHeadsToNodes = 0;
   uint64_t bytesInsideClusters = 0;  ///< layer pieces exchanged among a cluster's nodes
@@ -132,11 +132,11 @@ struct VirtualFrame {
   /// The dissertation's accounting (Fig. 6.10): every layer leaves its node once, to peers
   /// and (finished) towards the display; our extra hop through the head is not counted.
   uint64_t pixelBytes() const { return bytesInsideClusters + bytesToDisplay; }
-  PartitionMetrics partition;  ///< of the tiles
-  double imbalanceRenderTime = 0;  ///< (max - min) * N / sum of node render times
-  double tilePixels = 0;           ///< mean tile area (pixels)
+  PartitionMetrics partition;           ///< of the tiles
+  double imbalanceRenderTime = 0;       ///< (max - min) * N / sum of node render times
+  double tilePixels = 0;                ///< mean tile area (pixels)
   std::vector<double> nodeCompositeMs;  ///< compositing work per node (CPU time)
-  NetworkModel network;            ///< what the times above were modelled with
+  NetworkModel network;                 ///< what the times above were modelled with
   /// The single-node render of the same camera, measured next to this frame by whoever
   /// asked (0 = not measured): speedups from it are immune to the machine's drift.
   double referenceMs = 0;

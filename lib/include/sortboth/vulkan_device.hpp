@@ -33,8 +33,8 @@ struct VulkanDeviceOptions {
   ValidationLog* log = nullptr;       ///< where validation messages go (also printed to stderr)
   /// On a CPU device (lavapipe), raise glibc's malloc trim threshold for this process.
   /// Without it glibc hands lavapipe's freed scene memory back to the kernel after
-  /// every flush and re-faults it on the next: measured 660 ms instead of 190 ms for
-  /// 1.45M triangles at LP_NUM_THREADS=0. It is process-wide, hence an option.
+  /// every flush and re-faults it on the next, which costs most of a frame's time
+  /// (docs/performance.md, "Renderer"). It is process-wide, hence an option.
   bool tuneAllocatorForCpuDevice = true;
 };
 

@@ -26,8 +26,7 @@ bool emptyAt(const uint8_t* colour, const float* depth, uint64_t i, uint32_t bpp
 
 #if defined(__x86_64__)
 // RGBA8: 8 pixels per step, one 8-bit mask each; returns the pixels done (a multiple of 64).
-__attribute__((target("avx2"))) uint64_t emptyMaskRgba8Avx2(const uint8_t* colour, const float* depth, uint64_t pixels,
-                                                            uint64_t* words) {
+__attribute__((target("avx2"))) uint64_t emptyMaskRgba8Avx2(const uint8_t* colour, const float* depth, uint64_t pixels, uint64_t* words) {
   const __m256i zero = _mm256_setzero_si256();
   const __m256 far = _mm256_set1_ps(1.0f);
   uint64_t i = 0;

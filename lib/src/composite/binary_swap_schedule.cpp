@@ -32,7 +32,8 @@ class BinarySwapSchedule final : public CompositingSchedule {
         sendRows(t, order[pos - 1], kFoldTag, layer, 0, layer.height(), job.mode, job.sparse);
         return result;  // folded away: owns no rows
       }
-      mine = combine(std::move(mine), receiveRows(t, order[pos + 1], kFoldTag, layer.width(), layer.height(), layer.format(), job.mode, job.sparse), job);
+      mine = combine(std::move(mine),
+                     receiveRows(t, order[pos + 1], kFoldTag, layer.width(), layer.height(), layer.format(), job.mode, job.sparse), job);
     }
     const uint32_t v = pos < 2 * extra ? pos / 2 : pos - extra;
     auto rankOf = [&](uint32_t virtualIndex) { return order[virtualIndex < extra ? 2 * virtualIndex : virtualIndex + extra]; };

@@ -78,7 +78,7 @@ Image GpuLayerCompositor::composite(const std::vector<Image>& layers, CompositeM
         std::memcpy(static_cast<uint8_t*>(m.buffers[2].mapped) + l * pixels * 4, layers[l].depth().data(), pixels * 4);
       }
     }
-    detail::ComputeKernel& kernel = mode == CompositeMode::Depth ? m.depth
+    detail::ComputeKernel& kernel = mode == CompositeMode::Depth           ? m.depth
                                     : first.format() == PixelFormat::Rgba8 ? m.overRgba8
                                                                            : m.overRgba16f;
     std::vector<vk::Buffer> bound{*m.buffers[0].buffer, *m.buffers[1].buffer};
@@ -99,7 +99,8 @@ Image GpuLayerCompositor::composite(const std::vector<Image>& layers, CompositeM
     cmd.pipelineBarrier2({.memoryBarrierCount = 1, .pMemoryBarriers = &toHost});
     m.submission.submitAndWait();
     if (*m.timestamps) {
-      const auto [result, ticks] = m.timestamps.getResults<uint64_t>(0, 2, 16, 8, vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+      const auto [result, ticks] =
+          m.timestamps.getResults<uint64_t>(0, 2, 16, 8, vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
       if (result == vk::Result::eSuccess) m.kernelMs = double(ticks[1] - ticks[0]) * m.periodNs * 1e-6;
     }
     Image out(first.width(), first.height(), first.format());

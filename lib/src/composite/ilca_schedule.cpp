@@ -23,7 +23,7 @@ class IlcaSchedule final : public CompositingSchedule {
     const std::vector<uint32_t> strips = stripBoundaries(t, job);
     const uint32_t first = strips[i], rows = strips[i + 1] - strips[i];
     Image far = rowsOf(layer, first, rows, job.mode);  // the run i .. (behind)
-    std::optional<Image> near;                          // the run 0 .. i-1 (in front)
+    std::optional<Image> near;                         // the run 0 .. i-1 (in front)
     // Every piece is sent before the first receive: sends do not wait (the transport
     // buffers them), so no rank's sending waits on another's receiving. With a send and a
     // receive per step, a late rank held up every rank that needed its piece, then every

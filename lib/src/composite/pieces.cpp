@@ -91,8 +91,9 @@ void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first,
       t.send(to, tag, encodeSparse(rowsOf(image, first, count, mode), mode));  // no depth yet: all at the far plane
       return;
     }
-    t.send(to, tag, encodeActivePixels(image.bytes().data() + offset * bytesPerPixel(image.format()), depth,
-                                       uint64_t{count} * image.width(), bytesPerPixel(image.format())));
+    t.send(to, tag,
+           encodeActivePixels(image.bytes().data() + offset * bytesPerPixel(image.format()), depth, uint64_t{count} * image.width(),
+                              bytesPerPixel(image.format())));
     return;
   }
   // Dense rows are contiguous in the image: colour goes straight from it; depth mode
@@ -105,8 +106,7 @@ void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first,
   }
 }
 
-Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format, CompositeMode mode,
-                  bool sparse) {
+Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format, CompositeMode mode, bool sparse) {
   if (count == 0) return {};
   if (sparse) return decodeSparse(t.recvMessage(from, tag), width, count, format, mode);
   Image piece(width, count, format);  // received straight into

@@ -41,8 +41,7 @@ inline constexpr int kDepthTagOffset = 20000;
 
 /// Sends rows of image to `to` / receives rows from `from` (row counts agreed by both
 /// sides); sparse uses the active-pixel encoding, so message sizes vary.
-void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode,
-              bool sparse = false);
+void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode, bool sparse = false);
 Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format, CompositeMode mode,
                   bool sparse = false);
 

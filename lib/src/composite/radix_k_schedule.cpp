@@ -57,8 +57,9 @@ class RadixKSchedule final : public CompositingSchedule {
       std::vector<Image> pieces(g);
       if (b > a) {
         for (uint32_t d = 0; d < g; ++d) {
-          pieces[d] = d == digit ? rowsOf(*source, a, b - a, job.mode)
-                                 : receiveRows(t, order[base + d * stride], tag, layer.width(), b - a, layer.format(), job.mode, job.sparse);
+          pieces[d] = d == digit
+                          ? rowsOf(*source, a, b - a, job.mode)
+                          : receiveRows(t, order[base + d * stride], tag, layer.width(), b - a, layer.format(), job.mode, job.sparse);
         }
         mine = mergeLayers(pieces, job);  // members in depth order: d = 0 is nearest
       } else {

@@ -61,8 +61,8 @@ class RingSchedule final : public CompositingSchedule {
   // A hop: a flag byte (front run present), then the back run, then the front run; dense
   // runs have known sizes, sparse (active-pixel) ones are preceded by their byte count.
   // hasFront comes from the topology (the sender lies before the strip), so empty strips agree too.
-  static void send(Transport& t, int to, int tag, const Image& back, const std::optional<Image>& front, bool hasFront,
-                   CompositeMode mode, bool sparse) {
+  static void send(Transport& t, int to, int tag, const Image& back, const std::optional<Image>& front, bool hasFront, CompositeMode mode,
+                   bool sparse) {
     std::vector<uint8_t> bytes{static_cast<uint8_t>(hasFront ? 1 : 0)};
     auto append = [&](const Image& run, bool sized) {
       const std::vector<uint8_t> b = sparse ? encodeSparse(run, mode) : encode(run, mode);
@@ -80,8 +80,8 @@ class RingSchedule final : public CompositingSchedule {
     t.send(to, tag, bytes);
   }
 
-  static std::pair<Image, std::optional<Image>> receive(Transport& t, int from, int tag, uint32_t width, uint32_t rows,
-                                                        PixelFormat format, CompositeMode mode, bool hasFront, bool sparse) {
+  static std::pair<Image, std::optional<Image>> receive(Transport& t, int from, int tag, uint32_t width, uint32_t rows, PixelFormat format,
+                                                        CompositeMode mode, bool hasFront, bool sparse) {
     auto corrupt = [] { throw Error(ErrorCode::Transport, "ring: unexpected message layout"); };
     std::vector<uint8_t> bytes;
     if (sparse) {

@@ -81,7 +81,8 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
         throw Error(ErrorCode::Transport, "composite: rank " + std::to_string(r) + " reported rows outside the image");
       }
       // Strips are whole rows, so they are received straight into the image.
-      transport.recv(r, kGatherDataTag, image.bytes().subspan(uint64_t{header[0]} * image.rowBytes(), uint64_t{header[1]} * image.rowBytes()));
+      transport.recv(r, kGatherDataTag,
+                     image.bytes().subspan(uint64_t{header[0]} * image.rowBytes(), uint64_t{header[1]} * image.rowBytes()));
     }
     result.image = std::move(image);
   }
@@ -145,7 +146,9 @@ ScheduleCapabilities CompositingSchedule::capabilities() const {
 
 void checkScheduleCanRun(const std::string& schedule, const CompositeJob& job) {
   const Entry* e = find(schedule);
-  if (!e) throw Error(ErrorCode::InvalidArgument, "unknown schedule '" + schedule + "' (known: " + namesWith([](const ScheduleCapabilities&) { return true; }) + ")");
+  if (!e)
+    throw Error(ErrorCode::InvalidArgument,
+                "unknown schedule '" + schedule + "' (known: " + namesWith([](const ScheduleCapabilities&) { return true; }) + ")");
   const ScheduleCapabilities& can = e->info.capabilities;
   if (job.sparse && !can.sparsePieces) throw Error(ErrorCode::InvalidArgument, "schedule " + schedule + " cannot send sparse pieces");
   if (job.mode == CompositeMode::Depth && !can.depthMode) {
@@ -164,7 +167,9 @@ std::unique_ptr<CompositingSchedule> makeRadixKSchedule(const std::vector<uint32
 
 std::unique_ptr<CompositingSchedule> makeSchedule(const std::string& name) {
   const Entry* e = find(name);
-  if (!e) throw Error(ErrorCode::InvalidArgument, "unknown schedule '" + name + "' (known: " + namesWith([](const ScheduleCapabilities&) { return true; }) + ")");
+  if (!e)
+    throw Error(ErrorCode::InvalidArgument,
+                "unknown schedule '" + name + "' (known: " + namesWith([](const ScheduleCapabilities&) { return true; }) + ")");
   return e->make();
 }
 

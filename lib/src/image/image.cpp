@@ -17,8 +17,7 @@ const char* pixelFormatName(PixelFormat format) { return format == PixelFormat::
 
 Image::Image(uint32_t width, uint32_t height, PixelFormat format) : width_(width), height_(height), format_(format) {
   if (width == 0 || height == 0) {
-    throw Error(ErrorCode::InvalidArgument,
-                "image size must be positive, got " + std::to_string(width) + "x" + std::to_string(height));
+    throw Error(ErrorCode::InvalidArgument, "image size must be positive, got " + std::to_string(width) + "x" + std::to_string(height));
   }
   pixels_.assign(pixelCount() * bytesPerPixel(format), 0);
 }
@@ -75,8 +74,8 @@ Image cropImage(const Image& image, const Rect& r) {
   if (image.hasDepth()) {
     auto& d = out.depth();
     for (uint32_t y = 0; y < r.height; ++y)
-      std::copy_n(image.depth().begin() + static_cast<std::ptrdiff_t>(uint64_t{r.y + y} * image.width() + r.x),
-                  r.width, d.begin() + static_cast<std::ptrdiff_t>(uint64_t{y} * r.width));
+      std::copy_n(image.depth().begin() + static_cast<std::ptrdiff_t>(uint64_t{r.y + y} * image.width() + r.x), r.width,
+                  d.begin() + static_cast<std::ptrdiff_t>(uint64_t{y} * r.width));
   }
   return out;
 }

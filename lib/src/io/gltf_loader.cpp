@@ -20,26 +20,37 @@ namespace {
 constexpr int kMaxNodeDepth = 256;
 
 // Textures are not drawn: accept the bytes without decoding them.
-bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
-  return true;
-}
+bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; }
 
 size_t componentSize(int componentType) {
   switch (componentType) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-    case TINYGLTF_COMPONENT_TYPE_INT: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    default: return 0;
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return 2;
+    case TINYGLTF_COMPONENT_TYPE_INT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return 4;
+    default:
+      return 0;
   }
 }
 
 int componentsOf(int type) {
   switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    default: return 0;
+    case TINYGLTF_TYPE_SCALAR:
+      return 1;
+    case TINYGLTF_TYPE_VEC2:
+      return 2;
+    case TINYGLTF_TYPE_VEC3:
+      return 3;
+    case TINYGLTF_TYPE_VEC4:
+      return 4;
+    default:
+      return 0;
   }
 }
 
@@ -80,8 +91,10 @@ class GltfFlattener {
     out.name = m.name;
     const auto& factor = m.pbrMetallicRoughness.baseColorFactor;
     if (factor.size() == 4) out.baseColor = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
-    if (m.alphaMode == "MASK") out.alphaMode = AlphaMode::Mask;
-    else if (m.alphaMode == "BLEND") out.alphaMode = AlphaMode::Blend;
+    if (m.alphaMode == "MASK")
+      out.alphaMode = AlphaMode::Mask;
+    else if (m.alphaMode == "BLEND")
+      out.alphaMode = AlphaMode::Blend;
     out.alphaCutoff = static_cast<float>(m.alphaCutoff);
     out.doubleSided = m.doubleSided;
     for (int c = 0; c < 4; ++c)
@@ -95,7 +108,8 @@ class GltfFlattener {
         if (!std::isfinite(x)) fail("node " + std::to_string(index) + " has a non-finite transform");
     };
     if (!node.matrix.empty()) {
-      if (node.matrix.size() != 16) fail("node " + std::to_string(index) + " has a matrix of " + std::to_string(node.matrix.size()) + " values");
+      if (node.matrix.size() != 16)
+        fail("node " + std::to_string(index) + " has a matrix of " + std::to_string(node.matrix.size()) + " values");
       finite(node.matrix);
       return glm::make_mat4(node.matrix.data());  // glTF and glm are both column-major
     }
@@ -108,8 +122,10 @@ class GltfFlattener {
   }
 
   void visit(int index, const glm::dmat4& parent, int depth) {
-    if (index < 0 || index >= static_cast<int>(model_.nodes.size())) fail("a scene refers to node " + std::to_string(index) + ", which does not exist");
-    if (onStack_[static_cast<size_t>(index)]) fail("node " + std::to_string(index) + " is its own ancestor (a cycle in the node hierarchy)");
+    if (index < 0 || index >= static_cast<int>(model_.nodes.size()))
+      fail("a scene refers to node " + std::to_string(index) + ", which does not exist");
+    if (onStack_[static_cast<size_t>(index)])
+      fail("node " + std::to_string(index) + " is its own ancestor (a cycle in the node hierarchy)");
     if (depth > kMaxNodeDepth) fail("the node hierarchy is deeper than " + std::to_string(kMaxNodeDepth));
     onStack_[static_cast<size_t>(index)] = 1;
     const tinygltf::Node& node = model_.nodes[static_cast<size_t>(index)];
@@ -182,10 +198,23 @@ class GltfFlattener {
       const uint8_t* p = data + i * stride;
       for (int c = 0; c < n; ++c) {
         switch (acc.componentType) {
-          case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, p + 4 * c, 4); out[i][c] = v; break; }
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: out[i][c] = static_cast<float>(p[c]) / 255.0f; break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p + 2 * c, 2); out[i][c] = static_cast<float>(v) / 65535.0f; break; }
-          default: fail("COLOR_0 must be float, normalized unsigned byte or normalized unsigned short");
+          case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+            float v;
+            std::memcpy(&v, p + 4 * c, 4);
+            out[i][c] = v;
+            break;
+          }
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            out[i][c] = static_cast<float>(p[c]) / 255.0f;
+            break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            uint16_t v;
+            std::memcpy(&v, p + 2 * c, 2);
+            out[i][c] = static_cast<float>(v) / 65535.0f;
+            break;
+          }
+          default:
+            fail("COLOR_0 must be float, normalized unsigned byte or normalized unsigned short");
         }
       }
     }
@@ -200,14 +229,24 @@ class GltfFlattener {
     for (size_t i = 0; i < acc.count; ++i) {
       const uint8_t* p = data + i * stride;
       switch (acc.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: out[i] = p[0]; break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); out[i] = v; break; }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&out[i], p, 4); break;
-        default: fail("indices must be unsigned byte, short or int");
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+          out[i] = p[0];
+          break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          uint16_t v;
+          std::memcpy(&v, p, 2);
+          out[i] = v;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+          std::memcpy(&out[i], p, 4);
+          break;
+        default:
+          fail("indices must be unsigned byte, short or int");
       }
       if (out[i] >= vertexCount) {
-        fail("index " + std::to_string(out[i]) + " at position " + std::to_string(i) + " is out of range (" +
-             std::to_string(vertexCount) + " vertices)");
+        fail("index " + std::to_string(out[i]) + " at position " + std::to_string(i) + " is out of range (" + std::to_string(vertexCount) +
+             " vertices)");
       }
     }
     return out;
@@ -221,8 +260,10 @@ class GltfFlattener {
       tris = idx;
     } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
       for (size_t i = 2; i < idx.size(); ++i) {
-        if (i % 2 == 0) tris.insert(tris.end(), {idx[i - 2], idx[i - 1], idx[i]});
-        else tris.insert(tris.end(), {idx[i - 1], idx[i - 2], idx[i]});  // keep the winding
+        if (i % 2 == 0)
+          tris.insert(tris.end(), {idx[i - 2], idx[i - 1], idx[i]});
+        else
+          tris.insert(tris.end(), {idx[i - 1], idx[i - 2], idx[i]});  // keep the winding
       }
     } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
       for (size_t i = 2; i < idx.size(); ++i) tris.insert(tris.end(), {idx[0], idx[i - 1], idx[i]});
@@ -240,12 +281,14 @@ class GltfFlattener {
     std::vector<glm::vec3> normals;
     if (auto n = p.attributes.find("NORMAL"); n != p.attributes.end()) {
       normals = readVec3(n->second, "NORMAL");
-      if (normals.size() != positions.size()) fail("NORMAL has " + std::to_string(normals.size()) + " elements, POSITION " + std::to_string(positions.size()));
+      if (normals.size() != positions.size())
+        fail("NORMAL has " + std::to_string(normals.size()) + " elements, POSITION " + std::to_string(positions.size()));
     }
     std::vector<glm::vec4> colors;
     if (auto c = p.attributes.find("COLOR_0"); c != p.attributes.end()) {
       colors = readColors(c->second);
-      if (colors.size() != positions.size()) fail("COLOR_0 has " + std::to_string(colors.size()) + " elements, POSITION " + std::to_string(positions.size()));
+      if (colors.size() != positions.size())
+        fail("COLOR_0 has " + std::to_string(colors.size()) + " elements, POSITION " + std::to_string(positions.size()));
     }
     std::vector<uint32_t> indices;
     if (p.indices >= 0) {
@@ -273,8 +316,10 @@ class GltfFlattener {
       if (normalsUsable) {
         const glm::dvec3 n = normalMatrix * glm::dvec3(normals[i]);
         const double len = glm::length(n);
-        if (std::isfinite(len) && len > 0.0) wn = glm::vec3(n / len);
-        else normalsUsable = false;  // broken normals: recomputed from the faces below
+        if (std::isfinite(len) && len > 0.0)
+          wn = glm::vec3(n / len);
+        else
+          normalsUsable = false;  // broken normals: recomputed from the faces below
       }
       glm::vec4 color = material.baseColor * (colors.empty() ? glm::vec4(1.0f) : colors[i]);
       if (material.alphaMode == AlphaMode::Opaque) color.a = 1.0f;

@@ -15,8 +15,7 @@ namespace {
 using nlohmann::json;
 
 // Extensions a file may *require* that change nothing for an untextured renderer.
-const std::set<std::string> kIgnorableRequired = {"KHR_materials_unlit", "KHR_texture_transform", "KHR_texture_basisu",
-                                                  "EXT_texture_webp"};
+const std::set<std::string> kIgnorableRequired = {"KHR_materials_unlit", "KHR_texture_transform", "KHR_texture_basisu", "EXT_texture_webp"};
 
 class SchemaChecker {
  public:
@@ -41,11 +40,15 @@ class SchemaChecker {
     });
     arrayOf(root, "meshes", [&](const json& m, const std::string& at) {
       require(m.contains("primitives") && m["primitives"].is_array(), at + ".primitives must be an array");
-      arrayOf(m, "primitives", [&](const json& p, const std::string& pat) {
-        require(p.contains("attributes") && p["attributes"].is_object(), pat + ".attributes must be an object");
-        for (const auto& [name, value] : p["attributes"].items()) require(value.is_number_integer(), pat + ".attributes." + name + " must be an index");
-        integer(p, "indices", pat), integer(p, "mode", pat), integer(p, "material", pat);
-      }, at);
+      arrayOf(
+          m, "primitives",
+          [&](const json& p, const std::string& pat) {
+            require(p.contains("attributes") && p["attributes"].is_object(), pat + ".attributes must be an object");
+            for (const auto& [name, value] : p["attributes"].items())
+              require(value.is_number_integer(), pat + ".attributes." + name + " must be an index");
+            integer(p, "indices", pat), integer(p, "mode", pat), integer(p, "material", pat);
+          },
+          at);
     });
     arrayOf(root, "materials", [&](const json& m, const std::string& at) {
       if (m.contains("pbrMetallicRoughness")) {
@@ -55,7 +58,8 @@ class SchemaChecker {
       }
       if (m.contains("alphaMode")) {
         const json& mode = m["alphaMode"];
-        require(mode.is_string() && (mode == "OPAQUE" || mode == "MASK" || mode == "BLEND"), at + ".alphaMode must be OPAQUE, MASK or BLEND");
+        require(mode.is_string() && (mode == "OPAQUE" || mode == "MASK" || mode == "BLEND"),
+                at + ".alphaMode must be OPAQUE, MASK or BLEND");
       }
       if (m.contains("alphaCutoff")) require(m["alphaCutoff"].is_number(), at + ".alphaCutoff must be a number");
       if (m.contains("doubleSided")) require(m["doubleSided"].is_boolean(), at + ".doubleSided must be true or false");

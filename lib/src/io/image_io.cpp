@@ -24,8 +24,7 @@ FileKind fileKind(const fs::path& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".exr") return FileKind::Exr;
   if (ext == ".png") return FileKind::Png;
-  throw Error(ErrorCode::InvalidArgument, "unsupported image extension '" + ext + "' for " + path.string() +
-                                              " (use .exr or .png)");
+  throw Error(ErrorCode::InvalidArgument, "unsupported image extension '" + ext + "' for " + path.string() + " (use .exr or .png)");
 }
 
 void requireFolder(const fs::path& path) {
@@ -76,8 +75,7 @@ void writeImage(const fs::path& path, const Image& image, const ImageWriteOption
   if (withDepth) {
     spec.channelnames.push_back("Z");
     spec.z_channel = 4;
-    spec.channelformats = {OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF,
-                           OIIO::TypeDesc::FLOAT};
+    spec.channelformats = {OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT};
   }
   if (!withDepth) {
     // Straight to half: RGBA16F as it is, RGBA8 through a 256-entry table (no float pass).

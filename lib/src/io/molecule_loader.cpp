@@ -32,25 +32,46 @@ struct AtomRecord {
 glm::vec3 cpkColor(gemmi::El el) {
   using gemmi::El;
   switch (el) {
-    case El::H: case El::D: return {1.00f, 1.00f, 1.00f};
-    case El::C: return {0.56f, 0.56f, 0.56f};
-    case El::N: return {0.19f, 0.31f, 0.97f};
-    case El::O: return {1.00f, 0.05f, 0.05f};
-    case El::S: return {1.00f, 1.00f, 0.19f};
-    case El::P: return {1.00f, 0.50f, 0.00f};
-    case El::F: case El::Cl: return {0.12f, 0.94f, 0.12f};
-    case El::Br: return {0.65f, 0.16f, 0.16f};
-    case El::I: return {0.58f, 0.00f, 0.58f};
-    case El::Na: return {0.67f, 0.36f, 0.95f};
-    case El::K: return {0.56f, 0.25f, 0.83f};
-    case El::Mg: return {0.54f, 1.00f, 0.00f};
-    case El::Ca: return {0.24f, 1.00f, 0.00f};
-    case El::Fe: return {0.88f, 0.40f, 0.20f};
-    case El::Zn: return {0.49f, 0.50f, 0.69f};
-    case El::Cu: return {0.78f, 0.50f, 0.20f};
-    case El::Mn: return {0.61f, 0.48f, 0.78f};
-    case El::Se: return {1.00f, 0.63f, 0.00f};
-    default: return {1.00f, 0.08f, 0.58f};
+    case El::H:
+    case El::D:
+      return {1.00f, 1.00f, 1.00f};
+    case El::C:
+      return {0.56f, 0.56f, 0.56f};
+    case El::N:
+      return {0.19f, 0.31f, 0.97f};
+    case El::O:
+      return {1.00f, 0.05f, 0.05f};
+    case El::S:
+      return {1.00f, 1.00f, 0.19f};
+    case El::P:
+      return {1.00f, 0.50f, 0.00f};
+    case El::F:
+    case El::Cl:
+      return {0.12f, 0.94f, 0.12f};
+    case El::Br:
+      return {0.65f, 0.16f, 0.16f};
+    case El::I:
+      return {0.58f, 0.00f, 0.58f};
+    case El::Na:
+      return {0.67f, 0.36f, 0.95f};
+    case El::K:
+      return {0.56f, 0.25f, 0.83f};
+    case El::Mg:
+      return {0.54f, 1.00f, 0.00f};
+    case El::Ca:
+      return {0.24f, 1.00f, 0.00f};
+    case El::Fe:
+      return {0.88f, 0.40f, 0.20f};
+    case El::Zn:
+      return {0.49f, 0.50f, 0.69f};
+    case El::Cu:
+      return {0.78f, 0.50f, 0.20f};
+    case El::Mn:
+      return {0.61f, 0.48f, 0.78f};
+    case El::Se:
+      return {1.00f, 0.63f, 0.00f};
+    default:
+      return {1.00f, 0.08f, 0.58f};
   }
 }
 
@@ -79,8 +100,8 @@ void blankLegacyColumns(char* data, size_t size) {
         const char d = line[78], sign = length > 79 ? line[79] : ' ';
         return (d == ' ' && (sign == ' ' || sign == '\r')) || (std::isdigit(static_cast<unsigned char>(d)) && (sign == '+' || sign == '-'));
       };
-      const bool digitInElement = std::isdigit(static_cast<unsigned char>(line[76])) ||
-                                  (length > 77 && std::isdigit(static_cast<unsigned char>(line[77])));
+      const bool digitInElement =
+          std::isdigit(static_cast<unsigned char>(line[76])) || (length > 77 && std::isdigit(static_cast<unsigned char>(line[77])));
       if (digitInElement || !validCharge()) {
         for (size_t c = 76; c < length && c < 80; ++c)
           if (line[c] != '\r') line[c] = ' ';
@@ -124,8 +145,8 @@ std::vector<AtomRecord> atomsOf(const gemmi::Structure& structure, const std::st
           if (atom.altloc != '\0' && atom.altloc != 'A') continue;  // first conformer only
           const glm::vec3 p(static_cast<float>(atom.pos.x), static_cast<float>(atom.pos.y), static_cast<float>(atom.pos.z));
           if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-            throw LoadError(name, "atom " + atom.name + " of residue " + residue.name + " " +
-                                               residue.seqid.str() + " has a non-finite position");
+            throw LoadError(name,
+                            "atom " + atom.name + " of residue " + residue.name + " " + residue.seqid.str() + " has a non-finite position");
           }
           atoms.push_back({p, atom.element.elem, m});
         }
@@ -200,19 +221,19 @@ std::vector<uint32_t> sphereLevels(const std::vector<AtomRecord>& atoms, const M
   const double finer = std::clamp((target - n * perAtom(coarse)) / (perAtom(coarse + 1) - perAtom(coarse)), 0.0, n);
   std::vector<uint32_t> order(atoms.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-    return gemmi::vdw_radius(atoms[a].element) > gemmi::vdw_radius(atoms[b].element);
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](uint32_t a, uint32_t b) { return gemmi::vdw_radius(atoms[a].element) > gemmi::vdw_radius(atoms[b].element); });
   std::vector<uint32_t> levels(atoms.size(), coarse);
   for (size_t i = 0; i < static_cast<size_t>(std::llround(finer)); ++i) levels[order[i]] = coarse + 1;
   return levels;
 }
 
-Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& name, const MoleculeOptions& options,
-                    uint32_t groupSize, LoadTimings* timings, detail::Stopwatch& clock, double parseMs) {
+Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& name, const MoleculeOptions& options, uint32_t groupSize,
+                    LoadTimings* timings, detail::Stopwatch& clock, double parseMs) {
   const std::vector<uint32_t> levels = sphereLevels(atoms, options);
   std::vector<detail::UnitSphere> spheres;
-  for (uint32_t level = 0; level <= *std::max_element(levels.begin(), levels.end()); ++level) spheres.push_back(detail::makeIcosphere(level));
+  for (uint32_t level = 0; level <= *std::max_element(levels.begin(), levels.end()); ++level)
+    spheres.push_back(detail::makeIcosphere(level));
   Scene scene;
   scene.name = name;
   scene.atomCount = atoms.size();
@@ -224,7 +245,8 @@ Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& nam
   std::vector<uint32_t> colors(atoms.size());
   for (size_t i = 0; i < atoms.size(); ++i) {
     colors[i] = packColor(glm::vec4(cpkColor(atoms[i].element), 1.0f));
-    detail::appendSphere(scene, spheres[levels[i]], atoms[i].position, gemmi::vdw_radius(atoms[i].element) * options.radiusScale, colors[i]);
+    detail::appendSphere(scene, spheres[levels[i]], atoms[i].position, gemmi::vdw_radius(atoms[i].element) * options.radiusScale,
+                         colors[i]);
   }
   if (options.bonds) {
     for (auto [i, j] : findBonds(atoms)) {
@@ -242,8 +264,7 @@ Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& nam
 
 }  // namespace
 
-Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options, uint32_t groupSize,
-                   LoadTimings* timings) {
+Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options, uint32_t groupSize, LoadTimings* timings) {
   detail::Stopwatch clock;
   checkOptions(options);
   if (!std::filesystem::is_regular_file(path)) throw LoadError(path.string(), "no such file");

@@ -86,8 +86,10 @@ uint64_t correctedRatio(uint64_t ratio, uint64_t target, uint64_t leftLoad, uint
   }
   state.lastSign = sign;
   // At most a factor 11/4 (about e) in the odds per pass.
-  if (4 * p > 11 * q) p = 11 * q, q = 4 * q;
-  else if (4 * q > 11 * p) q = 11 * p, p = 4 * p;
+  if (4 * p > 11 * q)
+    p = 11 * q, q = 4 * q;
+  else if (4 * q > 11 * p)
+    q = 11 * p, p = 4 * p;
   normalizePair(p, q, 22);
   const uint64_t x = ratio * p, sum = x + (kRatioScale - ratio) * q;
   const uint64_t full = (kRatioScale * x + sum / 2) / sum;
@@ -111,7 +113,7 @@ SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const SplitRa
 namespace {
 
 bool warmStartFits(const PartitionRequest& request, const std::optional<FeedbackStart>& warm) {
-  return request.options.warmStart && warm && warm->weights == request.weights && warm->frameWidth == request.frameWidth &&
+  return request.options.warmStart && warm && warm->weights == request.capability && warm->frameWidth == request.frameWidth &&
          warm->frameHeight == request.frameHeight;
 }
 
@@ -126,7 +128,7 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
                              std::optional<FeedbackStart>& warm) {
   constexpr double kGoodEnough = 0.01;  // passes stop once the nodes are this close to balanced
   const auto imbalanceOf = [&](const std::vector<uint64_t>& loads) {
-    return loadImbalance(std::vector<double>(loads.begin(), loads.end()), request.weights);
+    return loadImbalance(std::vector<double>(loads.begin(), loads.end()), request.capability);
   };
   SplitRatios ratios = firstPassRatios(tree, request, warm);
   PassResult first = pass(ratios, CutAxes(tree.size(), CutAxis::LongerSide));
@@ -158,7 +160,7 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
   if (request.options.warmStart) {
     // The next frame goes on from the last pass as if it were one more pass of this one.
     const SplitRatios next = correctedRatios(tree, ratios, loads, states);
-    warm = FeedbackStart{next, request.weights, request.frameWidth, request.frameHeight};
+    warm = FeedbackStart{next, request.capability, request.frameWidth, request.frameHeight};
   }
   if (request.options.coarseLevels > 0 && request.options.refineDepth > 0) return std::move(starts.front().second);
   std::vector<PassResult> ordered;
@@ -217,20 +219,19 @@ std::pair<std::vector<uint32_t>, std::vector<uint32_t>> childItems(const CutProb
 
 std::vector<std::vector<Rect>> BisectionPartitioner::regions(const PartitionRequest& request,
                                                              const std::vector<ScreenInterval>& intervals) {
-  const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.weights);
+  const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.capability);
   return bisect(request, intervals, initialRatios(tree), CutAxes(tree.size(), CutAxis::LongerSide));
 }
 
-std::vector<std::vector<Rect>> BisectionPartitioner::bisect(const PartitionRequest& request,
-                                                            const std::vector<ScreenInterval>& intervals,
+std::vector<std::vector<Rect>> BisectionPartitioner::bisect(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals,
                                                             const SplitRatios& ratios, const CutAxes& axes) {
-  const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.weights);
+  const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.capability);
   axesUsed_.assign(tree.size(), CutAxis::LongerSide);
   request_ = &request;
   working_ = intervals;
   beginFrame(intervals);
-  nodeItems_.assign(request.weights.size(), {});
-  std::vector<std::vector<Rect>> out(request.weights.size());
+  nodeItems_.assign(request.capability.size(), {});
+  std::vector<std::vector<Rect>> out(request.capability.size());
   std::vector<uint32_t> all(intervals.size());
   for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
   split(tree, ratios, axes, 0, Rect{0, 0, request.frameWidth, request.frameHeight}, std::move(all), out);

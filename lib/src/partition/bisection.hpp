@@ -70,7 +70,7 @@ double loadImbalance(const std::vector<double>& loads, const std::vector<float>&
 constexpr uint32_t kFullGain = 4096;  ///< gain 1 in the fixed point of FeedbackState::gain
 struct FeedbackState {
   uint32_t gain = kFullGain * 9 / 16;  ///< fixed point, kFullGain = 1
-  int32_t lastSign = 0;  ///< sign of the last correction (+1: left too heavy), 0 before the first
+  int32_t lastSign = 0;                ///< sign of the last correction (+1: left too heavy), 0 before the first
 };
 /// One node's next split ratio from its left and right subtree loads, the capability share
 /// `target` (both in units of kRatioScale); integer only, mirrored by shaders/dpbp_feedback.comp.

@@ -45,7 +45,10 @@ CostCalibration fitCostModel(const std::vector<CostSample>& samples) {
 void saveCostCalibration(const std::string& path, const CostCalibration& c) {
   std::ofstream file(path);
   if (!file) throw Error(ErrorCode::Io, "cannot write " + path);
-  file << nlohmann::json{{"device", c.device}, {"k", c.k}, {"ms_per_triangle", c.msPerTriangle}, {"ms_per_pixel", c.msPerPixel},
+  file << nlohmann::json{{"device", c.device},
+                         {"k", c.k},
+                         {"ms_per_triangle", c.msPerTriangle},
+                         {"ms_per_pixel", c.msPerPixel},
                          {"fixed_ms", c.fixedMs}}
               .dump(1)
        << "\n";

@@ -31,10 +31,17 @@ struct NodeState {
 
 class CutSearch {
  public:
-  CutSearch(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights, const SplitRatios& ratios,
-            const CutAxes& axes, const std::vector<ScreenInterval>& intervals, uint32_t width, uint32_t height)
-      : tree_(tree), weights_(weights), ratios_(ratios), axes_(axes), intervals_(intervals), nodes_(tree.size()),
-        loads_(weights.size(), 0.0), parent_(tree.size(), -1), leafNode_(weights.size(), 0) {
+  CutSearch(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights, const SplitRatios& ratios, const CutAxes& axes,
+            const std::vector<ScreenInterval>& intervals, uint32_t width, uint32_t height)
+      : tree_(tree),
+        weights_(weights),
+        ratios_(ratios),
+        axes_(axes),
+        intervals_(intervals),
+        nodes_(tree.size()),
+        loads_(weights.size(), 0.0),
+        parent_(tree.size(), -1),
+        leafNode_(weights.size(), 0) {
     for (size_t i = 0; i < tree.size(); ++i) {
       for (int32_t c : tree[i].children)
         if (c >= 0) parent_[static_cast<size_t>(c)] = static_cast<int32_t>(i);
@@ -123,8 +130,7 @@ class CutSearch {
 
   // The leaf loads under `node` for this region and these items, into trialLoads_, with
   // per-depth scratch lists so a try allocates nothing once the lists have grown.
-  void loadsBelow(size_t node, const Rect& region, const std::vector<uint32_t>& items, std::optional<uint32_t> cut,
-                  size_t depth) {
+  void loadsBelow(size_t node, const Rect& region, const std::vector<uint32_t>& items, std::optional<uint32_t> cut, size_t depth) {
     const RateTreeNode& t = tree_[node];
     if (t.leafCount == 1) {
       double load = 0;
@@ -187,14 +193,14 @@ class CutSearch {
 }  // namespace
 
 PassResult searchCuts(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, std::vector<PassResult> starts) {
-  const uint32_t moves = request.options.cutSearchMoves * static_cast<uint32_t>(request.weights.size());
+  const uint32_t moves = request.options.cutSearchMoves * static_cast<uint32_t>(request.capability.size());
   std::unique_ptr<CutSearch> best;
   size_t bestStart = 0;
   for (size_t i = 0; i < starts.size(); ++i) {
     const PassResult& start = starts[i];
     if (tree.size() < 3 || start.intervals.empty() || moves == 0) break;
-    auto search = std::make_unique<CutSearch>(tree, request.weights, start.ratios, start.axes, start.intervals,
-                                              request.frameWidth, request.frameHeight);
+    auto search = std::make_unique<CutSearch>(tree, request.capability, start.ratios, start.axes, start.intervals, request.frameWidth,
+                                              request.frameHeight);
     search->run(moves, false);
     if (!best || search->imbalance() < best->imbalance()) best = std::move(search), bestStart = i;
   }

@@ -20,8 +20,8 @@ constexpr uint32_t kDepthBuckets = 4096;
 
 constexpr uint32_t kPiecesPerGroup = 8;
 
-SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
-                             const Rect& tile, const std::vector<float>& weights, const std::vector<uint32_t>* groups) {
+SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight, const Rect& tile,
+                             const std::vector<float>& weights, const std::vector<uint32_t>* groups) {
   const auto n = static_cast<uint32_t>(weights.size());
   buildPartitionRateTree(weights);  // validates
   if (n > kDepthBuckets) throw Error(ErrorCode::InvalidArgument, "at most " + std::to_string(kDepthBuckets) + " slabs");
@@ -94,9 +94,7 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   // Depth onto the x axis of a kDepthBuckets x 1 "frame"; a margin keeps assignment conservative.
   const float scale = float(kDepthBuckets) / (hi - lo);
   const float margin = (hi - lo) * 1e-4f;
-  auto bucket = [&](float d) {
-    return static_cast<uint32_t>(std::clamp((d - lo) * scale, 0.0f, float(kDepthBuckets - 1)));
-  };
+  auto bucket = [&](float d) { return static_cast<uint32_t>(std::clamp((d - lo) * scale, 0.0f, float(kDepthBuckets - 1))); };
   // A group item's depth range is cut into kPiecesPerGroup pieces sharing its weight: the
   // renderer culls runs of triangles per slab, so a group costs a slab only the part of
   // it that lies inside. A group still goes to every slab any of its pieces (or cells) reaches.
@@ -112,7 +110,7 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
       itemOfPiece.push_back(static_cast<uint32_t>(i));
     }
   }
-  PartitionRequest request{.frameWidth = kDepthBuckets, .frameHeight = 1, .weights = weights};
+  PartitionRequest request{.frameWidth = kDepthBuckets, .frameHeight = 1, .capability = weights};
   // No cut search: on one axis it bought little (64 slabs of 1.45M triangles: estimated
   // imbalance 5.1 -> 4.1 %, which the heads' slab shares correct anyway) for most of the
   // split's time (8 -> 23 ms; a 2-slab tile 0.7 -> 1.0 ms), and the heads split inside

@@ -11,8 +11,8 @@
 namespace sb::detail {
 
 struct IntervalPartition {
-  std::vector<std::vector<Rect>> rects;         ///< per node
-  std::vector<std::vector<uint32_t>> items;     ///< per node: indices into the intervals
+  std::vector<std::vector<Rect>> rects;      ///< per node
+  std::vector<std::vector<uint32_t>> items;  ///< per node: indices into the intervals
 };
 
 struct FeedbackStart;

@@ -13,5 +13,4 @@ struct DpbpCutScratch {
 uint32_t dpbpCut(const CutProblem& p, const std::vector<ScreenInterval>& intervals, const std::vector<uint32_t>& items,
                  DpbpCutScratch& scratch);
 
-
 }  // namespace sb::detail

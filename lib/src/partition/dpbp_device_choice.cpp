@@ -58,9 +58,12 @@ ComputeDevice parseComputeDevice(const std::string& text) {
 
 const char* computeDeviceName(ComputeDevice device) {
   switch (device) {
-    case ComputeDevice::Auto: return "auto";
-    case ComputeDevice::Cpu: return "cpu";
-    case ComputeDevice::Gpu: return "gpu";
+    case ComputeDevice::Auto:
+      return "auto";
+    case ComputeDevice::Cpu:
+      return "cpu";
+    case ComputeDevice::Gpu:
+      return "gpu";
   }
   return "auto";
 }

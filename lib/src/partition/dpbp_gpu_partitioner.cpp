@@ -149,8 +149,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
       throw Error(ErrorCode::InvalidArgument, "dpbp-gpu does not refine coarse units: use coarse levels 0 or refine depth 0");
     }
     intervals_ = intervals;
-    const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.weights);
-    const auto n = static_cast<uint32_t>(request.weights.size());
+    const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.capability);
+    const auto n = static_cast<uint32_t>(request.capability.size());
     items_.assign(n, {});
     capacity_ = std::clamp<uint64_t>(intervals.size() * 4, capacity_, UINT32_MAX);  // the first guess; overflow doubles it
     if (n == 1 || intervals.empty()) {
@@ -166,15 +166,19 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
       const auto chunk = static_cast<uint32_t>(std::clamp<uint64_t>(archiveBytes_ / (capacity_ * 8), 1, passes));
       uint32_t next = 0, chunkStart = 0, chunkEnd = 0;
       try {
-        PassResult best = runFeedbackPasses(tree, request, [&](const SplitRatios& ratios, const CutAxes& axes) {
-          if (next >= chunkEnd) {
-            chunkStart = next, chunkEnd = std::min(passes, next + chunk);
-            const bool fitted = translateVulkanErrors(
-                "running dpbp-gpu", [&] { return runPasses(request, table, intervals, chunkStart, chunkEnd - chunkStart, passes, capacity_); });
-            if (!fitted) throw CapacityExceeded{};
-          }
-          return archivedPass(request, tree, table, next++ - chunkStart, ratios, axes);
-        }, warm_);
+        PassResult best = runFeedbackPasses(
+            tree, request,
+            [&](const SplitRatios& ratios, const CutAxes& axes) {
+              if (next >= chunkEnd) {
+                chunkStart = next, chunkEnd = std::min(passes, next + chunk);
+                const bool fitted = translateVulkanErrors("running dpbp-gpu", [&] {
+                  return runPasses(request, table, intervals, chunkStart, chunkEnd - chunkStart, passes, capacity_);
+                });
+                if (!fitted) throw CapacityExceeded{};
+              }
+              return archivedPass(request, tree, table, next++ - chunkStart, ratios, axes);
+            },
+            warm_);
         items_ = std::move(best.items);
         return std::move(best.rects);
       } catch (const CapacityExceeded&) {
@@ -200,8 +204,9 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   void ensure(HostBuffer& buffer, vk::DeviceSize bytes) {
     if (buffer.size >= bytes) return;
     buffer.buffer = nullptr;
-    buffer = createHostBuffer(device_, bytes, vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eTransferDst |
-                                                  vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eIndirectBuffer);
+    buffer = createHostBuffer(device_, bytes,
+                              vk::BufferUsageFlagBits::eStorageBuffer | vk::BufferUsageFlagBits::eTransferDst |
+                                  vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eIndirectBuffer);
   }
 
   // Thrown from the replay when a pass ran out of pair capacity (rare; the frame restarts).
@@ -209,11 +214,11 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   // Records and submits passes [firstPass, firstPass + count) of totalPasses into archive
   // slices 0..count-1; the slot table carries the feedback from one call to the next.
   // False when some level of a pass that can reach the host ran out of pair capacity.
-  bool runPasses(const PartitionRequest& request, const LevelTable& table, const std::vector<ScreenInterval>& intervals,
-                 uint32_t firstPass, uint32_t count, uint32_t totalPasses, uint64_t capacity) {
+  bool runPasses(const PartitionRequest& request, const LevelTable& table, const std::vector<ScreenInterval>& intervals, uint32_t firstPass,
+                 uint32_t count, uint32_t totalPasses, uint64_t capacity) {
     const auto levels = static_cast<uint32_t>(table.levels.size());  // the last holds only leaves
     if (levels > 16) throw Error(ErrorCode::InvalidArgument, "dpbp-gpu supports up to 2^15 nodes");
-    const auto maxSlots = static_cast<uint32_t>(request.weights.size());
+    const auto maxSlots = static_cast<uint32_t>(request.capability.size());
     const uint32_t maxLength = std::max(request.frameWidth, request.frameHeight);
     const auto m = static_cast<uint32_t>(intervals.size());
     const vk::DeviceSize pairBytes = capacity * 8, slotBytes = uint64_t{levels} * maxSlots * sizeof(GpuSlot);
@@ -262,7 +267,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     using Access = vk::AccessFlagBits2;
     auto barrier = [&](vk::PipelineStageFlags2 srcStage, vk::AccessFlags2 srcAccess, vk::PipelineStageFlags2 dstStage,
                        vk::AccessFlags2 dstAccess) {
-      const vk::MemoryBarrier2 b{.srcStageMask = srcStage, .srcAccessMask = srcAccess, .dstStageMask = dstStage, .dstAccessMask = dstAccess};
+      const vk::MemoryBarrier2 b{
+          .srcStageMask = srcStage, .srcAccessMask = srcAccess, .dstStageMask = dstStage, .dstAccessMask = dstAccess};
       cmd.pipelineBarrier2({.memoryBarrierCount = 1, .pMemoryBarriers = &b});
     };
     // Between any two steps: kernels, fills and copies all read what the previous wrote,
@@ -270,8 +276,7 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     const auto step = [&] {
       barrier(Stage::eComputeShader | Stage::eClear | Stage::eCopy, Access::eShaderWrite | Access::eTransferWrite,
               Stage::eComputeShader | Stage::eDrawIndirect | Stage::eClear | Stage::eCopy,
-              Access::eShaderRead | Access::eShaderWrite | Access::eIndirectCommandRead | Access::eTransferRead |
-                  Access::eTransferWrite);
+              Access::eShaderRead | Access::eShaderWrite | Access::eIndirectCommandRead | Access::eTransferRead | Access::eTransferWrite);
     };
     const auto copy = [&](const HostBuffer& from, const HostBuffer& to, vk::DeviceSize bytes, vk::DeviceSize toOffset) {
       cmd.copyBuffer(*from.buffer, *to.buffer, vk::BufferCopy{0, toOffset, bytes});
@@ -285,8 +290,15 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
       step();
       for (uint32_t level = 0; level < levels; ++level) {
         const auto slotCount = static_cast<uint32_t>(table.levels[level].size());
-        const DpbpPush push{level, slotCount, maxSlots, maxLength, static_cast<uint32_t>(capacity), level % 2 == 0 ? 1u : 0u,
-                            request.frameWidth, request.frameHeight, pass == 0 ? 1u : 0u};
+        const DpbpPush push{level,
+                            slotCount,
+                            maxSlots,
+                            maxLength,
+                            static_cast<uint32_t>(capacity),
+                            level % 2 == 0 ? 1u : 0u,
+                            request.frameWidth,
+                            request.frameHeight,
+                            pass == 0 ? 1u : 0u};
         setup_->record(cmd, &push, groups(slotCount));
         step();
         indirect_->record(cmd, &push, 1);
@@ -315,8 +327,15 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
       copy(buffers_[3], archive_.counters, sizeof(GpuCounters), slice * sizeof(GpuCounters));
       step();
       if (pass + 1 < totalPasses) {
-        const DpbpPush push{last, last * maxSlots, maxSlots, maxLength, static_cast<uint32_t>(capacity), 0, request.frameWidth,
-                            request.frameHeight, pass == 0 ? 1u : 0u};
+        const DpbpPush push{last,
+                            last * maxSlots,
+                            maxSlots,
+                            maxLength,
+                            static_cast<uint32_t>(capacity),
+                            0,
+                            request.frameWidth,
+                            request.frameHeight,
+                            pass == 0 ? 1u : 0u};
         feedback_->record(cmd, &push, groups(last * maxSlots));
         step();
       }
@@ -334,10 +353,10 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
 
   // The pass in archive slice `pass`; `ratios` and `axes` are what the host's loop
   // expects it to have run with, a check that both sides' feedback agree.
-  PassResult archivedPass(const PartitionRequest& request, const std::vector<RateTreeNode>& tree, const LevelTable& table,
-                          uint32_t pass, const SplitRatios& ratios, const CutAxes& axes) {
+  PassResult archivedPass(const PartitionRequest& request, const std::vector<RateTreeNode>& tree, const LevelTable& table, uint32_t pass,
+                          const SplitRatios& ratios, const CutAxes& axes) {
     const auto levels = static_cast<uint32_t>(table.levels.size());
-    const auto maxSlots = static_cast<uint32_t>(request.weights.size());
+    const auto maxSlots = static_cast<uint32_t>(request.capability.size());
     const uint32_t last = levels - 1;
     const auto& counters = static_cast<const GpuCounters*>(archive_.counters.mapped)[pass];
     if (counters.failed) {

@@ -33,10 +33,13 @@ class DpbpPartitioner final : public BisectionPartitioner {
  protected:
   // Feedback passes (PartitionOptions::feedbackPasses); the best pass is kept.
   std::vector<std::vector<Rect>> regions(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) override {
-    PassResult best = runFeedbackPasses(buildPartitionRateTree(request.weights), request, [&](const SplitRatios& ratios, const CutAxes& axes) {
-      std::vector<std::vector<Rect>> rects = bisect(request, intervals, ratios, axes);
-      return PassResult{std::move(rects), nodeItems_, working_, axesUsed()};
-    }, warm_);
+    PassResult best = runFeedbackPasses(
+        buildPartitionRateTree(request.capability), request,
+        [&](const SplitRatios& ratios, const CutAxes& axes) {
+          std::vector<std::vector<Rect>> rects = bisect(request, intervals, ratios, axes);
+          return PassResult{std::move(rects), nodeItems_, working_, axesUsed()};
+        },
+        warm_);
     nodeItems_ = std::move(best.items);
     working_ = std::move(best.intervals);
     return std::move(best.rects);

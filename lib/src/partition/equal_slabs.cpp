@@ -23,9 +23,8 @@ std::vector<float> equalSlabBoundaries(const Camera& camera, const Aabb& bounds,
 
 DepthSlab equalSlab(const Camera& camera, const Aabb& bounds, uint32_t index, uint32_t count) {
   if (index >= count) {
-    throw Error(ErrorCode::InvalidArgument,
-                "slab " + std::to_string(index) + "/" + std::to_string(count) + " is out of range (0.." +
-                    std::to_string(count == 0 ? 0 : count - 1) + ")");
+    throw Error(ErrorCode::InvalidArgument, "slab " + std::to_string(index) + "/" + std::to_string(count) + " is out of range (0.." +
+                                                std::to_string(count == 0 ? 0 : count - 1) + ")");
   }
   const std::vector<float> b = equalSlabBoundaries(camera, bounds, count);
   return {b[index], b[index + 1]};
@@ -33,8 +32,8 @@ DepthSlab equalSlab(const Camera& camera, const Aabb& bounds, uint32_t index, ui
 
 DepthSlab slabFromEyeDistances(const Camera& camera, float nearDistance, float farDistance) {
   if (!(nearDistance < farDistance)) {
-    throw Error(ErrorCode::InvalidArgument, "slab range needs NEAR < FAR, got " + std::to_string(nearDistance) + "," +
-                                                std::to_string(farDistance));
+    throw Error(ErrorCode::InvalidArgument,
+                "slab range needs NEAR < FAR, got " + std::to_string(nearDistance) + "," + std::to_string(farDistance));
   }
   return {camera.windowDepth(nearDistance), camera.windowDepth(farDistance)};
 }

@@ -15,15 +15,18 @@ class InterleavedPartitioner final : public Partitioner {
 
  protected:
   std::vector<std::vector<Rect>> regions(const PartitionRequest& request, const std::vector<ScreenInterval>&) override {
-    const auto n = static_cast<uint32_t>(request.weights.size());
+    const auto n = static_cast<uint32_t>(request.capability.size());
     const uint32_t w = request.frameWidth, h = request.frameHeight;
     const double tiles = double(n) * std::max(1u, request.options.granularity);
     uint32_t cols = std::clamp<uint32_t>(static_cast<uint32_t>(std::lround(std::sqrt(tiles * w / h))), 1, w);
     uint32_t rows = std::clamp<uint32_t>(static_cast<uint32_t>(std::ceil(tiles / cols)), 1, h);
     while (uint64_t{cols} * rows < n) {  // tiny frames: make sure every node gets a tile
-      if (cols < w) ++cols;
-      else if (rows < h) ++rows;
-      else throw Error(ErrorCode::InvalidArgument, "frame too small for the tiles");
+      if (cols < w)
+        ++cols;
+      else if (rows < h)
+        ++rows;
+      else
+        throw Error(ErrorCode::InvalidArgument, "frame too small for the tiles");
     }
     std::vector<std::vector<Rect>> out(n);
     for (uint32_t row = 0; row < rows; ++row) {

@@ -55,8 +55,7 @@ class MahdPartitioner final : public BisectionPartitioner {
     }
     table_.assign(size_t{cols_ + 1} * (rows_ + 1), 0.0);  // summed-area table
     for (uint32_t y = 0; y < rows_; ++y)
-      for (uint32_t x = 0; x < cols_; ++x)
-        at(x + 1, y + 1) = mesh[size_t{y} * cols_ + x] + at(x, y + 1) + at(x + 1, y) - at(x, y);
+      for (uint32_t x = 0; x < cols_; ++x) at(x + 1, y + 1) = mesh[size_t{y} * cols_ + x] + at(x, y + 1) + at(x + 1, y) - at(x, y);
   }
   double& at(uint32_t x, uint32_t y) { return table_[size_t{y} * (cols_ + 1) + x]; }
   // Weight of cells [x0, x1) x [y0, y1).

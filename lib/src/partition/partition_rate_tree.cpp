@@ -28,7 +28,7 @@ std::vector<RateTreeNode> buildPartitionRateTree(const std::vector<float>& weigh
   if (weights.empty()) throw Error(ErrorCode::InvalidArgument, "the partition needs at least one node");
   for (float w : weights) {
     if (!(w > 0.0f) || !std::isfinite(w)) {
-      throw Error(ErrorCode::InvalidArgument, "node weights must be positive numbers, got " + std::to_string(w));
+      throw Error(ErrorCode::InvalidArgument, "node capabilities must be positive numbers, got " + std::to_string(w));
     }
   }
   std::vector<RateTreeNode> nodes;

@@ -22,7 +22,8 @@ std::vector<std::vector<uint32_t>> assignByOverlap(const std::vector<std::vector
   std::vector<std::vector<uint32_t>> items(rects.size());
   for (size_t j = 0; j < rects.size(); ++j) {
     for (uint32_t i = 0; i < intervals.size(); ++i) {
-      if (std::any_of(rects[j].begin(), rects[j].end(), [&](const Rect& r) { return detail::touches(intervals[i], r); })) items[j].push_back(i);
+      if (std::any_of(rects[j].begin(), rects[j].end(), [&](const Rect& r) { return detail::touches(intervals[i], r); }))
+        items[j].push_back(i);
     }
   }
   return items;
@@ -30,8 +31,7 @@ std::vector<std::vector<uint32_t>> assignByOverlap(const std::vector<std::vector
 
 // Each interval as p x p pieces of its box sharing its weight (at least 1 each); the
 // intervals of cost cells stay whole.
-std::vector<ScreenInterval> cutIntoPieces(const Scene& scene, const std::vector<ScreenInterval>& intervals, uint32_t p,
-                                          bool costCells) {
+std::vector<ScreenInterval> cutIntoPieces(const Scene& scene, const std::vector<ScreenInterval>& intervals, uint32_t p, bool costCells) {
   std::vector<ScreenInterval> pieces;
   pieces.reserve(intervals.size() * p * p);
   for (const ScreenInterval& s : intervals) {
@@ -50,7 +50,6 @@ std::vector<ScreenInterval> cutIntoPieces(const Scene& scene, const std::vector<
   return pieces;
 }
 
-
 }  // namespace
 
 Partition Partitioner::partition(const PartitionRequest& original) {
@@ -60,16 +59,16 @@ Partition Partitioner::partition(const PartitionRequest& original) {
   if (request.options.warmStart && !capabilities().warmStart) {
     throw Error(ErrorCode::InvalidArgument, std::string("partitioner ") + name() + " cannot warm-start (dpbp and dpbp-gpu can)");
   }
-  if (request.weights.empty()) request.weights.assign(std::max(1u, request.nodes), 1.0f);
-  buildPartitionRateTree(request.weights);  // validates the weights
-  const uint64_t n = request.weights.size();
+  if (request.capability.empty()) request.capability.assign(std::max(1u, request.nodes), 1.0f);
+  buildPartitionRateTree(request.capability);  // validates the weights
+  const uint64_t n = request.capability.size();
   if (uint64_t{request.frameWidth} * request.frameHeight < n) {
     throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(request.frameWidth) + "x" + std::to_string(request.frameHeight) +
                                                 " frame is too small for " + std::to_string(n) + " tiles");
   }
   const auto start = std::chrono::steady_clock::now();
-  std::vector<ScreenInterval> projected = projectUnits(*request.scene, *request.camera, request.frameWidth,
-                                                       request.frameHeight, request.options);
+  std::vector<ScreenInterval> projected =
+      projectUnits(*request.scene, *request.camera, request.frameWidth, request.frameHeight, request.options);
   if (const ScreenCostMap* map = request.costMap;
       map && map->frameWidth() == request.frameWidth && map->frameHeight() == request.frameHeight) {
     for (ScreenInterval& s : projected) {
@@ -134,8 +133,8 @@ Partition Partitioner::partition(const PartitionRequest& original) {
   }
   m.overlapMeasured = m.trianglesInFrame ? sumTriangles / double(m.trianglesInFrame) : 1.0;
   m.overlapPredicted = predicted / (double(request.frameWidth) * double(request.frameHeight));
-  m.imbalanceTriangles = detail::loadImbalance(triangles, request.weights);
-  m.imbalanceCost = detail::loadImbalance(cost, request.weights);
+  m.imbalanceTriangles = detail::loadImbalance(triangles, request.capability);
+  m.imbalanceCost = detail::loadImbalance(cost, request.capability);
   return result;
 }
 

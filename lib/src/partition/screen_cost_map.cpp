@@ -33,8 +33,8 @@ void ScreenCostMap::learn(const std::vector<std::vector<Rect>>& regions, const s
                           const std::vector<double>& measured, double gain) {
   if (regions.size() != estimated.size() || regions.size() != measured.size()) {
     throw Error(ErrorCode::InvalidArgument, "screen cost map: " + std::to_string(regions.size()) + " regions, " +
-                                                std::to_string(estimated.size()) + " estimates and " +
-                                                std::to_string(measured.size()) + " measurements");
+                                                std::to_string(estimated.size()) + " estimates and " + std::to_string(measured.size()) +
+                                                " measurements");
   }
   double estimatedSum = 0, measuredSum = 0;
   for (size_t j = 0; j < regions.size(); ++j) {
@@ -67,7 +67,8 @@ void ScreenCostMap::learn(const std::vector<std::vector<Rect>>& regions, const s
         }
       }
       if (!moved && !r.empty()) {
-        const uint32_t column = std::min((r.x + r.width / 2) / cell_, columns_ - 1), row = std::min((r.y + r.height / 2) / cell_, rows_ - 1);
+        const uint32_t column = std::min((r.x + r.width / 2) / cell_, columns_ - 1),
+                       row = std::min((r.y + r.height / 2) / cell_, rows_ - 1);
         float& f = factors_[size_t{row} * columns_ + column];
         f = std::clamp(f * step, kMinFactor, kMaxFactor);
       }

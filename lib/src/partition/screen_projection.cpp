@@ -60,7 +60,6 @@ uint32_t intervalWeight(const ScreenInterval& s, uint64_t triangles, double k) {
   return static_cast<uint32_t>(std::min(weight, double(UINT32_MAX / 64)));
 }
 
-
 }  // namespace
 
 std::optional<ScreenInterval> projectUnit(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width,
@@ -71,8 +70,8 @@ std::optional<ScreenInterval> projectUnit(const Scene& scene, uint32_t unit, con
   return s;
 }
 
-void projectCostCells(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width, uint32_t height,
-                      double k, std::vector<ScreenInterval>& out, std::vector<uint32_t>* cells) {
+void projectCostCells(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width, uint32_t height, double k,
+                      std::vector<ScreenInterval>& out, std::vector<uint32_t>* cells) {
   const DrawGroup& group = scene.groups[scene.groupTree[unit].firstGroup];
   for (uint32_t c = group.firstCell; c < group.firstCell + group.cellCount; ++c) {
     const CostCell& cell = scene.costCells[c];
@@ -81,8 +80,9 @@ void projectCostCells(const Scene& scene, uint32_t unit, const glm::mat4& viewPr
     const glm::vec4 base = viewProjection * glm::vec4(cell.bounds.min, 1.0f);
     const glm::vec3 size = cell.bounds.max - cell.bounds.min;
     const glm::vec4 ex = viewProjection[0] * size.x, ey = viewProjection[1] * size.y, ez = viewProjection[2] * size.z;
-    auto s = projectClipBox([&](int i) { return base + (i & 1 ? ex : glm::vec4(0)) + (i & 2 ? ey : glm::vec4(0)) + (i & 4 ? ez : glm::vec4(0)); },
-                            unit, width, height);
+    auto s = projectClipBox(
+        [&](int i) { return base + (i & 1 ? ex : glm::vec4(0)) + (i & 2 ? ey : glm::vec4(0)) + (i & 4 ? ez : glm::vec4(0)); }, unit, width,
+        height);
     if (!s) continue;
     s->weight = intervalWeight(*s, cell.triangles, k);
     out.push_back(*s);
@@ -115,9 +115,8 @@ std::vector<uint32_t> selectUnits(const Scene& scene, uint32_t coarseLevels) {
       stack.push_back(static_cast<uint32_t>(node.children[0]));
     }
   }
-  std::sort(units.begin(), units.end(), [&](uint32_t a, uint32_t b) {
-    return scene.groupTree[a].firstGroup < scene.groupTree[b].firstGroup;
-  });
+  std::sort(units.begin(), units.end(),
+            [&](uint32_t a, uint32_t b) { return scene.groupTree[a].firstGroup < scene.groupTree[b].firstGroup; });
   return units;
 }
 

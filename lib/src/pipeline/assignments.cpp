@@ -38,8 +38,8 @@ TileAssignment TileAssignment::decode(std::span<const uint8_t> bytes) {
 }
 
 std::vector<uint8_t> SlabAssignment::encode() const {
-  std::vector<uint32_t> words{tile.x, tile.y, tile.width, tile.height, std::bit_cast<uint32_t>(slab.front),
-                              std::bit_cast<uint32_t>(slab.back)};
+  std::vector<uint32_t> words{
+      tile.x, tile.y, tile.width, tile.height, std::bit_cast<uint32_t>(slab.front), std::bit_cast<uint32_t>(slab.back)};
   words.insert(words.end(), groups.begin(), groups.end());
   return toBytes(words);
 }

@@ -25,8 +25,13 @@ ClientRole::ClientRole(const Scene& scene, const ClusterLayout& layout, const st
 Partition ClientRole::partition(const Camera& camera, uint32_t width, uint32_t height) {
   // A map learnt at another frame size says nothing about this one.
   if (feedback_ && (!costMap_ || costMap_->frameWidth() != width || costMap_->frameHeight() != height)) costMap_.emplace(width, height);
-  const PartitionRequest request{.frameWidth = width, .frameHeight = height, .camera = &camera, .scene = &scene_,
-                                 .weights = clusterCapability_, .options = options_, .costMap = costMap_ ? &*costMap_ : nullptr};
+  const PartitionRequest request{.frameWidth = width,
+                                 .frameHeight = height,
+                                 .camera = &camera,
+                                 .scene = &scene_,
+                                 .capability = clusterCapability_,
+                                 .options = options_,
+                                 .costMap = costMap_ ? &*costMap_ : nullptr};
   Partition partition = dpbp_->partition(request);
   for (const NodeWork& work : partition.nodes)
     if (work.rects.size() != 1) throw Error(ErrorCode::Internal, "client: DPBP gave a cluster other than one tile");

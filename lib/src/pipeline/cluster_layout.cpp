@@ -35,11 +35,16 @@ PipelineMode parsePipelineMode(const std::string& text) {
 
 const char* pipelineModeName(PipelineMode mode) {
   switch (mode) {
-    case PipelineMode::SortFirst: return "sort-first";
-    case PipelineMode::SortLast: return "sort-last";
-    case PipelineMode::SortLastDepth: return "sort-last-depth";
-    case PipelineMode::SortBoth: return "sort-both";
-    case PipelineMode::SortBothDepth: return "sort-both-depth";
+    case PipelineMode::SortFirst:
+      return "sort-first";
+    case PipelineMode::SortLast:
+      return "sort-last";
+    case PipelineMode::SortLastDepth:
+      return "sort-last-depth";
+    case PipelineMode::SortBoth:
+      return "sort-both";
+    case PipelineMode::SortBothDepth:
+      return "sort-both-depth";
   }
   return "?";
 }

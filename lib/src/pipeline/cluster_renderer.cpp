@@ -35,13 +35,14 @@ std::vector<float> checkedCapability(const ClusterConfig& config, const ClusterL
   }
   std::vector<float> capability = config.capability.empty() ? std::vector<float>(nodes, 1.0f) : config.capability;
   if (capability.size() != nodes) {
-    throw Error(ErrorCode::InvalidArgument, std::to_string(capability.size()) + " capabilities for " + std::to_string(nodes) +
-                                                " render nodes (one per node)");
+    throw Error(ErrorCode::InvalidArgument,
+                std::to_string(capability.size()) + " capabilities for " + std::to_string(nodes) + " render nodes (one per node)");
   }
   for (float c : capability)
     if (!(c > 0) || !std::isfinite(c)) throw Error(ErrorCode::InvalidArgument, "node capabilities must be positive and finite");
   const CompositeJob job{.mode = usesDepthCompositing(config.mode) ? CompositeMode::Depth : CompositeMode::Over,
-                         .sparse = config.sparse, .balanceRows = config.balanceRows};
+                         .sparse = config.sparse,
+                         .balanceRows = config.balanceRows};
   checkScheduleCanRun(config.schedule, job);
   return capability;
 }
@@ -215,7 +216,8 @@ struct ClusterRenderer::Impl {
         world.setFrameId(0);  // the command says which frame comes next
         const detail::FrameCommand command = detail::FrameCommand::decode(world.recvMessage(0, detail::tags::kFrameCommand));
         if (command.kind == detail::FrameCommand::Kind::Close) return;
-        if (command.frame <= frame) throw Error(ErrorCode::Transport, "frame command " + std::to_string(command.frame) + " after frame " + std::to_string(frame));
+        if (command.frame <= frame)
+          throw Error(ErrorCode::Transport, "frame command " + std::to_string(command.frame) + " after frame " + std::to_string(frame));
         frame = command.frame;
         nodeFrame(command);
       }

@@ -8,9 +8,8 @@ namespace sb {
 namespace {
 
 nlohmann::json metricsObject(const PartitionMetrics& m) {
-  return {{"partition_ms", m.partitionMs},           {"overlap", m.overlapMeasured},
-          {"overlap_predicted", m.overlapPredicted}, {"imbalance", m.imbalanceTriangles},
-          {"imbalance_cost", m.imbalanceCost},       {"triangles_in_frame", m.trianglesInFrame},
+  return {{"partition_ms", m.partitionMs},     {"overlap", m.overlapMeasured},      {"overlap_predicted", m.overlapPredicted},
+          {"imbalance", m.imbalanceTriangles}, {"imbalance_cost", m.imbalanceCost}, {"triangles_in_frame", m.trianglesInFrame},
           {"list_bytes", m.listBytes}};
 }
 

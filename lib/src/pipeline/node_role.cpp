@@ -6,13 +6,21 @@
 namespace sb::detail {
 
 RenderRequest slabRenderRequest(uint32_t width, uint32_t height, const SlabAssignment& slab, PipelineMode mode) {
-  return {.frameWidth = width, .frameHeight = height, .tile = slab.tile, .slab = slab.slab,
-          .readDepth = usesDepthCompositing(mode), .groups = slab.groups};
+  return {.frameWidth = width,
+          .frameHeight = height,
+          .tile = slab.tile,
+          .slab = slab.slab,
+          .readDepth = usesDepthCompositing(mode),
+          .groups = slab.groups};
 }
 
 CompositeJob layerCompositeJob(const Image& layer, PipelineMode mode, bool sparse, bool balanceRows, LayerMerger* merger) {
-  return {.layer = &layer, .mode = usesDepthCompositing(mode) ? CompositeMode::Depth : CompositeMode::Over, .gatherRank = 0,
-          .sparse = sparse, .balanceRows = balanceRows, .merger = merger};
+  return {.layer = &layer,
+          .mode = usesDepthCompositing(mode) ? CompositeMode::Depth : CompositeMode::Over,
+          .gatherRank = 0,
+          .sparse = sparse,
+          .balanceRows = balanceRows,
+          .merger = merger};
 }
 
 NodeOutput NodeRole::run(Transport& cluster, const Camera& camera, uint32_t width, uint32_t height, const SlabAssignment& slab,

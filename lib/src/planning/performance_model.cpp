@@ -56,8 +56,8 @@ bool solve3(double A[3][3], double y[3], double x[3]) {
 
 }  // namespace
 
-double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height,
-                                  uint64_t triangles, const NetworkModel& network) const {
+double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
+                                  const NetworkModel& network) const {
   if (clusters == 0 || nodes == 0 || nodes % clusters != 0) {
     throw Error(ErrorCode::InvalidArgument, "performance model: K must divide N");
   }
@@ -97,7 +97,8 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     const VirtualFrame& f = s.frame;
     double sum = 0, slowest = 0;
     for (double ms : f.nodeRenderMs) sum += ms, slowest = std::max(slowest, ms);
-    if (sum > 0) (f.layout.nodes() == f.layout.clusters() ? imbalances : slabImbalances).push_back(slowest * double(f.nodeRenderMs.size()) / sum);
+    if (sum > 0)
+      (f.layout.nodes() == f.layout.clusters() ? imbalances : slabImbalances).push_back(slowest * double(f.nodeRenderMs.size()) / sum);
     // Dense bytes inside clusters: every node sends (n - 1) / n of its tile-sized layer.
     double dense = 0;
     for (uint32_t k = 0; k < f.layout.clusters(); ++k) {
@@ -138,7 +139,8 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     // equations) instead of clamping, which would bias both slopes.
     double tt = 0, tp = 0, pp = 0, tm = 0, pm = 0;
     for (const CostSample& r : renders)
-      tt += r.triangles * r.triangles, tp += r.triangles * r.pixels, pp += r.pixels * r.pixels, tm += r.triangles * r.ms, pm += r.pixels * r.ms;
+      tt += r.triangles * r.triangles, tp += r.triangles * r.pixels, pp += r.pixels * r.pixels, tm += r.triangles * r.ms,
+          pm += r.pixels * r.ms;
     const double det = tt * pp - tp * tp;
     if (det > 0) fit.msPerTriangle = (tm * pp - pm * tp) / det, fit.msPerPixel = (pm * tt - tm * tp) / det, fit.fixedMs = 0;
   }
@@ -199,11 +201,19 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
 }
 
 void savePerformanceModel(const std::string& path, const PerformanceModel& m) {
-  const nlohmann::json j{{"ms_per_triangle", m.msPerTriangle}, {"ms_per_tile_pixel", m.msPerTilePixel}, {"fixed_ms", m.fixedMs},
-                         {"composite_pixels_per_ms", m.pixelsPerMs}, {"box_edge_pixels", m.boxEdgePixels}, {"slab_overlap", m.slabOverlap},
-                         {"render_imbalance", m.renderImbalance}, {"slab_imbalance", m.slabImbalance}, {"byte_fraction", m.byteFraction},
-                         {"ms_per_extra_triangle", m.msPerExtraTriangle}, {"per_peer_ms", m.perPeerMs},
-                         {"calibration_size", {m.calibrationWidth, m.calibrationHeight}}, {"device", m.device}};
+  const nlohmann::json j{{"ms_per_triangle", m.msPerTriangle},
+                         {"ms_per_tile_pixel", m.msPerTilePixel},
+                         {"fixed_ms", m.fixedMs},
+                         {"composite_pixels_per_ms", m.pixelsPerMs},
+                         {"box_edge_pixels", m.boxEdgePixels},
+                         {"slab_overlap", m.slabOverlap},
+                         {"render_imbalance", m.renderImbalance},
+                         {"slab_imbalance", m.slabImbalance},
+                         {"byte_fraction", m.byteFraction},
+                         {"ms_per_extra_triangle", m.msPerExtraTriangle},
+                         {"per_peer_ms", m.perPeerMs},
+                         {"calibration_size", {m.calibrationWidth, m.calibrationHeight}},
+                         {"device", m.device}};
   std::ofstream out(path);
   out << j.dump(2) << "\n";
   if (!out) throw Error(ErrorCode::Io, "cannot write " + path);

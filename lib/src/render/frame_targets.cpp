@@ -6,8 +6,7 @@ void FrameTargets::prepare(uint32_t width, uint32_t height, vk::Format colorForm
   const vk::Extent2D extent{width, height};
   if (!color_ || color_->extent != extent || color_->format != colorFormat) {
     color_.reset();
-    color_ = createImage2D(*device_, colorFormat, extent,
-                           vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc,
+    color_ = createImage2D(*device_, colorFormat, extent, vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc,
                            vk::ImageAspectFlagBits::eColor);
   }
   if (!depth_ || depth_->extent != extent) {

@@ -39,15 +39,14 @@ void append(std::vector<DrawRange>& ranges, const DrawGroup& g, bool merge) {
 
 }  // namespace
 
-DrawList buildDrawList(const std::vector<DrawGroup>& groups, const std::optional<std::vector<uint32_t>>& ids,
-                       const CullRegion& region) {
+DrawList buildDrawList(const std::vector<DrawGroup>& groups, const std::optional<std::vector<uint32_t>>& ids, const CullRegion& region) {
   std::vector<uint32_t> chosen;
   if (ids) {
     chosen = *ids;
     for (uint32_t id : chosen) {
       if (id >= groups.size()) {
-        throw Error(ErrorCode::InvalidArgument, "group id " + std::to_string(id) + " does not exist (scene has " +
-                                                    std::to_string(groups.size()) + " groups)");
+        throw Error(ErrorCode::InvalidArgument,
+                    "group id " + std::to_string(id) + " does not exist (scene has " + std::to_string(groups.size()) + " groups)");
       }
     }
     // Scene order makes depth ties resolve exactly as in the full render.

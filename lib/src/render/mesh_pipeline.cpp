@@ -19,9 +19,7 @@ vk::raii::ShaderModule makeModule(VulkanDevice::Impl& device, const uint32_t (&c
 
 MeshPipelines::MeshPipelines(VulkanDevice::Impl& device, vk::Format colorFormat, bool doubleSided) {
   const vk::PushConstantRange pushRange{
-      .stageFlags = vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment,
-      .offset = 0,
-      .size = sizeof(MeshPushConstants)};
+      .stageFlags = vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, .offset = 0, .size = sizeof(MeshPushConstants)};
   layout_ = vk::raii::PipelineLayout(device.device, {.pushConstantRangeCount = 1, .pPushConstantRanges = &pushRange});
 
   const vk::raii::ShaderModule vertex = makeModule(device, mesh_vert_spv);
@@ -35,18 +33,16 @@ MeshPipelines::MeshPipelines(VulkanDevice::Impl& device, vk::Format colorFormat,
       {.location = 1, .binding = 0, .format = vk::Format::eR32G32B32Sfloat, .offset = offsetof(Vertex, normal)},
       {.location = 2, .binding = 0, .format = vk::Format::eR8G8B8A8Unorm, .offset = offsetof(Vertex, color)},
   }};
-  const vk::PipelineVertexInputStateCreateInfo vertexInput{
-      .vertexBindingDescriptionCount = 1,
-      .pVertexBindingDescriptions = &binding,
-      .vertexAttributeDescriptionCount = static_cast<uint32_t>(attributes.size()),
-      .pVertexAttributeDescriptions = attributes.data()};
+  const vk::PipelineVertexInputStateCreateInfo vertexInput{.vertexBindingDescriptionCount = 1,
+                                                           .pVertexBindingDescriptions = &binding,
+                                                           .vertexAttributeDescriptionCount = static_cast<uint32_t>(attributes.size()),
+                                                           .pVertexAttributeDescriptions = attributes.data()};
   const vk::PipelineInputAssemblyStateCreateInfo inputAssembly{.topology = vk::PrimitiveTopology::eTriangleList};
   const vk::PipelineViewportStateCreateInfo viewportState{.viewportCount = 1, .scissorCount = 1};
-  const vk::PipelineRasterizationStateCreateInfo raster{
-      .polygonMode = vk::PolygonMode::eFill,
-      .cullMode = doubleSided ? vk::CullModeFlagBits::eNone : vk::CullModeFlagBits::eBack,
-      .frontFace = vk::FrontFace::eCounterClockwise,
-      .lineWidth = 1.0f};
+  const vk::PipelineRasterizationStateCreateInfo raster{.polygonMode = vk::PolygonMode::eFill,
+                                                        .cullMode = doubleSided ? vk::CullModeFlagBits::eNone : vk::CullModeFlagBits::eBack,
+                                                        .frontFace = vk::FrontFace::eCounterClockwise,
+                                                        .lineWidth = 1.0f};
   const vk::PipelineMultisampleStateCreateInfo multisample{.rasterizationSamples = vk::SampleCountFlagBits::e1};
   const std::array<vk::DynamicState, 2> dynamicStates{vk::DynamicState::eViewport, vk::DynamicState::eScissor};
   const vk::PipelineDynamicStateCreateInfo dynamic{.dynamicStateCount = 2, .pDynamicStates = dynamicStates.data()};
@@ -57,7 +53,7 @@ MeshPipelines::MeshPipelines(VulkanDevice::Impl& device, vk::Format colorFormat,
     for (int slabTest = 0; slabTest < 2; ++slabTest) {
       const std::array<vk::Bool32, 2> constants{slabTest ? VK_TRUE : VK_FALSE, translucent ? VK_FALSE : VK_TRUE};
       const std::array<vk::SpecializationMapEntry, 2> entries{{
-          {.constantID = 0, .offset = 0, .size = sizeof(vk::Bool32)},            // SLAB_TEST
+          {.constantID = 0, .offset = 0, .size = sizeof(vk::Bool32)},                   // SLAB_TEST
           {.constantID = 1, .offset = sizeof(vk::Bool32), .size = sizeof(vk::Bool32)},  // OPAQUE_PASS
       }};
       const vk::SpecializationInfo specialization{
@@ -67,34 +63,30 @@ MeshPipelines::MeshPipelines(VulkanDevice::Impl& device, vk::Format colorFormat,
           {.stage = vk::ShaderStageFlagBits::eFragment, .module = *fragment, .pName = "main", .pSpecializationInfo = &specialization},
       }};
       const vk::PipelineDepthStencilStateCreateInfo depth{
-          .depthTestEnable = VK_TRUE,
-          .depthWriteEnable = translucent ? VK_FALSE : VK_TRUE,
-          .depthCompareOp = vk::CompareOp::eLess};
+          .depthTestEnable = VK_TRUE, .depthWriteEnable = translucent ? VK_FALSE : VK_TRUE, .depthCompareOp = vk::CompareOp::eLess};
       // Premultiplied over: out = src + (1 - src.a) * dst, for colour and alpha alike.
-      const vk::PipelineColorBlendAttachmentState blend{
-          .blendEnable = translucent ? VK_TRUE : VK_FALSE,
-          .srcColorBlendFactor = vk::BlendFactor::eOne,
-          .dstColorBlendFactor = vk::BlendFactor::eOneMinusSrcAlpha,
-          .colorBlendOp = vk::BlendOp::eAdd,
-          .srcAlphaBlendFactor = vk::BlendFactor::eOne,
-          .dstAlphaBlendFactor = vk::BlendFactor::eOneMinusSrcAlpha,
-          .alphaBlendOp = vk::BlendOp::eAdd,
-          .colorWriteMask = vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG |
-                            vk::ColorComponentFlagBits::eB | vk::ColorComponentFlagBits::eA};
+      const vk::PipelineColorBlendAttachmentState blend{.blendEnable = translucent ? VK_TRUE : VK_FALSE,
+                                                        .srcColorBlendFactor = vk::BlendFactor::eOne,
+                                                        .dstColorBlendFactor = vk::BlendFactor::eOneMinusSrcAlpha,
+                                                        .colorBlendOp = vk::BlendOp::eAdd,
+                                                        .srcAlphaBlendFactor = vk::BlendFactor::eOne,
+                                                        .dstAlphaBlendFactor = vk::BlendFactor::eOneMinusSrcAlpha,
+                                                        .alphaBlendOp = vk::BlendOp::eAdd,
+                                                        .colorWriteMask = vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG |
+                                                                          vk::ColorComponentFlagBits::eB | vk::ColorComponentFlagBits::eA};
       const vk::PipelineColorBlendStateCreateInfo colorBlend{.attachmentCount = 1, .pAttachments = &blend};
-      const vk::GraphicsPipelineCreateInfo info{
-          .pNext = &rendering,
-          .stageCount = static_cast<uint32_t>(stages.size()),
-          .pStages = stages.data(),
-          .pVertexInputState = &vertexInput,
-          .pInputAssemblyState = &inputAssembly,
-          .pViewportState = &viewportState,
-          .pRasterizationState = &raster,
-          .pMultisampleState = &multisample,
-          .pDepthStencilState = &depth,
-          .pColorBlendState = &colorBlend,
-          .pDynamicState = &dynamic,
-          .layout = *layout_};
+      const vk::GraphicsPipelineCreateInfo info{.pNext = &rendering,
+                                                .stageCount = static_cast<uint32_t>(stages.size()),
+                                                .pStages = stages.data(),
+                                                .pVertexInputState = &vertexInput,
+                                                .pInputAssemblyState = &inputAssembly,
+                                                .pViewportState = &viewportState,
+                                                .pRasterizationState = &raster,
+                                                .pMultisampleState = &multisample,
+                                                .pDepthStencilState = &depth,
+                                                .pColorBlendState = &colorBlend,
+                                                .pDynamicState = &dynamic,
+                                                .layout = *layout_};
       pipelines_[static_cast<size_t>(translucent * 2 + slabTest)] = vk::raii::Pipeline(device.device, nullptr, info);
     }
   }

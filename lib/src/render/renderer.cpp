@@ -28,9 +28,7 @@ constexpr float kSlabCullMargin = detail::kCullDepthMargin;
 // A margin that culls nothing the frame can show (window depth lies in [0, 1]).
 constexpr float kNoSlabCull = 4.0f;
 
-double millisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
+double millisecondsSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
 
 vk::Format vulkanFormat(PixelFormat format) {
   return format == PixelFormat::Rgba8 ? vk::Format::eR8G8B8A8Unorm : vk::Format::eR16G16B16A16Sfloat;
@@ -51,16 +49,15 @@ Rect checkRequest(const RenderRequest& request, uint32_t maxDimension) {
                                                 " is empty or outside the " + size + " frame");
   }
   if (std::isnan(request.slab.front) || std::isnan(request.slab.back) || request.slab.front > request.slab.back) {
-    throw Error(ErrorCode::InvalidArgument, "depth slab needs front <= back, got [" + std::to_string(request.slab.front) +
-                                                ", " + std::to_string(request.slab.back) + ")");
+    throw Error(ErrorCode::InvalidArgument, "depth slab needs front <= back, got [" + std::to_string(request.slab.front) + ", " +
+                                                std::to_string(request.slab.back) + ")");
   }
   return tile;
 }
 
-vk::ImageMemoryBarrier2 layoutBarrier(const detail::DeviceImage& image, vk::ImageAspectFlags aspect,
-                                      vk::PipelineStageFlags2 srcStage, vk::AccessFlags2 srcAccess,
-                                      vk::PipelineStageFlags2 dstStage, vk::AccessFlags2 dstAccess, vk::ImageLayout from,
-                                      vk::ImageLayout to) {
+vk::ImageMemoryBarrier2 layoutBarrier(const detail::DeviceImage& image, vk::ImageAspectFlags aspect, vk::PipelineStageFlags2 srcStage,
+                                      vk::AccessFlags2 srcAccess, vk::PipelineStageFlags2 dstStage, vk::AccessFlags2 dstAccess,
+                                      vk::ImageLayout from, vk::ImageLayout to) {
   return {.srcStageMask = srcStage,
           .srcAccessMask = srcAccess,
           .dstStageMask = dstStage,
@@ -82,7 +79,7 @@ struct Renderer::Impl {
   detail::HostBuffer vertices;
   detail::HostBuffer indices;
   detail::TriangleCuller culler;
-  detail::HostBuffer keptIndices;  // the triangles a tile or slab can see, rewritten per render
+  detail::HostBuffer keptIndices;                         // the triangles a tile or slab can see, rewritten per render
   std::map<vk::Format, detail::MeshPipelines> pipelines;  // built on first use per format
   detail::FrameTargets targets;
   detail::CommandSubmission submission;
@@ -92,7 +89,12 @@ struct Renderer::Impl {
   RenderStats stats;
 
   Impl(VulkanDevice::Impl& d, const Scene& scene)
-      : device(d), groups(scene.groups), doubleSided(scene.doubleSided), culler(scene.vertices, scene.indices, scene.groups), targets(d), submission(d),
+      : device(d),
+        groups(scene.groups),
+        doubleSided(scene.doubleSided),
+        culler(scene.vertices, scene.indices, scene.groups),
+        targets(d),
+        submission(d),
         maxImageDimension(d.physicalDevice.getProperties().limits.maxImageDimension2D) {
     const vk::DeviceSize vertexBytes = std::max<vk::DeviceSize>(sizeof(Vertex), scene.vertices.size() * sizeof(Vertex));
     const vk::DeviceSize indexBytes = std::max<vk::DeviceSize>(4, scene.indices.size() * sizeof(uint32_t));
@@ -148,18 +150,16 @@ struct Renderer::Impl {
     commands.pipelineBarrier2({.imageMemoryBarrierCount = 2, .pImageMemoryBarriers = toAttachment.data()});
 
     const vk::Rect2D area{{static_cast<int32_t>(tile.x), static_cast<int32_t>(tile.y)}, {tile.width, tile.height}};
-    const vk::RenderingAttachmentInfo colorAttachment{
-        .imageView = *color.view,
-        .imageLayout = Layout::eColorAttachmentOptimal,
-        .loadOp = vk::AttachmentLoadOp::eClear,
-        .storeOp = vk::AttachmentStoreOp::eStore,
-        .clearValue = vk::ClearValue{.color = {std::array<float, 4>{0, 0, 0, 0}}}};
-    const vk::RenderingAttachmentInfo depthAttachment{
-        .imageView = *depth.view,
-        .imageLayout = Layout::eDepthAttachmentOptimal,
-        .loadOp = vk::AttachmentLoadOp::eClear,
-        .storeOp = vk::AttachmentStoreOp::eStore,
-        .clearValue = vk::ClearValue{.depthStencil = {1.0f, 0}}};
+    const vk::RenderingAttachmentInfo colorAttachment{.imageView = *color.view,
+                                                      .imageLayout = Layout::eColorAttachmentOptimal,
+                                                      .loadOp = vk::AttachmentLoadOp::eClear,
+                                                      .storeOp = vk::AttachmentStoreOp::eStore,
+                                                      .clearValue = vk::ClearValue{.color = {std::array<float, 4>{0, 0, 0, 0}}}};
+    const vk::RenderingAttachmentInfo depthAttachment{.imageView = *depth.view,
+                                                      .imageLayout = Layout::eDepthAttachmentOptimal,
+                                                      .loadOp = vk::AttachmentLoadOp::eClear,
+                                                      .storeOp = vk::AttachmentStoreOp::eStore,
+                                                      .clearValue = vk::ClearValue{.depthStencil = {1.0f, 0}}};
     commands.beginRendering({.renderArea = area,
                              .layerCount = 1,
                              .colorAttachmentCount = 1,
@@ -170,14 +170,13 @@ struct Renderer::Impl {
     commands.setScissor(0, area);
 
     const glm::mat4& v = camera.view;
-    const detail::MeshPushConstants push{
-        .viewProjection = camera.viewProjection(),
-        .viewRow0 = {v[0][0], v[1][0], v[2][0], 0},
-        .viewRow1 = {v[0][1], v[1][1], v[2][1], 0},
-        .viewRow2 = {v[0][2], v[1][2], v[2][2], 0},
-        .slab = {request.slab.front, request.slab.back},
-        .ambient = request.ambient,
-        .slabCullMargin = request.cullOutsideSlab ? kSlabCullMargin : kNoSlabCull};
+    const detail::MeshPushConstants push{.viewProjection = camera.viewProjection(),
+                                         .viewRow0 = {v[0][0], v[1][0], v[2][0], 0},
+                                         .viewRow1 = {v[0][1], v[1][1], v[2][1], 0},
+                                         .viewRow2 = {v[0][2], v[1][2], v[2][2], 0},
+                                         .slab = {request.slab.front, request.slab.back},
+                                         .ambient = request.ambient,
+                                         .slabCullMargin = request.cullOutsideSlab ? kSlabCullMargin : kNoSlabCull};
     commands.bindVertexBuffers(0, {*vertices.buffer}, {vk::DeviceSize{0}});
     commands.bindIndexBuffer(culled ? *keptIndices.buffer : *indices.buffer, 0, vk::IndexType::eUint32);
     const bool slabTest = request.slab.limited();
@@ -199,24 +198,27 @@ struct Renderer::Impl {
     commands.endRendering();
 
     const std::array<vk::ImageMemoryBarrier2, 2> toTransfer{
-        layoutBarrier(color, colorAspect, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite, Stage::eCopy,
-                      Access::eTransferRead, Layout::eColorAttachmentOptimal, Layout::eTransferSrcOptimal),
-        layoutBarrier(depth, depthAspect, Stage::eEarlyFragmentTests | Stage::eLateFragmentTests,
-                      Access::eDepthStencilAttachmentWrite, Stage::eCopy, Access::eTransferRead,
-                      Layout::eDepthAttachmentOptimal, Layout::eTransferSrcOptimal)};
+        layoutBarrier(color, colorAspect, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite, Stage::eCopy, Access::eTransferRead,
+                      Layout::eColorAttachmentOptimal, Layout::eTransferSrcOptimal),
+        layoutBarrier(depth, depthAspect, Stage::eEarlyFragmentTests | Stage::eLateFragmentTests, Access::eDepthStencilAttachmentWrite,
+                      Stage::eCopy, Access::eTransferRead, Layout::eDepthAttachmentOptimal, Layout::eTransferSrcOptimal)};
     commands.pipelineBarrier2({.imageMemoryBarrierCount = 2, .pImageMemoryBarriers = toTransfer.data()});
     if (*timestamps) commands.writeTimestamp2(Stage::eAllCommands, *timestamps, 1);
 
     const vk::Offset3D offset{static_cast<int32_t>(tile.x), static_cast<int32_t>(tile.y), 0};
     const vk::Extent3D extent{tile.width, tile.height, 1};
-    commands.copyImageToBuffer(*color.image, Layout::eTransferSrcOptimal, *targets.colorReadback().buffer,
-                               vk::BufferImageCopy{.imageSubresource = {colorAspect, 0, 0, 1}, .imageOffset = offset, .imageExtent = extent});
+    commands.copyImageToBuffer(
+        *color.image, Layout::eTransferSrcOptimal, *targets.colorReadback().buffer,
+        vk::BufferImageCopy{.imageSubresource = {colorAspect, 0, 0, 1}, .imageOffset = offset, .imageExtent = extent});
     if (request.readDepth) {
-      commands.copyImageToBuffer(*depth.image, Layout::eTransferSrcOptimal, *targets.depthReadback().buffer,
-                                 vk::BufferImageCopy{.imageSubresource = {depthAspect, 0, 0, 1}, .imageOffset = offset, .imageExtent = extent});
+      commands.copyImageToBuffer(
+          *depth.image, Layout::eTransferSrcOptimal, *targets.depthReadback().buffer,
+          vk::BufferImageCopy{.imageSubresource = {depthAspect, 0, 0, 1}, .imageOffset = offset, .imageExtent = extent});
     }
-    const vk::MemoryBarrier2 toHost{.srcStageMask = Stage::eCopy, .srcAccessMask = Access::eTransferWrite,
-                                    .dstStageMask = Stage::eHost, .dstAccessMask = Access::eHostRead};
+    const vk::MemoryBarrier2 toHost{.srcStageMask = Stage::eCopy,
+                                    .srcAccessMask = Access::eTransferWrite,
+                                    .dstStageMask = Stage::eHost,
+                                    .dstAccessMask = Access::eHostRead};
     commands.pipelineBarrier2({.memoryBarrierCount = 1, .pMemoryBarriers = &toHost});
     if (*timestamps) commands.writeTimestamp2(Stage::eAllCommands, *timestamps, 2);
   }

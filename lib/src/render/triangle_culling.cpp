@@ -90,8 +90,7 @@ DrawList TriangleCuller::compact(const DrawList& draws, const CullRegion& r, uin
       const float ndc[3] = {glm::dot(rowX, p) * inv, glm::dot(rowY, p) * inv, glm::dot(rowZ, p) * inv};
       for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], ndc[a]), hi[a] = std::max(hi[a], ndc[a]);
     }
-    return {hi[0] >= x0 && lo[0] <= x1 && hi[1] >= y0 && lo[1] <= y1 && hi[2] >= z0 && lo[2] < z1,
-            lo[2] >= inner0 && hi[2] < inner1};
+    return {hi[0] >= x0 && lo[0] <= x1 && hi[1] >= y0 && lo[1] <= y1 && hi[2] >= z0 && lo[2] < z1, lo[2] >= inner0 && hi[2] < inner1};
   };
   // Kept runs are written one after another, so consecutive draws of one list always abut:
   // opaque runs and translucent groups (already back to front) keep their order.

@@ -32,7 +32,7 @@ class TriangleCuller {
     uint32_t firstIndex, indexCount;
     Aabb box;
   };
-  std::vector<Run> runs_;               // in index order
+  std::vector<Run> runs_;  // in index order
   std::vector<uint32_t> indices_;
 };
 

@@ -5,8 +5,7 @@
 
 namespace sb {
 
-void computeVertexNormals(std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, uint32_t firstVertex,
-                          uint32_t firstIndex) {
+void computeVertexNormals(std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, uint32_t firstVertex, uint32_t firstIndex) {
   for (size_t v = firstVertex; v < vertices.size(); ++v) vertices[v].normal = glm::vec3(0.0f);
   for (size_t i = firstIndex; i + 2 < indices.size(); i += 3) {
     Vertex& a = vertices[indices[i]];

@@ -29,8 +29,7 @@ void Scene::validate() const {
   }
   for (size_t i = 0; i < indices.size(); ++i) {
     if (indices[i] >= vertices.size()) {
-      fail("index " + std::to_string(i) + " refers to vertex " + std::to_string(indices[i]) + " of " +
-           std::to_string(vertices.size()));
+      fail("index " + std::to_string(i) + " refers to vertex " + std::to_string(indices[i]) + " of " + std::to_string(vertices.size()));
     }
   }
   uint64_t next = 0;
@@ -49,9 +48,8 @@ void Scene::validate() const {
 }
 
 uint64_t Scene::memoryBytes() const {
-  return vertices.capacity() * sizeof(Vertex) + indices.capacity() * sizeof(uint32_t) +
-         groups.capacity() * sizeof(DrawGroup) + groupTree.capacity() * sizeof(GroupNode) +
-         costCells.capacity() * sizeof(CostCell);
+  return vertices.capacity() * sizeof(Vertex) + indices.capacity() * sizeof(uint32_t) + groups.capacity() * sizeof(DrawGroup) +
+         groupTree.capacity() * sizeof(GroupNode) + costCells.capacity() * sizeof(CostCell);
 }
 
 }  // namespace sb

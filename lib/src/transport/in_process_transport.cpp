@@ -102,8 +102,8 @@ class InProcessTransport final : public Transport {
     const std::vector<uint8_t> bytes = network_.take({context_, world_[size_t(from)], world_[size_t(rank_)], tag});
     if (bytes.size() != into.size()) {
       throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(worldRank(rank_)) + " expected " + std::to_string(into.size()) +
-                                                  " bytes from rank " + std::to_string(worldRank(from)) + " (tag " +
-                                                  std::to_string(tag) + "), got " + std::to_string(bytes.size()));
+                                                  " bytes from rank " + std::to_string(worldRank(from)) + " (tag " + std::to_string(tag) +
+                                                  "), got " + std::to_string(bytes.size()));
     }
     std::copy(bytes.begin(), bytes.end(), into.begin());
   }

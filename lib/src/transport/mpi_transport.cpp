@@ -23,7 +23,7 @@ namespace {
 
 constexpr uint32_t kMagic = 0x53425448;  // "SBTH"
 constexpr uint16_t kVersion = 1;
-constexpr int kFailureTag = 1;             // on the failure communicator only
+constexpr int kFailureTag = 1;            // on the failure communicator only
 constexpr size_t kMaxFailureText = 2048;  // small enough to be sent eagerly
 
 struct Header {
@@ -50,7 +50,7 @@ void check(int code, const char* call) {
 struct FailureChannel {
   MPI_Comm comm = MPI_COMM_NULL;
   int worldRank = 0, worldSize = 1;
-  std::optional<std::string> failure;  // set once: a peer's notice, or this rank's own
+  std::optional<std::string> failure;                      // set once: a peer's notice, or this rank's own
   std::list<std::pair<std::string, MPI_Request>> notices;  // this rank's, until sent
 
   FailureChannel() {
@@ -259,8 +259,8 @@ class MpiTransport final : public Transport {
   }
 
   [[noreturn]] void fail(int from, int tag, const std::string& what) const {
- throw Error(ErrorCode::Transport, "rank " + std::to_string(worldRank(rank_)) + " got " + what + " from rank " +
-                                   std::to_string(worldRank(from)) + " (kind " + std::to_string(tag) + ")");
+    throw Error(ErrorCode::Transport, "rank " + std::to_string(worldRank(rank_)) + " got " + what + " from rank " +
+                                          std::to_string(worldRank(from)) + " (kind " + std::to_string(tag) + ")");
   }
 
   void validate(const Header& h, int from, int tag, uint64_t size) const {

@@ -16,16 +16,19 @@ double threadCpuMs() {
   return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
 
-TracingTransport::TracingTransport(std::unique_ptr<Transport> inner, Timeline& timeline,
-                                   std::shared_ptr<const std::vector<int>> nodeOfRank, std::string label)
+TracingTransport::TracingTransport(std::unique_ptr<Transport> inner, Timeline& timeline, std::shared_ptr<const std::vector<int>> nodeOfRank,
+                                   std::string label)
     : TracingTransport(std::move(inner), timeline, std::move(nodeOfRank), std::move(label), std::make_shared<NodeClock>()) {
   resume();
 }
 
-TracingTransport::TracingTransport(std::unique_ptr<Transport> inner, Timeline& timeline,
-                                   std::shared_ptr<const std::vector<int>> nodeOfRank, std::string label,
-                                   std::shared_ptr<NodeClock> clock)
-    : inner_(std::move(inner)), timeline_(timeline), nodeOfRank_(std::move(nodeOfRank)), label_(std::move(label)), clock_(std::move(clock)) {}
+TracingTransport::TracingTransport(std::unique_ptr<Transport> inner, Timeline& timeline, std::shared_ptr<const std::vector<int>> nodeOfRank,
+                                   std::string label, std::shared_ptr<NodeClock> clock)
+    : inner_(std::move(inner)),
+      timeline_(timeline),
+      nodeOfRank_(std::move(nodeOfRank)),
+      label_(std::move(label)),
+      clock_(std::move(clock)) {}
 
 void TracingTransport::flush() {
   const double now = threadCpuMs();
@@ -46,8 +49,8 @@ void TracingTransport::send(int to, int tag, std::span<const uint8_t> bytes) {
 
 uint64_t TracingTransport::receiveId(std::span<const uint8_t> message, int from, int tag) const {
   if (message.size() < sizeof(uint64_t)) {
-    throw Error(ErrorCode::InvalidArgument, "virtual cluster: an untraced message from rank " + std::to_string(from) + " (tag " +
-                                                std::to_string(tag) + ")");
+    throw Error(ErrorCode::InvalidArgument,
+                "virtual cluster: an untraced message from rank " + std::to_string(from) + " (tag " + std::to_string(tag) + ")");
   }
   uint64_t id = 0;
   std::memcpy(&id, message.data(), sizeof id);

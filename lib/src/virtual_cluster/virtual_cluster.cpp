@@ -85,11 +85,12 @@ struct VirtualCluster::Impl {
     if (n == 0) throw Error(ErrorCode::InvalidArgument, "virtual cluster: the layout has no nodes");
     if (n > 256) throw Error(ErrorCode::InvalidArgument, "virtual cluster: at most 256 virtual nodes");
     checkScheduleCanRun(config.schedule, {.mode = usesDepthCompositing(config.mode) ? CompositeMode::Depth : CompositeMode::Over,
-                                          .sparse = config.sparse, .balanceRows = config.balanceRows});
+                                          .sparse = config.sparse,
+                                          .balanceRows = config.balanceRows});
     if (config.capability.empty()) config.capability.assign(n, 1.0f);
     if (config.capability.size() != n) {
-      throw Error(ErrorCode::InvalidArgument, "virtual cluster: " + std::to_string(config.capability.size()) +
-                                                  " capabilities for " + std::to_string(n) + " nodes");
+      throw Error(ErrorCode::InvalidArgument,
+                  "virtual cluster: " + std::to_string(config.capability.size()) + " capabilities for " + std::to_string(n) + " nodes");
     }
     for (float w : config.capability)
       if (!(w > 0)) throw Error(ErrorCode::InvalidArgument, "virtual cluster: capabilities must be positive");

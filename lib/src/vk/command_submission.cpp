@@ -3,10 +3,10 @@
 namespace sb::detail {
 
 CommandSubmission::CommandSubmission(VulkanDevice::Impl& device) : device_(&device) {
-  commands_ = std::move(vk::raii::CommandBuffers(device.device, {.commandPool = *device.commandPool,
-                                                                 .level = vk::CommandBufferLevel::ePrimary,
-                                                                 .commandBufferCount = 1})
-                            .front());
+  commands_ =
+      std::move(vk::raii::CommandBuffers(
+                    device.device, {.commandPool = *device.commandPool, .level = vk::CommandBufferLevel::ePrimary, .commandBufferCount = 1})
+                    .front());
   fence_ = vk::raii::Fence(device.device, vk::FenceCreateInfo{});
 }
 
@@ -21,8 +21,7 @@ void CommandSubmission::submitAndWait() {
   device_->device.resetFences({*fence_});
   const vk::CommandBuffer cb = *commands_;
   device_->queue.submit(vk::SubmitInfo{.commandBufferCount = 1, .pCommandBuffers = &cb}, *fence_);
-  while (device_->device.waitForFences({*fence_}, VK_TRUE, UINT64_MAX) == vk::Result::eTimeout) {
-  }
+  while (device_->device.waitForFences({*fence_}, VK_TRUE, UINT64_MAX) == vk::Result::eTimeout) {}
 }
 
 }  // namespace sb::detail

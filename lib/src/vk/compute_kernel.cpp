@@ -15,33 +15,30 @@ ComputeKernel::ComputeKernel(VulkanDevice::Impl& device, std::span<const uint32_
                         .descriptorCount = 1,
                         .stageFlags = vk::ShaderStageFlagBits::eCompute});
   }
-  setLayout_ = vk::raii::DescriptorSetLayout(
-      device.device, {.bindingCount = static_cast<uint32_t>(bindings.size()), .pBindings = bindings.data()});
+  setLayout_ =
+      vk::raii::DescriptorSetLayout(device.device, {.bindingCount = static_cast<uint32_t>(bindings.size()), .pBindings = bindings.data()});
   const vk::PushConstantRange push{.stageFlags = vk::ShaderStageFlagBits::eCompute, .offset = 0, .size = pushConstantBytes};
   const vk::DescriptorSetLayout layouts[] = {*setLayout_};
-  pipelineLayout_ = vk::raii::PipelineLayout(device.device, {.setLayoutCount = 1,
-                                                              .pSetLayouts = layouts,
-                                                              .pushConstantRangeCount = pushConstantBytes ? 1u : 0u,
-                                                              .pPushConstantRanges = &push});
+  pipelineLayout_ = vk::raii::PipelineLayout(
+      device.device,
+      {.setLayoutCount = 1, .pSetLayouts = layouts, .pushConstantRangeCount = pushConstantBytes ? 1u : 0u, .pPushConstantRanges = &push});
   const vk::raii::ShaderModule module(device.device, {.codeSize = spirv.size_bytes(), .pCode = spirv.data()});
   pipeline_ = vk::raii::Pipeline(
       device.device, nullptr,
-      vk::ComputePipelineCreateInfo{
-          .stage = {.stage = vk::ShaderStageFlagBits::eCompute, .module = *module, .pName = "main"},
-          .layout = *pipelineLayout_});
+      vk::ComputePipelineCreateInfo{.stage = {.stage = vk::ShaderStageFlagBits::eCompute, .module = *module, .pName = "main"},
+                                    .layout = *pipelineLayout_});
   const vk::DescriptorPoolSize size{.type = vk::DescriptorType::eStorageBuffer, .descriptorCount = storageBuffers};
-  pool_ = vk::raii::DescriptorPool(device.device, {.flags = vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet,
-                                                   .maxSets = 1,
-                                                   .poolSizeCount = 1,
-                                                   .pPoolSizes = &size});
-  set_ = std::move(vk::raii::DescriptorSets(device.device, {.descriptorPool = *pool_, .descriptorSetCount = 1, .pSetLayouts = layouts})
-                       .front());
+  pool_ = vk::raii::DescriptorPool(
+      device.device,
+      {.flags = vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, .maxSets = 1, .poolSizeCount = 1, .pPoolSizes = &size});
+  set_ = std::move(
+      vk::raii::DescriptorSets(device.device, {.descriptorPool = *pool_, .descriptorSetCount = 1, .pSetLayouts = layouts}).front());
 }
 
 void ComputeKernel::bindBuffers(std::span<const vk::Buffer> buffers) {
   if (buffers.size() != storageBuffers_) {
-    throw Error(ErrorCode::InvalidArgument, "compute kernel expects " + std::to_string(storageBuffers_) + " buffers, got " +
-                                                std::to_string(buffers.size()));
+    throw Error(ErrorCode::InvalidArgument,
+                "compute kernel expects " + std::to_string(storageBuffers_) + " buffers, got " + std::to_string(buffers.size()));
   }
   std::vector<vk::DescriptorBufferInfo> infos;
   for (const vk::Buffer& b : buffers) infos.push_back({.buffer = b, .offset = 0, .range = VK_WHOLE_SIZE});
@@ -71,8 +68,8 @@ void ComputeKernel::bindAndPush(const vk::raii::CommandBuffer& commands, const v
   }
 }
 
-void ComputeKernel::record(const vk::raii::CommandBuffer& commands, const void* pushConstants, uint32_t groupsX,
-                           uint32_t groupsY, uint32_t groupsZ) const {
+void ComputeKernel::record(const vk::raii::CommandBuffer& commands, const void* pushConstants, uint32_t groupsX, uint32_t groupsY,
+                           uint32_t groupsZ) const {
   bindAndPush(commands, pushConstants);
   commands.dispatch(groupsX, groupsY, groupsZ);
 }

@@ -34,9 +34,11 @@ vk::DebugUtilsMessengerCreateInfoEXT messengerInfo(ValidationLog* log) {
 }  // namespace
 
 void createInstance(VulkanDevice::Impl& impl) {
-  const vk::ApplicationInfo app{
-      .pApplicationName = "sortboth", .applicationVersion = 1, .pEngineName = "sortboth", .engineVersion = 1,
-      .apiVersion = VK_API_VERSION_1_3};
+  const vk::ApplicationInfo app{.pApplicationName = "sortboth",
+                                .applicationVersion = 1,
+                                .pEngineName = "sortboth",
+                                .engineVersion = 1,
+                                .apiVersion = VK_API_VERSION_1_3};
   std::vector<const char*> layers;
   std::vector<const char*> extensions;
   if (impl.validation) {

@@ -22,9 +22,9 @@ HostBuffer createHostBuffer(VulkanDevice::Impl& device, vk::DeviceSize size, vk:
   result.size = size;
   result.buffer = vk::raii::Buffer(device.device, {.size = size, .usage = usage, .sharingMode = vk::SharingMode::eExclusive});
   const vk::MemoryRequirements req = result.buffer.getMemoryRequirements();
-  const uint32_t type = findMemoryType(device, req.memoryTypeBits,
-                                       vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent,
-                                       vk::MemoryPropertyFlagBits::eHostCached);
+  const uint32_t type =
+      findMemoryType(device, req.memoryTypeBits, vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent,
+                     vk::MemoryPropertyFlagBits::eHostCached);
   result.memory = vk::raii::DeviceMemory(device.device, {.allocationSize = req.size, .memoryTypeIndex = type});
   result.buffer.bindMemory(*result.memory, 0);
   result.mapped = result.memory.mapMemory(0, size);
@@ -50,10 +50,9 @@ DeviceImage createImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Ext
   const uint32_t type = findMemoryType(device, req.memoryTypeBits, vk::MemoryPropertyFlagBits::eDeviceLocal, {});
   result.memory = vk::raii::DeviceMemory(device.device, {.allocationSize = req.size, .memoryTypeIndex = type});
   result.image.bindMemory(*result.memory, 0);
-  result.view = vk::raii::ImageView(device.device, {.image = *result.image,
-                                                    .viewType = vk::ImageViewType::e2D,
-                                                    .format = format,
-                                                    .subresourceRange = {aspect, 0, 1, 0, 1}});
+  result.view = vk::raii::ImageView(
+      device.device,
+      {.image = *result.image, .viewType = vk::ImageViewType::e2D, .format = format, .subresourceRange = {aspect, 0, 1, 0, 1}});
   return result;
 }
 
