@@ -26,6 +26,8 @@ find_package(fmt REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(draco REQUIRED)
+find_package(meshoptimizer REQUIRED)
 
 # Warnings for our own targets only; never exported.
 add_library(sortboth_warnings INTERFACE)

@@ -6,6 +6,8 @@ add_library(sortboth SHARED
   src/io/image_io.cpp
   src/io/frame_writer.cpp
   src/io/gltf_loader.cpp
+  src/io/gltf_buffers.cpp
+  src/io/gltf_draco.cpp
   src/io/gltf_schema_check.cpp
   src/io/molecule_loader.cpp
   src/io/model_loader.cpp
@@ -103,7 +105,7 @@ target_compile_features(sortboth PUBLIC cxx_std_20)
 target_compile_definitions(sortboth PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)
 target_link_libraries(sortboth
   PUBLIC glm::glm
-  PRIVATE Vulkan::Vulkan PkgConfig::OpenImageIO PkgConfig::Imath fmt::fmt TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ZLIB::ZLIB
+  PRIVATE Vulkan::Vulkan PkgConfig::OpenImageIO PkgConfig::Imath fmt::fmt TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ZLIB::ZLIB draco::draco meshoptimizer::meshoptimizer
           $<BUILD_INTERFACE:sortboth_warnings>)
 
 sortboth_compile_shaders(TARGET sortboth

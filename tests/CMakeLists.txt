@@ -15,7 +15,7 @@ set(vulkan_env "SB_VALIDATION=1;LP_NUM_THREADS=0;SB_TEST_OUTPUT=${test_output}")
 add_executable(sortboth_unit_tests
   unit/image_test.cpp unit/image_io_test.cpp unit/scene_test.cpp unit/slabs_test.cpp unit/arguments_test.cpp
   unit/gltf_loader_test.cpp unit/molecule_loader_test.cpp unit/partition_test.cpp unit/composite_test.cpp unit/timeline_test.cpp unit/performance_model_test.cpp
-  unit/render_feedback_test.cpp unit/frame_messages_test.cpp)
+  unit/render_feedback_test.cpp unit/frame_messages_test.cpp unit/gltf_extensions_test.cpp)
 target_link_libraries(sortboth_unit_tests PRIVATE sortboth_test_support sortboth_cli_common sortboth_warnings)
 target_include_directories(sortboth_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # internal pieces (composite wire format)
 gtest_discover_tests(sortboth_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit ENVIRONMENT "SB_TEST_OUTPUT=${test_output}")
@@ -24,7 +24,7 @@ gtest_discover_tests(sortboth_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS u
 add_executable(sortboth_vulkan_tests
   vulkan/render_basic_test.cpp vulkan/tiles_test.cpp vulkan/slabs_test.cpp vulkan/depth_composite_test.cpp
   vulkan/validation_test.cpp vulkan/compute_kernel_test.cpp vulkan/partition_gpu_test.cpp vulkan/sort_both_test.cpp
-  vulkan/gpu_compositor_test.cpp vulkan/virtual_cluster_test.cpp vulkan/cluster_renderer_test.cpp)
+  vulkan/gpu_compositor_test.cpp vulkan/virtual_cluster_test.cpp vulkan/cluster_renderer_test.cpp vulkan/gltf_variants_render_test.cpp)
 sortboth_compile_shaders(TARGET sortboth_vulkan_tests SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/shaders/scale_add.comp)
 target_include_directories(sortboth_vulkan_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # internal vk/ headers
 target_link_libraries(sortboth_vulkan_tests PRIVATE sortboth_test_support Vulkan::Vulkan PkgConfig::Imath sortboth_warnings)

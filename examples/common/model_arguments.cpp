@@ -1,5 +1,7 @@
 #include "common/model_arguments.hpp"
 
+#include <cstdio>
+
 #include <nlohmann/json.hpp>
 
 #include "sortboth/builtin_scenes.hpp"
@@ -39,7 +41,9 @@ Scene loadScene(const ModelArguments& a) {
                       .dropHydrogens = a.noHydrogens,
                       .allModels = a.allModels,
                       .bonds = a.bonds};
-  return loadModel(a.model, options);
+  Scene scene = loadModel(a.model, options);
+  for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s: %s\n", a.model.c_str(), w.c_str());
+  return scene;
 }
 
 std::string sceneInfoJson(const ModelArguments& a, const Scene& scene) {

@@ -25,8 +25,8 @@ void expectTransportError(const std::function<void()>& fn, const std::string& wo
 
 TEST(FrameMessages, CommandsRoundTripBitForBit) {
   const Scene scene = makeBuiltinScene("molecule", {.triangles = 2000});
-  FrameCommand c{.frame = 7, .width = 97, .height = 131, .overlay = true,
-                 .camera = Camera::orbit(scene.bounds, {200, -30, 1.3f}, 97.0f / 131.0f)};
+  FrameCommand c{
+      .frame = 7, .width = 97, .height = 131, .overlay = true, .camera = Camera::orbit(scene.bounds, {200, -30, 1.3f}, 97.0f / 131.0f)};
   const FrameCommand back = FrameCommand::decode(c.encode());
   EXPECT_EQ(back.kind, FrameCommand::Kind::Render);
   EXPECT_EQ(back.frame, 7u);
@@ -56,8 +56,12 @@ TEST(FrameMessages, MalformedCommandsAreTransportErrors) {
 }
 
 TEST(FrameMessages, NodeReportsRoundTripAndRejectNonsense) {
-  const NodeFrameStats r{.renderMs = 12.5, .compositeMs = 3.25, .trianglesDrawn = 123456, .bytesInCluster = 99,
-                         .bytesHeadToNodes = 7, .compositeDevice = ComputeDevice::Gpu};
+  const NodeFrameStats r{.renderMs = 12.5,
+                         .compositeMs = 3.25,
+                         .trianglesDrawn = 123456,
+                         .bytesInCluster = 99,
+                         .bytesHeadToNodes = 7,
+                         .compositeDevice = ComputeDevice::Gpu};
   const NodeFrameStats back = decodeNodeReport(encodeNodeReport(r));
   EXPECT_EQ(back.renderMs, 12.5);
   EXPECT_EQ(back.trianglesDrawn, 123456u);

@@ -151,7 +151,6 @@ TEST_F(GltfLoader, MalformedCorpusGivesLoadErrors) {
       {"SchemaFailures/sceneWrongType.gltf", "glTF"},
       {"TestNoRootNode/NoScene.gltf", "no triangles"},
       {"TestNoRootNode/SceneWithoutNodes.gltf", "no triangles"},
-      {"draco_required/2CylinderEngine.gltf", "KHR_draco_mesh_compression"},
       {"wrongTypes/badArray.gltf", "must be an array"},
       {"wrongTypes/badObject.gltf", "must be an object"},
   };

@@ -86,6 +86,7 @@ struct Scene {
   std::vector<CostCell> costCells;   ///< every group's cells, in group order (DrawGroup::firstCell)
   std::vector<Material> materials;
   std::vector<SceneCamera> cameras;
+  std::vector<std::string> warnings;  ///< what loading could not honour (one line each, e.g. a shading-only extension)
   Aabb bounds;
   bool doubleSided = false;  ///< draw back faces too (open meshes, glTF doubleSided)
   uint64_t atomCount = 0;    ///< molecules: atoms drawn

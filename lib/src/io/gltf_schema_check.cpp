@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "sortboth/error.hpp"
 
@@ -14,23 +15,54 @@ namespace {
 
 using nlohmann::json;
 
-// Extensions a file may *require* that change nothing for an untextured renderer.
-const std::set<std::string> kIgnorableRequired = {"KHR_materials_unlit", "KHR_texture_transform", "KHR_texture_basisu", "EXT_texture_webp"};
+// Required extensions sortboth reads (geometry decoders, instancing, the specular-
+// glossiness base colour) or that change nothing for an untextured renderer.
+const std::set<std::string> kSupportedRequired = {"KHR_draco_mesh_compression", "EXT_meshopt_compression",
+                                                  "KHR_meshopt_compression",    "KHR_mesh_quantization",
+                                                  "EXT_mesh_gpu_instancing",    "KHR_materials_pbrSpecularGlossiness",
+                                                  "KHR_texture_transform",      "KHR_texture_basisu",
+                                                  "EXT_texture_webp",           "EXT_texture_avif"};
+// Required extensions that only change shading: the base colour still holds, so the file
+// loads with a warning naming them.
+const std::set<std::string> kShadingOnly = {"KHR_materials_clearcoat",
+                                            "KHR_materials_iridescence",
+                                            "KHR_materials_transmission",
+                                            "KHR_materials_volume",
+                                            "KHR_materials_sheen",
+                                            "KHR_materials_specular",
+                                            "KHR_materials_ior",
+                                            "KHR_materials_emissive_strength",
+                                            "KHR_materials_anisotropy",
+                                            "KHR_materials_dispersion",
+                                            "KHR_materials_diffuse_transmission",
+                                            "KHR_materials_unlit",
+                                            "KHR_materials_variants"};
 
 class SchemaChecker {
  public:
   explicit SchemaChecker(std::string file) : file_(std::move(file)) {}
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   void check(const json& root) {
     require(root.is_object(), "the top level is not a JSON object");
     if (root.contains("extensionsRequired")) {
       require(root["extensionsRequired"].is_array(), "extensionsRequired must be an array");
+      std::string unsupported, shading;
+      int unsupportedCount = 0;
       for (const json& ext : root["extensionsRequired"]) {
         require(ext.is_string(), "extensionsRequired must hold strings");
-        if (!kIgnorableRequired.count(ext.get<std::string>())) {
-          throw LoadError(file_, "requires the extension " + ext.get<std::string>() + ", which sortboth does not support");
-        }
+        const std::string name = ext.get<std::string>();
+        if (kSupportedRequired.count(name)) continue;
+        std::string& list = kShadingOnly.count(name) ? shading : unsupported;
+        list += (list.empty() ? "" : ", ") + name;
+        unsupportedCount += kShadingOnly.count(name) ? 0 : 1;
       }
+      if (unsupportedCount > 0) {
+        throw LoadError(file_, std::string(unsupportedCount == 1 ? "requires the extension " : "requires the extensions ") + unsupported +
+                                   ", which sortboth does not support");
+      }
+      if (!shading.empty())
+        warnings_.push_back("drawn with its base colour only: requires " + shading + " (shading sortboth does not draw)");
     }
     arrayOf(root, "scenes", [&](const json& s, const std::string& at) { indexArray(s, "nodes", at); });
     arrayOf(root, "nodes", [&](const json& n, const std::string& at) {
@@ -101,33 +133,80 @@ class SchemaChecker {
   }
 
   std::string file_;
+  std::vector<std::string> warnings_;
 };
 
 // The JSON text of a .gltf, or the JSON chunk of a .glb.
-std::string jsonText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
-    uint32_t length = 0;
-    std::memcpy(&length, bytes.data() + 12, 4);
-    if (bytes.compare(16, 4, "JSON") != 0 || uint64_t{length} + 20 > bytes.size()) {
-      throw LoadError(path.string(), "invalid glTF binary: the first chunk is not a complete JSON chunk");
+// tinygltf refuses two things that glTF extensions allow: the accessors of a Draco
+// primitive have no buffer view (the stream replaces them), and an EXT_meshopt_compression
+// fallback buffer may have no data at all. Both are rewritten so tinygltf loads the file;
+// the loader then decodes the extensions itself. Returns whether anything changed.
+bool adaptForTinygltf(json& root) {
+  bool changed = false;
+  if (root.contains("meshes") && root["meshes"].is_array()) {
+    for (json& mesh : root["meshes"]) {
+      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+      for (json& p : mesh["primitives"]) {
+        if (p.is_object() && p.contains("extensions") && p["extensions"].is_object() &&
+            p["extensions"].contains("KHR_draco_mesh_compression") && p.contains("indices")) {
+          p.erase("indices");  // the Draco stream's faces are the indices
+          changed = true;
+        }
+      }
     }
-    return bytes.substr(20, length);
   }
-  return bytes;
+  if (root.contains("buffers") && root["buffers"].is_array()) {
+    for (json& b : root["buffers"]) {
+      if (!b.is_object() || b.contains("uri") || !b.contains("extensions") || !b["extensions"].is_object()) continue;
+      const json& ext = b["extensions"];
+      if (!ext.contains("EXT_meshopt_compression") && !ext.contains("KHR_meshopt_compression")) continue;
+      b["uri"] = "data:application/octet-stream;base64,AA==";  // a fallback that is never read
+      b["byteLength"] = 1;
+      changed = true;
+    }
+  }
+  return changed;
 }
 
 }  // namespace
 
-void checkGltfSchema(const std::filesystem::path& path) {
+PreparedGltf prepareGltf(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw LoadError(path.string(), "cannot be read");
+  PreparedGltf out;
+  out.bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  out.binary = out.bytes.size() >= 4 && out.bytes.compare(0, 4, "glTF") == 0;
+  std::string text = out.bytes;
+  uint32_t jsonLength = 0;
+  if (out.binary) {
+    if (out.bytes.size() >= 20) std::memcpy(&jsonLength, out.bytes.data() + 12, 4);
+    if (out.bytes.size() < 20 || out.bytes.compare(16, 4, "JSON") != 0 || uint64_t{jsonLength} + 20 > out.bytes.size()) {
+      throw LoadError(path.string(), "invalid glTF binary: the first chunk is not a complete JSON chunk");
+    }
+    text = out.bytes.substr(20, jsonLength);
+  }
   json root;
   try {
-    root = json::parse(jsonText(path));
+    root = json::parse(text);
   } catch (const json::exception& e) {
     throw LoadError(path.string(), std::string("invalid glTF JSON: ") + e.what());
   }
-  SchemaChecker(path.string()).check(root);
+  SchemaChecker checker(path.string());
+  checker.check(root);
+  out.warnings = checker.warnings();
+  if (!adaptForTinygltf(root)) return out;
+  std::string adapted = root.dump();
+  if (!out.binary) {
+    out.bytes = std::move(adapted);
+    return out;
+  }
+  adapted.resize((adapted.size() + 3) / 4 * 4, ' ');  // chunks are 4-byte aligned
+  const std::string rest = out.bytes.substr(20 + size_t(jsonLength));
+  const auto total = static_cast<uint32_t>(20 + adapted.size() + rest.size()), chunk = static_cast<uint32_t>(adapted.size());
+  std::string glb = out.bytes.substr(0, 8);  // magic and version
+  glb.append(reinterpret_cast<const char*>(&total), 4).append(reinterpret_cast<const char*>(&chunk), 4).append("JSON");
+  out.bytes = glb + adapted + rest;
+  return out;
 }
 
 }  // namespace sb::detail
