@@ -115,3 +115,7 @@ foreach(failing 0 2)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/cluster_failure_test.cmake)
   set_tests_properties(mpi.cluster.failure_on_rank_${failing}_reaches_every_rank PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 90 RUN_SERIAL TRUE)
 endforeach()
+add_test(NAME mpi.viewer.resume_after_kill
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/resume_test.sh $<TARGET_FILE:sortboth-viewer> ${MPIEXEC_EXECUTABLE}
+          $<TARGET_FILE:compare_images> ${CMAKE_CURRENT_BINARY_DIR}/mpi-resume)
+set_tests_properties(mpi.viewer.resume_after_kill PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 300 RUN_SERIAL TRUE)

@@ -33,7 +33,7 @@ struct Options {
   uint32_t frames = 8;
   std::string out = "out/frame_%04d.exr", stats, camera = "orbit", network = "modern", calibration;
   std::string dpbpDevice = "auto", compositeDevice = "auto";
-  bool overlay = false, pingPong = false, renderFeedback = true, sparse = true, balancedStrips = false;
+  bool overlay = false, pingPong = false, renderFeedback = true, sparse = true, balancedStrips = false, resume = false;
 };
 
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
@@ -43,13 +43,14 @@ std::string overlayPath(const std::string& framePath) {
   return (p.parent_path() / (p.stem().string() + "_overlay.png")).string();
 }
 
-// The --stats file (its folder created); an unwritable path is an error, not silence.
-std::ofstream openStats(const std::string& path) {
+// The --stats file (its folder created; appended to when resuming); an unwritable path
+// is an error, not silence.
+std::ofstream openStats(const std::string& path, bool append) {
   std::ofstream stats;
   if (path.empty()) return stats;
   const std::filesystem::path p(path);
   if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-  stats.open(p);
+  stats.open(p, append ? std::ios::app : std::ios::trunc);
   if (!stats) throw sb::Error(sb::ErrorCode::Io, "cannot write the stats file " + path);
   return stats;
 }
@@ -74,6 +75,7 @@ void printSummary(const std::vector<double>& frameMs) {
 // What a run leaves for its summary.
 struct RunSummary {
   std::vector<double> frameMs;
+  uint32_t skipped = 0;  // --resume: frames already on disk
   sb::FrameStats last;
 };
 
@@ -81,12 +83,20 @@ struct RunSummary {
 template <typename RenderFn>
 RunSummary renderSequence(const Options& o, const sb::cli::CameraPath& path, const sb::Scene& scene, RenderFn render) {
   const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
-  std::ofstream stats = openStats(o.stats);
+  std::ofstream stats = openStats(o.stats, o.resume);
   sb::FrameWriter writer;
   RunSummary run;
   std::vector<double>& frameMs = run.frameMs;
   const auto start = Clock::now();
   for (uint32_t f = 0; f < o.frames; ++f) {
+    // --resume: frames are written atomically, so a frame file that exists is complete.
+    const auto done = [](const std::string& file) {
+      return std::filesystem::is_regular_file(file) && std::filesystem::file_size(file) > 0;
+    };
+    if (o.resume && done(sb::cli::frameFileName(o.out, f)) && (!o.overlay || done(overlayPath(sb::cli::frameFileName(o.out, f))))) {
+      ++run.skipped;
+      continue;
+    }
     const auto frameStart = Clock::now();
     const sb::Camera camera = path.at(scene, f, o.frames, float(size.width) / float(size.height));
     sb::ClusterFrame frame = render(camera, sb::FrameRequest{.width = size.width, .height = size.height, .overlay = o.overlay});
@@ -97,7 +107,7 @@ RunSummary renderSequence(const Options& o, const sb::cli::CameraPath& path, con
     frame.stats.frame = f;
     frame.stats.frameMs = frameMs.back();
     if (stats) stats << sb::frameStatsJson(frame.stats) << "\n";
-    progress(f + 1, o.frames, start);
+    progress(f + 1 - run.skipped, o.frames - run.skipped, start);
     run.last = std::move(frame.stats);
   }
   writer.finish();
@@ -170,6 +180,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
     });
     fmt::print("sortboth-viewer: {} frames (single process) -> {}\n", o.frames, sb::cli::frameFileName(o.out, 0));
     printSummary(run.frameMs);
+    if (run.skipped > 0) fmt::print("sortboth-viewer: --resume skipped {} frames already on disk\n", run.skipped);
     return 0;
   }
 
@@ -194,6 +205,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
              o.mode, layout.text(), layout.clusters(), layout.nodes(), cluster.dpbpDevice(), compositeDevices(run.last),
              sb::cli::frameFileName(o.out, 0));
   printSummary(run.frameMs);
+  if (run.skipped > 0) fmt::print("sortboth-viewer: --resume skipped {} frames already on disk\n", run.skipped);
   return 0;
 }
 
@@ -232,6 +244,7 @@ int main(int argc, char** argv) {
   app.add_option("--frames", o.frames, "Frames of the orbit")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--out", o.out, "Output pattern (EXR) with one %d, frames numbered from 0")->capture_default_str();
   app.add_option("--stats", o.stats, "One JSON line per frame (rank 0; fields in docs/architecture.md)");
+  app.add_flag("--resume", o.resume, "Skip frames whose files already exist (an interrupted run goes on where it stopped)");
   app.add_flag("--overlay", o.overlay, "Also write <frame>_overlay.png: which cluster (tile, dim colour) and node (slab) made each pixel");
   app.add_option("--camera", o.camera,
                  "orbit, gltf[:N] (the model's camera N) or a JSON key-frame file "

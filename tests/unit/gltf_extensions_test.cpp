@@ -136,16 +136,18 @@ TEST_F(GltfExtensions, SkinsAreDrawnInTheRestPoseIgnoringTheirNode) {
   EXPECT_NEAR(raised.bounds.min.y, 2.0f, 1e-6f);
   EXPECT_NEAR(raised.bounds.max.y, 4.0f, 1e-6f);
   // Rotating the upper joint 90 degrees about z swings the top of the strip sideways.
-  const Scene bent = loadModel(edited("SimpleSkin.gltf", [](nlohmann::json& j) { j["nodes"][2]["rotation"] = {0.0, 0.0, 0.7071068, 0.7071068}; }));
+  const Scene bent = loadModel(edited("SimpleSkin.gltf", [](nlohmann::json& j) {
+    j["nodes"][2]["rotation"] = {0.0, 0.0, 0.7071068, 0.7071068};
+  }));
   EXPECT_LT(bent.bounds.max.y, 2.0f - 0.25f);
   EXPECT_GT(bent.bounds.max.x - bent.bounds.min.x, 1.0f + 0.25f);
-  EXPECT_THROW(loadModel(edited("SimpleSkin.gltf", [](nlohmann::json& j) { j["skins"][0]["joints"] = {1}; })), LoadError);  // joint 1 named, 1 joint
+  EXPECT_THROW(loadModel(edited("SimpleSkin.gltf", [](nlohmann::json& j) { j["skins"][0]["joints"] = {1}; })),
+               LoadError);  // joint 1 named, 1 joint
 }
 
 TEST_F(GltfExtensions, RequiredExtensionsLoadWarnOrAreAllNamed) {
-  const Scene coat = loadModel(edited("Box.gltf", [](nlohmann::json& j) {
-    j["extensionsUsed"] = j["extensionsRequired"] = {"KHR_materials_clearcoat"};
-  }));
+  const Scene coat =
+      loadModel(edited("Box.gltf", [](nlohmann::json& j) { j["extensionsUsed"] = j["extensionsRequired"] = {"KHR_materials_clearcoat"}; }));
   ASSERT_EQ(coat.warnings.size(), 1u);
   EXPECT_NE(coat.warnings[0].find("KHR_materials_clearcoat"), std::string::npos);
   try {

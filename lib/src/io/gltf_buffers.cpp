@@ -65,13 +65,20 @@ float toFloat(const uint8_t* p, int componentType, bool normalized) {
 
 std::string typeName(int componentType) {
   switch (componentType) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: return "byte";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "unsigned byte";
-    case TINYGLTF_COMPONENT_TYPE_SHORT: return "short";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "unsigned short";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "unsigned int";
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return "float";
-    default: return "component type " + std::to_string(componentType);
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+      return "byte";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return "unsigned byte";
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+      return "short";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return "unsigned short";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      return "unsigned int";
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return "float";
+    default:
+      return "component type " + std::to_string(componentType);
   }
 }
 
@@ -95,14 +102,22 @@ size_t gltfComponentSize(int componentType) {
 
 int gltfComponentCount(int type) {
   switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    case TINYGLTF_TYPE_MAT2: return 4;
-    case TINYGLTF_TYPE_MAT3: return 9;
-    case TINYGLTF_TYPE_MAT4: return 16;
-    default: return 0;
+    case TINYGLTF_TYPE_SCALAR:
+      return 1;
+    case TINYGLTF_TYPE_VEC2:
+      return 2;
+    case TINYGLTF_TYPE_VEC3:
+      return 3;
+    case TINYGLTF_TYPE_VEC4:
+      return 4;
+    case TINYGLTF_TYPE_MAT2:
+      return 4;
+    case TINYGLTF_TYPE_MAT3:
+      return 9;
+    case TINYGLTF_TYPE_MAT4:
+      return 16;
+    default:
+      return 0;
   }
 }
 
@@ -154,13 +169,15 @@ std::vector<uint8_t> GltfBuffers::decodeMeshopt(int v, const tinygltf::Value& ex
   const int stride = intOf(ext, "byteStride", -1), count = intOf(ext, "count", -1);
   const std::string mode = stringOf(ext, "mode", ""), filter = stringOf(ext, "filter", "NONE");
   if (buffer < 0 || buffer >= int(model_.buffers.size())) fail(what + " refers to a missing buffer");
-  if (offset < 0 || length < 0 || stride <= 0 || count < 0) fail(what + ": byteOffset, byteLength, byteStride or count is missing or negative");
+  if (offset < 0 || length < 0 || stride <= 0 || count < 0)
+    fail(what + ": byteOffset, byteLength, byteStride or count is missing or negative");
   const std::vector<unsigned char>& source = model_.buffers[size_t(buffer)].data;
   if (uint64_t(offset) + uint64_t(length) > source.size()) fail(what + " reads past the end of buffer " + std::to_string(buffer));
   const uint64_t bytes = uint64_t(count) * uint64_t(stride);
   if (bytes > kMaxDecodedBytes) fail(what + " would decode to " + std::to_string(bytes) + " bytes");
   if (bytes != model_.bufferViews[size_t(v)].byteLength) {
-    fail(what + " decodes to " + std::to_string(bytes) + " bytes, its view holds " + std::to_string(model_.bufferViews[size_t(v)].byteLength));
+    fail(what + " decodes to " + std::to_string(bytes) + " bytes, its view holds " +
+         std::to_string(model_.bufferViews[size_t(v)].byteLength));
   }
   std::vector<uint8_t> out(bytes);
   const unsigned char* src = source.data() + offset;
@@ -224,13 +241,14 @@ GltfBuffers::Raw GltfBuffers::raw(int a, const std::string& what) const {
     const auto& s = acc.sparse;
     if (s.count < 1 || size_t(s.count) > acc.count) fail(what + ": a sparse count of " + std::to_string(s.count));
     const size_t indexSize = gltfComponentSize(s.indices.componentType);
-    if (indexSize == 0 || s.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT || s.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
-        s.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT) {
+    if (indexSize == 0 || s.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
+        s.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE || s.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT) {
       fail(what + ": sparse indices must be unsigned byte, short or int");
     }
     const auto [indexData, indexLength] = bufferView(s.indices.bufferView, what + " (sparse indices)");
     const auto [valueData, valueLength] = bufferView(s.values.bufferView, what + " (sparse values)");
-    if (s.indices.byteOffset < 0 || s.values.byteOffset < 0 || uint64_t(s.indices.byteOffset) + uint64_t(s.count) * indexSize > indexLength ||
+    if (s.indices.byteOffset < 0 || s.values.byteOffset < 0 ||
+        uint64_t(s.indices.byteOffset) + uint64_t(s.count) * indexSize > indexLength ||
         uint64_t(s.values.byteOffset) + uint64_t(s.count) * element > valueLength) {
       fail(what + ": its sparse indices or values read past the end of their buffer views");
     }

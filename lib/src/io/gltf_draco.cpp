@@ -37,7 +37,8 @@ DracoPrimitive decodeDracoPrimitive(const std::string& file, const std::string& 
     const draco::Mesh::Face& face = mesh->face(draco::FaceIndex(f));
     for (int k = 0; k < 3; ++k) {
       const uint32_t v = face[k].value();
-      if (v >= out.points) throw LoadError(file, what + ": a Draco face refers to point " + std::to_string(v) + " of " + std::to_string(out.points));
+      if (v >= out.points)
+        throw LoadError(file, what + ": a Draco face refers to point " + std::to_string(v) + " of " + std::to_string(out.points));
       out.indices.push_back(v);
     }
   }
