@@ -119,3 +119,7 @@ add_test(NAME mpi.viewer.resume_after_kill
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/resume_test.sh $<TARGET_FILE:sortboth-viewer> ${MPIEXEC_EXECUTABLE}
           $<TARGET_FILE:compare_images> ${CMAKE_CURRENT_BINARY_DIR}/mpi-resume)
 set_tests_properties(mpi.viewer.resume_after_kill PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 300 RUN_SERIAL TRUE)
+add_test(NAME mpi.viewer.hung_rank_times_out
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/hung_rank_test.sh $<TARGET_FILE:sortboth-viewer> ${MPIEXEC_EXECUTABLE}
+          ${CMAKE_CURRENT_BINARY_DIR}/mpi-hung)
+set_tests_properties(mpi.viewer.hung_rank_times_out PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 120 RUN_SERIAL TRUE)

@@ -31,6 +31,7 @@ struct Options {
   sb::cli::ModelArguments model;
   std::string layout, capability, mode = "sort-both", schedule = "ilca", size = "1280x960";
   uint32_t frames = 8;
+  double rankTimeout = 60;
   std::string out = "out/frame_%04d.exr", stats, camera = "orbit", network = "modern", calibration;
   std::string dpbpDevice = "auto", compositeDevice = "auto";
   bool overlay = false, pingPong = false, renderFeedback = true, sparse = true, balancedStrips = false, resume = false;
@@ -191,7 +192,8 @@ int run(sb::MpiSession& mpi, const Options& o) {
                            .balanceRows = o.balancedStrips,
                            .renderFeedback = o.renderFeedback,
                            .dpbpDevice = sb::parseComputeDevice(o.dpbpDevice),
-                           .compositeDevice = sb::parseComputeDevice(o.compositeDevice)};
+                           .compositeDevice = sb::parseComputeDevice(o.compositeDevice),
+                           .rankTimeoutSeconds = o.rankTimeout};
   if (!o.capability.empty()) config.capability = sb::cli::parseCapabilityList(o.capability);
   sb::ClusterRenderer cluster(*world, *scene, config);
   if (!cluster.isClient()) {
@@ -244,6 +246,10 @@ int main(int argc, char** argv) {
   app.add_option("--frames", o.frames, "Frames of the orbit")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--out", o.out, "Output pattern (EXR) with one %d, frames numbered from 0")->capture_default_str();
   app.add_option("--stats", o.stats, "One JSON line per frame (rank 0; fields in docs/architecture.md)");
+  app.add_option("--rank-timeout", o.rankTimeout,
+                 "Seconds a rank waits for a peer inside a frame before it ends the job naming that rank (0 = forever)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--resume", o.resume, "Skip frames whose files already exist (an interrupted run goes on where it stopped)");
   app.add_flag("--overlay", o.overlay, "Also write <frame>_overlay.png: which cluster (tile, dim colour) and node (slab) made each pixel");
   app.add_option("--camera", o.camera,

@@ -2,6 +2,8 @@
 // A Transport that fails on one rank's n-th send (counted over its subgroups too): a
 // failure in the middle of a frame, for the failure-propagation tests.
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <memory>
 
 #include "sortboth/error.hpp"
@@ -11,13 +13,19 @@ namespace sb::test {
 
 class FailingTransport final : public Transport {
  public:
-  FailingTransport(Transport& inner, std::shared_ptr<std::atomic<int>> sendsLeft, std::unique_ptr<Transport> owned = {})
-      : inner_(inner), sendsLeft_(std::move(sendsLeft)), owned_(std::move(owned)) {}
+  /// stallSeconds > 0: the n-th send stalls that long, then goes on (a rank that stops
+  /// answering for a while) instead of failing.
+  FailingTransport(Transport& inner, std::shared_ptr<std::atomic<int>> sendsLeft, std::unique_ptr<Transport> owned = {},
+                   double stallSeconds = 0)
+      : inner_(inner), sendsLeft_(std::move(sendsLeft)), owned_(std::move(owned)), stallSeconds_(stallSeconds) {}
   int rank() const override { return inner_.rank(); }
   int size() const override { return inner_.size(); }
   int worldRank(int r) const override { return inner_.worldRank(r); }
   void send(int to, int tag, std::span<const uint8_t> bytes) override {
-    if (--*sendsLeft_ == 0) throw Error(ErrorCode::Io, "injected failure");
+    if (--*sendsLeft_ == 0) {
+      if (stallSeconds_ <= 0) throw Error(ErrorCode::Io, "injected failure");
+      std::this_thread::sleep_for(std::chrono::duration<double>(stallSeconds_));
+    }
     inner_.send(to, tag, bytes);
   }
   void recv(int from, int tag, std::span<uint8_t> into) override { inner_.recv(from, tag, into); }
@@ -27,15 +35,17 @@ class FailingTransport final : public Transport {
     auto sub = inner_.subgroup(members);
     if (!sub) return nullptr;
     Transport& ref = *sub;
-    return std::make_unique<FailingTransport>(ref, sendsLeft_, std::move(sub));
+    return std::make_unique<FailingTransport>(ref, sendsLeft_, std::move(sub), stallSeconds_);
   }
   LinkCounters& counters() override { return inner_.counters(); }
   void announceFailure(const std::string& what) override { inner_.announceFailure(what); }
+  void setReceiveTimeout(double seconds) override { inner_.setReceiveTimeout(seconds); }
 
  private:
   Transport& inner_;
   std::shared_ptr<std::atomic<int>> sendsLeft_;
   std::unique_ptr<Transport> owned_;
+  double stallSeconds_ = 0;
 };
 
 }  // namespace sb::test

@@ -164,6 +164,36 @@ TEST_F(ClusterRendererTest, AFailureOnAnyRankReachesEveryRank) {
   }
 }
 
+TEST_F(ClusterRendererTest, ARankThatStopsAnsweringTimesOutOnEveryRank) {
+  const Scene scene = smallMolecule("molecule", 8000);
+  std::mutex m;
+  std::vector<std::string> errors(5);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_THROW(runInProcess(5,
+                            [&](Transport& world) {
+                              // Rank 2 stalls 4 s on its 4th send, in the middle of frame 2.
+                              auto sendsLeft = std::make_shared<std::atomic<int>>(world.rank() == 2 ? 4 : 1 << 30);
+                              FailingTransport stalling(world, sendsLeft, {}, 4.0);
+                              try {
+                                ClusterRenderer cluster(stalling, scene, {.layout = ClusterLayout::parse("2x2"), .rankTimeoutSeconds = 1});
+                                if (!cluster.isClient()) return cluster.serve();
+                                for (int f = 0; f < 4; ++f) cluster.renderFrame(cameraFor(scene, 64, 48), {.width = 64, .height = 48});
+                              } catch (const Error& e) {
+                                std::lock_guard lock(m);
+                                errors[size_t(world.rank())] = e.what();
+                                throw;
+                              }
+                            }),
+               Error);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+  std::string all;
+  for (int r = 0; r < 5; ++r) {
+    EXPECT_NE(errors[size_t(r)], "") << "rank " << r << " got no sb::Error";
+    all += errors[size_t(r)] + "\n";
+  }
+  EXPECT_NE(all.find("did not answer"), std::string::npos) << all;
+}
+
 TEST_F(ClusterRendererTest, ImpossibleConfigurationsAreRefusedOnEveryRank) {
   const Scene scene = smallMolecule("molecule", 4000);
   const auto refusedEverywhere = [&](int ranks, const ClusterConfig& config, const std::string& words) {
@@ -185,6 +215,7 @@ TEST_F(ClusterRendererTest, ImpossibleConfigurationsAreRefusedOnEveryRank) {
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .schedule = "ring", .balanceRows = true}, "cannot balance");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .sparse = false, .balanceRows = true}, "sparse");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .schedule = "nope"}, "unknown schedule");
+  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .rankTimeoutSeconds = -1}, "timeout");
 }
 
 TEST_F(ClusterRendererTest, BadFrameRequestsAreRefusedAndTheClusterGoesOn) {

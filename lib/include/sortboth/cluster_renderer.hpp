@@ -34,6 +34,10 @@ struct ClusterConfig {
   bool renderFeedback = true;
   ComputeDevice dpbpDevice = ComputeDevice::Auto;       ///< where rank 0 runs DPBP
   ComputeDevice compositeDevice = ComputeDevice::Auto;  ///< where the nodes merge layers
+  /// Inside a frame, a rank that waits longer than this for a peer gives up with
+  /// sb::Error(Transport) naming it (a stopped or stuck rank); 0 = wait forever. Render
+  /// ranks waiting between frames for rank 0's next camera wait forever, without spinning.
+  double rankTimeoutSeconds = 60;
 };
 
 /// What rank 0 asks for.

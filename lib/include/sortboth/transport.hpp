@@ -69,6 +69,10 @@ class Transport {
   /// Marks a point of this rank's work (e.g. "strips-finished" between compositing and
   /// the gather); tracing transports record it, the others ignore it.
   virtual void note(const char* /*what*/) {}
+  /// Receives that wait longer than this many seconds throw sb::Error(Transport) naming
+  /// the rank waited for (0 = wait forever, the default). One setting for the world and
+  /// its subgroups: a rank that stops answering ends the wait instead of hanging it.
+  virtual void setReceiveTimeout(double /*seconds*/) {}
   /// Sets the frame id that outgoing messages carry and incoming ones must match (0 = any);
   /// transports whose messages carry no header ignore it.
   virtual void setFrameId(uint32_t /*frame*/) {}

@@ -44,6 +44,7 @@ std::vector<float> checkedCapability(const ClusterConfig& config, const ClusterL
                          .sparse = config.sparse,
                          .balanceRows = config.balanceRows};
   checkScheduleCanRun(config.schedule, job);
+  if (!(config.rankTimeoutSeconds >= 0)) throw Error(ErrorCode::InvalidArgument, "the rank timeout must be 0 (none) or positive seconds");
   return capability;
 }
 
@@ -89,6 +90,7 @@ struct ClusterRenderer::Impl {
       clientAndHeads.push_back(int(layout.firstNode(k) + 1));
     }
     heads = world.subgroup(clientAndHeads);
+    world.setReceiveTimeout(config.rankTimeoutSeconds);
     guarded([&] { world.rank() == 0 ? setUpClient() : setUpNode(); });
   }
 
@@ -213,8 +215,10 @@ struct ClusterRenderer::Impl {
     if (failed) throw Error(ErrorCode::Transport, "the cluster renderer failed in an earlier frame");
     guarded([&] {
       while (true) {
-        world.setFrameId(0);  // the command says which frame comes next
+        world.setFrameId(0);         // the command says which frame comes next
+        world.setReceiveTimeout(0);  // rank 0 may take any time to choose its next camera
         const detail::FrameCommand command = detail::FrameCommand::decode(world.recvMessage(0, detail::tags::kFrameCommand));
+        world.setReceiveTimeout(config.rankTimeoutSeconds);
         if (command.kind == detail::FrameCommand::Kind::Close) return;
         if (command.frame <= frame)
           throw Error(ErrorCode::Transport, "frame command " + std::to_string(command.frame) + " after frame " + std::to_string(frame));

@@ -1,5 +1,6 @@
 // The in-process network: one thread per rank, a mailbox per (context, from, to, tag).
 // Used by unit tests and by anything that wants the distributed code paths without MPI.
+#include <chrono>
 #include <condition_variable>
 #include <algorithm>
 #include <deque>
@@ -36,7 +37,8 @@ using MailboxKey = std::tuple<uint64_t, int, int, int>;  // context, world from,
 // Shared by all ranks of one runInProcess call.
 class Network {
  public:
-  explicit Network(int size, LinkCounters& counters) : size_(size), counters_(counters), arrived_(size_t(std::max(size, 0))) {}
+  explicit Network(int size, LinkCounters& counters)
+      : size_(size), counters_(counters), arrived_(size_t(std::max(size, 0))), timeoutS_(size_t(std::max(size, 0)), 0.0) {}
 
   void post(const MailboxKey& key, std::vector<uint8_t> bytes) {
     counters_.add(std::get<1>(key), std::get<2>(key), bytes.size());
@@ -52,7 +54,16 @@ class Network {
 
   std::vector<uint8_t> take(const MailboxKey& key) {
     std::unique_lock lock(mutex_);
-    arrived_[size_t(std::get<2>(key))].wait(lock, [&] { return failure_ || (boxes_.count(key) && !boxes_[key].empty()); });
+    const auto ready = [&] { return failure_ || (boxes_.count(key) && !boxes_[key].empty()); };
+    std::condition_variable& arrived = arrived_[size_t(std::get<2>(key))];
+    const double timeoutS = timeoutS_[size_t(std::get<2>(key))];
+    if (timeoutS <= 0) {
+      arrived.wait(lock, ready);
+    } else if (!arrived.wait_for(lock, std::chrono::duration<double>(timeoutS), ready)) {
+      throw Error(ErrorCode::Transport, "rank " + std::to_string(std::get<1>(key)) + " did not answer rank " +
+                                            std::to_string(std::get<2>(key)) + " within " + std::to_string(int(timeoutS)) +
+                                            " s (stopped, stuck or cut off?)");
+    }
     // A failure wins over a message that is there: the frame it belongs to is lost anyway.
     if (failure_) throw Error(ErrorCode::Transport, *failure_);
     std::vector<uint8_t> bytes = std::move(boxes_[key].front());
@@ -73,6 +84,10 @@ class Network {
 
   int size() const { return size_; }
   LinkCounters& counters() { return counters_; }
+  void setTimeout(int worldRank, double seconds) {
+    std::lock_guard lock(mutex_);
+    timeoutS_[size_t(worldRank)] = std::max(seconds, 0.0);
+  }
 
  private:
   int size_;
@@ -81,6 +96,7 @@ class Network {
   std::vector<std::condition_variable> arrived_;  // per world rank: its messages
   std::map<MailboxKey, std::deque<std::vector<uint8_t>>> boxes_;
   std::optional<std::string> failure_;
+  std::vector<double> timeoutS_;  // per world rank: how long its receives wait (0 = forever)
 };
 
 class InProcessTransport final : public Transport {
@@ -142,6 +158,7 @@ class InProcessTransport final : public Transport {
 
   LinkCounters& counters() override { return network_.counters(); }
   void announceFailure(const std::string& what) override { network_.fail(world_[size_t(rank_)], what); }
+  void setReceiveTimeout(double seconds) override { network_.setTimeout(world_[size_t(rank_)], seconds); }
 
  private:
   void check(int r) const {

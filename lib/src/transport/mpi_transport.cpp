@@ -51,6 +51,7 @@ struct FailureChannel {
   MPI_Comm comm = MPI_COMM_NULL;
   int worldRank = 0, worldSize = 1;
   std::optional<std::string> failure;                      // set once: a peer's notice, or this rank's own
+  double receiveTimeoutS = 0;                              // 0 = receives wait forever
   std::list<std::pair<std::string, MPI_Request>> notices;  // this rank's, until sent
 
   FailureChannel() {
@@ -101,10 +102,11 @@ struct FailureChannel {
 // the wait has lasted half a second (a render rank waiting for the next camera; each
 // MPI_Iprobe runs OpenMPI's progress engine). Every round looks for failure notices.
 template <typename Ready>
-void pollUntil(FailureChannel& failures, Ready ready) {
+void pollUntil(FailureChannel& failures, int worldFrom, Ready ready) {
   using namespace std::chrono;
   constexpr int kSpins = 64;
   const auto start = steady_clock::now();
+  const double timeoutS = failures.receiveTimeoutS;
   auto nap = microseconds(20);
   for (int round = 0;; ++round) {
     if (ready()) return;
@@ -112,6 +114,10 @@ void pollUntil(FailureChannel& failures, Ready ready) {
     if (round < kSpins) {
       std::this_thread::yield();
       continue;
+    }
+    if (timeoutS > 0 && duration<double>(steady_clock::now() - start).count() > timeoutS) {
+      throw Error(ErrorCode::Transport, "rank " + std::to_string(worldFrom) + " did not answer rank " + std::to_string(failures.worldRank) +
+                                            " within " + std::to_string(int(timeoutS)) + " s (stopped, stuck or cut off?)");
     }
     std::this_thread::sleep_for(nap);
     const auto longest = steady_clock::now() - start > milliseconds(500) ? microseconds(8000) : microseconds(1000);
@@ -204,7 +210,7 @@ class MpiTransport final : public Transport {
       MPI_Request request;
       void wait() override {
         MPI_Status status;
-        pollUntil(*self->failures_, [&] {
+        pollUntil(*self->failures_, self->worldRank(from), [&] {
           int done = 0;
           check(MPI_Test(&request, &done, &status), "MPI_Test");
           return done != 0;
@@ -233,6 +239,7 @@ class MpiTransport final : public Transport {
   }
 
   void announceFailure(const std::string& what) override { failures_->announce(what); }
+  void setReceiveTimeout(double seconds) override { failures_->receiveTimeoutS = std::max(seconds, 0.0); }
 
  private:
   struct Pending {
@@ -243,7 +250,7 @@ class MpiTransport final : public Transport {
 
   // Waits for a matching message to be there (MPI_Probe would busy-poll a core).
   void probe(int from, int tag, MPI_Status& status) {
-    pollUntil(*failures_, [&] {
+    pollUntil(*failures_, worldRank(from), [&] {
       int arrived = 0;
       check(MPI_Iprobe(from, tag, comm_, &arrived, &status), "MPI_Iprobe");
       return arrived != 0;

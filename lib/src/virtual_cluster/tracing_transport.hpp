@@ -33,6 +33,7 @@ class TracingTransport final : public Transport {
   void note(const char* what) override;
   void announceFailure(const std::string& what) override { inner_->announceFailure(what); }
   void setFrameId(uint32_t frame) override { inner_->setFrameId(frame); }
+  void setReceiveTimeout(double seconds) override { inner_->setReceiveTimeout(seconds); }
 
   /// Records the compute since the last call (call at the end of the node's work).
   void flush();

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# A render rank that stops answering (SIGSTOP) mid-run: with --rank-timeout 5 the job
+# must end within 40 s with a non-zero exit, name a rank that did not answer, and leave
+# no partial frame behind.
+set -u
+viewer=$1 mpiexec=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+"$mpiexec" --oversubscribe --bind-to none -np 5 "$viewer" --triangles 100000 --layout 2x2 --frames 100000 --rank-timeout 5 \
+  --size 320x240 --out "$work/f_%06d.exr" > "$work/log.txt" 2>&1 &
+launcher=$!
+for _ in $(seq 1 120); do ls "$work"/f_000002.exr > /dev/null 2>&1 && break; sleep 0.5; done
+victim=""
+for pid in $(pgrep -f "sortboth-viewer.*rank-timeout 5"); do
+  [ "$(cat /proc/"$pid"/comm 2> /dev/null)" = "sortboth-viewer" ] && victim=$pid
+done
+[ -n "$victim" ] || { echo "FAIL: viewer not running"; cat "$work/log.txt"; exit 1; }
+kill -STOP "$victim"
+start=$(date +%s)
+for _ in $(seq 1 80); do kill -0 "$launcher" 2> /dev/null || break; sleep 0.5; done
+if kill -0 "$launcher" 2> /dev/null; then
+  echo "FAIL: the job still runs 40 s after a rank stopped answering"
+  pkill -9 -f "sortboth-viewer.*rank-timeout 5"
+  exit 1
+fi
+wait "$launcher"
+status=$?
+kill -9 "$victim" 2> /dev/null
+[ "$status" -ne 0 ] || { echo "FAIL: exit status 0 with a stopped rank"; exit 1; }
+grep -q "did not answer" "$work/log.txt" || { echo "FAIL: no rank was named as not answering"; cat "$work/log.txt"; exit 1; }
+if ls -a "$work" | grep -q "tmp"; then echo "FAIL: a partial frame was left behind"; ls -a "$work"; exit 1; fi
+echo "ok: exit $status after $(( $(date +%s) - start )) s: $(grep -o 'rank [0-9]* did not answer rank [0-9]*' "$work/log.txt" | head -1)"
