@@ -6,6 +6,7 @@
 //   mpirun -np 5 cluster-app 2x2 [TRIANGLES] < cameras.jsonl
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sortboth/cluster_renderer.hpp>
 #include <sortboth/mpi_transport.hpp>
@@ -34,9 +35,18 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<sb::Transport> world = mpi.world();
   try {
-    const uint64_t triangles = argc > 2 ? std::stoull(argv[2]) : 200000;
-    const sb::Scene scene = sb::makeBuiltinScene("1hpv", {.triangles = triangles});
-    sb::ClusterRenderer cluster(*world, scene, {.layout = sb::ClusterLayout::parse(argv[1])});
+    // Every rank builds the scene; all go on only if all succeeded (the constructor below
+    // is collective and would wait for a rank that gave up).
+    std::optional<sb::Scene> scene;
+    std::string problem;
+    try {
+      scene = sb::makeBuiltinScene("1hpv", {.triangles = argc > 2 ? std::stoull(argv[2]) : 200000});
+    } catch (const std::exception& e) {
+      problem = e.what();
+    }
+    if (!mpi.allSucceeded(problem.empty()))
+      throw sb::Error(sb::ErrorCode::InvalidArgument, problem.empty() ? "another rank failed" : problem);
+    sb::ClusterRenderer cluster(*world, *scene, {.layout = sb::ClusterLayout::parse(argv[1])});
     if (!cluster.isClient()) {
       cluster.serve();  // waits without spinning between frames
       return 0;
@@ -46,7 +56,7 @@ int main(int argc, char** argv) {
       if (line.empty()) continue;
       std::string out;
       try {
-        sb::ClusterFrame frame = renderLine(cluster, scene, line, out);
+        sb::ClusterFrame frame = renderLine(cluster, *scene, line, out);
         if (!out.empty()) sb::writeImage(out, frame.image);
         std::printf("%s\n", sb::frameStatsJson(frame.stats).c_str());
         std::fflush(stdout);
@@ -60,6 +70,10 @@ int main(int argc, char** argv) {
     return failures == 0 ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cluster-app (rank %d): %s\n", world->rank(), e.what());
+    // Failures inside frames reach every rank, but one before them (a bad layout on one
+    // rank only, say) may not: end the job rather than leave peers waiting.
+    const auto* error = dynamic_cast<const sb::Error*>(&e);
+    if (!error || error->code() != sb::ErrorCode::InvalidArgument) mpi.abort(1);
     return 1;
   }
 }

@@ -168,6 +168,28 @@ TEST_F(GltfExtensions, RequiredExtensionsLoadWarnOrAreAllNamed) {
   EXPECT_TRUE(green.warnings.empty());
 }
 
+TEST_F(GltfExtensions, HostileCountsOffsetsAndHierarchiesAreLoadErrors) {
+  const std::vector<std::pair<std::function<void(nlohmann::json&)>, const char*>> cases{
+      {[](nlohmann::json& j) { j["accessors"][0]["count"] = 4611686018427387920ULL; }, "too many"},
+      {[](nlohmann::json& j) { j["bufferViews"][0]["byteOffset"] = 18446744073709551552ULL; }, "past the end"},
+      {[](nlohmann::json& j) { j["accessors"][2]["byteOffset"] = 18446744073709539616ULL; }, "past the end"},
+      {[](nlohmann::json& j) {
+         j["nodes"].push_back({{"children", {1}}}), j["scenes"][0]["nodes"].push_back(2);
+       },
+       "two parents"},
+  };
+  for (const auto& [edit, words] : cases) {
+    try {
+      loadModel(edited("Box.gltf", edit));
+      ADD_FAILURE() << "loaded: " << words;
+    } catch (const LoadError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not a LoadError (" << words << "): " << e.what();
+    }
+  }
+}
+
 TEST_F(GltfExtensions, MalformedCompressedStreamsAreLoadErrors) {
   for (const char* file : {"Box_draco.glb", "Box_meshopt.glb"}) {
     std::ifstream in(kKhronos / file, std::ios::binary);

@@ -216,6 +216,8 @@ TEST_F(ClusterRendererTest, ImpossibleConfigurationsAreRefusedOnEveryRank) {
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .sparse = false, .balanceRows = true}, "sparse");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .schedule = "nope"}, "unknown schedule");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .rankTimeoutSeconds = -1}, "timeout");
+  refusedEverywhere(3, {.layout = ClusterLayout{.sizes = {2, 0}}}, "no nodes");
+  refusedEverywhere(3, {.layout = ClusterLayout{.sizes = {4294967295u, 2}}}, "ranks");
 }
 
 TEST_F(ClusterRendererTest, BadFrameRequestsAreRefusedAndTheClusterGoesOn) {

@@ -15,6 +15,7 @@ enum class ErrorCode {
   Validation,       ///< the Vulkan validation layer reported a problem
   Transport,        ///< a message could not be sent or received, was malformed, or a peer rank failed
   Internal,         ///< a broken invariant inside sortboth: a bug, not bad input
+  OutOfMemory,      ///< an allocation failed; the message says what was being done
 };
 
 /// Returns a short lower-case name of the code ("invalid argument", "vulkan", ...).
@@ -58,6 +59,8 @@ inline const char* errorCodeName(ErrorCode code) noexcept {
       return "transport";
     case ErrorCode::Internal:
       return "internal";
+    case ErrorCode::OutOfMemory:
+      return "out of memory";
   }
   return "unknown";
 }

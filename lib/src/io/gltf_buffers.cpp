@@ -21,7 +21,9 @@ constexpr uint64_t kMaxDecodedBytes = uint64_t{1} << 31;
 int intOf(const tinygltf::Value& object, const char* key, int fallback) {
   if (!object.Has(key)) return fallback;
   const tinygltf::Value& v = object.Get(key);
-  return v.IsNumber() || v.IsInt() ? v.GetNumberAsInt() : -1;
+  if (!v.IsNumber() && !v.IsInt()) return -1;
+  const double d = v.GetNumberAsDouble();
+  return d >= 0 && d <= double(INT32_MAX) ? int(d) : -1;  // negative and huge are both invalid here
 }
 
 std::string stringOf(const tinygltf::Value& object, const char* key, const char* fallback) {
@@ -129,6 +131,12 @@ GltfBuffers::GltfBuffers(std::string file, const tinygltf::Model& model) : file_
       if (const auto ext = extensions.find(name); ext != extensions.end()) compressed.emplace_back(int(v), &ext->second);
     }
   }
+  uint64_t total = 0;  // one budget for every decoded view: a tiny file may claim gigabytes
+  for (const auto& [v, ext] : compressed) {
+    total += uint64_t(std::max(intOf(*ext, "count", 0), 0)) * uint64_t(std::max(intOf(*ext, "byteStride", 0), 0));
+    if (total > kMaxDecodedBytes)
+      fail("its EXT_meshopt_compression views would decode to more than " + std::to_string(kMaxDecodedBytes) + " bytes");
+  }
   std::vector<std::vector<uint8_t>> out(compressed.size());
   forEachInParallel(compressed.size(), [&](size_t i) { out[i] = decodeMeshopt(compressed[i].first, *compressed[i].second); });
   for (size_t i = 0; i < compressed.size(); ++i) decoded_[compressed[i].first] = std::move(out[i]);
@@ -215,7 +223,8 @@ std::pair<const uint8_t*, size_t> GltfBuffers::bufferView(int v, const std::stri
   const tinygltf::BufferView& bv = model_.bufferViews[size_t(v)];
   if (bv.buffer < 0 || bv.buffer >= int(model_.buffers.size())) fail(what + " refers to a missing buffer");
   const tinygltf::Buffer& buffer = model_.buffers[size_t(bv.buffer)];
-  if (uint64_t{bv.byteOffset} + bv.byteLength > buffer.data.size()) fail(what + " reads past the end of its buffer");
+  if (bv.byteOffset > buffer.data.size() || bv.byteLength > buffer.data.size() - bv.byteOffset)
+    fail(what + " reads past the end of its buffer");
   return {buffer.data.data() + bv.byteOffset, bv.byteLength};
 }
 
@@ -226,20 +235,20 @@ GltfBuffers::Raw GltfBuffers::raw(int a, const std::string& what) const {
   const size_t size = gltfComponentSize(acc.componentType);
   const size_t element = size * size_t(std::max(r.components, 0));
   if (element == 0) fail(what + " has an unsupported component type or shape");
-  if (uint64_t{acc.count} * element > kMaxDecodedBytes) fail(what + " has " + std::to_string(acc.count) + " elements, too many");
+  if (acc.count > kMaxDecodedBytes / element) fail(what + " has " + std::to_string(acc.count) + " elements, too many");
   r.bytes.assign(acc.count * element, 0);  // an accessor without a view is all zeros (then sparse)
   if (acc.bufferView >= 0) {
     const auto [data, length] = bufferView(acc.bufferView, what);
     const tinygltf::BufferView& bv = model_.bufferViews[size_t(acc.bufferView)];
     const size_t stride = bv.byteStride ? bv.byteStride : element;
-    if (stride < element) fail(what + ": byte stride " + std::to_string(stride) + " is smaller than an element");
-    const uint64_t span = acc.count == 0 ? 0 : uint64_t{stride} * (acc.count - 1) + element;
-    if (uint64_t{acc.byteOffset} + span > length) fail(what + " reads past the end of its buffer");
+    if (stride < element || stride > 252) fail(what + ": byte stride " + std::to_string(stride) + " is not between an element and 252");
+    const uint64_t span = acc.count == 0 ? 0 : uint64_t{stride} * (acc.count - 1) + element;  // count and stride are bounded
+    if (acc.byteOffset > length || span > length - acc.byteOffset) fail(what + " reads past the end of its buffer");
     for (size_t i = 0; i < acc.count; ++i) std::memcpy(r.bytes.data() + i * element, data + acc.byteOffset + i * stride, element);
   }
   if (acc.sparse.isSparse) {
     const auto& s = acc.sparse;
-    if (s.count < 1 || size_t(s.count) > acc.count) fail(what + ": a sparse count of " + std::to_string(s.count));
+    if (s.count < 1 || uint64_t(s.count) > acc.count) fail(what + ": a sparse count of " + std::to_string(s.count));
     const size_t indexSize = gltfComponentSize(s.indices.componentType);
     if (indexSize == 0 || s.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
         s.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE || s.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT) {

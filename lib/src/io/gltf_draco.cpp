@@ -4,6 +4,8 @@
 
 #include <draco/compression/decode.h>
 
+#include <cmath>
+
 #include "sortboth/error.hpp"
 
 namespace sb::detail {
@@ -30,6 +32,17 @@ DracoPrimitive decodeDracoPrimitive(const std::string& file, const std::string& 
         throw LoadError(file, what + ": Draco attribute " + name + " cannot be read as numbers");
       }
     }
+    // Integer colours and weights are normalized whatever the stream says, as in accessors.
+    if ((name == "COLOR_0" || name == "WEIGHTS_0") && !attribute->normalized()) {
+      const draco::DataType t = attribute->data_type();
+      const double max = t == draco::DT_UINT8 ? 255.0 : t == draco::DT_UINT16 ? 65535.0 : t == draco::DT_UINT32 ? 4294967295.0 : 0.0;
+      if (max > 0)
+        for (float& v : values) v = float(v / max);
+    }
+    for (float v : values)
+      if (!std::isfinite(v) || (name == "JOINTS_0" && (v < 0 || v > 65535))) {
+        throw LoadError(file, what + ": Draco attribute " + name + " holds a value out of range");
+      }
     out.components[name] = n;
   }
   out.indices.reserve(size_t(mesh->num_faces()) * 3);

@@ -29,6 +29,9 @@ using detail::DracoPrimitive;
 using detail::GltfBuffers;
 
 constexpr int kMaxNodeDepth = 256;
+// A flattened scene larger than this is refused before it is built (about 8 GB of
+// vertices, 4 GB of indices): a small file can expand to it through instances.
+constexpr uint64_t kMaxVertices = uint64_t{1} << 28, kMaxIndices = uint64_t{1} << 30;
 
 // Textures are not drawn: accept the bytes without decoding them.
 bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; }
@@ -44,8 +47,15 @@ class GltfFlattener {
     decodeDraco();
     parents_.assign(model_.nodes.size(), -1);
     for (size_t n = 0; n < model_.nodes.size(); ++n)
-      for (int c : model_.nodes[n].children)
-        if (c >= 0 && c < int(parents_.size())) parents_[size_t(c)] = int(n);
+      for (int c : model_.nodes[n].children) {
+        if (c < 0 || c >= int(parents_.size())) continue;  // reported when visited
+        // The node hierarchy is a set of trees (glTF 2.0): a second parent would repeat a
+        // subtree, and chains of them multiply the work beyond any file size.
+        if (parents_[size_t(c)] >= 0)
+          fail("node " + std::to_string(c) + " has two parents (nodes " + std::to_string(parents_[size_t(c)]) + " and " +
+               std::to_string(n) + ")");
+        parents_[size_t(c)] = int(n);
+      }
     for (int root : rootNodes()) visit(root, glm::dmat4(1.0), 0);
     if (scene_.indices.empty()) fail("the scene has no triangles to draw");
   }
@@ -253,8 +263,8 @@ class GltfFlattener {
     }
     if (const int a = attribute("COLOR_0"); a >= 0) {
       // Integer colours are normalized whatever the flag says (exporters forget it).
-      const int n = buffers_.componentsOf(a);
-      g.colors = group<4>(buffers_.floats(a, "COLOR_0", {kFloat, kUByte, kUShort}, {3, 4}, true), n, 1.0f);
+      const std::vector<float> flat = buffers_.floats(a, "COLOR_0", {kFloat, kUByte, kUShort}, {3, 4}, true);  // validates a
+      g.colors = group<4>(flat, buffers_.componentsOf(a), 1.0f);
       sameCount(g.colors.size(), "COLOR_0");
     }
     if (const int a = attribute("WEIGHTS_0"); a >= 0) {
@@ -262,7 +272,7 @@ class GltfFlattener {
       sameCount(g.weights.size(), "WEIGHTS_0");
     }
     if (const int a = attribute("JOINTS_0"); a >= 0) {
-      const std::vector<uint32_t> flat = buffers_.integers(a, "JOINTS_0", {kUByte, kUShort});
+      const std::vector<uint32_t> flat = buffers_.integers(a, "JOINTS_0", {kUByte, kUShort});  // validates a
       if (buffers_.componentsOf(a) != 4) fail("JOINTS_0 must be VEC4");
       for (size_t i = 0; i + 3 < flat.size(); i += 4) g.joints.emplace_back(flat[i], flat[i + 1], flat[i + 2], flat[i + 3]);
       sameCount(g.joints.size(), "JOINTS_0");
@@ -403,7 +413,10 @@ class GltfFlattener {
     const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(linear));
     const bool mirrored = glm::determinant(g.linear ? linear * *g.linear : linear) < 0.0;
     const auto base = static_cast<uint32_t>(scene_.vertices.size());
-    if (uint64_t{base} + positions.size() > UINT32_MAX) fail("more than 4 billion vertices");
+    if (uint64_t{base} + positions.size() > kMaxVertices || uint64_t{scene_.indices.size()} + indices.size() > kMaxIndices) {
+      fail("the scene would hold more than " + std::to_string(kMaxVertices) + " vertices or " + std::to_string(kMaxIndices) +
+           " indices (instances and meshes used by several nodes are expanded)");
+    }
     bool normalsUsable = !normals.empty();
     for (size_t i = 0; i < positions.size(); ++i) {
       const glm::vec3 wp(world * glm::dvec4(positions[i], 1.0));
@@ -476,7 +489,11 @@ Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize, LoadTiming
   Scene scene;
   scene.name = path.filename().string();
   scene.warnings = std::move(file.warnings);
-  GltfFlattener(path, model, scene).flatten();
+  try {
+    GltfFlattener(path, model, scene).flatten();
+  } catch (const std::bad_alloc&) {
+    throw LoadError(path.string(), "ran out of memory while decoding and flattening its meshes");
+  }
   const double tessellateMs = clock.lap();
   buildSpatialGroups(scene, groupSize);
   if (timings) *timings = {parseMs, tessellateMs, clock.lap()};

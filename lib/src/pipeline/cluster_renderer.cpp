@@ -26,13 +26,18 @@ double msSince(Clock::time_point t) { return std::chrono::duration<double, std::
 
 // The same checks on every rank, so an impossible configuration fails everywhere alike.
 std::vector<float> checkedCapability(const ClusterConfig& config, const ClusterLayout& layout, int worldSize) {
-  const uint32_t nodes = layout.nodes();
-  if (nodes == 0) throw Error(ErrorCode::InvalidArgument, "the layout has no render nodes");
-  if (uint64_t(worldSize) != uint64_t{nodes} + 1) {
-    throw Error(ErrorCode::InvalidArgument, "layout " + config.layout.text() + " needs " + std::to_string(nodes + 1) +
-                                                " ranks (1 client + " + std::to_string(nodes) + " render nodes), the transport has " +
-                                                std::to_string(worldSize));
+  // Summed wide: ClusterLayout::sizes is a public field, not only what parse() accepts.
+  uint64_t sum = 0;
+  for (uint32_t n : layout.sizes) {
+    if (n == 0) throw Error(ErrorCode::InvalidArgument, "a cluster of the layout has no nodes");
+    sum += n;
   }
+  if (sum == 0) throw Error(ErrorCode::InvalidArgument, "the layout has no render nodes");
+  if (sum + 1 != uint64_t(worldSize)) {
+    throw Error(ErrorCode::InvalidArgument, "layout " + config.layout.text() + " needs " + std::to_string(sum + 1) + " ranks (1 client + " +
+                                                std::to_string(sum) + " render nodes), the transport has " + std::to_string(worldSize));
+  }
+  const auto nodes = static_cast<uint32_t>(sum);
   std::vector<float> capability = config.capability.empty() ? std::vector<float>(nodes, 1.0f) : config.capability;
   if (capability.size() != nodes) {
     throw Error(ErrorCode::InvalidArgument,
@@ -130,7 +135,7 @@ struct ClusterRenderer::Impl {
     } catch (const std::bad_alloc&) {
       const std::string what = "rank " + std::to_string(world.rank()) + " ran out of memory in frame " + std::to_string(frame);
       fail(what);
-      throw Error(ErrorCode::InvalidArgument, what);
+      throw Error(ErrorCode::OutOfMemory, what);
     } catch (const std::exception& e) {
       fail(e.what());
       throw Error(ErrorCode::Internal, e.what());  // not an sb::Error: nothing sortboth expected

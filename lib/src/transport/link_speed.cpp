@@ -21,7 +21,9 @@ LinkSpeed measureLinkSpeed(Transport& t) {
   };
   roundTripMs(8, 20);  // warm-up
   const double smallMs = roundTripMs(8, 500) / 2, largeMs = roundTripMs(4 << 20, 20) / 2;
-  return {.latencyUs = smallMs * 1e3, .gbps = double(4 << 20) * 8 / ((largeMs - smallMs) * 1e-3) / 1e9};
+  // A large message faster than a small one says nothing about bandwidth: report none.
+  const double gbps = largeMs > smallMs ? double(4 << 20) * 8 / ((largeMs - smallMs) * 1e-3) / 1e9 : 0.0;
+  return {.latencyUs = smallMs * 1e3, .gbps = gbps};
 }
 
 }  // namespace sb

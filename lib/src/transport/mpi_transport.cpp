@@ -23,8 +23,9 @@ namespace {
 
 constexpr uint32_t kMagic = 0x53425448;  // "SBTH"
 constexpr uint16_t kVersion = 1;
-constexpr int kFailureTag = 1;            // on the failure communicator only
-constexpr size_t kMaxFailureText = 2048;  // small enough to be sent eagerly
+constexpr int kFailureTag = 1;                               // on the failure communicator only
+constexpr size_t kMaxFailureText = 2048;                     // small enough to be sent eagerly
+constexpr size_t kMaxMessageBytes = size_t(INT32_MAX) - 64;  // MPI counts are int
 
 struct Header {
   uint32_t magic;
@@ -50,9 +51,9 @@ void check(int code, const char* call) {
 struct FailureChannel {
   MPI_Comm comm = MPI_COMM_NULL;
   int worldRank = 0, worldSize = 1;
-  std::optional<std::string> failure;                      // set once: a peer's notice, or this rank's own
-  double receiveTimeoutS = 0;                              // 0 = receives wait forever
-  std::list<std::pair<std::string, MPI_Request>> notices;  // this rank's, until sent
+  std::optional<std::string> failure;                                       // set once: a peer's notice, or this rank's own
+  double receiveTimeoutS = 0;                                               // 0 = receives wait forever
+  std::list<std::pair<std::unique_ptr<std::string>, MPI_Request>> notices;  // this rank's, until sent
 
   FailureChannel() {
     check(MPI_Comm_dup(MPI_COMM_WORLD, &comm), "MPI_Comm_dup");
@@ -60,11 +61,16 @@ struct FailureChannel {
     MPI_Comm_size(comm, &worldSize);
   }
   ~FailureChannel() {
-    // Peers that have ended never receive a notice: cancel rather than wait for them.
+    // Notices are small and go out eagerly; give them a moment, then let MPI finish any
+    // still pending on its own (the text is leaked: MPI may still read it). A peer that
+    // has ended never receives one, so there is no waiting for it.
     for (auto& [text, request] : notices) {
       int done = 0;
-      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
-      if (!done) MPI_Cancel(&request), MPI_Request_free(&request);
+      for (int i = 0; i < 100 && !done; ++i) {
+        MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+        if (!done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+      if (!done) MPI_Request_free(&request), text.release();
     }
     MPI_Comm_free(&comm);
   }
@@ -90,9 +96,9 @@ struct FailureChannel {
     failure = ("rank " + std::to_string(worldRank) + " failed: " + what).substr(0, kMaxFailureText);
     for (int r = 0; r < worldSize; ++r) {
       if (r == worldRank) continue;
-      notices.emplace_back(*failure, MPI_REQUEST_NULL);
+      notices.emplace_back(std::make_unique<std::string>(*failure), MPI_REQUEST_NULL);
       auto& [text, request] = notices.back();
-      MPI_Isend(text.data(), int(text.size()), MPI_CHAR, r, kFailureTag, comm, &request);
+      MPI_Isend(text->data(), int(text->size()), MPI_CHAR, r, kFailureTag, comm, &request);
     }
   }
 };
@@ -151,7 +157,7 @@ class MpiTransport final : public Transport {
       // buffer is left to MPI (leaked) since a started transfer may still read it.
       int done = 0;
       MPI_Test(&pending.request, &done, MPI_STATUS_IGNORE);
-      if (!done) MPI_Cancel(&pending.request), MPI_Request_free(&pending.request), pending.buffer.release();
+      if (!done) MPI_Request_free(&pending.request), pending.buffer.release();
     }
     if (owned_) MPI_Comm_free(&comm_);
   }
@@ -164,6 +170,10 @@ class MpiTransport final : public Transport {
 
   void send(int to, int tag, std::span<const uint8_t> bytes) override {
     reap();
+    if (bytes.size() > kMaxMessageBytes) {
+      throw Error(ErrorCode::Transport, "a message of " + std::to_string(bytes.size()) + " bytes to rank " + std::to_string(worldRank(to)) +
+                                            " is larger than MPI's " + std::to_string(kMaxMessageBytes) + "-byte limit (a smaller frame?)");
+    }
     Pending p;
     p.size = sizeof(Header) + bytes.size();
     p.buffer.reset(new uint8_t[p.size]);  // not zero-filled: every byte is written next
@@ -207,14 +217,23 @@ class MpiTransport final : public Transport {
       std::span<uint8_t> into;
       std::unique_ptr<uint8_t[]> buffer;
       size_t size = 0;
-      MPI_Request request;
+      MPI_Request request = MPI_REQUEST_NULL;
+      bool done = false;
+      ~Receive() override {
+        if (done || request == MPI_REQUEST_NULL) return;
+        // Never waited for (or the wait threw): withdraw the receive before its buffer goes.
+        int finished = 0;
+        MPI_Test(&request, &finished, MPI_STATUS_IGNORE);
+        if (!finished) MPI_Cancel(&request), MPI_Wait(&request, MPI_STATUS_IGNORE);
+      }
       void wait() override {
         MPI_Status status;
         pollUntil(*self->failures_, self->worldRank(from), [&] {
-          int done = 0;
-          check(MPI_Test(&request, &done, &status), "MPI_Test");
-          return done != 0;
+          int finished = 0;
+          check(MPI_Test(&request, &finished, &status), "MPI_Test");
+          return finished != 0;
         });
+        done = true;
         self->unpack({buffer.get(), size}, status, from, tag, into);
       }
     };
