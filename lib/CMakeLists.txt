@@ -19,6 +19,7 @@ add_library(sortboth SHARED
   src/scene/normals.cpp
   src/scene/molecule_geometry.cpp
   src/scene/builtin_molecule.cpp
+  src/scene/memory_budget.cpp
   src/scene/bundled_molecule.cpp
   src/transport/in_process_transport.cpp
   src/transport/link_speed.cpp

@@ -18,7 +18,9 @@ void addModelOptions(CLI::App& app, ModelArguments& a) {
                  "Target triangle count (default: 1000000 for 1hpv, 200000 for the synthetic scenes); molecule files are "
                  "tessellated to about this many (atoms split between two sphere levels)");
   app.add_option("--detail", a.detail, "Molecule sphere detail 0..5: 20 * 4^L triangles per atom (default 1)")->check(CLI::Range(0, 5));
-  app.add_option("--radius-scale", a.radiusScale, "Molecule: atom radius = scale * van der Waals radius")->capture_default_str();
+  app.add_option("--radius-scale", a.radiusScale, "Molecule: atom radius = scale * van der Waals radius")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001f, 100.0f));
   app.add_flag("--no-waters", a.noWaters, "Molecule: drop water molecules");
   app.add_flag("--no-hydrogens", a.noHydrogens, "Molecule: drop hydrogen atoms");
   app.add_flag("--all-models", a.allModels, "Molecule: every model of an NMR file (default: the first)");

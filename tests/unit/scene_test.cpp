@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "scene/memory_budget.hpp"
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/model_loading.hpp"
@@ -185,6 +186,33 @@ TEST(OrientedBoxes, HoldEveryVertexAndBeatAxisAlignedOnesOnTiltedData) {
   for (const glm::vec3& p : rod) EXPECT_TRUE(box.contains(p));
   EXPECT_LT(double(box.halfExtent.x) * box.halfExtent.y * box.halfExtent.z, 0.01 * 50.0 * 50.0 * 50.0);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(glm::length(box.axis[k]), 1.0f, 1e-5f);
+}
+
+}  // namespace
+}  // namespace sb
+
+namespace sb {
+namespace {
+
+// A triangle count that cannot fit is refused before anything is built, naming the
+// numbers, instead of ending in std::bad_alloc.
+TEST(SceneMemory, ScenesThatCannotFitAreRefusedUpFront) {
+  const uint64_t available = detail::availableMemoryBytes();
+  ASSERT_GT(available, 0u) << "no /proc/meminfo";
+  EXPECT_NO_THROW(detail::checkSceneFits(1000, 3000, "small"));
+  try {
+    detail::checkSceneFits(available, available, "huge");  // at least 2 x 28 bytes per byte available
+    ADD_FAILURE() << "a scene larger than memory was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("GB of memory available"), std::string::npos) << e.what();
+  }
+  if (available < uint64_t{200} << 30) {  // 4e9 triangles need about 260 GB
+    EXPECT_THROW(makeBuiltinScene("molecule", {.triangles = 4000000000ULL}), Error);
+  }
+  MoleculeOptions tooBig{.radiusScale = 1e30f};
+  EXPECT_THROW(loadMoleculeFromPdbText("ATOM      1  CA  ALA A   1       0.000   0.000   0.000  1.00  0.00           C\n", "one", tooBig),
+               Error);
 }
 
 }  // namespace

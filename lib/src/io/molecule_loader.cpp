@@ -16,6 +16,7 @@
 #include "scene/icosphere.hpp"
 #include "scene/molecule_geometry.hpp"
 #include "io/stopwatch.hpp"
+#include "scene/memory_budget.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/model_loading.hpp"
 
@@ -203,8 +204,8 @@ uint32_t sphereDetailForTriangles(uint64_t atoms, uint64_t triangles) {
 namespace {
 
 void checkOptions(const MoleculeOptions& options) {
-  if (!(options.radiusScale > 0.0f) || !std::isfinite(options.radiusScale)) {
-    throw Error(ErrorCode::InvalidArgument, "radius scale must be a positive number");
+  if (!(options.radiusScale > 0.0f) || !(options.radiusScale <= 100.0f)) {
+    throw Error(ErrorCode::InvalidArgument, "the radius scale must be a positive number up to 100");
   }
   if (options.detail && *options.detail > 5) throw Error(ErrorCode::InvalidArgument, "sphere detail must be 0..5");
 }
@@ -240,6 +241,7 @@ Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& nam
   uint64_t vertexCount = 0, indexCount = 0;
   for (uint32_t level : levels) vertexCount += spheres[level].vertices.size(), indexCount += spheres[level].indices.size();
   if (vertexCount > UINT32_MAX / 2) throw Error(ErrorCode::InvalidArgument, "too many triangles: lower the sphere detail");
+  detail::checkSceneFits(vertexCount, indexCount, name);
   scene.vertices.reserve(vertexCount);
   scene.indices.reserve(indexCount);
   std::vector<uint32_t> colors(atoms.size());

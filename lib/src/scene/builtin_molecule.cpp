@@ -2,6 +2,7 @@
 // Waals radii, placed in Gaussian clusters of uneven size so that they are unevenly
 // spread on screen (the case sort-first load balancing exists for).
 #include <algorithm>
+#include <new>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -10,6 +11,7 @@
 #include "scene/bundled_molecule.hpp"
 #include "scene/molecule_geometry.hpp"
 #include "sortboth/builtin_scenes.hpp"
+#include "scene/memory_budget.hpp"
 #include "sortboth/error.hpp"
 
 namespace sb {
@@ -65,8 +67,9 @@ Scene makeMolecule(const std::string& name, const BuiltinSceneOptions& options, 
   const uint64_t perAtom = sphere.indices.size() / 3;
   const uint64_t atoms = std::max<uint64_t>(1, (options.triangles + perAtom / 2) / perAtom);
   if (atoms * sphere.vertices.size() > UINT32_MAX) {
-    throw Error(ErrorCode::InvalidArgument, "builtin scene: too many triangles requested");
+    throw Error(ErrorCode::InvalidArgument, "builtin scene: too many triangles requested (" + std::to_string(options.triangles) + ")");
   }
+  detail::checkSceneFits(atoms * sphere.vertices.size(), atoms * sphere.indices.size(), "builtin scene " + name);
 
   SplitMix64 rng(options.seed);
   const uint32_t clusterCount = 4 + static_cast<uint32_t>(std::min<uint64_t>(20, atoms / 1500));
@@ -112,9 +115,14 @@ std::vector<std::string> builtinSceneNames() { return {"1hpv", "molecule", "tran
 
 Scene makeBuiltinScene(const std::string& name, const BuiltinSceneOptions& options) {
   if (options.triangles == 0) throw Error(ErrorCode::InvalidArgument, "builtin scene: triangle count must be positive");
-  if (name == "1hpv") return detail::bundledMolecule(options);
-  if (name == "molecule") return makeMolecule(name, options, false);
-  if (name == "translucent") return makeMolecule(name, options, true);
+  try {
+    if (name == "1hpv") return detail::bundledMolecule(options);
+    if (name == "molecule") return makeMolecule(name, options, false);
+    if (name == "translucent") return makeMolecule(name, options, true);
+  } catch (const std::bad_alloc&) {
+    throw Error(ErrorCode::OutOfMemory,
+                "builtin scene " + name + ": ran out of memory building " + std::to_string(options.triangles) + " triangles");
+  }
   throw Error(ErrorCode::InvalidArgument, "unknown builtin scene '" + name + "' (known: 1hpv, molecule, translucent)");
 }
 
