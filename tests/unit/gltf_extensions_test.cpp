@@ -106,6 +106,14 @@ TEST_F(GltfExtensions, GpuInstancingExpandsEveryInstance) {
   expectSameShape(plain, instanced, 1e-3f, "instanced");
 }
 
+TEST_F(GltfExtensions, CommittedInstancedBoxHasEveryInstance) {
+  const Scene grid = loadModel(kKhronos / "Box_instanced.glb");  // 9 instances on a 3 m grid (make-gltf-variants)
+  EXPECT_EQ(grid.triangleCount(), 9u * 12u);
+  EXPECT_NEAR(grid.bounds.min.x, -0.5f, 1e-3f);
+  EXPECT_NEAR(grid.bounds.max.x, 6.5f, 1e-3f);
+  EXPECT_NEAR(grid.bounds.max.y, 6.5f, 1e-3f);
+}
+
 TEST_F(GltfExtensions, SparseAccessorsSubstituteTheirValues) {
   const Scene s = loadModel(kKhronos / "SimpleSparseAccessor.gltf");
   EXPECT_EQ(s.triangleCount(), 12u);
