@@ -132,50 +132,20 @@ TEST_F(ClusterRendererTest, OverlayShowsEveryClusterAndCoversTheFrame) {
   }
 }
 
-TEST_F(ClusterRendererTest, AFailureOnAnyRankReachesEveryRank) {
-  const Scene scene = smallMolecule("molecule", 8000);
-  for (const int failingRank : {0, 1, 3}) {
-    std::mutex m;
-    std::vector<std::string> errors(5);
-    const auto start = std::chrono::steady_clock::now();
-    EXPECT_THROW(runInProcess(5,
-                              [&](Transport& world) {
-                                auto sendsLeft = std::make_shared<std::atomic<int>>(world.rank() == failingRank ? 4 : 1 << 30);
-                                FailingTransport faulty(world, sendsLeft);
-                                try {
-                                  ClusterRenderer cluster(faulty, scene, {.layout = ClusterLayout::parse("2x2")});
-                                  if (!cluster.isClient()) return cluster.serve();
-                                  for (int f = 0; f < 4; ++f) cluster.renderFrame(cameraFor(scene, 64, 48), {.width = 64, .height = 48});
-                                } catch (const Error& e) {
-                                  std::lock_guard lock(m);
-                                  errors[size_t(world.rank())] = e.what();
-                                  throw;
-                                }
-                              }),
-                 Error);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(seconds, 30.0);
-    for (int r = 0; r < 5; ++r) {
-      EXPECT_NE(errors[size_t(r)], "") << "rank " << r << " got no sb::Error (failing rank " << failingRank << ")";
-      if (r != failingRank) {
-        EXPECT_NE(errors[size_t(r)].find("injected failure"), std::string::npos) << errors[size_t(r)];
-      }
-    }
-  }
-}
-
-TEST_F(ClusterRendererTest, ARankThatStopsAnsweringTimesOutOnEveryRank) {
-  const Scene scene = smallMolecule("molecule", 8000);
+// Runs 4 frames of a 2x2 cluster on 5 ranks where rank `faulty` misbehaves on its 4th
+// send (fails, or stalls stallSeconds); returns each rank's sb::Error message. Every rank
+// must get one within 30 s.
+std::vector<std::string> errorsOfEveryRank(const Scene& scene, int faulty, double stallSeconds, double rankTimeoutSeconds) {
   std::mutex m;
   std::vector<std::string> errors(5);
   const auto start = std::chrono::steady_clock::now();
   EXPECT_THROW(runInProcess(5,
                             [&](Transport& world) {
-                              // Rank 2 stalls 4 s on its 4th send, in the middle of frame 2.
-                              auto sendsLeft = std::make_shared<std::atomic<int>>(world.rank() == 2 ? 4 : 1 << 30);
-                              FailingTransport stalling(world, sendsLeft, {}, 4.0);
+                              auto sendsLeft = std::make_shared<std::atomic<int>>(world.rank() == faulty ? 4 : 1 << 30);
+                              FailingTransport transport(world, sendsLeft, {}, stallSeconds);
                               try {
-                                ClusterRenderer cluster(stalling, scene, {.layout = ClusterLayout::parse("2x2"), .rankTimeoutSeconds = 1});
+                                ClusterRenderer cluster(transport, scene,
+                                                        {.layout = ClusterLayout::parse("2x2"), .rankTimeoutSeconds = rankTimeoutSeconds});
                                 if (!cluster.isClient()) return cluster.serve();
                                 for (int f = 0; f < 4; ++f) cluster.renderFrame(cameraFor(scene, 64, 48), {.width = 64, .height = 48});
                               } catch (const Error& e) {
@@ -186,11 +156,26 @@ TEST_F(ClusterRendererTest, ARankThatStopsAnsweringTimesOutOnEveryRank) {
                             }),
                Error);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
-  std::string all;
-  for (int r = 0; r < 5; ++r) {
-    EXPECT_NE(errors[size_t(r)], "") << "rank " << r << " got no sb::Error";
-    all += errors[size_t(r)] + "\n";
+  for (int r = 0; r < 5; ++r) EXPECT_NE(errors[size_t(r)], "") << "rank " << r << " got no sb::Error (faulty rank " << faulty << ")";
+  return errors;
+}
+
+TEST_F(ClusterRendererTest, AFailureOnAnyRankReachesEveryRank) {
+  const Scene scene = smallMolecule("molecule", 8000);
+  for (const int failingRank : {0, 1, 3}) {
+    const std::vector<std::string> errors = errorsOfEveryRank(scene, failingRank, 0, 60);
+    for (int r = 0; r < 5; ++r) {
+      if (r != failingRank) {
+        EXPECT_NE(errors[size_t(r)].find("injected failure"), std::string::npos) << errors[size_t(r)];
+      }
+    }
   }
+}
+
+TEST_F(ClusterRendererTest, ARankThatStopsAnsweringTimesOutOnEveryRank) {
+  // Rank 2 stalls 4 s on its 4th send, in the middle of frame 2; the others wait 1 s.
+  std::string all;
+  for (const std::string& e : errorsOfEveryRank(smallMolecule("molecule", 8000), 2, 4.0, 1.0)) all += e + "\n";
   EXPECT_NE(all.find("did not answer"), std::string::npos) << all;
 }
 
