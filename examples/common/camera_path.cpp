@@ -1,5 +1,7 @@
 #include "common/camera_path.hpp"
 
+#include <cmath>
+
 #include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -29,6 +31,11 @@ CameraPath CameraPath::parse(const std::string& spec) {
     for (const auto& k : j.at("keyframes")) {
       Key key{k.at("frame").get<double>(), {k.value("azimuth", 30.0f), k.value("elevation", 20.0f), k.value("distance", 1.0f)}};
       if (!(key.view.distanceScale > 0.0f)) throw LoadError(spec, "key frame distance must be positive");
+      // 1e39 reads as an infinite float: every value must stay finite (and the distance sane).
+      if (!std::isfinite(key.frame) || !std::isfinite(key.view.azimuthDeg) || !std::isfinite(key.view.elevationDeg) ||
+          !(key.view.distanceScale <= 1e6f)) {
+        throw LoadError(spec, "key frame values must be finite numbers (distance at most 1e6)");
+      }
       path.keys_.push_back(key);
     }
   } catch (const nlohmann::json::exception& e) {

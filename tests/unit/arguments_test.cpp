@@ -65,6 +65,11 @@ TEST(CameraPaths, KeyFramesInterpolateAndHold) {
   EXPECT_THROW(CameraPath::parse(file.string()), LoadError);
   std::ofstream(file) << "not json";
   EXPECT_THROW(CameraPath::parse(file.string()), LoadError);
+  for (const char* bad : {R"({"keyframes":[{"frame":0,"azimuth":1e39}]})", R"({"keyframes":[{"frame":1e400}]})",
+                          R"({"keyframes":[{"frame":0,"distance":1e30}]})", R"({"keyframes":[{"frame":0,"elevation":-1e39}]})"}) {
+    std::ofstream(file) << bad;
+    EXPECT_THROW(CameraPath::parse(file.string()), LoadError) << bad;
+  }
   std::filesystem::remove(file);
   EXPECT_THROW(CameraPath::parse("/no/such/path.json"), LoadError);
   EXPECT_THROW(CameraPath::parse("gltf:x"), Error);
