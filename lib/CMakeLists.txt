@@ -83,6 +83,11 @@ add_library(sortboth SHARED
   src/planning/layout_planner.cpp
 )
 add_library(sortboth::sortboth ALIAS sortboth)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  # Debian's gemmi headers do not compile as C++20 with clang 14 and libstdc++ 12 (a
+  # vector of a type still incomplete at that point); that one file is C++17 there.
+  set_source_files_properties(src/io/molecule_loader.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17;-Wno-c++20-designator")
+endif()
 
 # The bundled default molecule as a raw string literal (re-generated when the file changes).
 set(bundled_pdb ${CMAKE_CURRENT_SOURCE_DIR}/data/1hpv.pdb)

@@ -76,11 +76,16 @@ glm::vec3 cpkColor(gemmi::El el) {
   }
 }
 
+// (No std::string::ends_with: this file also builds as C++17, see lib/CMakeLists.txt.)
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 bool isPdbName(const std::filesystem::path& path) {
   std::string name = path.filename().string();
   for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (name.ends_with(".gz")) name.resize(name.size() - 3);
-  return name.ends_with(".pdb") || name.ends_with(".ent");
+  if (endsWith(name, ".gz")) name.resize(name.size() - 3);
+  return endsWith(name, ".pdb") || endsWith(name, ".ent");
 }
 
 // Legacy PDB files (before the 1996 format) put a segment ID and line numbers in
@@ -112,14 +117,21 @@ void blankLegacyColumns(char* data, size_t size) {
   }
 }
 
+// PDB and mmCIF are ASCII. Bytes above 0x7f (a UTF-8 name in a REMARK, or garbage) become
+// '?': gemmi shifts signed chars when it compares names, which is undefined for them.
+void replaceNonAscii(std::string& text) {
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) > 0x7f) c = '?';
+}
+
 gemmi::Structure structureFromPdbText(std::string text, const std::string& name) {
+  replaceNonAscii(text);
   blankLegacyColumns(text.data(), text.size());
   return gemmi::read_pdb_from_memory(text.data(), text.size(), name);
 }
 
 gemmi::Structure readStructure(const std::filesystem::path& path) {
   gemmi::MaybeGzipped input(path.string());
-  if (!isPdbName(path)) return gemmi::read_structure(input);
   std::string text;
   if (input.is_compressed()) {
     gemmi::CharArray bytes = input.uncompress_into_buffer();
@@ -129,7 +141,9 @@ gemmi::Structure readStructure(const std::filesystem::path& path) {
     text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
     if (!file && !file.eof()) throw std::runtime_error("cannot read the file");
   }
-  return structureFromPdbText(std::move(text), path.string());
+  if (isPdbName(path)) return structureFromPdbText(std::move(text), path.string());
+  replaceNonAscii(text);
+  return gemmi::make_structure_from_doc(gemmi::cif::read_memory(text.data(), text.size(), path.string().c_str()), true);
 }
 
 // The atoms to draw; `name` is the file (or bundled model) for error messages.

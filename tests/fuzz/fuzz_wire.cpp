@@ -1,0 +1,25 @@
+// libFuzzer target: every wire-format decode a peer's bytes reach: tile and slab
+// assignments, the frame command, the node report and active-pixel pieces; the first
+// byte picks which.
+#include "composite/pieces.hpp"
+#include "fuzz/fuzz_input.hpp"
+#include "pipeline/frame_messages.hpp"
+#include "sortboth/pipeline.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size == 0) return 0;
+  const std::span<const uint8_t> bytes(data + 1, size - 1);
+  return sb::fuzz::expectCleanOutcome([&] {
+    switch (data[0] % 5) {
+      case 0: sb::TileAssignment::decode(bytes); break;
+      case 1: sb::SlabAssignment::decode(bytes); break;
+      case 2: sb::detail::FrameCommand::decode(bytes); break;
+      case 3: sb::detail::decodeNodeReport(bytes); break;
+      default: {
+        const std::vector<uint8_t> message(bytes.begin(), bytes.end());
+        for (const sb::CompositeMode mode : {sb::CompositeMode::Over, sb::CompositeMode::Depth})
+          sb::detail::decodeSparse(message, 13, 7, sb::PixelFormat::Rgba8, mode);
+      }
+    }
+  });
+}
