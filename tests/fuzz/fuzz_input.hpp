@@ -26,8 +26,7 @@ template <typename Fn>
 int expectCleanOutcome(Fn fn) {
   try {
     fn();
-  } catch (const Error&) {
-  }
+  } catch (const Error&) {}
   return 0;
 }
 

@@ -17,8 +17,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         for (uint32_t f = 0; f < 3; ++f) camera.at(scene, f, 3, 1.5f);
         break;
       }
-      case 1: sb::loadPerformanceModel(path.string()); break;
-      default: sb::loadCostCalibration(path.string()); break;
+      case 1:
+        sb::loadPerformanceModel(path.string());
+        break;
+      default:
+        sb::loadCostCalibration(path.string());
+        break;
     }
   });
 }

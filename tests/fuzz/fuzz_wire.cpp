@@ -11,10 +11,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::span<const uint8_t> bytes(data + 1, size - 1);
   return sb::fuzz::expectCleanOutcome([&] {
     switch (data[0] % 5) {
-      case 0: sb::TileAssignment::decode(bytes); break;
-      case 1: sb::SlabAssignment::decode(bytes); break;
-      case 2: sb::detail::FrameCommand::decode(bytes); break;
-      case 3: sb::detail::decodeNodeReport(bytes); break;
+      case 0:
+        sb::TileAssignment::decode(bytes);
+        break;
+      case 1:
+        sb::SlabAssignment::decode(bytes);
+        break;
+      case 2:
+        sb::detail::FrameCommand::decode(bytes);
+        break;
+      case 3:
+        sb::detail::decodeNodeReport(bytes);
+        break;
       default: {
         const std::vector<uint8_t> message(bytes.begin(), bytes.end());
         for (const sb::CompositeMode mode : {sb::CompositeMode::Over, sb::CompositeMode::Depth})
