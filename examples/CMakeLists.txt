@@ -1,8 +1,9 @@
 # Command-line tools built on the library. examples/host-app is not built here: the
 # consumer test builds it against the installed package, as a host app would.
-add_library(sortboth_cli_common STATIC common/arguments.cpp common/model_arguments.cpp common/camera_path.cpp)
+add_library(sortboth_cli_common STATIC common/arguments.cpp common/model_arguments.cpp common/camera_path.cpp
+  common/frame_sequence_report.cpp)
 target_include_directories(sortboth_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sortboth_cli_common PUBLIC sortboth::sortboth CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json sortboth_warnings)
+target_link_libraries(sortboth_cli_common PUBLIC sortboth::sortboth CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json fmt::fmt sortboth_warnings)
 
 add_executable(sortboth-render render/main.cpp)
 target_link_libraries(sortboth-render PRIVATE sortboth_cli_common CLI11::CLI11 fmt::fmt sortboth_warnings)

@@ -16,6 +16,7 @@
 #include "common/arguments.hpp"
 #include "common/camera_path.hpp"
 #include "common/cli_main.hpp"
+#include "common/frame_sequence_report.hpp"
 #include "common/model_arguments.hpp"
 #include "sortboth/cluster_renderer.hpp"
 #include "sortboth/frame_writer.hpp"
@@ -44,35 +45,6 @@ std::string overlayPath(const std::string& framePath) {
   return (p.parent_path() / (p.stem().string() + "_overlay.png")).string();
 }
 
-// The --stats file (its folder created; appended to when resuming); an unwritable path
-// is an error, not silence.
-std::ofstream openStats(const std::string& path, bool append) {
-  std::ofstream stats;
-  if (path.empty()) return stats;
-  const std::filesystem::path p(path);
-  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-  stats.open(p, append ? std::ios::app : std::ios::trunc);
-  if (!stats) throw sb::Error(sb::ErrorCode::Io, "cannot write the stats file " + path);
-  return stats;
-}
-
-void progress(uint32_t done, uint32_t total, Clock::time_point start) {
-  const double fps = done / std::max(std::chrono::duration<double>(Clock::now() - start).count(), 1e-9);
-  std::fprintf(stderr, "\rframe %u/%u  %.2f fps  ETA %.0f s   ", done, total, fps, (total - done) / std::max(fps, 1e-9));
-  if (done == total) std::fprintf(stderr, "\n");
-}
-
-// The end-of-run summary: the first frame (shader compilation, first-touch memory) apart.
-void printSummary(const std::vector<double>& frameMs) {
-  if (frameMs.empty()) return;
-  std::vector<double> rest(frameMs.begin() + 1, frameMs.end());
-  std::sort(rest.begin(), rest.end());
-  const double median = rest.empty() ? frameMs[0] : rest[rest.size() / 2];
-  fmt::print("{:<8} {:>14} {:>16} {:>14} {:>8}\n", "frames", "first frame ms", "median frame ms", "max frame ms", "fps");
-  fmt::print("{:<8} {:>14.1f} {:>16.1f} {:>14.1f} {:>8.2f}\n", frameMs.size(), frameMs[0], median, rest.empty() ? frameMs[0] : rest.back(),
-             1000.0 / median);
-}
-
 // What a run leaves for its summary.
 struct RunSummary {
   std::vector<double> frameMs;
@@ -84,7 +56,13 @@ struct RunSummary {
 template <typename RenderFn>
 RunSummary renderSequence(const Options& o, const sb::cli::CameraPath& path, const sb::Scene& scene, RenderFn render) {
   const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
-  std::ofstream stats = openStats(o.stats, o.resume);
+  std::ofstream stats = sb::cli::openStatsFile(o.stats, o.resume);
+  if (o.resume) {  // what an interrupted run left half-written never became a frame
+    std::vector<std::filesystem::path> files;
+    for (uint32_t f = 0; f < o.frames; ++f) files.push_back(sb::cli::frameFileName(o.out, f)), files.push_back(overlayPath(files.back()));
+    if (const size_t removed = sb::removeUnfinishedWrites(files))
+      fmt::print(stderr, "sortboth-viewer: --resume removed {} unfinished writes\n", removed);
+  }
   sb::FrameWriter writer;
   RunSummary run;
   std::vector<double>& frameMs = run.frameMs;
@@ -108,7 +86,7 @@ RunSummary renderSequence(const Options& o, const sb::cli::CameraPath& path, con
     frame.stats.frame = f;
     frame.stats.frameMs = frameMs.back();
     if (stats) stats << sb::frameStatsJson(frame.stats) << "\n";
-    progress(f + 1 - run.skipped, o.frames - run.skipped, start);
+    sb::cli::printProgress(f + 1 - run.skipped, o.frames - run.skipped, start);
     run.last = std::move(frame.stats);
   }
   writer.finish();
@@ -180,7 +158,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
       return frame;
     });
     fmt::print("sortboth-viewer: {} frames (single process) -> {}\n", o.frames, sb::cli::frameFileName(o.out, 0));
-    printSummary(run.frameMs);
+    sb::cli::printFrameSummary(run.frameMs);
     if (run.skipped > 0) fmt::print("sortboth-viewer: --resume skipped {} frames already on disk\n", run.skipped);
     return 0;
   }
@@ -206,7 +184,7 @@ int run(sb::MpiSession& mpi, const Options& o) {
   fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes), DPBP on {}, compositing on {} -> {}\n", o.frames,
              o.mode, layout.text(), layout.clusters(), layout.nodes(), cluster.dpbpDevice(), compositeDevices(run.last),
              sb::cli::frameFileName(o.out, 0));
-  printSummary(run.frameMs);
+  sb::cli::printFrameSummary(run.frameMs);
   if (run.skipped > 0) fmt::print("sortboth-viewer: --resume skipped {} frames already on disk\n", run.skipped);
   return 0;
 }

@@ -3,6 +3,7 @@
 // written under a temporary name in the target folder and renamed into place, so a
 // reader (or an interrupted run) never sees a partial image.
 #include <filesystem>
+#include <vector>
 
 #include "sortboth/image.hpp"
 
@@ -24,5 +25,10 @@ void writeDepthImage(const std::filesystem::path& path, const Image& image);
 /// Reads .exr into RGBA16F (with depth if a Z channel exists) or .png into RGBA8
 /// (premultiplied). Throws sb::Error(Io) naming the file.
 Image readImage(const std::filesystem::path& path);
+
+/// Removes the hidden temporaries that interrupted atomic writes of these files left
+/// beside them (a process killed while writing); returns how many. Finished files are
+/// never touched.
+size_t removeUnfinishedWrites(const std::vector<std::filesystem::path>& files);
 
 }  // namespace sb

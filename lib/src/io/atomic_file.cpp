@@ -2,11 +2,17 @@
 
 #include <unistd.h>
 
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
 #include <random>
 #include <string>
 #include <system_error>
 
 #include "sortboth/error.hpp"
+#include "sortboth/image_io.hpp"
 
 namespace sb::detail {
 
@@ -34,3 +40,25 @@ void AtomicFile::commit() {
 }
 
 }  // namespace sb::detail
+
+namespace sb {
+
+size_t removeUnfinishedWrites(const std::vector<std::filesystem::path>& files) {
+  // AtomicFile's temporaries: ".<stem>.tmp-<unique><extension>" in the target's folder.
+  std::map<std::filesystem::path, std::set<std::string>> stemsByFolder;
+  for (const std::filesystem::path& f : files) stemsByFolder[f.parent_path()].insert(f.stem().string());
+  size_t removed = 0;
+  for (const auto& [folder, stems] : stemsByFolder) {
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(folder.empty() ? "." : folder, error)) {
+      const std::string name = entry.path().filename().string();
+      const size_t tmp = name.find(".tmp-");
+      if (name.size() > 1 && name[0] == '.' && tmp != std::string::npos && stems.count(name.substr(1, tmp - 1))) {
+        removed += std::filesystem::remove(entry.path(), error) ? 1 : 0;
+      }
+    }
+  }
+  return removed;
+}
+
+}  // namespace sb

@@ -1,0 +1,40 @@
+#include "common/frame_sequence_report.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "sortboth/error.hpp"
+
+namespace sb::cli {
+
+void printProgress(uint32_t done, uint32_t total, std::chrono::steady_clock::time_point start) {
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double fps = done / std::max(seconds, 1e-9);
+  std::fprintf(stderr, "\rframe %u/%u  %.2f fps  ETA %.0f s   ", done, total, fps, (total - done) / std::max(fps, 1e-9));
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+void printFrameSummary(const std::vector<double>& frameMs) {
+  if (frameMs.empty()) return;
+  std::vector<double> rest(frameMs.begin() + 1, frameMs.end());
+  std::sort(rest.begin(), rest.end());
+  const double median = rest.empty() ? frameMs[0] : rest[rest.size() / 2];
+  fmt::print("{:<8} {:>14} {:>16} {:>14} {:>8}\n", "frames", "first frame ms", "median frame ms", "max frame ms", "fps");
+  fmt::print("{:<8} {:>14.1f} {:>16.1f} {:>14.1f} {:>8.2f}\n", frameMs.size(), frameMs[0], median, rest.empty() ? frameMs[0] : rest.back(),
+             1000.0 / median);
+}
+
+std::ofstream openStatsFile(const std::string& path, bool append) {
+  std::ofstream stats;
+  if (path.empty()) return stats;
+  const std::filesystem::path p(path);
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+  stats.open(p, append ? std::ios::app : std::ios::trunc);
+  if (!stats) throw Error(ErrorCode::Io, "cannot write the stats file " + path);
+  return stats;
+}
+
+}  // namespace sb::cli

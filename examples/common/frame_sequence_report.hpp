@@ -1,0 +1,21 @@
+#pragma once
+// What a tool that renders a frame sequence tells its user: progress on stderr, a summary
+// table at the end, and the --stats file it writes.
+#include <chrono>
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace sb::cli {
+
+/// "frame 3/20  5.1 fps  ETA 3 s" on stderr, rewritten in place; a newline after the last.
+void printProgress(uint32_t done, uint32_t total, std::chrono::steady_clock::time_point start);
+/// The end-of-run table: frames, first frame ms (shader compilation, first-touch memory)
+/// apart from the median and max of the rest, and fps.
+void printFrameSummary(const std::vector<double>& frameMs);
+/// The stats file (its folder created, appended to when asked), or a closed stream for an
+/// empty path; throws sb::Error(Io) when it cannot be written.
+std::ofstream openStatsFile(const std::string& path, bool append);
+
+}  // namespace sb::cli
