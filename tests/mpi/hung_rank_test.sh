@@ -4,20 +4,17 @@
 # no partial frame behind.
 set -u
 viewer=$1 mpiexec=$2 work=$3
+source "$(dirname "$0")/viewer_job.sh"
 rm -rf "$work" && mkdir -p "$work"
 "$mpiexec" --oversubscribe --bind-to none -np 5 "$viewer" --triangles 100000 --layout 2x2 --frames 100000 --rank-timeout 5 \
   --size 320x240 --out "$work/f_%06d.exr" > "$work/log.txt" 2>&1 &
 launcher=$!
 for _ in $(seq 1 120); do ls "$work"/f_000002.exr > /dev/null 2>&1 && break; sleep 0.5; done
-victim=""
-for pid in $(pgrep -f "sortboth-viewer.*rank-timeout 5"); do
-  [ "$(cat /proc/"$pid"/comm 2> /dev/null)" = "sortboth-viewer" ] && victim=$pid
-done
+victim=$(newest_viewer_rank "sortboth-viewer.*rank-timeout 5")
 [ -n "$victim" ] || { echo "FAIL: viewer not running"; cat "$work/log.txt"; exit 1; }
 kill -STOP "$victim"
 start=$(date +%s)
-for _ in $(seq 1 80); do kill -0 "$launcher" 2> /dev/null || break; sleep 0.5; done
-if kill -0 "$launcher" 2> /dev/null; then
+if ! wait_for_job_end "$launcher" 40; then
   echo "FAIL: the job still runs 40 s after a rank stopped answering"
   pkill -9 -f "sortboth-viewer.*rank-timeout 5"
   exit 1

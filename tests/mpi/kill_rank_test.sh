@@ -5,6 +5,7 @@ set -u
 viewer=$1
 mpiexec=$2
 work=$3
+source "$(dirname "$0")/viewer_job.sh"
 rm -rf "$work" && mkdir -p "$work"
 "$mpiexec" --oversubscribe --bind-to none -np 5 "$viewer" --triangles 100000 --layout 2x2 --frames 100000 \
   --size 320x240 --out "$work/f_%06d.exr" > "$work/log.txt" 2>&1 &
@@ -14,18 +15,10 @@ for _ in $(seq 1 120); do
   if ls "$work"/f_000002.exr > /dev/null 2>&1; then break; fi
   sleep 0.5
 done
-# A rank, not the launcher (whose command line matches too): the newest viewer process.
-victim=""
-for pid in $(pgrep -f "sortboth-viewer.*frames 100000"); do
-  [ "$(cat /proc/"$pid"/comm 2> /dev/null)" = "sortboth-viewer" ] && victim=$pid
-done
+victim=$(newest_viewer_rank "sortboth-viewer.*frames 100000")
 if [ -z "$victim" ]; then echo "FAIL: viewer not running"; cat "$work/log.txt"; exit 1; fi
 kill -9 "$victim"
-for _ in $(seq 1 60); do
-  if ! kill -0 "$launcher" 2> /dev/null; then break; fi
-  sleep 0.5
-done
-if kill -0 "$launcher" 2> /dev/null; then
+if ! wait_for_job_end "$launcher" 30; then
   echo "FAIL: the job still runs 30 s after a rank was killed"
   pkill -9 -f "sortboth-viewer.*frames 100000"
   exit 1
