@@ -20,6 +20,17 @@ if(SORTBOTH_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Sanitizer builds (scripts/test --sanitize address,undefined | thread), in a build
+# directory of their own.
+set(SORTBOTH_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (address,undefined or thread)")
+if(SORTBOTH_SANITIZE)
+  add_compile_options(-fsanitize=${SORTBOTH_SANITIZE} -fno-omit-frame-pointer)
+  if(SORTBOTH_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+  add_link_options(-fsanitize=${SORTBOTH_SANITIZE})
+endif()
+
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(SortbothShaders)

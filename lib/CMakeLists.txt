@@ -23,6 +23,7 @@ add_library(sortboth SHARED
   src/scene/bundled_molecule.cpp
   src/transport/in_process_transport.cpp
   src/transport/link_speed.cpp
+  src/transport/message_header.cpp
   src/composite/pieces.cpp
   src/composite/active_pixels.cpp
   src/composite/schedule.cpp
@@ -136,6 +137,7 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 add_library(sortboth_mpi SHARED src/transport/mpi_transport.cpp)
 add_library(sortboth::mpi ALIAS sortboth_mpi)
 set_target_properties(sortboth_mpi PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME mpi)
+target_include_directories(sortboth_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sortboth_mpi PUBLIC sortboth PRIVATE MPI::MPI_CXX $<BUILD_INTERFACE:sortboth_warnings>)
 
 # --- install + package config ---------------------------------------------------------

@@ -61,10 +61,10 @@ add_executable(compare_images tools/compare_images.cpp)
 target_link_libraries(compare_images PRIVATE sortboth::sortboth)
 set(mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;LP_NUM_THREADS=0;SB_VALIDATION=0")
 function(sortboth_viewer_test name np args)
-  cmake_parse_arguments(T "" "EXPECT_FAILURE;REFERENCE_ARGS;TOLERANCE" "" ${ARGN})
+  cmake_parse_arguments(T "" "EXPECT_FAILURE;EXIT_CODE;REFERENCE_ARGS;TOLERANCE;PREFIX" "" ${ARGN})
   add_test(NAME mpi.viewer.${name}
     COMMAND ${CMAKE_COMMAND} -DVIEWER=$<TARGET_FILE:sortboth-viewer> -DCOMPARE=$<TARGET_FILE:compare_images>
-      -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DNP=${np} "-DARGS=${args}" -DFRAMES=2 -DEXPECT_FAILURE=${T_EXPECT_FAILURE} "-DREFERENCE_ARGS=${T_REFERENCE_ARGS}" "-DTOLERANCE=${T_TOLERANCE}"
+      -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DNP=${np} "-DARGS=${args}" -DFRAMES=2 -DEXPECT_FAILURE=${T_EXPECT_FAILURE} "-DREFERENCE_ARGS=${T_REFERENCE_ARGS}" "-DTOLERANCE=${T_TOLERANCE}" "-DPREFIX=${T_PREFIX}" -DEXIT_CODE=${T_EXIT_CODE}
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mpi-${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_viewer_test.cmake)
   set_tests_properties(mpi.viewer.${name} PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 400 RUN_SERIAL TRUE)
 endfunction()
@@ -89,6 +89,20 @@ sortboth_viewer_test(layout_auto_bad_calibration 3 "--layout auto --calibration 
 sortboth_viewer_test(wrong_world_size 4 "--layout 2x2" EXPECT_FAILURE "needs 5 ranks")
 sortboth_viewer_test(balanced_strips_dense 5 "--layout 2x2 --balanced-strips on --sparse off" EXPECT_FAILURE "balanced strips need sparse pieces")
 sortboth_viewer_test(bad_model 3 "/no/such/model.pdb --layout 1x2" EXPECT_FAILURE "no such file")
+# Inputs checked before work starts: exit 2 and the message on every rank, nothing written.
+sortboth_viewer_test(bad_out_pattern 3 "--layout 1x2 --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-bad_out_pattern/x_%s.exr"
+  EXIT_CODE 2 EXPECT_FAILURE "has a conversion other than %d")
+sortboth_viewer_test(frame_beyond_device_limit 3 "--layout 1x2 --size 20000x100" EXIT_CODE 2 EXPECT_FAILURE "at most 16384 pixels")
+sortboth_viewer_test(radius_scale_negative 3 "--layout 1x2 --radius-scale -1" EXIT_CODE 2 EXPECT_FAILURE "not in range")
+sortboth_viewer_test(keyframes_not_finite 3 "--layout 1x2 --camera ${CMAKE_CURRENT_SOURCE_DIR}/data/camera_path_infinite.json"
+  EXIT_CODE 2 EXPECT_FAILURE "must be finite numbers")
+if(NOT SORTBOTH_SANITIZE)  # a sanitizer's shadow memory does not start under an address-space limit
+  # ulimit -v as a batch scheduler sets it: sizes and triangle counts that cannot fit.
+  sortboth_viewer_test(frame_beyond_memory 3 "--layout 1x2 --size 16000x16000" PREFIX "/usr/bin/prlimit --as=3000000000"
+    EXIT_CODE 2 EXPECT_FAILURE "frame's buffers need about 13.3 GB")
+  sortboth_viewer_test(triangles_beyond_memory 3 "--layout 1x2 --builtin molecule --triangles 100000000" PREFIX "/usr/bin/prlimit --as=3000000000"
+    EXIT_CODE 2 EXPECT_FAILURE "triangles need about")
+endif()
 add_test(NAME mpi.viewer.render_rank_killed
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/kill_rank_test.sh $<TARGET_FILE:sortboth-viewer> ${MPIEXEC_EXECUTABLE}
           ${CMAKE_CURRENT_BINARY_DIR}/mpi-killed)

@@ -4,7 +4,9 @@
 #include <charconv>
 #include <sstream>
 
+#include "sortboth/cluster_renderer.hpp"
 #include "sortboth/error.hpp"
+#include "sortboth/memory_budget.hpp"
 
 namespace sb::cli {
 namespace {
@@ -53,6 +55,10 @@ FrameSize parseSize(const std::string& text) {
   if (parts.size() != 2) fail("size (expected WxH)", text);
   const FrameSize size{parseU32(parts[0], "size", text), parseU32(parts[1], "size", text)};
   if (size.width == 0 || size.height == 0) fail("size (width and height must be positive)", text);
+  if (size.width > kMaxFrameSide || size.height > kMaxFrameSide) {
+    throw Error(ErrorCode::InvalidArgument, "--size " + text + ": at most " + std::to_string(kMaxFrameSide) + " pixels on each side");
+  }
+  checkFrameFits(size.width, size.height);  // before any work: nothing allocated, nothing written
   return size;
 }
 

@@ -30,11 +30,13 @@ CameraPath CameraPath::parse(const std::string& spec) {
     const nlohmann::json j = nlohmann::json::parse(file);
     for (const auto& k : j.at("keyframes")) {
       Key key{k.at("frame").get<double>(), {k.value("azimuth", 30.0f), k.value("elevation", 20.0f), k.value("distance", 1.0f)}};
-      if (!(key.view.distanceScale > 0.0f)) throw LoadError(spec, "key frame distance must be positive");
+      // Values a user typed: bad ones are bad arguments (exit 2), not an unreadable file.
+      auto refuse = [&](const std::string& why) { return Error(ErrorCode::InvalidArgument, "camera path " + spec + ": " + why); };
+      if (!(key.view.distanceScale > 0.0f)) throw refuse("key frame distance must be positive");
       // 1e39 reads as an infinite float: every value must stay finite (and the distance sane).
       if (!std::isfinite(key.frame) || !std::isfinite(key.view.azimuthDeg) || !std::isfinite(key.view.elevationDeg) ||
           !(key.view.distanceScale <= 1e6f)) {
-        throw LoadError(spec, "key frame values must be finite numbers (distance at most 1e6)");
+        throw refuse("key frame values must be finite numbers (distance at most 1e6)");
       }
       path.keys_.push_back(key);
     }

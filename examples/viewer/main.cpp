@@ -139,13 +139,16 @@ int run(sb::MpiSession& mpi, const Options& o) {
   // The scene on every rank; a failure anywhere stops everyone together.
   std::optional<sb::Scene> scene;
   std::string loadError;
+  sb::ErrorCode loadCode = sb::ErrorCode::Load;  // kept: a scene too large for memory is a bad argument (exit 2)
   try {
     scene = sb::cli::loadScene(o.model);
+  } catch (const sb::Error& e) {
+    loadError = e.what(), loadCode = e.code();
   } catch (const std::exception& e) {
     loadError = e.what();
   }
   if (!mpi.allSucceeded(loadError.empty())) {
-    throw sb::Error(sb::ErrorCode::Load, loadError.empty() ? "another rank failed to load the model" : loadError);
+    throw sb::Error(loadCode, loadError.empty() ? "another rank failed to load the model" : loadError);
   }
   path.at(*scene, 0, o.frames, float(size.width) / float(size.height));  // a bad gltf:N fails here, on every rank alike
 

@@ -48,6 +48,7 @@ TEST_F(RenderCli, TileAndSlabOutputsRebuildTheFullFrame) {
 TEST_F(RenderCli, BadArgumentsFailClearlyAndWriteNothing) {
   const std::vector<std::pair<std::string, std::string>> cases{
       {"--size 0x10", "size"},
+      {"--size 20000x100", "at most 16384 pixels"},
       {"--size 100x80 --tile 90,0,20,10", "outside"},
       {"--tile 0,0,0,5", "empty"},
       {"--slab 3/3", "out of range"},
@@ -69,6 +70,22 @@ TEST_F(RenderCli, BadArgumentsFailClearlyAndWriteNothing) {
   }
   const RunResult badOut = run("--triangles 2000 --out " + out("frame.tiff"));
   EXPECT_EQ(badOut.exitCode, 2);
+  EXPECT_EQ(fileCount(), 0u);
+}
+
+// Under an address-space limit (ulimit -v, as batch schedulers set), a frame whose
+// buffers cannot fit is refused before the scene is built, with exit 2, naming numbers.
+TEST_F(RenderCli, FramesThatCannotFitInMemoryAreRefusedBeforeWork) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "a sanitizer's shadow memory does not start under a 3 GB address-space limit";
+#endif
+  const std::string limited = std::string("--as=3000000000 ") + SORTBOTH_RENDER_EXE + " --triangles 2000 ";
+  const RunResult fits = runTool("/usr/bin/prlimit", limited + "--size 640x480 --out " + out("fits.png"), folder_);
+  ASSERT_EQ(fits.exitCode, 0) << fits.stderrText;
+  std::filesystem::remove(out("fits.png"));
+  const RunResult big = runTool("/usr/bin/prlimit", limited + "--size 16000x16000 --out " + out("big.png"), folder_);
+  EXPECT_EQ(big.exitCode, 2) << big.stderrText;
+  EXPECT_NE(big.stderrText.find("a 16000x16000 frame's buffers need about 13.3 GB, more than the"), std::string::npos) << big.stderrText;
   EXPECT_EQ(fileCount(), 0u);
 }
 

@@ -1,16 +1,17 @@
 // libFuzzer target: every wire-format decode a peer's bytes reach: tile and slab
-// assignments, the frame command, the node report and active-pixel pieces; the first
-// byte picks which.
+// assignments, the frame command, the node report, the MPI message header and
+// active-pixel pieces; the first byte picks which.
 #include "composite/pieces.hpp"
 #include "fuzz/fuzz_input.hpp"
 #include "pipeline/frame_messages.hpp"
 #include "sortboth/pipeline.hpp"
+#include "transport/message_header.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   const std::span<const uint8_t> bytes(data + 1, size - 1);
   return sb::fuzz::expectCleanOutcome([&] {
-    switch (data[0] % 5) {
+    switch (data[0] % 6) {
       case 0:
         sb::TileAssignment::decode(bytes);
         break;
@@ -22,6 +23,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         break;
       case 3:
         sb::detail::decodeNodeReport(bytes);
+        break;
+      case 4:
+        for (const uint32_t frame : {0u, 1u, 7u}) {
+          if (!sb::detail::messageHeaderProblem(bytes, 20, frame) && bytes.size() < sb::detail::kMessageHeaderBytes) __builtin_trap();
+        }
         break;
       default: {
         const std::vector<uint8_t> message(bytes.begin(), bytes.end());

@@ -1,6 +1,7 @@
 # Renders FRAMES frames single-process, then with mpirun -np NP and the viewer ARGS, and
 # requires every frame to be bit-identical (or within TOLERANCE = "CLOSE FAR_SHARE"). With EXPECT_FAILURE, requires a non-zero exit
-# whose output contains EXPECT_FAILURE (and no hang: ctest's TIMEOUT applies).
+# with EXPECT_FAILURE in the output of every rank, no frame written (and no hang: ctest's TIMEOUT applies); the
+# defaults of --triangles, --size and --out give way to those in ARGS there.
 cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
@@ -10,15 +11,37 @@ set(common --triangles 60000 --group-size 1024 --size 161x121 --frames ${FRAMES}
 set(mpirun ${MPIEXEC} --oversubscribe --bind-to none -np ${NP})
 
 if(EXPECT_FAILURE)
-  execute_process(COMMAND ${mpirun} ${VIEWER} ${common} ${args} --out ${WORK_DIR}/f_%04d.exr
+  set(defaults --frames ${FRAMES} --group-size 1024)
+  foreach(option_value "--triangles;60000" "--size;161x121" "--out;${WORK_DIR}/f_%04d.exr")
+    list(GET option_value 0 option)
+    if(NOT " ${ARGS} " MATCHES " ${option} ")
+      list(APPEND defaults ${option_value})
+    endif()
+  endforeach()
+  separate_arguments(prefix UNIX_COMMAND "${PREFIX}")  # e.g. prlimit --as=BYTES
+  execute_process(COMMAND ${prefix} ${mpirun} --tag-output ${VIEWER} ${defaults} ${args}
                   RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
   if(result EQUAL 0)
     message(FATAL_ERROR "expected a failure, got success:\n${out}${err}")
   endif()
-  string(FIND "${out}${err}" "${EXPECT_FAILURE}" at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "expected '${EXPECT_FAILURE}' in the output:\n${out}${err}")
+  if(EXIT_CODE AND NOT result EQUAL EXIT_CODE)
+    message(FATAL_ERROR "expected exit code ${EXIT_CODE}, got ${result}:\n${out}${err}")
   endif()
+  math(EXPR last_rank "${NP} - 1")
+  foreach(rank RANGE ${last_rank})
+    set(said_it FALSE)
+    string(REPLACE "\n" ";" lines "${out}${err}")
+    foreach(line IN LISTS lines)
+      string(FIND "${line}" "[1,${rank}]<stderr>:" tagged)
+      string(FIND "${line}" "${EXPECT_FAILURE}" names)
+      if(tagged EQUAL 0 AND NOT names EQUAL -1)
+        set(said_it TRUE)
+      endif()
+    endforeach()
+    if(NOT said_it)
+      message(FATAL_ERROR "expected '${EXPECT_FAILURE}' from rank ${rank}:\n${out}${err}")
+    endif()
+  endforeach()
   file(GLOB written "${WORK_DIR}/*.exr")
   if(written)
     message(FATAL_ERROR "a failed run left frames behind: ${written}")

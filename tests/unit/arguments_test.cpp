@@ -65,10 +65,19 @@ TEST(CameraPaths, KeyFramesInterpolateAndHold) {
   EXPECT_THROW(CameraPath::parse(file.string()), LoadError);
   std::ofstream(file) << "not json";
   EXPECT_THROW(CameraPath::parse(file.string()), LoadError);
-  for (const char* bad : {R"({"keyframes":[{"frame":0,"azimuth":1e39}]})", R"({"keyframes":[{"frame":1e400}]})",
-                          R"({"keyframes":[{"frame":0,"distance":1e30}]})", R"({"keyframes":[{"frame":0,"elevation":-1e39}]})"}) {
+  std::ofstream(file) << R"({"keyframes":[{"frame":1e400}]})";  // JSON that overflows a double: not readable
+  EXPECT_THROW(CameraPath::parse(file.string()), LoadError);
+  // Values that are not finite are bad arguments (exit 2), named.
+  for (const char* bad : {R"({"keyframes":[{"frame":0,"azimuth":1e39}]})", R"({"keyframes":[{"frame":0,"distance":1e30}]})",
+                          R"({"keyframes":[{"frame":0,"elevation":-1e39}]})"}) {
     std::ofstream(file) << bad;
-    EXPECT_THROW(CameraPath::parse(file.string()), LoadError) << bad;
+    try {
+      CameraPath::parse(file.string());
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::InvalidArgument) << bad << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("must be finite numbers"), std::string::npos) << e.what();
+    }
   }
   std::filesystem::remove(file);
   EXPECT_THROW(CameraPath::parse("/no/such/path.json"), LoadError);

@@ -9,6 +9,7 @@
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/cluster_renderer.hpp"
 #include "sortboth/error.hpp"
+#include "transport/message_header.hpp"
 
 namespace sb::detail {
 namespace {
@@ -83,6 +84,21 @@ TEST(FrameMessages, TilesAndGroupsAreCheckedAgainstTheFrameAndScene) {
   EXPECT_NO_THROW(checkGroupIds({0, 3}, 4, "slab"));
   expectTransportError([] { checkGroupIds({0, 4}, 4, "slab"); }, "group 4");
   expectTransportError([] { TileAssignment::decode(std::vector<uint8_t>(7)); }, "malformed");
+}
+
+TEST(FrameMessages, MessageHeadersNameWhatIsWrong) {
+  std::vector<uint8_t> message(kMessageHeaderBytes + 5);
+  writeMessageHeader(std::span<uint8_t, kMessageHeaderBytes>(message.data(), kMessageHeaderBytes), 20, 3, 5);
+  EXPECT_EQ(messageHeaderProblem(message, 20, 3), std::nullopt);
+  EXPECT_EQ(messageHeaderProblem(message, 20, 0), std::nullopt);  // 0: any frame
+  EXPECT_EQ(messageHeaderProblem(message, 30, 3).value_or(""), "a message of the wrong kind");
+  EXPECT_EQ(messageHeaderProblem(message, 20, 4).value_or(""), "a message of frame 3");
+  EXPECT_EQ(messageHeaderProblem({message.data(), message.size() - 1}, 20, 3).value_or(""), "a 5-byte message where 4 were expected");
+  EXPECT_EQ(messageHeaderProblem({message.data(), 23}, 20, 3).value_or(""), "a message shorter than its header");
+  message[4] = 9;  // version
+  EXPECT_EQ(messageHeaderProblem(message, 20, 3).value_or(""), "a message of protocol version 9");
+  message[0] ^= 1;
+  EXPECT_EQ(messageHeaderProblem(message, 20, 3).value_or(""), "a message with a bad magic number");
 }
 
 }  // namespace

@@ -1,7 +1,11 @@
 // Built-in scenes, spatial draw groups and scene validation.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -196,8 +200,34 @@ namespace {
 
 // A triangle count that cannot fit is refused before anything is built, naming the
 // numbers, instead of ending in std::bad_alloc.
+// Sets an address-space limit 1 GB above what this (forked) process maps, asks for an
+// 8192x8192 frame (3.5 GB) and exits 3 when it was refused by name.
+[[noreturn]] void checkFrameUnderTightLimit() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  uint64_t kilobytes = 0;
+  while (status >> key && key != "VmSize:") status.ignore(1 << 20, '\n');
+  status >> kilobytes;
+  const rlimit limit{kilobytes * 1024 + (uint64_t{1} << 30), RLIM_INFINITY};
+  if (setrlimit(RLIMIT_AS, &limit) != 0) std::_Exit(4);
+  try {
+    checkFrameFits(8192, 8192);
+  } catch (const Error& e) {
+    const bool named = std::string(e.what()).find("a 8192x8192 frame's buffers need about 3.5 GB") != std::string::npos;
+    std::_Exit(e.code() == ErrorCode::InvalidArgument && named ? 3 : 5);
+  }
+  std::_Exit(6);
+}
+
+TEST(SceneMemory, FramesThatCannotFitAreRefusedUpFront) {
+  EXPECT_EQ(frameMemoryBytes(16384, 16384), uint64_t{16384} * 16384 * 52);
+  EXPECT_NO_THROW(checkFrameFits(640, 480));
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(checkFrameUnderTightLimit(), ::testing::ExitedWithCode(3), "");
+}
+
 TEST(SceneMemory, ScenesThatCannotFitAreRefusedUpFront) {
-  const uint64_t available = detail::availableMemoryBytes();
+  const uint64_t available = availableMemoryBytes();
   ASSERT_GT(available, 0u) << "no /proc/meminfo";
   EXPECT_NO_THROW(detail::checkSceneFits(1000, 3000, "small"));
   try {

@@ -1,6 +1,9 @@
 // The validation plumbing itself: without this, "no validation errors" could be a
 // messenger that never fires.
 #include <gtest/gtest.h>
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 
 #include "sortboth/vulkan_device.hpp"
 #include "vk/vulkan_device_impl.hpp"
@@ -40,6 +43,9 @@ TEST(Validation, TheLogCatchesALeak) {
                                   .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                   .sharingMode = VK_SHARING_MODE_EXCLUSIVE};
     VkBuffer leaked = VK_NULL_HANDLE;
+#if defined(__SANITIZE_ADDRESS__)
+    const __lsan::ScopedDisabler leakOnPurpose;  // this leak is the point: not LeakSanitizer's to report
+#endif
     ASSERT_EQ(vkd.getDispatcher()->vkCreateBuffer(*vkd, &info, nullptr, &leaked), VK_SUCCESS);
   }  // the device is destroyed with the buffer still alive: the layer must report it
   EXPECT_GT(log.issueCount(), 0u);

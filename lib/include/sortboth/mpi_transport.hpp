@@ -18,10 +18,18 @@ class MpiSession {
 
   /// The transport over MPI_COMM_WORLD.
   std::unique_ptr<Transport> world();
-  /// Ends every rank at once (MPI_Abort): for errors that leave peers waiting.
+  /// Ends every rank (MPI_Abort, half a second after the call so that peers can report
+  /// the failure notice they got): for errors that leave peers waiting.
   [[noreturn]] void abort(int code);
   /// An MPI_Allreduce of `ok` over the world: true only when every rank passes true.
   bool allSucceeded(bool ok);
+
+  /// Send buffers that MPI may still read when a transport ends after a failure: freed
+  /// only once MPI_Finalize has returned.
+  struct Unfinished;
+
+ private:
+  std::shared_ptr<Unfinished> unfinished_;
 };
 
 /// Sets the frame id that outgoing headers carry and incoming ones must match (0 = any).

@@ -131,6 +131,7 @@ void receiveBehind(Transport& t, int from, int tag, Image& front, const Composit
   float* z = depth ? front.depth().data() : nullptr;
   // Empty pixels behind front change nothing, in either mode: only active runs are visited.
   forEachActiveRun(t.recvMessage(from, tag), front.pixelCount(), 4, depth, [&](const ActiveRun& run) {
+    if (run.count == 0) return;  // an empty run: nothing to merge (and memcpy of no bytes needs no null source)
     if (depth) {
       runDepth.resize(run.count);
       std::memcpy(runDepth.data(), run.depth, run.count * 4);

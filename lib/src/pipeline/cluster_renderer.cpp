@@ -15,6 +15,7 @@
 #include "pipeline/node_role.hpp"
 #include "pipeline/owner_overlay.hpp"
 #include "sortboth/error.hpp"
+#include "sortboth/memory_budget.hpp"
 #include "sortboth/renderer.hpp"
 #include "sortboth/vulkan_device.hpp"
 
@@ -162,6 +163,7 @@ struct ClusterRenderer::Impl {
       throw Error(ErrorCode::InvalidArgument, "a frame must be 1 to " + std::to_string(kMaxFrameSide) + " pixels on each side, got " +
                                                   std::to_string(w) + "x" + std::to_string(h));
     }
+    checkFrameFits(w, h);
     if (uint64_t{w} * h < layout.clusters()) {
       throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(w) + "x" + std::to_string(h) + " frame is too small for " +
                                                   std::to_string(layout.clusters()) + " tiles");

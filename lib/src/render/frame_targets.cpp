@@ -1,9 +1,12 @@
 #include "render/frame_targets.hpp"
 
+#include "sortboth/memory_budget.hpp"
+
 namespace sb::detail {
 
 void FrameTargets::prepare(uint32_t width, uint32_t height, vk::Format colorFormat) {
   const vk::Extent2D extent{width, height};
+  if (!color_ || color_->extent != extent) checkFrameFits(width, height);  // a new size: refused by name if it cannot fit
   if (!color_ || color_->extent != extent || color_->format != colorFormat) {
     color_.reset();
     color_ = createImage2D(*device_, colorFormat, extent, vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc,

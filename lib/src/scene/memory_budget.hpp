@@ -5,10 +5,9 @@
 #include <cstdint>
 #include <string>
 
-namespace sb::detail {
+#include "sortboth/memory_budget.hpp"
 
-/// Bytes the machine can still give (MemAvailable), or 0 when unknown.
-uint64_t availableMemoryBytes();
+namespace sb::detail {
 
 /// Throws sb::Error(InvalidArgument) naming the numbers when a scene of this many
 /// vertices and indices (plus its groups, and the renderer's copy on the device) would

@@ -15,27 +15,25 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "sortboth/error.hpp"
+#include "transport/message_header.hpp"
 
 namespace sb {
+
+struct MpiSession::Unfinished {
+  std::vector<std::unique_ptr<uint8_t[]>> buffers;
+  std::vector<std::unique_ptr<std::string>> texts;
+};
+
 namespace {
 
-constexpr uint32_t kMagic = 0x53425448;  // "SBTH"
-constexpr uint16_t kVersion = 1;
+constexpr size_t kHeader = detail::kMessageHeaderBytes;
 constexpr int kFailureTag = 1;                               // on the failure communicator only
+constexpr int kPingTag = 2, kPongTag = 3;                    // liveness checks, on it too
 constexpr size_t kMaxFailureText = 2048;                     // small enough to be sent eagerly
 constexpr size_t kMaxMessageBytes = size_t(INT32_MAX) - 64;  // MPI counts are int
-
-struct Header {
-  uint32_t magic;
-  uint16_t version;
-  uint16_t kind;
-  uint32_t frame;
-  uint32_t reserved;
-  uint64_t size;
-};
-static_assert(sizeof(Header) == 24);
 
 void check(int code, const char* call) {
   if (code != MPI_SUCCESS) {
@@ -47,37 +45,90 @@ void check(int code, const char* call) {
 }
 
 // What every transport of one world shares: a duplicate of MPI_COMM_WORLD that carries
-// only failure notices, and the first failure this rank has seen.
+// only failure notices and liveness pings, and the first failure this rank has seen.
 struct FailureChannel {
   MPI_Comm comm = MPI_COMM_NULL;
   int worldRank = 0, worldSize = 1;
   std::optional<std::string> failure;                                       // set once: a peer's notice, or this rank's own
   double receiveTimeoutS = 0;                                               // 0 = receives wait forever
   std::list<std::pair<std::unique_ptr<std::string>, MPI_Request>> notices;  // this rank's, until sent
+  std::shared_ptr<MpiSession::Unfinished> unfinished;                       // what MPI may still read, until MPI_Finalize
+  std::list<std::pair<std::unique_ptr<uint8_t[]>, MPI_Request>> probes;     // pings and pongs in flight
+  uint32_t lastPing = 0;
 
-  FailureChannel() {
+  explicit FailureChannel(std::shared_ptr<MpiSession::Unfinished> unfinishedSends) : unfinished(std::move(unfinishedSends)) {
     check(MPI_Comm_dup(MPI_COMM_WORLD, &comm), "MPI_Comm_dup");
     MPI_Comm_rank(comm, &worldRank);
     MPI_Comm_size(comm, &worldSize);
   }
   ~FailureChannel() {
     // Notices are small and go out eagerly; give them a moment, then let MPI finish any
-    // still pending on its own (the text is leaked: MPI may still read it). A peer that
-    // has ended never receives one, so there is no waiting for it.
+    // still pending on its own (the text stays with the session until MPI_Finalize: MPI
+    // may still read it). A peer that has ended never receives one, so no waiting for it.
     for (auto& [text, request] : notices) {
       int done = 0;
       for (int i = 0; i < 100 && !done; ++i) {
         MPI_Test(&request, &done, MPI_STATUS_IGNORE);
         if (!done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
-      if (!done) MPI_Request_free(&request), text.release();
+      if (!done) MPI_Request_free(&request), unfinished->texts.push_back(std::move(text));
+    }
+    for (auto& [bytes, request] : probes) {
+      int done = 0;
+      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+      if (!done) MPI_Request_free(&request), unfinished->buffers.push_back(std::move(bytes));
     }
     MPI_Comm_free(&comm);
   }
 
-  // Throws the failure if one is known or a notice has arrived.
+  // Liveness: a rank that has waited a whole timeout for a peer pings it. A peer that is
+  // alive answers from its own wait (every poll() answers pings), so the waiter knows it
+  // waits on a rank that itself waits on another, and waits on: only a rank that neither
+  // sends nor answers is named. Numbered, so a late answer to an old ping does not count.
+  uint32_t ping(int to) {
+    sendNumber(to, kPingTag, ++lastPing);
+    return lastPing;
+  }
+  bool answered(int from, uint32_t number) {
+    for (;;) {
+      int arrived = 0;
+      MPI_Iprobe(from, kPongTag, comm, &arrived, MPI_STATUS_IGNORE);
+      if (!arrived) return false;
+      if (receiveNumber(from, kPongTag) == number) return true;
+    }
+  }
+  void answerPings() {
+    for (;;) {
+      int arrived = 0;
+      MPI_Status status;
+      MPI_Iprobe(MPI_ANY_SOURCE, kPingTag, comm, &arrived, &status);
+      if (!arrived) break;
+      sendNumber(status.MPI_SOURCE, kPongTag, receiveNumber(status.MPI_SOURCE, kPingTag));
+    }
+    for (auto it = probes.begin(); it != probes.end();) {
+      int done = 0;
+      MPI_Test(&it->second, &done, MPI_STATUS_IGNORE);
+      it = done ? probes.erase(it) : std::next(it);
+    }
+  }
+  void sendNumber(int to, int tag, uint32_t number) {
+    probes.emplace_back(std::make_unique<uint8_t[]>(sizeof number), MPI_REQUEST_NULL);
+    auto& [bytes, request] = probes.back();
+    std::memcpy(bytes.get(), &number, sizeof number);
+    MPI_Isend(bytes.get(), sizeof number, MPI_BYTE, to, tag, comm, &request);
+  }
+  uint32_t receiveNumber(int from, int tag) {
+    uint8_t bytes[sizeof(uint32_t)] = {};
+    MPI_Recv(bytes, sizeof bytes, MPI_BYTE, from, tag, comm, MPI_STATUS_IGNORE);
+    uint32_t number = 0;
+    std::memcpy(&number, bytes, sizeof number);
+    return number;
+  }
+
+  // Throws the failure if one is known or a notice has arrived; answers pings.
   void poll() {
     if (!failure) {
+      answerPings();
       int arrived = 0;
       MPI_Status status;
       MPI_Iprobe(MPI_ANY_SOURCE, kFailureTag, comm, &arrived, &status);
@@ -106,14 +157,19 @@ struct FailureChannel {
 // Waits for ready() to turn true without holding a core: a short spin for messages that
 // are about to arrive (compositing steps), then sleeps that grow to 1 ms, and to 8 ms once
 // the wait has lasted half a second (a render rank waiting for the next camera; each
-// MPI_Iprobe runs OpenMPI's progress engine). Every round looks for failure notices.
+// MPI_Iprobe runs OpenMPI's progress engine). Every round looks for failure notices. With
+// a receive timeout, a peer silent that long is pinged; one that does not answer within
+// kPingGrace either is named.
 template <typename Ready>
 void pollUntil(FailureChannel& failures, int worldFrom, Ready ready) {
   using namespace std::chrono;
   constexpr int kSpins = 64;
-  const auto start = steady_clock::now();
+  constexpr auto kPingGrace = seconds(1);
+  auto start = steady_clock::now();
   const double timeoutS = failures.receiveTimeoutS;
   auto nap = microseconds(20);
+  std::optional<uint32_t> ping;
+  steady_clock::time_point pinged;
   for (int round = 0;; ++round) {
     if (ready()) return;
     failures.poll();
@@ -121,9 +177,17 @@ void pollUntil(FailureChannel& failures, int worldFrom, Ready ready) {
       std::this_thread::yield();
       continue;
     }
-    if (timeoutS > 0 && duration<double>(steady_clock::now() - start).count() > timeoutS) {
-      throw Error(ErrorCode::Transport, "rank " + std::to_string(worldFrom) + " did not answer rank " + std::to_string(failures.worldRank) +
-                                            " within " + std::to_string(int(timeoutS)) + " s (stopped, stuck or cut off?)");
+    const auto now = steady_clock::now();
+    if (timeoutS > 0 && duration<double>(now - start).count() > timeoutS) {
+      if (!ping) {
+        ping = failures.ping(worldFrom), pinged = now;
+      } else if (failures.answered(worldFrom, *ping)) {
+        ping.reset(), start = now;  // alive, and waiting itself: its own timeout will name the culprit
+      } else if (now - pinged > kPingGrace) {
+        throw Error(ErrorCode::Transport, "rank " + std::to_string(worldFrom) + " did not answer rank " +
+                                              std::to_string(failures.worldRank) + " within " + std::to_string(int(timeoutS)) +
+                                              " s (stopped, stuck or cut off?)");
+      }
     }
     std::this_thread::sleep_for(nap);
     const auto longest = steady_clock::now() - start > milliseconds(500) ? microseconds(8000) : microseconds(1000);
@@ -154,10 +218,11 @@ class MpiTransport final : public Transport {
         continue;
       }
       // After a failure the receiver may never post its receive: do not wait for it. The
-      // buffer is left to MPI (leaked) since a started transfer may still read it.
+      // buffer stays with the session until MPI_Finalize since a started transfer may
+      // still read it.
       int done = 0;
       MPI_Test(&pending.request, &done, MPI_STATUS_IGNORE);
-      if (!done) MPI_Request_free(&pending.request), pending.buffer.release();
+      if (!done) MPI_Request_free(&pending.request), failures_->unfinished->buffers.push_back(std::move(pending.buffer));
     }
     if (owned_) MPI_Comm_free(&comm_);
   }
@@ -175,11 +240,10 @@ class MpiTransport final : public Transport {
                                             " is larger than MPI's " + std::to_string(kMaxMessageBytes) + "-byte limit (a smaller frame?)");
     }
     Pending p;
-    p.size = sizeof(Header) + bytes.size();
+    p.size = kHeader + bytes.size();
     p.buffer.reset(new uint8_t[p.size]);  // not zero-filled: every byte is written next
-    const Header h{kMagic, kVersion, static_cast<uint16_t>(tag), frame_, 0, bytes.size()};
-    std::memcpy(p.buffer.get(), &h, sizeof h);
-    if (!bytes.empty()) std::memcpy(p.buffer.get() + sizeof h, bytes.data(), bytes.size());
+    detail::writeMessageHeader(std::span<uint8_t, kHeader>(p.buffer.get(), kHeader), tag, frame_, bytes.size());
+    if (!bytes.empty()) std::memcpy(p.buffer.get() + kHeader, bytes.data(), bytes.size());
     sends_.push_back(std::move(p));
     Pending& last = sends_.back();
     check(MPI_Isend(last.buffer.get(), static_cast<int>(last.size), MPI_BYTE, to, tag, comm_, &last.request), "MPI_Isend");
@@ -187,7 +251,7 @@ class MpiTransport final : public Transport {
   }
 
   void recv(int from, int tag, std::span<uint8_t> into) override {
-    const size_t size = sizeof(Header) + into.size();
+    const size_t size = kHeader + into.size();
     const std::unique_ptr<uint8_t[]> buffer(new uint8_t[size]);  // not zero-filled: MPI writes it
     MPI_Status status;
     probe(from, tag, status);
@@ -203,11 +267,8 @@ class MpiTransport final : public Transport {
     const auto size = size_t(std::max(count, 0));
     const std::unique_ptr<uint8_t[]> buffer(new uint8_t[std::max<size_t>(size, 1)]);  // not zero-filled: MPI writes it
     check(MPI_Recv(buffer.get(), count, MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
-    if (size < sizeof(Header)) fail(from, tag, "a message shorter than its header");
-    Header h;
-    std::memcpy(&h, buffer.get(), sizeof h);
-    validate(h, from, tag, size - sizeof h);
-    return std::vector<uint8_t>(buffer.get() + sizeof h, buffer.get() + size);
+    validate({buffer.get(), size}, from, tag);
+    return std::vector<uint8_t>(buffer.get() + kHeader, buffer.get() + size);
   }
 
   std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) override {
@@ -239,7 +300,7 @@ class MpiTransport final : public Transport {
     };
     auto r = std::make_unique<Receive>();
     r->self = this, r->from = from, r->tag = tag, r->into = into;
-    r->size = sizeof(Header) + into.size();
+    r->size = kHeader + into.size();
     r->buffer.reset(new uint8_t[r->size]);  // not zero-filled: MPI writes it
     check(MPI_Irecv(r->buffer.get(), static_cast<int>(r->size), MPI_BYTE, from, tag, comm_, &r->request), "MPI_Irecv");
     return r;
@@ -289,23 +350,17 @@ class MpiTransport final : public Transport {
                                           std::to_string(worldRank(from)) + " (kind " + std::to_string(tag) + ")");
   }
 
-  void validate(const Header& h, int from, int tag, uint64_t size) const {
-    if (h.magic != kMagic) fail(from, tag, "a message with a bad magic number");
-    if (h.version != kVersion) fail(from, tag, "a message of protocol version " + std::to_string(h.version));
-    if (h.kind != static_cast<uint16_t>(tag)) fail(from, tag, "a message of the wrong kind");
-    if (frame_ != 0 && h.frame != 0 && h.frame != frame_) fail(from, tag, "a message of frame " + std::to_string(h.frame));
-    if (h.size != size) fail(from, tag, "a " + std::to_string(h.size) + "-byte message where " + std::to_string(size) + " were expected");
+  void validate(std::span<const uint8_t> message, int from, int tag) const {
+    if (const auto problem = detail::messageHeaderProblem(message, tag, frame_)) fail(from, tag, *problem);
   }
 
   void unpack(std::span<const uint8_t> buffer, const MPI_Status& status, int from, int tag, std::span<uint8_t> into) const {
     int count = 0;
     MPI_Get_count(&status, MPI_BYTE, &count);
-    if (size_t(count) < sizeof(Header)) fail(from, tag, "a message shorter than its header");
-    Header h;
-    std::memcpy(&h, buffer.data(), sizeof h);
-    validate(h, from, tag, size_t(count) - sizeof(Header));
-    if (size_t(count) - sizeof(Header) != into.size()) fail(from, tag, "a message of the wrong size");
-    std::memcpy(into.data(), buffer.data() + sizeof h, into.size());
+    const auto size = std::min(buffer.size(), size_t(std::max(count, 0)));
+    validate(buffer.first(size), from, tag);
+    if (size - kHeader != into.size()) fail(from, tag, "a message of the wrong size");
+    std::memcpy(into.data(), buffer.data() + kHeader, into.size());
   }
 
   MPI_Comm comm_;
@@ -320,21 +375,25 @@ class MpiTransport final : public Transport {
 
 }  // namespace
 
-MpiSession::MpiSession(int& argc, char**& argv) {
+MpiSession::MpiSession(int& argc, char**& argv) : unfinished_(std::make_shared<Unfinished>()) {
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);  // failures become sb::Error
 }
 
-MpiSession::~MpiSession() { MPI_Finalize(); }
+MpiSession::~MpiSession() { MPI_Finalize(); }  // then unfinished_ goes: MPI reads no buffer after MPI_Finalize
 
 std::unique_ptr<Transport> MpiSession::world() {
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  return std::make_unique<MpiTransport>(MPI_COMM_WORLD, false, std::make_shared<LinkCounters>(size), std::make_shared<FailureChannel>());
+  return std::make_unique<MpiTransport>(MPI_COMM_WORLD, false, std::make_shared<LinkCounters>(size),
+                                        std::make_shared<FailureChannel>(unfinished_));
 }
 
 void MpiSession::abort(int code) {
+  // Peers that got this rank's failure notice print their own message within a few
+  // milliseconds of it; half a second lets them before MPI_Abort ends them all.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   MPI_Abort(MPI_COMM_WORLD, code);
   std::abort();
 }
