@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include <functional>
+#include <new>
 
 #include "sortboth/error.hpp"
 
@@ -30,6 +31,10 @@ inline int runTool(const char* tool, CLI::App& app, int argc, char** argv, const
                e.code() == ErrorCode::Internal ? " (this is a bug in sortboth: please report it)" : "");
     if (onUnexpected && e.code() != ErrorCode::InvalidArgument && e.code() != ErrorCode::Load) onUnexpected();
     return e.code() == ErrorCode::InvalidArgument ? 2 : 1;
+  } catch (const std::bad_alloc&) {  // the up-front estimates missed it: still say what to change
+    fmt::print(stderr, "{}: ran out of memory (std::bad_alloc); a smaller --size, --triangles or --detail needs less\n", tool);
+    if (onUnexpected) onUnexpected();
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "{}: {}\n", tool, e.what());
     if (onUnexpected) onUnexpected();

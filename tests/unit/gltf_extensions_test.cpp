@@ -88,6 +88,26 @@ TEST_F(GltfExtensions, ToolMadeVariantsMatchThePlainFile) {
   }
 }
 
+// Accessor counts that expand beyond memory (4e9 instances of the box, in a file of a
+// few hundred bytes: an accessor without a buffer view reads as zeros) are refused from
+// the declared counts, naming the numbers, before anything is decoded.
+TEST_F(GltfExtensions, AccessorCountsBeyondMemoryAreRefusedUpFront) {
+  const auto path = edited("Box.gltf", [](nlohmann::json& j) {
+    j["accessors"].push_back({{"count", 4000000000ULL}, {"type", "VEC3"}, {"componentType", 5126}});
+    const auto translations = j["accessors"].size() - 1;
+    for (auto& node : j["nodes"])
+      if (node.contains("mesh")) node["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["TRANSLATION"] = translations;
+    j["extensionsUsed"].push_back("EXT_mesh_gpu_instancing");
+  });
+  try {
+    loadModel(path);
+    ADD_FAILURE() << "4e9 instances were accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument) << e.what();
+    EXPECT_NE(std::string(e.what()).find("triangles need about"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(GltfExtensions, GpuInstancingExpandsEveryInstance) {
   ASSERT_TRUE(haveProgram("gltfpack")) << "gltfpack: run scripts/install-deps";
   GltfDocument doc{.meshes = {cubeMesh(0.25f)}};

@@ -105,7 +105,9 @@ TEST(SpatialGroups, CostCellsSplitEachGroupIntoSmallCompactCells) {
     for (uint32_t c = g.firstCell; c < g.firstCell + g.cellCount; ++c) {
       const CostCell& cell = s.costCells[c];
       EXPECT_LE(cell.triangles, kCostCellTriangles);
-      if (g.triangleCount() > kCostCellTriangles) EXPECT_GE(cell.triangles, kCostCellTriangles / 2 - 1);
+      if (g.triangleCount() > kCostCellTriangles) {
+        EXPECT_GE(cell.triangles, kCostCellTriangles / 2 - 1);
+      }
       triangles += cell.triangles;
       cover.extend(cell.bounds);
       cellExtent += glm::length(cell.bounds.extent());

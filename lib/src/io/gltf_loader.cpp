@@ -18,6 +18,7 @@
 #include "io/gltf_draco.hpp"
 #include "io/gltf_schema_check.hpp"
 #include "io/stopwatch.hpp"
+#include "scene/memory_budget.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/model_loading.hpp"
 
@@ -44,7 +45,6 @@ class GltfFlattener {
   void flatten() {
     // Required extensions were checked on the JSON already (prepareGltf).
     for (const tinygltf::Material& m : model_.materials) scene_.materials.push_back(material(m));
-    decodeDraco();
     parents_.assign(model_.nodes.size(), -1);
     for (size_t n = 0; n < model_.nodes.size(); ++n)
       for (int c : model_.nodes[n].children) {
@@ -56,8 +56,52 @@ class GltfFlattener {
                std::to_string(n) + ")");
         parents_[size_t(c)] = int(n);
       }
+    checkExpandedSceneFits();  // before anything is decoded
+    decodeDraco();
     for (int root : rootNodes()) visit(root, glm::dmat4(1.0), 0);
     if (scene_.indices.empty()) fail("the scene has no triangles to draw");
+  }
+
+  // The flattened size from the accessors' declared counts alone (instances and meshes
+  // used by several nodes expanded), refused before anything is decoded if it cannot fit.
+  void checkExpandedSceneFits() const {
+    double vertices = 0, indices = 0;
+    // A count its buffer view cannot hold is malformed, not large: geometry() names it.
+    auto count = [&](int index) {
+      if (index < 0 || index >= int(model_.accessors.size())) return 0.0;
+      const tinygltf::Accessor& a = model_.accessors[size_t(index)];
+      if (a.bufferView < 0) return double(a.count);  // zeros (and sparse values): any count is cheap to declare
+      if (a.bufferView >= int(model_.bufferViews.size())) return 0.0;
+      const tinygltf::BufferView& view = model_.bufferViews[size_t(a.bufferView)];
+      const double element = std::max(0, tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType))) *
+                             std::max(0, tinygltf::GetNumComponentsInType(uint32_t(a.type)));
+      const double stride = view.byteStride > 0 ? double(view.byteStride) : element;
+      const bool fits = a.count == 0 || double(a.byteOffset) + double(a.count - 1) * stride + element <= double(view.byteLength);
+      return fits ? double(a.count) : 0.0;
+    };
+    auto add = [&](auto& self, int index, int depth) -> void {
+      if (index < 0 || index >= int(model_.nodes.size()) || depth > kMaxNodeDepth) return;  // visit() names these
+      const tinygltf::Node& node = model_.nodes[size_t(index)];
+      if (node.mesh >= 0 && node.mesh < int(model_.meshes.size())) {
+        double copies = 1;
+        const auto ext = node.extensions.find("EXT_mesh_gpu_instancing");
+        if (ext != node.extensions.end() && ext->second.IsObject() && ext->second.Has("attributes")) {
+          const tinygltf::Value& attributes = ext->second.Get("attributes");
+          for (const char* name : {"TRANSLATION", "ROTATION", "SCALE"})
+            if (attributes.IsObject() && attributes.Has(name) && attributes.Get(name).IsInt())
+              copies = std::max(copies, count(attributes.Get(name).GetNumberAsInt()));
+        }
+        for (const tinygltf::Primitive& p : model_.meshes[size_t(node.mesh)].primitives) {
+          const auto position = p.attributes.find("POSITION");
+          const double corners = position == p.attributes.end() ? 0.0 : count(position->second);
+          vertices += copies * corners;
+          indices += copies * 3 * (p.indices >= 0 ? count(p.indices) : corners);  // strips and fans: up to 3 per corner
+        }
+      }
+      for (int child : node.children) self(self, child, depth + 1);
+    };
+    for (int root : rootNodes()) add(add, root, 0);
+    detail::checkSceneFits(uint64_t(std::min(vertices, 1e18)), uint64_t(std::min(indices, 1e18)), file_);
   }
 
  private:
