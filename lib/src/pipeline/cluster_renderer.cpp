@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <new>
+#include <utility>
 
 #include "composite/merger_choice.hpp"
 #include "pipeline/client_role.hpp"
@@ -74,6 +75,7 @@ struct ClusterRenderer::Impl {
   VulkanDevice* device = nullptr;
   uint32_t frame = 0;
   bool closed = false, failed = false;
+  std::pair<uint32_t, uint32_t> checkedSize{0, 0};  // the last frame size found to fit in memory
 
   // Rank 0.
   std::optional<detail::ClientRole> client;
@@ -163,7 +165,7 @@ struct ClusterRenderer::Impl {
       throw Error(ErrorCode::InvalidArgument, "a frame must be 1 to " + std::to_string(kMaxFrameSide) + " pixels on each side, got " +
                                                   std::to_string(w) + "x" + std::to_string(h));
     }
-    checkFrameFits(w, h);
+    if (checkedSize != std::pair{w, h}) checkFrameFits(w, h), checkedSize = {w, h};  // reads /proc: once per size
     if (uint64_t{w} * h < layout.clusters()) {
       throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(w) + "x" + std::to_string(h) + " frame is too small for " +
                                                   std::to_string(layout.clusters()) + " tiles");
