@@ -73,11 +73,11 @@ std::optional<uint64_t> addressSpaceHeadroom() {
 }  // namespace
 
 uint64_t availableMemoryBytes() {
-  uint64_t available = 0;
+  std::optional<uint64_t> available;  // a limit with no headroom left is 0, not "unknown"
   for (const auto& limit : {procKilobytes("/proc/meminfo", "MemAvailable:"), cgroupHeadroom(), addressSpaceHeadroom()}) {
-    if (limit) available = available == 0 ? *limit : std::min(available, *limit);
+    if (limit) available = std::min(available.value_or(*limit), *limit);
   }
-  return available;
+  return available.value_or(0);
 }
 
 uint64_t frameMemoryBytes(uint32_t width, uint32_t height) {
