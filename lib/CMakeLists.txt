@@ -3,6 +3,7 @@ add_library(sortboth SHARED
   src/image/composite_reference.cpp
   src/io/atomic_file.cpp
   src/io/process_tuning.cpp
+  src/io/shutdown_signals.cpp
   src/io/image_io.cpp
   src/io/frame_writer.cpp
   src/io/gltf_loader.cpp
@@ -140,9 +141,41 @@ set_target_properties(sortboth_mpi PROPERTIES VERSION ${PROJECT_VERSION} SOVERSI
 target_include_directories(sortboth_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sortboth_mpi PUBLIC sortboth PRIVATE MPI::MPI_CXX $<BUILD_INTERFACE:sortboth_warnings>)
 
+# The live viewer (sortboth::live): its own target, so the core library needs neither
+# Boost nor libturbojpeg. Boost.Beast and Asio are header-only.
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(TurboJpeg REQUIRED IMPORTED_TARGET libturbojpeg)
+pkg_check_modules(Stb REQUIRED IMPORTED_TARGET stb)
+# The page and what it loads, as raw string literals (re-generated when a file changes).
+set(live_page ${CMAKE_CURRENT_SOURCE_DIR}/src/live/page)
+set(live_page_inc "")
+foreach(entry index.html=kLiveIndexHtml live.js=kLiveJs live.css=kLiveCss vendor/chart.js-3.9.1/chart.min.js=kChartMinJs)
+  string(REPLACE "=" ";" entry "${entry}")
+  list(GET entry 0 file)
+  list(GET entry 1 name)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${live_page}/${file})
+  file(READ ${live_page}/${file} text)
+  string(FIND "${text}" ")sbpage\"" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "${file} contains the raw string delimiter )sbpage\"")
+  endif()
+  string(APPEND live_page_inc "constexpr const char* ${name} = R\"sbpage(${text})sbpage\";\n")
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/live_page_assets.inc.new "${live_page_inc}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/live_page_assets.inc.new ${CMAKE_CURRENT_BINARY_DIR}/generated/live_page_assets.inc COPYONLY)
+add_library(sortboth_live SHARED src/live/web_server.cpp src/live/client_messages.cpp src/live/frame_encoding.cpp
+  src/live/page_assets.cpp src/live/live_viewer.cpp)
+add_library(sortboth::live ALIAS sortboth_live)
+set_target_properties(sortboth_live PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME live)
+target_include_directories(sortboth_live PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(sortboth_live PUBLIC sortboth
+  PRIVATE Boost::headers Threads::Threads PkgConfig::TurboJpeg PkgConfig::Stb nlohmann_json::nlohmann_json fmt::fmt
+          $<BUILD_INTERFACE:sortboth_warnings>)
+
 # --- install + package config ---------------------------------------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS sortboth sortboth_mpi EXPORT sortbothTargets
+install(TARGETS sortboth sortboth_mpi sortboth_live EXPORT sortbothTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

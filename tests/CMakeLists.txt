@@ -137,3 +137,14 @@ add_test(NAME mpi.viewer.hung_rank_times_out
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/hung_rank_test.sh $<TARGET_FILE:sortboth-viewer> ${MPIEXEC_EXECUTABLE}
           ${CMAKE_CURRENT_BINARY_DIR}/mpi-hung)
 set_tests_properties(mpi.viewer.hung_rank_times_out PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 120 RUN_SERIAL TRUE)
+
+# The live viewer's pieces without a browser: message parsing, frame encoding, the web
+# server against a Beast client, and LiveViewer's delivery rules with a stand-in renderer.
+find_package(Boost 1.74 REQUIRED)
+pkg_check_modules(TurboJpegTest REQUIRED IMPORTED_TARGET libturbojpeg)
+pkg_check_modules(StbTest REQUIRED IMPORTED_TARGET stb)
+add_executable(sortboth_live_tests live/client_messages_test.cpp live/web_server_test.cpp)
+target_link_libraries(sortboth_live_tests PRIVATE sortboth_test_support sortboth::live Boost::headers PkgConfig::TurboJpegTest PkgConfig::StbTest
+  nlohmann_json::nlohmann_json sortboth_warnings)
+target_include_directories(sortboth_live_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+gtest_discover_tests(sortboth_live_tests TEST_PREFIX "unit." PROPERTIES LABELS unit)

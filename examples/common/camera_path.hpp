@@ -12,7 +12,8 @@ namespace sb::cli {
 class CameraPath {
  public:
   /// "orbit" (default), "gltf" / "gltf:N" (the model's camera N) or a JSON file
-  /// {"keyframes": [{"frame": 0, "azimuth": 30, "elevation": 20, "distance": 1}, ...]}.
+  /// {"keyframes": [{"frame": 0, "azimuth": 30, "elevation": 20, "distance": 1}, ...]}
+  /// (optional "pan_right", "pan_up": sb::OrbitView's pan).
   /// Throws sb::Error(InvalidArgument) or sb::LoadError with the reason.
   static CameraPath parse(const std::string& spec);
 

@@ -1,7 +1,7 @@
 // sortboth-viewer: the sort-both frame pipeline over MPI into an EXR sequence. Rank 0
 // walks a camera path and asks sb::ClusterRenderer for each frame; the render ranks
 // serve frames until it is done. Without --layout (one process) it renders the
-// reference frames itself.
+// reference frames itself. With --serve a browser drives the camera (live_mode.hpp).
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
@@ -18,6 +18,7 @@
 #include "common/cli_main.hpp"
 #include "common/frame_sequence_report.hpp"
 #include "common/model_arguments.hpp"
+#include "live_mode.hpp"
 #include "sortboth/cluster_renderer.hpp"
 #include "sortboth/frame_writer.hpp"
 #include "sortboth/mpi_transport.hpp"
@@ -30,6 +31,7 @@ using Clock = std::chrono::steady_clock;
 
 struct Options {
   sb::cli::ModelArguments model;
+  sb::cli::LiveArguments live;
   std::string layout, capability, mode = "sort-both", schedule = "ilca", size = "1280x960";
   uint32_t frames = 8;
   double rankTimeout = 60;
@@ -126,7 +128,7 @@ sb::ClusterLayout chooseLayout(const Options& o, int worldSize, uint64_t triangl
   return layout;
 }
 
-int run(sb::MpiSession& mpi, const Options& o) {
+int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
   std::unique_ptr<sb::Transport> world = mpi.world();
   if (o.pingPong) return pingPong(*world);
   const int rank = world->rank();
@@ -152,14 +154,19 @@ int run(sb::MpiSession& mpi, const Options& o) {
   }
   path.at(*scene, 0, o.frames, float(size.width) / float(size.height));  // a bad gltf:N fails here, on every rank alike
 
+  const auto serveLive = [&](sb::LiveRenderFunction render, const std::string& layout) {
+    return sb::cli::serveLive(o.live, signals, *scene, std::move(render), o.size, o.mode, layout, o.schedule);
+  };
   if (o.layout.empty()) {  // one process: the reference frames
     sb::VulkanDevice device;
     sb::Renderer renderer(device, *scene);
-    const RunSummary run = renderSequence(o, path, *scene, [&](const sb::Camera& camera, const sb::FrameRequest& r) {
+    const auto renderOne = [&](const sb::Camera& camera, const sb::FrameRequest& r) {
       sb::ClusterFrame frame{.image = renderer.render(camera, {.frameWidth = r.width, .frameHeight = r.height})};
       frame.stats.width = r.width, frame.stats.height = r.height;
       return frame;
-    });
+    };
+    if (o.live.port) return serveLive(renderOne, "single process");
+    const RunSummary run = renderSequence(o, path, *scene, renderOne);
     fmt::print("sortboth-viewer: {} frames (single process) -> {}\n", o.frames, sb::cli::frameFileName(o.out, 0));
     sb::cli::printFrameSummary(run.frameMs);
     if (run.skipped > 0) fmt::print("sortboth-viewer: --resume skipped {} frames already on disk\n", run.skipped);
@@ -177,10 +184,9 @@ int run(sb::MpiSession& mpi, const Options& o) {
                            .rankTimeoutSeconds = o.rankTimeout};
   if (!o.capability.empty()) config.capability = sb::cli::parseCapabilityList(o.capability);
   sb::ClusterRenderer cluster(*world, *scene, config);
-  if (!cluster.isClient()) {
-    cluster.serve();
-    return 0;
-  }
+  if (!cluster.isClient()) return cluster.serve(), 0;
+  if (o.live.port)
+    return serveLive([&](const sb::Camera& c, const sb::FrameRequest& r) { return cluster.renderFrame(c, r); }, cluster.layout().text());
   const RunSummary run =
       renderSequence(o, path, *scene, [&](const sb::Camera& camera, const sb::FrameRequest& r) { return cluster.renderFrame(camera, r); });
   const sb::ClusterLayout& layout = cluster.layout();
@@ -195,10 +201,12 @@ int run(sb::MpiSession& mpi, const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sb::ShutdownSignals signals;  // before MPI starts threads: they inherit the blocked signals
   sb::MpiSession mpi(argc, argv);
   CLI::App app{"sortboth-viewer: sort-both distributed rendering over MPI into an EXR sequence"};
   Options o;
   sb::cli::addModelOptions(app, o.model);
+  sb::cli::addLiveOptions(app, o.live);
   app.add_option("--layout", o.layout,
                  "KxN (K clusters of N nodes), a,b,c (uneven clusters) or auto (the planner); world size = nodes + 1");
   app.add_option("--network", o.network, "--layout auto: network preset the planner assumes (2004, modern)")->capture_default_str();
@@ -239,5 +247,5 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.footer("Example: mpirun -np 5 sortboth-viewer --layout 2x2 --frames 8 --out out/frame_%04d.exr");
   return sb::cli::runTool(
-      "sortboth-viewer", app, argc, argv, [&] { return run(mpi, o); }, [&] { mpi.abort(1); });
+      "sortboth-viewer", app, argc, argv, [&] { return run(mpi, signals, o); }, [&] { mpi.abort(1); });
 }

@@ -26,13 +26,19 @@ void expectTransportError(const std::function<void()>& fn, const std::string& wo
 
 TEST(FrameMessages, CommandsRoundTripBitForBit) {
   const Scene scene = makeBuiltinScene("molecule", {.triangles = 2000});
-  FrameCommand c{
-      .frame = 7, .width = 97, .height = 131, .overlay = true, .camera = Camera::orbit(scene.bounds, {200, -30, 1.3f}, 97.0f / 131.0f)};
+  FrameCommand c{.frame = 7,
+                 .width = 97,
+                 .height = 131,
+                 .overlay = true,
+                 .sparse = false,
+                 .camera = Camera::orbit(scene.bounds, {200, -30, 1.3f}, 97.0f / 131.0f)};
   const FrameCommand back = FrameCommand::decode(c.encode());
   EXPECT_EQ(back.kind, FrameCommand::Kind::Render);
   EXPECT_EQ(back.frame, 7u);
   EXPECT_EQ(back.width, 97u);
   EXPECT_TRUE(back.overlay);
+  EXPECT_FALSE(back.sparse);
+  EXPECT_TRUE(back.renderFeedback);
   EXPECT_EQ(back.camera.view, c.camera.view);
   EXPECT_EQ(back.camera.projection, c.camera.projection);
   EXPECT_EQ(back.camera.farPlane, c.camera.farPlane);

@@ -14,6 +14,10 @@ struct OrbitView {
   float azimuthDeg = 30.0f;
   float elevationDeg = 20.0f;
   float distanceScale = 1.0f;
+  /// The orbit's centre moved in the view plane (right, up), in units of the bounding
+  /// sphere's radius: panning.
+  float panRight = 0.0f;
+  float panUp = 0.0f;
 };
 
 /// View and projection of one frame.

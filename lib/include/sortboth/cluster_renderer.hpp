@@ -44,6 +44,8 @@ struct ClusterConfig {
 struct FrameRequest {
   uint32_t width = 1280, height = 960;  ///< at most kMaxFrameSide each
   bool overlay = false;                 ///< also return which cluster (tile) and node (slab) made each pixel
+  /// This frame only, instead of ClusterConfig's (a live viewer's toggles); images do not change.
+  std::optional<bool> sparse, renderFeedback;
 };
 
 /// The largest frame side a ClusterRenderer accepts.

@@ -31,7 +31,7 @@ Partition ClientRole::partition(const Camera& camera, uint32_t width, uint32_t h
                                  .scene = &scene_,
                                  .capability = clusterCapability_,
                                  .options = options_,
-                                 .costMap = costMap_ ? &*costMap_ : nullptr};
+                                 .costMap = feedback_ && costMap_ ? &*costMap_ : nullptr};
   Partition partition = dpbp_->partition(request);
   for (const NodeWork& work : partition.nodes)
     if (work.rects.size() != 1) throw Error(ErrorCode::Internal, "client: DPBP gave a cluster other than one tile");

@@ -28,6 +28,8 @@ class ClientRole {
   void learn(const Partition& partition, const std::vector<double>& nodeRenderMs);
   /// The DPBP that ran last ("dpbp", "dpbp-gpu", "dpbp-auto").
   const char* partitionerName() const { return dpbp_->name(); }
+  /// Render feedback on or off from the next frame; the learnt map is kept while off.
+  void setFeedback(bool on) { feedback_ = on; }
 
  private:
   const Scene& scene_;

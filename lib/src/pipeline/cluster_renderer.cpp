@@ -171,6 +171,11 @@ struct ClusterRenderer::Impl {
                                                   std::to_string(layout.clusters()) + " tiles");
     }
     if (!detail::isFinite(camera)) throw Error(ErrorCode::InvalidArgument, "the camera has a value that is not finite");
+    if (request.sparse && *request.sparse != config.sparse) {
+      checkScheduleCanRun(config.schedule, {.mode = usesDepthCompositing(config.mode) ? CompositeMode::Depth : CompositeMode::Over,
+                                            .sparse = *request.sparse,
+                                            .balanceRows = config.balanceRows && *request.sparse});
+    }
     return guarded([&] { return clientFrame(camera, request); });
   }
 
@@ -178,7 +183,15 @@ struct ClusterRenderer::Impl {
     const auto start = Clock::now();
     setFrameIds(++frame);
     const uint32_t w = request.width, h = request.height;
-    const detail::FrameCommand command{.frame = frame, .width = w, .height = h, .overlay = request.overlay, .camera = camera};
+    const bool feedback = request.renderFeedback.value_or(config.renderFeedback);
+    const detail::FrameCommand command{.frame = frame,
+                                       .width = w,
+                                       .height = h,
+                                       .overlay = request.overlay,
+                                       .sparse = request.sparse.value_or(config.sparse),
+                                       .renderFeedback = feedback,
+                                       .camera = camera};
+    client->setFeedback(feedback);
     const std::vector<uint8_t> commandBytes = command.encode();
     for (int r = 1; r < world.size(); ++r) world.send(r, detail::tags::kFrameCommand, commandBytes);
 
@@ -242,6 +255,8 @@ struct ClusterRenderer::Impl {
     const uint32_t w = command.width, h = command.height;
     const bool isHead = cluster->rank() == 0;
     const uint32_t n = layout.sizes[myCluster];
+    nodeRole->setSparse(command.sparse);
+    if (isHead) head->setFeedback(command.renderFeedback);
     SlabAssignment mine;
     uint64_t headBytes = 0;
     if (isHead) {
@@ -270,7 +285,7 @@ struct ClusterRenderer::Impl {
       heads->send(0, detail::tags::kTile, out.tile->bytes());
       if (command.overlay) heads->send(0, detail::tags::kOverlay, out.overlay->bytes());
     }
-    if (config.renderFeedback && n > 1) {  // the head learns its nodes' slab shares
+    if (command.renderFeedback && n > 1) {  // the head learns its nodes' slab shares
       if (isHead) {
         std::vector<double> times{out.report.renderMs};
         std::vector<uint64_t> triangles{out.report.trianglesDrawn};

@@ -54,7 +54,8 @@ bool isFinite(const Camera& camera) {
 
 std::vector<uint8_t> FrameCommand::encode() const {
   Writer w;
-  w.put(kCommandMagic), w.put(static_cast<uint32_t>(kind)), w.put(frame), w.put(width), w.put(height), w.put(uint32_t{overlay});
+  w.put(kCommandMagic), w.put(static_cast<uint32_t>(kind)), w.put(frame), w.put(width), w.put(height),
+      w.put(uint32_t{overlay} | uint32_t{sparse} << 1 | uint32_t{renderFeedback} << 2);
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r) w.put(camera.view[c][r]);
   for (int c = 0; c < 4; ++c)
@@ -72,9 +73,9 @@ FrameCommand FrameCommand::decode(std::span<const uint8_t> bytes) {
   if (kind != uint32_t(Kind::Render) && kind != uint32_t(Kind::Close)) malformed("frame command (kind " + std::to_string(kind) + ")");
   c.kind = static_cast<Kind>(kind);
   c.frame = r.get<uint32_t>(), c.width = r.get<uint32_t>(), c.height = r.get<uint32_t>();
-  const auto overlay = r.get<uint32_t>();
-  if (overlay > 1) malformed("frame command (overlay flag)");
-  c.overlay = overlay == 1;
+  const auto flags = r.get<uint32_t>();
+  if (flags > 7) malformed("frame command (flags)");
+  c.overlay = (flags & 1) != 0, c.sparse = (flags & 2) != 0, c.renderFeedback = (flags & 4) != 0;
   for (int col = 0; col < 4; ++col)
     for (int row = 0; row < 4; ++row) c.camera.view[col][row] = r.get<float>();
   for (int col = 0; col < 4; ++col)

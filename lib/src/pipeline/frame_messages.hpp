@@ -31,6 +31,8 @@ struct FrameCommand {
   uint32_t frame = 0;  ///< 1, 2, ... (strictly increasing)
   uint32_t width = 0, height = 0;
   bool overlay = false;
+  bool sparse = true;          ///< layer pieces in the active-pixel encoding, this frame
+  bool renderFeedback = true;  ///< heads learn slab shares from this frame
   Camera camera;
 
   std::vector<uint8_t> encode() const;

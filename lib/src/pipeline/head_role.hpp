@@ -20,6 +20,8 @@ class HeadRole {
                                     const TileAssignment& tile) const;
   /// Whether learn() changes anything (render feedback on, more than one node).
   bool learns() const { return learns_; }
+  /// Render feedback on or off from the next split; learnt shares are kept while off.
+  void setFeedback(bool on) { learns_ = on && capability_.size() > 1; }
   /// One frame's render times (at each node's own speed) and triangles drawn, per node.
   void learn(const std::vector<double>& renderMs, const std::vector<uint64_t>& trianglesDrawn);
 

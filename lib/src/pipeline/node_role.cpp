@@ -31,7 +31,7 @@ NodeOutput NodeRole::run(Transport& cluster, const Camera& camera, uint32_t widt
   out.report.trianglesDrawn = renderer_.lastStats().trianglesDrawn;
   const int me = cluster.worldRank(cluster.rank());
   const uint64_t sentBefore = cluster.counters().sentBy(me);
-  const CompositeJob job = layerCompositeJob(layer, mode_, sparse_, balanceRows_, merger);
+  const CompositeJob job = layerCompositeJob(layer, mode_, sparse_, balanceRows_ && sparse_, merger);
   CompositeResult result = schedule_.run(cluster, job);
   out.report.compositeMs = result.compositeMs + result.gatherMs;
   out.report.bytesInCluster = cluster.counters().sentBy(me) - sentBefore;

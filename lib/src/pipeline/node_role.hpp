@@ -31,6 +31,9 @@ class NodeRole {
   NodeRole(Renderer& renderer, CompositingSchedule& schedule, PipelineMode mode, bool sparse, bool balanceRows, uint32_t node)
       : renderer_(renderer), schedule_(schedule), mode_(mode), sparse_(sparse), balanceRows_(balanceRows), node_(node) {}
 
+  /// Layer pieces in the active-pixel encoding from the next frame (strips balanced only then).
+  void setSparse(bool on) { sparse_ = on; }
+
   /// Renders, then composites over `cluster` (every node of the cluster calls it).
   NodeOutput run(Transport& cluster, const Camera& camera, uint32_t width, uint32_t height, const SlabAssignment& slab, bool overlay,
                  LayerMerger* merger);

@@ -41,8 +41,14 @@ Camera Camera::orbit(const Aabb& bounds, const OrbitView& orbitView, float aspec
   const float el = glm::radians(std::clamp(orbitView.elevationDeg, -89.0f, 89.0f));
   const glm::vec3 direction{std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az)};
 
+  // Panning moves eye and centre together across the view, so the sphere's depth range
+  // (and near/far) stays the same.
+  const glm::vec3 right = glm::normalize(glm::cross(glm::vec3(0, 1, 0), direction));
+  const glm::vec3 up = glm::cross(direction, right);
+  const glm::vec3 target = center + (right * orbitView.panRight + up * orbitView.panUp) * radius;
+
   Camera camera;
-  camera.view = glm::lookAt(center + direction * distance, center, glm::vec3(0, 1, 0));
+  camera.view = glm::lookAt(target + direction * distance, target, glm::vec3(0, 1, 0));
   camera.nearPlane = std::max(distance - radius * 1.02f, radius * 0.01f);
   camera.farPlane = distance + radius * 1.02f;
   camera.projection = glm::perspectiveRH_ZO(fovy, aspect, camera.nearPlane, camera.farPlane);

@@ -1,0 +1,26 @@
+#pragma once
+// sortboth-viewer --serve: the live mode's options and its loop around sb::LiveViewer.
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+
+#include "sortboth/live_viewer.hpp"
+#include "sortboth/shutdown_signals.hpp"
+
+namespace sb::cli {
+
+struct LiveArguments {
+  std::optional<uint16_t> port;  ///< --serve; unset: the batch viewer
+  std::string bind = "127.0.0.1";
+  std::string saveDirectory = "live";
+  float movingScale = 1.0f;
+};
+
+void addLiveOptions(CLI::App& app, LiveArguments& args);
+
+/// Serves the page until SIGINT or SIGTERM; prints the URL first. size: --size, offered first.
+int serveLive(const LiveArguments& args, ShutdownSignals& signals, const Scene& scene, LiveRenderFunction render, const std::string& size,
+              const std::string& mode, const std::string& layout, const std::string& schedule);
+
+}  // namespace sb::cli
