@@ -143,8 +143,23 @@ set_tests_properties(mpi.viewer.hung_rank_times_out PROPERTIES LABELS mpi ENVIRO
 find_package(Boost 1.74 REQUIRED)
 pkg_check_modules(TurboJpegTest REQUIRED IMPORTED_TARGET libturbojpeg)
 pkg_check_modules(StbTest REQUIRED IMPORTED_TARGET stb)
-add_executable(sortboth_live_tests live/client_messages_test.cpp live/web_server_test.cpp)
+add_executable(sortboth_live_tests live/client_messages_test.cpp live/web_server_test.cpp live/live_viewer_test.cpp)
 target_link_libraries(sortboth_live_tests PRIVATE sortboth_test_support sortboth::live Boost::headers PkgConfig::TurboJpegTest PkgConfig::StbTest
   nlohmann_json::nlohmann_json sortboth_warnings)
 target_include_directories(sortboth_live_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 gtest_discover_tests(sortboth_live_tests TEST_PREFIX "unit." PROPERTIES LABELS unit)
+
+# The live viewer in headless Chromium (Debian's chromium, chromium-driver and
+# python3-selenium); skipped with a message when they are missing.
+find_program(SORTBOTH_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SORTBOTH_SYSTEM_PYTHON)
+  set(live_test ${CMAKE_CURRENT_SOURCE_DIR}/browser/live_viewer_test.py --viewer $<TARGET_FILE:sortboth-viewer>
+    --compare $<TARGET_FILE:compare_images>)
+  add_test(NAME browser.live_viewer_single_process
+    COMMAND ${SORTBOTH_SYSTEM_PYTHON} ${live_test} --workdir ${CMAKE_CURRENT_BINARY_DIR}/browser-single)
+  add_test(NAME browser.live_viewer_mpi_2x2
+    COMMAND ${SORTBOTH_SYSTEM_PYTHON} ${live_test} --workdir ${CMAKE_CURRENT_BINARY_DIR}/browser-mpi --layout 2x2
+      -- ${MPIEXEC_EXECUTABLE} -np 5 --bind-to none)
+  set_tests_properties(browser.live_viewer_single_process browser.live_viewer_mpi_2x2 PROPERTIES
+    LABELS browser ENVIRONMENT "${mpi_env}" TIMEOUT 400 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+endif()

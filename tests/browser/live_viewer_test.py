@@ -17,8 +17,15 @@ import time
 import urllib.error
 import urllib.request
 
-from selenium.webdriver.common.action_chains import ActionChains
-from selenium.webdriver.common.by import By
+try:
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+except ImportError:
+    print("skipped: python3-selenium is not installed (scripts/install-deps)")
+    sys.exit(77)
+if not (os.path.exists("/usr/bin/chromium") and os.path.exists("/usr/bin/chromedriver")):
+    print("skipped: chromium and chromium-driver are not installed (scripts/install-deps)")
+    sys.exit(77)
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from live_page import LiveServer, open_browser, wait_for  # noqa: E402

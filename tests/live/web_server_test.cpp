@@ -15,6 +15,7 @@
 #include <boost/beast.hpp>
 
 #include "sortboth/error.hpp"
+#include "ws_client.hpp"
 
 namespace sb::detail {
 namespace {
@@ -56,36 +57,6 @@ struct TestServer {
   uint16_t port() { return server->port(); }
 };
 
-int httpStatus(uint16_t port, const std::string& target) {
-  net::io_context io;
-  beast::tcp_stream stream(io);
-  stream.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
-  http::request<http::empty_body> request(http::verb::get, target, 11);
-  request.set(http::field::host, "127.0.0.1");
-  http::write(stream, request);
-  beast::flat_buffer buffer;
-  http::response<http::string_body> response;
-  http::read(stream, buffer, response);
-  return response.result_int();
-}
-
-struct Client {
-  net::io_context io;
-  websocket::stream<beast::tcp_stream> ws{io};
-  explicit Client(uint16_t port, const std::string& token = kToken) {
-    beast::get_lowest_layer(ws).connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port));
-    ws.handshake("127.0.0.1", "/ws?token=" + token);
-  }
-  // Reads until the server closes; true when it did within a few seconds.
-  bool closedByServer() {
-    beast::get_lowest_layer(ws).expires_after(std::chrono::seconds(10));
-    beast::flat_buffer buffer;
-    beast::error_code ec;
-    while (!ec) ws.read(buffer, ec), buffer.clear();
-    return ec == websocket::error::closed || ec == net::error::eof || ec == net::error::connection_reset || ec == net::error::broken_pipe;
-  }
-};
-
 TEST(LiveWebServer, TheTokenIsRequiredAndNoOtherPathIsServed) {
   TestServer t;
   EXPECT_EQ(httpStatus(t.port(), "/?token=" + kToken), 200);
@@ -100,11 +71,11 @@ TEST(LiveWebServer, TheTokenIsRequiredAndNoOtherPathIsServed) {
 
 TEST(LiveWebServer, AHostileSocketIsClosedAndTheOthersKeepWorking) {
   TestServer t;
-  Client good(t.port());
+  Client good(t.port(), kToken);
   const std::vector<std::pair<std::string, bool>> hostile{
       {std::string(70 * 1024, 'x'), false}, {"not json", false}, {"\x01\x02", true}, {R"({"ok":false})", false}};
   for (const auto& [payload, binary] : hostile) {
-    Client bad(t.port());
+    Client bad(t.port(), kToken);
     bad.ws.binary(binary);
     bad.ws.write(net::buffer(payload));
     EXPECT_TRUE(bad.closedByServer()) << payload.substr(0, 20);
@@ -115,6 +86,7 @@ TEST(LiveWebServer, AHostileSocketIsClosedAndTheOthersKeepWorking) {
   beast::flat_buffer buffer;
   good.ws.read(buffer);
   EXPECT_EQ(beast::buffers_to_string(buffer.data()), "hi");
+  for (int wait = 0; wait < 1000 && t.messages.empty(); ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::lock_guard lock(t.mutex);
   EXPECT_EQ(t.messages.size(), 1u);
   size_t closed = 0;
@@ -124,7 +96,7 @@ TEST(LiveWebServer, AHostileSocketIsClosedAndTheOthersKeepWorking) {
 
 TEST(LiveWebServer, FramesGoToEveryClientAndStaleOnesAreDropped) {
   TestServer t;
-  Client a(t.port()), b(t.port());
+  Client a(t.port(), kToken), b(t.port(), kToken);
   while (t.connected < 2) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   for (int f = 0; f < 50; ++f) t.server->sendFrame(0, std::make_shared<const std::string>(std::to_string(f) + std::string(200000, 'f')));
   for (Client* c : {&a, &b}) {

@@ -233,7 +233,11 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 void WebServer::Impl::accept() {
   acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
     if (!acceptor.is_open()) return;
-    if (!ec) std::make_shared<HttpSession>(std::move(socket), *this)->read();
+    if (!ec) {
+      beast::error_code ignored;
+      socket.set_option(tcp::no_delay(true), ignored);  // Nagle would hold small messages back by up to a delayed ACK
+      std::make_shared<HttpSession>(std::move(socket), *this)->read();
+    }
     accept();
   });
 }
