@@ -14,7 +14,7 @@ struct LiveArguments {
   std::optional<uint16_t> port;  ///< --serve; unset: the batch viewer
   std::string bind = "127.0.0.1";
   std::string saveDirectory = "live";
-  float movingScale = 1.0f;
+  float movingScale = 0.75f;
 };
 
 void addLiveOptions(CLI::App& app, LiveArguments& args);

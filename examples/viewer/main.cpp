@@ -185,10 +185,9 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
   if (!o.capability.empty()) config.capability = sb::cli::parseCapabilityList(o.capability);
   sb::ClusterRenderer cluster(*world, *scene, config);
   if (!cluster.isClient()) return cluster.serve(), 0;
-  if (o.live.port)
-    return serveLive([&](const sb::Camera& c, const sb::FrameRequest& r) { return cluster.renderFrame(c, r); }, cluster.layout().text());
-  const RunSummary run =
-      renderSequence(o, path, *scene, [&](const sb::Camera& camera, const sb::FrameRequest& r) { return cluster.renderFrame(camera, r); });
+  const auto renderOnCluster = [&](const sb::Camera& c, const sb::FrameRequest& r) { return cluster.renderFrame(c, r); };
+  if (o.live.port) return serveLive(renderOnCluster, cluster.layout().text());
+  const RunSummary run = renderSequence(o, path, *scene, renderOnCluster);
   const sb::ClusterLayout& layout = cluster.layout();
   fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes), DPBP on {}, compositing on {} -> {}\n", o.frames,
              o.mode, layout.text(), layout.clusters(), layout.nodes(), cluster.dpbpDevice(), compositeDevices(run.last),

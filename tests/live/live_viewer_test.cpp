@@ -90,7 +90,8 @@ struct LiveFixture : ::testing::Test {
     options.frameSizes = {{64, 48}, {32, 24}};
     options.saveDirectory = saves;
     options.log = [](const std::string&) {};
-    viewer.emplace(scene, [this](const Camera& c, const FrameRequest& r) { return renderer(c, r); }, options);
+    viewer.emplace(
+        scene, [this](const Camera& c, const FrameRequest& r) { return renderer(c, r); }, options);
     thread = std::thread([this] { viewer->run(); });
   }
   uint16_t port() const { return uint16_t(std::stoi(viewer->url().substr(viewer->url().rfind(':') + 1))); }

@@ -58,13 +58,11 @@ struct Client {
   // Reads until the server closes; true when it did within a few seconds.
   bool closedByServer() {
     beast::error_code ec;
-    while (readFor(std::chrono::seconds(10), &ec)) {
-    }
+    while (readFor(std::chrono::seconds(10), &ec)) {}
     // A close frame, or (when the server closed first, as for a message over the limit) the socket gone.
     return ec == websocket::error::closed || ec == net::error::eof || ec == net::error::connection_reset || ec == net::error::broken_pipe ||
            ec == net::error::not_connected;
   }
 };
-
 
 }  // namespace sb::detail

@@ -26,7 +26,7 @@ struct LiveOptions {
   std::vector<std::pair<uint32_t, uint32_t>> frameSizes{{1280, 960}};
   int jpegQuality = 70;                         ///< 1..100, frames while the camera moves
   double stillAfterSeconds = 0.15;              ///< no input for this long: one lossless frame
-  float movingScale = 1.0f;                     ///< frame sides while the camera moves, relative (0, 1]
+  float movingScale = 0.75f;                    ///< frame sides while the camera moves, relative (0, 1]
   uint32_t maxFramesInFlight = 2;               ///< sent to the driving page and not yet shown there
   OrbitView startView;                          ///< and where the page's reset key returns
   std::string mode, layout, schedule;           ///< shown on the page

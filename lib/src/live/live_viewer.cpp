@@ -88,6 +88,7 @@ struct LiveViewer::Impl {
   std::condition_variable changed;
   Wanted wanted;
   uint64_t renderedVersion = 0, stillVersion = 0;
+  uint64_t takenVersion = 0;          // the version the frame in progress renders
   std::deque<uint64_t> saveRequests;  // client ids
   uint64_t driver = 0;                // the page that sent input last
   uint32_t inFlight = 0;              // frames sent to the driver, not yet shown
@@ -177,7 +178,7 @@ struct LiveViewer::Impl {
     } else {
       if (client != driver) driver = client, inFlight = 0;  // the last page to send input drives
       if (const auto* view = std::get_if<detail::ViewInput>(&message)) {
-        if (wanted.version == renderedVersion) wanted.firstInput = view->input;
+        if (wanted.version == takenVersion) wanted.firstInput = view->input;  // the first input the next frame shows
         wanted.view = view->view, wanted.input = view->input;
         wanted.lastInput = Clock::now();
       } else {
@@ -222,6 +223,7 @@ struct LiveViewer::Impl {
         continue;
       }
       const Wanted snapshot = wanted;
+      takenVersion = snapshot.version;
       uint64_t saveFor = 0;
       if (work == Work::Save) saveFor = saveRequests.front(), saveRequests.pop_front();
       lock.unlock();
@@ -285,6 +287,7 @@ struct LiveViewer::Impl {
         {"settings", {{"overlay", w.settings.overlay}, {"render_feedback", w.settings.renderFeedback}, {"sparse", w.settings.sparse}}},
         {"frame_ms", s.frameMs},
         {"encode_ms", encodeMs},
+        {"input_age_ms", msSince(w.lastInput)},  // the newest input's arrival here to this frame sent
         {"node_render_ms", nodeMs},
         {"imbalance", renderImbalance(s)},
         {"bytes",

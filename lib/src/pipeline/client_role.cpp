@@ -1,6 +1,7 @@
 // ClientRole: DPBP plus the screen cost map it learns (docs/partitioning.md).
 #include "pipeline/client_role.hpp"
 
+#include <algorithm>
 #include <numeric>
 
 #include "sortboth/error.hpp"
@@ -23,15 +24,26 @@ ClientRole::ClientRole(const Scene& scene, const ClusterLayout& layout, const st
 }
 
 Partition ClientRole::partition(const Camera& camera, uint32_t width, uint32_t height) {
-  // A map learnt at another frame size says nothing about this one.
-  if (feedback_ && (!costMap_ || costMap_->frameWidth() != width || costMap_->frameHeight() != height)) costMap_.emplace(width, height);
+  constexpr size_t kSizesKept = 4;
+  if (feedback_) {
+    const auto same = std::find_if(costMaps_.begin(), costMaps_.end(),
+                                   [&](const ScreenCostMap& m) { return m.frameWidth() == width && m.frameHeight() == height; });
+    if (same == costMaps_.end()) {
+      costMaps_.emplace_front(width, height);
+      if (costMaps_.size() > kSizesKept) costMaps_.pop_back();
+    } else if (same != costMaps_.begin()) {
+      ScreenCostMap map = std::move(*same);
+      costMaps_.erase(same);
+      costMaps_.push_front(std::move(map));
+    }
+  }
   const PartitionRequest request{.frameWidth = width,
                                  .frameHeight = height,
                                  .camera = &camera,
                                  .scene = &scene_,
                                  .capability = clusterCapability_,
                                  .options = options_,
-                                 .costMap = feedback_ && costMap_ ? &*costMap_ : nullptr};
+                                 .costMap = feedback_ ? &costMaps_.front() : nullptr};
   Partition partition = dpbp_->partition(request);
   for (const NodeWork& work : partition.nodes)
     if (work.rects.size() != 1) throw Error(ErrorCode::Internal, "client: DPBP gave a cluster other than one tile");
@@ -44,12 +56,12 @@ TileAssignment ClientRole::assignment(const Partition& partition, uint32_t clust
 }
 
 void ClientRole::learn(const Partition& partition, const std::vector<double>& nodeRenderMs) {
-  if (!feedback_ || !costMap_) return;
+  if (!feedback_ || costMaps_.empty()) return;
   if (nodeRenderMs.size() != layout_.nodes()) throw Error(ErrorCode::Internal, "client: one render time per node expected");
   // Each cluster's render work at reference speed against the cost DPBP gave it.
   std::vector<double> work(layout_.clusters(), 0.0);
   for (uint32_t j = 0; j < layout_.nodes(); ++j) work[layout_.clusterOf(j)] += nodeRenderMs[j] * nodeCapability_[j];
-  costMap_->learn(partition, work);
+  costMaps_.front().learn(partition, work);
 }
 
 }  // namespace sb::detail

@@ -3,6 +3,7 @@
 // its group list; with render feedback, a ScreenCostMap learnt from the nodes' reported
 // render times corrects the next frame's estimate. The MPI pipeline and the virtual
 // cluster both run this class.
+#include <deque>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -38,7 +39,9 @@ class ClientRole {
   bool feedback_;
   PartitionOptions options_;
   std::unique_ptr<Partitioner> dpbp_;
-  std::optional<ScreenCostMap> costMap_;  // for the frame size it was learnt at
+  // One map per frame size seen lately (a map learnt at one size says nothing about
+  // another), newest first: a live viewer alternates between moving and still sizes.
+  std::deque<ScreenCostMap> costMaps_;
 };
 
 }  // namespace sb::detail

@@ -19,6 +19,7 @@
     firstLatencies: [], // the same from the oldest input merged into it
     errors: [],
     displayTimes: [],
+    frameLog: [], // [display time, kind, encode ms, frame ms, input age ms at the server] per frame
   });
   let view = null;
   let startView = null;
@@ -77,6 +78,7 @@
     live.frames += 1;
     live.lastHeader = header;
     live.displayTimes.push(now);
+    live.frameLog.push([now, header.kind, header.encode_ms, header.frame_ms, header.input_age_ms]);
     if (header.kind === 'png') {
       live.stills += 1;
       lastStill = { header, bytes: bytes.slice() };
@@ -116,24 +118,31 @@
       ` (${h.kind}) · ${recent} fps · frame ${h.frame_ms.toFixed(1)} ms`;
   }
 
-  // --- input: the newest view wins, sent at most once per animation frame ----------------
+  // --- input: sent at once (the server merges; no waiting for an animation frame), but
+  // at most one message per 8 ms for very fast mice -----------------------------------
+  let lastSent = -Infinity;
   let pendingSince = null;
+  let timer = null;
+  function sendView() {
+    timer = null;
+    live.input += 1;
+    inputTimes.set(live.input, pendingSince);
+    pendingSince = null;
+    lastSent = performance.now();
+    send({ type: 'view', input: live.input, ...view });
+  }
   function queueView() {
     if (!view) return;
-    if (pendingSince !== null) return;
-    pendingSince = performance.now();
-    requestAnimationFrame(() => {
-      live.input += 1;
-      inputTimes.set(live.input, pendingSince);
-      pendingSince = null;
-      send({ type: 'view', input: live.input, ...view });
-    });
+    if (pendingSince === null) pendingSince = performance.now();
+    const wait = lastSent + 8 - performance.now();
+    if (wait <= 0) sendView();
+    else if (timer === null) timer = setTimeout(sendView, wait);
   }
 
   let drag = null;
   canvas.addEventListener('contextmenu', (e) => e.preventDefault());
   canvas.addEventListener('pointerdown', (e) => {
-    canvas.setPointerCapture(e.pointerId);
+    try { canvas.setPointerCapture(e.pointerId); } catch (_) { /* a synthetic pointer (scripts/bench-live) */ }
     canvas.focus();
     drag = { x: e.clientX, y: e.clientY, pan: e.button === 2 || e.shiftKey };
   });
@@ -209,7 +218,7 @@
   };
   let lastPlot = 0;
   function plot(h, now) {
-    if (now - lastPlot < 50) return; // at most 20 plot updates a second: plots must not slow the frames
+    if (now - lastPlot < 250) return; // at most 4 plot updates a second: plots must not slow the frames
     lastPlot = now;
     const latency = live.latencies.length ? live.latencies[live.latencies.length - 1] : null;
     push(charts.frame, h.frame, [h.frame_ms, h.encode_ms, latency]);
