@@ -31,6 +31,7 @@ int serveLive(const LiveArguments& args, ShutdownSignals& signals, const Scene& 
   for (const auto& s : {std::pair{640u, 480u}, std::pair{1280u, 960u}, std::pair{1920u, 1440u}})
     if (s != options.frameSizes.front()) options.frameSizes.push_back(s);
   options.mode = mode, options.layout = layout, options.schedule = schedule;
+  options.ownerOverlay = layout != kSingleProcess;
   options.log = [](const std::string& line) { fmt::print(stderr, "sortboth-viewer: {}\n", line); };
   LiveViewer viewer(scene, std::move(render), options);
   signals.onSignal([&](int signal) {

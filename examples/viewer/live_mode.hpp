@@ -19,6 +19,9 @@ struct LiveArguments {
 
 void addLiveOptions(CLI::App& app, LiveArguments& args);
 
+/// The layout name of a viewer without --layout (no owner overlay there).
+inline constexpr const char* kSingleProcess = "single process";
+
 /// Serves the page until SIGINT or SIGTERM; prints the URL first. size: --size, offered first.
 int serveLive(const LiveArguments& args, ShutdownSignals& signals, const Scene& scene, LiveRenderFunction render, const std::string& size,
               const std::string& mode, const std::string& layout, const std::string& schedule);

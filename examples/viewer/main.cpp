@@ -165,7 +165,7 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
       frame.stats.width = r.width, frame.stats.height = r.height;
       return frame;
     };
-    if (o.live.port) return serveLive(renderOne, "single process");
+    if (o.live.port) return serveLive(renderOne, sb::cli::kSingleProcess);
     const RunSummary run = renderSequence(o, path, *scene, renderOne);
     fmt::print("sortboth-viewer: {} frames (single process) -> {}\n", o.frames, sb::cli::frameFileName(o.out, 0));
     sb::cli::printFrameSummary(run.frameMs);

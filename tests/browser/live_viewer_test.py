@@ -19,7 +19,10 @@ import urllib.request
 
 try:
     from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.actions.wheel_input import ScrollOrigin
     from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+    from selenium.webdriver.support.ui import Select
 except ImportError:
     print("skipped: python3-selenium is not installed (scripts/install-deps)")
     sys.exit(77)
@@ -98,6 +101,45 @@ HOSTILE = {  # sent as text, except "binary"
     "size not offered": '{"type":"settings","overlay":false,"render_feedback":true,"sparse":true,"size":"16384x16384"}',
     "binary": None,
 }
+
+
+def still_after(driver, action, what):
+    """Runs action (which sends input) and returns the still that answers it."""
+    inputs = driver.execute_script("return sbLive.input")
+    rendered = driver.execute_script("return sbLive.lastHeader.rendered")
+    action()
+    wait_for(driver, f"sbLive.input > {inputs} || sbLive.lastHeader.rendered > {rendered}", what=what)
+    return wait_for(driver, f"(() => {{ const h = sbLive.lastHeader; return h && h.kind == 'png' && h.rendered > {rendered}"
+                            " && h.input == sbLive.input && sbLive.still(); })()", what=what)
+
+
+def check_controls(driver, canvas):
+    before = driver.execute_script("return sbLive.lastHeader.view")
+    zoomed = still_after(driver, lambda: ActionChains(driver).scroll_to_element(canvas).scroll_from_origin(
+        ScrollOrigin.from_element(canvas), 0, 300).perform(), "a still after the wheel")["header"]["view"]
+    assert zoomed["distance"] > before["distance"], f"the wheel did not zoom out: {before} -> {zoomed}"
+    panned = still_after(driver, lambda: ActionChains(driver).key_down(Keys.SHIFT).move_to_element(canvas).click_and_hold()
+                         .move_by_offset(30, 20).pause(0.05).move_by_offset(30, 20).release().key_up(Keys.SHIFT).perform(),
+                         "a still after shift-drag")["header"]["view"]
+    assert panned["pan_right"] != zoomed["pan_right"] and panned["azimuth"] == zoomed["azimuth"], f"no pan: {zoomed} -> {panned}"
+    reset = still_after(driver, lambda: ActionChains(driver).send_keys("r").perform(), "a still after R")["header"]["view"]
+    start = driver.execute_script("return sbLive.hello.start_view")
+    assert all(abs(reset[k] - start[k]) < 1e-6 for k in start), f"R did not reset: {reset} vs {start}"
+    toggle = driver.find_element(By.ID, "overlay")
+    if driver.execute_script("return sbLive.hello.overlay_available"):
+        plain = driver.execute_script("return sbLive.still().png")
+        overlay = still_after(driver, toggle.click, "a still with the overlay")
+        assert overlay["header"]["overlay"] and overlay["png"] != plain, "the overlay toggle changed nothing"
+        still_after(driver, toggle.click, "a still without the overlay")
+    else:
+        assert not toggle.is_enabled(), "one process has no owners, yet the overlay toggle is on offer"
+
+    Select(driver.find_element(By.ID, "size")).select_by_value("640x480")
+    bigger = wait_for(driver, "sbLive.lastHeader.kind == 'png' && sbLive.lastHeader.size == '640x480' && sbLive.lastHeader",
+                      what="a 640x480 still")
+    assert (bigger["width"], bigger["height"]) == (640, 480), bigger
+    Select(driver.find_element(By.ID, "size")).select_by_value(SIZE)
+    wait_for(driver, f"sbLive.lastHeader.kind == 'png' && sbLive.lastHeader.size == '{SIZE}'", what="the size back")
 
 
 def check_hostile_sockets(driver):
@@ -186,6 +228,9 @@ def main():
         compare(args.compare, os.path.join(save_dir, saved), reference)
         wait_for(driver, "document.getElementById('download').download", what="the PNG download link")
         print(f"save: ok, {saved} == reference bit for bit")
+
+        check_controls(driver, canvas)
+        print("wheel zooms, shift-drag pans, R resets, overlay and size apply: ok")
 
         check_hostile_sockets(driver)
         drag(driver, canvas, dx=-10, dy=-4)

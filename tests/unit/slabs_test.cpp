@@ -35,6 +35,21 @@ TEST(Camera, OrbitKeepsTheWholeBoxInsideTheFrustum) {
   }
 }
 
+TEST(Camera, PanningMovesTheViewAcrossWithoutChangingDepth) {
+  const Camera still = Camera::orbit(unitBox(), {40, 20, 1}, 1.5f);
+  const Camera panned = Camera::orbit(unitBox(), {40, 20, 1, 0.5f, -0.25f}, 1.5f);
+  const glm::vec4 c = still.viewProjection() * glm::vec4(unitBox().center(), 1.0f);
+  const glm::vec4 p = panned.viewProjection() * glm::vec4(unitBox().center(), 1.0f);
+  EXPECT_NEAR(c.x / c.w, 0.0f, 1e-5f);
+  EXPECT_LT(p.x / p.w, -0.1f);   // the view moved right: the centre moves left
+  EXPECT_LT(p.y / p.w, -0.05f);  // panned down: the centre moves up the image (NDC y points down)
+  EXPECT_EQ(panned.nearPlane, still.nearPlane);
+  EXPECT_EQ(panned.farPlane, still.farPlane);
+  EXPECT_NEAR(p.z / p.w, c.z / c.w, 1e-5f);
+  // No pan is the camera of before, bit for bit.
+  EXPECT_EQ(Camera::orbit(unitBox(), {40, 20, 1, 0, 0}, 1.5f).view, still.view);
+}
+
 TEST(Camera, WindowDepthGrowsWithDistance) {
   const Camera c = Camera::orbit(unitBox(), {}, 1.3f);
   EXPECT_NEAR(c.windowDepth(c.nearPlane), 0.0f, 1e-6f);

@@ -29,6 +29,7 @@ struct LiveOptions {
   float movingScale = 0.75f;                    ///< frame sides while the camera moves, relative (0, 1]
   uint32_t maxFramesInFlight = 2;               ///< sent to the driving page and not yet shown there
   OrbitView startView;                          ///< and where the page's reset key returns
+  bool ownerOverlay = true;                     ///< whether the renderer fills ClusterFrame::overlay (the page's toggle)
   std::string mode, layout, schedule;           ///< shown on the page
   std::function<void(const std::string&)> log;  ///< one line per event; default stderr
 };

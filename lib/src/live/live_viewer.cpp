@@ -148,7 +148,8 @@ struct LiveViewer::Impl {
         {"start_view", viewJson(options.startView)},
         {"settings",
          {{"overlay", wanted.settings.overlay}, {"render_feedback", wanted.settings.renderFeedback}, {"sparse", wanted.settings.sparse}}},
-        {"still_after_ms", options.stillAfterSeconds * 1000}};
+        {"still_after_ms", options.stillAfterSeconds * 1000},
+        {"overlay_available", options.ownerOverlay}};
   }
 
   void onConnect(uint64_t client) {

@@ -50,6 +50,7 @@
       select.innerHTML = '';
       for (const s of message.sizes) select.add(new Option(s, s, false, s === message.size));
       $('overlay').checked = message.settings.overlay;
+      $('overlay').disabled = !message.overlay_available; // one process: no owners to show
       $('render_feedback').checked = message.settings.render_feedback;
       $('sparse').checked = message.settings.sparse;
       live.hello = message;
