@@ -2,7 +2,8 @@
 
 namespace sb::bench {
 
-Image syntheticLayer(uint32_t w, uint32_t h, uint32_t index, double coverage) {
+Image syntheticLayer(uint32_t w, uint32_t h, uint32_t index, double coverage, uint8_t alpha) {
+  const auto premultiplied = [alpha](uint64_t c) { return uint8_t(((c & 0xff) * alpha + 127) / 255); };
   Image image(w, h);
   std::vector<float>& depth = image.depth();
   uint64_t state = 0x9e3779b97f4a7c15ULL * (index + 7);
@@ -11,7 +12,7 @@ Image syntheticLayer(uint32_t w, uint32_t h, uint32_t index, double coverage) {
     for (uint32_t x = 0; x < w; ++x) {
       state = state * 6364136223846793005ULL + 1442695040888963407ULL;
       uint8_t* p = image.pixel(x, y);
-      p[0] = uint8_t(state >> 40), p[1] = uint8_t(state >> 48), p[2] = uint8_t(state >> 56), p[3] = 255;
+      p[0] = premultiplied(state >> 40), p[1] = premultiplied(state >> 48), p[2] = premultiplied(state >> 56), p[3] = alpha;
       depth[uint64_t{y} * w + x] = float((state >> 20) & 0xffff) / 65536.0f;
     }
   }

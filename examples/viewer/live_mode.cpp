@@ -23,8 +23,8 @@ void addLiveOptions(CLI::App& app, LiveArguments& args) {
       ->check(CLI::Range(0.05f, 1.0f));
 }
 
-int serveLive(const LiveArguments& args, ShutdownSignals& signals, const Scene& scene, LiveRenderFunction render, const std::string& size,
-              const std::string& mode, const std::string& layout, const std::string& schedule) {
+int serveLive(const LiveArguments& args, ShutdownSignals& signals, const Scene& scene, LiveRenderFunction render, const LiveStart& start) {
+  const auto& [size, mode, layout, schedule, sparse, renderFeedback] = start;
   const FrameSize first = parseSize(size);
   LiveOptions options{.bind = args.bind, .port = *args.port, .saveDirectory = args.saveDirectory, .movingScale = args.movingScale};
   options.frameSizes = {{first.width, first.height}};
@@ -32,8 +32,14 @@ int serveLive(const LiveArguments& args, ShutdownSignals& signals, const Scene& 
     if (s != options.frameSizes.front()) options.frameSizes.push_back(s);
   options.mode = mode, options.layout = layout, options.schedule = schedule;
   options.ownerOverlay = layout != kSingleProcess;
+  options.sparse = sparse, options.renderFeedback = renderFeedback;
   options.log = [](const std::string& line) { fmt::print(stderr, "sortboth-viewer: {}\n", line); };
   LiveViewer viewer(scene, std::move(render), options);
+  // The handler uses `viewer`: it goes before the viewer does, also when run() throws.
+  struct ForgetHandler {
+    ShutdownSignals& signals;
+    ~ForgetHandler() { signals.onSignal({}); }
+  } forget{signals};
   signals.onSignal([&](int signal) {
     fmt::print(stderr, "sortboth-viewer: signal {}: ending the live session (again to force)\n", signal);
     viewer.stop();
@@ -41,7 +47,6 @@ int serveLive(const LiveArguments& args, ShutdownSignals& signals, const Scene& 
   fmt::print("sortboth-viewer: live at {} (pid {})\n", viewer.url(), getpid());
   std::fflush(stdout);
   viewer.run();
-  signals.onSignal({});
   fmt::print("sortboth-viewer: live session ended after {} frames\n", viewer.framesRendered());
   return 0;
 }

@@ -22,8 +22,13 @@ void addLiveOptions(CLI::App& app, LiveArguments& args);
 /// The layout name of a viewer without --layout (no owner overlay there).
 inline constexpr const char* kSingleProcess = "single process";
 
-/// Serves the page until SIGINT or SIGTERM; prints the URL first. size: --size, offered first.
-int serveLive(const LiveArguments& args, ShutdownSignals& signals, const Scene& scene, LiveRenderFunction render, const std::string& size,
-              const std::string& mode, const std::string& layout, const std::string& schedule);
+/// What the page starts with and shows: --size (offered first), the mode, layout and schedule, the toggles.
+struct LiveStart {
+  std::string size, mode, layout, schedule;
+  bool sparse = true, renderFeedback = true;
+};
+
+/// Serves the page until SIGINT or SIGTERM; prints the URL first.
+int serveLive(const LiveArguments& args, ShutdownSignals& signals, const Scene& scene, LiveRenderFunction render, const LiveStart& start);
 
 }  // namespace sb::cli

@@ -155,7 +155,7 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
   path.at(*scene, 0, o.frames, float(size.width) / float(size.height));  // a bad gltf:N fails here, on every rank alike
 
   const auto serveLive = [&](sb::LiveRenderFunction render, const std::string& layout) {
-    return sb::cli::serveLive(o.live, signals, *scene, std::move(render), o.size, o.mode, layout, o.schedule);
+    return sb::cli::serveLive(o.live, signals, *scene, std::move(render), {o.size, o.mode, layout, o.schedule, o.sparse, o.renderFeedback});
   };
   if (o.layout.empty()) {  // one process: the reference frames
     sb::VulkanDevice device;

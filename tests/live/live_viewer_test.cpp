@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <stb_image.h>
 
+#include <atomic>
 #include <filesystem>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -28,10 +29,13 @@ struct StandInRenderer {
   std::mutex mutex;
   std::vector<FrameRequest> requests;
   std::chrono::milliseconds delay{40};
-  bool refuseDense = false;
+  bool refuseDense = false, refuseAll = false;
+  std::atomic<int> attempts{0};
 
   ClusterFrame operator()(const Camera& camera, const FrameRequest& r) {
+    ++attempts;
     std::this_thread::sleep_for(delay);
+    if (refuseAll) throw Error(ErrorCode::InvalidArgument, "a frame this size does not fit in memory");
     if (refuseDense && r.sparse == false) throw Error(ErrorCode::InvalidArgument, "this schedule needs sparse pieces");
     {
       std::lock_guard lock(mutex);
@@ -214,6 +218,31 @@ TEST_F(LiveFixture, ARefusedSettingIsRevertedAndThePageTold) {
   EXPECT_EQ((*f)["size"], "64x48");
 }
 
+TEST_F(LiveFixture, AFrameTheRendererRefusesIsNotRetriedForever) {
+  renderer.refuseAll = true;
+  start();
+  Page page(port(), token());
+  std::string error;
+  while (error.empty()) {
+    const json reply = json::parse(page.readText());
+    if (reply.is_object() && reply.value("type", "") == "error") error = reply["message"];
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_EQ(renderer.attempts.load(), 1);  // once, until the page asks for something new
+  page.view(1, 45);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_LE(renderer.attempts.load(), 3);  // the moving frame and the still, both refused
+}
+
+TEST_F(LiveFixture, SavesAreOnePerPageAtATime) {
+  start();
+  Page page(port(), token());
+  page.ack(*page.nextFrame());
+  for (int i = 0; i < 20; ++i) page.send({{"type", "save"}});
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  EXPECT_LE(std::distance(std::filesystem::directory_iterator(saves), std::filesystem::directory_iterator{}), 3);
+}
+
 TEST(LiveViewerOptions, BadOptionsAreRefused) {
   const Scene scene = makeBuiltinScene("molecule", {.triangles = 200});
   const auto render = [](const Camera&, const FrameRequest&) { return ClusterFrame{}; };
@@ -222,6 +251,7 @@ TEST(LiveViewerOptions, BadOptionsAreRefused) {
   EXPECT_THROW(LiveViewer(scene, render, {.port = 0, .jpegQuality = 0}), Error);
   EXPECT_THROW(LiveViewer(scene, render, {.port = 0, .movingScale = 0}), Error);
   EXPECT_THROW(LiveViewer(scene, {}, {.port = 0}), Error);
+  EXPECT_THROW(LiveViewer(scene, render, {.port = 0, .startView = {0, 120, 1}}), Error);  // the page could not send it back
 }
 
 }  // namespace

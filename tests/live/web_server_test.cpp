@@ -112,6 +112,36 @@ TEST(LiveWebServer, FramesGoToEveryClientAndStaleOnesAreDropped) {
   }
 }
 
+TEST(LiveWebServer, ConnectionsAreCappedAndRefusalsClosed) {
+  TestServer t;
+  net::io_context io;
+  std::vector<tcp::socket> idle;
+  for (int i = 0; i < 70; ++i) {  // idle connections that never send a request
+    idle.emplace_back(io);
+    idle.back().connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), t.port()));
+  }
+  // Past the cap the server closes new connections at once: a read sees the end.
+  beast::error_code ec;
+  char byte;
+  idle.back().read_some(net::buffer(&byte, 1), ec);
+  EXPECT_TRUE(ec == net::error::eof || ec == net::error::connection_reset) << ec.message();
+  idle.clear();
+  // Once they are gone it serves again; and a 403 closes its connection.
+  for (int wait = 0; wait < 200 && httpStatusOrZero(t.port(), "/?token=" + kToken) != 200; ++wait)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(httpStatus(t.port(), "/?token=" + kToken), 200);
+  beast::tcp_stream stream(io);
+  stream.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), t.port()));
+  http::request<http::empty_body> request(http::verb::get, "/", 11);
+  request.keep_alive(true);
+  http::write(stream, request);
+  beast::flat_buffer buffer;
+  http::response<http::string_body> response;
+  http::read(stream, buffer, response);
+  EXPECT_EQ(response.result_int(), 403);
+  EXPECT_FALSE(response.keep_alive());
+}
+
 TEST(LiveWebServer, ABusyAddressIsAClearError) {
   TestServer t;
   WebServerOptions options{.port = t.port(), .token = kToken};

@@ -29,6 +29,15 @@ inline int httpStatus(uint16_t port, const std::string& target) {
   return response.result_int();
 }
 
+// httpStatus, or 0 when the connection fails.
+inline int httpStatusOrZero(uint16_t port, const std::string& target) {
+  try {
+    return httpStatus(port, target);
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
 struct Client {
   net::io_context io;
   websocket::stream<beast::tcp_stream> ws{io};

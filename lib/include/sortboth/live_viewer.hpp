@@ -30,6 +30,7 @@ struct LiveOptions {
   uint32_t maxFramesInFlight = 2;               ///< sent to the driving page and not yet shown there
   OrbitView startView;                          ///< and where the page's reset key returns
   bool ownerOverlay = true;                     ///< whether the renderer fills ClusterFrame::overlay (the page's toggle)
+  bool sparse = true, renderFeedback = true;    ///< the page's toggles at the start
   std::string mode, layout, schedule;           ///< shown on the page
   std::function<void(const std::string&)> log;  ///< one line per event; default stderr
 };

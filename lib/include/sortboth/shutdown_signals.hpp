@@ -16,7 +16,8 @@ class ShutdownSignals {
   ShutdownSignals(const ShutdownSignals&) = delete;
   ShutdownSignals& operator=(const ShutdownSignals&) = delete;
 
-  /// Thread-safe. handler(signal number) runs on the signal thread, at most once.
+  /// Thread-safe. handler(signal number) runs on the signal thread, at most once; a handler
+  /// that is running when this is called has returned when this returns.
   void onSignal(std::function<void(int)> handler);
 
  private:

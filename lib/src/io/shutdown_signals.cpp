@@ -4,6 +4,7 @@
 
 #include <pthread.h>
 
+#include <condition_variable>
 #include <csignal>
 #include <mutex>
 #include <thread>
@@ -13,8 +14,9 @@ namespace sb {
 struct ShutdownSignals::Impl {
   sigset_t set{};
   std::mutex mutex;
+  std::condition_variable idle;
   std::function<void(int)> handler;
-  bool handled = false, ending = false;
+  bool handled = false, ending = false, running = false;
   std::thread thread;
 
   void wait() {
@@ -26,10 +28,13 @@ struct ShutdownSignals::Impl {
         std::lock_guard lock(mutex);
         if (ending) return;
         if (signal == SIGUSR2) continue;
-        if (handler && !handled) handled = true, run = handler;
+        if (handler && !handled) handled = true, running = true, run = handler;
       }
       if (run) {
         run(signal);
+        std::lock_guard lock(mutex);
+        running = false;
+        idle.notify_all();
         continue;
       }
       // No handler, or a second signal: what it would have done without us.
@@ -62,7 +67,8 @@ ShutdownSignals::~ShutdownSignals() {
 }
 
 void ShutdownSignals::onSignal(std::function<void(int)> handler) {
-  std::lock_guard lock(impl_->mutex);
+  std::unique_lock lock(impl_->mutex);
+  impl_->idle.wait(lock, [&] { return !impl_->running; });  // what the old handler uses may go once we return
   impl_->handler = std::move(handler);
 }
 

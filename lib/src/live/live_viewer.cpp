@@ -67,6 +67,11 @@ std::shared_ptr<const std::string> frameMessage(const json& header, const std::s
 
 std::shared_ptr<const std::string> textMessage(const json& j) { return std::make_shared<const std::string>(j.dump()); }
 
+bool sameSettings(const detail::SettingsInput& a, const detail::SettingsInput& b) {
+  return a.overlay == b.overlay && a.renderFeedback == b.renderFeedback && a.sparse == b.sparse && a.size.width == b.size.width &&
+         a.size.height == b.size.height;
+}
+
 }  // namespace
 
 struct LiveViewer::Impl {
@@ -95,6 +100,9 @@ struct LiveViewer::Impl {
   Clock::time_point lastSend{};
   std::shared_ptr<const std::string> lastFrame;  // for pages that connect later
   bool stopping = false;
+  bool accepting = false;          // the server's handlers act only while this is true
+  detail::SettingsInput lastGood;  // the settings of the last frame rendered
+  uint32_t saves = 0;
 
   std::atomic<uint64_t> rendered{0};
   uint64_t sequence = 0;  // frame numbers on the wire (run() only)
@@ -118,8 +126,9 @@ struct LiveViewer::Impl {
       throw Error(ErrorCode::InvalidArgument, "live viewer: the still delay must be >= 0 s and frames in flight >= 1");
     if (!options.log) options.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     token = options.token.empty() ? randomHex(16) : options.token;
+    checkView(options.startView);
     wanted.view = options.startView;
-    wanted.settings.size = sizes.front();
+    wanted.settings = {.overlay = false, .renderFeedback = options.renderFeedback, .sparse = options.sparse, .size = sizes.front()};
     lastGood = wanted.settings;
 
     detail::WebServerOptions web{.bind = options.bind, .port = options.port, .token = token};
@@ -131,6 +140,30 @@ struct LiveViewer::Impl {
                                                                      .disconnected = [this](uint64_t c) { onDisconnect(c); },
                                                                      .log = options.log,
                                                                  });
+    std::lock_guard lock(mutex);
+    accepting = true;
+  }
+
+  // The start view must pass the checks a page's view does: the page sends it back on R.
+  static void checkView(const OrbitView& v) {
+    const json j{{"type", "view"},
+                 {"input", 0},
+                 {"azimuth", v.azimuthDeg},
+                 {"elevation", v.elevationDeg},
+                 {"distance", v.distanceScale},
+                 {"pan_right", v.panRight},
+                 {"pan_up", v.panUp}};
+    try {
+      detail::parseClientMessage(j.dump(), {});
+    } catch (const Error& e) {
+      throw Error(ErrorCode::InvalidArgument, std::string("live viewer: the start view: ") + e.what());
+    }
+  }
+
+  // Before the server goes: handlers that run after this return at once.
+  void stopAccepting() {
+    std::lock_guard lock(mutex);
+    accepting = false;
   }
 
   // Server thread ------------------------------------------------------------------
@@ -154,6 +187,7 @@ struct LiveViewer::Impl {
 
   void onConnect(uint64_t client) {
     std::lock_guard lock(mutex);
+    if (!accepting) return;
     server->sendText(client, textMessage(helloJson()));
     if (lastFrame) {
       server->sendFrame(client, lastFrame);
@@ -165,6 +199,7 @@ struct LiveViewer::Impl {
 
   void onDisconnect(uint64_t client) {
     std::lock_guard lock(mutex);
+    std::erase(saveRequests, client);
     if (client == driver) driver = 0, inFlight = 0;
     changed.notify_all();
   }
@@ -172,10 +207,11 @@ struct LiveViewer::Impl {
   void onMessage(uint64_t client, std::string_view text) {
     const detail::ClientMessage message = detail::parseClientMessage(text, sizes);  // throws: the server closes this client
     std::lock_guard lock(mutex);
+    if (!accepting) return;
     if (std::holds_alternative<detail::AckInput>(message)) {
       if (client == driver && inFlight > 0) --inFlight;
     } else if (std::holds_alternative<detail::SaveInput>(message)) {
-      saveRequests.push_back(client);
+      if (std::find(saveRequests.begin(), saveRequests.end(), client) == saveRequests.end()) saveRequests.push_back(client);  // one each
     } else {
       if (client != driver) driver = client, inFlight = 0;  // the last page to send input drives
       if (const auto* view = std::get_if<detail::ViewInput>(&message)) {
@@ -230,8 +266,12 @@ struct LiveViewer::Impl {
       lock.unlock();
       const std::shared_ptr<const std::string> message = renderAndEncode(snapshot, work, saveFor);
       lock.lock();
-      if (!message) continue;  // a setting the renderer refused: reverted, the page told
-      if (work != Work::Save) renderedVersion = snapshot.version;
+      if (!message) continue;    // refused by the renderer: the pages were told
+      if (work == Work::Save) {  // only to the page that asked; the others keep their view
+        server->sendFrame(saveFor, message);
+        continue;
+      }
+      renderedVersion = snapshot.version;
       if (work == Work::Still) stillVersion = snapshot.version;
       if (driver != 0) ++inFlight;
       lastSend = Clock::now();
@@ -256,11 +296,16 @@ struct LiveViewer::Impl {
                                           .renderFeedback = w.settings.renderFeedback});
     } catch (const Error& e) {
       if (e.code() != ErrorCode::InvalidArgument) throw;
-      options.log(std::string("live: refused these settings: ") + e.what());
       std::lock_guard lock(mutex);
-      wanted.settings = lastGood;
-      ++wanted.version;
       server->sendText(0, textMessage({{"type", "error"}, {"message", e.what()}}));
+      const bool settingsChanged = !sameSettings(w.settings, lastGood);
+      options.log(std::string("live: the renderer refused ") + (settingsChanged ? "these settings: " : "this frame: ") + e.what());
+      if (settingsChanged) {
+        wanted.settings = lastGood;  // back to what rendered last
+        ++wanted.version;
+      } else {  // not the settings (the first frame, a size too large for memory): wait for new input
+        renderedVersion = stillVersion = w.version;
+      }
       return nullptr;
     }
     lastGood = w.settings;
@@ -322,15 +367,15 @@ struct LiveViewer::Impl {
     server->sendText(client, textMessage({{"type", "saved"}, {"file", name}}));
     return name;
   }
-
-  detail::SettingsInput lastGood;
-  uint32_t saves = 0;
 };
 
 LiveViewer::LiveViewer(const Scene& scene, LiveRenderFunction render, LiveOptions options)
     : impl_(std::make_unique<Impl>(scene, std::move(render), std::move(options))) {}
 
-LiveViewer::~LiveViewer() { impl_->server.reset(); }  // its thread stops before the rest goes
+LiveViewer::~LiveViewer() {
+  impl_->stopAccepting();
+  impl_->server.reset();  // its thread stops before the rest goes
+}
 
 std::string LiveViewer::url() const {
   const std::string host = impl_->options.bind.find(':') != std::string::npos ? "[" + impl_->options.bind + "]" : impl_->options.bind;

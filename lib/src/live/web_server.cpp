@@ -56,23 +56,49 @@ class WsSession;
 struct WebServer::Impl {
   WebServerOptions options;
   WebServerHandlers handlers;
+  int connections = 0;  // open HTTP and WebSocket sessions (io thread only); before io, which may end sessions
   net::io_context io{1};
   tcp::acceptor acceptor{io};
   uint16_t port = 0;
   std::map<uint64_t, std::weak_ptr<WsSession>> sessions;  // io thread only
   uint64_t nextClient = 1;
+  net::steady_timer acceptPause{io};
   std::thread thread;
 
   void log(const std::string& line) const {
     if (handlers.log) handlers.log(line);
   }
+  // A handler's failure ends that client, never the server's thread.
+  template <typename Fn>
+  bool call(uint64_t client, const char* what, Fn fn) {
+    try {
+      fn();
+      return true;
+    } catch (const std::exception& e) {
+      log("live: client " + std::to_string(client) + " closed: " + what + ": " + e.what());
+      return false;
+    }
+  }
   void accept();
 };
+
+// Counts a session while it lives, for the cap on connections.
+struct ConnectionCount {
+  explicit ConnectionCount(int& n) : count(n) { ++count; }
+  ~ConnectionCount() { --count; }
+  ConnectionCount(const ConnectionCount&) = delete;
+  ConnectionCount& operator=(const ConnectionCount&) = delete;
+  int& count;
+};
+
+constexpr int kMaxConnections = 64;
+constexpr size_t kMaxQueuedMessages = 64;  // texts a client has not read; more and it is cut off
 
 // One WebSocket client: reads text messages, writes queued frames and texts in order.
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
-  WsSession(tcp::socket socket, WebServer::Impl& server, uint64_t id) : ws_(std::move(socket)), server_(server), id_(id) {}
+  WsSession(tcp::socket socket, WebServer::Impl& server, uint64_t id)
+      : ws_(std::move(socket)), server_(server), id_(id), counted_(server.connections) {}
 
   void accept(http::request<http::string_body> request) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
@@ -86,6 +112,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       const auto waiting = queue_.begin() + (writing_ ? 1 : 0);
       queue_.erase(std::remove_if(waiting, queue_.end(), [](const Outgoing& o) { return o.isFrame; }), queue_.end());
     }
+    if (queue_.size() >= kMaxQueuedMessages) return refuse("it does not read what it is sent");
     queue_.push_back({std::move(bytes), isFrame});
     if (!writing_) writeNext();
   }
@@ -113,7 +140,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void onAccept(beast::error_code ec) {
     if (ec) return server_.log("live: WebSocket handshake failed: " + ec.message());
     server_.sessions[id_] = weak_from_this();
-    if (server_.handlers.connected) server_.handlers.connected(id_);
+    if (server_.handlers.connected && !server_.call(id_, "on connect", [&] { server_.handlers.connected(id_); }))
+      return refuse("not served");
     read();
   }
 
@@ -160,7 +188,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   }
 
   void forget() {
-    if (server_.sessions.erase(id_) > 0 && server_.handlers.disconnected) server_.handlers.disconnected(id_);
+    if (server_.sessions.erase(id_) > 0 && server_.handlers.disconnected)
+      server_.call(id_, "on disconnect", [&] { server_.handlers.disconnected(id_); });
   }
 
   websocket::stream<beast::tcp_stream> ws_;
@@ -169,12 +198,13 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   beast::flat_buffer buffer_;
   std::deque<Outgoing> queue_;
   bool writing_ = false, closing_ = false;
+  ConnectionCount counted_;
 };
 
 // One HTTP connection: the page, the WebSocket upgrade, or a refusal.
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket socket, WebServer::Impl& server) : stream_(std::move(socket)), server_(server) {}
+  HttpSession(tcp::socket socket, WebServer::Impl& server) : stream_(std::move(socket)), server_(server), counted_(server.connections) {}
 
   void read() {
     parser_.emplace();
@@ -191,8 +221,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     const std::string_view target(request.target().data(), request.target().size());
     const bool authorised = sameToken(queryToken(target), server_.options.token) && !server_.options.token.empty();
     const std::string_view path = targetPath(target);
-    if (!authorised)
+    if (!authorised) {
+      request.keep_alive(false);  // no second try on this connection
       return respond(request, http::status::forbidden, "text/plain", "403 forbidden: the URL needs the token it was printed with\n");
+    }
     if (path == "/ws" && websocket::is_upgrade(request)) {
       stream_.expires_never();
       std::make_shared<WsSession>(stream_.release_socket(), server_, server_.nextClient++)->accept(std::move(request));
@@ -228,13 +260,23 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   WebServer::Impl& server_;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
+  ConnectionCount counted_;
 };
 
 void WebServer::Impl::accept() {
   acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
     if (!acceptor.is_open()) return;
-    if (!ec) {
-      beast::error_code ignored;
+    if (ec) {  // out of file descriptors, say: pause instead of spinning
+      log("live: accept failed: " + ec.message());
+      acceptPause.expires_after(std::chrono::milliseconds(100));
+      acceptPause.async_wait([this](beast::error_code) { accept(); });
+      return;
+    }
+    beast::error_code ignored;
+    if (connections >= kMaxConnections) {
+      socket.close(ignored);
+      log("live: refused a connection: " + std::to_string(kMaxConnections) + " are open");
+    } else {
       socket.set_option(tcp::no_delay(true), ignored);  // Nagle would hold small messages back by up to a delayed ACK
       std::make_shared<HttpSession>(std::move(socket), *this)->read();
     }
@@ -260,10 +302,13 @@ WebServer::WebServer(WebServerOptions options, WebServerHandlers handlers) : imp
   impl_->port = acceptor.local_endpoint().port();
   impl_->accept();
   impl_->thread = std::thread([impl = impl_.get()] {
-    try {
-      impl->io.run();
-    } catch (const std::exception& e) {
-      impl->log(std::string("live: the web server stopped: ") + e.what());
+    while (true) {  // a handler that throws past its session must not end the server
+      try {
+        impl->io.run();
+        return;
+      } catch (const std::exception& e) {
+        impl->log(std::string("live: the web server caught: ") + e.what());
+      }
     }
   });
 }

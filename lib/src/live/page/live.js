@@ -27,14 +27,21 @@
   const inputTimes = new Map();
   const measured = new Set();
   let socket = null;
+  let retry = 1000; // ms before the next reconnect
+  const keepLast = (array, n) => { if (array.length > n) array.splice(0, array.length - n); };
 
   // --- the socket ------------------------------------------------------------------
   function connect() {
     const scheme = location.protocol === 'https:' ? 'wss' : 'ws';
     socket = new WebSocket(`${scheme}://${location.host}/ws?token=${encodeURIComponent(token)}`);
     socket.binaryType = 'arraybuffer';
-    socket.onopen = () => { live.connected = true; };
-    socket.onclose = () => { live.connected = false; $('status').textContent = 'disconnected'; };
+    socket.onopen = () => { live.connected = true; retry = 1000; };
+    socket.onclose = () => {
+      live.connected = false;
+      $('status').textContent = `disconnected; trying again in ${retry / 1000} s`;
+      setTimeout(connect, retry);
+      retry = Math.min(retry * 2, 10000);
+    };
     socket.onmessage = (event) => {
       if (typeof event.data === 'string') onText(JSON.parse(event.data));
       else shown = shown.then(() => onFrame(event.data)).catch((e) => live.errors.push(String(e)));
@@ -90,6 +97,10 @@
       live.latencies.push(now - inputTimes.get(header.input));
       if (inputTimes.has(header.first_input)) live.firstLatencies.push(now - inputTimes.get(header.first_input));
     }
+    for (const id of inputTimes.keys()) if (id < header.first_input) inputTimes.delete(id);
+    for (const array of [live.latencies, live.firstLatencies, live.displayTimes, live.frameLog]) keepLast(array, 10000);
+    if (measured.size > 10000) measured.clear();
+    syncControls(header);
     showStatus(header);
     plot(header, now);
   }
@@ -111,8 +122,17 @@
     link.hidden = false;
   }
 
+  // Another page, or a refused setting, may have changed what the server renders.
+  function syncControls(h) {
+    if (document.activeElement && document.activeElement.tagName === 'SELECT') return; // the user is choosing
+    $('overlay').checked = h.settings.overlay;
+    $('render_feedback').checked = h.settings.render_feedback;
+    $('sparse').checked = h.settings.sparse;
+    $('size').value = h.size;
+  }
+
   function showStatus(h) {
-    const recent = live.displayTimes.filter((t) => t > performance.now() - 1000).length;
+    const recent = live.displayTimes.slice(-100).filter((t) => t > performance.now() - 1000).length;
     const hello = live.hello || {};
     $('status').textContent =
       `mode ${hello.mode} · layout ${hello.layout} · schedule ${hello.schedule} · ${h.width}x${h.height}` +
