@@ -77,8 +77,9 @@ TEST(LiveWebServer, AHostileSocketIsClosedAndTheOthersKeepWorking) {
   for (const auto& [payload, binary] : hostile) {
     Client bad(t.port(), kToken);
     bad.ws.binary(binary);
-    bad.ws.write(net::buffer(payload));
-    EXPECT_TRUE(bad.closedByServer()) << payload.substr(0, 20);
+    beast::error_code ec;
+    bad.ws.write(net::buffer(payload), ec);  // the server may close before 70 KiB are written
+    EXPECT_TRUE(ec || bad.closedByServer()) << payload.substr(0, 20);
   }
   good.ws.write(net::buffer(std::string(R"({"ok":true})")));
   // The good client still gets what the server sends it.

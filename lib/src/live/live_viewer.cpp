@@ -266,9 +266,9 @@ struct LiveViewer::Impl {
       lock.unlock();
       const std::shared_ptr<const std::string> message = renderAndEncode(snapshot, work, saveFor);
       lock.lock();
-      if (!message) continue;    // refused by the renderer: the pages were told
-      if (work == Work::Save) {  // only to the page that asked; the others keep their view
-        server->sendFrame(saveFor, message);
+      if (!message) continue;                                      // refused by the renderer: the pages were told
+      if (work == Work::Save) {                                    // only to the page that asked; the others keep their view
+        server->sendFrame(saveFor, message, /*droppable=*/false);  // the page offers exactly this frame
         continue;
       }
       renderedVersion = snapshot.version;

@@ -106,14 +106,14 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) { self->onAccept(ec); });
   }
 
-  void send(std::shared_ptr<const std::string> bytes, bool isFrame) {
+  void send(std::shared_ptr<const std::string> bytes, bool isFrame, bool droppable) {
     if (closing_) return;
-    if (isFrame) {  // stale frames waiting behind the one being written go
+    if (isFrame && droppable) {  // stale frames waiting behind the one being written go
       const auto waiting = queue_.begin() + (writing_ ? 1 : 0);
-      queue_.erase(std::remove_if(waiting, queue_.end(), [](const Outgoing& o) { return o.isFrame; }), queue_.end());
+      queue_.erase(std::remove_if(waiting, queue_.end(), [](const Outgoing& o) { return o.droppable; }), queue_.end());
     }
     if (queue_.size() >= kMaxQueuedMessages) return refuse("it does not read what it is sent");
-    queue_.push_back({std::move(bytes), isFrame});
+    queue_.push_back({std::move(bytes), isFrame, isFrame && droppable});
     if (!writing_) writeNext();
   }
 
@@ -134,7 +134,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
  private:
   struct Outgoing {
     std::shared_ptr<const std::string> bytes;
-    bool isFrame;
+    bool isFrame;    // binary
+    bool droppable;  // a newer frame may replace it while it waits
   };
 
   void onAccept(beast::error_code ec) {
@@ -327,11 +328,11 @@ WebServer::~WebServer() {
 
 uint16_t WebServer::port() const { return impl_->port; }
 
-void WebServer::sendFrame(uint64_t client, std::shared_ptr<const std::string> frame) {
-  net::post(impl_->io, [impl = impl_.get(), client, frame = std::move(frame)] {
+void WebServer::sendFrame(uint64_t client, std::shared_ptr<const std::string> frame, bool droppable) {
+  net::post(impl_->io, [impl = impl_.get(), client, frame = std::move(frame), droppable] {
     for (auto& [id, weak] : impl->sessions)
       if (client == 0 || id == client)
-        if (auto s = weak.lock()) s->send(frame, true);
+        if (auto s = weak.lock()) s->send(frame, true, droppable);
   });
 }
 
@@ -339,7 +340,7 @@ void WebServer::sendText(uint64_t client, std::shared_ptr<const std::string> tex
   net::post(impl_->io, [impl = impl_.get(), client, text = std::move(text)] {
     for (auto& [id, weak] : impl->sessions)
       if (client == 0 || id == client)
-        if (auto s = weak.lock()) s->send(text, false);
+        if (auto s = weak.lock()) s->send(text, false, false);
   });
 }
 

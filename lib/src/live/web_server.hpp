@@ -42,9 +42,9 @@ class WebServer {
   WebServer& operator=(const WebServer&) = delete;
 
   uint16_t port() const;
-  /// Thread-safe. A frame (binary) to one client (0: to all); a frame still queued for a
-  /// client and not yet being written is dropped for the newer one.
-  void sendFrame(uint64_t client, std::shared_ptr<const std::string> frame);
+  /// Thread-safe. A frame (binary) to one client (0: to all). A droppable frame still
+  /// queued for a client and not yet being written is dropped for a newer droppable one.
+  void sendFrame(uint64_t client, std::shared_ptr<const std::string> frame, bool droppable = true);
   /// Thread-safe. A text message to one client (0: to all); never dropped.
   void sendText(uint64_t client, std::shared_ptr<const std::string> text);
 
