@@ -71,6 +71,7 @@ add_library(sortboth SHARED
   src/pipeline/assignments.cpp
   src/pipeline/slab_shares.cpp
   src/pipeline/frame_messages.cpp
+  src/pipeline/display_tiles.cpp
   src/pipeline/frame_stats.cpp
   src/pipeline/owner_overlay.cpp
   src/pipeline/client_role.cpp
@@ -111,9 +112,11 @@ target_include_directories(sortboth
 target_compile_features(sortboth PUBLIC cxx_std_20)
 # glm is in public headers (camera, scene); everything else stays private.
 target_compile_definitions(sortboth PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS)
+pkg_check_modules(Lz4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(Zstd REQUIRED IMPORTED_TARGET libzstd)
 target_link_libraries(sortboth
   PUBLIC glm::glm
-  PRIVATE Vulkan::Vulkan PkgConfig::OpenImageIO PkgConfig::Imath fmt::fmt TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ZLIB::ZLIB draco::draco meshoptimizer::meshoptimizer
+  PRIVATE PkgConfig::Lz4 PkgConfig::Zstd Vulkan::Vulkan PkgConfig::OpenImageIO PkgConfig::Imath fmt::fmt TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ZLIB::ZLIB draco::draco meshoptimizer::meshoptimizer
           $<BUILD_INTERFACE:sortboth_warnings>)
 
 sortboth_compile_shaders(TARGET sortboth

@@ -15,7 +15,7 @@ set(vulkan_env "SB_VALIDATION=1;LP_NUM_THREADS=0;SB_TEST_OUTPUT=${test_output}")
 add_executable(sortboth_unit_tests
   unit/image_test.cpp unit/image_io_test.cpp unit/scene_test.cpp unit/slabs_test.cpp unit/arguments_test.cpp
   unit/gltf_loader_test.cpp unit/molecule_loader_test.cpp unit/partition_test.cpp unit/composite_test.cpp unit/timeline_test.cpp unit/performance_model_test.cpp
-  unit/render_feedback_test.cpp unit/frame_messages_test.cpp unit/gltf_extensions_test.cpp)
+  unit/render_feedback_test.cpp unit/frame_messages_test.cpp unit/gltf_extensions_test.cpp unit/display_tiles_test.cpp)
 target_link_libraries(sortboth_unit_tests PRIVATE sortboth_test_support sortboth_cli_common sortboth_warnings)
 target_include_directories(sortboth_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # internal pieces (composite wire format)
 gtest_discover_tests(sortboth_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit ENVIRONMENT "SB_TEST_OUTPUT=${test_output}")
@@ -73,6 +73,8 @@ sortboth_viewer_test(sort_both_uneven_2_3 6 "--layout 2,3 --mode sort-both --cap
 sortboth_viewer_test(sort_first_4 5 "--layout 1x4 --mode sort-first --capability 1,2,3,1")
 sortboth_viewer_test(sort_last_4 5 "--layout 4x1 --mode sort-last --schedule binary-swap")
 sortboth_viewer_test(sort_last_4_dense 5 "--layout 4x1 --mode sort-last --sparse off")
+sortboth_viewer_test(sort_both_2x2_zstd_display 5 "--layout 2x2 --mode sort-both --display-compression zstd")
+sortboth_viewer_test(sort_first_4_raw_display 5 "--layout 1x4 --mode sort-first --display-compression none")
 sortboth_viewer_test(sort_both_2x2_balanced_strips 5 "--layout 2x2 --mode sort-both --balanced-strips on --schedule direct-send")
 sortboth_viewer_test(sort_last_depth_3 4 "--layout 1x3 --mode sort-last-depth --schedule direct-send")
 sortboth_viewer_test(sort_both_2x3_keyframes 7 "--layout 2x3 --weights 1,2,1,2,1,1"

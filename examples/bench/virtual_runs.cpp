@@ -24,6 +24,10 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
       ->check(CLI::PositiveNumber);
   c.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
   c.add_flag("--sparse", o.sparse, "Active-pixel encoding of layer pieces inside clusters");
+  c.add_option(
+       "--display-compression", o.displayCompression,
+       "Tiles to the display: none (raw RGBA8), lz4 or zstd (active-pixel runs compressed, the heads' and display's CPU time charged)")
+      ->capture_default_str();
   c.add_option("--balanced-strips", o.balancedStrips,
                "With --sparse: compositing strips split where the layers' active pixels are equal, not into equal rows (on/off)")
       ->capture_default_str();
@@ -127,6 +131,7 @@ std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayo
   config.renderRepeats = options_.renderRepeats;
   config.renderFeedback = options_.renderFeedback;
   config.balanceRows = options_.balancedStrips;
+  config.displayCompression = parseDisplayCompression(options_.displayCompression);
   VirtualCluster cluster(vulkan_->renderer, scene_, config);
   std::vector<VirtualFrame> frames;
   const float aspect = float(config.width) / float(config.height);

@@ -21,6 +21,7 @@ struct VirtualOptions {
   uint32_t frames = 3;
   std::string schedule = "ilca";
   bool sparse = false;
+  std::string displayCompression = "none";                     ///< how heads send tiles to the display
   bool balancedStrips = false;                                 ///< VirtualClusterConfig::balanceRows
   uint32_t pieces = pipelinePartitionOptions().piecesPerAxis;  ///< DPBP pieces per axis of a group box
   bool costCells = pipelinePartitionOptions().costCells;       ///< PartitionOptions::costCells

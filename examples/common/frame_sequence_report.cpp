@@ -37,4 +37,13 @@ std::ofstream openStatsFile(const std::string& path, bool append) {
   return stats;
 }
 
+std::string compositeDevices(const FrameStats& stats) {
+  std::string all;
+  for (const NodeFrameStats& n : stats.nodes) {
+    const std::string d = computeDeviceName(n.compositeDevice);
+    if (all.find(d) == std::string::npos) all += (all.empty() ? "" : "+") + d;
+  }
+  return all.empty() ? "none" : all;
+}
+
 }  // namespace sb::cli

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "sortboth/frame_stats.hpp"
+
 namespace sb::cli {
 
 /// "frame 3/20  5.1 fps  ETA 3 s" on stderr, rewritten in place; a newline after the last.
@@ -17,5 +19,7 @@ void printFrameSummary(const std::vector<double>& frameMs);
 /// The stats file (its folder created, appended to when asked), or a closed stream for an
 /// empty path; throws sb::Error(Io) when it cannot be written.
 std::ofstream openStatsFile(const std::string& path, bool append);
+/// Where the nodes merged layers in a frame: "cpu", "gpu", "auto" (still timing), or a mix.
+std::string compositeDevices(const FrameStats& stats);
 
 }  // namespace sb::cli

@@ -36,7 +36,7 @@ struct Options {
   uint32_t frames = 8;
   double rankTimeout = 60;
   std::string out = "out/frame_%04d.exr", stats, camera = "orbit", network = "modern", calibration;
-  std::string dpbpDevice = "auto", compositeDevice = "auto";
+  std::string dpbpDevice = "auto", compositeDevice = "auto", displayCompression = "lz4";
   bool overlay = false, pingPong = false, renderFeedback = true, sparse = true, balancedStrips = false, resume = false;
 };
 
@@ -93,16 +93,6 @@ RunSummary renderSequence(const Options& o, const sb::cli::CameraPath& path, con
   }
   writer.finish();
   return run;
-}
-
-// Where the nodes merged layers in the last frame: "cpu", "gpu", "auto" (still timing), or a mix.
-std::string compositeDevices(const sb::FrameStats& stats) {
-  std::string all;
-  for (const sb::NodeFrameStats& n : stats.nodes) {
-    const std::string d = sb::computeDeviceName(n.compositeDevice);
-    if (all.find(d) == std::string::npos) all += (all.empty() ? "" : "+") + d;
-  }
-  return all.empty() ? "none" : all;
 }
 
 // --ping-pong: this transport's speed between ranks 0 and 1, for the virtual cluster.
@@ -179,6 +169,7 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
                            .sparse = o.sparse,
                            .balanceRows = o.balancedStrips,
                            .renderFeedback = o.renderFeedback,
+                           .displayCompression = sb::parseDisplayCompression(o.displayCompression),
                            .dpbpDevice = sb::parseComputeDevice(o.dpbpDevice),
                            .compositeDevice = sb::parseComputeDevice(o.compositeDevice),
                            .rankTimeoutSeconds = o.rankTimeout};
@@ -190,7 +181,7 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
   const RunSummary run = renderSequence(o, path, *scene, renderOnCluster);
   const sb::ClusterLayout& layout = cluster.layout();
   fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes), DPBP on {}, compositing on {} -> {}\n", o.frames,
-             o.mode, layout.text(), layout.clusters(), layout.nodes(), cluster.dpbpDevice(), compositeDevices(run.last),
+             o.mode, layout.text(), layout.clusters(), layout.nodes(), cluster.dpbpDevice(), sb::cli::compositeDevices(run.last),
              sb::cli::frameFileName(o.out, 0));
   sb::cli::printFrameSummary(run.frameMs);
   if (run.skipped > 0) fmt::print("sortboth-viewer: --resume skipped {} frames already on disk\n", run.skipped);
@@ -221,6 +212,9 @@ int main(int argc, char** argv) {
   app.add_option("--balanced-strips", o.balancedStrips,
                  "With --sparse, ilca / direct-send: strips split where the nodes' active pixels are equal, not into equal "
                  "rows (one extra exchange of per-row counts first, which waits for every node's render) (on/off)")
+      ->capture_default_str();
+  app.add_option("--display-compression", o.displayCompression,
+                 "How heads send tiles to rank 0: lz4 or zstd (active-pixel runs, compressed) or none (raw RGBA8)")
       ->capture_default_str();
   app.add_option("--dpbp-device", o.dpbpDevice,
                  "Where rank 0 runs DPBP: cpu, gpu (Vulkan compute) or auto (times both on the first frames)")

@@ -1,13 +1,14 @@
 # The stats add up: sort-first moves nothing inside clusters, and depth compositing
 # (8 bytes per pixel) moves about twice what over compositing (4) moves, the colour
 # gather to the head being the same for both (dense pieces); the active-pixel encoding
-# (the viewer's default) moves less than dense over.
+# (the viewer's default) moves less than dense over. Tiles reach the display compressed
+# (the default, lz4) in fewer bytes than raw RGBA8, and exactly the frame's bytes raw.
 cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE "${WORK_DIR}")
 set(mpirun ${MPIEXEC} --oversubscribe --bind-to none -np 5)
 set(common --triangles 60000 --size 160x120 --frames 1 --layout 1x4 --schedule direct-send)
 function(bytes_inside mode out_var sparse)
-  execute_process(COMMAND ${mpirun} ${VIEWER} ${common} --mode ${mode} --sparse ${sparse} --out ${WORK_DIR}/${mode}_${sparse}_%04d.exr
+  execute_process(COMMAND ${mpirun} ${VIEWER} ${common} --mode ${mode} --sparse ${sparse} ${ARGN} --out ${WORK_DIR}/${mode}_${sparse}_%04d.exr
                   --stats ${WORK_DIR}/${mode}_${sparse}.jsonl RESULT_VARIABLE result ERROR_VARIABLE err TIMEOUT 120)
   if(NOT result EQUAL 0)
     message(FATAL_ERROR "${mode} failed: ${err}")
@@ -23,14 +24,18 @@ bytes_inside(sort-first first off)
 bytes_inside(sort-last over off)
 bytes_inside(sort-last-depth depth off)
 bytes_inside(sort-last sparse on)
+bytes_inside(sort-last raw off --display-compression none)
 if(NOT sparse LESS over)
   message(FATAL_ERROR "active-pixel pieces moved ${sparse} bytes, dense ones ${over}")
 endif()
 if(NOT first EQUAL 0)
   message(FATAL_ERROR "sort-first moved ${first} bytes inside clusters")
 endif()
-if(NOT over_display EQUAL 76800 OR NOT depth_display EQUAL 76800)
-  message(FATAL_ERROR "the display should receive one 160x120 RGBA8 frame, got ${over_display} / ${depth_display}")
+if(NOT raw_display EQUAL 76800)
+  message(FATAL_ERROR "raw, the display should receive one 160x120 RGBA8 frame, got ${raw_display}")
+endif()
+if(NOT over_display LESS raw_display OR NOT over_display EQUAL depth_display)
+  message(FATAL_ERROR "compressed tiles of the same frame: ${over_display} and ${depth_display} bytes, raw ${raw_display}")
 endif()
 # direct-send: each of 4 nodes sends 3 quarters of its layer; the gather brings 3 quarters
 # (plus a 8-byte row header from each of the 3 other nodes) to the head.

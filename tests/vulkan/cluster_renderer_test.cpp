@@ -75,7 +75,11 @@ class ClusterRendererTest : public VulkanTest {
       EXPECT_EQ(frames[f].stats.frame, f + 1);
       EXPECT_EQ(frames[f].stats.width, kShots[f].width);
       EXPECT_EQ(frames[f].stats.nodes.size(), config.layout.forMode(config.mode).nodes());
-      EXPECT_EQ(frames[f].stats.bytesToDisplay, uint64_t{kShots[f].width} * kShots[f].height * 4);
+      const uint64_t raw = uint64_t{kShots[f].width} * kShots[f].height * 4;
+      if (config.displayCompression == DisplayCompression::None)
+        EXPECT_EQ(frames[f].stats.bytesToDisplay, raw);
+      else
+        EXPECT_LT(frames[f].stats.bytesToDisplay, raw);  // active-pixel runs, compressed
     }
   }
 };
@@ -86,10 +90,16 @@ TEST_F(ClusterRendererTest, EveryModeMatchesTheSingleRenderAtChangingCamerasAndS
   expectExact(scene,
               {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("1,2"), .capability = {2, 1, 3}, .schedule = "radix-k"},
               "sort_both_uneven");
-  expectExact(scene, {.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("1x3")}, "sort_first_3");
+  expectExact(scene,
+              {.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("1x3"), .displayCompression = DisplayCompression::None},
+              "sort_first_3");
   expectExact(scene, {.mode = PipelineMode::SortLast, .layout = ClusterLayout::parse("3x1"), .schedule = "binary-swap", .sparse = false},
               "sort_last_3_dense");
-  expectExact(scene, {.mode = PipelineMode::SortLastDepth, .layout = ClusterLayout::parse("1x3"), .schedule = "direct-send"},
+  expectExact(scene,
+              {.mode = PipelineMode::SortLastDepth,
+               .layout = ClusterLayout::parse("1x3"),
+               .schedule = "direct-send",
+               .displayCompression = DisplayCompression::Zstd},
               "sort_last_depth_3");
 }
 

@@ -46,6 +46,27 @@ TEST_F(VirtualClusterTest, FramesEqualTheSingleNodeRenderInEveryMode) {
   }
 }
 
+TEST_F(VirtualClusterTest, CompressedDisplayTilesGiveTheSameFrameAndFewerBytes) {
+  const Scene scene = smallMolecule("molecule", 40000);
+  const uint32_t w = 157, h = 113;
+  const Camera camera = cameraFor(scene, w, h);
+  Image reference;
+  uint64_t rawBytes = 0;
+  for (const DisplayCompression codec : {DisplayCompression::None, DisplayCompression::Lz4, DisplayCompression::Zstd}) {
+    VirtualClusterConfig config{.layout = ClusterLayout::parse("2x2"), .width = w, .height = h};
+    config.displayCompression = codec;
+    VirtualCluster cluster(device(), scene, config);
+    if (codec == DisplayCompression::None) cluster.singleNodeMs(camera, &reference);
+    const VirtualFrame frame = cluster.renderFrame(camera);
+    EXPECT_IMAGES_EQUAL(reference, frame.image, std::string("virtual_display_") + displayCompressionName(codec));
+    if (codec == DisplayCompression::None)
+      rawBytes = frame.bytesToDisplay;
+    else
+      EXPECT_LT(frame.bytesToDisplay * 2, rawBytes) << displayCompressionName(codec);  // the molecule leaves much of the frame empty
+  }
+  EXPECT_EQ(rawBytes, uint64_t{w} * h * 4);
+}
+
 TEST_F(VirtualClusterTest, FramesStayExactWhileRenderFeedbackMovesTheSplits) {
   // The cost map and slab shares learnt from measured times move tiles and slab
   // boundaries from frame to frame; every frame must still equal the single render.

@@ -32,6 +32,8 @@ struct ClusterConfig {
   /// Balance by measured render times: rank 0 learns a ScreenCostMap for DPBP, the heads
   /// learn SlabShares (docs/partitioning.md). Images do not change.
   bool renderFeedback = true;
+  /// How heads send finished tiles to rank 0 (the active-pixel runs, compressed; or raw).
+  DisplayCompression displayCompression = DisplayCompression::Lz4;
   ComputeDevice dpbpDevice = ComputeDevice::Auto;       ///< where rank 0 runs DPBP
   ComputeDevice compositeDevice = ComputeDevice::Auto;  ///< where the nodes merge layers
   /// Inside a frame, a rank that waits longer than this for a peer gives up with

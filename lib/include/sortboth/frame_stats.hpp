@@ -18,6 +18,7 @@ struct NodeFrameStats {
   uint64_t trianglesDrawn = 0;
   uint64_t bytesInCluster = 0;                         ///< sent to cluster peers while compositing
   uint64_t bytesHeadToNodes = 0;                       ///< slab assignments sent (heads only)
+  double tileEncodeMs = 0;                             ///< its finished tile made a display message (heads only)
   ComputeDevice compositeDevice = ComputeDevice::Cpu;  ///< where it merged (Auto: still timing both)
 };
 
@@ -30,6 +31,7 @@ struct FrameStats {
   std::string partitioner;     ///< the DPBP that ran ("dpbp", "dpbp-gpu"; "dpbp-auto" while timing both)
   std::vector<NodeFrameStats> nodes;
   uint64_t bytesClientToHeads = 0, bytesHeadsToNodes = 0, bytesInsideClusters = 0, bytesToDisplay = 0;
+  double displayDecodeMs = 0;  ///< rank 0 unpacking the tiles' display messages
 };
 
 /// The partition's metrics under the names every tool writes: partition_ms, overlap,
@@ -37,8 +39,8 @@ struct FrameStats {
 std::string partitionMetricsJson(const PartitionMetrics& metrics);
 /// One frame as one line of JSON (no newline): frame, width, height, frame_ms, the
 /// partition's fields, partitioner, node_render_ms, node_composite_ms, node_triangles,
-/// node_composite_device, bytes_client_to_heads, bytes_heads_to_nodes,
-/// bytes_inside_clusters, bytes_to_display.
+/// node_composite_device, node_tile_encode_ms, bytes_client_to_heads, bytes_heads_to_nodes,
+/// bytes_inside_clusters, bytes_to_display, display_decode_ms.
 std::string frameStatsJson(const FrameStats& stats);
 
 }  // namespace sb

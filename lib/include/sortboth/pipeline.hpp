@@ -31,6 +31,14 @@ inline bool usesDepthCompositing(PipelineMode mode) { return mode == PipelineMod
 PipelineMode parsePipelineMode(const std::string& text);
 const char* pipelineModeName(PipelineMode mode);
 
+/// How heads send finished tiles to the display (docs/architecture.md, "Step 3"): raw
+/// RGBA8, or the active-pixel runs compressed with LZ4 or zstd. Images do not change.
+enum class DisplayCompression { None, Lz4, Zstd };
+
+/// "none", "lz4", "zstd"; throws sb::Error(InvalidArgument) on others.
+DisplayCompression parseDisplayCompression(const std::string& text);
+const char* displayCompressionName(DisplayCompression compression);
+
 /// K clusters of n_k render nodes; node j (0-based) is world rank j + 1, rank 0 is
 /// client and display. The first node of a cluster is its head.
 struct ClusterLayout {

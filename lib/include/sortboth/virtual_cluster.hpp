@@ -112,6 +112,9 @@ struct VirtualClusterConfig {
   /// learn from the times their nodes report): a ScreenCostMap for the next frame's DPBP
   /// and, per cluster, SlabShares for the next split of its tile.
   bool renderFeedback = true;
+  /// How heads send tiles to the display; the heads' encoding and the display's decoding
+  /// are charged as measured CPU time. (The viewer's default is Lz4; results.md was made raw.)
+  DisplayCompression displayCompression = DisplayCompression::None;
 };
 
 /// One modelled frame. Times are on the virtual timeline, in ms from the frame's start.

@@ -11,6 +11,7 @@
 
 #include "composite/merger_choice.hpp"
 #include "pipeline/client_role.hpp"
+#include "pipeline/display_tiles.hpp"
 #include "pipeline/frame_messages.hpp"
 #include "pipeline/head_role.hpp"
 #include "pipeline/node_role.hpp"
@@ -208,8 +209,16 @@ struct ClusterRenderer::Impl {
     for (uint32_t k = 0; k < layout.clusters(); ++k) {
       const Rect tile = partition.nodes[k].rects[0];
       Image piece(tile.width, tile.height);
-      heads->recv(int(k + 1), detail::tags::kTile, piece.bytes());
-      stats.bytesToDisplay += piece.bytes().size();
+      if (config.displayCompression == DisplayCompression::None) {  // straight into place, no copy
+        heads->recv(int(k + 1), detail::tags::kTile, piece.bytes());
+        stats.bytesToDisplay += piece.bytes().size();
+      } else {
+        const std::vector<uint8_t> message = heads->recvMessage(int(k + 1), detail::tags::kTile);
+        const auto decodeStart = Clock::now();
+        detail::decodeDisplayTile(message, config.displayCompression, piece);
+        stats.displayDecodeMs += msSince(decodeStart);
+        stats.bytesToDisplay += message.size();
+      }
       pasteTile(out.image, piece, tile.x, tile.y);
       if (request.overlay) {
         heads->recv(int(k + 1), detail::tags::kOverlay, piece.bytes());
@@ -282,7 +291,14 @@ struct ClusterRenderer::Impl {
     out.report.bytesHeadToNodes = headBytes;
     out.report.compositeDevice = mergedOn;
     if (isHead) {
-      heads->send(0, detail::tags::kTile, out.tile->bytes());
+      if (config.displayCompression == DisplayCompression::None) {
+        heads->send(0, detail::tags::kTile, out.tile->bytes());
+      } else {
+        const auto encodeStart = Clock::now();
+        const std::vector<uint8_t> message = detail::encodeDisplayTile(*out.tile, config.displayCompression);
+        out.report.tileEncodeMs = msSince(encodeStart);
+        heads->send(0, detail::tags::kTile, message);
+      }
       if (command.overlay) heads->send(0, detail::tags::kOverlay, out.overlay->bytes());
     }
     if (command.renderFeedback && n > 1) {  // the head learns its nodes' slab shares

@@ -41,7 +41,7 @@ struct Reader {
 [[noreturn]] void malformed(const std::string& what) { throw Error(ErrorCode::Transport, "malformed " + what); }
 
 constexpr size_t kCommandBytes = 6 * 4 + 34 * 4;
-constexpr size_t kReportBytes = 4 + 4 + 2 * 8 + 3 * 8;
+constexpr size_t kReportBytes = 4 + 4 + 3 * 8 + 3 * 8;
 
 }  // namespace
 
@@ -93,7 +93,7 @@ FrameCommand FrameCommand::decode(std::span<const uint8_t> bytes) {
 std::vector<uint8_t> encodeNodeReport(const NodeFrameStats& report) {
   Writer w;
   w.put(kReportMagic), w.put(static_cast<uint32_t>(report.compositeDevice));
-  w.put(report.renderMs), w.put(report.compositeMs);
+  w.put(report.renderMs), w.put(report.compositeMs), w.put(report.tileEncodeMs);
   w.put(report.trianglesDrawn), w.put(report.bytesInCluster), w.put(report.bytesHeadToNodes);
   return std::move(w.bytes);
 }
@@ -106,8 +106,9 @@ NodeFrameStats decodeNodeReport(std::span<const uint8_t> bytes) {
   const auto device = r.get<uint32_t>();
   if (device > uint32_t(ComputeDevice::Gpu)) malformed("node report (device " + std::to_string(device) + ")");
   s.compositeDevice = static_cast<ComputeDevice>(device);
-  s.renderMs = r.get<double>(), s.compositeMs = r.get<double>();
-  if (!(s.renderMs >= 0) || !(s.compositeMs >= 0) || !std::isfinite(s.renderMs) || !std::isfinite(s.compositeMs)) {
+  s.renderMs = r.get<double>(), s.compositeMs = r.get<double>(), s.tileEncodeMs = r.get<double>();
+  if (!(s.renderMs >= 0) || !(s.compositeMs >= 0) || !(s.tileEncodeMs >= 0) || !std::isfinite(s.renderMs) ||
+      !std::isfinite(s.compositeMs) || !std::isfinite(s.tileEncodeMs)) {
     malformed("node report (a time is negative or not finite)");
   }
   s.trianglesDrawn = r.get<uint64_t>(), s.bytesInCluster = r.get<uint64_t>(), s.bytesHeadToNodes = r.get<uint64_t>();

@@ -22,19 +22,21 @@ std::string frameStatsJson(const FrameStats& s) {
   line.update(metricsObject(s.partition));
   line["partitioner"] = s.partitioner;
   nlohmann::json render = nlohmann::json::array(), composite = nlohmann::json::array(), triangles = nlohmann::json::array(),
-                 devices = nlohmann::json::array();
+                 devices = nlohmann::json::array(), encode = nlohmann::json::array();
   for (const NodeFrameStats& n : s.nodes) {
     render.push_back(n.renderMs), composite.push_back(n.compositeMs), triangles.push_back(n.trianglesDrawn);
-    devices.push_back(computeDeviceName(n.compositeDevice));
+    devices.push_back(computeDeviceName(n.compositeDevice)), encode.push_back(n.tileEncodeMs);
   }
   line.update({{"node_render_ms", render},
                {"node_composite_ms", composite},
                {"node_triangles", triangles},
                {"node_composite_device", devices},
+               {"node_tile_encode_ms", encode},
                {"bytes_client_to_heads", s.bytesClientToHeads},
                {"bytes_heads_to_nodes", s.bytesHeadsToNodes},
                {"bytes_inside_clusters", s.bytesInsideClusters},
-               {"bytes_to_display", s.bytesToDisplay}});
+               {"bytes_to_display", s.bytesToDisplay},
+               {"display_decode_ms", s.displayDecodeMs}});
   return line.dump();
 }
 

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "pipeline/client_role.hpp"
+#include "pipeline/display_tiles.hpp"
 #include "pipeline/head_role.hpp"
 #include "pipeline/node_role.hpp"
 #include "sortboth/error.hpp"
@@ -208,10 +209,23 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
   for (uint32_t k = 0; k < clusters; ++k) {
     Image tile = s.runCluster(k, camera, tiles[k], timeline, frame);
     const int head = int(layout.firstNode(k)) + 1;
-    timeline.receive(0, timeline.send(head, 0, tile.bytes().size()));
-    frame.bytesToDisplay += tile.bytes().size();
-    const auto pasteStart = Clock::now();
     tile.clearDepth();  // the display assembles colour only
+    const DisplayCompression codec = s.config.displayCompression;
+    uint64_t bytes = tile.bytes().size();
+    if (codec != DisplayCompression::None) {  // the same messages as the MPI pipeline, timed where they are made
+      const auto encodeStart = Clock::now();
+      const std::vector<uint8_t> message = detail::encodeDisplayTile(tile, codec);
+      timeline.compute(head, msSince(encodeStart), "tile-encode");
+      bytes = message.size();
+      const auto decodeStart = Clock::now();
+      Image decoded(tile.width(), tile.height());
+      detail::decodeDisplayTile(message, codec, decoded);
+      pasteMs += msSince(decodeStart);
+      tile = std::move(decoded);
+    }
+    timeline.receive(0, timeline.send(head, 0, bytes));
+    frame.bytesToDisplay += bytes;
+    const auto pasteStart = Clock::now();
     pasteTile(frame.image, tile, tiles[k].tile.x, tiles[k].tile.y);
     pasteMs += msSince(pasteStart);
   }
