@@ -65,8 +65,8 @@ TEST(DisplayTiles, CorruptMessagesAreTransportErrors) {
   for (const DisplayCompression codec : {DisplayCompression::Lz4, DisplayCompression::Zstd}) {
     const std::vector<uint8_t> good = encodeDisplayTile(tile, codec);
     EXPECT_TRUE(refused({}, codec));
-    EXPECT_TRUE(refused({good.begin(), good.begin() + 10}, codec));         // no header
-    EXPECT_TRUE(refused({good.begin(), good.end() - 5}, codec));            // truncated data
+    EXPECT_TRUE(refused({good.begin(), good.begin() + 10}, codec));  // no header
+    EXPECT_TRUE(refused({good.begin(), good.end() - 5}, codec));     // truncated data
     std::vector<uint8_t> bad = good;
     bad[0] ^= 1;  // magic
     EXPECT_TRUE(refused(bad, codec));

@@ -92,8 +92,8 @@ void decodeDisplayTile(std::span<const uint8_t> message, DisplayCompression comp
   const std::span<const uint8_t> packed = message.subspan(kHeaderBytes);
   if (compression == DisplayCompression::Lz4) {
     if (packed.size() > size_t(LZ4_MAX_INPUT_SIZE) || size > size_t(LZ4_MAX_INPUT_SIZE) * 255) corrupt("too large for LZ4");
-    const int n = LZ4_decompress_safe(reinterpret_cast<const char*>(packed.data()), reinterpret_cast<char*>(runs.data()), int(packed.size()),
-                                      int(runs.size()));
+    const int n = LZ4_decompress_safe(reinterpret_cast<const char*>(packed.data()), reinterpret_cast<char*>(runs.data()),
+                                      int(packed.size()), int(runs.size()));
     if (n < 0 || uint64_t(n) != size) corrupt("LZ4 data");
   } else {
     const size_t n = ZSTD_decompress(runs.data(), runs.size(), packed.data(), packed.size());
