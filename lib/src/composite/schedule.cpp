@@ -1,8 +1,10 @@
 // The common part of every schedule: checks, depth order, timing, the gather, the
 // registry, and the C++ reference.
+#include <cstring>
 #include <chrono>
 #include <string>
 
+#include "composite/active_pixels.hpp"
 #include "composite/pieces.hpp"
 #include "sortboth/error.hpp"
 
@@ -17,6 +19,27 @@ std::unique_ptr<CompositingSchedule> makeRadixKSchedule(std::vector<uint32_t> k)
 }  // namespace detail
 
 namespace {
+
+// The gather header's row count carries this bit when the rows come as active-pixel runs.
+constexpr uint32_t kRunsFlag = 0x80000000u;
+
+// Whether at most half of every 16th row's pixels are active: then the runs are the
+// smaller message, and finding them costs less than moving the empty pixels.
+bool mostlyEmpty(const Image& strip) {
+  const uint32_t bpp = bytesPerPixel(strip.format());
+  uint64_t sampled = 0, active = 0;
+  for (uint32_t y = 0; y < strip.height(); y += 16) {
+    const uint8_t* row = strip.pixel(0, y);
+    for (uint32_t x = 0; x < strip.width(); ++x) {
+      const uint8_t* p = row + uint64_t{x} * bpp;
+      bool any = false;
+      for (uint32_t b = 0; b < bpp; ++b) any |= p[b] != 0;
+      active += any ? 1 : 0;
+    }
+    sampled += strip.width();
+  }
+  return active * 2 <= sampled;
+}
 
 constexpr int kGatherHeaderTag = 9000;
 constexpr int kGatherDataTag = 9001;
@@ -61,14 +84,22 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
   transport.note(kStripsFinished);
   if (job.gatherRank < 0) return result;
 
-  // Gather: every rank reports its rows, then sends them; the gather rank pastes.
+  // Gather: every rank reports its rows, then sends them, in sparse jobs as their active-
+  // pixel runs (colour only) unless most pixels are active; the gather rank pastes.
   const auto gatherStart = Clock::now();
   const Image& layer = *job.layer;
   const uint32_t rows = result.strip ? result.strip->height() : 0;
   if (transport.rank() != job.gatherRank) {
-    const uint32_t header[2] = {result.firstRow, rows};
+    const bool asRuns = rows > 0 && job.sparse && mostlyEmpty(*result.strip);
+    const uint32_t header[2] = {result.firstRow, rows | (asRuns ? kRunsFlag : 0)};
     transport.send(job.gatherRank, kGatherHeaderTag, {reinterpret_cast<const uint8_t*>(header), sizeof header});
-    if (rows > 0) transport.send(job.gatherRank, kGatherDataTag, result.strip->bytes());  // straight from the strip
+    if (asRuns) {
+      const Image& strip = *result.strip;
+      transport.send(job.gatherRank, kGatherDataTag,
+                     detail::encodeActivePixels(strip.bytes().data(), nullptr, strip.pixelCount(), bytesPerPixel(strip.format())));
+    } else if (rows > 0) {
+      transport.send(job.gatherRank, kGatherDataTag, result.strip->bytes());  // straight from the strip
+    }
   } else {
     Image image(layer.width(), layer.height(), layer.format());
     if (rows > 0) pasteTile(image, *result.strip, 0, result.firstRow);  // strips keep the layer's format
@@ -76,13 +107,22 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
       if (r == transport.rank()) continue;
       uint32_t header[2];
       transport.recv(r, kGatherHeaderTag, {reinterpret_cast<uint8_t*>(header), sizeof header});
+      const bool asRuns = (header[1] & kRunsFlag) != 0;
+      header[1] &= ~kRunsFlag;
       if (header[1] == 0) continue;
       if (uint64_t{header[0]} + header[1] > layer.height()) {
         throw Error(ErrorCode::Transport, "composite: rank " + std::to_string(r) + " reported rows outside the image");
       }
-      // Strips are whole rows, so they are received straight into the image.
-      transport.recv(r, kGatherDataTag,
-                     image.bytes().subspan(uint64_t{header[0]} * image.rowBytes(), uint64_t{header[1]} * image.rowBytes()));
+      const std::span<uint8_t> rowsOf =
+          image.bytes().subspan(uint64_t{header[0]} * image.rowBytes(), uint64_t{header[1]} * image.rowBytes());
+      if (asRuns) {  // only the active runs are copied; the rest of the image is already empty
+        const uint32_t bpp = bytesPerPixel(image.format());
+        detail::forEachActiveRun(
+            transport.recvMessage(r, kGatherDataTag), uint64_t{header[1]} * image.width(), bpp, false,
+            [&](const detail::ActiveRun& run) { std::memcpy(rowsOf.data() + run.pixel * bpp, run.colour, run.count * bpp); });
+      } else {
+        transport.recv(r, kGatherDataTag, rowsOf);  // strips are whole rows: straight into the image
+      }
     }
     result.image = std::move(image);
   }
