@@ -20,12 +20,6 @@
 namespace sb::detail {
 namespace {
 
-namespace beast = boost::beast;
-namespace http = beast::http;
-namespace websocket = beast::websocket;
-namespace net = boost::asio;
-using tcp = net::ip::tcp;
-
 const std::string kToken = "0123456789abcdef";
 
 // A server whose handler refuses anything but {"ok":true} and records the rest.

@@ -3,6 +3,7 @@
 // the benches and the tests all read, and the one JSON form they all write
 // (field names in docs/architecture.md, "Frame stats").
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,10 @@ struct FrameStats {
   uint64_t bytesClientToHeads = 0, bytesHeadsToNodes = 0, bytesInsideClusters = 0, bytesToDisplay = 0;
   double displayDecodeMs = 0;  ///< rank 0 unpacking the tiles' display messages
 };
+
+/// Measured render imbalance of one frame: (slowest - fastest) * n / sum of the nodes'
+/// render times (0 for fewer than two nodes or no time).
+double renderTimeImbalance(std::span<const double> nodeRenderMs);
 
 /// The partition's metrics under the names every tool writes: partition_ms, overlap,
 /// overlap_predicted, imbalance, imbalance_cost, triangles_in_frame, list_bytes (a JSON object).

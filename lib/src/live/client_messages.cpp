@@ -24,14 +24,25 @@ void onlyFields(const json& j, std::initializer_list<const char*> allowed) {
   }
 }
 
-// A finite number within [lo, hi].
-float number(const json& j, const char* field, double lo, double hi) {
-  const auto it = j.find(field);
-  if (it == j.end()) refuse(std::string("no \"") + field + "\"");
-  if (!it->is_number()) refuse(std::string("\"") + field + "\" is not a number");
-  const double v = it->get<double>();
-  if (!std::isfinite(v) || v < lo || v > hi) refuse(std::string("\"") + field + "\" is out of range or not finite");
+// The range of each view value; the parser and checkViewInRange share them.
+struct Range {
+  const char* field;
+  double lo, hi;
+};
+constexpr Range kAzimuth{"azimuth", -1e6, 1e6}, kElevation{"elevation", -90, 90}, kDistance{"distance", 0.01, 1000},
+    kPanRight{"pan_right", -1000, 1000}, kPanUp{"pan_up", -1000, 1000};
+
+float inRange(const Range& r, double v) {
+  if (!std::isfinite(v) || v < r.lo || v > r.hi) refuse(std::string("\"") + r.field + "\" is out of range or not finite");
   return static_cast<float>(v);
+}
+
+// A finite number within its range.
+float number(const json& j, const Range& r) {
+  const auto it = j.find(r.field);
+  if (it == j.end()) refuse(std::string("no \"") + r.field + "\"");
+  if (!it->is_number()) refuse(std::string("\"") + r.field + "\" is not a number");
+  return inRange(r, it->get<double>());
 }
 
 uint64_t counter(const json& j, const char* field) {
@@ -48,6 +59,11 @@ bool flag(const json& j, const char* field) {
 
 }  // namespace
 
+void checkViewInRange(const OrbitView& v) {
+  inRange(kAzimuth, v.azimuthDeg), inRange(kElevation, v.elevationDeg), inRange(kDistance, v.distanceScale);
+  inRange(kPanRight, v.panRight), inRange(kPanUp, v.panUp);
+}
+
 std::string sizeText(const FrameSizeChoice& size) { return std::to_string(size.width) + "x" + std::to_string(size.height); }
 
 ClientMessage parseClientMessage(std::string_view text, std::span<const FrameSizeChoice> sizes) {
@@ -61,11 +77,11 @@ ClientMessage parseClientMessage(std::string_view text, std::span<const FrameSiz
     onlyFields(j, {"type", "input", "azimuth", "elevation", "distance", "pan_right", "pan_up"});
     ViewInput v;
     v.input = counter(j, "input");
-    v.view.azimuthDeg = number(j, "azimuth", -1e6, 1e6);
-    v.view.elevationDeg = number(j, "elevation", -90, 90);
-    v.view.distanceScale = number(j, "distance", 0.01, 1000);
-    v.view.panRight = number(j, "pan_right", -1000, 1000);
-    v.view.panUp = number(j, "pan_up", -1000, 1000);
+    v.view.azimuthDeg = number(j, kAzimuth);
+    v.view.elevationDeg = number(j, kElevation);
+    v.view.distanceScale = number(j, kDistance);
+    v.view.panRight = number(j, kPanRight);
+    v.view.panUp = number(j, kPanUp);
     return v;
   }
   if (kind == "settings") {

@@ -14,6 +14,7 @@ namespace sb::detail {
 
 struct FrameSizeChoice {
   uint32_t width = 0, height = 0;
+  bool operator==(const FrameSizeChoice&) const = default;
 };
 
 /// {"type":"view","input":N,"azimuth","elevation","distance","pan_right","pan_up"}
@@ -25,6 +26,7 @@ struct ViewInput {
 struct SettingsInput {
   bool overlay = false, renderFeedback = true, sparse = true;
   FrameSizeChoice size;
+  bool operator==(const SettingsInput&) const = default;
 };
 /// {"type":"ack","frame":N}: the page has shown frame N
 struct AckInput {
@@ -37,6 +39,10 @@ using ClientMessage = std::variant<ViewInput, SettingsInput, AckInput, SaveInput
 
 /// sizes: the frame sizes the page was offered; a settings message must pick one.
 ClientMessage parseClientMessage(std::string_view text, std::span<const FrameSizeChoice> sizes);
+
+/// What a view message's values must be, for a view from elsewhere (the start view):
+/// throws sb::Error(InvalidArgument) naming the first value out of range or not finite.
+void checkViewInRange(const OrbitView& view);
 
 /// "WxH" of a size.
 std::string sizeText(const FrameSizeChoice& size);

@@ -46,14 +46,6 @@ json viewJson(const OrbitView& v) {
           {"pan_up", v.panUp}};
 }
 
-// Measured render imbalance: (slowest - fastest) / mean of the nodes' render times.
-double renderImbalance(const FrameStats& stats) {
-  if (stats.nodes.size() < 2) return 0;
-  double lo = stats.nodes[0].renderMs, hi = lo, sum = 0;
-  for (const NodeFrameStats& n : stats.nodes) lo = std::min(lo, n.renderMs), hi = std::max(hi, n.renderMs), sum += n.renderMs;
-  return sum > 0 ? (hi - lo) * double(stats.nodes.size()) / sum : 0;
-}
-
 // A frame on the wire: 4 bytes of header length (little-endian), the JSON header, the image.
 std::shared_ptr<const std::string> frameMessage(const json& header, const std::string& image) {
   const std::string text = header.dump();
@@ -66,11 +58,6 @@ std::shared_ptr<const std::string> frameMessage(const json& header, const std::s
 }
 
 std::shared_ptr<const std::string> textMessage(const json& j) { return std::make_shared<const std::string>(j.dump()); }
-
-bool sameSettings(const detail::SettingsInput& a, const detail::SettingsInput& b) {
-  return a.overlay == b.overlay && a.renderFeedback == b.renderFeedback && a.sparse == b.sparse && a.size.width == b.size.width &&
-         a.size.height == b.size.height;
-}
 
 }  // namespace
 
@@ -126,7 +113,11 @@ struct LiveViewer::Impl {
       throw Error(ErrorCode::InvalidArgument, "live viewer: the still delay must be >= 0 s and frames in flight >= 1");
     if (!options.log) options.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     token = options.token.empty() ? randomHex(16) : options.token;
-    checkView(options.startView);
+    try {  // the page sends it back on R, so it must pass the checks a page's view does
+      detail::checkViewInRange(options.startView);
+    } catch (const Error& e) {
+      throw Error(ErrorCode::InvalidArgument, std::string("live viewer: the start view: ") + e.what());
+    }
     wanted.view = options.startView;
     wanted.settings = {.overlay = false, .renderFeedback = options.renderFeedback, .sparse = options.sparse, .size = sizes.front()};
     lastGood = wanted.settings;
@@ -142,22 +133,6 @@ struct LiveViewer::Impl {
                                                                  });
     std::lock_guard lock(mutex);
     accepting = true;
-  }
-
-  // The start view must pass the checks a page's view does: the page sends it back on R.
-  static void checkView(const OrbitView& v) {
-    const json j{{"type", "view"},
-                 {"input", 0},
-                 {"azimuth", v.azimuthDeg},
-                 {"elevation", v.elevationDeg},
-                 {"distance", v.distanceScale},
-                 {"pan_right", v.panRight},
-                 {"pan_up", v.panUp}};
-    try {
-      detail::parseClientMessage(j.dump(), {});
-    } catch (const Error& e) {
-      throw Error(ErrorCode::InvalidArgument, std::string("live viewer: the start view: ") + e.what());
-    }
   }
 
   // Before the server goes: handlers that run after this return at once.
@@ -298,7 +273,7 @@ struct LiveViewer::Impl {
       if (e.code() != ErrorCode::InvalidArgument) throw;
       std::lock_guard lock(mutex);
       server->sendText(0, textMessage({{"type", "error"}, {"message", e.what()}}));
-      const bool settingsChanged = !sameSettings(w.settings, lastGood);
+      const bool settingsChanged = w.settings != lastGood;
       options.log(std::string("live: the renderer refused ") + (settingsChanged ? "these settings: " : "this frame: ") + e.what());
       if (settingsChanged) {
         wanted.settings = lastGood;  // back to what rendered last
@@ -318,8 +293,8 @@ struct LiveViewer::Impl {
     const double encodeMs = msSince(encodeStart);
 
     const FrameStats& s = frame.stats;
-    json nodeMs = json::array();
-    for (const NodeFrameStats& n : s.nodes) nodeMs.push_back(n.renderMs);
+    std::vector<double> renderMs;
+    for (const NodeFrameStats& n : s.nodes) renderMs.push_back(n.renderMs);
     json header{
         {"frame", ++sequence},
         {"kind", still ? "png" : "jpeg"},
@@ -334,8 +309,8 @@ struct LiveViewer::Impl {
         {"frame_ms", s.frameMs},
         {"encode_ms", encodeMs},
         {"input_age_ms", msSince(w.lastInput)},  // the newest input's arrival here to this frame sent
-        {"node_render_ms", nodeMs},
-        {"imbalance", renderImbalance(s)},
+        {"node_render_ms", renderMs},
+        {"imbalance", renderTimeImbalance(renderMs)},
         {"bytes",
          {{"client_to_heads", s.bytesClientToHeads},
           {"heads_to_nodes", s.bytesHeadsToNodes},

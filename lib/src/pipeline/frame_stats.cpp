@@ -2,6 +2,8 @@
 // the tests.
 #include "sortboth/frame_stats.hpp"
 
+#include <numeric>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 namespace sb {
@@ -14,6 +16,13 @@ nlohmann::json metricsObject(const PartitionMetrics& m) {
 }
 
 }  // namespace
+
+double renderTimeImbalance(std::span<const double> nodeRenderMs) {
+  if (nodeRenderMs.size() < 2) return 0;
+  const auto [lo, hi] = std::minmax_element(nodeRenderMs.begin(), nodeRenderMs.end());
+  const double sum = std::accumulate(nodeRenderMs.begin(), nodeRenderMs.end(), 0.0);
+  return sum > 0 ? (*hi - *lo) * double(nodeRenderMs.size()) / sum : 0;
+}
 
 std::string partitionMetricsJson(const PartitionMetrics& metrics) { return metricsObject(metrics).dump(); }
 

@@ -236,11 +236,8 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
   double tileArea = 0;
   for (const TileAssignment& t : tiles) tileArea += double(t.tile.width) * t.tile.height;
   frame.tilePixels = tileArea / clusters;
-  double sum = 0, lo = 1e300, hi = 0;
-  for (uint32_t j = 0; j < nodes; ++j)
-    sum += frame.nodeRenderMs[j], lo = std::min(lo, frame.nodeRenderMs[j]), hi = std::max(hi, frame.nodeRenderMs[j]);
-  frame.renderMsMax = hi;
-  frame.imbalanceRenderTime = sum > 0 ? (hi - lo) * nodes / sum : 0;
+  frame.renderMsMax = *std::max_element(frame.nodeRenderMs.begin(), frame.nodeRenderMs.end());
+  frame.imbalanceRenderTime = renderTimeImbalance(frame.nodeRenderMs);
   frame.layout = layout;
   frame.timeline = recorded;
   frame.retime(s.config.network);
