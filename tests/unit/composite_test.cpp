@@ -340,6 +340,23 @@ TEST(Compositing, SparseEncodingRoundTripsAndRejectsCorruptMessages) {
   }
 }
 
+TEST(Compositing, MergingRunsInFrontEqualsCombine) {
+  for (CompositeMode mode : {CompositeMode::Over, CompositeMode::Depth}) {
+    const bool depth = mode == CompositeMode::Depth;
+    const Image front = makeLayer(67, 9, 5, Content::Translucent, depth);
+    Image back = makeLayer(67, 9, 6, Content::Translucent, depth);
+    if (depth) {  // pixels that are not nearer than an empty front pixel: an empty front wins the tie
+      back.pixel(3, 0)[0] = 9, back.depth()[3] = 1.0f;
+      back.pixel(4, 0)[1] = 9, back.depth()[4] = 1.5f;
+      back.depth()[5] = std::nanf("");
+    }
+    const Image expected = detail::combine(front, back, mode);
+    detail::mergeInFront(detail::encodeSparse(front, mode), back, mode);
+    EXPECT_TRUE(compareImages(expected, back).identical());
+    if (depth) EXPECT_EQ(compareImages(expected, back).depthDifferingPixels, 0u);
+  }
+}
+
 TEST(Compositing, RadixKWithExplicitVectors) {
   for (const std::vector<uint32_t>& k : {std::vector<uint32_t>{2, 3}, std::vector<uint32_t>{3, 2}, std::vector<uint32_t>{6}}) {
     std::vector<Image> layers;

@@ -118,9 +118,11 @@ Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t coun
   return piece;
 }
 
+bool mergesRuns(const Image& piece, const CompositeJob& job) { return job.sparse && piece.format() == PixelFormat::Rgba8 && !job.merger; }
+
 void receiveBehind(Transport& t, int from, int tag, Image& front, const CompositeJob& job) {
   const CompositeMode mode = job.mode;
-  if (!job.sparse || front.format() != PixelFormat::Rgba8 || job.merger) {
+  if (!mergesRuns(front, job)) {
     front = combine(std::move(front), receiveRows(t, from, tag, front.width(), front.height(), front.format(), mode, job.sparse), job);
     return;
   }
@@ -142,6 +144,42 @@ void receiveBehind(Transport& t, int from, int tag, Image& front, const Composit
       std::memcpy(colour + run.pixel * 4, behind.data(), behind.size());
     }
   });
+}
+
+void mergeInFront(const std::vector<uint8_t>& message, Image& back, CompositeMode mode) {
+  uint8_t* colour = back.bytes().data();
+  if (mode == CompositeMode::Over) {  // an empty front pixel leaves back as it is
+    forEachActiveRun(message, back.pixelCount(), 4, false, [&](const ActiveRun& run) {
+      if (run.count > 0) overRgba8Into(run.colour, colour + run.pixel * 4, run.count * 4);
+    });
+    return;
+  }
+  // Depth: an empty front pixel (depth 1.0) still wins a tie, so between runs a back pixel
+  // that is not nearer than 1.0 becomes empty, as in combine.
+  float* z = back.depth().data();
+  auto clearNotNearer = [&](uint64_t from, uint64_t to) {
+    if (nearerOrEmpty(colour + from * 4, z + from, to - from)) return;  // the renderer never draws at 1.0
+    for (uint64_t i = from; i < to; ++i) {
+      uint32_t word;
+      std::memcpy(&word, colour + i * 4, 4);
+      if (!(z[i] < 1.0f || (z[i] == 1.0f && word == 0))) std::memset(colour + i * 4, 0, 4), z[i] = 1.0f;
+    }
+  };
+  std::vector<uint8_t> frontColour;
+  std::vector<float> frontDepth;
+  uint64_t done = 0;
+  forEachActiveRun(message, back.pixelCount(), 4, true, [&](const ActiveRun& run) {
+    clearNotNearer(done, run.pixel);
+    done = run.pixel + run.count;
+    if (run.count == 0) return;
+    frontColour.assign(run.colour, run.colour + run.count * 4);
+    frontDepth.resize(run.count);
+    std::memcpy(frontDepth.data(), run.depth, run.count * 4);
+    mergeNearer(frontColour.data(), frontDepth.data(), colour + run.pixel * 4, z + run.pixel, run.count, 4);  // ties keep front
+    std::memcpy(colour + run.pixel * 4, frontColour.data(), run.count * 4);
+    std::memcpy(z + run.pixel, frontDepth.data(), run.count * 4);
+  });
+  clearNotNearer(done, back.pixelCount());
 }
 
 }  // namespace sb::detail

@@ -50,4 +50,10 @@ Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t coun
 /// the message, so empty pixels cost nothing; everything else is received whole and combined.
 void receiveBehind(Transport& t, int from, int tag, Image& front, const CompositeJob& job);
 
+/// Whether receiveBehind and mergeInFront merge sparse messages run by run for this job.
+bool mergesRuns(const Image& piece, const CompositeJob& job);
+/// Composites a sparse message (sendRows with sparse) of rows that lie in front of `back`
+/// into it, run by run, with the result of combine(decodeSparse(message), back). Needs mergesRuns.
+void mergeInFront(const std::vector<uint8_t>& message, Image& back, CompositeMode mode);
+
 }  // namespace sb::detail

@@ -54,4 +54,36 @@ inline void mergeNearer(uint8_t* colour, float* depth, const uint8_t* otherColou
   }
 }
 
+#if defined(__x86_64__)
+__attribute__((target("avx2"))) inline uint64_t nearerOrEmptyAvx2(const uint8_t* colour, const float* depth, uint64_t pixels, bool& all) {
+  const __m256 far = _mm256_set1_ps(1.0f);
+  __m256i ok = _mm256_set1_epi32(-1);
+  uint64_t i = 0;
+  for (; i + 8 <= pixels; i += 8) {
+    const __m256 z = _mm256_loadu_ps(depth + i);
+    const __m256i blank = _mm256_cmpeq_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(colour + 4 * i)), _mm256_setzero_si256());
+    const __m256 empty = _mm256_and_ps(_mm256_cmp_ps(z, far, _CMP_EQ_OQ), _mm256_castsi256_ps(blank));
+    ok = _mm256_and_si256(ok, _mm256_castps_si256(_mm256_or_ps(_mm256_cmp_ps(z, far, _CMP_LT_OQ), empty)));
+  }
+  all = _mm256_movemask_ps(_mm256_castsi256_ps(ok)) == 0xff;
+  return i;
+}
+#endif
+
+/// True when every RGBA8 pixel is nearer than the far plane (depth 1.0) or empty (colour 0
+/// at depth 1.0): then an empty layer in front of these pixels changes none of them.
+inline bool nearerOrEmpty(const uint8_t* colour, const float* depth, uint64_t pixels) {
+  bool all = true;
+  uint64_t start = 0;
+#if defined(__x86_64__)
+  if (__builtin_cpu_supports("avx2")) start = nearerOrEmptyAvx2(colour, depth, pixels, all);
+#endif
+  for (uint64_t i = start; i < pixels && all; ++i) {
+    uint32_t word;
+    std::memcpy(&word, colour + 4 * i, 4);
+    all = depth[i] < 1.0f || (depth[i] == 1.0f && word == 0);
+  }
+  return all;
+}
+
 }  // namespace sb::detail
