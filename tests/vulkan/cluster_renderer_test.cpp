@@ -41,8 +41,15 @@ std::vector<ClusterFrame> renderShots(const Scene& scene, const ClusterConfig& c
       if (cluster.isClient()) {
         for (const Shot& s : kShots) {
           const Camera camera = Camera::orbit(scene.bounds, s.view, float(s.width) / float(s.height));
-          frames.push_back(cluster.renderFrame(camera, {.width = s.width, .height = s.height, .overlay = overlay}));
+          const FrameRequest request{.width = s.width, .height = s.height, .overlay = overlay};
+          if (config.pipelineDepth == 1) {
+            frames.push_back(cluster.renderFrame(camera, request));
+            continue;
+          }
+          cluster.submitFrame(camera, request);  // pipelined: frame f+1 starts before f is collected
+          if (cluster.framesInFlight() == config.pipelineDepth) frames.push_back(cluster.collectFrame());
         }
+        while (cluster.framesInFlight() > 0) frames.push_back(cluster.collectFrame());
         cluster.close();
       } else {
         cluster.serve();
@@ -101,6 +108,51 @@ TEST_F(ClusterRendererTest, EveryModeMatchesTheSingleRenderAtChangingCamerasAndS
                .schedule = "direct-send",
                .displayCompression = DisplayCompression::Zstd},
               "sort_last_depth_3");
+}
+
+TEST_F(ClusterRendererTest, PipelinedFramesMatchTheSingleRender) {
+  const Scene scene = smallMolecule();
+  expectExact(scene, {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("2x2"), .pipelineDepth = 2}, "pipelined_sort_both");
+  expectExact(scene, {.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("1x3"), .pipelineDepth = 2}, "pipelined_sort_first");
+  expectExact(scene,
+              {.mode = PipelineMode::SortLastDepth,
+               .layout = ClusterLayout::parse("1x2"),
+               .displayCompression = DisplayCompression::None,
+               .pipelineDepth = 2},
+              "pipelined_sort_last_depth");
+}
+
+TEST_F(ClusterRendererTest, PipelineMisuseIsRefusedAndCloseCollectsFramesInFlight) {
+  const Scene scene = smallMolecule("molecule", 4000);
+  std::vector<std::string> refusals;
+  uint32_t stillInFlight = 99;
+  runInProcess(3, [&](Transport& world) {
+    ClusterRenderer cluster(world, scene, {.layout = ClusterLayout::parse("1x2"), .pipelineDepth = 2});
+    if (!cluster.isClient()) return cluster.serve();
+    const Camera camera = cameraFor(scene, 64, 48);
+    const FrameRequest request{.width = 64, .height = 48};
+    const auto refused = [&](auto call) {
+      try {
+        call();
+      } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+        refusals.push_back(e.what());
+      }
+    };
+    refused([&] { cluster.collectFrame(); });  // nothing in flight
+    cluster.submitFrame(camera, request);
+    refused([&] { cluster.renderFrame(camera, request); });  // one in flight
+    cluster.submitFrame(camera, request);
+    refused([&] { cluster.submitFrame(camera, request); });  // deeper than the pipeline
+    EXPECT_EQ(cluster.collectFrame().stats.frame, 1u);
+    cluster.close();  // collects frame 2 first: the render ranks end their loops
+    stillInFlight = cluster.framesInFlight();
+  });
+  ASSERT_EQ(refusals.size(), 3u);
+  EXPECT_NE(refusals[0].find("no frame is in flight"), std::string::npos) << refusals[0];
+  EXPECT_NE(refusals[1].find("in flight"), std::string::npos) << refusals[1];
+  EXPECT_NE(refusals[2].find("pipeline depth"), std::string::npos) << refusals[2];
+  EXPECT_EQ(stillInFlight, 0u);
 }
 
 TEST_F(ClusterRendererTest, ComputeDevicesGiveTheSameFrames) {
@@ -211,6 +263,7 @@ TEST_F(ClusterRendererTest, ImpossibleConfigurationsAreRefusedOnEveryRank) {
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .sparse = false, .balanceRows = true}, "sparse");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .schedule = "nope"}, "unknown schedule");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .rankTimeoutSeconds = -1}, "timeout");
+  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .pipelineDepth = 3}, "pipeline depth");
   refusedEverywhere(3, {.layout = ClusterLayout{.sizes = {2, 0}}}, "no nodes");
   refusedEverywhere(3, {.layout = ClusterLayout{.sizes = {4294967295u, 2}}}, "ranks");
 }

@@ -40,6 +40,10 @@ struct ClusterConfig {
   /// sb::Error(Transport) naming it (a stopped or stuck rank); 0 = wait forever. Render
   /// ranks waiting between frames for rank 0's next camera wait forever, without spinning.
   double rankTimeoutSeconds = 60;
+  /// Frames in flight at once (1 or 2). With 2, rank 0 partitions frame f+1 (from the
+  /// feedback of frame f-1) while the nodes still render, composite and send frame f:
+  /// more frames per second, each taking about as long (submitFrame / collectFrame).
+  uint32_t pipelineDepth = 1;
 };
 
 /// What rank 0 asks for.
@@ -79,13 +83,23 @@ class ClusterRenderer {
   bool isClient() const;
   /// The layout the mode runs (after ClusterLayout::forMode).
   const ClusterLayout& layout() const;
-  /// Rank 0: one frame of this camera at this size (both may change on every call).
-  /// Throws sb::Error(InvalidArgument) for an empty or too large frame, one smaller than the
-  /// number of tiles, or a non-finite camera, before any rank starts on it.
+  /// Rank 0: one frame of this camera at this size (both may change on every call), at
+  /// any pipeline depth; no frame may be in flight. Throws sb::Error(InvalidArgument) for an
+  /// empty or too large frame, one smaller than the number of tiles, or a non-finite camera,
+  /// before any rank starts on it.
   ClusterFrame renderFrame(const Camera& camera, const FrameRequest& request);
+  /// Rank 0, pipelined: starts a frame (checked as renderFrame) and returns once the nodes
+  /// have their tiles. At most ClusterConfig::pipelineDepth frames may be in flight.
+  void submitFrame(const Camera& camera, const FrameRequest& request);
+  /// Rank 0: waits for the oldest frame in flight and returns it; its stats' frameMs runs
+  /// from its submitFrame (the latency). Throws sb::Error(InvalidArgument) when none is in flight.
+  ClusterFrame collectFrame();
+  /// Rank 0: frames submitted and not yet collected.
+  uint32_t framesInFlight() const;
   /// Render ranks: serves frames until rank 0 closes. Waiting ranks do not spin.
   void serve();
-  /// Rank 0: ends the render ranks' serve loops; later renderFrame calls throw. Idempotent.
+  /// Rank 0: collects (and drops) any frames in flight, then ends the render ranks' serve
+  /// loops; later frames throw. Idempotent.
   void close();
   /// Rank 0: where DPBP runs now ("cpu", "gpu", or "auto" while the first frames time both).
   const char* dpbpDevice() const;

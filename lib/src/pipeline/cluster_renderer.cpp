@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <new>
 #include <utility>
 
@@ -53,6 +54,9 @@ std::vector<float> checkedCapability(const ClusterConfig& config, const ClusterL
                          .balanceRows = config.balanceRows};
   checkScheduleCanRun(config.schedule, job);
   if (!(config.rankTimeoutSeconds >= 0)) throw Error(ErrorCode::InvalidArgument, "the rank timeout must be 0 (none) or positive seconds");
+  if (config.pipelineDepth < 1 || config.pipelineDepth > 2) {
+    throw Error(ErrorCode::InvalidArgument, "the pipeline depth must be 1 or 2, got " + std::to_string(config.pipelineDepth));
+  }
   return capability;
 }
 
@@ -80,6 +84,14 @@ struct ClusterRenderer::Impl {
 
   // Rank 0.
   std::optional<detail::ClientRole> client;
+  struct InFlight {  // a submitted frame whose tiles rank 0 has not collected yet
+    uint32_t frame = 0;
+    FrameRequest request;
+    Partition partition;
+    Clock::time_point start;
+    uint64_t bytesClientToHeads = 0;
+  };
+  std::deque<InFlight> inFlight;  // oldest first
   // Render ranks.
   uint32_t node = 0, myCluster = 0;
   std::optional<Renderer> renderer;
@@ -158,9 +170,22 @@ struct ClusterRenderer::Impl {
   }
 
   ClusterFrame renderFrame(const Camera& camera, const FrameRequest& request) {
-    if (world.rank() != 0) throw Error(ErrorCode::InvalidArgument, "renderFrame runs on rank 0; render ranks call serve()");
+    if (world.rank() == 0 && !inFlight.empty()) {
+      throw Error(ErrorCode::InvalidArgument,
+                  "renderFrame: " + std::to_string(inFlight.size()) + " frames are in flight; collect them first");
+    }
+    submitFrame(camera, request);
+    return collectFrame();
+  }
+
+  void submitFrame(const Camera& camera, const FrameRequest& request) {
+    if (world.rank() != 0) throw Error(ErrorCode::InvalidArgument, "frames are asked for on rank 0; render ranks call serve()");
     if (failed) throw Error(ErrorCode::Transport, "the cluster renderer failed in an earlier frame");
     if (closed) throw Error(ErrorCode::InvalidArgument, "the cluster renderer is closed");
+    if (inFlight.size() >= config.pipelineDepth) {
+      throw Error(ErrorCode::InvalidArgument,
+                  "submitFrame: " + std::to_string(inFlight.size()) + " frames are in flight, the pipeline depth; collectFrame first");
+    }
     const uint32_t w = request.width, h = request.height;
     if (w == 0 || h == 0 || w > kMaxFrameSide || h > kMaxFrameSide) {
       throw Error(ErrorCode::InvalidArgument, "a frame must be 1 to " + std::to_string(kMaxFrameSide) + " pixels on each side, got " +
@@ -177,15 +202,24 @@ struct ClusterRenderer::Impl {
                                             .sparse = *request.sparse,
                                             .balanceRows = config.balanceRows && *request.sparse});
     }
-    return guarded([&] { return clientFrame(camera, request); });
+    guarded([&] { clientSubmit(camera, request); });
   }
 
-  ClusterFrame clientFrame(const Camera& camera, const FrameRequest& request) {
-    const auto start = Clock::now();
-    setFrameIds(++frame);
+  ClusterFrame collectFrame() {
+    if (world.rank() != 0) throw Error(ErrorCode::InvalidArgument, "frames are collected on rank 0; render ranks call serve()");
+    if (failed) throw Error(ErrorCode::Transport, "the cluster renderer failed in an earlier frame");
+    if (inFlight.empty()) throw Error(ErrorCode::InvalidArgument, "collectFrame: no frame is in flight (submitFrame first)");
+    return guarded([&] { return clientCollect(); });
+  }
+
+  // Phase 1: the frame command to every render rank, DPBP, the tiles to the heads. The
+  // partition learns from every frame collected so far (f-1 when f is still in flight).
+  void clientSubmit(const Camera& camera, const FrameRequest& request) {
+    InFlight f{.frame = ++frame, .request = request, .start = Clock::now()};
+    setFrameIds(f.frame);
     const uint32_t w = request.width, h = request.height;
     const bool feedback = request.renderFeedback.value_or(config.renderFeedback);
-    const detail::FrameCommand command{.frame = frame,
+    const detail::FrameCommand command{.frame = f.frame,
                                        .width = w,
                                        .height = h,
                                        .overlay = request.overlay,
@@ -195,17 +229,27 @@ struct ClusterRenderer::Impl {
     client->setFeedback(feedback);
     const std::vector<uint8_t> commandBytes = command.encode();
     for (int r = 1; r < world.size(); ++r) world.send(r, detail::tags::kFrameCommand, commandBytes);
+    f.partition = client->partition(camera, w, h);
+    for (uint32_t k = 0; k < layout.clusters(); ++k) {
+      const std::vector<uint8_t> message = detail::ClientRole::assignment(f.partition, k).encode();
+      heads->send(int(k + 1), detail::tags::kTileAssignment, message);
+      f.bytesClientToHeads += message.size();
+    }
+    inFlight.push_back(std::move(f));
+  }
 
+  // Phase 3 of the oldest frame in flight: its tiles into place, the nodes' reports.
+  ClusterFrame clientCollect() {
+    const InFlight f = std::move(inFlight.front());
+    inFlight.pop_front();
+    setFrameIds(f.frame);
+    const uint32_t w = f.request.width, h = f.request.height;
+    const Partition& partition = f.partition;
     ClusterFrame out;
     FrameStats& stats = out.stats;
-    const Partition partition = client->partition(camera, w, h);
-    for (uint32_t k = 0; k < layout.clusters(); ++k) {
-      const std::vector<uint8_t> message = detail::ClientRole::assignment(partition, k).encode();
-      heads->send(int(k + 1), detail::tags::kTileAssignment, message);
-      stats.bytesClientToHeads += message.size();
-    }
+    stats.bytesClientToHeads = f.bytesClientToHeads;
     out.image = Image(w, h);
-    if (request.overlay) out.overlay.emplace(w, h);
+    if (f.request.overlay) out.overlay.emplace(w, h);
     for (uint32_t k = 0; k < layout.clusters(); ++k) {
       const Rect tile = partition.nodes[k].rects[0];
       Image piece(tile.width, tile.height);
@@ -220,7 +264,7 @@ struct ClusterRenderer::Impl {
         stats.bytesToDisplay += message.size();
       }
       pasteTile(out.image, piece, tile.x, tile.y);
-      if (request.overlay) {
+      if (f.request.overlay) {
         heads->recv(int(k + 1), detail::tags::kOverlay, piece.bytes());
         detail::decorateOwnerTile(piece, k);
         pasteTile(*out.overlay, piece, tile.x, tile.y);
@@ -234,10 +278,10 @@ struct ClusterRenderer::Impl {
       stats.bytesHeadsToNodes += stats.nodes.back().bytesHeadToNodes;
     }
     client->learn(partition, renderMs);
-    stats.frame = frame, stats.width = w, stats.height = h;
+    stats.frame = f.frame, stats.width = w, stats.height = h;
     stats.partition = partition.metrics;
     stats.partitioner = client->partitionerName();
-    stats.frameMs = msSince(start);
+    stats.frameMs = msSince(f.start);
     return out;
   }
 
@@ -319,6 +363,7 @@ struct ClusterRenderer::Impl {
 
   void close() {
     if (world.rank() != 0 || closed) return;
+    while (!inFlight.empty() && !failed) collectFrame();  // the heads' tiles are owed to rank 0
     closed = true;
     if (failed) return;  // the render ranks have left their loops already
     const std::vector<uint8_t> bytes = detail::FrameCommand{.kind = detail::FrameCommand::Kind::Close}.encode();
@@ -339,6 +384,9 @@ ClusterRenderer::~ClusterRenderer() {
 bool ClusterRenderer::isClient() const { return impl_->world.rank() == 0; }
 const ClusterLayout& ClusterRenderer::layout() const { return impl_->layout; }
 ClusterFrame ClusterRenderer::renderFrame(const Camera& camera, const FrameRequest& request) { return impl_->renderFrame(camera, request); }
+void ClusterRenderer::submitFrame(const Camera& camera, const FrameRequest& request) { impl_->submitFrame(camera, request); }
+ClusterFrame ClusterRenderer::collectFrame() { return impl_->collectFrame(); }
+uint32_t ClusterRenderer::framesInFlight() const { return uint32_t(impl_->inFlight.size()); }
 void ClusterRenderer::serve() { impl_->serve(); }
 void ClusterRenderer::close() { impl_->close(); }
 
