@@ -75,6 +75,7 @@ sortboth_viewer_test(sort_last_4 5 "--layout 4x1 --mode sort-last --schedule bin
 sortboth_viewer_test(sort_last_4_dense 5 "--layout 4x1 --mode sort-last --sparse off")
 sortboth_viewer_test(sort_both_2x2_zstd_display 5 "--layout 2x2 --mode sort-both --display-compression zstd")
 sortboth_viewer_test(sort_first_4_raw_display 5 "--layout 1x4 --mode sort-first --display-compression none")
+sortboth_viewer_test(sort_both_2x2_pipelined 5 "--layout 2x2 --mode sort-both --pipeline-depth 2 --overlay")
 sortboth_viewer_test(sort_both_2x2_balanced_strips 5 "--layout 2x2 --mode sort-both --balanced-strips on --schedule direct-send")
 sortboth_viewer_test(sort_last_depth_3 4 "--layout 1x3 --mode sort-last-depth --schedule direct-send")
 sortboth_viewer_test(sort_both_2x3_keyframes 7 "--layout 2x3 --weights 1,2,1,2,1,1"
@@ -95,6 +96,7 @@ sortboth_viewer_test(bad_model 3 "/no/such/model.pdb --layout 1x2" EXPECT_FAILUR
 sortboth_viewer_test(bad_out_pattern 3 "--layout 1x2 --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-bad_out_pattern/x_%s.exr"
   EXIT_CODE 2 EXPECT_FAILURE "has a conversion other than %d")
 sortboth_viewer_test(frame_beyond_device_limit 3 "--layout 1x2 --size 20000x100" EXIT_CODE 2 EXPECT_FAILURE "at most 16384 pixels")
+sortboth_viewer_test(pipelined_live 3 "--layout 1x2 --pipeline-depth 2 --serve 8123" EXIT_CODE 2 EXPECT_FAILURE "leave out --pipeline-depth")
 sortboth_viewer_test(radius_scale_negative 3 "--layout 1x2 --radius-scale -1" EXIT_CODE 2 EXPECT_FAILURE "not in range")
 sortboth_viewer_test(keyframes_not_finite 3 "--layout 1x2 --camera ${CMAKE_CURRENT_SOURCE_DIR}/data/camera_path_infinite.json"
   EXIT_CODE 2 EXPECT_FAILURE "must be finite numbers")

@@ -17,14 +17,19 @@ void printProgress(uint32_t done, uint32_t total, std::chrono::steady_clock::tim
   if (done == total) std::fprintf(stderr, "\n");
 }
 
-void printFrameSummary(const std::vector<double>& frameMs) {
+void printFrameSummary(const std::vector<double>& frameMs, const std::vector<double>& intervalMs) {
   if (frameMs.empty()) return;
-  std::vector<double> rest(frameMs.begin() + 1, frameMs.end());
-  std::sort(rest.begin(), rest.end());
-  const double median = rest.empty() ? frameMs[0] : rest[rest.size() / 2];
+  const auto medianAfterFirst = [](const std::vector<double>& ms) {
+    std::vector<double> rest(ms.begin() + 1, ms.end());
+    std::sort(rest.begin(), rest.end());
+    return rest.empty() ? ms[0] : rest[rest.size() / 2];
+  };
+  const double median = medianAfterFirst(frameMs);
+  const double maxMs = frameMs.size() > 1 ? *std::max_element(frameMs.begin() + 1, frameMs.end()) : frameMs[0];
+  // Throughput from the intervals between finished frames when frames overlap (pipelined).
+  const double interval = intervalMs.size() > 1 ? medianAfterFirst(intervalMs) : median;
   fmt::print("{:<8} {:>14} {:>16} {:>14} {:>8}\n", "frames", "first frame ms", "median frame ms", "max frame ms", "fps");
-  fmt::print("{:<8} {:>14.1f} {:>16.1f} {:>14.1f} {:>8.2f}\n", frameMs.size(), frameMs[0], median, rest.empty() ? frameMs[0] : rest.back(),
-             1000.0 / median);
+  fmt::print("{:<8} {:>14.1f} {:>16.1f} {:>14.1f} {:>8.2f}\n", frameMs.size(), frameMs[0], median, maxMs, 1000.0 / interval);
 }
 
 std::ofstream openStatsFile(const std::string& path, bool append) {

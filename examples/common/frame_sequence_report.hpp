@@ -14,8 +14,9 @@ namespace sb::cli {
 /// "frame 3/20  5.1 fps  ETA 3 s" on stderr, rewritten in place; a newline after the last.
 void printProgress(uint32_t done, uint32_t total, std::chrono::steady_clock::time_point start);
 /// The end-of-run table: frames, first frame ms (shader compilation, first-touch memory)
-/// apart from the median and max of the rest, and fps.
-void printFrameSummary(const std::vector<double>& frameMs);
+/// apart from the median and max of the rest, and fps: from the median frame, or from the
+/// median interval between finished frames when given (pipelined frames overlap).
+void printFrameSummary(const std::vector<double>& frameMs, const std::vector<double>& intervalMs = {});
 /// The stats file (its folder created, appended to when asked), or a closed stream for an
 /// empty path; throws sb::Error(Io) when it cannot be written.
 std::ofstream openStatsFile(const std::string& path, bool append);

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
+#include <functional>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,7 +35,7 @@ struct Options {
   sb::cli::ModelArguments model;
   sb::cli::LiveArguments live;
   std::string layout, capability, mode = "sort-both", schedule = "ilca", size = "1280x960";
-  uint32_t frames = 8;
+  uint32_t frames = 8, pipelineDepth = 1;
   double rankTimeout = 60;
   std::string out = "out/frame_%04d.exr", stats, camera = "orbit", network = "modern", calibration;
   std::string dpbpDevice = "auto", compositeDevice = "auto", displayCompression = "lz4";
@@ -47,16 +49,24 @@ std::string overlayPath(const std::string& framePath) {
   return (p.parent_path() / (p.stem().string() + "_overlay.png")).string();
 }
 
+// Where rank 0's frames come from: submit a camera, collect the oldest frame submitted;
+// up to `depth` frames in flight.
+struct FrameSource {
+  std::function<void(const sb::Camera&, const sb::FrameRequest&)> submit;
+  std::function<sb::ClusterFrame()> collect;
+  uint32_t depth = 1;
+};
+
 // What a run leaves for its summary.
 struct RunSummary {
-  std::vector<double> frameMs;
-  uint32_t skipped = 0;  // --resume: frames already on disk
+  std::vector<double> frameMs;     // each frame's latency: camera given to frame collected
+  std::vector<double> intervalMs;  // between consecutive collected frames (throughput)
+  uint32_t skipped = 0;            // --resume: frames already on disk
   sb::FrameStats last;
 };
 
 // Rank 0's loop, shared by the single process and the cluster: render, write, report.
-template <typename RenderFn>
-RunSummary renderSequence(const Options& o, const sb::cli::CameraPath& path, const sb::Scene& scene, RenderFn render) {
+RunSummary renderSequence(const Options& o, const sb::cli::CameraPath& path, const sb::Scene& scene, const FrameSource& source) {
   const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
   std::ofstream stats = sb::cli::openStatsFile(o.stats, o.resume);
   if (o.resume) {  // what an interrupted run left half-written never became a frame
@@ -65,32 +75,42 @@ RunSummary renderSequence(const Options& o, const sb::cli::CameraPath& path, con
     if (const size_t removed = sb::removeUnfinishedWrites(files))
       fmt::print(stderr, "sortboth-viewer: --resume removed {} unfinished writes\n", removed);
   }
+  // --resume: frames are written atomically, so a frame file that exists is complete.
+  const auto done = [](const std::string& file) { return std::filesystem::is_regular_file(file) && std::filesystem::file_size(file) > 0; };
+  std::vector<uint32_t> toRender;
+  for (uint32_t f = 0; f < o.frames; ++f) {
+    if (o.resume && done(sb::cli::frameFileName(o.out, f)) && (!o.overlay || done(overlayPath(sb::cli::frameFileName(o.out, f))))) continue;
+    toRender.push_back(f);
+  }
   sb::FrameWriter writer;
   RunSummary run;
-  std::vector<double>& frameMs = run.frameMs;
+  run.skipped = o.frames - uint32_t(toRender.size());
   const auto start = Clock::now();
-  for (uint32_t f = 0; f < o.frames; ++f) {
-    // --resume: frames are written atomically, so a frame file that exists is complete.
-    const auto done = [](const std::string& file) {
-      return std::filesystem::is_regular_file(file) && std::filesystem::file_size(file) > 0;
-    };
-    if (o.resume && done(sb::cli::frameFileName(o.out, f)) && (!o.overlay || done(overlayPath(sb::cli::frameFileName(o.out, f))))) {
-      ++run.skipped;
-      continue;
-    }
-    const auto frameStart = Clock::now();
-    const sb::Camera camera = path.at(scene, f, o.frames, float(size.width) / float(size.height));
-    sb::ClusterFrame frame = render(camera, sb::FrameRequest{.width = size.width, .height = size.height, .overlay = o.overlay});
+  std::deque<std::pair<uint32_t, Clock::time_point>> inFlight;  // frame number, when its camera was given
+  std::optional<Clock::time_point> lastCollected;
+  const auto collectOne = [&] {
+    sb::ClusterFrame frame = source.collect();
+    const auto [f, submitted] = inFlight.front();
+    inFlight.pop_front();
     const std::string file = sb::cli::frameFileName(o.out, f);
     if (frame.overlay) writer.push(overlayPath(file), std::move(*frame.overlay));
     writer.push(file, std::move(frame.image));
-    frameMs.push_back(msSince(frameStart));
+    run.frameMs.push_back(msSince(submitted));
+    if (lastCollected) run.intervalMs.push_back(msSince(*lastCollected));
+    lastCollected = Clock::now();
     frame.stats.frame = f;
-    frame.stats.frameMs = frameMs.back();
+    frame.stats.frameMs = run.frameMs.back();
     if (stats) stats << sb::frameStatsJson(frame.stats) << "\n";
-    sb::cli::printProgress(f + 1 - run.skipped, o.frames - run.skipped, start);
+    sb::cli::printProgress(uint32_t(run.frameMs.size()), uint32_t(toRender.size()), start);
     run.last = std::move(frame.stats);
+  };
+  for (uint32_t f : toRender) {
+    inFlight.emplace_back(f, Clock::now());
+    source.submit(path.at(scene, f, o.frames, float(size.width) / float(size.height)),
+                  sb::FrameRequest{.width = size.width, .height = size.height, .overlay = o.overlay});
+    if (inFlight.size() == source.depth) collectOne();
   }
+  while (!inFlight.empty()) collectOne();
   writer.finish();
   return run;
 }
@@ -126,6 +146,8 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
   sb::cli::frameFileName(o.out, 0);  // a bad pattern fails before any work, on every rank
   if (o.layout.empty() && world->size() > 1)
     throw sb::Error(sb::ErrorCode::InvalidArgument, "several ranks need --layout KxN (or --layout auto)");
+  if (o.live.port && o.pipelineDepth != 1)
+    throw sb::Error(sb::ErrorCode::InvalidArgument, "--serve renders one frame at a time, the lowest latency: leave out --pipeline-depth");
   const sb::cli::CameraPath path = sb::cli::CameraPath::parse(o.camera);
 
   // The scene on every rank; a failure anywhere stops everyone together.
@@ -156,9 +178,12 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
       return frame;
     };
     if (o.live.port) return serveLive(renderOne, sb::cli::kSingleProcess);
-    const RunSummary run = renderSequence(o, path, *scene, renderOne);
+    std::optional<sb::ClusterFrame> rendered;
+    const FrameSource source{.submit = [&](const sb::Camera& c, const sb::FrameRequest& r) { rendered = renderOne(c, r); },
+                             .collect = [&] { return std::move(*std::exchange(rendered, std::nullopt)); }};
+    const RunSummary run = renderSequence(o, path, *scene, source);
     fmt::print("sortboth-viewer: {} frames (single process) -> {}\n", o.frames, sb::cli::frameFileName(o.out, 0));
-    sb::cli::printFrameSummary(run.frameMs);
+    sb::cli::printFrameSummary(run.frameMs, run.intervalMs);
     if (run.skipped > 0) fmt::print("sortboth-viewer: --resume skipped {} frames already on disk\n", run.skipped);
     return 0;
   }
@@ -172,18 +197,22 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
                            .displayCompression = sb::parseDisplayCompression(o.displayCompression),
                            .dpbpDevice = sb::parseComputeDevice(o.dpbpDevice),
                            .compositeDevice = sb::parseComputeDevice(o.compositeDevice),
-                           .rankTimeoutSeconds = o.rankTimeout};
+                           .rankTimeoutSeconds = o.rankTimeout,
+                           .pipelineDepth = o.pipelineDepth};
   if (!o.capability.empty()) config.capability = sb::cli::parseCapabilityList(o.capability);
   sb::ClusterRenderer cluster(*world, *scene, config);
   if (!cluster.isClient()) return cluster.serve(), 0;
   const auto renderOnCluster = [&](const sb::Camera& c, const sb::FrameRequest& r) { return cluster.renderFrame(c, r); };
   if (o.live.port) return serveLive(renderOnCluster, cluster.layout().text());
-  const RunSummary run = renderSequence(o, path, *scene, renderOnCluster);
+  const FrameSource source{.submit = [&](const sb::Camera& c, const sb::FrameRequest& r) { cluster.submitFrame(c, r); },
+                           .collect = [&] { return cluster.collectFrame(); },
+                           .depth = o.pipelineDepth};
+  const RunSummary run = renderSequence(o, path, *scene, source);
   const sb::ClusterLayout& layout = cluster.layout();
   fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes), DPBP on {}, compositing on {} -> {}\n", o.frames,
              o.mode, layout.text(), layout.clusters(), layout.nodes(), cluster.dpbpDevice(), sb::cli::compositeDevices(run.last),
              sb::cli::frameFileName(o.out, 0));
-  sb::cli::printFrameSummary(run.frameMs);
+  sb::cli::printFrameSummary(run.frameMs, run.intervalMs);
   if (run.skipped > 0) fmt::print("sortboth-viewer: --resume skipped {} frames already on disk\n", run.skipped);
   return 0;
 }
@@ -222,6 +251,11 @@ int main(int argc, char** argv) {
   app.add_option("--composite-device", o.compositeDevice,
                  "Where the nodes merge layers: cpu, gpu (Vulkan compute) or auto (times both on the first frames)")
       ->capture_default_str();
+  app.add_option("--pipeline-depth", o.pipelineDepth,
+                 "Frames in flight: 1, or 2 (rank 0 partitions the next frame while the nodes finish this one: more fps, "
+                 "about the same latency); --serve renders at 1, the lowest latency")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 2));
   app.add_option("--mode", o.mode, "sort-both, sort-first, sort-last, sort-last-depth or sort-both-depth")->capture_default_str();
   app.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
   app.add_option("--size", o.size, "Frame size WxH")->capture_default_str();
