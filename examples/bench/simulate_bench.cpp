@@ -53,6 +53,12 @@ nlohmann::json frameJson(PipelineMode mode, const ClusterLayout& layout, const s
           {"speedup_end_to_end", medianOf(frames, [&](const VirtualFrame& f) { return reference(f) / f.frameMs; })},
           {"server_ms", server},
           {"frame_ms", medianOf(frames, [](const VirtualFrame& f) { return f.frameMs; })},
+          // Back-to-back frames at pipeline depth 1 and 2: throughput and latency, end to end.
+          {"fps_end_to_end", medianOf(frames, [](const VirtualFrame& f) { return f.depth1.fps(); })},
+          {"latency_ms", medianOf(frames, [](const VirtualFrame& f) { return f.depth1.latencyMs; })},
+          {"fps_end_to_end_depth2", medianOf(frames, [](const VirtualFrame& f) { return f.depth2.fps(); })},
+          {"latency_ms_depth2", medianOf(frames, [](const VirtualFrame& f) { return f.depth2.latencyMs; })},
+          {"bytes_to_display", medianOf(frames, [](const VirtualFrame& f) { return f.bytesToDisplay; })},
           {"client_ms", medianOf(frames, [](const VirtualFrame& f) { return f.clientMs; })},
           {"render_ms_max", render},
           {"redistribution_ms", server - render},
@@ -74,16 +80,18 @@ nlohmann::json frameJson(PipelineMode mode, const ClusterLayout& layout, const s
 }
 
 void printRow(const nlohmann::json& j) {
-  fmt::print("{:<8} {:<16} {:>5} {:>8} {:>8.1f} {:>10.2f} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>9.2f}\n",
+  fmt::print("{:<8} {:<16} {:>5} {:>8} {:>8.1f} {:>10.2f} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>9.2f} {:>7.1f} {:>7.1f} {:>8.1f}\n",
              j["network"].get<std::string>(), j["mode"].get<std::string>(), j["nodes"].get<uint32_t>(), j["layout"].get<std::string>(),
              j["speedup"].get<double>(), j["server_ms"].get<double>(), j["render_ms_max"].get<double>(),
              j["redistribution_ms"].get<double>(), j["frame_ms"].get<double>(), j["bytes_intra"].get<double>() / 1e6,
-             j["pixel_bytes"].get<double>() / 1e6);
+             j["pixel_bytes"].get<double>() / 1e6, j["fps_end_to_end"].get<double>(), j["fps_end_to_end_depth2"].get<double>(),
+             j["latency_ms_depth2"].get<double>());
 }
 
 void printHeader() {
-  fmt::print("{:<8} {:<16} {:>5} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9}   (all MODELLED)\n", "network", "mode", "nodes",
-             "layout", "speedup", "server ms", "render ms", "redist ms", "frame ms", "MB intra", "MB pixels");
+  fmt::print("{:<8} {:<16} {:>5} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>7} {:>7} {:>8}   (all MODELLED)\n", "network",
+             "mode", "nodes", "layout", "speedup", "server ms", "render ms", "redist ms", "frame ms", "MB intra", "MB pixels", "fps d1",
+             "fps d2", "lat d2");
 }
 
 struct Config {

@@ -23,7 +23,7 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   c.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
-  c.add_flag("--sparse", o.sparse, "Active-pixel encoding of layer pieces inside clusters");
+  c.add_option("--sparse", o.sparse, "Active-pixel encoding of layer pieces inside clusters (on/off)")->capture_default_str();
   c.add_option(
        "--display-compression", o.displayCompression,
        "Tiles to the display: none (raw RGBA8), lz4 or zstd (active-pixel runs compressed, the heads' and display's CPU time charged)")

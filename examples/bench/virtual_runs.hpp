@@ -20,8 +20,8 @@ struct VirtualOptions {
   std::string network = "2004";
   uint32_t frames = 3;
   std::string schedule = "ilca";
-  bool sparse = false;
-  std::string displayCompression = "none";                     ///< how heads send tiles to the display
+  bool sparse = true;                                          ///< the viewer's defaults: sparse pieces, LZ4 tiles
+  std::string displayCompression = "lz4";                      ///< how heads send tiles to the display
   bool balancedStrips = false;                                 ///< VirtualClusterConfig::balanceRows
   uint32_t pieces = pipelinePartitionOptions().piecesPerAxis;  ///< DPBP pieces per axis of a group box
   bool costCells = pipelinePartitionOptions().costCells;       ///< PartitionOptions::costCells

@@ -84,6 +84,33 @@ TEST(Timeline, HandBuiltPipelineHasTheHandComputedCriticalPath) {
   EXPECT_EQ(r.bytes[1], 400u);
 }
 
+// The client submits (1 ms, then 1000 bytes to the node), the node renders 10 ms and
+// sends 2000 bytes back, the client displays (1 ms).
+Timeline oneFrame() {
+  Timeline t(2);
+  t.compute(0, 1.0, "partition");
+  t.receive(1, t.send(0, 1, 1000));
+  t.mark(0, "submitted");
+  t.compute(1, 10.0, "render");
+  t.receive(0, t.send(1, 0, 2000));
+  t.compute(0, 1.0, "display");
+  return t;
+}
+
+TEST(Timeline, PipelinedCopiesOverlapFramesUpToTheDepth) {
+  const auto marks = [](uint32_t depth) { return oneFrame().pipelined(6, depth, "submitted").run(slowNetwork(), allIntra).marks[0]; };
+  const auto depth1 = marks(1);
+  // One at a time: 1 + (1 + 1) + 10 + (2 + 1) + 1 = 17 ms per frame, each its own latency.
+  EXPECT_NEAR(depth1.at("done#5") - depth1.at("done#4"), 17.0, 1e-9);
+  EXPECT_NEAR(depth1.at("done#5") - depth1.at("submit#5"), 17.0, 1e-9);
+  // Two in flight: the node's 10 ms render sets the pace; a frame waits one period in the
+  // queue, so its latency is two periods.
+  const auto depth2 = marks(2);
+  EXPECT_NEAR(depth2.at("done#5") - depth2.at("done#4"), 10.0, 1e-9);
+  EXPECT_NEAR(depth2.at("done#5") - depth2.at("submit#5"), 20.0, 1e-9);
+  EXPECT_THROW(oneFrame().pipelined(6, 2, "no such mark"), Error);
+}
+
 TEST(Timeline, AReceiveThatIsNeverSentIsAnError) {
   Timeline t(2);
   t.receive(1, 12345);

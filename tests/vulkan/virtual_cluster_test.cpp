@@ -42,7 +42,12 @@ TEST_F(VirtualClusterTest, FramesEqualTheSingleNodeRenderInEveryMode) {
     EXPECT_IMAGES_EQUAL(reference, frame.image, "virtual_" + name);
     EXPECT_GT(frame.serverMs, 0) << name;
     EXPECT_GE(frame.frameMs, frame.serverMs) << name;
-    EXPECT_EQ(frame.bytesToDisplay, uint64_t{w} * h * 4) << name;  // every tile once, RGBA8
+    EXPECT_LT(frame.bytesToDisplay, uint64_t{w} * h * 4) << name;  // every tile once, LZ4 runs (the default)
+    // Back to back: one frame at a time takes this frame's time; two in flight are no slower.
+    EXPECT_NEAR(frame.depth1.latencyMs, frame.frameMs, 0.01 * frame.frameMs) << name;
+    EXPECT_NEAR(frame.depth1.periodMs, frame.frameMs, 0.01 * frame.frameMs) << name;
+    EXPECT_LE(frame.depth2.periodMs, frame.depth1.periodMs * 1.0001) << name;
+    EXPECT_GE(frame.depth2.latencyMs, frame.depth2.periodMs * 0.9999) << name;
   }
 }
 
@@ -99,7 +104,13 @@ TEST_F(VirtualClusterTest, BytesFollowTheLayout) {
   const Camera camera = cameraFor(scene, w, h);
   auto run = [&](PipelineMode mode, const char* layout) {
     VirtualCluster cluster(device(), scene,
-                           {.mode = mode, .layout = ClusterLayout::parse(layout), .schedule = "direct-send", .width = w, .height = h});
+                           {.mode = mode,
+                            .layout = ClusterLayout::parse(layout),
+                            .schedule = "direct-send",
+                            .sparse = false,
+                            .width = w,
+                            .height = h,
+                            .displayCompression = DisplayCompression::None});
     return cluster.renderFrame(camera);
   };
   const uint64_t frameBytes = uint64_t{w} * h * 4;
@@ -128,7 +139,8 @@ TEST_F(VirtualClusterTest, ImpossibleConfigurationsAreRefused) {
   EXPECT_THROW(make(zeroCapability), Error);
   EXPECT_THROW(make(tooManyNodes), Error);
   EXPECT_THROW(make(unknownSchedule), Error);
-  EXPECT_THROW(make({.layout = twoByTwo, .balanceRows = true}), Error) << "balanced strips without sparse pieces do nothing";
+  EXPECT_THROW(make({.layout = twoByTwo, .sparse = false, .balanceRows = true}), Error)
+      << "balanced strips without sparse pieces do nothing";
 }
 
 }  // namespace

@@ -59,6 +59,7 @@ struct NetworkModel {
 class Timeline {
  public:
   explicit Timeline(int nodes);
+  Timeline(Timeline&& other) noexcept : programs_(std::move(other.programs_)), nextMessage_(other.nextMessage_.load()) {}
   int nodes() const { return static_cast<int>(programs_.size()); }
   /// Adds work to node's program (thread-safe across nodes; one thread per node).
   void compute(int node, double ms, const std::string& label);
@@ -78,6 +79,11 @@ class Timeline {
   /// Replays every program; linkOf(from, to) gives the class of each message's link.
   /// Throws sb::Error(InvalidArgument) when a receive never gets its message.
   Result run(const NetworkModel& network, const std::function<LinkClass(int, int)>& linkOf) const;
+  /// `frames` back-to-back copies of this one-frame timeline, as a pipelined client runs
+  /// them: node 0's program is cut at its mark `submitted` into submit and collect, and
+  /// frame i + depth - 1 is submitted before frame i is collected. Node 0 marks
+  /// "submit#i" and "done#i"; the other nodes run their copies in order.
+  Timeline pipelined(uint32_t frames, uint32_t depth, const std::string& submitted) const;
 
  private:
   struct Op {
@@ -99,7 +105,7 @@ struct VirtualClusterConfig {
   std::vector<float> capability;  ///< per node (> 0, empty = all 1): its relative speed, which
                                   ///< the partitions follow; a node of capability c renders in measured / c ms
   std::string schedule = "ilca";
-  bool sparse = false;       ///< active-pixel pieces inside clusters
+  bool sparse = true;        ///< active-pixel pieces inside clusters (as ClusterConfig)
   bool balanceRows = false;  ///< CompositeJob::balanceRows: strips split by active pixels
   NetworkModel network = NetworkModel::preset("2004");
   uint32_t width = 1280, height = 960;
@@ -113,8 +119,8 @@ struct VirtualClusterConfig {
   /// and, per cluster, SlabShares for the next split of its tile.
   bool renderFeedback = true;
   /// How heads send tiles to the display; the heads' encoding and the display's decoding
-  /// are charged as measured CPU time. (The viewer's default is Lz4; results.md was made raw.)
-  DisplayCompression displayCompression = DisplayCompression::None;
+  /// are charged as measured CPU time (the viewer's default, Lz4).
+  DisplayCompression displayCompression = DisplayCompression::Lz4;
 };
 
 /// One modelled frame. Times are on the virtual timeline, in ms from the frame's start.
@@ -140,6 +146,14 @@ struct VirtualFrame {
   double tilePixels = 0;                ///< mean tile area (pixels)
   std::vector<double> nodeCompositeMs;  ///< compositing work per node (CPU time)
   NetworkModel network;                 ///< what the times above were modelled with
+  /// Back-to-back frames of this camera, replayed from this frame's timeline (the steady
+  /// state of 8 frames) at ClusterConfig::pipelineDepth 1 and 2: the interval between
+  /// finished frames, and a frame's latency from camera given to frame complete.
+  struct Pipelined {
+    double periodMs = 0, latencyMs = 0;
+    double fps() const { return periodMs > 0 ? 1000.0 / periodMs : 0; }
+  };
+  Pipelined depth1, depth2;
   /// The single-node render of the same camera, measured next to this frame by whoever
   /// asked (0 = not measured): speedups from it are immune to the machine's drift.
   double referenceMs = 0;

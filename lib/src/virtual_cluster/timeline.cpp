@@ -31,6 +31,37 @@ void Timeline::receive(int node, uint64_t message) { programs_.at(size_t(node)).
 
 void Timeline::mark(int node, const std::string& label) { programs_.at(size_t(node)).push_back({Op::Mark, 0, -1, 0, 0, label}); }
 
+Timeline Timeline::pipelined(uint32_t frames, uint32_t depth, const std::string& submitted) const {
+  if (frames == 0 || depth == 0) throw Error(ErrorCode::InvalidArgument, "timeline: pipelined needs frames and a depth");
+  const std::vector<Op>& client = programs_.at(0);
+  const auto cut = std::find_if(client.begin(), client.end(), [&](const Op& op) { return op.kind == Op::Mark && op.label == submitted; });
+  if (cut == client.end()) throw Error(ErrorCode::InvalidArgument, "timeline: node 0 has no mark " + submitted);
+  const uint64_t ids = nextMessage_.load();  // copy c's message m is m + c * ids: unique across copies
+  Timeline out(nodes());
+  out.nextMessage_ = ids * frames + 1;
+  auto append = [&](std::vector<Op>& to, auto first, auto last, uint32_t copy) {
+    for (auto it = first; it != last; ++it) {
+      Op op = *it;
+      if (op.kind == Op::Send || op.kind == Op::Receive) op.message += uint64_t{copy} * ids;
+      to.push_back(std::move(op));
+    }
+  };
+  for (size_t node = 1; node < programs_.size(); ++node)
+    for (uint32_t c = 0; c < frames; ++c) append(out.programs_[node], programs_[node].begin(), programs_[node].end(), c);
+  std::vector<Op>& zero = out.programs_[0];
+  auto collect = [&](uint32_t c) {
+    append(zero, std::next(cut), client.end(), c);
+    zero.push_back({Op::Mark, 0, -1, 0, 0, "done#" + std::to_string(c)});
+  };
+  for (uint32_t c = 0; c < frames; ++c) {
+    zero.push_back({Op::Mark, 0, -1, 0, 0, "submit#" + std::to_string(c)});
+    append(zero, client.begin(), cut, c);
+    if (c + 1 >= depth) collect(c + 1 - depth);
+  }
+  for (uint32_t c = frames + 1 > depth ? frames + 1 - depth : 0; c < frames; ++c) collect(c);
+  return out;
+}
+
 double Timeline::Result::endMs() const { return finishMs.empty() ? 0 : *std::max_element(finishMs.begin(), finishMs.end()); }
 
 Timeline::Result Timeline::run(const NetworkModel& network, const std::function<LinkClass(int, int)>& linkOf) const {

@@ -25,10 +25,24 @@ using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 constexpr const char* kTileReceived = "tile-received";
+constexpr const char* kSubmitted = "submitted";  // the client's end of phase 1: the nodes have their tiles
+constexpr uint32_t kPipelinedFrames = 8;         // back-to-back copies replayed for fps and latency
 
 LinkClass linkBetween(const ClusterLayout& layout, int a, int b) {
   if (a == 0 || b == 0) return LinkClass::BetweenClusters;
   return layout.clusterOf(uint32_t(a - 1)) == layout.clusterOf(uint32_t(b - 1)) ? LinkClass::InsideCluster : LinkClass::BetweenClusters;
+}
+
+// The steady state of back-to-back copies of one frame: the second half, once the
+// pipeline has filled.
+VirtualFrame::Pipelined pipelinedTiming(const Timeline& frame, uint32_t depth, const NetworkModel& network, const ClusterLayout& layout) {
+  const Timeline::Result run =
+      frame.pipelined(kPipelinedFrames, depth, kSubmitted).run(network, [&](int a, int b) { return linkBetween(layout, a, b); });
+  auto at = [&](const char* what, uint32_t i) { return run.marks[0].at(what + std::to_string(i)); };
+  const uint32_t from = kPipelinedFrames / 2, last = kPipelinedFrames - 1, counted = last - from + 1;
+  VirtualFrame::Pipelined out{.periodMs = (at("done#", last) - at("done#", from - 1)) / counted};
+  for (uint32_t i = from; i <= last; ++i) out.latencyMs += (at("done#", i) - at("submit#", i)) / counted;
+  return out;
 }
 
 }  // namespace
@@ -56,6 +70,8 @@ void VirtualFrame::retime(const NetworkModel& other) {
     if (const auto c = work.find("composite"); c != work.end()) f.nodeCompositeMs[j] = c->second;
     f.compositeMsMax = std::max(f.compositeMsMax, f.nodeCompositeMs[j]);
   }
+  f.depth1 = pipelinedTiming(*timeline, 1, other, layout);
+  f.depth2 = pipelinedTiming(*timeline, 2, other, layout);
 }
 
 VirtualFrame VirtualFrame::timedOn(const NetworkModel& other) const {
@@ -201,6 +217,7 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
     timeline.mark(head, kTileReceived);
     frame.bytesClientToHeads += bytes;
   }
+  timeline.mark(0, kSubmitted);
 
   // Phase 2 in every cluster, then phase 3: tiles to the display.
   frame.image = Image(s.config.width, s.config.height);
