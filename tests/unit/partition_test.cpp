@@ -156,7 +156,15 @@ TEST(Partitioners, CostCellsKeepTheListsExact) {
 TEST(CostCells, OneIntervalPerCellOnScreenWeighingItsTriangles) {
   const Frame f = makeFrame(161, 121, 30000, 1000);
   PartitionOptions options;
-  const std::vector<ScreenInterval> groups = projectUnits(f.scene, f.camera, f.width, f.height, options);
+  // Groups projected from their axis-aligned boxes, which hold every box of their cells
+  // (their oriented boxes hold the cells' vertices, not the cells' axis-aligned boxes).
+  Scene axisAligned = f.scene;
+  for (GroupNode& node : axisAligned.groupTree) {
+    if (!node.isLeaf()) continue;
+    const Aabb& b = axisAligned.groups[node.firstGroup].bounds;
+    node.box = OrientedBox{.center = (b.min + b.max) * 0.5f, .halfExtent = (b.max - b.min) * 0.5f};
+  }
+  const std::vector<ScreenInterval> groups = projectUnits(axisAligned, f.camera, f.width, f.height, options);
   options.costCells = true;
   const std::vector<ScreenInterval> cells = projectUnits(f.scene, f.camera, f.width, f.height, options);
   EXPECT_EQ(cells.size(), f.scene.costCells.size());  // the whole molecule is in view
@@ -164,8 +172,8 @@ TEST(CostCells, OneIntervalPerCellOnScreenWeighingItsTriangles) {
   for (const ScreenInterval& s : groups) groupWeight += s.weight;
   for (const ScreenInterval& s : cells) cellWeight += s.weight;
   EXPECT_EQ(cellWeight, groupWeight);
-  // Each cell's interval lies inside its group's (boxes of fewer vertices, same margins),
-  // up to a pixel of rounding.
+  // Each cell's interval lies inside its group's (a box inside a box, same margins), up to
+  // a pixel of rounding.
   for (const ScreenInterval& c : cells) {
     const auto g = std::find_if(groups.begin(), groups.end(), [&](const ScreenInterval& s) { return s.unit == c.unit; });
     ASSERT_NE(g, groups.end());

@@ -92,6 +92,46 @@ TEST(SpatialGroups, GroupsAreSpatiallyCompact) {
   EXPECT_LT(meanExtent, 0.5 * glm::length(s.bounds.extent()));
 }
 
+TEST(SpatialGroups, SmallConnectedPiecesStayInOneGroup) {
+  // The molecule's atoms share no vertices: a vertex used by two groups is an atom cut in two.
+  const Scene s = makeBuiltinScene("molecule", {.triangles = 60000, .groupSize = 1000});
+  std::vector<int64_t> groupOfVertex(s.vertices.size(), -1);
+  for (size_t g = 0; g < s.groups.size(); ++g) {
+    for (uint32_t i = s.groups[g].firstIndex; i < s.groups[g].firstIndex + s.groups[g].indexCount; ++i) {
+      int64_t& owner = groupOfVertex[s.indices[i]];
+      ASSERT_TRUE(owner < 0 || owner == int64_t(g)) << "vertex " << s.indices[i] << " in groups " << owner << " and " << g;
+      owner = int64_t(g);
+    }
+  }
+  EXPECT_GT(s.groups.size(), 40u);
+  // One mesh larger than a piece is still cut: a 40 x 40 grid of quads, 3200 triangles.
+  Scene grid;
+  grid.name = "grid";
+  for (uint32_t y = 0; y <= 40; ++y)
+    for (uint32_t x = 0; x <= 40; ++x) grid.vertices.push_back({.position = {float(x), float(y), 0.0f}, .normal = {0, 0, 1}});
+  for (uint32_t y = 0; y < 40; ++y) {
+    for (uint32_t x = 0; x < 40; ++x) {
+      const uint32_t a = y * 41 + x, b = a + 1, c = a + 41, d = c + 1;
+      for (uint32_t v : {a, b, d, a, d, c}) grid.indices.push_back(v);
+    }
+  }
+  buildSpatialGroups(grid, 500);
+  EXPECT_GE(grid.groups.size(), 7u);
+  for (const DrawGroup& g : grid.groups) EXPECT_LE(g.triangleCount(), 500u);
+}
+
+TEST(SpatialGroups, OneGroupInFileOrderKeepsTheInputAsItIs) {
+  Scene once = makeBuiltinScene("molecule", {.triangles = 20000, .groupSize = kOneGroupInFileOrder});
+  ASSERT_EQ(once.groups.size(), 1u);
+  EXPECT_EQ(once.groups[0].triangleCount(), once.triangleCount());
+  EXPECT_EQ(once.groups[0].cellCount, 0u);
+  EXPECT_EQ(once.groupTree.size(), 1u);
+  const std::vector<uint32_t> input = once.indices;
+  buildSpatialGroups(once, kOneGroupInFileOrder);  // again: nothing moves
+  EXPECT_EQ(once.indices, input);
+  once.validate();
+}
+
 TEST(SpatialGroups, CostCellsSplitEachGroupIntoSmallCompactCells) {
   const Scene s = makeBuiltinScene("molecule", {.triangles = 60000, .groupSize = 2000});
   uint32_t nextCell = 0;

@@ -44,6 +44,12 @@ TEST_F(RenderBasic, FrameHasExpectedCoverageAndLitColours) {
   EXPECT_GT(brightest, 200u) << "faces towards the headlight are bright";
   EXPECT_LT(darkest, 120u) << "silhouettes fall towards the ambient level";
   EXPECT_EQ(renderer.lastStats().trianglesDrawn, scene.triangleCount());
+  // Every vertex is shaded at least once, and at most once per corner drawn.
+  const uint64_t invocations = renderer.lastStats().vertexShaderInvocations;
+  if (invocations > 0) {  // devices without pipeline statistics report 0
+    EXPECT_GE(invocations, scene.vertices.size());
+    EXPECT_LE(invocations, 3 * scene.triangleCount());
+  }
 }
 
 TEST_F(RenderBasic, SameFrameTwiceIsIdentical) {

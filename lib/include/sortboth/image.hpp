@@ -29,6 +29,10 @@ class Image {
   Image() = default;
   /// A width x height image cleared to transparent black; throws on a zero size.
   Image(uint32_t width, uint32_t height, PixelFormat format = PixelFormat::Rgba8);
+  /// A width x height image holding a copy of `pixels` (rows top to bottom, no padding)
+  /// and, unless empty, of `depth` (one float per pixel); throws on a zero size or spans
+  /// of the wrong length.
+  Image(uint32_t width, uint32_t height, PixelFormat format, std::span<const uint8_t> pixels, std::span<const float> depth = {});
 
   uint32_t width() const { return width_; }
   uint32_t height() const { return height_; }

@@ -46,6 +46,9 @@ struct RenderStats {
   /// Of those, drawn with the fragment slab test; the rest lie wholly inside the slab and
   /// keep early depth tests (0 for renders that are not depth slabs).
   uint64_t trianglesSlabTested = 0;
+  /// Vertex shader invocations of the draws (a pipeline statistics query; 0 where the
+  /// device has none): how well the triangle order reuses transformed vertices.
+  uint64_t vertexShaderInvocations = 0;
 };
 
 /// Renders one scene on one VulkanDevice. Tiles are exact: the target is frame-sized,

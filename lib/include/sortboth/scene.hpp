@@ -101,7 +101,7 @@ struct Scene {
 
 /// Reorders the triangles of scene into groups of about groupSize triangles by recursive
 /// median splits of triangle centroids along the longest axis (opaque and translucent
-/// triangles never share a group), keeping input order inside a group, then fills
+/// triangles never share a group), each group's triangles ordered for the vertex cache, then fills
 /// groups (with AABB and oriented box), the group tree, the scene bounds and, by the same
 /// splits continued inside each group, its cost cells of at most kCostCellTriangles.
 void buildSpatialGroups(Scene& scene, uint32_t groupSize);
@@ -113,6 +113,10 @@ constexpr uint32_t kCostCellTriangles = 256;
 
 /// The default group size, chosen by measurement (docs/partitioning.md, "Draw groups").
 constexpr uint32_t kDefaultGroupSize = 4096;
+
+/// A group size that makes one group of every triangle in the input's order, without
+/// cells or vertex-cache order: the "file order, one draw" baseline of benchmarks.
+constexpr uint32_t kOneGroupInFileOrder = 0xffffffffu;
 
 /// Per-vertex normals from the triangles around each vertex (area weighted).
 void computeVertexNormals(std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, uint32_t firstVertex, uint32_t firstIndex);

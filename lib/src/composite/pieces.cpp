@@ -12,11 +12,14 @@ namespace sb::detail {
 
 Image rowsOf(const Image& image, uint32_t first, uint32_t count, CompositeMode mode) {
   if (count == 0) return {};
-  if (mode == CompositeMode::Depth) return cropImage(image, {0, first, image.width(), count});
-  Image piece(image.width(), count, image.format());  // colour only: over mode never reads depth
+  if (uint64_t{first} + count > image.height()) throw Error(ErrorCode::InvalidArgument, "composite: rows outside the layer");
   const auto rows = image.bytes().subspan(uint64_t{first} * image.rowBytes(), uint64_t{count} * image.rowBytes());
-  std::memcpy(piece.bytes().data(), rows.data(), rows.size());
-  return piece;
+  // Colour only in over mode, which never reads depth; copied straight, never cleared first.
+  const bool withDepth = mode == CompositeMode::Depth && image.hasDepth();
+  const std::span<const float> depth =
+      withDepth ? std::span<const float>(image.depth()).subspan(uint64_t{first} * image.width(), uint64_t{count} * image.width())
+                : std::span<const float>{};
+  return Image(image.width(), count, image.format(), rows, depth);
 }
 
 uint64_t wireBytes(uint32_t width, uint32_t rows, PixelFormat format, CompositeMode mode) {

@@ -22,6 +22,19 @@ Image::Image(uint32_t width, uint32_t height, PixelFormat format) : width_(width
   pixels_.assign(pixelCount() * bytesPerPixel(format), 0);
 }
 
+Image::Image(uint32_t width, uint32_t height, PixelFormat format, std::span<const uint8_t> pixels, std::span<const float> depth)
+    : width_(width), height_(height), format_(format) {
+  if (width == 0 || height == 0) {
+    throw Error(ErrorCode::InvalidArgument, "image size must be positive, got " + std::to_string(width) + "x" + std::to_string(height));
+  }
+  if (pixels.size() != pixelCount() * bytesPerPixel(format) || (!depth.empty() && depth.size() != pixelCount())) {
+    throw Error(ErrorCode::InvalidArgument, "image: " + std::to_string(pixels.size()) + " pixel bytes and " + std::to_string(depth.size()) +
+                                                " depths for a " + std::to_string(width) + "x" + std::to_string(height) + " image");
+  }
+  pixels_.assign(pixels.begin(), pixels.end());  // copied, never cleared first
+  depth_.assign(depth.begin(), depth.end());
+}
+
 glm::vec4 Image::pixelValue(uint32_t x, uint32_t y) const {
   const uint8_t* p = pixel(x, y);
   if (format_ == PixelFormat::Rgba8) return glm::vec4(p[0], p[1], p[2], p[3]) / 255.0f;

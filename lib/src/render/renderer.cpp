@@ -84,6 +84,7 @@ struct Renderer::Impl {
   detail::FrameTargets targets;
   detail::CommandSubmission submission;
   vk::raii::QueryPool timestamps{nullptr};  // begin, after draws, after copy; null if unsupported
+  vk::raii::QueryPool statistics{nullptr};  // vertex shader invocations of the draws; null if unsupported
   double timestampPeriodNs = 0;
   uint32_t maxImageDimension = 0;  // queried once, checked every frame
   RenderStats stats;
@@ -107,6 +108,11 @@ struct Renderer::Impl {
       timestamps = vk::raii::QueryPool(device.device, {.queryType = vk::QueryType::eTimestamp, .queryCount = 3});
       timestampPeriodNs = device.physicalDevice.getProperties().limits.timestampPeriod;
     }
+    if (device.pipelineStatistics) {
+      statistics = vk::raii::QueryPool(device.device, {.queryType = vk::QueryType::ePipelineStatistics,
+                                                       .queryCount = 1,
+                                                       .pipelineStatistics = vk::QueryPipelineStatisticFlagBits::eVertexShaderInvocations});
+    }
   }
 
   // Device time of the draws and of the copy, from the three timestamps.
@@ -117,6 +123,13 @@ struct Renderer::Impl {
     if (result != vk::Result::eSuccess) return;
     out.drawMs = static_cast<double>(ticks[1] - ticks[0]) * timestampPeriodNs * 1e-6;
     out.copyMs = static_cast<double>(ticks[2] - ticks[1]) * timestampPeriodNs * 1e-6;
+  }
+
+  void readStatistics(RenderStats& out) const {
+    if (!*statistics) return;
+    const auto [result, invocations] =
+        statistics.getResult<uint64_t>(0, 1, sizeof(uint64_t), vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+    if (result == vk::Result::eSuccess) out.vertexShaderInvocations = invocations;
   }
 
   const detail::MeshPipelines& pipelinesFor(vk::Format format) {
@@ -141,6 +154,7 @@ struct Renderer::Impl {
       commands.resetQueryPool(*timestamps, 0, 3);
       commands.writeTimestamp2(Stage::eAllCommands, *timestamps, 0);
     }
+    if (*statistics) commands.resetQueryPool(*statistics, 0, 1);
     const std::array<vk::ImageMemoryBarrier2, 2> toAttachment{
         layoutBarrier(color, colorAspect, Stage::eCopy, {}, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite,
                       Layout::eUndefined, Layout::eColorAttachmentOptimal),
@@ -160,6 +174,7 @@ struct Renderer::Impl {
                                                       .loadOp = vk::AttachmentLoadOp::eClear,
                                                       .storeOp = vk::AttachmentStoreOp::eStore,
                                                       .clearValue = vk::ClearValue{.depthStencil = {1.0f, 0}}};
+    if (*statistics) commands.beginQuery(*statistics, 0, {});
     commands.beginRendering({.renderArea = area,
                              .layerCount = 1,
                              .colorAttachmentCount = 1,
@@ -196,6 +211,7 @@ struct Renderer::Impl {
       }
     }
     commands.endRendering();
+    if (*statistics) commands.endQuery(*statistics, 0);
 
     const std::array<vk::ImageMemoryBarrier2, 2> toTransfer{
         layoutBarrier(color, colorAspect, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite, Stage::eCopy, Access::eTransferRead,
@@ -266,6 +282,7 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
     impl_->submission.submitAndWait();
     stats.executeMs = millisecondsSince(executeStart);
     impl_->readTimestamps(stats);
+    impl_->readStatistics(stats);
   });
 
   const auto readStart = Clock::now();

@@ -29,10 +29,18 @@ class GroupBuilder {
     }
     order_.resize(triangles);
     std::iota(order_.begin(), order_.end(), 0u);
+    findSmallPieces();
   }
 
   void build() {
     const auto triangles = static_cast<uint32_t>(order_.size());
+    if (groupSize_ == kOneGroupInFileOrder && triangles > 0) {  // the benchmark baseline: no splits, no cells
+      GroupNode root{.groupCount = 1, .triangles = triangles};
+      nodes_.push_back(root);
+      ranges_.emplace_back(0, triangles);
+      cellRanges_.emplace_back(0, 0);
+      return emit();
+    }
     const auto firstTranslucent = static_cast<uint32_t>(
         std::stable_partition(order_.begin(), order_.end(), [&](uint32_t t) { return translucent_[t] == 0; }) - order_.begin());
     if (triangles == 0) return emit();
@@ -80,6 +88,58 @@ class GroupBuilder {
     return index;
   }
 
+  // Small connected pieces (a molecule's atoms: triangles joined by shared vertices) are
+  // kept whole by the splits: each triangle takes its piece's centroid, and a split moves
+  // to the piece's edge. A piece cut in two shades its shared vertices twice, once per
+  // group: with triangle centroids 23 % of 1aon_ico.glb's atoms were cut, and lavapipe ran
+  // 22 % more vertex shader invocations than the file's own order.
+  static constexpr uint32_t kNoPiece = 0xffffffffu;
+  static constexpr uint32_t kLargestWholePiece = 1024;  // triangles; larger meshes are split anywhere
+
+  void findSmallPieces() {
+    std::vector<uint32_t> parent(scene_.vertices.size());
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto root = [&](uint32_t v) {
+      while (parent[v] != v) v = parent[v] = parent[parent[v]];
+      return v;
+    };
+    const auto triangles = static_cast<uint32_t>(centroids_.size());
+    for (uint32_t t = 0; t < triangles; ++t) {
+      const uint32_t a = root(scene_.indices[3 * t]);
+      for (int k = 1; k < 3; ++k) {
+        const uint32_t b = root(scene_.indices[3 * t + k]);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+    piece_.resize(triangles);
+    std::vector<uint32_t> count(parent.size(), 0);
+    std::vector<glm::vec3> sum(parent.size(), glm::vec3(0.0f));
+    for (uint32_t t = 0; t < triangles; ++t) {
+      piece_[t] = root(scene_.indices[3 * t]);
+      ++count[piece_[t]], sum[piece_[t]] += centroids_[t];
+    }
+    for (uint32_t t = 0; t < triangles; ++t) {
+      const uint32_t p = piece_[t];
+      if (count[p] > kLargestWholePiece) {
+        piece_[t] = kNoPiece;
+      } else {
+        centroids_[t] = sum[p] / float(count[p]);
+      }
+    }
+  }
+
+  // Moves mid to an edge of the small piece it falls in, when one side keeps something.
+  uint32_t pieceEdge(uint32_t begin, uint32_t mid, uint32_t end) {
+    const uint32_t p = piece_[order_[mid]];
+    if (p == kNoPiece) return mid;
+    const auto first = order_.begin();
+    const auto left = std::stable_partition(first + begin, first + mid, [&](uint32_t t) { return piece_[t] != p; });
+    if (left != first + begin) return static_cast<uint32_t>(left - first);  // the piece starts the right half
+    const auto right = std::stable_partition(first + mid, first + end, [&](uint32_t t) { return piece_[t] == p; });
+    if (right != first + end) return static_cast<uint32_t>(right - first);  // the piece ends the left half
+    return mid;                                                             // the piece is all there is: split it
+  }
+
   // Puts the smaller half of order_[begin, end) along the centroids' longest axis first
   // and returns where the second half starts.
   uint32_t medianSplit(uint32_t begin, uint32_t end) {
@@ -93,7 +153,7 @@ class GroupBuilder {
       const float ca = centroids_[a][axis], cb = centroids_[b][axis];
       return ca < cb || (ca == cb && a < b);
     });
-    return mid;
+    return pieceEdge(begin, mid, end);
   }
 
   // The same splits inside one group, down to cost cells of at most kCostCellTriangles.
@@ -140,15 +200,19 @@ class GroupBuilder {
       scene_.groups.push_back(group);
     }
     scene_.indices = std::move(indices);
-    for (size_t n = 0; n < nodes_.size(); ++n) {
+    // Children before parents (a node precedes its subtree): a parent's box is fitted to
+    // its children's corners, so it holds their boxes and every vertex below.
+    for (size_t n = nodes_.size(); n-- > 0;) {
       GroupNode& node = nodes_[n];
-      points.clear();
-      for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) {
-        const DrawGroup& group = scene_.groups[g];
-        node.bounds.extend(group.bounds);
-        for (int c = 0; c < 8; ++c) points.push_back(group.box.corner(c));  // contains every vertex below
+      for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) node.bounds.extend(scene_.groups[g].bounds);
+      if (node.children[0] < 0) {
+        node.box = scene_.groups[node.firstGroup].box;
+        continue;
       }
-      node.box = node.groupCount == 1 ? scene_.groups[node.firstGroup].box : fitOrientedBox(points);
+      points.clear();
+      for (const int32_t child : node.children)
+        for (int c = 0; c < 8; ++c) points.push_back(nodes_[size_t(child)].box.corner(c));
+      node.box = fitOrientedBox(points);
     }
     scene_.groupTree = std::move(nodes_);
     scene_.costCells = std::move(cells_);
@@ -156,6 +220,7 @@ class GroupBuilder {
 
   Scene& scene_;
   uint32_t groupSize_;
+  std::vector<uint32_t> piece_;  // per triangle: its small connected piece, or kNoPiece
   std::vector<glm::vec3> centroids_;
   std::vector<uint8_t> translucent_;
   std::vector<uint32_t> order_;

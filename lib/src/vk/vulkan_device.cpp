@@ -31,6 +31,7 @@ void createDevice(VulkanDevice::Impl& impl) {
   // 64-bit integers and atomics for the DPBP kernels' exact sums, where the device has them.
   impl.int64Atomics = features.get<vk::PhysicalDeviceFeatures2>().features.shaderInt64 && supported12.shaderBufferInt64Atomics;
   impl.cullDistance = features.get<vk::PhysicalDeviceFeatures2>().features.shaderCullDistance;
+  impl.pipelineStatistics = features.get<vk::PhysicalDeviceFeatures2>().features.pipelineStatisticsQuery;
   // maintenance4: glslang's Vulkan 1.3 SPIR-V declares compute sizes with LocalSizeId.
   if (!supported13.dynamicRendering || !supported13.synchronization2 || !supported13.maintenance4) {
     throw Error(ErrorCode::Vulkan, "device '" + impl.name + "' lacks dynamicRendering, synchronization2 or maintenance4 (Vulkan 1.3)");
@@ -40,6 +41,7 @@ void createDevice(VulkanDevice::Impl& impl) {
   vk::PhysicalDeviceFeatures2 enabled{.pNext = &enabled12};
   enabled.features.shaderInt64 = impl.int64Atomics ? VK_TRUE : VK_FALSE;
   enabled.features.shaderCullDistance = impl.cullDistance ? VK_TRUE : VK_FALSE;
+  enabled.features.pipelineStatisticsQuery = impl.pipelineStatistics ? VK_TRUE : VK_FALSE;
   const float priority = 1.0f;
   const vk::DeviceQueueCreateInfo queueInfo{.queueFamilyIndex = impl.queueFamily, .queueCount = 1, .pQueuePriorities = &priority};
   const vk::DeviceCreateInfo info{.pNext = &enabled, .queueCreateInfoCount = 1, .pQueueCreateInfos = &queueInfo};

@@ -19,8 +19,9 @@ struct VulkanDevice::Impl {
   std::string name;
   uint32_t queueFamily = 0;
   vk::PhysicalDeviceMemoryProperties memoryProperties;
-  bool int64Atomics = false;  // shaderInt64 + shaderBufferInt64Atomics enabled
-  bool cullDistance = false;  // shaderCullDistance enabled (slab renders cull whole triangles outside the slab)
+  bool int64Atomics = false;        // shaderInt64 + shaderBufferInt64Atomics enabled
+  bool cullDistance = false;        // shaderCullDistance enabled (slab renders cull whole triangles outside the slab)
+  bool pipelineStatistics = false;  // pipelineStatisticsQuery enabled (vertex shader invocations in RenderStats)
   vk::raii::Device device{nullptr};
   vk::raii::Queue queue{nullptr};
   vk::raii::CommandPool commandPool{nullptr};
