@@ -168,19 +168,11 @@ void mergeInFront(const std::vector<uint8_t>& message, Image& back, CompositeMod
       if (!(z[i] < 1.0f || (z[i] == 1.0f && word == 0))) std::memset(colour + i * 4, 0, 4), z[i] = 1.0f;
     }
   };
-  std::vector<uint8_t> frontColour;
-  std::vector<float> frontDepth;
   uint64_t done = 0;
   forEachActiveRun(message, back.pixelCount(), 4, true, [&](const ActiveRun& run) {
     clearNotNearer(done, run.pixel);
     done = run.pixel + run.count;
-    if (run.count == 0) return;
-    frontColour.assign(run.colour, run.colour + run.count * 4);
-    frontDepth.resize(run.count);
-    std::memcpy(frontDepth.data(), run.depth, run.count * 4);
-    mergeNearer(frontColour.data(), frontDepth.data(), colour + run.pixel * 4, z + run.pixel, run.count, 4);  // ties keep front
-    std::memcpy(colour + run.pixel * 4, frontColour.data(), run.count * 4);
-    std::memcpy(z + run.pixel, frontDepth.data(), run.count * 4);
+    if (run.count > 0) mergeInFrontRgba8(colour + run.pixel * 4, z + run.pixel, run.colour, run.depth, run.count);
   });
   clearNotNearer(done, back.pixelCount());
 }

@@ -86,4 +86,36 @@ inline bool nearerOrEmpty(const uint8_t* colour, const float* depth, uint64_t pi
   return all;
 }
 
+#if defined(__x86_64__)
+__attribute__((target("avx2"))) inline uint64_t mergeInFrontRgba8Avx2(uint8_t* colour, float* depth, const uint8_t* frontColour,
+                                                                      const uint8_t* frontDepth, uint64_t pixels) {
+  uint64_t i = 0;
+  for (; i + 8 <= pixels; i += 8) {
+    const __m256 mine = _mm256_loadu_ps(depth + i);
+    const __m256 front = _mm256_loadu_ps(reinterpret_cast<const float*>(frontDepth + 4 * i));
+    const __m256 wins = _mm256_cmp_ps(mine, front, _CMP_NLT_UQ);  // !(mine < front): front wins ties and NaN
+    _mm256_storeu_ps(depth + i, _mm256_blendv_ps(mine, front, wins));
+    auto* c = reinterpret_cast<__m256i*>(colour + 4 * i);
+    const __m256i other = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(frontColour + 4 * i));
+    _mm256_storeu_si256(c, _mm256_blendv_epi8(_mm256_loadu_si256(c), other, _mm256_castps_si256(wins)));
+  }
+  return i;
+}
+#endif
+
+/// The same rule with the pixels already in place behind: a `front` pixel (RGBA8, its
+/// depth as unaligned bytes) replaces the kept one unless the kept one is strictly nearer,
+/// exactly as mergeNearer(front, kept) would leave front.
+inline void mergeInFrontRgba8(uint8_t* colour, float* depth, const uint8_t* frontColour, const uint8_t* frontDepth, uint64_t pixels) {
+  uint64_t start = 0;
+#if defined(__x86_64__)
+  if (__builtin_cpu_supports("avx2")) start = mergeInFrontRgba8Avx2(colour, depth, frontColour, frontDepth, pixels);
+#endif
+  for (uint64_t i = start; i < pixels; ++i) {
+    float front;
+    std::memcpy(&front, frontDepth + 4 * i, 4);
+    if (!(depth[i] < front)) depth[i] = front, std::memcpy(colour + 4 * i, frontColour + 4 * i, 4);
+  }
+}
+
 }  // namespace sb::detail
