@@ -95,6 +95,27 @@ TEST(Compositing, EveryScheduleModeCountAndSizeMatchesTheReference) {
   EXPECT_EQ(cases, 6 * 2 * 8 * 3);
 }
 
+TEST(Compositing, DepthTiesGoToTheNearerPositionInEverySchedule) {
+  // Four depth values only: most covered pixels tie with another layer's.
+  for (const std::string& schedule : scheduleNames()) {
+    for (uint32_t n : {3u, 8u}) {
+      std::vector<Image> layers;
+      for (uint32_t p = 0; p < n; ++p) {
+        layers.push_back(makeLayer(17, 12, p, Content::Opaque, true));
+        for (float& z : layers.back().depth())
+          if (z < 1.0f) z = std::floor(z * 4.0f) / 4.0f;
+      }
+      std::vector<int> order(n);
+      std::iota(order.rbegin(), order.rend(), 0);  // depth order reversed against rank order
+      const Image expected = compositeReference(layers, CompositeMode::Depth);
+      for (const bool sparse : {false, true}) {
+        const Image actual = runSchedule({schedule, CompositeMode::Depth, n, 17, 12, Content::Opaque}, layers, order, nullptr, sparse);
+        EXPECT_TRUE(compareImages(expected, actual).identical()) << schedule << " n " << n << (sparse ? " sparse" : "");
+      }
+    }
+  }
+}
+
 TEST(Compositing, TranslucentLayersStayWithinOneStep) {
   // serial and direct-send composite in the reference's order (exact); ilca and
   // binary-swap associate differently, and 8-bit over rounds at each step.

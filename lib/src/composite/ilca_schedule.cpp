@@ -24,8 +24,11 @@ class IlcaSchedule final : public CompositingSchedule {
     const uint32_t first = strips[i], rows = strips[i + 1] - strips[i];
     Image far = rowsOf(layer, first, rows, job.mode);  // the run i .. (behind)
     std::optional<Image> near;                         // the run 0 .. i-1 (in front)
-    // While the near run is one sparse piece it stays a message, merged run by run at the end.
-    std::optional<std::vector<uint8_t>> nearRuns;
+    // Sparse pieces in front stay messages, merged run by run into far at the end, nearest
+    // last. Depth mode keeps them all (nearest wins, ties to the nearer position, in any
+    // grouping); over mode only a lone one (its rounding follows the accumulators).
+    const bool runs = mergesRuns(layer, job);
+    std::vector<std::vector<uint8_t>> nearRuns;
     // Every piece is sent before the first receive: sends do not wait (the transport
     // buffers them), so no rank's sending waits on another's receiving. With a send and a
     // receive per step, a late rank held up every rank that needed its piece, then every
@@ -39,18 +42,18 @@ class IlcaSchedule final : public CompositingSchedule {
       if (rows == 0) continue;
       if (from > i) {
         receiveBehind(t, order[from], kStepTag + int(j), far, job);  // the new layer lies behind the run
-      } else if (near || nearRuns) {
-        if (nearRuns) near = decodeSparse(*nearRuns, layer.width(), rows, layer.format(), job.mode), nearRuns.reset();
+      } else if (runs && (job.mode == CompositeMode::Depth || (!near && nearRuns.empty()))) {
+        nearRuns.push_back(t.recvMessage(order[from], kStepTag + int(j)));
+      } else if (near || !nearRuns.empty()) {
+        if (!near) near = decodeSparse(nearRuns[0], layer.width(), rows, layer.format(), job.mode), nearRuns.clear();
         receiveBehind(t, order[from], kStepTag + int(j), *near, job);
-      } else if (mergesRuns(layer, job)) {
-        nearRuns = t.recvMessage(order[from], kStepTag + int(j));
       } else {
         near = receiveRows(t, order[from], kStepTag + int(j), layer.width(), rows, layer.format(), job.mode, job.sparse);
       }
     }
     CompositeResult result;
     result.firstRow = first;
-    if (nearRuns) mergeInFront(*nearRuns, far, job.mode);
+    for (auto piece = nearRuns.rbegin(); piece != nearRuns.rend(); ++piece) mergeInFront(*piece, far, job.mode);
     if (rows > 0) result.strip = near ? combine(std::move(*near), far, job) : std::move(far);
     return result;
   }
