@@ -8,9 +8,11 @@ namespace sb {
 // an arena exceeds 128 KiB, and serves blocks above the mmap threshold with fresh mmaps.
 // The threshold cannot be raised above 32 MiB, so a larger frame (over 2896x2896 RGBA8)
 // would be a fresh mmap, page-faulted in, every frame: no mmaps at all keeps those blocks
-// in the heap as well, where a freed frame is reused by the next.
+// in the heap as well, where a freed frame is reused by the next. Trimming is off
+// entirely (-1): with a 1 GiB threshold a 16384x16384 frame was handed back and faulted in
+// again every frame.
 void keepFreedMemoryMapped() {
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, -1);
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_MMAP_MAX, 0);
 }

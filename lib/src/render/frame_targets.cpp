@@ -9,8 +9,10 @@ void FrameTargets::prepare(uint32_t width, uint32_t height, vk::Format colorForm
   if (!color_ || color_->extent != extent) checkFrameFits(width, height);  // a new size: refused by name if it cannot fit
   if (!color_ || color_->extent != extent || color_->format != colorFormat) {
     color_.reset();
-    color_ = createImage2D(*device_, colorFormat, extent, vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc,
-                           vk::ImageAspectFlagBits::eColor);
+    const vk::ImageUsageFlags usage = vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc;
+    color_ = canReadAttachmentInPlace(*device_, colorFormat)
+                 ? createHostImage2D(*device_, colorFormat, extent, usage)
+                 : createImage2D(*device_, colorFormat, extent, usage, vk::ImageAspectFlagBits::eColor);
   }
   if (!depth_ || depth_->extent != extent) {
     depth_.reset();

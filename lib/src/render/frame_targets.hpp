@@ -1,6 +1,7 @@
 #pragma once
 // The frame-sized colour and depth attachments and the readback buffers, reused across
-// renders of the same frame size and format (tiles share one frame-sized target).
+// renders of the same frame size and format (tiles share one frame-sized target). On a CPU
+// device the colour attachment is a linear image the host reads in place (no copy).
 #include <optional>
 
 #include "vk/memory.hpp"

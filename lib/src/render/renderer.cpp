@@ -155,9 +155,11 @@ struct Renderer::Impl {
       commands.writeTimestamp2(Stage::eAllCommands, *timestamps, 0);
     }
     if (*statistics) commands.resetQueryPool(*statistics, 0, 1);
+    // A colour attachment the host reads in place stays in the general layout.
+    const Layout colorLayout = color.mapped ? Layout::eGeneral : Layout::eColorAttachmentOptimal;
     const std::array<vk::ImageMemoryBarrier2, 2> toAttachment{
         layoutBarrier(color, colorAspect, Stage::eCopy, {}, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite,
-                      Layout::eUndefined, Layout::eColorAttachmentOptimal),
+                      Layout::eUndefined, colorLayout),
         layoutBarrier(depth, depthAspect, Stage::eCopy, {}, Stage::eEarlyFragmentTests | Stage::eLateFragmentTests,
                       Access::eDepthStencilAttachmentRead | Access::eDepthStencilAttachmentWrite, Layout::eUndefined,
                       Layout::eDepthAttachmentOptimal)};
@@ -165,7 +167,7 @@ struct Renderer::Impl {
 
     const vk::Rect2D area{{static_cast<int32_t>(tile.x), static_cast<int32_t>(tile.y)}, {tile.width, tile.height}};
     const vk::RenderingAttachmentInfo colorAttachment{.imageView = *color.view,
-                                                      .imageLayout = Layout::eColorAttachmentOptimal,
+                                                      .imageLayout = colorLayout,
                                                       .loadOp = vk::AttachmentLoadOp::eClear,
                                                       .storeOp = vk::AttachmentStoreOp::eStore,
                                                       .clearValue = vk::ClearValue{.color = {std::array<float, 4>{0, 0, 0, 0}}}};
@@ -214,8 +216,10 @@ struct Renderer::Impl {
     if (*statistics) commands.endQuery(*statistics, 0);
 
     const std::array<vk::ImageMemoryBarrier2, 2> toTransfer{
-        layoutBarrier(color, colorAspect, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite, Stage::eCopy, Access::eTransferRead,
-                      Layout::eColorAttachmentOptimal, Layout::eTransferSrcOptimal),
+        color.mapped ? layoutBarrier(color, colorAspect, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite, Stage::eHost,
+                                     Access::eHostRead, colorLayout, colorLayout)
+                     : layoutBarrier(color, colorAspect, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite, Stage::eCopy,
+                                     Access::eTransferRead, colorLayout, Layout::eTransferSrcOptimal),
         layoutBarrier(depth, depthAspect, Stage::eEarlyFragmentTests | Stage::eLateFragmentTests, Access::eDepthStencilAttachmentWrite,
                       Stage::eCopy, Access::eTransferRead, Layout::eDepthAttachmentOptimal, Layout::eTransferSrcOptimal)};
     commands.pipelineBarrier2({.imageMemoryBarrierCount = 2, .pImageMemoryBarriers = toTransfer.data()});
@@ -223,9 +227,11 @@ struct Renderer::Impl {
 
     const vk::Offset3D offset{static_cast<int32_t>(tile.x), static_cast<int32_t>(tile.y), 0};
     const vk::Extent3D extent{tile.width, tile.height, 1};
-    commands.copyImageToBuffer(
-        *color.image, Layout::eTransferSrcOptimal, *targets.colorReadback().buffer,
-        vk::BufferImageCopy{.imageSubresource = {colorAspect, 0, 0, 1}, .imageOffset = offset, .imageExtent = extent});
+    if (!color.mapped) {
+      commands.copyImageToBuffer(
+          *color.image, Layout::eTransferSrcOptimal, *targets.colorReadback().buffer,
+          vk::BufferImageCopy{.imageSubresource = {colorAspect, 0, 0, 1}, .imageOffset = offset, .imageExtent = extent});
+    }
     if (request.readDepth) {
       commands.copyImageToBuffer(
           *depth.image, Layout::eTransferSrcOptimal, *targets.depthReadback().buffer,
@@ -275,7 +281,8 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
     // Sized for the whole frame, so tiles that change size every frame never re-create
     // (and page-fault) the readback buffers.
     const uint64_t framePixels = uint64_t{request.frameWidth} * request.frameHeight;
-    impl_->targets.prepareReadback(framePixels * bpp, request.readDepth ? framePixels * sizeof(float) : 0);
+    const bool inPlace = impl_->targets.color().mapped != nullptr;  // no colour readback buffer needed
+    impl_->targets.prepareReadback(inPlace ? 0 : framePixels * bpp, request.readDepth ? framePixels * sizeof(float) : 0);
     impl_->record(camera, request, tile, draws, culled);
     stats.recordMs = millisecondsSince(start);
     const auto executeStart = Clock::now();
@@ -286,9 +293,23 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
   });
 
   const auto readStart = Clock::now();
-  Image image(tile.width, tile.height, request.format);
-  std::memcpy(image.bytes().data(), impl_->targets.colorReadback().mapped, pixels * bpp);
-  if (request.readDepth) std::memcpy(image.depth().data(), impl_->targets.depthReadback().mapped, pixels * sizeof(float));
+  // Copied straight out of mapped memory, never cleared first: from the attachment itself
+  // where the host reads it in place (whole rows at once when the tile spans the frame),
+  // else from the readback buffer.
+  const detail::DeviceImage& color = impl_->targets.color();
+  const auto* depth = static_cast<const float*>(request.readDepth ? impl_->targets.depthReadback().mapped : nullptr);
+  const uint64_t rowBytes = uint64_t{tile.width} * bpp;
+  const uint8_t* colour = color.mapped ? color.mapped + tile.y * color.rowPitch + uint64_t{tile.x} * bpp
+                                       : static_cast<const uint8_t*>(impl_->targets.colorReadback().mapped);
+  std::optional<Image> read;
+  if (!color.mapped || color.rowPitch == rowBytes) {
+    read.emplace(tile.width, tile.height, request.format, std::span(colour, pixels * bpp), std::span(depth, depth ? pixels : 0));
+  } else {
+    read.emplace(tile.width, tile.height, request.format);
+    for (uint32_t y = 0; y < tile.height; ++y) std::memcpy(read->pixel(0, y), colour + y * color.rowPitch, rowBytes);
+    if (depth) std::memcpy(read->depth().data(), depth, pixels * sizeof(float));
+  }
+  Image image = std::move(*read);
   stats.readbackMs = millisecondsSince(readStart);
   stats.totalMs = millisecondsSince(start);
   impl_->stats = stats;

@@ -56,4 +56,40 @@ DeviceImage createImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Ext
   return result;
 }
 
+bool canReadAttachmentInPlace(const VulkanDevice::Impl& device, vk::Format format) {
+  if (device.physicalDevice.getProperties().deviceType != vk::PhysicalDeviceType::eCpu) return false;
+  const vk::FormatFeatureFlags linear = device.physicalDevice.getFormatProperties(format).linearTilingFeatures;
+  return static_cast<bool>(linear & vk::FormatFeatureFlagBits::eColorAttachment);
+}
+
+DeviceImage createHostImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent, vk::ImageUsageFlags usage) {
+  DeviceImage result;
+  result.format = format;
+  result.extent = extent;
+  result.image = vk::raii::Image(device.device, {.imageType = vk::ImageType::e2D,
+                                                 .format = format,
+                                                 .extent = {extent.width, extent.height, 1},
+                                                 .mipLevels = 1,
+                                                 .arrayLayers = 1,
+                                                 .samples = vk::SampleCountFlagBits::e1,
+                                                 .tiling = vk::ImageTiling::eLinear,
+                                                 .usage = usage,
+                                                 .sharingMode = vk::SharingMode::eExclusive,
+                                                 .initialLayout = vk::ImageLayout::eUndefined});
+  const vk::MemoryRequirements req = result.image.getMemoryRequirements();
+  const uint32_t type =
+      findMemoryType(device, req.memoryTypeBits, vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent,
+                     vk::MemoryPropertyFlagBits::eHostCached);
+  result.memory = vk::raii::DeviceMemory(device.device, {.allocationSize = req.size, .memoryTypeIndex = type});
+  result.image.bindMemory(*result.memory, 0);
+  const vk::SubresourceLayout layout = result.image.getSubresourceLayout({vk::ImageAspectFlagBits::eColor, 0, 0});
+  result.mapped = static_cast<const uint8_t*>(result.memory.mapMemory(0, req.size)) + layout.offset;
+  result.rowPitch = layout.rowPitch;
+  result.view = vk::raii::ImageView(device.device, {.image = *result.image,
+                                                    .viewType = vk::ImageViewType::e2D,
+                                                    .format = format,
+                                                    .subresourceRange = {vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1}});
+  return result;
+}
+
 }  // namespace sb::detail

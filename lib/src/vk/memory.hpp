@@ -25,10 +25,19 @@ struct DeviceImage {
   vk::raii::ImageView view{nullptr};
   vk::Format format = vk::Format::eUndefined;
   vk::Extent2D extent{};
+  /// Linear host images only: the mapped pixels, rowPitch bytes per row from the start.
+  const uint8_t* mapped = nullptr;
+  vk::DeviceSize rowPitch = 0;
 };
 
 /// Creates an optimal-tiling 2D image.
 DeviceImage createImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent, vk::ImageUsageFlags usage,
                           vk::ImageAspectFlags aspect);
+
+/// Whether colour attachments of `format` can be linear images the host reads in place:
+/// on a CPU device (lavapipe), where that saves the copy into a readback buffer.
+bool canReadAttachmentInPlace(const VulkanDevice::Impl& device, vk::Format format);
+/// Creates a linear-tiling colour image in mapped host-coherent memory (see above).
+DeviceImage createHostImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent, vk::ImageUsageFlags usage);
 
 }  // namespace sb::detail
