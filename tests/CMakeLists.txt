@@ -142,6 +142,13 @@ add_test(NAME mpi.viewer.hung_rank_times_out
           ${CMAKE_CURRENT_BINARY_DIR}/mpi-hung)
 set_tests_properties(mpi.viewer.hung_rank_times_out PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 120 RUN_SERIAL TRUE)
 
+# netlab: ranks in network namespaces over shaped TCP (scripts/netlab); skips without root or namespaces.
+add_test(NAME netlab.viewer_2x2_equals_single_render
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netlab/viewer_over_netlab_test.sh ${PROJECT_SOURCE_DIR}/scripts/netlab
+    $<TARGET_FILE:sortboth-viewer> $<TARGET_FILE:compare_images> ${CMAKE_CURRENT_BINARY_DIR}/netlab-viewer)
+set_tests_properties(netlab.viewer_2x2_equals_single_render PROPERTIES LABELS netlab ENVIRONMENT "${mpi_env}" TIMEOUT 400
+  RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+
 # The live viewer's pieces without a browser: message parsing, frame encoding, the web
 # server against a Beast client, and LiveViewer's delivery rules with a stand-in renderer.
 find_package(Boost 1.74 REQUIRED)
