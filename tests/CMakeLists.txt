@@ -146,8 +146,11 @@ set_tests_properties(mpi.viewer.hung_rank_times_out PROPERTIES LABELS mpi ENVIRO
 add_test(NAME netlab.viewer_2x2_equals_single_render
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netlab/viewer_over_netlab_test.sh ${PROJECT_SOURCE_DIR}/scripts/netlab
     $<TARGET_FILE:sortboth-viewer> $<TARGET_FILE:compare_images> ${CMAKE_CURRENT_BINARY_DIR}/netlab-viewer)
-set_tests_properties(netlab.viewer_2x2_equals_single_render PROPERTIES LABELS netlab ENVIRONMENT "${mpi_env}" TIMEOUT 400
-  RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+add_test(NAME netlab.lossy_and_cut_links
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netlab/faults_over_netlab_test.sh ${PROJECT_SOURCE_DIR}/scripts/netlab
+    $<TARGET_FILE:sortboth-viewer> $<TARGET_FILE:compare_images> ${CMAKE_CURRENT_BINARY_DIR}/netlab-faults)
+set_tests_properties(netlab.viewer_2x2_equals_single_render netlab.lossy_and_cut_links PROPERTIES LABELS netlab
+  ENVIRONMENT "${mpi_env}" TIMEOUT 400 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 
 # The live viewer's pieces without a browser: message parsing, frame encoding, the web
 # server against a Beast client, and LiveViewer's delivery rules with a stand-in renderer.

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Faults on real links (scripts/netlab, 2x2 at the 2004 rates):
+# - 5 % packet loss on the link of rank 2: the frames stay bit-identical to the
+#   single-process render, only slower;
+# - rank 3's link cut mid-run: the job ends within seconds of the rank timeout, a message
+#   names rank 3, and no partial frame is left.
+# Skips (77) where namespaces are not available.
+# Usage: faults_over_netlab_test.sh NETLAB VIEWER COMPARE WORK_DIR
+set -euo pipefail
+netlab=$1 viewer=$2 compare=$3 work=$4
+skip() { echo "SKIP: $*"; exit 77; }
+[[ $(id -u) -eq 0 ]] || skip "netlab needs root"
+command -v ip > /dev/null && command -v tc > /dev/null || skip "ip or tc is missing"
+command -v clang > /dev/null || skip "clang (for the loss classifier) is missing"
+ip netns add sbfault-probe 2> /dev/null || skip "network namespaces are not available"
+ip netns del sbfault-probe
+rm -rf "$work" && mkdir -p "$work"
+export NETLAB_PREFIX=sbfault NETLAB_DIR=$work/state  # not a user's netlab
+trap 'echo "FAIL: line $LINENO: $BASH_COMMAND" >&2' ERR
+trap '"$netlab" down > /dev/null 2>&1 || true' EXIT
+"$netlab" up 4 --layout 2x2 --preset 2004
+now() { date +%s.%N; }
+seconds() { awk "BEGIN { printf \"%.1f\", $2 - $1 }"; }
+
+common=(--triangles 60000 --group-size 1024 --size 161x121 --frames 3)
+"$viewer" "${common[@]}" --out "$work/ref_%04d.exr" > /dev/null
+start=$(now)
+timeout 300 "$netlab" run -- "$viewer" "${common[@]}" --layout 2x2 --out "$work/clean_%04d.exr" > "$work/clean.log" 2>&1
+clean=$(seconds "$start" "$(now)")
+"$netlab" loss 2 5
+start=$(now)
+timeout 300 "$netlab" run -- "$viewer" "${common[@]}" --layout 2x2 --out "$work/lossy_%04d.exr" > "$work/lossy.log" 2>&1 ||
+  { cat "$work/lossy.log" >&2; exit 1; }
+lossy=$(seconds "$start" "$(now)")
+"$netlab" loss 2 0
+for f in 0000 0001 0002; do "$compare" "$work/ref_$f.exr" "$work/lossy_$f.exr"; done
+echo "netlab: 5 % loss on rank 2: frames equal the single render; run ${clean} s clean, ${lossy} s lossy"
+
+mkdir "$work/cut"
+"$netlab" run -- "$viewer" --triangles 60000 --size 161x121 --frames 100000 --layout 2x2 --rank-timeout 3 \
+  --out "$work/cut/f_%06d.exr" > "$work/cut.log" 2>&1 &
+job=$!
+sleep 4
+"$netlab" cut 3
+cut=$(now)
+for _ in $(seq 1 600); do kill -0 "$job" 2> /dev/null || break; sleep 0.1; done
+if kill -0 "$job" 2> /dev/null; then
+  kill -9 "$job"
+  echo "FAIL: the job still ran 60 s after rank 3's link was cut"; exit 1
+fi
+ended=$(seconds "$cut" "$(now)")
+if wait "$job"; then echo "FAIL: the job exited 0 after a cut link"; exit 1; fi
+grep -q "rank 3 did not answer\|10.77.0.4" "$work/cut.log" || { cat "$work/cut.log" >&2; echo "FAIL: no message names rank 3"; exit 1; }
+stray=$(find "$work/cut" -type f ! -regex '.*/f_[0-9]+\.exr' | wc -l)
+[[ $stray -eq 0 ]] || { find "$work/cut" -type f ! -regex '.*/f_[0-9]+\.exr' >&2; echo "FAIL: a partial frame was left"; exit 1; }
+echo "netlab: rank 3's link cut: the job ended ${ended} s later (rank timeout 3 s), naming rank 3; no partial frame"
+tr "\r" "\n" < "$work/cut.log" | grep -m1 -o "sortboth-viewer: rank [0-9]* did not answer.*\|lost communication.*" || true
