@@ -8,16 +8,9 @@
 # Usage: faults_over_netlab_test.sh NETLAB VIEWER COMPARE WORK_DIR
 set -euo pipefail
 netlab=$1 viewer=$2 compare=$3 work=$4
-skip() { echo "SKIP: $*"; exit 77; }
-[[ $(id -u) -eq 0 ]] || skip "netlab needs root"
-command -v ip > /dev/null && command -v tc > /dev/null || skip "ip or tc is missing"
-command -v clang > /dev/null || skip "clang (for the loss classifier) is missing"
-ip netns add sbfault-probe 2> /dev/null || skip "network namespaces are not available"
-ip netns del sbfault-probe
-rm -rf "$work" && mkdir -p "$work"
-export NETLAB_PREFIX=sbfault NETLAB_DIR=$work/state  # not a user's netlab
-trap 'echo "FAIL: line $LINENO: $BASH_COMMAND" >&2' ERR
-trap '"$netlab" down > /dev/null 2>&1 || true' EXIT
+# shellcheck source=netlab_test_setup.sh
+source "$(dirname "$0")/netlab_test_setup.sh" nlf
+command -v clang > /dev/null || { echo "SKIP: clang (for the loss classifier) is missing"; exit 77; }
 "$netlab" up 4 --layout 2x2 --preset 2004
 now() { date +%s.%N; }
 seconds() { awk "BEGIN { printf \"%.1f\", $2 - $1 }"; }
@@ -40,7 +33,8 @@ mkdir "$work/cut"
 "$netlab" run -- "$viewer" --triangles 60000 --size 161x121 --frames 100000 --layout 2x2 --rank-timeout 3 \
   --out "$work/cut/f_%06d.exr" > "$work/cut.log" 2>&1 &
 job=$!
-sleep 4
+for _ in $(seq 1 600); do [[ -f $work/cut/f_000005.exr ]] && break; sleep 0.1; done  # frames are flowing
+[[ -f $work/cut/f_000005.exr ]] || { cat "$work/cut.log" >&2; echo "FAIL: no frames within 60 s"; exit 1; }
 "$netlab" cut 3
 cut=$(now)
 for _ in $(seq 1 600); do kill -0 "$job" 2> /dev/null || break; sleep 0.1; done
@@ -49,6 +43,9 @@ if kill -0 "$job" 2> /dev/null; then
   echo "FAIL: the job still ran 60 s after rank 3's link was cut"; exit 1
 fi
 ended=$(seconds "$cut" "$(now)")
+"$netlab" down > /dev/null  # also ends the daemon behind the cut link
+left=$(pgrep -fc "orted.*$NETLAB_DIR" || true)
+[[ $left -eq 0 ]] || { echo "FAIL: $left daemons left after down"; exit 1; }
 if wait "$job"; then echo "FAIL: the job exited 0 after a cut link"; exit 1; fi
 grep -q "rank 3 did not answer\|10.77.0.4" "$work/cut.log" || { cat "$work/cut.log" >&2; echo "FAIL: no message names rank 3"; exit 1; }
 stray=$(find "$work/cut" -type f ! -regex '.*/f_[0-9]+\.exr' | wc -l)

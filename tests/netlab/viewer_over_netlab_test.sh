@@ -5,15 +5,8 @@
 # Usage: viewer_over_netlab_test.sh NETLAB VIEWER COMPARE WORK_DIR
 set -euo pipefail
 netlab=$1 viewer=$2 compare=$3 work=$4
-skip() { echo "SKIP: $*"; exit 77; }
-[[ $(id -u) -eq 0 ]] || skip "netlab needs root"
-command -v ip > /dev/null && command -v tc > /dev/null || skip "ip or tc is missing"
-ip netns add sbtest-probe 2> /dev/null || skip "network namespaces are not available"
-ip netns del sbtest-probe
-rm -rf "$work" && mkdir -p "$work"
-export NETLAB_PREFIX=sbtest NETLAB_DIR=$work/state  # not a user's netlab
-trap 'echo "FAIL: line $LINENO: $BASH_COMMAND" >&2' ERR
-trap '"$netlab" down > /dev/null 2>&1 || true' EXIT
+# shellcheck source=netlab_test_setup.sh
+source "$(dirname "$0")/netlab_test_setup.sh" nlv
 "$netlab" up 4 --layout 2x2 --preset 2004
 common=(--triangles 60000 --group-size 1024 --size 161x121 --frames 2)
 "$viewer" "${common[@]}" --out "$work/ref_%04d.exr" > /dev/null
@@ -22,7 +15,7 @@ timeout 300 "$netlab" run -- "$viewer" "${common[@]}" --layout 2x2 --out "$work/
 for f in 0000 0001; do "$compare" "$work/ref_$f.exr" "$work/net_$f.exr"; done
 grep -q '"bytes_to_display"' "$work/stats.jsonl"
 "$netlab" down
-left=$(ip netns list | grep -c '^sbtest-' || true)
+left=$(ip netns list | grep -c "^$NETLAB_PREFIX-" || true)
 [[ $left -eq 0 ]] || { echo "FAIL: $left namespaces left after down"; exit 1; }
-ip link | grep -q 'sbtest-' && { echo "FAIL: a veth is left in the root namespace"; exit 1; }
+ip link | grep -q "$NETLAB_PREFIX-" && { echo "FAIL: a veth is left in the root namespace"; exit 1; }
 echo "netlab: frames equal the single render; down left nothing"

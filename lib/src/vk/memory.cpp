@@ -31,8 +31,13 @@ HostBuffer createHostBuffer(VulkanDevice::Impl& device, vk::DeviceSize size, vk:
   return result;
 }
 
-DeviceImage createImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent, vk::ImageUsageFlags usage,
-                          vk::ImageAspectFlags aspect) {
+namespace {
+
+// A 2D image of one mip level and layer, bound to memory of the wanted properties, with a
+// view of its whole extent.
+DeviceImage makeImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent, vk::ImageUsageFlags usage,
+                        vk::ImageAspectFlags aspect, vk::ImageTiling tiling, vk::MemoryPropertyFlags required,
+                        vk::MemoryPropertyFlags preferred) {
   DeviceImage result;
   result.format = format;
   result.extent = extent;
@@ -42,18 +47,25 @@ DeviceImage createImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Ext
                                                  .mipLevels = 1,
                                                  .arrayLayers = 1,
                                                  .samples = vk::SampleCountFlagBits::e1,
-                                                 .tiling = vk::ImageTiling::eOptimal,
+                                                 .tiling = tiling,
                                                  .usage = usage,
                                                  .sharingMode = vk::SharingMode::eExclusive,
                                                  .initialLayout = vk::ImageLayout::eUndefined});
   const vk::MemoryRequirements req = result.image.getMemoryRequirements();
-  const uint32_t type = findMemoryType(device, req.memoryTypeBits, vk::MemoryPropertyFlagBits::eDeviceLocal, {});
+  const uint32_t type = findMemoryType(device, req.memoryTypeBits, required, preferred);
   result.memory = vk::raii::DeviceMemory(device.device, {.allocationSize = req.size, .memoryTypeIndex = type});
   result.image.bindMemory(*result.memory, 0);
   result.view = vk::raii::ImageView(
       device.device,
       {.image = *result.image, .viewType = vk::ImageViewType::e2D, .format = format, .subresourceRange = {aspect, 0, 1, 0, 1}});
   return result;
+}
+
+}  // namespace
+
+DeviceImage createImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent, vk::ImageUsageFlags usage,
+                          vk::ImageAspectFlags aspect) {
+  return makeImage2D(device, format, extent, usage, aspect, vk::ImageTiling::eOptimal, vk::MemoryPropertyFlagBits::eDeviceLocal, {});
 }
 
 bool canReadAttachmentInPlace(const VulkanDevice::Impl& device, vk::Format format) {
@@ -63,32 +75,12 @@ bool canReadAttachmentInPlace(const VulkanDevice::Impl& device, vk::Format forma
 }
 
 DeviceImage createHostImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent, vk::ImageUsageFlags usage) {
-  DeviceImage result;
-  result.format = format;
-  result.extent = extent;
-  result.image = vk::raii::Image(device.device, {.imageType = vk::ImageType::e2D,
-                                                 .format = format,
-                                                 .extent = {extent.width, extent.height, 1},
-                                                 .mipLevels = 1,
-                                                 .arrayLayers = 1,
-                                                 .samples = vk::SampleCountFlagBits::e1,
-                                                 .tiling = vk::ImageTiling::eLinear,
-                                                 .usage = usage,
-                                                 .sharingMode = vk::SharingMode::eExclusive,
-                                                 .initialLayout = vk::ImageLayout::eUndefined});
-  const vk::MemoryRequirements req = result.image.getMemoryRequirements();
-  const uint32_t type =
-      findMemoryType(device, req.memoryTypeBits, vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent,
-                     vk::MemoryPropertyFlagBits::eHostCached);
-  result.memory = vk::raii::DeviceMemory(device.device, {.allocationSize = req.size, .memoryTypeIndex = type});
-  result.image.bindMemory(*result.memory, 0);
+  DeviceImage result = makeImage2D(device, format, extent, usage, vk::ImageAspectFlagBits::eColor, vk::ImageTiling::eLinear,
+                                   vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent,
+                                   vk::MemoryPropertyFlagBits::eHostCached);
   const vk::SubresourceLayout layout = result.image.getSubresourceLayout({vk::ImageAspectFlagBits::eColor, 0, 0});
-  result.mapped = static_cast<const uint8_t*>(result.memory.mapMemory(0, req.size)) + layout.offset;
+  result.mapped = static_cast<const uint8_t*>(result.memory.mapMemory(0, VK_WHOLE_SIZE)) + layout.offset;
   result.rowPitch = layout.rowPitch;
-  result.view = vk::raii::ImageView(device.device, {.image = *result.image,
-                                                    .viewType = vk::ImageViewType::e2D,
-                                                    .format = format,
-                                                    .subresourceRange = {vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1}});
   return result;
 }
 
