@@ -1,35 +1,32 @@
 // sortboth-viewer: the sort-both frame pipeline over MPI into an EXR sequence. Rank 0
-// walks a camera path and asks sb::ClusterRenderer for each frame; the render ranks
-// serve frames until it is done. Without --layout (one process) it renders the
+// walks a camera path and asks sb::ClusterRenderer for each frame (frame_sequence.hpp);
+// the render ranks serve frames until it is done. Without --layout (one process) it renders the
 // reference frames itself. With --serve a browser drives the camera (live_mode.hpp).
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
 #include <algorithm>
-#include <chrono>
-#include <deque>
-#include <functional>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <utility>
 
 #include "common/arguments.hpp"
 #include "common/camera_path.hpp"
 #include "common/cli_main.hpp"
 #include "common/frame_sequence_report.hpp"
 #include "common/model_arguments.hpp"
+#include "frame_sequence.hpp"
 #include "live_mode.hpp"
 #include "sortboth/cluster_renderer.hpp"
-#include "sortboth/frame_writer.hpp"
 #include "sortboth/mpi_transport.hpp"
 #include "sortboth/performance_model.hpp"
 #include "sortboth/sortboth.hpp"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using sb::cli::FrameSource;
+using sb::cli::RunSummary;
 
 struct Options {
   sb::cli::ModelArguments model;
@@ -42,77 +39,8 @@ struct Options {
   bool overlay = false, pingPong = false, renderFeedback = true, sparse = true, balancedStrips = false, resume = false;
 };
 
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-std::string overlayPath(const std::string& framePath) {
-  const std::filesystem::path p(framePath);
-  return (p.parent_path() / (p.stem().string() + "_overlay.png")).string();
-}
-
-// Where rank 0's frames come from: submit a camera, collect the oldest frame submitted;
-// up to `depth` frames in flight.
-struct FrameSource {
-  std::function<void(const sb::Camera&, const sb::FrameRequest&)> submit;
-  std::function<sb::ClusterFrame()> collect;
-  uint32_t depth = 1;
-};
-
-// What a run leaves for its summary.
-struct RunSummary {
-  std::vector<double> frameMs;     // each frame's latency: camera given to frame collected
-  std::vector<double> intervalMs;  // between consecutive collected frames (throughput)
-  uint32_t skipped = 0;            // --resume: frames already on disk
-  sb::FrameStats last;
-};
-
-// Rank 0's loop, shared by the single process and the cluster: render, write, report.
-RunSummary renderSequence(const Options& o, const sb::cli::CameraPath& path, const sb::Scene& scene, const FrameSource& source) {
-  const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
-  std::ofstream stats = sb::cli::openStatsFile(o.stats, o.resume);
-  if (o.resume) {  // what an interrupted run left half-written never became a frame
-    std::vector<std::filesystem::path> files;
-    for (uint32_t f = 0; f < o.frames; ++f) files.push_back(sb::cli::frameFileName(o.out, f)), files.push_back(overlayPath(files.back()));
-    if (const size_t removed = sb::removeUnfinishedWrites(files))
-      fmt::print(stderr, "sortboth-viewer: --resume removed {} unfinished writes\n", removed);
-  }
-  // --resume: frames are written atomically, so a frame file that exists is complete.
-  const auto done = [](const std::string& file) { return std::filesystem::is_regular_file(file) && std::filesystem::file_size(file) > 0; };
-  std::vector<uint32_t> toRender;
-  for (uint32_t f = 0; f < o.frames; ++f) {
-    if (o.resume && done(sb::cli::frameFileName(o.out, f)) && (!o.overlay || done(overlayPath(sb::cli::frameFileName(o.out, f))))) continue;
-    toRender.push_back(f);
-  }
-  sb::FrameWriter writer;
-  RunSummary run;
-  run.skipped = o.frames - uint32_t(toRender.size());
-  const auto start = Clock::now();
-  std::deque<std::pair<uint32_t, Clock::time_point>> inFlight;  // frame number, when its camera was given
-  std::optional<Clock::time_point> lastCollected;
-  const auto collectOne = [&] {
-    sb::ClusterFrame frame = source.collect();
-    const auto [f, submitted] = inFlight.front();
-    inFlight.pop_front();
-    const std::string file = sb::cli::frameFileName(o.out, f);
-    if (frame.overlay) writer.push(overlayPath(file), std::move(*frame.overlay));
-    writer.push(file, std::move(frame.image));
-    run.frameMs.push_back(msSince(submitted));
-    if (lastCollected) run.intervalMs.push_back(msSince(*lastCollected));
-    lastCollected = Clock::now();
-    frame.stats.frame = f;
-    frame.stats.frameMs = run.frameMs.back();
-    if (stats) stats << sb::frameStatsJson(frame.stats) << "\n";
-    sb::cli::printProgress(uint32_t(run.frameMs.size()), uint32_t(toRender.size()), start);
-    run.last = std::move(frame.stats);
-  };
-  for (uint32_t f : toRender) {
-    inFlight.emplace_back(f, Clock::now());
-    source.submit(path.at(scene, f, o.frames, float(size.width) / float(size.height)),
-                  sb::FrameRequest{.width = size.width, .height = size.height, .overlay = o.overlay});
-    if (inFlight.size() == source.depth) collectOne();
-  }
-  while (!inFlight.empty()) collectOne();
-  writer.finish();
-  return run;
+sb::cli::SequenceOptions sequenceOptions(const Options& o) {
+  return {.size = o.size, .out = o.out, .stats = o.stats, .frames = o.frames, .resume = o.resume, .overlay = o.overlay};
 }
 
 // --ping-pong: this transport's speed between ranks 0 and 1, for the virtual cluster.
@@ -181,7 +109,7 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
     std::optional<sb::ClusterFrame> rendered;
     const FrameSource source{.submit = [&](const sb::Camera& c, const sb::FrameRequest& r) { rendered = renderOne(c, r); },
                              .collect = [&] { return std::move(*std::exchange(rendered, std::nullopt)); }};
-    const RunSummary run = renderSequence(o, path, *scene, source);
+    const RunSummary run = renderSequence(sequenceOptions(o), path, *scene, source);
     fmt::print("sortboth-viewer: {} frames (single process) -> {}\n", o.frames, sb::cli::frameFileName(o.out, 0));
     sb::cli::printFrameSummary(run.frameMs, run.intervalMs);
     if (run.skipped > 0) fmt::print("sortboth-viewer: --resume skipped {} frames already on disk\n", run.skipped);
@@ -207,7 +135,7 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
   const FrameSource source{.submit = [&](const sb::Camera& c, const sb::FrameRequest& r) { cluster.submitFrame(c, r); },
                            .collect = [&] { return cluster.collectFrame(); },
                            .depth = o.pipelineDepth};
-  const RunSummary run = renderSequence(o, path, *scene, source);
+  const RunSummary run = renderSequence(sequenceOptions(o), path, *scene, source);
   const sb::ClusterLayout& layout = cluster.layout();
   fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes), DPBP on {}, compositing on {} -> {}\n", o.frames,
              o.mode, layout.text(), layout.clusters(), layout.nodes(), cluster.dpbpDevice(), sb::cli::compositeDevices(run.last),
