@@ -301,15 +301,14 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
   const uint64_t rowBytes = uint64_t{tile.width} * bpp;
   const uint8_t* colour = color.mapped ? color.mapped + tile.y * color.rowPitch + uint64_t{tile.x} * bpp
                                        : static_cast<const uint8_t*>(impl_->targets.colorReadback().mapped);
-  std::optional<Image> read;
-  if (!color.mapped || color.rowPitch == rowBytes) {
-    read.emplace(tile.width, tile.height, request.format, std::span(colour, pixels * bpp), std::span(depth, depth ? pixels : 0));
-  } else {
-    read.emplace(tile.width, tile.height, request.format);
-    for (uint32_t y = 0; y < tile.height; ++y) std::memcpy(read->pixel(0, y), colour + y * color.rowPitch, rowBytes);
-    if (depth) std::memcpy(read->depth().data(), depth, pixels * sizeof(float));
+  const bool contiguous = !color.mapped || color.rowPitch == rowBytes;
+  Image image = contiguous
+                    ? Image(tile.width, tile.height, request.format, std::span(colour, pixels * bpp), std::span(depth, depth ? pixels : 0))
+                    : Image(tile.width, tile.height, request.format);
+  if (!contiguous) {  // a tile narrower than the frame, read row by row from the attachment
+    for (uint32_t y = 0; y < tile.height; ++y) std::memcpy(image.pixel(0, y), colour + y * color.rowPitch, rowBytes);
+    if (depth) std::memcpy(image.depth().data(), depth, pixels * sizeof(float));
   }
-  Image image = std::move(*read);
   stats.readbackMs = millisecondsSince(readStart);
   stats.totalMs = millisecondsSince(start);
   impl_->stats = stats;
