@@ -16,6 +16,7 @@ add_library(sortboth SHARED
   src/scene/camera.cpp
   src/scene/icosphere.cpp
   src/scene/spatial_groups.cpp
+  src/scene/piece_groups.cpp
   src/scene/oriented_box.cpp
   src/scene/normals.cpp
   src/scene/molecule_geometry.cpp
@@ -69,6 +70,7 @@ add_library(sortboth SHARED
   src/render/renderer.cpp
   src/pipeline/cluster_layout.cpp
   src/pipeline/assignments.cpp
+  src/pipeline/data_placement.cpp
   src/pipeline/slab_shares.cpp
   src/pipeline/frame_messages.cpp
   src/pipeline/display_tiles.cpp

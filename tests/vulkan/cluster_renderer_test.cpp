@@ -11,6 +11,7 @@
 
 #include "sortboth/cluster_renderer.hpp"
 #include "sortboth/error.hpp"
+#include "support/cluster_shots.hpp"
 #include "support/failing_transport.hpp"
 #include "support/image_expectations.hpp"
 #include "support/test_scenes.hpp"
@@ -18,49 +19,6 @@
 
 namespace sb::test {
 namespace {
-
-struct Shot {
-  OrbitView view;
-  uint32_t width, height;
-};
-
-// Different cameras and sizes, announced to nobody in advance.
-const std::vector<Shot> kShots{{{35, 15, 0.9f}, 160, 120}, {{200, -30, 1.3f}, 97, 131}, {{80, 60, 0.7f}, 211, 64}};
-
-// Runs a ClusterRenderer on ranks threads, each with its own validated device; rank 0
-// renders kShots and the frames come back in order. Validation messages fail the test.
-std::vector<ClusterFrame> renderShots(const Scene& scene, const ClusterConfig& config, int ranks, bool overlay = false) {
-  std::vector<ClusterFrame> frames;
-  std::mutex logMutex;
-  std::vector<std::string> validation;
-  runInProcess(ranks, [&](Transport& world) {
-    ValidationLog log;
-    {
-      VulkanDevice device({.validation = true, .log = &log});
-      ClusterRenderer cluster(world, scene, config, &device);
-      if (cluster.isClient()) {
-        for (const Shot& s : kShots) {
-          const Camera camera = Camera::orbit(scene.bounds, s.view, float(s.width) / float(s.height));
-          const FrameRequest request{.width = s.width, .height = s.height, .overlay = overlay};
-          if (config.pipelineDepth == 1) {
-            frames.push_back(cluster.renderFrame(camera, request));
-            continue;
-          }
-          cluster.submitFrame(camera, request);  // pipelined: frame f+1 starts before f is collected
-          if (cluster.framesInFlight() == config.pipelineDepth) frames.push_back(cluster.collectFrame());
-        }
-        while (cluster.framesInFlight() > 0) frames.push_back(cluster.collectFrame());
-        cluster.close();
-      } else {
-        cluster.serve();
-      }
-    }
-    std::lock_guard lock(logMutex);
-    for (const std::string& m : log.messages()) validation.push_back(m);
-  });
-  for (const std::string& m : validation) ADD_FAILURE() << "Vulkan validation: " << m;
-  return frames;
-}
 
 class ClusterRendererTest : public VulkanTest {
  protected:

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "sortboth/model_loading.hpp"
 #include "sortboth/scene.hpp"
 
 namespace sb {
@@ -13,6 +14,9 @@ struct BuiltinSceneOptions {
   uint64_t triangles = 200000;             ///< target total; the result is the closest reachable total
   uint64_t seed = 1;                       ///< the same seed always gives the same scene
   uint32_t groupSize = kDefaultGroupSize;  ///< triangles per draw group
+  /// The groups to keep triangles of (distributed data): "1hpv" tessellates only these,
+  /// the synthetic scenes are built whole and then drop the others. Unset: all.
+  GroupsToHold hold;
 };
 
 /// Names accepted by makeBuiltinScene: "1hpv" (the bundled HIV-1 protease, 1631 atoms,

@@ -44,6 +44,10 @@ struct ClusterConfig {
   /// feedback of frame f-1) while the nodes still render, composite and send frame f:
   /// more frames per second, each taking about as long (submitFrame / collectFrame).
   uint32_t pipelineDepth = 1;
+  /// Where the model lives (docs/data-distribution.md). Distributed: inside each cluster
+  /// every group has one owner, which alone holds its triangles; rank 0 and the heads use
+  /// the groups' metadata. Needs a depth mode and an opaque scene.
+  DataPlacement data = DataPlacement::Replicated;
 };
 
 /// What rank 0 asks for.
@@ -53,6 +57,12 @@ struct FrameRequest {
   /// This frame only, instead of ClusterConfig's (a live viewer's toggles); images do not change.
   std::optional<bool> sparse, renderFeedback;
 };
+
+/// The groups rank `worldRank` must hold under config, from the scene's metadata: all
+/// when replicated; with distributed data none on rank 0, and its own run on a render
+/// node (ownedGroupRuns). A loader takes it as ModelOptions::hold. Throws
+/// sb::Error(InvalidArgument) for an impossible configuration, as the constructor does.
+GroupRange groupsToHold(const Scene& metadata, const ClusterConfig& config, int worldRank, int worldSize);
 
 /// The largest frame side a ClusterRenderer accepts.
 inline constexpr uint32_t kMaxFrameSide = 16384;
@@ -65,7 +75,8 @@ struct ClusterFrame {
 };
 
 /// The distributed renderer. Collective: every rank of `world` constructs it with the same
-/// scene and config; world size = render nodes + 1. Construction throws
+/// scene (or, with distributed data, the same metadata and its groupsToHold share) and
+/// config; world size = render nodes + 1. Construction throws
 /// sb::Error(InvalidArgument) on an impossible configuration, on every rank alike.
 /// A failure inside a frame on any rank reaches every rank as an sb::Error (the failing
 /// rank's own, or ErrorCode::Transport naming it); the object cannot render after that.

@@ -21,6 +21,9 @@ struct NodeFrameStats {
   uint64_t bytesHeadToNodes = 0;                       ///< slab assignments sent (heads only)
   double tileEncodeMs = 0;                             ///< its finished tile made a display message (heads only)
   ComputeDevice compositeDevice = ComputeDevice::Cpu;  ///< where it merged (Auto: still timing both)
+  uint64_t sceneBytes = 0;                             ///< the scene it holds in memory (Scene::memoryBytes)
+  uint64_t sceneBufferBytes = 0;                       ///< its renderer's device buffers of the scene
+  uint64_t peakRssBytes = 0;                           ///< its process's peak resident memory so far (0: unknown)
 };
 
 /// One frame at rank 0.
@@ -32,7 +35,9 @@ struct FrameStats {
   std::string partitioner;     ///< the DPBP that ran ("dpbp", "dpbp-gpu"; "dpbp-auto" while timing both)
   std::vector<NodeFrameStats> nodes;
   uint64_t bytesClientToHeads = 0, bytesHeadsToNodes = 0, bytesInsideClusters = 0, bytesToDisplay = 0;
-  double displayDecodeMs = 0;  ///< rank 0 unpacking the tiles' display messages
+  double displayDecodeMs = 0;       ///< rank 0 unpacking the tiles' display messages
+  uint64_t clientSceneBytes = 0;    ///< the scene rank 0 holds (metadata only with distributed data)
+  uint64_t clientPeakRssBytes = 0;  ///< rank 0's peak resident memory so far
 };
 
 /// Measured render imbalance of one frame: (slowest - fastest) * n / sum of the nodes'
@@ -45,7 +50,8 @@ std::string partitionMetricsJson(const PartitionMetrics& metrics);
 /// One frame as one line of JSON (no newline): frame, width, height, frame_ms, the
 /// partition's fields, partitioner, node_render_ms, node_composite_ms, node_triangles,
 /// node_composite_device, node_tile_encode_ms, bytes_client_to_heads, bytes_heads_to_nodes,
-/// bytes_inside_clusters, bytes_to_display, display_decode_ms.
+/// bytes_inside_clusters, bytes_to_display, display_decode_ms, node_scene_bytes,
+/// node_scene_buffer_bytes, node_peak_rss_bytes, client_scene_bytes, client_peak_rss_bytes.
 std::string frameStatsJson(const FrameStats& stats);
 
 }  // namespace sb

@@ -11,6 +11,9 @@ namespace sb {
 /// 0 when none of them is known.
 uint64_t availableMemoryBytes();
 
+/// The most this process has been resident in memory so far (VmHWM), 0 when unknown.
+uint64_t peakResidentBytes();
+
 /// Bytes a frame of width x height costs on the rank that holds all of it: colour and
 /// depth targets at the widest format, their readback copies, the host image and the
 /// EXR writer's float copy (an upper estimate; docs/architecture.md).

@@ -4,6 +4,7 @@
 // an sb::LoadError naming the file and what is wrong.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 
 #include "sortboth/scene.hpp"
@@ -28,11 +29,19 @@ struct LoadTimings {
   double groupMs = 0;       ///< spatial groups, boxes and the group tree
 };
 
+/// Which draw groups a rank keeps the triangles of, chosen from the scene's metadata
+/// (groups, cells, tree) once grouping is done: a distributed placement's share
+/// (sb::groupsToHold). Unset: all.
+using GroupsToHold = std::function<GroupRange(const Scene& metadata)>;
+
 /// Options for loadModel.
 struct ModelOptions {
   MoleculeOptions molecule;
   uint32_t groupSize = kDefaultGroupSize;
   LoadTimings* timings = nullptr;  ///< filled when set
+  /// Molecules tessellate only these groups; glTF loads whole, then drops the others
+  /// (docs/data-distribution.md, "Loading").
+  GroupsToHold hold;
 };
 
 /// Icosphere level used when neither detail nor triangles is given (80 per atom).
@@ -46,13 +55,13 @@ Scene loadModel(const std::filesystem::path& path, const ModelOptions& options =
 
 /// A molecule from PDB text in memory (name is used in messages and as the scene name).
 Scene loadMoleculeFromPdbText(std::string text, const std::string& name, const MoleculeOptions& options = {},
-                              uint32_t groupSize = kDefaultGroupSize);
+                              uint32_t groupSize = kDefaultGroupSize, const GroupsToHold& hold = {});
 
 /// Loads the default scene (or the first) of a glTF 2.0 file.
 Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize = kDefaultGroupSize, LoadTimings* timings = nullptr);
 
 /// Loads a PDB or mmCIF file (plain or gzip) as spheres with CPK colours.
 Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options = {}, uint32_t groupSize = kDefaultGroupSize,
-                   LoadTimings* timings = nullptr);
+                   LoadTimings* timings = nullptr, const GroupsToHold& hold = {});
 
 }  // namespace sb

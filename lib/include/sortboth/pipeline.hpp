@@ -31,6 +31,24 @@ inline bool usesDepthCompositing(PipelineMode mode) { return mode == PipelineMod
 PipelineMode parsePipelineMode(const std::string& text);
 const char* pipelineModeName(PipelineMode mode);
 
+/// Where the model's triangles live (docs/data-distribution.md).
+enum class DataPlacement {
+  Replicated,   ///< every rank holds the whole model
+  Distributed,  ///< inside each cluster every group has one owner; rank 0 holds metadata only
+};
+
+/// "replicated", "distributed"; throws sb::Error(InvalidArgument) on others.
+DataPlacement parseDataPlacement(const std::string& text);
+const char* dataPlacementName(DataPlacement placement);
+/// Why the mode cannot run with this placement, or "" when it can: distributed data
+/// needs a depth mode (sort-both-depth, sort-last-depth).
+std::string placementRefusal(PipelineMode mode, DataPlacement placement);
+
+/// The distributed placement inside one cluster: node j owns the j-th contiguous run of
+/// all groups, sized by triangles in proportion to capability. Contiguous runs keep the
+/// depth composite's tie rule (the lower node wins) the single render's draw order.
+std::vector<GroupRange> ownedGroupRuns(const std::vector<DrawGroup>& groups, const std::vector<float>& clusterCapability);
+
 /// How heads send finished tiles to the display (docs/architecture.md, "Step 3"): raw
 /// RGBA8, or the active-pixel runs compressed with LZ4 or zstd. Images do not change.
 enum class DisplayCompression { None, Lz4, Zstd };
@@ -89,5 +107,8 @@ PartitionOptions pipelinePartitionOptions();
 /// as depth slabs (ILCA) or, for the depth modes, contiguous runs of groups (object split).
 std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
                                       const TileAssignment& tile, const std::vector<float>& nodeCapability, PipelineMode mode);
+
+/// Phase 2 at a head with distributed data: each node gets the tile's groups it owns.
+std::vector<SlabAssignment> splitTileByOwner(const TileAssignment& tile, const std::vector<GroupRange>& owners);
 
 }  // namespace sb

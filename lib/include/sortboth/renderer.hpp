@@ -56,7 +56,9 @@ struct RenderStats {
 /// Slabs are exact: a fragment test on window depth against shared float boundaries.
 class Renderer {
  public:
-  /// Uploads scene (validated first); throws sb::Error(Load) for a broken scene.
+  /// Uploads scene (validated first); throws sb::Error(Load) for a broken scene. A scene
+  /// that holds some groups only (distributed data) draws only those: asking for another
+  /// throws sb::Error(InvalidArgument).
   Renderer(VulkanDevice& device, const Scene& scene);
   ~Renderer();
   Renderer(Renderer&&) noexcept;
@@ -70,6 +72,8 @@ class Renderer {
 
   /// Stats of the last render call.
   const RenderStats& lastStats() const;
+  /// Bytes of the scene's device buffers (vertices, indices, the culled index copy).
+  uint64_t sceneBufferBytes() const;
 
  private:
   struct Impl;

@@ -1,9 +1,12 @@
 #pragma once
-// The retained-mode scene every rank holds: one triangle mesh flattened to world space
+// The retained-mode scene a rank holds: one triangle mesh flattened to world space
 // (node transforms applied, instances expanded), its triangles ordered so that each
 // draw group is one contiguous index range, and a tree of coarser groups above them.
+// With distributed data a rank holds the triangles of some groups only and the
+// metadata (boxes, counts, tree) of all (docs/data-distribution.md).
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,6 +79,15 @@ struct GroupNode {
   bool isLeaf() const { return children[0] < 0; }
 };
 
+/// A run of draw groups [first, first + count).
+struct GroupRange {
+  uint32_t first = 0;
+  uint32_t count = 0;
+  uint32_t end() const { return first + count; }
+  bool contains(uint32_t group) const { return group >= first && group - first < count; }
+  bool operator==(const GroupRange&) const = default;
+};
+
 /// A mesh with its draw groups.
 struct Scene {
   std::string name;
@@ -90,8 +102,15 @@ struct Scene {
   Aabb bounds;
   bool doubleSided = false;  ///< draw back faces too (open meshes, glTF doubleSided)
   uint64_t atomCount = 0;    ///< molecules: atoms drawn
+  /// The groups whose triangles `indices` holds (in order, from index 0); the others are
+  /// metadata only, with firstIndex 0. Unset: every group (a replicated scene).
+  std::optional<GroupRange> heldGroups;
 
+  /// Triangles held (all of them unless heldGroups says otherwise).
   uint64_t triangleCount() const { return indices.size() / 3; }
+  /// Triangles of the whole model, held or not.
+  uint64_t modelTriangleCount() const;
+  bool holdsGroup(uint32_t group) const { return !heldGroups || heldGroups->contains(group); }
   /// Bytes the scene occupies in memory (vertices, indices, groups, tree).
   uint64_t memoryBytes() const;
   /// Checks indices, finite positions and that the groups tile the index array;
@@ -117,6 +136,10 @@ constexpr uint32_t kDefaultGroupSize = 4096;
 /// A group size that makes one group of every triangle in the input's order, without
 /// cells or vertex-cache order: the "file order, one draw" baseline of benchmarks.
 constexpr uint32_t kOneGroupInFileOrder = 0xffffffffu;
+
+/// Drops the triangles and vertices of every group outside `keep`, for a rank of a
+/// distributed placement whose format had to load whole; sets heldGroups.
+void keepOnlyGroups(Scene& scene, GroupRange keep);
 
 /// Per-vertex normals from the triangles around each vertex (area weighted).
 void computeVertexNormals(std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, uint32_t firstVertex, uint32_t firstIndex);

@@ -15,6 +15,7 @@
 
 #include "scene/icosphere.hpp"
 #include "scene/molecule_geometry.hpp"
+#include "scene/piece_groups.hpp"
 #include "io/stopwatch.hpp"
 #include "scene/memory_budget.hpp"
 #include "sortboth/error.hpp"
@@ -243,44 +244,66 @@ std::vector<uint32_t> sphereLevels(const std::vector<AtomRecord>& atoms, const M
   return levels;
 }
 
+// Atoms (and bond halves) are the pieces: grouped from their boxes before tessellation,
+// so a rank that holds some groups only builds only their triangles.
 Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& name, const MoleculeOptions& options, uint32_t groupSize,
-                    LoadTimings* timings, detail::Stopwatch& clock, double parseMs) {
+                    const GroupsToHold& hold, LoadTimings* timings, detail::Stopwatch& clock, double parseMs) {
   const std::vector<uint32_t> levels = sphereLevels(atoms, options);
   std::vector<detail::UnitSphere> spheres;
   for (uint32_t level = 0; level <= *std::max_element(levels.begin(), levels.end()); ++level)
     spheres.push_back(detail::makeIcosphere(level));
-  Scene scene;
-  scene.name = name;
-  scene.atomCount = atoms.size();
-  uint64_t vertexCount = 0, indexCount = 0;
-  for (uint32_t level : levels) vertexCount += spheres[level].vertices.size(), indexCount += spheres[level].indices.size();
+  uint64_t vertexCount = 0;
+  for (uint32_t level : levels) vertexCount += spheres[level].vertices.size();
   if (vertexCount > UINT32_MAX / 2) throw Error(ErrorCode::InvalidArgument, "too many triangles: lower the sphere detail");
-  detail::checkSceneFits(vertexCount, indexCount, name);
-  scene.vertices.reserve(vertexCount);
-  scene.indices.reserve(indexCount);
   std::vector<uint32_t> colors(atoms.size());
+  std::vector<float> radii(atoms.size());
   for (size_t i = 0; i < atoms.size(); ++i) {
     colors[i] = packColor(glm::vec4(cpkColor(atoms[i].element), 1.0f));
-    detail::appendSphere(scene, spheres[levels[i]], atoms[i].position, gemmi::vdw_radius(atoms[i].element) * options.radiusScale,
-                         colors[i]);
+    radii[i] = gemmi::vdw_radius(atoms[i].element) * options.radiusScale;
   }
+  struct BondHalf {
+    glm::vec3 from, to;
+    uint32_t color;
+  };
+  std::vector<BondHalf> halves;
   if (options.bonds) {
     for (auto [i, j] : findBonds(atoms)) {
       const glm::vec3 mid = 0.5f * (atoms[i].position + atoms[j].position);
-      detail::appendCylinder(scene, atoms[i].position, mid, 0.2f, colors[i], 8);  // half in each atom's colour
-      detail::appendCylinder(scene, mid, atoms[j].position, 0.2f, colors[j], 8);
+      halves.push_back({atoms[i].position, mid, colors[i]});  // half in each atom's colour
+      halves.push_back({mid, atoms[j].position, colors[j]});
     }
   }
+  constexpr uint32_t kBondSides = 8;
+  const detail::AppendPiece append = [&](Scene& scene, uint32_t id) {
+    if (id < atoms.size()) return detail::appendSphere(scene, spheres[levels[id]], atoms[id].position, radii[id], colors[id]);
+    const BondHalf& b = halves[id - atoms.size()];
+    detail::appendCylinder(scene, b.from, b.to, 0.2f, b.color, kBondSides);
+  };
+  // Each piece's box from its own vertices, built one at a time in a scratch scene.
+  std::vector<detail::Piece> pieces(atoms.size() + halves.size());
+  Scene scratch;
+  for (uint32_t id = 0; id < pieces.size(); ++id) {
+    scratch.vertices.clear(), scratch.indices.clear();
+    append(scratch, id);
+    detail::Piece& piece = pieces[id];
+    for (const Vertex& v : scratch.vertices) piece.bounds.extend(v.position);
+    piece.triangles = uint32_t(scratch.indices.size() / 3);
+    piece.vertices = uint32_t(scratch.vertices.size());
+  }
+  Scene scene;
+  scene.name = name;
+  scene.atomCount = atoms.size();
   scene.materials.push_back({.name = "cpk"});
   const double tessellateMs = clock.lap();
-  buildSpatialGroups(scene, groupSize);
+  detail::buildPieceGroups(scene, pieces, groupSize, append, hold);
   if (timings) *timings = {parseMs, tessellateMs, clock.lap()};
   return scene;
 }
 
 }  // namespace
 
-Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options, uint32_t groupSize, LoadTimings* timings) {
+Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options, uint32_t groupSize, LoadTimings* timings,
+                   const GroupsToHold& hold) {
   detail::Stopwatch clock;
   checkOptions(options);
   if (!std::filesystem::is_regular_file(path)) throw LoadError(path.string(), "no such file");
@@ -292,10 +315,11 @@ Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& opt
   }
   const std::vector<AtomRecord> atoms = atomsOf(structure, path.string(), options);
   const double parseMs = clock.lap();
-  return moleculeScene(atoms, path.filename().string(), options, groupSize, timings, clock, parseMs);
+  return moleculeScene(atoms, path.filename().string(), options, groupSize, hold, timings, clock, parseMs);
 }
 
-Scene loadMoleculeFromPdbText(std::string text, const std::string& name, const MoleculeOptions& options, uint32_t groupSize) {
+Scene loadMoleculeFromPdbText(std::string text, const std::string& name, const MoleculeOptions& options, uint32_t groupSize,
+                              const GroupsToHold& hold) {
   detail::Stopwatch clock;
   checkOptions(options);
   gemmi::Structure structure;
@@ -306,7 +330,7 @@ Scene loadMoleculeFromPdbText(std::string text, const std::string& name, const M
   }
   const std::vector<AtomRecord> atoms = atomsOf(structure, name, options);
   const double parseMs = clock.lap();
-  return moleculeScene(atoms, name, options, groupSize, nullptr, clock, parseMs);
+  return moleculeScene(atoms, name, options, groupSize, hold, nullptr, clock, parseMs);
 }
 
 }  // namespace sb

@@ -57,7 +57,24 @@ std::vector<float> checkedCapability(const ClusterConfig& config, const ClusterL
   if (config.pipelineDepth < 1 || config.pipelineDepth > 2) {
     throw Error(ErrorCode::InvalidArgument, "the pipeline depth must be 1 or 2, got " + std::to_string(config.pipelineDepth));
   }
+  if (const std::string why = placementRefusal(config.mode, config.data); !why.empty()) throw Error(ErrorCode::InvalidArgument, why);
   return capability;
+}
+
+// With distributed data: the groups each node of cluster k owns.
+std::vector<GroupRange> clusterOwners(const Scene& scene, const ClusterLayout& layout, const std::vector<float>& capability, uint32_t k) {
+  const uint32_t first = layout.firstNode(k);
+  return ownedGroupRuns(scene.groups, std::vector<float>(capability.begin() + first, capability.begin() + first + layout.sizes[k]));
+}
+
+void checkDistributable(const Scene& scene) {
+  for (const DrawGroup& g : scene.groups) {
+    if (g.translucent) {
+      throw Error(ErrorCode::InvalidArgument,
+                  "distributed data needs an opaque scene: depth compositing keeps only the nearest fragment, and " + scene.name +
+                      " has translucent groups (use --data replicated)");
+    }
+  }
 }
 
 void checkSlab(const DepthSlab& slab) {
@@ -67,6 +84,18 @@ void checkSlab(const DepthSlab& slab) {
 }
 
 }  // namespace
+
+GroupRange groupsToHold(const Scene& metadata, const ClusterConfig& config, int worldRank, int worldSize) {
+  const ClusterLayout layout = config.layout.forMode(config.mode);
+  const std::vector<float> capability = checkedCapability(config, layout, worldSize);
+  const GroupRange all{0, uint32_t(metadata.groups.size())};
+  if (config.data == DataPlacement::Replicated) return all;
+  if (worldRank == 0) return {0, 0};
+  if (worldRank < 0 || worldRank >= worldSize) throw Error(ErrorCode::InvalidArgument, "groupsToHold: no such rank");
+  const auto node = uint32_t(worldRank - 1);
+  const uint32_t k = layout.clusterOf(node);
+  return clusterOwners(metadata, layout, capability, k)[node - layout.firstNode(k)];
+}
 
 struct ClusterRenderer::Impl {
   Transport& world;
@@ -103,6 +132,7 @@ struct ClusterRenderer::Impl {
   Impl(Transport& w, const Scene& s, ClusterConfig c, VulkanDevice* given)
       : world(w), scene(s), config(std::move(c)), layout(config.layout.forMode(config.mode)), device(given) {
     capability = checkedCapability(config, layout, world.size());
+    if (config.data == DataPlacement::Distributed) checkDistributable(scene);
     std::vector<int> clientAndHeads{0};
     for (uint32_t k = 0; k < layout.clusters(); ++k) {
       std::vector<int> members;
@@ -128,13 +158,25 @@ struct ClusterRenderer::Impl {
 
   void setUpNode() {
     node = uint32_t(world.rank() - 1);
+    std::vector<GroupRange> owners;
+    if (config.data == DataPlacement::Distributed) {
+      owners = clusterOwners(scene, layout, capability, myCluster);
+      const GroupRange mine = owners[node - layout.firstNode(myCluster)];
+      for (uint32_t g = mine.first; g < mine.end(); ++g) {
+        if (!scene.holdsGroup(g)) {
+          throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(world.rank()) + " owns groups " + std::to_string(mine.first) +
+                                                      ".." + std::to_string(mine.end() - 1) + " but its scene lacks group " +
+                                                      std::to_string(g) + " (load it with sb::groupsToHold)");
+        }
+      }
+    }
     if (!device) device = &ownDevice.emplace();
     renderer.emplace(*device, scene);
     schedule = makeSchedule(config.schedule);
     const uint32_t first = layout.firstNode(myCluster);
     if (cluster->rank() == 0) {
       head.emplace(std::vector<float>(capability.begin() + first, capability.begin() + first + layout.sizes[myCluster]), config.mode,
-                   config.renderFeedback);
+                   config.renderFeedback, std::move(owners));
     }
     nodeRole.emplace(*renderer, *schedule, config.mode, config.sparse, config.balanceRows, node);
     merger.emplace(config.compositeDevice, device);
@@ -281,6 +323,8 @@ struct ClusterRenderer::Impl {
     stats.frame = f.frame, stats.width = w, stats.height = h;
     stats.partition = partition.metrics;
     stats.partitioner = client->partitionerName();
+    stats.clientSceneBytes = scene.memoryBytes();
+    stats.clientPeakRssBytes = peakResidentBytes();
     stats.frameMs = msSince(f.start);
     return out;
   }
@@ -334,6 +378,9 @@ struct ClusterRenderer::Impl {
     merger->endFrame();
     out.report.bytesHeadToNodes = headBytes;
     out.report.compositeDevice = mergedOn;
+    out.report.sceneBytes = scene.memoryBytes();
+    out.report.sceneBufferBytes = renderer->sceneBufferBytes();
+    out.report.peakRssBytes = peakResidentBytes();
     if (isHead) {
       if (config.displayCompression == DisplayCompression::None) {
         heads->send(0, detail::tags::kTile, out.tile->bytes());

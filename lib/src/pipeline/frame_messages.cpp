@@ -41,7 +41,7 @@ struct Reader {
 [[noreturn]] void malformed(const std::string& what) { throw Error(ErrorCode::Transport, "malformed " + what); }
 
 constexpr size_t kCommandBytes = 6 * 4 + 34 * 4;
-constexpr size_t kReportBytes = 4 + 4 + 3 * 8 + 3 * 8;
+constexpr size_t kReportBytes = 4 + 4 + 3 * 8 + 3 * 8 + 3 * 8;
 
 }  // namespace
 
@@ -95,6 +95,7 @@ std::vector<uint8_t> encodeNodeReport(const NodeFrameStats& report) {
   w.put(kReportMagic), w.put(static_cast<uint32_t>(report.compositeDevice));
   w.put(report.renderMs), w.put(report.compositeMs), w.put(report.tileEncodeMs);
   w.put(report.trianglesDrawn), w.put(report.bytesInCluster), w.put(report.bytesHeadToNodes);
+  w.put(report.sceneBytes), w.put(report.sceneBufferBytes), w.put(report.peakRssBytes);
   return std::move(w.bytes);
 }
 
@@ -112,6 +113,7 @@ NodeFrameStats decodeNodeReport(std::span<const uint8_t> bytes) {
     malformed("node report (a time is negative or not finite)");
   }
   s.trianglesDrawn = r.get<uint64_t>(), s.bytesInCluster = r.get<uint64_t>(), s.bytesHeadToNodes = r.get<uint64_t>();
+  s.sceneBytes = r.get<uint64_t>(), s.sceneBufferBytes = r.get<uint64_t>(), s.peakRssBytes = r.get<uint64_t>();
   return s;
 }
 

@@ -31,10 +31,12 @@ std::string frameStatsJson(const FrameStats& s) {
   line.update(metricsObject(s.partition));
   line["partitioner"] = s.partitioner;
   nlohmann::json render = nlohmann::json::array(), composite = nlohmann::json::array(), triangles = nlohmann::json::array(),
-                 devices = nlohmann::json::array(), encode = nlohmann::json::array();
+                 devices = nlohmann::json::array(), encode = nlohmann::json::array(), scene = nlohmann::json::array(),
+                 buffers = nlohmann::json::array(), rss = nlohmann::json::array();
   for (const NodeFrameStats& n : s.nodes) {
     render.push_back(n.renderMs), composite.push_back(n.compositeMs), triangles.push_back(n.trianglesDrawn);
     devices.push_back(computeDeviceName(n.compositeDevice)), encode.push_back(n.tileEncodeMs);
+    scene.push_back(n.sceneBytes), buffers.push_back(n.sceneBufferBytes), rss.push_back(n.peakRssBytes);
   }
   line.update({{"node_render_ms", render},
                {"node_composite_ms", composite},
@@ -45,7 +47,12 @@ std::string frameStatsJson(const FrameStats& s) {
                {"bytes_heads_to_nodes", s.bytesHeadsToNodes},
                {"bytes_inside_clusters", s.bytesInsideClusters},
                {"bytes_to_display", s.bytesToDisplay},
-               {"display_decode_ms", s.displayDecodeMs}});
+               {"display_decode_ms", s.displayDecodeMs},
+               {"node_scene_bytes", scene},
+               {"node_scene_buffer_bytes", buffers},
+               {"node_peak_rss_bytes", rss},
+               {"client_scene_bytes", s.clientSceneBytes},
+               {"client_peak_rss_bytes", s.clientPeakRssBytes}});
   return line.dump();
 }
 

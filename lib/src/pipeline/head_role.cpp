@@ -5,14 +5,16 @@
 
 namespace sb::detail {
 
-HeadRole::HeadRole(std::vector<float> capability, PipelineMode mode, bool renderFeedback)
+HeadRole::HeadRole(std::vector<float> capability, PipelineMode mode, bool renderFeedback, std::vector<GroupRange> owners)
     : capability_(std::move(capability)),
       mode_(mode),
-      learns_(renderFeedback && capability_.size() > 1),
+      owners_(std::move(owners)),
+      learns_(renderFeedback && capability_.size() > 1 && owners_.empty()),
       shares_(static_cast<uint32_t>(capability_.size())) {}
 
 std::vector<SlabAssignment> HeadRole::split(const Scene& scene, const Camera& camera, uint32_t width, uint32_t height,
                                             const TileAssignment& tile) const {
+  if (!owners_.empty()) return splitTileByOwner(tile, owners_);
   return splitTile(scene, camera, width, height, tile, learns_ ? shares_.weights(capability_) : capability_, mode_);
 }
 

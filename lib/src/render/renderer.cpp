@@ -70,11 +70,21 @@ vk::ImageMemoryBarrier2 layoutBarrier(const detail::DeviceImage& image, vk::Imag
           .subresourceRange = {aspect, 0, 1, 0, 1}};
 }
 
+// The scene's groups, those it does not hold emptied: culling and drawing skip them.
+std::vector<DrawGroup> drawableGroups(const Scene& scene) {
+  std::vector<DrawGroup> groups = scene.groups;
+  for (uint32_t g = 0; g < groups.size(); ++g)
+    if (!scene.holdsGroup(g)) groups[g].indexCount = 0;
+  return groups;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
   VulkanDevice::Impl& device;
   std::vector<DrawGroup> groups;
+  std::optional<GroupRange> heldGroups;
+  uint64_t bufferBytes = 0;
   bool doubleSided;
   detail::HostBuffer vertices;
   detail::HostBuffer indices;
@@ -91,14 +101,16 @@ struct Renderer::Impl {
 
   Impl(VulkanDevice::Impl& d, const Scene& scene)
       : device(d),
-        groups(scene.groups),
+        groups(drawableGroups(scene)),
+        heldGroups(scene.heldGroups),
         doubleSided(scene.doubleSided),
-        culler(scene.vertices, scene.indices, scene.groups),
+        culler(scene.vertices, scene.indices, groups),  // the drawable copy: held groups only
         targets(d),
         submission(d),
         maxImageDimension(d.physicalDevice.getProperties().limits.maxImageDimension2D) {
     const vk::DeviceSize vertexBytes = std::max<vk::DeviceSize>(sizeof(Vertex), scene.vertices.size() * sizeof(Vertex));
     const vk::DeviceSize indexBytes = std::max<vk::DeviceSize>(4, scene.indices.size() * sizeof(uint32_t));
+    bufferBytes = vertexBytes + 2 * indexBytes;
     vertices = detail::createHostBuffer(device, vertexBytes, vk::BufferUsageFlagBits::eVertexBuffer);
     indices = detail::createHostBuffer(device, indexBytes, vk::BufferUsageFlagBits::eIndexBuffer);
     keptIndices = detail::createHostBuffer(device, indexBytes, vk::BufferUsageFlagBits::eIndexBuffer);
@@ -256,10 +268,19 @@ Renderer::Renderer(Renderer&&) noexcept = default;
 Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 
 const RenderStats& Renderer::lastStats() const { return impl_->stats; }
+uint64_t Renderer::sceneBufferBytes() const { return impl_->bufferBytes; }
 
 Image Renderer::render(const Camera& camera, const RenderRequest& request) {
   const auto start = Clock::now();
   const Rect tile = checkRequest(request, impl_->maxImageDimension);
+  if (const auto& held = impl_->heldGroups; held && request.groups) {
+    for (uint32_t g : *request.groups) {
+      if (g < impl_->groups.size() && !held->contains(g)) {
+        throw Error(ErrorCode::InvalidArgument, "group " + std::to_string(g) + " is not held by this renderer (it holds groups " +
+                                                    std::to_string(held->first) + " to " + std::to_string(held->end()) + ")");
+      }
+    }
+  }
   RenderStats stats;
   const detail::CullRegion region{camera.viewProjection(), camera.view, request.frameWidth, request.frameHeight, tile, request.slab};
   detail::DrawList draws = detail::buildDrawList(impl_->groups, request.groups, region);

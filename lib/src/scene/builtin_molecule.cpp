@@ -106,6 +106,10 @@ Scene makeMolecule(const std::string& name, const BuiltinSceneOptions& options, 
   }
   scene.atomCount = atoms;
   buildSpatialGroups(scene, options.groupSize);
+  if (options.hold) {
+    const GroupRange keep = options.hold(scene);
+    if (keep != GroupRange{0, uint32_t(scene.groups.size())}) keepOnlyGroups(scene, keep);
+  }
   return scene;
 }
 

@@ -10,7 +10,7 @@ namespace {
 }  // namespace
 
 Scene bundledMolecule(const BuiltinSceneOptions& options) {
-  return loadMoleculeFromPdbText(kBundled1hpv, "1hpv (bundled)", {.triangles = options.triangles}, options.groupSize);
+  return loadMoleculeFromPdbText(kBundled1hpv, "1hpv (bundled)", {.triangles = options.triangles}, options.groupSize, options.hold);
 }
 
 }  // namespace sb::detail

@@ -80,6 +80,8 @@ uint64_t availableMemoryBytes() {
   return available.value_or(0);
 }
 
+uint64_t peakResidentBytes() { return procKilobytes("/proc/self/status", "VmHWM:").value_or(0); }
+
 uint64_t frameMemoryBytes(uint32_t width, uint32_t height) {
   // Per pixel: RGBA16F colour + 32-bit depth on the device (12), their readback copies
   // (12), the host image (12) and the EXR writer's RGBA float copy (16).

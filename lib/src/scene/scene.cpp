@@ -32,11 +32,12 @@ void Scene::validate() const {
       fail("index " + std::to_string(i) + " refers to vertex " + std::to_string(indices[i]) + " of " + std::to_string(vertices.size()));
     }
   }
+  if (heldGroups && heldGroups->end() > groups.size()) fail("the held groups run past the last draw group");
   uint64_t next = 0;
   for (size_t g = 0; g < groups.size(); ++g) {
-    if (groups[g].firstIndex != next || groups[g].indexCount % 3 != 0) {
-      fail("draw group " + std::to_string(g) + " does not continue the index ranges");
-    }
+    if (groups[g].indexCount % 3 != 0) fail("draw group " + std::to_string(g) + " has an index count that is not a multiple of 3");
+    if (!holdsGroup(uint32_t(g))) continue;  // metadata only
+    if (groups[g].firstIndex != next) fail("draw group " + std::to_string(g) + " does not continue the index ranges");
     next += groups[g].indexCount;
   }
   if (next != indices.size()) fail("draw groups cover " + std::to_string(next) + " of " + std::to_string(indices.size()) + " indices");
@@ -45,6 +46,38 @@ void Scene::validate() const {
       fail("draw group " + std::to_string(g) + " refers past the last cost cell");
     }
   }
+}
+
+uint64_t Scene::modelTriangleCount() const {
+  if (!heldGroups) return triangleCount();
+  uint64_t sum = 0;
+  for (const DrawGroup& g : groups) sum += g.triangleCount();
+  return sum;
+}
+
+void keepOnlyGroups(Scene& scene, GroupRange keep) {
+  if (keep.end() > scene.groups.size()) throw Error(ErrorCode::InvalidArgument, "keepOnlyGroups: the range runs past the last group");
+  if (scene.heldGroups) throw Error(ErrorCode::InvalidArgument, "keepOnlyGroups: the scene already holds only some groups");
+  // Vertices are renumbered in the order the kept triangles first use them.
+  constexpr uint32_t kUnused = 0xffffffffu;
+  std::vector<uint32_t> renumbered(scene.vertices.size(), kUnused);
+  std::vector<Vertex> vertices;
+  std::vector<uint32_t> indices;
+  for (uint32_t g = 0; g < scene.groups.size(); ++g) {
+    DrawGroup& group = scene.groups[g];
+    const uint32_t first = group.firstIndex;
+    group.firstIndex = keep.contains(g) ? uint32_t(indices.size()) : 0;
+    if (!keep.contains(g)) continue;
+    for (uint32_t i = first; i < first + group.indexCount; ++i) {
+      uint32_t& v = renumbered[scene.indices[i]];
+      if (v == kUnused) v = uint32_t(vertices.size()), vertices.push_back(scene.vertices[scene.indices[i]]);
+      indices.push_back(v);
+    }
+  }
+  scene.vertices = std::move(vertices);
+  scene.indices = std::move(indices);
+  scene.vertices.shrink_to_fit(), scene.indices.shrink_to_fit();  // the share, not the growth
+  scene.heldGroups = keep;
 }
 
 uint64_t Scene::memoryBytes() const {

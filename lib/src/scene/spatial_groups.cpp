@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "scene/piece_groups.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/scene.hpp"
 
@@ -200,20 +201,7 @@ class GroupBuilder {
       scene_.groups.push_back(group);
     }
     scene_.indices = std::move(indices);
-    // Children before parents (a node precedes its subtree): a parent's box is fitted to
-    // its children's corners, so it holds their boxes and every vertex below.
-    for (size_t n = nodes_.size(); n-- > 0;) {
-      GroupNode& node = nodes_[n];
-      for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) node.bounds.extend(scene_.groups[g].bounds);
-      if (node.children[0] < 0) {
-        node.box = scene_.groups[node.firstGroup].box;
-        continue;
-      }
-      points.clear();
-      for (const int32_t child : node.children)
-        for (int c = 0; c < 8; ++c) points.push_back(nodes_[size_t(child)].box.corner(c));
-      node.box = fitOrientedBox(points);
-    }
+    detail::fitGroupTreeBoxes(nodes_, scene_.groups);
     scene_.groupTree = std::move(nodes_);
     scene_.costCells = std::move(cells_);
   }

@@ -1,0 +1,61 @@
+// Data placement: which render node of a cluster owns which draw groups when the model
+// is distributed (docs/data-distribution.md), and the head's split by owner.
+#include <numeric>
+
+#include "sortboth/error.hpp"
+#include "sortboth/pipeline.hpp"
+
+namespace sb {
+
+DataPlacement parseDataPlacement(const std::string& text) {
+  if (text == "replicated") return DataPlacement::Replicated;
+  if (text == "distributed") return DataPlacement::Distributed;
+  throw Error(ErrorCode::InvalidArgument, "unknown data placement '" + text + "' (known: replicated, distributed)");
+}
+
+const char* dataPlacementName(DataPlacement placement) { return placement == DataPlacement::Distributed ? "distributed" : "replicated"; }
+
+std::string placementRefusal(PipelineMode mode, DataPlacement placement) {
+  if (placement == DataPlacement::Replicated || usesDepthCompositing(mode)) return "";
+  if (mode == PipelineMode::SortFirst) {
+    return "distributed data needs clusters of several nodes: sort-first gives every tile to one node, which must hold the whole "
+           "model (use sort-both-depth)";
+  }
+  return std::string("distributed data needs a depth mode (sort-both-depth or sort-last-depth): ") + pipelineModeName(mode) +
+         "'s ILCA slabs follow the view, so every node would need every group";
+}
+
+std::vector<GroupRange> ownedGroupRuns(const std::vector<DrawGroup>& groups, const std::vector<float>& clusterCapability) {
+  const size_t n = clusterCapability.size();
+  if (n == 0) throw Error(ErrorCode::InvalidArgument, "ownedGroupRuns: a cluster needs at least one node");
+  uint64_t total = 0;
+  for (const DrawGroup& g : groups) total += g.triangleCount();
+  const double capacity = std::accumulate(clusterCapability.begin(), clusterCapability.end(), 0.0);
+  std::vector<GroupRange> runs(n);
+  double share = 0;
+  uint64_t done = 0;
+  uint32_t g = 0;
+  for (size_t j = 0; j < n; ++j) {
+    share += clusterCapability[j] / capacity;
+    const double limit = j + 1 == n ? double(total) + 1 : share * double(total);
+    runs[j].first = g;
+    while (g < groups.size() && (j + 1 == n || double(done) + 0.5 * groups[g].triangleCount() < limit)) {
+      done += groups[g++].triangleCount();
+    }
+    runs[j].count = g - runs[j].first;
+  }
+  return runs;
+}
+
+std::vector<SlabAssignment> splitTileByOwner(const TileAssignment& tile, const std::vector<GroupRange>& owners) {
+  std::vector<SlabAssignment> out(owners.size(), SlabAssignment{tile.tile, DepthSlab{}, {}});
+  for (uint32_t g : tile.groups) {
+    size_t j = 0;
+    while (j < owners.size() && !owners[j].contains(g)) ++j;
+    if (j == owners.size()) throw Error(ErrorCode::Internal, "group " + std::to_string(g) + " has no owner in the cluster");
+    out[j].groups.push_back(g);
+  }
+  return out;
+}
+
+}  // namespace sb

@@ -1,0 +1,179 @@
+// Distributed data (ClusterConfig::data): every rank holds only its share of the model
+// (rank 0 the metadata), and every frame still equals the single render of the whole
+// model bit for bit, in both depth modes; each rank's memory is its share; what cannot
+// run distributed is refused on every rank.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <map>
+
+#include "sortboth/builtin_scenes.hpp"
+#include "sortboth/cluster_renderer.hpp"
+#include "sortboth/error.hpp"
+#include "support/cluster_shots.hpp"
+#include "support/image_expectations.hpp"
+#include "support/test_scenes.hpp"
+#include "support/vulkan_test.hpp"
+
+namespace sb::test {
+namespace {
+
+// One scene per rank, each built with its own share (as a host app loads it).
+std::vector<Scene> sharesOf(const std::string& name, const BuiltinSceneOptions& options, const ClusterConfig& config) {
+  const int ranks = int(config.layout.forMode(config.mode).nodes()) + 1;
+  std::vector<Scene> scenes;
+  for (int r = 0; r < ranks; ++r) {
+    BuiltinSceneOptions mine = options;
+    mine.hold = [&](const Scene& metadata) { return groupsToHold(metadata, config, r, ranks); };
+    scenes.push_back(makeBuiltinScene(name, mine));
+  }
+  return scenes;
+}
+
+class DistributedDataTest : public VulkanTest {
+ protected:
+  void expectExact(const std::string& name, const BuiltinSceneOptions& options, const ClusterConfig& config, const std::string& label) {
+    const Scene whole = makeBuiltinScene(name, options);
+    const std::vector<Scene> shares = sharesOf(name, options, config);
+    Renderer renderer(device(), whole);
+    const int ranks = int(shares.size());
+    const std::vector<ClusterFrame> frames =
+        renderShots(whole, config, ranks, false, [&](int rank) -> const Scene& { return shares[size_t(rank)]; });
+    ASSERT_EQ(frames.size(), kShots.size());
+    for (size_t f = 0; f < frames.size(); ++f) {
+      const Camera camera = Camera::orbit(whole.bounds, kShots[f].view, float(kShots[f].width) / float(kShots[f].height));
+      EXPECT_IMAGES_EQUAL(renderer.render(camera, frameRequest(kShots[f].width, kShots[f].height)), frames[f].image,
+                          label + "_" + std::to_string(f));
+    }
+    // Every triangle is held once per cluster, and rank 0 holds none.
+    EXPECT_EQ(shares[0].triangleCount(), 0u);
+    const ClusterLayout layout = config.layout.forMode(config.mode);
+    for (uint32_t k = 0; k < layout.clusters(); ++k) {
+      uint64_t held = 0;
+      for (uint32_t j = 0; j < layout.sizes[k]; ++j) held += shares[layout.firstNode(k) + j + 1].triangleCount();
+      EXPECT_EQ(held, whole.triangleCount()) << label << " cluster " << k;
+    }
+  }
+};
+
+TEST_F(DistributedDataTest, DepthModesMatchTheReplicatedSingleRender) {
+  const BuiltinSceneOptions molecule{.triangles = 30000, .seed = 3, .groupSize = 300};
+  expectExact("molecule", molecule,
+              {.mode = PipelineMode::SortBothDepth, .layout = ClusterLayout::parse("2x2"), .data = DataPlacement::Distributed},
+              "sort_both_depth_2x2");
+  expectExact("molecule", molecule,
+              {.mode = PipelineMode::SortLastDepth,
+               .layout = ClusterLayout::parse("1x3"),
+               .schedule = "direct-send",
+               .data = DataPlacement::Distributed},
+              "sort_last_depth_3");
+  expectExact("molecule", molecule,
+              {.mode = PipelineMode::SortBothDepth,
+               .layout = ClusterLayout::parse("1,2"),
+               .capability = {2, 1, 3},
+               .schedule = "radix-k",
+               .pipelineDepth = 2,
+               .data = DataPlacement::Distributed},
+              "sort_both_depth_uneven_pipelined");
+  // The bundled molecule tessellates only each rank's share (no whole mesh anywhere).
+  expectExact(
+      "1hpv", {.triangles = 60000, .groupSize = 1000},
+      {.mode = PipelineMode::SortBothDepth, .layout = ClusterLayout::parse("2x3"), .sparse = false, .data = DataPlacement::Distributed},
+      "sort_both_depth_1hpv_2x3_dense");
+}
+
+TEST_F(DistributedDataTest, EachRankHoldsItsShareAndTheMetadata) {
+  const ClusterConfig config{
+      .mode = PipelineMode::SortBothDepth, .layout = ClusterLayout::parse("2x4"), .data = DataPlacement::Distributed};
+  const BuiltinSceneOptions options{.triangles = 120000, .groupSize = 1000};
+  const Scene whole = makeBuiltinScene("1hpv", options);
+  const std::vector<Scene> shares = sharesOf("1hpv", options, config);
+  const uint64_t metadata = shares[0].memoryBytes();
+  uint64_t replicatedBuffers = 0;
+  {
+    Renderer full(device(), whole);
+    replicatedBuffers = full.sceneBufferBytes();
+  }
+  const std::vector<ClusterFrame> frames =
+      renderShots(whole, config, int(shares.size()), false, [&](int rank) -> const Scene& { return shares[size_t(rank)]; });
+  ASSERT_FALSE(frames.empty());
+  const FrameStats& stats = frames.back().stats;
+  EXPECT_EQ(stats.clientSceneBytes, metadata);
+  EXPECT_LT(metadata, whole.memoryBytes() / 10);  // boxes, counts and the tree: no triangles
+  const double model = double(whole.memoryBytes() + replicatedBuffers), n = 4;
+  ASSERT_EQ(stats.nodes.size(), 8u);
+  for (size_t j = 0; j < stats.nodes.size(); ++j) {
+    const NodeFrameStats& node = stats.nodes[j];
+    EXPECT_EQ(node.sceneBytes, shares[j + 1].memoryBytes());
+    EXPECT_GT(node.sceneBufferBytes, 0u);
+    EXPECT_LE(double(node.sceneBytes + node.sceneBufferBytes), 1.15 * model / n + double(metadata)) << "node " << j;
+    EXPECT_GT(node.peakRssBytes, 0u);
+  }
+}
+
+TEST_F(DistributedDataTest, WhatCannotRunDistributedIsRefusedOnEveryRank) {
+  const Scene opaque = smallMolecule("molecule", 4000);
+  const Scene translucent = smallMolecule("translucent", 4000);
+  const auto refusedEverywhere = [&](const Scene& scene, const ClusterConfig& config, const std::string& words) {
+    const int ranks = int(config.layout.forMode(config.mode).nodes()) + 1;
+    std::atomic<int> refused{0};
+    runInProcess(ranks, [&](Transport& world) {
+      try {
+        ClusterRenderer cluster(world, scene, config);
+        if (cluster.isClient())
+          cluster.close();
+        else
+          cluster.serve();
+      } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+        ++refused;
+      }
+    });
+    EXPECT_EQ(refused, ranks) << words;
+  };
+  const auto distributed = [](PipelineMode mode, const char* layout) {
+    return ClusterConfig{.mode = mode, .layout = ClusterLayout::parse(layout), .data = DataPlacement::Distributed};
+  };
+  refusedEverywhere(opaque, distributed(PipelineMode::SortBoth, "2x2"), "needs a depth mode");
+  refusedEverywhere(opaque, distributed(PipelineMode::SortLast, "1x2"), "needs a depth mode");
+  refusedEverywhere(opaque, distributed(PipelineMode::SortFirst, "1x2"), "sort-first");
+  refusedEverywhere(translucent, distributed(PipelineMode::SortBothDepth, "1x2"), "opaque scene");
+  EXPECT_THROW(parseDataPlacement("sharded"), Error);
+
+  // A render rank whose scene lacks part of its share fails, and every rank hears of it.
+  const ClusterConfig config = distributed(PipelineMode::SortLastDepth, "1x2");
+  Scene partial = opaque;
+  keepOnlyGroups(partial, {0, 1});
+  std::atomic<int> failed{0};
+  runInProcess(3, [&](Transport& world) {
+    try {
+      ClusterRenderer cluster(world, world.rank() == 2 ? partial : opaque, config);
+      if (cluster.isClient())
+        cluster.renderFrame(cameraFor(opaque, 32, 32), {.width = 32, .height = 32});
+      else
+        cluster.serve();
+    } catch (const Error& e) {
+      ++failed;
+    }
+  });
+  EXPECT_EQ(failed, 3);
+}
+
+TEST(DataPlacement, OwnersAreContiguousRunsByCapability) {
+  std::vector<DrawGroup> groups(10);
+  for (uint32_t g = 0; g < groups.size(); ++g) groups[g].indexCount = 3 * 100;
+  const std::vector<GroupRange> runs = ownedGroupRuns(groups, {1, 1, 3});
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(runs[0], (GroupRange{0, 2}));
+  EXPECT_EQ(runs[1], (GroupRange{2, 2}));
+  EXPECT_EQ(runs[2], (GroupRange{4, 6}));
+  const std::vector<SlabAssignment> split = splitTileByOwner({Rect{0, 0, 4, 4}, {1, 3, 4, 9}}, runs);
+  EXPECT_EQ(split[0].groups, (std::vector<uint32_t>{1}));
+  EXPECT_EQ(split[1].groups, (std::vector<uint32_t>{3}));
+  EXPECT_EQ(split[2].groups, (std::vector<uint32_t>{4, 9}));
+  EXPECT_EQ(ownedGroupRuns(groups, {1, 1}).back(), (GroupRange{5, 5}));
+  EXPECT_EQ(ownedGroupRuns({}, {1, 1}).back(), (GroupRange{0, 0}));
+}
+
+}  // namespace
+}  // namespace sb::test
