@@ -87,6 +87,14 @@ sortboth_viewer_test(sort_both_molecule_file 5 "--layout 2x2"
 # single render's group sort disagrees with per-pixel depth at a few pixels
 # (docs/exactness.md, "Translucent tolerance").
 sortboth_viewer_test(sort_both_translucent_2x2 5 "--layout 2x2" REFERENCE_ARGS "--builtin translucent" TOLERANCE "2 0.003")
+# Distributed data: each render rank holds (and, for molecules, tessellates) only its share.
+sortboth_viewer_test(distributed_sort_both_depth_2x2 5 "--layout 2x2 --mode sort-both-depth --data distributed --pipeline-depth 2")
+sortboth_viewer_test(distributed_sort_last_depth_3 4 "--layout 1x3 --mode sort-last-depth --data distributed --capability 1,2,1"
+  REFERENCE_ARGS "${CMAKE_CURRENT_SOURCE_DIR}/data/molecules/1hpv.pdb --detail 1")
+sortboth_viewer_test(distributed_layout_auto_4 5 "--layout auto --mode sort-both-depth --data distributed")
+sortboth_viewer_test(distributed_sort_both 5 "--layout 2x2 --data distributed" EXIT_CODE 2 EXPECT_FAILURE "needs a depth mode")
+sortboth_viewer_test(distributed_translucent 3 "--layout 1x2 --mode sort-last-depth --data distributed --builtin translucent"
+  EXIT_CODE 2 EXPECT_FAILURE "needs an opaque scene")
 # The planner picks the layout (K of 4 nodes); whatever it picks must still be exact.
 sortboth_viewer_test(layout_auto_4 5 "--layout auto --network 2004")
 sortboth_viewer_test(layout_auto_bad_calibration 3 "--layout auto --calibration /no/such/model.json" EXPECT_FAILURE "cannot read the performance model")

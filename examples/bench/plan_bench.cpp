@@ -21,6 +21,8 @@ struct PlanOptions {
   std::string save;
   std::string calibration;
   bool modelOnly = false;
+  double nodeMemoryMb = 0;       // 0: no budget
+  double processOverheadMb = 0;  // what a render process holds besides its scene
 };
 
 // The frame as if the machine had run at the speed it had when `reference` ms was the
@@ -79,9 +81,30 @@ int plan(const PlanOptions& o) {
       model.fixedMs, 1.0 / model.msPerTriangle, model.msPerExtraTriangle > 0 ? model.msPerExtraTriangle / model.msPerTriangle : 1.0,
       model.msPerTilePixel, model.pixelsPerMs, model.boxEdgePixels, model.slabOverlap, model.renderImbalance, model.slabImbalance,
       model.byteFraction, model.perPeerMs, network.name, reference);
-  const LayoutPlan planned = planLayout(model, n, w, h, triangles, network);
-  fmt::print("{:>4} {:>8} {:<12} {:>12} {:>14} {:>8}   (MODELLED; N = {}, {}x{}, {} triangles)\n", "K", "layout", "mode", "model ms",
-             "virtual ms", "error", n, w, h, triangles);
+  NodeMemory memory;
+  if (o.nodeMemoryMb > 0) {
+    memory = nodeMemoryOf(bench.scene());
+    memory.overheadBytes = uint64_t(o.processOverheadMb * 1e6);
+    memory.budgetBytes = uint64_t(o.nodeMemoryMb * 1e6);
+  }
+  const LayoutPlan planned = planLayout(model, n, w, h, triangles, network, memory);
+  // A layout the budget sends to distributed data runs its depth mode in the virtual
+  // cluster too; one it rules out is not compared.
+  for (const LayoutPlan::Option& option : planned.options) {
+    if (!option.infeasible.empty()) virtualFrames.erase(option.clusters);
+    if (option.data != DataPlacement::Distributed || o.modelOnly) continue;
+    showProgress(fmt::format("plan: virtual cluster K={}, {} distributed", option.clusters, pipelineModeName(option.mode)), 0, 1);
+    virtualFrames[option.clusters] =
+        bench.run(option.mode, ClusterLayout::parse(fmt::format("{}x{}", option.clusters, n / option.clusters)), {}, 0, 0,
+                  DataPlacement::Distributed);
+  }
+  if (memory.budgetBytes > 0) {
+    fmt::print(
+        "memory: model {:.0f} MB (scene + device buffers), metadata {:.1f} MB, process overhead {:.0f} MB, budget {:.0f} MB per node\n",
+        double(memory.modelBytes) / 1e6, double(memory.metadataBytes) / 1e6, o.processOverheadMb, o.nodeMemoryMb);
+  }
+  fmt::print("{:>4} {:>8} {:<16} {:<12} {:>8} {:>12} {:>14} {:>8}   (MODELLED; N = {}, {}x{}, {} triangles)\n", "K", "layout", "mode",
+             "data", "node MB", "model ms", "virtual ms", "error", n, w, h, triangles);
   // The virtual cluster's median server time per K on this network (re-timed once each).
   std::map<uint32_t, double> virtualMs;
   for (auto& [k, frames] : virtualFrames) {
@@ -95,13 +118,18 @@ int plan(const PlanOptions& o) {
   for (const LayoutPlan::Option& option : planned.options) {
     const uint32_t k = option.clusters;
     const double measured = virtualMs.count(k) ? virtualMs[k] : std::nan("");
-    fmt::print("{:>4} {:>8} {:<12} {:>12.2f} {:>14.2f} {:>7.1f}%\n", k, fmt::format("{}x{}", k, n / k), pipelineModeName(layoutMode(k, n)),
-               option.serverMs, measured, 100 * (option.serverMs - measured) / measured);
+    fmt::print("{:>4} {:>8} {:<16} {:<12} {:>8.0f} {:>12.2f} {:>14.2f} {:>7.1f}%{}\n", k, fmt::format("{}x{}", k, n / k),
+               pipelineModeName(option.mode), dataPlacementName(option.data), double(option.nodeBytes) / 1e6, option.serverMs, measured,
+               100 * (option.serverMs - measured) / measured, option.infeasible.empty() ? "" : "  ruled out: " + option.infeasible);
     out.write(nlohmann::json{
         {"experiment", "plan"},
         {"nodes", n},
         {"clusters", k},
-        {"model_ms", option.serverMs},
+        {"mode", pipelineModeName(option.mode)},
+        {"data", dataPlacementName(option.data)},
+        {"node_bytes", option.nodeBytes},
+        {"feasible", option.infeasible.empty()},
+        {"model_ms", std::isnan(option.serverMs) ? nlohmann::json() : nlohmann::json(option.serverMs)},
         {"virtual_ms", std::isnan(measured) ? nlohmann::json() : nlohmann::json(measured)},
         {"network", network.name},
         {"triangles", triangles},
@@ -109,12 +137,14 @@ int plan(const PlanOptions& o) {
         {"modelled",
          true}}.dump());
   }
-  fmt::print("planner: {} ({} clusters of {})", planned.layout().text(), planned.bestClusters, n / planned.bestClusters);
+  fmt::print("planner: {} ({} clusters of {}, {}, {} data)", planned.layout().text(), planned.bestClusters, n / planned.bestClusters,
+             pipelineModeName(planned.best().mode), dataPlacementName(planned.best().data));
   if (!virtualMs.empty()) {
     const auto best =
         std::min_element(virtualMs.begin(), virtualMs.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
-    fmt::print("; virtual cluster's best: {}x{} ({:.2f} ms); planner's layout is {:.1f}% slower", best->first, n / best->first,
-               best->second, 100 * (virtualMs[planned.bestClusters] / best->second - 1));
+    fmt::print("; virtual cluster's best{}: {}x{} ({:.2f} ms); planner's layout is {:.1f}% slower",
+               memory.budgetBytes > 0 ? " in the budget" : "", best->first, n / best->first, best->second,
+               100 * (virtualMs[planned.bestClusters] / best->second - 1));
   }
   fmt::print("\n");
   return 0;
@@ -130,6 +160,15 @@ void addPlanBench(CLI::App& app, int& exitCode) {
   c->add_option("--save", o->save, "Write the calibrated model (JSON) for --layout auto");
   c->add_option("--calibration", o->calibration, "Use this model instead of calibrating");
   c->add_flag("--model-only", o->modelOnly, "Skip the virtual cluster (uses --calibration or the built-in lavapipe model)");
+  c->add_option("--node-memory", o->nodeMemoryMb,
+                "Memory budget per node (MB): a layout whose nodes cannot hold the model replicated runs its depth mode with "
+                "distributed data (1/n per node), or is ruled out")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--process-overhead", o->processOverheadMb,
+                "With --node-memory: MB a render process holds besides its scene (driver, frame targets; measured by "
+                "scripts/bench-distributed)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   c->callback([o, &exitCode] { exitCode = plan(*o); });
 }
 

@@ -115,7 +115,7 @@ const std::vector<double>& VirtualBench::singleNodeMs() {
 }
 
 std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayout& layout, const std::vector<float>& capability,
-                                            uint32_t width, uint32_t height) {
+                                            uint32_t width, uint32_t height, DataPlacement data) {
   VirtualClusterConfig config{.mode = mode,
                               .layout = layout,
                               .capability = capability,
@@ -132,6 +132,7 @@ std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayo
   config.renderFeedback = options_.renderFeedback;
   config.balanceRows = options_.balancedStrips;
   config.displayCompression = parseDisplayCompression(options_.displayCompression);
+  config.data = data;
   VirtualCluster cluster(vulkan_->renderer, scene_, config);
   std::vector<VirtualFrame> frames;
   const float aspect = float(config.width) / float(config.height);

@@ -56,7 +56,7 @@ class VirtualBench {
   const std::vector<double>& singleNodeMs();
   /// Runs one configuration on every frame (network = the first of networks()).
   std::vector<VirtualFrame> run(PipelineMode mode, const ClusterLayout& layout, const std::vector<float>& capability = {},
-                                uint32_t width = 0, uint32_t height = 0);
+                                uint32_t width = 0, uint32_t height = 0, DataPlacement data = DataPlacement::Replicated);
   Renderer& renderer();
 
  private:

@@ -32,6 +32,17 @@ void printFrameSummary(const std::vector<double>& frameMs, const std::vector<dou
   fmt::print("{:<8} {:>14.1f} {:>16.1f} {:>14.1f} {:>8.2f}\n", frameMs.size(), frameMs[0], median, maxMs, 1000.0 / interval);
 }
 
+void printMemorySummary(const FrameStats& stats) {
+  if (stats.nodes.empty()) return;
+  uint64_t scene = 0, buffers = 0, rss = 0;
+  for (const NodeFrameStats& n : stats.nodes)
+    scene = std::max(scene, n.sceneBytes), buffers = std::max(buffers, n.sceneBufferBytes), rss = std::max(rss, n.peakRssBytes);
+  const auto mb = [](uint64_t bytes) { return double(bytes) / 1e6; };
+  fmt::print(
+      "memory: rank 0 scene {:.1f} MB, peak RSS {:.1f} MB; largest render rank: scene {:.1f} MB + buffers {:.1f} MB, peak RSS {:.1f} MB\n",
+      mb(stats.clientSceneBytes), mb(stats.clientPeakRssBytes), mb(scene), mb(buffers), mb(rss));
+}
+
 std::ofstream openStatsFile(const std::string& path, bool append) {
   std::ofstream stats;
   if (path.empty()) return stats;

@@ -17,6 +17,9 @@ void printProgress(uint32_t done, uint32_t total, std::chrono::steady_clock::tim
 /// apart from the median and max of the rest, and fps: from the median frame, or from the
 /// median interval between finished frames when given (pipelined frames overlap).
 void printFrameSummary(const std::vector<double>& frameMs, const std::vector<double>& intervalMs = {});
+/// "memory: rank 0 ... MB; render ranks: scene ... MB + buffers ... MB, peak RSS ... MB
+/// (largest)" from a frame's stats.
+void printMemorySummary(const FrameStats& stats);
 /// The stats file (its folder created, appended to when asked), or a closed stream for an
 /// empty path; throws sb::Error(Io) when it cannot be written.
 std::ofstream openStatsFile(const std::string& path, bool append);

@@ -29,13 +29,14 @@ void addModelOptions(CLI::App& app, ModelArguments& a) {
   app.add_option("--group-size", a.groupSize, "Triangles per draw group")->capture_default_str()->check(CLI::PositiveNumber);
 }
 
-Scene loadScene(const ModelArguments& a) {
+Scene loadScene(const ModelArguments& a, const GroupsToHold& hold) {
   if (a.model.empty()) {
     const uint64_t triangles = a.triangles.value_or(a.builtin == "1hpv" ? 1000000 : 200000);
-    return makeBuiltinScene(a.builtin, {.triangles = triangles, .seed = a.seed, .groupSize = a.groupSize});
+    return makeBuiltinScene(a.builtin, {.triangles = triangles, .seed = a.seed, .groupSize = a.groupSize, .hold = hold});
   }
   ModelOptions options;
   options.groupSize = a.groupSize;
+  options.hold = hold;
   options.molecule = {.detail = a.detail,
                       .triangles = a.triangles,
                       .radiusScale = a.radiusScale,

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "sortboth/model_loading.hpp"
 #include "sortboth/scene.hpp"
 
 namespace sb::cli {
@@ -27,8 +28,9 @@ struct ModelArguments {
 /// Registers MODEL (positional) and the model options on app.
 void addModelOptions(CLI::App& app, ModelArguments& args);
 
-/// Loads the file or builds the built-in scene.
-Scene loadScene(const ModelArguments& args);
+/// Loads the file or builds the built-in scene; hold: the groups to keep triangles of
+/// (distributed data, ModelOptions::hold).
+Scene loadScene(const ModelArguments& args, const GroupsToHold& hold = {});
 
 /// What --info prints: {"file","triangles","groups","atoms"?,"bounds"} as one JSON line.
 std::string sceneInfoJson(const ModelArguments& args, const Scene& scene);

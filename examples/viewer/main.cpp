@@ -35,7 +35,7 @@ struct Options {
   uint32_t frames = 8, pipelineDepth = 1;
   double rankTimeout = 60;
   std::string out = "out/frame_%04d.exr", stats, camera = "orbit", network = "modern", calibration;
-  std::string dpbpDevice = "auto", compositeDevice = "auto", displayCompression = "lz4";
+  std::string dpbpDevice = "auto", compositeDevice = "auto", displayCompression = "lz4", data = "replicated";
   bool overlay = false, pingPong = false, renderFeedback = true, sparse = true, balancedStrips = false, resume = false;
 };
 
@@ -77,13 +77,33 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
   if (o.live.port && o.pipelineDepth != 1)
     throw sb::Error(sb::ErrorCode::InvalidArgument, "--serve renders one frame at a time, the lowest latency: leave out --pipeline-depth");
   const sb::cli::CameraPath path = sb::cli::CameraPath::parse(o.camera);
+  sb::ClusterConfig config{.mode = sb::parsePipelineMode(o.mode),
+                           .schedule = o.schedule,
+                           .sparse = o.sparse,
+                           .balanceRows = o.balancedStrips,
+                           .renderFeedback = o.renderFeedback,
+                           .displayCompression = sb::parseDisplayCompression(o.displayCompression),
+                           .dpbpDevice = sb::parseComputeDevice(o.dpbpDevice),
+                           .compositeDevice = sb::parseComputeDevice(o.compositeDevice),
+                           .rankTimeoutSeconds = o.rankTimeout,
+                           .pipelineDepth = o.pipelineDepth,
+                           .data = sb::parseDataPlacement(o.data)};
+  if (!o.capability.empty()) config.capability = sb::cli::parseCapabilityList(o.capability);
+  const bool distributed = config.data == sb::DataPlacement::Distributed;
+  if (distributed && o.layout.empty())
+    throw sb::Error(sb::ErrorCode::InvalidArgument, "--data distributed spreads the model over render ranks: it needs --layout");
 
-  // The scene on every rank; a failure anywhere stops everyone together.
+  // The scene on every rank (with --data distributed: its share, chosen from the
+  // metadata once grouping is done); a failure anywhere stops everyone together.
   std::optional<sb::Scene> scene;
   std::string loadError;
   sb::ErrorCode loadCode = sb::ErrorCode::Load;  // kept: a scene too large for memory is a bad argument (exit 2)
+  const auto share = [&](const sb::Scene& metadata) {
+    config.layout = chooseLayout(o, world->size(), metadata.modelTriangleCount(), rank == 0);
+    return sb::groupsToHold(metadata, config, rank, world->size());
+  };
   try {
-    scene = sb::cli::loadScene(o.model);
+    scene = sb::cli::loadScene(o.model, distributed ? sb::GroupsToHold(share) : sb::GroupsToHold());
   } catch (const sb::Error& e) {
     loadError = e.what(), loadCode = e.code();
   } catch (const std::exception& e) {
@@ -116,18 +136,7 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
     return 0;
   }
 
-  sb::ClusterConfig config{.mode = sb::parsePipelineMode(o.mode),
-                           .layout = chooseLayout(o, world->size(), scene->triangleCount(), rank == 0),
-                           .schedule = o.schedule,
-                           .sparse = o.sparse,
-                           .balanceRows = o.balancedStrips,
-                           .renderFeedback = o.renderFeedback,
-                           .displayCompression = sb::parseDisplayCompression(o.displayCompression),
-                           .dpbpDevice = sb::parseComputeDevice(o.dpbpDevice),
-                           .compositeDevice = sb::parseComputeDevice(o.compositeDevice),
-                           .rankTimeoutSeconds = o.rankTimeout,
-                           .pipelineDepth = o.pipelineDepth};
-  if (!o.capability.empty()) config.capability = sb::cli::parseCapabilityList(o.capability);
+  if (!distributed) config.layout = chooseLayout(o, world->size(), scene->triangleCount(), rank == 0);
   sb::ClusterRenderer cluster(*world, *scene, config);
   if (!cluster.isClient()) return cluster.serve(), 0;
   const auto renderOnCluster = [&](const sb::Camera& c, const sb::FrameRequest& r) { return cluster.renderFrame(c, r); };
@@ -137,9 +146,10 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
                            .depth = o.pipelineDepth};
   const RunSummary run = renderSequence(sequenceOptions(o), path, *scene, source);
   const sb::ClusterLayout& layout = cluster.layout();
-  fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes), DPBP on {}, compositing on {} -> {}\n", o.frames,
-             o.mode, layout.text(), layout.clusters(), layout.nodes(), cluster.dpbpDevice(), sb::cli::compositeDevices(run.last),
-             sb::cli::frameFileName(o.out, 0));
+  fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes), data {}, DPBP on {}, compositing on {} -> {}\n",
+             o.frames, o.mode, layout.text(), layout.clusters(), layout.nodes(), o.data, cluster.dpbpDevice(),
+             sb::cli::compositeDevices(run.last), sb::cli::frameFileName(o.out, 0));
+  sb::cli::printMemorySummary(run.last);  // before the table: scripts read its last line
   sb::cli::printFrameSummary(run.frameMs, run.intervalMs);
   if (run.skipped > 0) fmt::print("sortboth-viewer: --resume skipped {} frames already on disk\n", run.skipped);
   return 0;
@@ -184,6 +194,11 @@ int main(int argc, char** argv) {
                  "about the same latency); --serve renders at 1, the lowest latency")
       ->capture_default_str()
       ->check(CLI::Range(1, 2));
+  app.add_option("--data", o.data,
+                 "Where the model lives: replicated (every rank holds it) or distributed (each render node of a cluster holds "
+                 "its share, rank 0 the metadata; needs sort-both-depth or sort-last-depth and an opaque model)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"replicated", "distributed"}));
   app.add_option("--mode", o.mode, "sort-both, sort-first, sort-last, sort-last-depth or sort-both-depth")->capture_default_str();
   app.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
   app.add_option("--size", o.size, "Frame size WxH")->capture_default_str();

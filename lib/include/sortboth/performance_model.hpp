@@ -83,21 +83,42 @@ PerformanceModel loadPerformanceModel(const std::string& path);
 /// K = N, sort-both between.
 PipelineMode layoutMode(uint32_t clusters, uint32_t nodes);
 
+/// What a node must hold in memory, for the planner's budget (docs/data-distribution.md).
+struct NodeMemory {
+  uint64_t modelBytes = 0;     ///< the whole model on one rank: scene plus its device buffers
+  uint64_t metadataBytes = 0;  ///< groups, cells and tree, which every rank holds
+  uint64_t overheadBytes = 0;  ///< the process without a scene (driver, frame targets)
+  uint64_t budgetBytes = 0;    ///< per node; 0 = no budget
+  /// Per node of a cluster of n: the model replicated, or its 1/n share (distributed).
+  uint64_t nodeBytes(uint32_t n, DataPlacement placement) const;
+};
+/// The model and device buffers of a scene that holds every group, as NodeMemory wants.
+NodeMemory nodeMemoryOf(const Scene& scene);
+
 /// T(K) for every K that divides N, and the best.
 struct LayoutPlan {
   struct Option {
     uint32_t clusters;
-    double serverMs;
+    double serverMs;  ///< NaN when infeasible
+    PipelineMode mode = PipelineMode::SortBoth;
+    DataPlacement data = DataPlacement::Replicated;
+    uint64_t nodeBytes = 0;  ///< what each node holds (0 without a memory model)
+    std::string infeasible;  ///< why the layout cannot run in the budget; empty when it can
   };
   std::vector<Option> options;  ///< ascending K; K = 1 is sort-last, K = N sort-first
   uint32_t bestClusters = 1;
   ClusterLayout layout() const;
+  const Option& best() const;
   uint32_t nodes = 0;
 };
 
-/// Evaluates the model for sort-both at every K | N (sort-last at K = 1, sort-first at K = N).
+/// Evaluates the model for sort-both at every K | N (sort-last at K = 1, sort-first at
+/// K = N). With a memory budget, a layout whose replicated model does not fit runs its
+/// depth mode with distributed data (1/n of the model per node) when that fits, and is
+/// ruled out otherwise (sort-first always holds the whole model). Throws
+/// sb::Error(InvalidArgument) when no layout fits.
 LayoutPlan planLayout(const PerformanceModel& model, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
-                      const NetworkModel& network);
+                      const NetworkModel& network, const NodeMemory& memory = {});
 
 /// Constants measured on lavapipe (LP_NUM_THREADS=0) on the development machine, used by
 /// `--layout auto` when no calibration file is given (docs/virtual-cluster.md, "Planner").

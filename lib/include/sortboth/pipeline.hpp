@@ -49,6 +49,10 @@ std::string placementRefusal(PipelineMode mode, DataPlacement placement);
 /// depth composite's tie rule (the lower node wins) the single render's draw order.
 std::vector<GroupRange> ownedGroupRuns(const std::vector<DrawGroup>& groups, const std::vector<float>& clusterCapability);
 
+/// Bytes a rank holding only `held` of `whole`'s groups keeps: the share's vertices and
+/// indices, the metadata (groups, cells, tree) and the renderer's device buffers.
+uint64_t heldMemoryBytes(const Scene& whole, GroupRange held);
+
 /// How heads send finished tiles to the display (docs/architecture.md, "Step 3"): raw
 /// RGBA8, or the active-pixel runs compressed with LZ4 or zstd. Images do not change.
 enum class DisplayCompression { None, Lz4, Zstd };

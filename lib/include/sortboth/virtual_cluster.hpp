@@ -121,6 +121,9 @@ struct VirtualClusterConfig {
   /// How heads send tiles to the display; the heads' encoding and the display's decoding
   /// are charged as measured CPU time (the viewer's default, Lz4).
   DisplayCompression displayCompression = DisplayCompression::Lz4;
+  /// Where the model lives (as ClusterConfig::data): distributed splits each tile by the
+  /// groups' owners, and the nodes' modelled memory is their share.
+  DataPlacement data = DataPlacement::Replicated;
 };
 
 /// One modelled frame. Times are on the virtual timeline, in ms from the frame's start.
@@ -145,7 +148,10 @@ struct VirtualFrame {
   double imbalanceRenderTime = 0;       ///< (max - min) * N / sum of node render times
   double tilePixels = 0;                ///< mean tile area (pixels)
   std::vector<double> nodeCompositeMs;  ///< compositing work per node (CPU time)
-  NetworkModel network;                 ///< what the times above were modelled with
+  /// MODELLED per node: the scene it would hold plus its device buffers (the whole model,
+  /// or with distributed data its owned share and the metadata).
+  std::vector<uint64_t> nodeMemoryBytes;
+  NetworkModel network;  ///< what the times above were modelled with
   /// Back-to-back frames of this camera, replayed from this frame's timeline (the steady
   /// state of 8 frames) at ClusterConfig::pipelineDepth 1 and 2: the interval between
   /// finished frames, and a frame's latency from camera given to frame complete.

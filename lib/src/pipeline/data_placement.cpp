@@ -47,6 +47,22 @@ std::vector<GroupRange> ownedGroupRuns(const std::vector<DrawGroup>& groups, con
   return runs;
 }
 
+uint64_t heldMemoryBytes(const Scene& whole, GroupRange held) {
+  std::vector<uint8_t> used(whole.vertices.size(), 0);
+  uint64_t vertices = 0, indices = 0;
+  for (uint32_t g = held.first; g < held.end() && g < whole.groups.size(); ++g) {
+    const DrawGroup& group = whole.groups[g];
+    indices += group.indexCount;
+    for (uint32_t i = group.firstIndex; i < group.firstIndex + group.indexCount; ++i) {
+      if (!used[whole.indices[i]]) used[whole.indices[i]] = 1, ++vertices;
+    }
+  }
+  Scene metadata;
+  metadata.groups = whole.groups, metadata.groupTree = whole.groupTree, metadata.costCells = whole.costCells;
+  // Held in the scene once and in the device buffers again (indices twice there: the culled copy).
+  return metadata.memoryBytes() + 2 * vertices * sizeof(Vertex) + 3 * indices * sizeof(uint32_t);
+}
+
 std::vector<SlabAssignment> splitTileByOwner(const TileAssignment& tile, const std::vector<GroupRange>& owners) {
   std::vector<SlabAssignment> out(owners.size(), SlabAssignment{tile.tile, DepthSlab{}, {}});
   for (uint32_t g : tile.groups) {

@@ -1,4 +1,8 @@
-// Resource mapping (§6.3.6): the K that minimises the modelled server time for N nodes.
+// Resource mapping (§6.3.6): the K that minimises the modelled server time for N nodes,
+// among the layouts whose nodes can hold their part of the model.
+#include <cmath>
+#include <fmt/core.h>
+
 #include "sortboth/error.hpp"
 #include "sortboth/performance_model.hpp"
 
@@ -6,23 +10,63 @@ namespace sb {
 
 ClusterLayout LayoutPlan::layout() const { return {std::vector<uint32_t>(bestClusters, nodes / bestClusters)}; }
 
+const LayoutPlan::Option& LayoutPlan::best() const {
+  for (const Option& o : options)
+    if (o.clusters == bestClusters) return o;
+  throw Error(ErrorCode::Internal, "layout plan without its best option");
+}
+
+uint64_t NodeMemory::nodeBytes(uint32_t n, DataPlacement placement) const {
+  const uint64_t model = placement == DataPlacement::Distributed && n > 1 ? modelBytes / n + metadataBytes : modelBytes;
+  return model + overheadBytes;
+}
+
+NodeMemory nodeMemoryOf(const Scene& scene) {
+  // The renderer's buffers: vertices, indices and the culled copy of the indices.
+  const uint64_t buffers = scene.vertices.size() * sizeof(Vertex) + 2 * scene.indices.size() * sizeof(uint32_t);
+  Scene metadata;
+  metadata.groups = scene.groups, metadata.groupTree = scene.groupTree, metadata.costCells = scene.costCells;
+  return {.modelBytes = scene.memoryBytes() + buffers, .metadataBytes = metadata.memoryBytes()};
+}
+
 PipelineMode layoutMode(uint32_t clusters, uint32_t nodes) {
   return clusters == 1 ? PipelineMode::SortLast : clusters == nodes ? PipelineMode::SortFirst : PipelineMode::SortBoth;
 }
 
 LayoutPlan planLayout(const PerformanceModel& model, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
-                      const NetworkModel& network) {
+                      const NetworkModel& network, const NodeMemory& memory) {
   if (nodes == 0) throw Error(ErrorCode::InvalidArgument, "planner: needs at least one node");
   LayoutPlan plan;
   plan.nodes = nodes;
+  const auto mb = [](uint64_t bytes) { return fmt::format("{:.0f} MB", double(bytes) / 1e6); };
   for (uint32_t k = 1; k <= nodes; ++k) {
     if (nodes % k != 0) continue;
-    plan.options.push_back({k, model.serverMs(layoutMode(k, nodes), k, nodes, width, height, triangles, network)});
+    const uint32_t n = nodes / k;
+    LayoutPlan::Option option{.clusters = k, .serverMs = 0, .mode = layoutMode(k, nodes)};
+    if (memory.modelBytes > 0) option.nodeBytes = memory.nodeBytes(n, DataPlacement::Replicated);
+    if (memory.budgetBytes > 0 && option.nodeBytes > memory.budgetBytes) {
+      const uint64_t shared = memory.nodeBytes(n, DataPlacement::Distributed);
+      if (n == 1) {
+        option.infeasible = "every node holds the whole model: " + mb(option.nodeBytes) + " > " + mb(memory.budgetBytes);
+      } else if (shared > memory.budgetBytes) {
+        option.infeasible = "even a 1/" + std::to_string(n) + " share needs " + mb(shared) + " > " + mb(memory.budgetBytes);
+      } else {  // the model spread over each cluster, composited by depth
+        option.mode = k == 1 ? PipelineMode::SortLastDepth : PipelineMode::SortBothDepth;
+        option.data = DataPlacement::Distributed;
+        option.nodeBytes = shared;
+      }
+    }
+    option.serverMs = option.infeasible.empty() ? model.serverMs(option.mode, k, nodes, width, height, triangles, network) : std::nan("");
+    plan.options.push_back(option);
   }
-  size_t best = 0;
-  for (size_t i = 1; i < plan.options.size(); ++i)
-    if (plan.options[i].serverMs < plan.options[best].serverMs) best = i;
-  plan.bestClusters = plan.options[best].clusters;
+  const LayoutPlan::Option* best = nullptr;
+  for (const LayoutPlan::Option& o : plan.options)
+    if (o.infeasible.empty() && (!best || o.serverMs < best->serverMs)) best = &o;
+  if (!best) {
+    throw Error(ErrorCode::InvalidArgument, "no layout of " + std::to_string(nodes) + " nodes fits in " + mb(memory.budgetBytes) +
+                                                " per node: " + plan.options.front().infeasible);
+  }
+  plan.bestClusters = best->clusters;
   return plan;
 }
 

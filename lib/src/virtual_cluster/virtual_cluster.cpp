@@ -89,6 +89,7 @@ struct VirtualCluster::Impl {
   std::unique_ptr<CompositingSchedule> schedule;
   std::optional<detail::ClientRole> client;
   std::vector<detail::HeadRole> heads;  // per cluster
+  std::vector<uint64_t> nodeMemory;     // MODELLED scene + buffer bytes per node
 
   Impl(VulkanDevice& device, const Scene& s, VirtualClusterConfig c)
       : config(std::move(c)), scene(s), ownRenderer(std::in_place, device, s), renderer(*ownRenderer) {
@@ -114,11 +115,18 @@ struct VirtualCluster::Impl {
     if (config.width == 0 || config.height == 0 || uint64_t{config.width} * config.height < layout.clusters()) {
       throw Error(ErrorCode::InvalidArgument, "virtual cluster: the frame is smaller than the number of tiles");
     }
+    if (const std::string why = placementRefusal(config.mode, config.data); !why.empty())
+      throw Error(ErrorCode::InvalidArgument, "virtual cluster: " + why);
     schedule = makeSchedule(config.schedule);
     client.emplace(scene, layout, config.capability, config.renderFeedback, ComputeDevice::Cpu, nullptr, config.partition);
+    const uint64_t whole = heldMemoryBytes(scene, {0, uint32_t(scene.groups.size())});
     for (uint32_t k = 0; k < layout.clusters(); ++k) {
       const auto first = config.capability.begin() + layout.firstNode(k);
-      heads.emplace_back(std::vector<float>(first, first + layout.sizes[k]), config.mode, config.renderFeedback);
+      const std::vector<float> capability(first, first + layout.sizes[k]);
+      std::vector<GroupRange> owners;
+      if (config.data == DataPlacement::Distributed) owners = ownedGroupRuns(scene.groups, capability);
+      for (uint32_t j = 0; j < layout.sizes[k]; ++j) nodeMemory.push_back(owners.empty() ? whole : heldMemoryBytes(scene, owners[j]));
+      heads.emplace_back(capability, config.mode, config.renderFeedback, std::move(owners));
     }
   }
 
@@ -199,6 +207,7 @@ VirtualFrame VirtualCluster::renderFrame(const Camera& camera) {
   VirtualFrame frame;
   frame.nodeRenderMs.assign(nodes, 0);
   frame.nodeTriangles.assign(nodes, 0);
+  frame.nodeMemoryBytes = impl_->nodeMemory;
   const auto recorded = std::make_shared<Timeline>(int(nodes) + 1);
   Timeline& timeline = *recorded;
 
