@@ -148,6 +148,36 @@ TEST(LayoutPlanner, EvaluatesEveryDivisorAndPicksTheArgmin) {
   EXPECT_THROW(planLayout(m, 0, 1280, 960, 1, NetworkModel::preset("2004")), Error);
 }
 
+TEST(LayoutPlanner, AMemoryBudgetDistributesTheModelOrRulesTheLayoutOut) {
+  const PerformanceModel m = defaultLavapipeModel();
+  const NetworkModel net = NetworkModel::preset("2004");
+  // 1000 MB model, 10 MB metadata, 100 MB overhead, 400 MB per node, 8 nodes.
+  const NodeMemory memory{.modelBytes = 1000000000, .metadataBytes = 10000000, .overheadBytes = 100000000, .budgetBytes = 400000000};
+  const LayoutPlan plan = planLayout(m, 8, 1280, 960, 10000000, net, memory);
+  ASSERT_EQ(plan.options.size(), 4u);  // K = 1, 2, 4, 8
+  for (const LayoutPlan::Option& o : plan.options) {
+    const uint32_t n = 8 / o.clusters;
+    if (n >= 4) {  // 1/4 or 1/8 of the model fits
+      EXPECT_TRUE(o.infeasible.empty()) << o.clusters;
+      EXPECT_EQ(o.data, DataPlacement::Distributed);
+      EXPECT_EQ(o.mode, o.clusters == 1 ? PipelineMode::SortLastDepth : PipelineMode::SortBothDepth);
+      EXPECT_EQ(o.nodeBytes, 1000000000 / n + 10000000 + 100000000);
+      EXPECT_DOUBLE_EQ(o.serverMs, m.serverMs(o.mode, o.clusters, 8, 1280, 960, 10000000, net));
+    } else {  // half the model (610 MB) does not fit, nor the whole (sort-first)
+      EXPECT_NE(o.infeasible, "") << o.clusters;
+      EXPECT_TRUE(std::isnan(o.serverMs));
+    }
+  }
+  EXPECT_NE(plan.options.back().infeasible.find("whole model"), std::string::npos) << plan.options.back().infeasible;
+  EXPECT_LE(plan.bestClusters, 2u);
+  EXPECT_TRUE(plan.best().infeasible.empty());
+  // A budget that fits the model replicated changes nothing; one that fits nothing is refused.
+  const LayoutPlan roomy = planLayout(m, 8, 1280, 960, 10000000, net, {.modelBytes = 1000, .budgetBytes = 1000000});
+  for (const LayoutPlan::Option& o : roomy.options) EXPECT_EQ(o.data, DataPlacement::Replicated);
+  EXPECT_EQ(roomy.bestClusters, planLayout(m, 8, 1280, 960, 10000000, net).bestClusters);
+  EXPECT_THROW(planLayout(m, 8, 1280, 960, 10000000, net, {.modelBytes = 1000000000, .budgetBytes = 1000}), Error);
+}
+
 TEST(PerformanceModel, SavesAndLoads) {
   const auto path = std::filesystem::temp_directory_path() / "sortboth_model_test.json";
   PerformanceModel m = defaultLavapipeModel();

@@ -10,6 +10,7 @@
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/cluster_renderer.hpp"
 #include "sortboth/error.hpp"
+#include "sortboth/virtual_cluster.hpp"
 #include "support/cluster_shots.hpp"
 #include "support/image_expectations.hpp"
 #include "support/test_scenes.hpp"
@@ -157,6 +158,32 @@ TEST_F(DistributedDataTest, WhatCannotRunDistributedIsRefusedOnEveryRank) {
     }
   });
   EXPECT_EQ(failed, 3);
+}
+
+TEST_F(DistributedDataTest, TheVirtualClusterSplitsByOwnerAndModelsEachNodesShare) {
+  const Scene scene = smallMolecule("molecule", 30000);
+  const uint32_t w = 160, h = 120;
+  const Camera camera = cameraFor(scene, w, h);
+  Renderer renderer(device(), scene);
+  const Image expected = renderer.render(camera, frameRequest(w, h));
+  const uint64_t whole = heldMemoryBytes(scene, {0, uint32_t(scene.groups.size())});
+  for (const DataPlacement data : {DataPlacement::Replicated, DataPlacement::Distributed}) {
+    VirtualCluster cluster(
+        renderer, scene,
+        {.mode = PipelineMode::SortBothDepth, .layout = ClusterLayout::parse("2x3"), .width = w, .height = h, .data = data});
+    const VirtualFrame frame = cluster.renderFrame(camera);
+    EXPECT_IMAGES_EQUAL(expected, frame.image, std::string("virtual_") + dataPlacementName(data));
+    ASSERT_EQ(frame.nodeMemoryBytes.size(), 6u);
+    for (uint64_t bytes : frame.nodeMemoryBytes) {
+      if (data == DataPlacement::Replicated)
+        EXPECT_EQ(bytes, whole);
+      else
+        EXPECT_LE(double(bytes), 1.15 * double(whole) / 3);
+    }
+  }
+  EXPECT_THROW(VirtualCluster(renderer, scene,
+                              {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("2x2"), .data = DataPlacement::Distributed}),
+               Error);
 }
 
 TEST(DataPlacement, OwnersAreContiguousRunsByCapability) {
