@@ -75,20 +75,10 @@ std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, 
     // Object split: contiguous runs of the (ascending) group list, sized by triangles in
     // proportion to capability. Node j then holds earlier groups than node j + 1, so the
     // depth composite's tie rule (lower layer wins) matches the single render's draw order.
-    uint64_t total = 0;
-    for (uint32_t g : tile.groups) total += scene.groups.at(g).triangleCount();
-    const double capacity = std::accumulate(nodeWeights.begin(), nodeWeights.end(), 0.0);
-    double share = 0;
-    uint64_t done = 0;
-    size_t g = 0;
-    for (size_t j = 0; j < n; ++j) {
-      share += nodeWeights[j] / capacity;
-      const double limit = j + 1 == n ? double(total) + 1 : share * double(total);
-      while (g < tile.groups.size() && double(done) + 0.5 * scene.groups[tile.groups[g]].triangleCount() < limit) {
-        done += scene.groups[tile.groups[g]].triangleCount();
-        out[j].groups.push_back(tile.groups[g++]);
-      }
-    }
+    std::vector<DrawGroup> listed;
+    for (uint32_t g : tile.groups) listed.push_back(scene.groups.at(g));
+    const std::vector<GroupRange> runs = ownedGroupRuns(listed, nodeWeights);  // the same cut as distributed ownership
+    for (size_t j = 0; j < n; ++j) out[j].groups.assign(tile.groups.begin() + runs[j].first, tile.groups.begin() + runs[j].end());
   } else {
     SlabPartition split = partitionSlabs(scene, camera, frameWidth, frameHeight, tile.tile, nodeWeights, &tile.groups);
     for (size_t j = 0; j < n; ++j) out[j].slab = split.slabs[j], out[j].groups = std::move(split.groups[j]);
