@@ -88,7 +88,7 @@ struct Renderer::Impl {
   bool doubleSided;
   detail::HostBuffer vertices;
   detail::HostBuffer indices;
-  detail::TriangleCuller culler;
+  std::optional<detail::TriangleCuller> culler;           // after the upload: it reads the mapped indices
   detail::HostBuffer keptIndices;                         // the triangles a tile or slab can see, rewritten per render
   std::map<vk::Format, detail::MeshPipelines> pipelines;  // built on first use per format
   detail::FrameTargets targets;
@@ -104,7 +104,6 @@ struct Renderer::Impl {
         groups(drawableGroups(scene)),
         heldGroups(scene.heldGroups),
         doubleSided(scene.doubleSided),
-        culler(scene.vertices, scene.indices, groups),  // the drawable copy: held groups only
         targets(d),
         submission(d),
         maxImageDimension(d.physicalDevice.getProperties().limits.maxImageDimension2D) {
@@ -116,6 +115,11 @@ struct Renderer::Impl {
     keptIndices = detail::createHostBuffer(device, indexBytes, vk::BufferUsageFlagBits::eIndexBuffer);
     std::memcpy(vertices.mapped, scene.vertices.data(), scene.vertices.size() * sizeof(Vertex));
     std::memcpy(indices.mapped, scene.indices.data(), scene.indices.size() * sizeof(uint32_t));
+    // The drawable groups: held ones only. Reading the indices back from cached mapped
+    // memory saves the culler a copy of them (12 bytes per triangle).
+    culler.emplace(
+        scene.vertices, scene.indices, groups,
+        indices.hostCached ? std::span(static_cast<const uint32_t*>(indices.mapped), scene.indices.size()) : std::span<const uint32_t>());
     if (device.physicalDevice.getQueueFamilyProperties()[device.queueFamily].timestampValidBits > 0) {
       timestamps = vk::raii::QueryPool(device.device, {.queryType = vk::QueryType::eTimestamp, .queryCount = 3});
       timestampPeriodNs = device.physicalDevice.getProperties().limits.timestampPeriod;
@@ -285,7 +289,7 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
   const detail::CullRegion region{camera.viewProjection(), camera.view, request.frameWidth, request.frameHeight, tile, request.slab};
   detail::DrawList draws = detail::buildDrawList(impl_->groups, request.groups, region);
   const bool culled = detail::TriangleCuller::worthIt(region);
-  if (culled) draws = impl_->culler.compact(draws, region, static_cast<uint32_t*>(impl_->keptIndices.mapped));
+  if (culled) draws = impl_->culler->compact(draws, region, static_cast<uint32_t*>(impl_->keptIndices.mapped));
   stats.groupsDrawn = draws.groups;
   stats.drawCalls = static_cast<uint32_t>(draws.opaque.size() + draws.translucent.size());
   stats.trianglesDrawn = draws.triangles;

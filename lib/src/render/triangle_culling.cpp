@@ -35,8 +35,13 @@ void settleSlabTests(std::vector<DrawRange>& ranges) {
 }  // namespace
 
 TriangleCuller::TriangleCuller(const std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices,
-                               const std::vector<DrawGroup>& groups)
-    : indices_(indices) {
+                               const std::vector<DrawGroup>& groups, std::span<const uint32_t> source) {
+  if (source.size() >= indices.size()) {
+    indices_ = source;
+  } else {
+    ownIndices_ = indices;
+    indices_ = ownIndices_;
+  }
   // A run ends after kRunTriangles or where the next triangle does not touch its box
   // (input order jumps elsewhere, e.g. to the next atom of a molecule).
   for (const DrawGroup& g : groups) {

@@ -10,6 +10,7 @@
 // the fragment slab test (which disables early depth tests and costs about a fifth more).
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <span>
 #include <vector>
 
 #include "render/group_culling.hpp"
@@ -19,7 +20,11 @@ namespace sb::detail {
 
 class TriangleCuller {
  public:
-  TriangleCuller(const std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, const std::vector<DrawGroup>& groups);
+  /// source: where compact() reads the indices later. Given (the renderer's mapped index
+  /// buffer in cached host memory, which outlives the culler), nothing is copied; empty:
+  /// the culler keeps its own copy of indices.
+  TriangleCuller(const std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, const std::vector<DrawGroup>& groups,
+                 std::span<const uint32_t> source = {});
   /// Whether culling pays for region (a tile or slab smaller than the frame).
   static bool worthIt(const CullRegion& region);
   /// Writes the kept triangles of draws into out (room for every index of draws) and
@@ -33,7 +38,8 @@ class TriangleCuller {
     Aabb box;
   };
   std::vector<Run> runs_;  // in index order
-  std::vector<uint32_t> indices_;
+  std::vector<uint32_t> ownIndices_;
+  std::span<const uint32_t> indices_;
 };
 
 }  // namespace sb::detail

@@ -28,6 +28,8 @@ HostBuffer createHostBuffer(VulkanDevice::Impl& device, vk::DeviceSize size, vk:
   result.memory = vk::raii::DeviceMemory(device.device, {.allocationSize = req.size, .memoryTypeIndex = type});
   result.buffer.bindMemory(*result.memory, 0);
   result.mapped = result.memory.mapMemory(0, size);
+  result.hostCached =
+      bool(device.physicalDevice.getMemoryProperties().memoryTypes[type].propertyFlags & vk::MemoryPropertyFlagBits::eHostCached);
   return result;
 }
 

@@ -13,6 +13,7 @@ struct HostBuffer {
   vk::raii::Buffer buffer{nullptr};
   void* mapped = nullptr;
   vk::DeviceSize size = 0;
+  bool hostCached = false;  ///< CPU reads of mapped are as fast as of malloc'd memory
 };
 
 /// Creates a mapped buffer of size bytes for usage.
