@@ -158,6 +158,25 @@ TEST_F(DistributedDataTest, WhatCannotRunDistributedIsRefusedOnEveryRank) {
     }
   });
   EXPECT_EQ(failed, 3);
+
+  // A render rank that loaded another model (a stale file on one node) is caught before any frame.
+  const Scene other = makeBuiltinScene("molecule", {.triangles = 4000, .seed = 9, .groupSize = 300});
+  std::atomic<int> mismatched{0};
+  std::string said;
+  runInProcess(3, [&](Transport& world) {
+    try {
+      ClusterRenderer cluster(world, world.rank() == 1 ? other : opaque, {.layout = ClusterLayout::parse("1x2")});
+      if (cluster.isClient())
+        cluster.renderFrame(cameraFor(opaque, 32, 32), {.width = 32, .height = 32});
+      else
+        cluster.serve();
+    } catch (const Error& e) {
+      if (world.rank() == 1) said = e.what();
+      ++mismatched;
+    }
+  });
+  EXPECT_EQ(mismatched, 3);
+  EXPECT_NE(said.find("is not rank 0's"), std::string::npos) << said;
 }
 
 TEST_F(DistributedDataTest, TheVirtualClusterSplitsByOwnerAndModelsEachNodesShare) {

@@ -137,6 +137,11 @@ constexpr uint32_t kDefaultGroupSize = 4096;
 /// cells or vertex-cache order: the "file order, one draw" baseline of benchmarks.
 constexpr uint32_t kOneGroupInFileOrder = 0xffffffffu;
 
+/// A hash of what every rank of a distributed renderer must agree on: the groups (counts,
+/// boxes, cells; not where their triangles sit), the cost cells, the tree and the bounds.
+/// Equal scenes loaded with different data placements hash alike.
+uint64_t metadataFingerprint(const Scene& scene);
+
 /// Drops the triangles and vertices of every group outside `keep`, for a rank of a
 /// distributed placement whose format had to load whole; sets heldGroups.
 void keepOnlyGroups(Scene& scene, GroupRange keep);

@@ -142,7 +142,27 @@ struct ClusterRenderer::Impl {
     }
     heads = world.subgroup(clientAndHeads);
     world.setReceiveTimeout(config.rankTimeoutSeconds);
-    guarded([&] { world.rank() == 0 ? setUpClient() : setUpNode(); });
+    guarded([&] {
+      checkSameMetadata();
+      world.rank() == 0 ? setUpClient() : setUpNode();
+    });
+  }
+
+  // Every rank must have grouped the same model alike (a stale copy of the file on one
+  // node, other load options): rank 0's fingerprint goes to every render rank.
+  void checkSameMetadata() {
+    const uint64_t mine = metadataFingerprint(scene);
+    if (world.rank() == 0) {
+      for (int r = 1; r < world.size(); ++r) world.send(r, detail::tags::kMetadata, {reinterpret_cast<const uint8_t*>(&mine), sizeof mine});
+      return;
+    }
+    uint64_t theirs = 0;
+    world.recv(0, detail::tags::kMetadata, {reinterpret_cast<uint8_t*>(&theirs), sizeof theirs});
+    if (theirs != mine) {
+      throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(world.rank()) + "'s scene " + scene.name +
+                                                  " is not rank 0's: its groups, cells or boxes differ (another file, or other "
+                                                  "load options?)");
+    }
   }
 
   void setUpClient() {

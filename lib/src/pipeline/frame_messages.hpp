@@ -15,6 +15,7 @@ namespace sb::detail {
 
 /// Message tags; the compositing schedules use others (lib/src/composite/).
 namespace tags {
+inline constexpr int kMetadata = 3;         // rank 0 -> every render rank (world), once: its scene's fingerprint
 inline constexpr int kFrameCommand = 5;     // rank 0 -> every render rank (world)
 inline constexpr int kTileAssignment = 10;  // rank 0 -> heads (client and heads)
 inline constexpr int kSlabAssignment = 15;  // head -> its nodes (cluster)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "sortboth/error.hpp"
@@ -46,6 +47,40 @@ void Scene::validate() const {
       fail("draw group " + std::to_string(g) + " refers past the last cost cell");
     }
   }
+}
+
+namespace {
+
+// FNV-1a over the bytes of plain values.
+class Fingerprint {
+ public:
+  template <typename T>
+  void add(const T& value) {
+    unsigned char bytes[sizeof(T)];
+    std::memcpy(bytes, &value, sizeof(T));
+    for (unsigned char b : bytes) hash_ = (hash_ ^ b) * 1099511628211ull;
+  }
+  void add(const Aabb& box) { add(box.min), add(box.max); }
+  void add(const OrientedBox& box) { add(box.center), add(box.axis), add(box.halfExtent); }
+  uint64_t value() const { return hash_; }
+
+ private:
+  uint64_t hash_ = 14695981039346656037ull;
+};
+
+}  // namespace
+
+uint64_t metadataFingerprint(const Scene& scene) {
+  Fingerprint f;
+  f.add(scene.groups.size()), f.add(scene.costCells.size()), f.add(scene.groupTree.size()), f.add(scene.bounds);
+  for (const DrawGroup& g : scene.groups) {
+    f.add(g.indexCount), f.add(g.translucent), f.add(g.firstCell), f.add(g.cellCount), f.add(g.bounds), f.add(g.box);
+  }
+  for (const CostCell& c : scene.costCells) f.add(c.bounds), f.add(c.triangles);
+  for (const GroupNode& n : scene.groupTree) {
+    f.add(n.firstGroup), f.add(n.groupCount), f.add(n.children), f.add(n.triangles), f.add(n.bounds), f.add(n.box);
+  }
+  return f.value();
 }
 
 uint64_t Scene::modelTriangleCount() const {
