@@ -45,15 +45,30 @@ int plan(const PlanOptions& o) {
   JsonLines out(o.v.json);
   const uint32_t n = o.nodes, w = bench.width(), h = bench.height();
   const uint64_t triangles = bench.scene().triangleCount();
-  // The virtual cluster at every K (needed for the comparison and for calibration).
+  NodeMemory memory;
+  if (o.nodeMemoryMb > 0) {
+    memory = nodeMemoryOf(bench.scene());
+    memory.overheadBytes = uint64_t(o.processOverheadMb * 1e6);
+    memory.budgetBytes = uint64_t(o.nodeMemoryMb * 1e6);
+    memory.ownerImbalance = [&](uint32_t k) { return ownerImbalance(bench.scene(), k, n, bench.cameras(), w, h); };
+  }
+  // Each K's mode and placement in the budget (they do not depend on the model's
+  // constants). The virtual cluster runs each feasible layout as it would run, and
+  // sort-first also where the budget rules it out: it calibrates the render terms.
+  const LayoutPlan shape = planLayout(defaultLavapipeModel(), n, w, h, triangles, network, memory);
+  std::map<uint32_t, PipelineMode> modes;
+  for (const LayoutPlan::Option& option : shape.options) modes[option.clusters] = option.mode;
   std::map<uint32_t, std::vector<VirtualFrame>> virtualFrames;
   if (!o.modelOnly) {
-    const std::vector<uint32_t> ks = divisors(n);
-    for (size_t i = 0; i < ks.size(); ++i) {
-      showProgress(fmt::format("plan: virtual cluster K={}", ks[i]), i, ks.size());
-      virtualFrames[ks[i]] = bench.run(layoutMode(ks[i], n), ClusterLayout::parse(fmt::format("{}x{}", ks[i], n / ks[i])));
+    for (size_t i = 0; i < shape.options.size(); ++i) {
+      const LayoutPlan::Option& option = shape.options[i];
+      const uint32_t k = option.clusters;
+      if (!option.infeasible.empty() && k != n) continue;
+      showProgress(fmt::format("plan: virtual cluster K={}, {}, {} data", k, pipelineModeName(option.mode), dataPlacementName(option.data)),
+                   i, shape.options.size());
+      virtualFrames[k] = bench.run(option.mode, ClusterLayout::parse(fmt::format("{}x{}", k, n / k)), {}, 0, 0, option.data);
     }
-    showProgress("plan: virtual cluster done", ks.size(), ks.size());
+    showProgress("plan: virtual cluster done", shape.options.size(), shape.options.size());
   }
   std::vector<double> references;
   for (const auto& [k, frames] : virtualFrames)
@@ -69,7 +84,7 @@ int plan(const PlanOptions& o) {
     std::vector<ModelSample> samples;
     for (uint32_t k : {1u, 2u, n})
       if (virtualFrames.count(k))
-        for (const VirtualFrame& f : virtualFrames[k]) samples.push_back({layoutMode(k, n), atReferenceSpeed(f, reference)});
+        for (const VirtualFrame& f : virtualFrames[k]) samples.push_back({modes.at(k), atReferenceSpeed(f, reference)});
     model = fitPerformanceModel(samples, w, h);
   } else {
     model = defaultLavapipeModel();
@@ -81,23 +96,7 @@ int plan(const PlanOptions& o) {
       model.fixedMs, 1.0 / model.msPerTriangle, model.msPerExtraTriangle > 0 ? model.msPerExtraTriangle / model.msPerTriangle : 1.0,
       model.msPerTilePixel, model.pixelsPerMs, model.boxEdgePixels, model.slabOverlap, model.renderImbalance, model.slabImbalance,
       model.byteFraction, model.perPeerMs, network.name, reference);
-  NodeMemory memory;
-  if (o.nodeMemoryMb > 0) {
-    memory = nodeMemoryOf(bench.scene());
-    memory.overheadBytes = uint64_t(o.processOverheadMb * 1e6);
-    memory.budgetBytes = uint64_t(o.nodeMemoryMb * 1e6);
-  }
   const LayoutPlan planned = planLayout(model, n, w, h, triangles, network, memory);
-  // A layout the budget sends to distributed data runs its depth mode in the virtual
-  // cluster too; one it rules out is not compared.
-  for (const LayoutPlan::Option& option : planned.options) {
-    if (!option.infeasible.empty()) virtualFrames.erase(option.clusters);
-    if (option.data != DataPlacement::Distributed || o.modelOnly) continue;
-    showProgress(fmt::format("plan: virtual cluster K={}, {} distributed", option.clusters, pipelineModeName(option.mode)), 0, 1);
-    virtualFrames[option.clusters] =
-        bench.run(option.mode, ClusterLayout::parse(fmt::format("{}x{}", option.clusters, n / option.clusters)), {}, 0, 0,
-                  DataPlacement::Distributed);
-  }
   if (memory.budgetBytes > 0) {
     fmt::print(
         "memory: model {:.0f} MB (scene + device buffers), metadata {:.1f} MB, process overhead {:.0f} MB, budget {:.0f} MB per node\n",
@@ -107,6 +106,8 @@ int plan(const PlanOptions& o) {
              "data", "node MB", "model ms", "virtual ms", "error", n, w, h, triangles);
   // The virtual cluster's median server time per K on this network (re-timed once each).
   std::map<uint32_t, double> virtualMs;
+  for (const LayoutPlan::Option& option : planned.options)
+    if (!option.infeasible.empty()) virtualFrames.erase(option.clusters);  // ran for calibration only
   for (auto& [k, frames] : virtualFrames) {
     std::vector<double> server;
     for (VirtualFrame& f : frames) {

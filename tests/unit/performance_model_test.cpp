@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "sortboth/builtin_scenes.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/performance_model.hpp"
 
@@ -176,6 +177,30 @@ TEST(LayoutPlanner, AMemoryBudgetDistributesTheModelOrRulesTheLayoutOut) {
   for (const LayoutPlan::Option& o : roomy.options) EXPECT_EQ(o.data, DataPlacement::Replicated);
   EXPECT_EQ(roomy.bestClusters, planLayout(m, 8, 1280, 960, 10000000, net).bestClusters);
   EXPECT_THROW(planLayout(m, 8, 1280, 960, 10000000, net, {.modelBytes = 1000000000, .budgetBytes = 1000}), Error);
+}
+
+TEST(LayoutPlanner, OwnerImbalanceComesFromTheTilesOwners) {
+  const Scene scene = makeBuiltinScene("molecule", {.triangles = 200000, .groupSize = 1000});
+  std::vector<Camera> cameras;
+  for (float yaw : {0.0f, 90.0f, 200.0f}) cameras.push_back(Camera::orbit(scene.bounds, {yaw, 15.0f, 0.9f}, 4.0f / 3.0f));
+  // One tile (the whole frame, every group on screen): the owner runs are equal shares.
+  const double one = ownerImbalance(scene, 1, 8, cameras, 320, 240);
+  EXPECT_GE(one, 1.0);
+  EXPECT_LT(one, 1.15);
+  // Four tiles of two owners each: a tile's groups fall unevenly on its owners' runs.
+  const double four = ownerImbalance(scene, 4, 8, cameras, 320, 240);
+  EXPECT_GT(four, one);
+  EXPECT_THROW(ownerImbalance(scene, 3, 8, cameras, 320, 240), Error);
+  // The planner scales a distributed layout's render term by it.
+  const PerformanceModel m = defaultLavapipeModel();
+  const NetworkModel net = NetworkModel::preset("2004");
+  NodeMemory memory{.modelBytes = 1000, .budgetBytes = 600};
+  memory.ownerImbalance = [](uint32_t k) { return 1.0 + 0.25 * k; };
+  const LayoutPlan plan = planLayout(m, 8, 1280, 960, 1000000, net, memory);
+  for (const LayoutPlan::Option& o : plan.options) {
+    if (o.data != DataPlacement::Distributed) continue;
+    EXPECT_DOUBLE_EQ(o.serverMs, m.serverMs(o.mode, o.clusters, 8, 1280, 960, 1000000, net, m.renderImbalance * (1.0 + 0.25 * o.clusters)));
+  }
 }
 
 TEST(PerformanceModel, SavesAndLoads) {

@@ -23,6 +23,7 @@
 // split adds its own imbalance), and sigma, the bytes actually sent over the dense count
 // (below 1 with active-pixel pieces). Sort-first (n = 1) has no compositing terms.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,10 @@ struct PerformanceModel {
   /// Server time (ms) of mode with K clusters over N nodes, P = width x height, M triangles.
   double serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
                   const NetworkModel& network) const;
+  /// The same with the render term's imbalance given (> 0): with distributed data the
+  /// slowest node is the owner most of its tile falls on, not the calibrated slab split.
+  double serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
+                  const NetworkModel& network, double renderImbalanceGiven) const;
   /// sigma P b/(K B) (n - 1)/n + (n - 1) latency: the exchange with its bytes spread evenly.
   double evenExchangeMs(double tilePixels, double n, double bitsPerPixel, const NetworkModel& network) const;
 };
@@ -89,11 +94,19 @@ struct NodeMemory {
   uint64_t metadataBytes = 0;  ///< groups, cells and tree, which every rank holds
   uint64_t overheadBytes = 0;  ///< the process without a scene (driver, frame targets)
   uint64_t budgetBytes = 0;    ///< per node; 0 = no budget
+  /// With distributed data at K clusters: the slowest node's triangles over the mean, when
+  /// each node draws only the groups it owns (ownerImbalance); unset: the model's beta_s.
+  std::function<double(uint32_t clusters)> ownerImbalance;
   /// Per node of a cluster of n: the model replicated, or its 1/n share (distributed).
   uint64_t nodeBytes(uint32_t n, DataPlacement placement) const;
 };
 /// The model and device buffers of a scene that holds every group, as NodeMemory wants.
 NodeMemory nodeMemoryOf(const Scene& scene);
+/// MODELLED from the metadata alone: DPBP's K tiles for each camera, each tile's groups
+/// summed per owner (ownedGroupRuns of n = nodes / K), the largest owner's triangles over
+/// the mean of all nodes; the median over the cameras (1 = balanced).
+double ownerImbalance(const Scene& metadata, uint32_t clusters, uint32_t nodes, const std::vector<Camera>& cameras, uint32_t width,
+                      uint32_t height);
 
 /// T(K) for every K that divides N, and the best.
 struct LayoutPlan {

@@ -1,9 +1,12 @@
 // Resource mapping (§6.3.6): the K that minimises the modelled server time for N nodes,
 // among the layouts whose nodes can hold their part of the model.
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <fmt/core.h>
 
 #include "sortboth/error.hpp"
+#include "sortboth/partition.hpp"
 #include "sortboth/performance_model.hpp"
 
 namespace sb {
@@ -19,6 +22,37 @@ const LayoutPlan::Option& LayoutPlan::best() const {
 uint64_t NodeMemory::nodeBytes(uint32_t n, DataPlacement placement) const {
   const uint64_t model = placement == DataPlacement::Distributed && n > 1 ? modelBytes / n + metadataBytes : modelBytes;
   return model + overheadBytes;
+}
+
+double ownerImbalance(const Scene& metadata, uint32_t clusters, uint32_t nodes, const std::vector<Camera>& cameras, uint32_t width,
+                      uint32_t height) {
+  if (clusters == 0 || nodes % clusters != 0) throw Error(ErrorCode::InvalidArgument, "ownerImbalance: K must divide N");
+  const uint32_t n = nodes / clusters;
+  const std::vector<GroupRange> owners = ownedGroupRuns(metadata.groups, std::vector<float>(n, 1.0f));
+  const std::unique_ptr<Partitioner> dpbp = makeDpbpPartitioner(ComputeDevice::Cpu, nullptr);
+  std::vector<double> ratios;
+  for (const Camera& camera : cameras) {
+    const Partition partition = dpbp->partition({.frameWidth = width,
+                                                 .frameHeight = height,
+                                                 .camera = &camera,
+                                                 .scene = &metadata,
+                                                 .capability = std::vector<float>(clusters, float(n)),
+                                                 .options = pipelinePartitionOptions()});
+    double slowest = 0, sum = 0;
+    for (const NodeWork& tile : partition.nodes) {
+      std::vector<double> perOwner(n, 0.0);
+      for (uint32_t g : tile.groups) {
+        size_t j = 0;
+        while (j + 1 < n && !owners[j].contains(g)) ++j;
+        perOwner[j] += metadata.groups[g].triangleCount();
+      }
+      for (double t : perOwner) slowest = std::max(slowest, t), sum += t;
+    }
+    if (sum > 0) ratios.push_back(slowest * nodes / sum);
+  }
+  if (ratios.empty()) return 1.0;
+  std::sort(ratios.begin(), ratios.end());
+  return ratios[ratios.size() / 2];
 }
 
 NodeMemory nodeMemoryOf(const Scene& scene) {
@@ -56,7 +90,11 @@ LayoutPlan planLayout(const PerformanceModel& model, uint32_t nodes, uint32_t wi
         option.nodeBytes = shared;
       }
     }
-    option.serverMs = option.infeasible.empty() ? model.serverMs(option.mode, k, nodes, width, height, triangles, network) : std::nan("");
+    // A distributed layout's slowest node is the owner most of its tile falls on.
+    const double owners =
+        option.data == DataPlacement::Distributed && memory.ownerImbalance ? model.renderImbalance * memory.ownerImbalance(k) : 0.0;
+    option.serverMs =
+        option.infeasible.empty() ? model.serverMs(option.mode, k, nodes, width, height, triangles, network, owners) : std::nan("");
     plan.options.push_back(option);
   }
   const LayoutPlan::Option* best = nullptr;

@@ -58,6 +58,11 @@ bool solve3(double A[3][3], double y[3], double x[3]) {
 
 double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
                                   const NetworkModel& network) const {
+  return serverMs(mode, clusters, nodes, width, height, triangles, network, 0.0);
+}
+
+double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
+                                  const NetworkModel& network, double renderImbalanceGiven) const {
   if (clusters == 0 || nodes == 0 || nodes % clusters != 0) {
     throw Error(ErrorCode::InvalidArgument, "performance model: K must divide N");
   }
@@ -69,7 +74,8 @@ double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t
   const double overlap = std::pow(1.0 + w * std::sqrt(K / P), 2.0) * slabs;
   const double extra = msPerExtraTriangle > 0 ? msPerExtraTriangle : msPerTriangle;
   const double drawnMs = double(triangles) / N * (msPerTriangle + (overlap - 1.0) * extra);
-  const double render = (n == 1 ? renderImbalance : slabImbalance) * (fixedMs + drawnMs + msPerTilePixel * P / K);
+  const double imbalance = renderImbalanceGiven > 0 ? renderImbalanceGiven : n == 1 ? renderImbalance : slabImbalance;
+  const double render = imbalance * (fixedMs + drawnMs + msPerTilePixel * P / K);
   if (n == 1) return render;
   const double bitsPerPixel = depth ? 64.0 : 32.0;
   const double composite = P / (K * pixelsPerMs);
@@ -93,6 +99,7 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     double onScreen, extra, pixels, ms;
   };
   std::vector<FrameWork> work;
+  std::vector<double> depthRates;
   for (const ModelSample& s : samples) {
     const VirtualFrame& f = s.frame;
     double sum = 0, slowest = 0;
@@ -108,8 +115,8 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     if (dense > 0) fractions.push_back(double(f.bytesInsideClusters) / dense);
     for (size_t j = 0; j < f.nodeRenderMs.size(); ++j) {
       renders.push_back({double(f.nodeTriangles[j]), f.tilePixels, f.nodeRenderMs[j]});
-      if (j < f.nodeCompositeMs.size() && f.nodeCompositeMs[j] > 0 && !usesDepthCompositing(s.mode)) {
-        rates.push_back(f.tilePixels / f.nodeCompositeMs[j]);
+      if (j < f.nodeCompositeMs.size() && f.nodeCompositeMs[j] > 0) {
+        (usesDepthCompositing(s.mode) ? depthRates : rates).push_back(f.tilePixels / f.nodeCompositeMs[j]);
       }
     }
     // w from the overlap the nodes really drew (after culling), solving the overlap term
@@ -130,6 +137,7 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
       work.push_back({onScreen, std::max(0.0, drawn - onScreen), f.tilePixels * double(f.nodeRenderMs.size()), sum});
     }
   }
+  if (rates.empty()) rates = depthRates;  // a memory budget left only the depth modes to calibrate on
   if (renders.size() < 3 || rates.empty()) {
     throw Error(ErrorCode::InvalidArgument, "performance model: calibration needs frames with and without compositing");
   }
