@@ -533,11 +533,13 @@ Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize, LoadTiming
   Scene scene;
   scene.name = path.filename().string();
   scene.warnings = std::move(file.warnings);
+  std::string().swap(file.bytes);  // tinygltf holds its own copy of the buffers now
   try {
     GltfFlattener(path, model, scene).flatten();
   } catch (const std::bad_alloc&) {
     throw LoadError(path.string(), "ran out of memory while decoding and flattening its meshes");
   }
+  model = tinygltf::Model();  // the flattened mesh is all the grouping needs: its memory is reused there
   const double tessellateMs = clock.lap();
   buildSpatialGroups(scene, groupSize);
   if (timings) *timings = {parseMs, tessellateMs, clock.lap()};
