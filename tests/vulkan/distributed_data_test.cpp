@@ -46,8 +46,9 @@ class DistributedDataTest : public VulkanTest {
       EXPECT_IMAGES_EQUAL(renderer.render(camera, frameRequest(kShots[f].width, kShots[f].height)), frames[f].image,
                           label + "_" + std::to_string(f));
     }
-    // Every triangle is held once per cluster, and rank 0 holds none.
+    // Every triangle is held once per cluster, and rank 0 holds none; all know the model's size.
     EXPECT_EQ(shares[0].triangleCount(), 0u);
+    for (const Scene& share : shares) EXPECT_EQ(share.modelTriangleCount(), whole.triangleCount()) << label;
     const ClusterLayout layout = config.layout.forMode(config.mode);
     for (uint32_t k = 0; k < layout.clusters(); ++k) {
       uint64_t held = 0;
@@ -158,6 +159,22 @@ TEST_F(DistributedDataTest, WhatCannotRunDistributedIsRefusedOnEveryRank) {
     }
   });
   EXPECT_EQ(failed, 3);
+
+  // Replicated data with a render rank holding only part of the model is refused.
+  std::atomic<int> partReplicated{0};
+  runInProcess(3, [&](Transport& world) {
+    try {
+      ClusterRenderer cluster(world, world.rank() == 2 ? partial : opaque,
+                              {.mode = PipelineMode::SortLastDepth, .layout = ClusterLayout::parse("1x2")});
+      if (cluster.isClient())
+        cluster.renderFrame(cameraFor(opaque, 32, 32), {.width = 32, .height = 32});
+      else
+        cluster.serve();
+    } catch (const Error& e) {
+      ++partReplicated;
+    }
+  });
+  EXPECT_EQ(partReplicated, 3);
 
   // A render rank that loaded another model (a stale file on one node) is caught before any frame.
   const Scene other = makeBuiltinScene("molecule", {.triangles = 4000, .seed = 9, .groupSize = 300});

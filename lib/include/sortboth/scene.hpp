@@ -83,7 +83,7 @@ struct GroupNode {
 struct GroupRange {
   uint32_t first = 0;
   uint32_t count = 0;
-  uint32_t end() const { return first + count; }
+  uint64_t end() const { return uint64_t{first} + count; }
   bool contains(uint32_t group) const { return group >= first && group - first < count; }
   bool operator==(const GroupRange&) const = default;
 };

@@ -252,9 +252,6 @@ Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& nam
   std::vector<detail::UnitSphere> spheres;
   for (uint32_t level = 0; level <= *std::max_element(levels.begin(), levels.end()); ++level)
     spheres.push_back(detail::makeIcosphere(level));
-  uint64_t vertexCount = 0;
-  for (uint32_t level : levels) vertexCount += spheres[level].vertices.size();
-  if (vertexCount > UINT32_MAX / 2) throw Error(ErrorCode::InvalidArgument, "too many triangles: lower the sphere detail");
   std::vector<uint32_t> colors(atoms.size());
   std::vector<float> radii(atoms.size());
   for (size_t i = 0; i < atoms.size(); ++i) {

@@ -132,7 +132,6 @@ struct ClusterRenderer::Impl {
   Impl(Transport& w, const Scene& s, ClusterConfig c, VulkanDevice* given)
       : world(w), scene(s), config(std::move(c)), layout(config.layout.forMode(config.mode)), device(given) {
     capability = checkedCapability(config, layout, world.size());
-    if (config.data == DataPlacement::Distributed) checkDistributable(scene);
     std::vector<int> clientAndHeads{0};
     for (uint32_t k = 0; k < layout.clusters(); ++k) {
       std::vector<int> members;
@@ -143,7 +142,8 @@ struct ClusterRenderer::Impl {
     heads = world.subgroup(clientAndHeads);
     world.setReceiveTimeout(config.rankTimeoutSeconds);
     guarded([&] {
-      checkSameMetadata();
+      checkSameMetadata();  // past it every rank agrees on the groups, translucency included
+      if (config.data == DataPlacement::Distributed) checkDistributable(scene);
       world.rank() == 0 ? setUpClient() : setUpNode();
     });
   }
@@ -178,6 +178,11 @@ struct ClusterRenderer::Impl {
 
   void setUpNode() {
     node = uint32_t(world.rank() - 1);
+    if (config.data == DataPlacement::Replicated && scene.heldGroups) {
+      throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(world.rank()) +
+                                                  " holds only some groups of its scene: replicated data needs all of them on every "
+                                                  "render rank (or use --data distributed)");
+    }
     std::vector<GroupRange> owners;
     if (config.data == DataPlacement::Distributed) {
       owners = clusterOwners(scene, layout, capability, myCluster);

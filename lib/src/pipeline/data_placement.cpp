@@ -48,6 +48,7 @@ std::vector<GroupRange> ownedGroupRuns(const std::vector<DrawGroup>& groups, con
 }
 
 uint64_t heldMemoryBytes(const Scene& whole, GroupRange held) {
+  if (whole.heldGroups) throw Error(ErrorCode::InvalidArgument, "heldMemoryBytes needs a scene that holds every group");
   std::vector<uint8_t> used(whole.vertices.size(), 0);
   uint64_t vertices = 0, indices = 0;
   for (uint32_t g = held.first; g < held.end() && g < whole.groups.size(); ++g) {

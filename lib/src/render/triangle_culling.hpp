@@ -25,6 +25,8 @@ class TriangleCuller {
   /// the culler keeps its own copy of indices.
   TriangleCuller(const std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, const std::vector<DrawGroup>& groups,
                  std::span<const uint32_t> source = {});
+  TriangleCuller(const TriangleCuller&) = delete;  // indices_ may point into ownIndices_
+  TriangleCuller& operator=(const TriangleCuller&) = delete;
   /// Whether culling pays for region (a tile or slab smaller than the frame).
   static bool worthIt(const CullRegion& region);
   /// Writes the kept triangles of draws into out (room for every index of draws) and

@@ -50,6 +50,8 @@ class PieceGrouper {
     std::vector<glm::vec3> corners;
     for (size_t r = 0; r < ranges_.size(); ++r) {
       const auto [begin, end] = ranges_[r];
+      if (3 * triangles(begin, end) > UINT32_MAX)
+        throw Error(ErrorCode::InvalidArgument, scene.name + ": a draw group of over 1.4G triangles");
       DrawGroup group{.indexCount = uint32_t(3 * triangles(begin, end)),
                       .translucent = pieces_[order_[begin]].translucent,
                       .firstCell = cellRanges_[r].first,
@@ -176,7 +178,11 @@ void buildPieceGroups(Scene& scene, const std::vector<Piece>& pieces, uint32_t g
   for (uint32_t g = held.first; g < held.end(); ++g) {
     for (uint32_t p : grouper.piecesOf(g)) vertices += pieces[p].vertices, indices += 3 * uint64_t{pieces[p].triangles};
   }
-  if (vertices > UINT32_MAX / 2) throw Error(ErrorCode::InvalidArgument, scene.name + ": too many vertices for one rank");
+  if (vertices > UINT32_MAX / 2 || indices > UINT32_MAX) {
+    throw Error(ErrorCode::InvalidArgument, scene.name +
+                                                ": too many triangles for one rank (lower the detail, or spread the model "
+                                                "over more render ranks with distributed data)");
+  }
   checkSceneFits(vertices, indices, scene.name);
   scene.vertices.clear(), scene.indices.clear();
   scene.vertices.reserve(vertices), scene.indices.reserve(indices);

@@ -84,7 +84,7 @@ uint64_t metadataFingerprint(const Scene& scene) {
 }
 
 uint64_t Scene::modelTriangleCount() const {
-  if (!heldGroups) return triangleCount();
+  if (groups.empty()) return triangleCount();  // a hand-built mesh without groups
   uint64_t sum = 0;
   for (const DrawGroup& g : groups) sum += g.triangleCount();
   return sum;

@@ -115,6 +115,8 @@ struct VirtualCluster::Impl {
     if (config.width == 0 || config.height == 0 || uint64_t{config.width} * config.height < layout.clusters()) {
       throw Error(ErrorCode::InvalidArgument, "virtual cluster: the frame is smaller than the number of tiles");
     }
+    if (scene.heldGroups)
+      throw Error(ErrorCode::InvalidArgument, "virtual cluster: the scene must hold every group (one process renders all)");
     if (const std::string why = placementRefusal(config.mode, config.data); !why.empty())
       throw Error(ErrorCode::InvalidArgument, "virtual cluster: " + why);
     schedule = makeSchedule(config.schedule);
