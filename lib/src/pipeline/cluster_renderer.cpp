@@ -141,11 +141,11 @@ struct ClusterRenderer::Impl {
     }
     heads = world.subgroup(clientAndHeads);
     world.setReceiveTimeout(config.rankTimeoutSeconds);
-    guarded([&] {
-      checkSameMetadata();  // past it every rank agrees on the groups, translucency included
-      if (config.data == DataPlacement::Distributed) checkDistributable(scene);
-      world.rank() == 0 ? setUpClient() : setUpNode();
-    });
+    guarded([&] { checkSameMetadata(); });
+    // Past the fingerprint every rank agrees on the groups, translucency included, so all
+    // refuse alike (InvalidArgument, nothing announced), as for the configuration above.
+    if (config.data == DataPlacement::Distributed) checkDistributable(scene);
+    guarded([&] { world.rank() == 0 ? setUpClient() : setUpNode(); });
   }
 
   // Every rank must have grouped the same model alike (a stale copy of the file on one
