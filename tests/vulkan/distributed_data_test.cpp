@@ -142,57 +142,33 @@ TEST_F(DistributedDataTest, WhatCannotRunDistributedIsRefusedOnEveryRank) {
   refusedEverywhere(translucent, distributed(PipelineMode::SortBothDepth, "1x2"), "opaque scene");
   EXPECT_THROW(parseDataPlacement("sharded"), Error);
 
+  // One 1x2 frame where rank `odd` has its own scene: how many ranks fail, and what `odd` says.
+  const auto failuresWith = [&](int odd, const Scene& oddScene, const ClusterConfig& config, std::string* said = nullptr) {
+    std::atomic<int> failed{0};
+    runInProcess(3, [&](Transport& world) {
+      try {
+        ClusterRenderer cluster(world, world.rank() == odd ? oddScene : opaque, config);
+        if (cluster.isClient())
+          cluster.renderFrame(cameraFor(opaque, 32, 32), {.width = 32, .height = 32});
+        else
+          cluster.serve();
+      } catch (const Error& e) {
+        if (said && world.rank() == odd) *said = e.what();
+        ++failed;
+      }
+    });
+    return failed.load();
+  };
   // A render rank whose scene lacks part of its share fails, and every rank hears of it.
-  const ClusterConfig config = distributed(PipelineMode::SortLastDepth, "1x2");
   Scene partial = opaque;
   keepOnlyGroups(partial, {0, 1});
-  std::atomic<int> failed{0};
-  runInProcess(3, [&](Transport& world) {
-    try {
-      ClusterRenderer cluster(world, world.rank() == 2 ? partial : opaque, config);
-      if (cluster.isClient())
-        cluster.renderFrame(cameraFor(opaque, 32, 32), {.width = 32, .height = 32});
-      else
-        cluster.serve();
-    } catch (const Error& e) {
-      ++failed;
-    }
-  });
-  EXPECT_EQ(failed, 3);
-
+  EXPECT_EQ(failuresWith(2, partial, distributed(PipelineMode::SortLastDepth, "1x2")), 3);
   // Replicated data with a render rank holding only part of the model is refused.
-  std::atomic<int> partReplicated{0};
-  runInProcess(3, [&](Transport& world) {
-    try {
-      ClusterRenderer cluster(world, world.rank() == 2 ? partial : opaque,
-                              {.mode = PipelineMode::SortLastDepth, .layout = ClusterLayout::parse("1x2")});
-      if (cluster.isClient())
-        cluster.renderFrame(cameraFor(opaque, 32, 32), {.width = 32, .height = 32});
-      else
-        cluster.serve();
-    } catch (const Error& e) {
-      ++partReplicated;
-    }
-  });
-  EXPECT_EQ(partReplicated, 3);
-
+  EXPECT_EQ(failuresWith(2, partial, {.mode = PipelineMode::SortLastDepth, .layout = ClusterLayout::parse("1x2")}), 3);
   // A render rank that loaded another model (a stale file on one node) is caught before any frame.
   const Scene other = makeBuiltinScene("molecule", {.triangles = 4000, .seed = 9, .groupSize = 300});
-  std::atomic<int> mismatched{0};
   std::string said;
-  runInProcess(3, [&](Transport& world) {
-    try {
-      ClusterRenderer cluster(world, world.rank() == 1 ? other : opaque, {.layout = ClusterLayout::parse("1x2")});
-      if (cluster.isClient())
-        cluster.renderFrame(cameraFor(opaque, 32, 32), {.width = 32, .height = 32});
-      else
-        cluster.serve();
-    } catch (const Error& e) {
-      if (world.rank() == 1) said = e.what();
-      ++mismatched;
-    }
-  });
-  EXPECT_EQ(mismatched, 3);
+  EXPECT_EQ(failuresWith(1, other, {.layout = ClusterLayout::parse("1x2")}, &said), 3);
   EXPECT_NE(said.find("is not rank 0's"), std::string::npos) << said;
 }
 

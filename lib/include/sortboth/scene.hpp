@@ -137,6 +137,9 @@ constexpr uint32_t kDefaultGroupSize = 4096;
 /// cells or vertex-cache order: the "file order, one draw" baseline of benchmarks.
 constexpr uint32_t kOneGroupInFileOrder = 0xffffffffu;
 
+/// Bytes of the metadata every rank holds: groups, group tree and cost cells.
+uint64_t metadataMemoryBytes(const Scene& scene);
+
 /// A hash of what every rank of a distributed renderer must agree on: the groups (counts,
 /// boxes, cells; not where their triangles sit), the cost cells, the tree and the bounds.
 /// Equal scenes loaded with different data placements hash alike.

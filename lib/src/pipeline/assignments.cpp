@@ -5,6 +5,7 @@
 #include <cstring>
 #include <numeric>
 
+#include "pipeline/group_runs.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/pipeline.hpp"
 
@@ -75,9 +76,10 @@ std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, 
     // Object split: contiguous runs of the (ascending) group list, sized by triangles in
     // proportion to capability. Node j then holds earlier groups than node j + 1, so the
     // depth composite's tie rule (lower layer wins) matches the single render's draw order.
-    std::vector<DrawGroup> listed;
-    for (uint32_t g : tile.groups) listed.push_back(scene.groups.at(g));
-    const std::vector<GroupRange> runs = ownedGroupRuns(listed, nodeWeights);  // the same cut as distributed ownership
+    std::vector<uint32_t> triangles;
+    triangles.reserve(tile.groups.size());
+    for (uint32_t g : tile.groups) triangles.push_back(scene.groups.at(g).triangleCount());
+    const std::vector<GroupRange> runs = detail::runsByTriangles(triangles, nodeWeights);  // the cut of distributed ownership
     for (size_t j = 0; j < n; ++j) out[j].groups.assign(tile.groups.begin() + runs[j].first, tile.groups.begin() + runs[j].end());
   } else {
     SlabPartition split = partitionSlabs(scene, camera, frameWidth, frameHeight, tile.tile, nodeWeights, &tile.groups);

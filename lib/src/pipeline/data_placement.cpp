@@ -2,6 +2,7 @@
 // is distributed (docs/data-distribution.md), and the head's split by owner.
 #include <numeric>
 
+#include "pipeline/group_runs.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/pipeline.hpp"
 
@@ -25,26 +26,33 @@ std::string placementRefusal(PipelineMode mode, DataPlacement placement) {
          "'s ILCA slabs follow the view, so every node would need every group";
 }
 
-std::vector<GroupRange> ownedGroupRuns(const std::vector<DrawGroup>& groups, const std::vector<float>& clusterCapability) {
-  const size_t n = clusterCapability.size();
-  if (n == 0) throw Error(ErrorCode::InvalidArgument, "ownedGroupRuns: a cluster needs at least one node");
-  uint64_t total = 0;
-  for (const DrawGroup& g : groups) total += g.triangleCount();
-  const double capacity = std::accumulate(clusterCapability.begin(), clusterCapability.end(), 0.0);
+namespace detail {
+
+std::vector<GroupRange> runsByTriangles(std::span<const uint32_t> triangles, const std::vector<float>& capability) {
+  const size_t n = capability.size();
+  if (n == 0) throw Error(ErrorCode::InvalidArgument, "group runs: a cluster needs at least one node");
+  const double total = std::accumulate(triangles.begin(), triangles.end(), 0.0);
+  const double capacity = std::accumulate(capability.begin(), capability.end(), 0.0);
   std::vector<GroupRange> runs(n);
-  double share = 0;
-  uint64_t done = 0;
+  double share = 0, done = 0;
   uint32_t g = 0;
   for (size_t j = 0; j < n; ++j) {
-    share += clusterCapability[j] / capacity;
-    const double limit = j + 1 == n ? double(total) + 1 : share * double(total);
+    share += capability[j] / capacity;
     runs[j].first = g;
-    while (g < groups.size() && (j + 1 == n || double(done) + 0.5 * groups[g].triangleCount() < limit)) {
-      done += groups[g++].triangleCount();
-    }
+    // A group goes to the run its middle falls in; the last run takes the rest.
+    while (g < triangles.size() && (j + 1 == n || done + 0.5 * triangles[g] < share * total)) done += triangles[g++];
     runs[j].count = g - runs[j].first;
   }
   return runs;
+}
+
+}  // namespace detail
+
+std::vector<GroupRange> ownedGroupRuns(const std::vector<DrawGroup>& groups, const std::vector<float>& clusterCapability) {
+  std::vector<uint32_t> triangles;
+  triangles.reserve(groups.size());
+  for (const DrawGroup& g : groups) triangles.push_back(g.triangleCount());
+  return detail::runsByTriangles(triangles, clusterCapability);
 }
 
 uint64_t heldMemoryBytes(const Scene& whole, GroupRange held) {
@@ -58,10 +66,8 @@ uint64_t heldMemoryBytes(const Scene& whole, GroupRange held) {
       if (!used[whole.indices[i]]) used[whole.indices[i]] = 1, ++vertices;
     }
   }
-  Scene metadata;
-  metadata.groups = whole.groups, metadata.groupTree = whole.groupTree, metadata.costCells = whole.costCells;
   // Held in the scene once and in the device buffers again (indices twice there: the culled copy).
-  return metadata.memoryBytes() + 2 * vertices * sizeof(Vertex) + 3 * indices * sizeof(uint32_t);
+  return metadataMemoryBytes(whole) + 2 * vertices * sizeof(Vertex) + 3 * indices * sizeof(uint32_t);
 }
 
 std::vector<SlabAssignment> splitTileByOwner(const TileAssignment& tile, const std::vector<GroupRange>& owners) {

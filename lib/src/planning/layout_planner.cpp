@@ -58,9 +58,7 @@ double ownerImbalance(const Scene& metadata, uint32_t clusters, uint32_t nodes, 
 NodeMemory nodeMemoryOf(const Scene& scene) {
   // The renderer's buffers: vertices, indices and the culled copy of the indices.
   const uint64_t buffers = scene.vertices.size() * sizeof(Vertex) + 2 * scene.indices.size() * sizeof(uint32_t);
-  Scene metadata;
-  metadata.groups = scene.groups, metadata.groupTree = scene.groupTree, metadata.costCells = scene.costCells;
-  return {.modelBytes = scene.memoryBytes() + buffers, .metadataBytes = metadata.memoryBytes()};
+  return {.modelBytes = scene.memoryBytes() + buffers, .metadataBytes = metadataMemoryBytes(scene)};
 }
 
 PipelineMode layoutMode(uint32_t clusters, uint32_t nodes) {

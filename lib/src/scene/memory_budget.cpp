@@ -80,7 +80,12 @@ uint64_t availableMemoryBytes() {
   return available.value_or(0);
 }
 
-uint64_t peakResidentBytes() { return procKilobytes("/proc/self/status", "VmHWM:").value_or(0); }
+// getrusage, not /proc/self/status: it is read every frame on every rank, and this is one
+// system call where the file is a read and a parse. ru_maxrss is VmHWM, in KiB.
+uint64_t peakResidentBytes() {
+  rusage usage{};
+  return getrusage(RUSAGE_SELF, &usage) == 0 ? uint64_t(usage.ru_maxrss) * 1024 : 0;
+}
 
 uint64_t frameMemoryBytes(uint32_t width, uint32_t height) {
   // Per pixel: RGBA16F colour + 32-bit depth on the device (12), their readback copies

@@ -70,6 +70,10 @@ class Fingerprint {
 
 }  // namespace
 
+uint64_t metadataMemoryBytes(const Scene& scene) {
+  return scene.groups.size() * sizeof(DrawGroup) + scene.groupTree.size() * sizeof(GroupNode) + scene.costCells.size() * sizeof(CostCell);
+}
+
 uint64_t metadataFingerprint(const Scene& scene) {
   Fingerprint f;
   f.add(scene.groups.size()), f.add(scene.costCells.size()), f.add(scene.groupTree.size()), f.add(scene.bounds);
