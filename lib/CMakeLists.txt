@@ -9,6 +9,8 @@ add_library(sortboth SHARED
   src/io/gltf_loader.cpp
   src/io/gltf_buffers.cpp
   src/io/gltf_draco.cpp
+  src/io/gltf_pieces.cpp
+  src/io/gltf_primitive.cpp
   src/io/gltf_schema_check.cpp
   src/io/molecule_loader.cpp
   src/io/model_loader.cpp

@@ -5,13 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
+#include <cstring>
 #include <map>
 
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/cluster_renderer.hpp"
 #include "sortboth/error.hpp"
+#include "sortboth/model_loading.hpp"
 #include "sortboth/virtual_cluster.hpp"
 #include "support/cluster_shots.hpp"
+#include "support/gltf_variants.hpp"
 #include "support/image_expectations.hpp"
 #include "support/test_scenes.hpp"
 #include "support/vulkan_test.hpp"
@@ -31,11 +35,54 @@ std::vector<Scene> sharesOf(const std::string& name, const BuiltinSceneOptions& 
   return scenes;
 }
 
+// A glTF file with what the streaming loader must get right: a connected mesh of more
+// triangles than one span, without normals (face normals across spans), a mesh drawn by
+// several nodes, a mirroring node and a triangle strip.
+GltfDocument distributableGltf() {
+  GltfDocument doc;
+  GltfMeshSpec grid;
+  const uint32_t columns = 300, rows = 120;  // 72,000 triangles
+  for (uint32_t y = 0; y <= rows; ++y)
+    for (uint32_t x = 0; x <= columns; ++x)
+      grid.positions.emplace_back(0.1f * float(x), 0.1f * float(y), 0.4f * std::sin(0.07f * float(x)) * std::cos(0.11f * float(y)));
+  for (uint32_t y = 0; y < rows; ++y)
+    for (uint32_t x = 0; x < columns; ++x) {
+      const uint32_t a = y * (columns + 1) + x, b = a + 1, c = a + columns + 1, d = c + 1;
+      grid.indices.insert(grid.indices.end(), {a, b, d, a, d, c});
+    }
+  GltfMeshSpec atoms = moleculeDocument(6000).meshes[0];
+  GltfMeshSpec strip;
+  for (uint32_t i = 0; i < 40; ++i) strip.positions.emplace_back(0.3f * float(i / 2), 2.0f * float(i % 2), 1.5f);
+  strip.mode = 5;
+  doc.meshes = {grid, atoms, cubeMesh(1.5f), strip};
+  doc.nodes = {{.mesh = 0},
+               {.mesh = 1, .translation = {5, 6, 2}},
+               {.mesh = 1, .translation = {25, 6, -2}},
+               {.mesh = 2, .translation = {15, 14, 0}, .scale = {-1, 1, 1}},
+               {.mesh = 3, .translation = {0, 13, 0}}};
+  doc.sceneNodes = {0, 1, 2, 3, 4};
+  return doc;
+}
+
+// The vertices of group g's triangles, in draw order.
+std::vector<Vertex> groupTriangles(const Scene& scene, uint32_t g) {
+  std::vector<Vertex> out;
+  const DrawGroup& group = scene.groups[g];
+  for (uint32_t i = group.firstIndex; i < group.firstIndex + group.indexCount; ++i) out.push_back(scene.vertices[scene.indices[i]]);
+  return out;
+}
+
+bool sameVertices(const std::vector<Vertex>& a, const std::vector<Vertex>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vertex)) == 0;
+}
+
 class DistributedDataTest : public VulkanTest {
  protected:
   void expectExact(const std::string& name, const BuiltinSceneOptions& options, const ClusterConfig& config, const std::string& label) {
-    const Scene whole = makeBuiltinScene(name, options);
-    const std::vector<Scene> shares = sharesOf(name, options, config);
+    expectExact(makeBuiltinScene(name, options), sharesOf(name, options, config), config, label);
+  }
+
+  void expectExact(const Scene& whole, const std::vector<Scene>& shares, const ClusterConfig& config, const std::string& label) {
     Renderer renderer(device(), whole);
     const int ranks = int(shares.size());
     const std::vector<ClusterFrame> frames =
@@ -82,6 +129,35 @@ TEST_F(DistributedDataTest, DepthModesMatchTheReplicatedSingleRender) {
       "1hpv", {.triangles = 60000, .groupSize = 1000},
       {.mode = PipelineMode::SortBothDepth, .layout = ClusterLayout::parse("2x3"), .sparse = false, .data = DataPlacement::Distributed},
       "sort_both_depth_1hpv_2x3_dense");
+}
+
+// A glTF rank builds only its groups' vertices, streamed from the file, and they are the
+// replicated load's, bit for bit: same groups, same triangles, same frames.
+TEST_F(DistributedDataTest, GltfRanksBuildOnlyTheirShare) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "sortboth-distributed-data.glb";
+  writeGltf(distributableGltf(), file, GltfContainer::Binary);
+  const Scene whole = loadModel(file, {.groupSize = 2000});
+  ASSERT_GT(whole.triangleCount(), 72000u);
+  for (const Vertex& v : whole.vertices) ASSERT_NEAR(glm::length(v.normal), 1.0f, 1e-4f);  // from the faces where the file has none
+  const ClusterConfig config{
+      .mode = PipelineMode::SortBothDepth, .layout = ClusterLayout::parse("2x3"), .data = DataPlacement::Distributed};
+  const int ranks = 7;
+  std::vector<Scene> shares;
+  for (int r = 0; r < ranks; ++r)
+    shares.push_back(
+        loadModel(file, {.groupSize = 2000, .hold = [&](const Scene& metadata) { return groupsToHold(metadata, config, r, ranks); }}));
+  uint64_t heldVertices = 0;
+  for (int r = 0; r < ranks; ++r) {
+    const Scene& share = shares[size_t(r)];
+    EXPECT_EQ(metadataFingerprint(share), metadataFingerprint(whole)) << "rank " << r;
+    EXPECT_NO_THROW(share.validate()) << "rank " << r;
+    for (uint32_t g = 0; g < share.groups.size(); ++g)
+      if (share.holdsGroup(g) && r > 0) EXPECT_TRUE(sameVertices(groupTriangles(share, g), groupTriangles(whole, g))) << r << " " << g;
+    heldVertices += share.vertices.size();
+  }
+  EXPECT_EQ(heldVertices, 2 * whole.vertices.size());  // each of the two clusters holds every vertex once
+  expectExact(whole, shares, config, "gltf_sort_both_depth_2x3");
+  std::filesystem::remove(file);
 }
 
 TEST_F(DistributedDataTest, EachRankHoldsItsShareAndTheMetadata) {

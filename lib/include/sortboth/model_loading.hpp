@@ -39,7 +39,7 @@ struct ModelOptions {
   MoleculeOptions molecule;
   uint32_t groupSize = kDefaultGroupSize;
   LoadTimings* timings = nullptr;  ///< filled when set
-  /// Molecules tessellate only these groups; glTF loads whole, then drops the others
+  /// Only these groups' triangles are built; the others stay metadata
   /// (docs/data-distribution.md, "Loading").
   GroupsToHold hold;
 };
@@ -57,8 +57,10 @@ Scene loadModel(const std::filesystem::path& path, const ModelOptions& options =
 Scene loadMoleculeFromPdbText(std::string text, const std::string& name, const MoleculeOptions& options = {},
                               uint32_t groupSize = kDefaultGroupSize, const GroupsToHold& hold = {});
 
-/// Loads the default scene (or the first) of a glTF 2.0 file.
-Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize = kDefaultGroupSize, LoadTimings* timings = nullptr);
+/// Loads the default scene (or the first) of a glTF 2.0 file; with hold, builds only the
+/// vertices of those groups (the others stay metadata).
+Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize = kDefaultGroupSize, LoadTimings* timings = nullptr,
+               const GroupsToHold& hold = {});
 
 /// Loads a PDB or mmCIF file (plain or gzip) as spheres with CPK colours.
 Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options = {}, uint32_t groupSize = kDefaultGroupSize,

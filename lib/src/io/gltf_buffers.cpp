@@ -275,36 +275,90 @@ GltfBuffers::Raw GltfBuffers::raw(int a, const std::string& what) const {
   return r;
 }
 
+AccessorReader AccessorReader::overFloats(const std::vector<float>& values, int components) {
+  AccessorReader r;
+  r.data_ = reinterpret_cast<const uint8_t*>(values.data());
+  r.componentType_ = TINYGLTF_COMPONENT_TYPE_FLOAT, r.components_ = components, r.componentSize_ = 4;
+  r.stride_ = 4 * size_t(components), r.count_ = components > 0 ? values.size() / size_t(components) : 0;
+  return r;
+}
+
+AccessorReader AccessorReader::overIntegers(const std::vector<uint32_t>& values) {
+  AccessorReader r;
+  r.data_ = reinterpret_cast<const uint8_t*>(values.data());
+  r.componentType_ = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, r.components_ = 1, r.componentSize_ = 4;
+  r.stride_ = 4, r.count_ = values.size();
+  return r;
+}
+
+float AccessorReader::component(size_t i, int c) const {
+  return toFloat(data_ + i * stride_ + size_t(c) * componentSize_, componentType_, normalized_);
+}
+
+uint32_t AccessorReader::integer(size_t i, int c) const {
+  const uint8_t* p = data_ + i * stride_ + size_t(c) * componentSize_;
+  if (componentType_ == TINYGLTF_COMPONENT_TYPE_FLOAT) return uint32_t(toFloat(p, componentType_, false));
+  uint32_t v = 0;
+  std::memcpy(&v, p, componentSize_);  // little-endian hosts only, as tinygltf
+  return v;
+}
+
+AccessorReader GltfBuffers::reader(int a, const std::string& what, const std::vector<int>& allowed) const {
+  if (a < 0 || a >= int(model_.accessors.size())) fail(what + " refers to a missing accessor");
+  const tinygltf::Accessor& acc = model_.accessors[size_t(a)];
+  if (std::find(allowed.begin(), allowed.end(), acc.componentType) == allowed.end())
+    fail(what + " may not be " + typeName(acc.componentType));
+  AccessorReader r;
+  r.componentType_ = acc.componentType, r.components_ = gltfComponentCount(acc.type), r.normalized_ = acc.normalized;
+  r.componentSize_ = gltfComponentSize(acc.componentType), r.count_ = acc.count;
+  const size_t element = r.componentSize_ * size_t(std::max(r.components_, 0));
+  if (acc.sparse.isSparse || acc.bufferView < 0) {
+    r.owned_ = raw(a, what).bytes;
+    r.data_ = r.owned_.data(), r.stride_ = element;
+    return r;
+  }
+  if (element == 0) fail(what + " has an unsupported component type or shape");
+  if (acc.count > kMaxDecodedBytes / element) fail(what + " has " + std::to_string(acc.count) + " elements, too many");
+  const auto [data, length] = bufferView(acc.bufferView, what);
+  const tinygltf::BufferView& bv = model_.bufferViews[size_t(acc.bufferView)];
+  const size_t stride = bv.byteStride ? bv.byteStride : element;
+  if (stride < element || stride > 252) fail(what + ": byte stride " + std::to_string(stride) + " is not between an element and 252");
+  const uint64_t span = acc.count == 0 ? 0 : uint64_t{stride} * (acc.count - 1) + element;
+  if (acc.byteOffset > length || span > length - acc.byteOffset) fail(what + " reads past the end of its buffer");
+  r.data_ = data + acc.byteOffset, r.stride_ = stride;
+  return r;
+}
+
+AccessorReader GltfBuffers::floatReader(int a, const std::string& what, const std::vector<int>& allowed, const std::vector<int>& components,
+                                        bool alwaysNormalized) const {
+  AccessorReader r = reader(a, what, allowed);
+  r.normalized_ = r.normalized_ || alwaysNormalized;
+  if (std::find(components.begin(), components.end(), r.components_) == components.end()) {
+    fail(what + " has " + std::to_string(r.components_) + " components per element");
+  }
+  return r;
+}
+
+AccessorReader GltfBuffers::integerReader(int a, const std::string& what, const std::vector<int>& allowed) const {
+  return reader(a, what, allowed);
+}
+
 int GltfBuffers::componentsOf(int a) const { return gltfComponentCount(model_.accessors.at(size_t(a)).type); }
 
 std::vector<float> GltfBuffers::floats(int a, const std::string& what, const std::vector<int>& allowed, const std::vector<int>& components,
                                        bool alwaysNormalized) const {
-  Raw r = raw(a, what);
-  r.normalized = r.normalized || alwaysNormalized;
-  if (std::find(allowed.begin(), allowed.end(), r.componentType) == allowed.end()) {
-    fail(what + " may not be " + typeName(r.componentType));
-  }
-  if (std::find(components.begin(), components.end(), r.components) == components.end()) {
-    fail(what + " has " + std::to_string(r.components) + " components per element");
-  }
-  const size_t size = gltfComponentSize(r.componentType);
-  std::vector<float> out(r.count * size_t(r.components));
-  for (size_t i = 0; i < out.size(); ++i) out[i] = toFloat(r.bytes.data() + i * size, r.componentType, r.normalized);
+  const AccessorReader r = floatReader(a, what, allowed, components, alwaysNormalized);
+  std::vector<float> out(r.count() * size_t(r.components()));
+  for (size_t i = 0; i < r.count(); ++i)
+    for (int c = 0; c < r.components(); ++c) out[i * size_t(r.components()) + size_t(c)] = r.component(i, c);
   return out;
 }
 
 std::vector<uint32_t> GltfBuffers::integers(int a, const std::string& what, const std::vector<int>& allowed) const {
-  const Raw r = raw(a, what);
-  if (std::find(allowed.begin(), allowed.end(), r.componentType) == allowed.end()) {
-    fail(what + " may not be " + typeName(r.componentType));
-  }
-  const size_t size = gltfComponentSize(r.componentType);
-  std::vector<uint32_t> out(r.count * size_t(r.components));
-  for (size_t i = 0; i < out.size(); ++i) {
-    uint32_t v = 0;
-    std::memcpy(&v, r.bytes.data() + i * size, size);  // little-endian hosts only, as tinygltf
-    out[i] = v;
-  }
+  const AccessorReader r = integerReader(a, what, allowed);
+  std::vector<uint32_t> out(r.count() * size_t(r.components()));
+  for (size_t i = 0; i < r.count(); ++i)
+    for (int c = 0; c < r.components(); ++c) out[i * size_t(r.components()) + size_t(c)] = r.integer(i, c);
   return out;
 }
 

@@ -13,6 +13,33 @@
 
 namespace sb::detail {
 
+/// Random access to one accessor's elements, read in place from its buffer view (a
+/// sparse or view-less accessor is materialised first), converted as GltfBuffers::floats
+/// and integers do: a loader can stream a large primitive without decoding it whole.
+class AccessorReader {
+ public:
+  AccessorReader() = default;
+  /// Over floats held elsewhere (a decoded Draco attribute), components per element.
+  static AccessorReader overFloats(const std::vector<float>& values, int components);
+  /// Over unsigned integers held elsewhere (decoded Draco indices), one per element.
+  static AccessorReader overIntegers(const std::vector<uint32_t>& values);
+
+  size_t count() const { return count_; }
+  int components() const { return components_; }
+  /// Component c of element i as a float (integers converted, normalized if flagged).
+  float component(size_t i, int c) const;
+  /// Component c of element i as an unsigned integer (floats truncated).
+  uint32_t integer(size_t i, int c = 0) const;
+
+ private:
+  friend class GltfBuffers;
+  const uint8_t* data_ = nullptr;
+  size_t stride_ = 0, componentSize_ = 0, count_ = 0;
+  int componentType_ = 0, components_ = 0;
+  bool normalized_ = false;
+  std::vector<uint8_t> owned_;  // sparse or view-less: the elements, packed
+};
+
 class GltfBuffers {
  public:
   /// Decodes every EXT_meshopt_compression buffer view of the model, one per core at a time.
@@ -26,6 +53,11 @@ class GltfBuffers {
                             bool alwaysNormalized = false) const;
   /// Accessor a as unsigned integers (indices, joints), SCALAR or VECn.
   std::vector<uint32_t> integers(int a, const std::string& what, const std::vector<int>& allowed) const;
+  /// Accessor a for reading element by element, with the checks of floats.
+  AccessorReader floatReader(int a, const std::string& what, const std::vector<int>& allowed, const std::vector<int>& components,
+                             bool alwaysNormalized = false) const;
+  /// Accessor a for reading element by element, with the checks of integers.
+  AccessorReader integerReader(int a, const std::string& what, const std::vector<int>& allowed) const;
   /// Components per element of accessor a (after the checks of floats/integers).
   int componentsOf(int a) const;
   /// The bytes of buffer view v (decoded when compressed), checked against its buffer.
@@ -39,6 +71,7 @@ class GltfBuffers {
     size_t count = 0;
   };
   Raw raw(int a, const std::string& what) const;
+  AccessorReader reader(int a, const std::string& what, const std::vector<int>& allowed) const;
   std::vector<uint8_t> decodeMeshopt(int view, const tinygltf::Value& ext) const;
   [[noreturn]] void fail(const std::string& problem) const;
 

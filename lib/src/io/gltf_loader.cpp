@@ -1,13 +1,16 @@
-// glTF 2.0 through tinygltf, flattened to one world-space mesh: node transforms, meshes
-// used by several nodes, GPU instancing and skins in their rest pose, with Draco,
-// meshopt and quantized geometry decoded. tinygltf accepts several broken files without
+// glTF 2.0 through tinygltf, flattened into world space: node transforms, meshes used by
+// several nodes, GPU instancing and skins in their rest pose, with Draco, meshopt and
+// quantized geometry decoded. The scene graph is walked twice: once for every primitive
+// instance's pieces (io/gltf_pieces.hpp), which decide the groups, and once to build
+// only the held groups' vertices. tinygltf accepts several broken files without
 // complaint (indices out of range, wrong types, node cycles, infinities), so every
-// accessor, index, value and node reference is checked here.
+// accessor, index, value and node reference is checked here, in the first walk.
 #include <tiny_gltf.h>
 
 #include <cmath>
 #include <algorithm>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <optional>
 #include <glm/gtc/quaternion.hpp>
@@ -16,6 +19,8 @@
 
 #include "io/gltf_buffers.hpp"
 #include "io/gltf_draco.hpp"
+#include "io/gltf_pieces.hpp"
+#include "io/gltf_primitive.hpp"
 #include "io/gltf_schema_check.hpp"
 #include "io/stopwatch.hpp"
 #include "scene/memory_budget.hpp"
@@ -28,11 +33,15 @@ namespace {
 using detail::decodeDracoPrimitive;
 using detail::DracoPrimitive;
 using detail::GltfBuffers;
+using detail::PlacedPrimitive;
 
+constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT, kByte = TINYGLTF_COMPONENT_TYPE_BYTE, kUByte = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+              kShort = TINYGLTF_COMPONENT_TYPE_SHORT, kUShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
 constexpr int kMaxNodeDepth = 256;
-// A flattened scene larger than this is refused before it is built (about 8 GB of
-// vertices, 4 GB of indices): a small file can expand to it through instances.
-constexpr uint64_t kMaxVertices = uint64_t{1} << 28, kMaxIndices = uint64_t{1} << 30;
+// A model larger than this is refused before it is read (about 20G triangles: hours of
+// reading): a small file can expand to it through instances. One rank's share has the
+// limits of placePieceGroups and the memory check.
+constexpr double kMaxModelIndices = double(uint64_t{1} << 36);
 
 // Textures are not drawn: accept the bytes without decoding them.
 bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; }
@@ -42,7 +51,8 @@ class GltfFlattener {
   GltfFlattener(const std::filesystem::path& path, const tinygltf::Model& model, Scene& scene)
       : file_(path.string()), model_(model), scene_(scene), buffers_(path.string(), model), onStack_(model.nodes.size(), 0) {}
 
-  void flatten() {
+  // Materials, parents and the expanded size checked, Draco streams decoded: all a walk needs.
+  void prepare(bool wholeSceneHeld) {
     // Required extensions were checked on the JSON already (prepareGltf).
     for (const tinygltf::Material& m : model_.materials) scene_.materials.push_back(material(m));
     parents_.assign(model_.nodes.size(), -1);
@@ -56,15 +66,26 @@ class GltfFlattener {
                std::to_string(n) + ")");
         parents_[size_t(c)] = int(n);
       }
-    checkExpandedSceneFits();  // before anything is decoded
+    checkExpandedSceneFits(wholeSceneHeld);  // before anything is decoded
     decodeDraco();
-    for (int root : rootNodes()) visit(root, glm::dmat4(1.0), 0);
-    if (scene_.indices.empty()) fail("the scene has no triangles to draw");
+  }
+
+  /// What a walk does with each primitive instance, numbered in the walk's fixed order
+  /// (depth-first nodes, their primitives, their GPU instances).
+  struct Visitor {
+    std::function<bool(uint64_t instance)> wants;
+    std::function<void(uint64_t instance, PlacedPrimitive& placed)> take;
+    bool cameras = false;  ///< also collect the viewpoints
+  };
+
+  void walk(const Visitor& visitor) {
+    nextInstance_ = 0;
+    for (int root : rootNodes()) visit(root, glm::dmat4(1.0), 0, visitor);
   }
 
   // The flattened size from the accessors' declared counts alone (instances and meshes
   // used by several nodes expanded), refused before anything is decoded if it cannot fit.
-  void checkExpandedSceneFits() const {
+  void checkExpandedSceneFits(bool wholeSceneHeld) const {
     double vertices = 0, indices = 0;
     // A count its buffer view cannot hold is malformed, not large: geometry() names it.
     auto count = [&](int index) {
@@ -101,7 +122,10 @@ class GltfFlattener {
       for (int child : node.children) self(self, child, depth + 1);
     };
     for (int root : rootNodes()) add(add, root, 0);
-    detail::checkSceneFits(uint64_t(std::min(vertices, 1e18)), uint64_t(std::min(indices, 1e18)), file_);
+    if (wholeSceneHeld) detail::checkSceneFits(uint64_t(std::min(vertices, 1e18)), uint64_t(std::min(indices, 1e18)), file_);
+    if (indices > kMaxModelIndices)
+      fail("the scene would hold more than " + std::to_string(uint64_t(kMaxModelIndices / 3)) +
+           " triangles (instances and meshes used by several nodes are expanded)");
   }
 
  private:
@@ -171,7 +195,7 @@ class GltfFlattener {
     return m;
   }
 
-  void visit(int index, const glm::dmat4& parent, int depth) {
+  void visit(int index, const glm::dmat4& parent, int depth, const Visitor& visitor) {
     if (index < 0 || index >= static_cast<int>(model_.nodes.size()))
       fail("a scene refers to node " + std::to_string(index) + ", which does not exist");
     if (onStack_[static_cast<size_t>(index)])
@@ -180,24 +204,39 @@ class GltfFlattener {
     onStack_[static_cast<size_t>(index)] = 1;
     const tinygltf::Node& node = model_.nodes[static_cast<size_t>(index)];
     const glm::dmat4 world = parent * localTransform(node, index);
-    if (node.mesh >= 0) {
-      if (node.mesh >= static_cast<int>(model_.meshes.size())) fail("node " + std::to_string(index) + " refers to a missing mesh");
-      const std::vector<glm::dmat4> joints = node.skin >= 0 ? jointMatrices(node.skin, index) : std::vector<glm::dmat4>{};
-      // A skinned mesh ignores its own node's transform (glTF 2.0, 3.7.3.3): joints place it.
-      std::vector<glm::dmat4> placements = instances(node, index, node.skin >= 0 ? glm::dmat4(1.0) : world);
-      const auto& primitives = model_.meshes[static_cast<size_t>(node.mesh)].primitives;
-      for (size_t p = 0; p < primitives.size(); ++p) {
-        const std::string what = "mesh " + std::to_string(node.mesh) + " primitive " + std::to_string(p);
-        const tinygltf::Primitive& prim = primitives[p];
-        if (prim.mode >= 0 && prim.mode < TINYGLTF_MODE_TRIANGLES) continue;  // points and lines
-        Geometry g = geometry(prim, node.mesh, p, what);
-        if (!joints.empty()) skin(g, joints, what);
-        for (const glm::dmat4& placement : placements) emit(g, prim, placement);
+    if (node.mesh >= 0) visitMesh(node, index, world, visitor);
+    if (node.camera >= 0 && visitor.cameras) camera(node, world);
+    for (int child : node.children) visit(child, world, depth + 1, visitor);
+    onStack_[static_cast<size_t>(index)] = 0;
+  }
+
+  void visitMesh(const tinygltf::Node& node, int index, const glm::dmat4& world, const Visitor& visitor) {
+    if (node.mesh >= static_cast<int>(model_.meshes.size())) fail("node " + std::to_string(index) + " refers to a missing mesh");
+    const std::vector<glm::dmat4> joints = node.skin >= 0 ? jointMatrices(node.skin, index) : std::vector<glm::dmat4>{};
+    // A skinned mesh ignores its own node's transform (glTF 2.0, 3.7.3.3): joints place it.
+    const std::vector<glm::dmat4> placements = instances(node, index, node.skin >= 0 ? glm::dmat4(1.0) : world);
+    const auto& primitives = model_.meshes[static_cast<size_t>(node.mesh)].primitives;
+    for (size_t p = 0; p < primitives.size(); ++p) {
+      const tinygltf::Primitive& prim = primitives[p];
+      if (prim.mode >= 0 && prim.mode < TINYGLTF_MODE_TRIANGLES) continue;  // points and lines
+      const uint64_t first = nextInstance_;
+      nextInstance_ += placements.size();
+      bool wanted = false;
+      for (uint64_t k = 0; k < placements.size() && !wanted; ++k) wanted = visitor.wants(first + k);
+      if (!wanted) continue;
+      const std::string what = "mesh " + std::to_string(node.mesh) + " primitive " + std::to_string(p);
+      const auto draco = draco_.find({node.mesh, p});
+      const detail::PrimitiveSource source =
+          detail::readPrimitive(buffers_, prim, draco == draco_.end() ? nullptr : &draco->second, file_, what);
+      if (prim.material >= static_cast<int>(scene_.materials.size())) fail("a primitive refers to a missing material");
+      const Material material = prim.material >= 0 ? scene_.materials[static_cast<size_t>(prim.material)] : Material{};
+      scene_.doubleSided = scene_.doubleSided || material.doubleSided;
+      for (uint64_t k = 0; k < placements.size(); ++k) {
+        if (!visitor.wants(first + k)) continue;
+        PlacedPrimitive placed(source, material, placements[k], joints, file_, what);
+        visitor.take(first + k, placed);
       }
     }
-    if (node.camera >= 0) camera(node, world);
-    for (int child : node.children) visit(child, world, depth + 1);
-    onStack_[static_cast<size_t>(index)] = 0;
   }
 
   void camera(const tinygltf::Node& node, const glm::dmat4& world) {
@@ -215,27 +254,6 @@ class GltfFlattener {
     out.znear = static_cast<float>(c.perspective.znear);
     out.zfar = static_cast<float>(c.perspective.zfar);
     scene_.cameras.push_back(out);
-  }
-
-  // One primitive's vertices in model space (or, skinned, in world space).
-  struct Geometry {
-    std::vector<glm::vec3> positions, normals;
-    std::vector<glm::vec4> colors, weights;
-    std::vector<glm::uvec4> joints;
-    std::vector<uint32_t> indices;     // as the primitive's mode lists them
-    std::optional<glm::dmat3> linear;  // skinned: one vertex's blend, for the winding
-  };
-
-  static constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT, kByte = TINYGLTF_COMPONENT_TYPE_BYTE,
-                       kUByte = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, kShort = TINYGLTF_COMPONENT_TYPE_SHORT,
-                       kUShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, kUInt = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-
-  template <int N>
-  static std::vector<glm::vec<N, float>> group(const std::vector<float>& flat, int components, float fill) {
-    std::vector<glm::vec<N, float>> out(flat.size() / size_t(components), glm::vec<N, float>(fill));
-    for (size_t i = 0; i < out.size(); ++i)
-      for (int c = 0; c < std::min(N, components); ++c) out[i][c] = flat[i * size_t(components) + size_t(c)];
-    return out;
   }
 
   // Every Draco primitive of the model, decoded once (a mesh may be drawn by many nodes)
@@ -262,78 +280,6 @@ class GltfFlattener {
       decoded[i] = decodeDracoPrimitive(file_, what, {data, length}, ids);
     });
     for (size_t i = 0; i < todo.size(); ++i) draco_[todo[i]] = std::move(decoded[i]);
-  }
-
-  // Geometry from the primitive's accessors or, with KHR_draco_mesh_compression, its
-  // Draco stream. Attribute types follow glTF 2.0 plus KHR_mesh_quantization.
-  Geometry geometry(const tinygltf::Primitive& p, int mesh, size_t index, const std::string& what) const {
-    if (p.mode > TINYGLTF_MODE_TRIANGLE_FAN) fail("primitive mode " + std::to_string(p.mode) + " is not valid glTF");
-    Geometry g;
-    if (const auto cached = draco_.find({mesh, index}); cached != draco_.end()) {
-      const DracoPrimitive& d = cached->second;
-      const auto has = [&](const char* name) { return d.attributes.count(name) > 0; };
-      auto shape = [&](const char* name, std::initializer_list<int> allowed) {
-        const int n = d.components.at(name);
-        if (std::find(allowed.begin(), allowed.end(), n) == allowed.end())
-          fail(what + ": Draco " + name + " has " + std::to_string(n) + " components");
-        return n;
-      };
-      g.positions = group<3>(d.attributes.at("POSITION"), shape("POSITION", {3}), 0.0f);
-      if (has("NORMAL")) g.normals = group<3>(d.attributes.at("NORMAL"), shape("NORMAL", {3}), 0.0f);
-      if (has("COLOR_0")) g.colors = group<4>(d.attributes.at("COLOR_0"), shape("COLOR_0", {3, 4}), 1.0f);
-      if (has("WEIGHTS_0")) g.weights = group<4>(d.attributes.at("WEIGHTS_0"), shape("WEIGHTS_0", {4}), 0.0f);
-      if (has("JOINTS_0")) {
-        for (const glm::vec4& j : group<4>(d.attributes.at("JOINTS_0"), shape("JOINTS_0", {4}), 0.0f)) g.joints.push_back(glm::uvec4(j));
-      }
-      if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) fail(what + ": a Draco primitive must be a triangle list");
-      g.indices = d.indices;
-      return g;
-    }
-    const auto attribute = [&](const char* name) {
-      const auto a = p.attributes.find(name);
-      return a == p.attributes.end() ? -1 : a->second;
-    };
-    const int position = attribute("POSITION");
-    if (position < 0) fail(what + " has no POSITION attribute");
-    const std::vector<int> anyNumber{kFloat, kByte, kUByte, kShort, kUShort};
-    g.positions = group<3>(buffers_.floats(position, "POSITION", anyNumber, {3}), 3, 0.0f);
-    const size_t count = g.positions.size();
-    auto sameCount = [&](size_t n, const char* name) {
-      if (n != count) fail(std::string(name) + " has " + std::to_string(n) + " elements, POSITION " + std::to_string(count));
-    };
-    if (const int a = attribute("NORMAL"); a >= 0) {
-      g.normals = group<3>(buffers_.floats(a, "NORMAL", {kFloat, kByte, kShort}, {3}), 3, 0.0f);
-      sameCount(g.normals.size(), "NORMAL");
-    }
-    if (const int a = attribute("COLOR_0"); a >= 0) {
-      // Integer colours are normalized whatever the flag says (exporters forget it).
-      const std::vector<float> flat = buffers_.floats(a, "COLOR_0", {kFloat, kUByte, kUShort}, {3, 4}, true);  // validates a
-      g.colors = group<4>(flat, buffers_.componentsOf(a), 1.0f);
-      sameCount(g.colors.size(), "COLOR_0");
-    }
-    if (const int a = attribute("WEIGHTS_0"); a >= 0) {
-      g.weights = group<4>(buffers_.floats(a, "WEIGHTS_0", {kFloat, kUByte, kUShort}, {4}, true), 4, 0.0f);
-      sameCount(g.weights.size(), "WEIGHTS_0");
-    }
-    if (const int a = attribute("JOINTS_0"); a >= 0) {
-      const std::vector<uint32_t> flat = buffers_.integers(a, "JOINTS_0", {kUByte, kUShort});  // validates a
-      if (buffers_.componentsOf(a) != 4) fail("JOINTS_0 must be VEC4");
-      for (size_t i = 0; i + 3 < flat.size(); i += 4) g.joints.emplace_back(flat[i], flat[i + 1], flat[i + 2], flat[i + 3]);
-      sameCount(g.joints.size(), "JOINTS_0");
-    }
-    if (p.indices >= 0) {
-      g.indices = buffers_.integers(p.indices, "indices", {kUByte, kUShort, kUInt});
-      if (buffers_.componentsOf(p.indices) != 1) fail("indices must be SCALAR");
-    } else {
-      g.indices.resize(count);
-      for (uint32_t i = 0; i < g.indices.size(); ++i) g.indices[i] = i;
-    }
-    for (size_t i = 0; i < g.indices.size(); ++i)
-      if (g.indices[i] >= count) {
-        fail("index " + std::to_string(g.indices[i]) + " at position " + std::to_string(i) + " is out of range (" + std::to_string(count) +
-             " vertices)");
-      }
-    return g;
   }
 
   // World transform of any node, through its parents (joints need not be in the scene).
@@ -364,29 +310,6 @@ class GltfFlattener {
       out.push_back(globalTransform(joint) * bind);
     }
     return out;
-  }
-
-  // Linear-blend skinning of positions and normals into world space.
-  void skin(Geometry& g, const std::vector<glm::dmat4>& joints, const std::string& what) const {
-    if (g.joints.size() != g.positions.size() || g.weights.size() != g.positions.size()) {
-      fail(what + " is skinned but lacks JOINTS_0 or WEIGHTS_0 for every vertex");
-    }
-    for (size_t i = 0; i < g.positions.size(); ++i) {
-      glm::dmat4 m(0.0);
-      double sum = 0;
-      for (int k = 0; k < 4; ++k) {
-        const double w = g.weights[i][k];
-        if (w == 0.0) continue;
-        if (g.joints[i][k] >= joints.size())
-          fail(what + ": vertex " + std::to_string(i) + " names joint " + std::to_string(g.joints[i][k]) + " of " +
-               std::to_string(joints.size()));
-        m += w * joints[g.joints[i][k]], sum += w;
-      }
-      if (!(sum > 0.0)) m = glm::dmat4(1.0);  // no weights: the bind pose
-      g.positions[i] = glm::vec3(m * glm::dvec4(g.positions[i], 1.0));
-      if (!g.normals.empty()) g.normals[i] = glm::vec3(glm::transpose(glm::inverse(glm::dmat3(m))) * glm::dvec3(g.normals[i]));
-      if (i == 0) g.linear = glm::dmat3(m);
-    }
   }
 
   // EXT_mesh_gpu_instancing: one world transform per instance (TRANSLATION, ROTATION,
@@ -424,78 +347,6 @@ class GltfFlattener {
     return out;
   }
 
-  // Triangle list from the primitive's mode; lines and points are not drawn.
-  std::vector<uint32_t> triangulate(const std::vector<uint32_t>& idx, int mode) const {
-    std::vector<uint32_t> tris;
-    if (mode == TINYGLTF_MODE_TRIANGLES || mode == -1) {
-      if (idx.size() % 3 != 0) fail("a triangle list has " + std::to_string(idx.size()) + " indices, not a multiple of 3");
-      tris = idx;
-    } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-      for (size_t i = 2; i < idx.size(); ++i) {
-        if (i % 2 == 0)
-          tris.insert(tris.end(), {idx[i - 2], idx[i - 1], idx[i]});
-        else
-          tris.insert(tris.end(), {idx[i - 1], idx[i - 2], idx[i]});  // keep the winding
-      }
-    } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
-      for (size_t i = 2; i < idx.size(); ++i) tris.insert(tris.end(), {idx[0], idx[i - 1], idx[i]});
-    }
-    return tris;
-  }
-
-  // Appends one placement of a primitive's geometry to the scene.
-  void emit(const Geometry& g, const tinygltf::Primitive& p, const glm::dmat4& world) {
-    const std::vector<glm::vec3>& positions = g.positions;
-    const std::vector<glm::vec3>& normals = g.normals;
-    const std::vector<glm::vec4>& colors = g.colors;
-    const std::vector<uint32_t>& indices = g.indices;
-    if (p.material >= static_cast<int>(scene_.materials.size())) fail("a primitive refers to a missing material");
-    const Material material = p.material >= 0 ? scene_.materials[static_cast<size_t>(p.material)] : Material{};
-    scene_.doubleSided = scene_.doubleSided || material.doubleSided;
-
-    const glm::dmat3 linear(world);
-    const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(linear));
-    const bool mirrored = glm::determinant(g.linear ? linear * *g.linear : linear) < 0.0;
-    const auto base = static_cast<uint32_t>(scene_.vertices.size());
-    if (uint64_t{base} + positions.size() > kMaxVertices || uint64_t{scene_.indices.size()} + indices.size() > kMaxIndices) {
-      fail("the scene would hold more than " + std::to_string(kMaxVertices) + " vertices or " + std::to_string(kMaxIndices) +
-           " indices (instances and meshes used by several nodes are expanded)");
-    }
-    bool normalsUsable = !normals.empty();
-    for (size_t i = 0; i < positions.size(); ++i) {
-      const glm::vec3 wp(world * glm::dvec4(positions[i], 1.0));
-      if (!std::isfinite(wp.x) || !std::isfinite(wp.y) || !std::isfinite(wp.z)) {
-        fail("vertex " + std::to_string(i) + " has a non-finite position");
-      }
-      glm::vec3 wn(0.0f, 0.0f, 1.0f);
-      if (normalsUsable) {
-        const glm::dvec3 n = normalMatrix * glm::dvec3(normals[i]);
-        const double len = glm::length(n);
-        if (std::isfinite(len) && len > 0.0)
-          wn = glm::vec3(n / len);
-        else
-          normalsUsable = false;  // broken normals: recomputed from the faces below
-      }
-      glm::vec4 color = material.baseColor * (colors.empty() ? glm::vec4(1.0f) : colors[i]);
-      if (material.alphaMode == AlphaMode::Opaque) color.a = 1.0f;
-      if (material.alphaMode == AlphaMode::Mask) color.a = color.a >= material.alphaCutoff ? 1.0f : 0.0f;
-      scene_.vertices.push_back({wp, wn, packColor(color)});
-    }
-    const auto firstIndex = static_cast<uint32_t>(scene_.indices.size());
-    const std::vector<uint32_t> triangles = triangulate(indices, p.mode);
-    for (size_t t = 0; t + 2 < triangles.size(); t += 3) {
-      uint32_t a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
-      if (a == b || b == c || a == c) continue;  // a corner listed twice: it draws nothing
-      if (mirrored) std::swap(b, c);             // a mirroring transform flips the winding
-      if (material.alphaMode == AlphaMode::Mask) {
-        auto masked = [&](uint32_t v) { return (scene_.vertices[base + v].color >> 24) == 0; };
-        if (masked(a) && masked(b) && masked(c)) continue;  // cut out: per-vertex mask
-      }
-      scene_.indices.insert(scene_.indices.end(), {base + a, base + b, base + c});
-    }
-    if (!normalsUsable) computeVertexNormals(scene_.vertices, scene_.indices, base, firstIndex);
-  }
-
   std::string file_;
   const tinygltf::Model& model_;
   Scene& scene_;
@@ -503,11 +354,13 @@ class GltfFlattener {
   std::vector<char> onStack_;
   std::vector<int> parents_;                                // per node: its parent, -1 for roots
   std::map<std::pair<int, size_t>, DracoPrimitive> draco_;  // (mesh, primitive) -> decoded
+  uint64_t nextInstance_ = 0;
 };
 
 }  // namespace
 
-Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize, LoadTimings* timings) {
+Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize, LoadTimings* timings, const GroupsToHold& hold) {
+  if (groupSize == 0) throw Error(ErrorCode::InvalidArgument, "group size must be at least 1");
   detail::Stopwatch clock;
   if (!std::filesystem::is_regular_file(path)) throw LoadError(path.string(), "no such file");
   detail::PreparedGltf file = detail::prepareGltf(path);
@@ -534,15 +387,23 @@ Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize, LoadTiming
   scene.name = path.filename().string();
   scene.warnings = std::move(file.warnings);
   std::string().swap(file.bytes);  // tinygltf holds its own copy of the buffers now
+  double readMs = 0, groupMs = 0;
   try {
-    GltfFlattener(path, model, scene).flatten();
+    GltfFlattener flattener(path, model, scene);
+    flattener.prepare(/*wholeSceneHeld=*/!hold);
+    detail::GltfPieces pieces(groupSize);
+    flattener.walk(
+        {.wants = [](uint64_t) { return true; }, .take = [&](uint64_t, PlacedPrimitive& placed) { pieces.add(placed); }, .cameras = true});
+    if (pieces.pieces().empty()) throw LoadError(path.string(), "the scene has no triangles to draw");
+    readMs = clock.lap();
+    pieces.place(detail::placePieceGroups(scene, pieces.pieces(), groupSize, hold));
+    groupMs = clock.lap();
+    flattener.walk({.wants = [&](uint64_t instance) { return pieces.wanted(instance); },
+                    .take = [&](uint64_t instance, PlacedPrimitive& placed) { pieces.fill(instance, placed, scene); }});
   } catch (const std::bad_alloc&) {
     throw LoadError(path.string(), "ran out of memory while decoding and flattening its meshes");
   }
-  model = tinygltf::Model();  // the flattened mesh is all the grouping needs: its memory is reused there
-  const double tessellateMs = clock.lap();
-  buildSpatialGroups(scene, groupSize);
-  if (timings) *timings = {parseMs, tessellateMs, clock.lap()};
+  if (timings) *timings = {parseMs, readMs + clock.lap(), groupMs};
   return scene;
 }
 

@@ -14,12 +14,7 @@ Scene loadModel(const std::filesystem::path& path, const ModelOptions& options) 
   auto endsWith = [&](const char* ext) { return name.ends_with(ext); };
   if (endsWith(".gltf") || endsWith(".glb")) {
     if (path.filename().string().ends_with(".gz")) throw LoadError(path.string(), "gzip-compressed glTF is not supported");
-    Scene scene = loadGltf(path, options.groupSize, options.timings);
-    if (options.hold) {
-      const GroupRange keep = options.hold(scene);
-      if (keep != GroupRange{0, uint32_t(scene.groups.size())}) keepOnlyGroups(scene, keep);
-    }
-    return scene;
+    return loadGltf(path, options.groupSize, options.timings, options.hold);
   }
   if (endsWith(".pdb") || endsWith(".ent") || endsWith(".cif") || endsWith(".mmcif") || endsWith(".mcif")) {
     return loadMolecule(path, options.molecule, options.groupSize, options.timings, options.hold);

@@ -166,15 +166,20 @@ void fitGroupTreeBoxes(std::vector<GroupNode>& tree, const std::vector<DrawGroup
   }
 }
 
-void buildPieceGroups(Scene& scene, const std::vector<Piece>& pieces, uint32_t groupSize, const AppendPiece& append,
-                      const std::function<GroupRange(const Scene&)>& hold) {
+namespace {
+
+// Groups the pieces, fills the scene's metadata and checks that the held share fits;
+// returns the grouper (for the pieces of each group) and the held groups.
+std::pair<PieceGrouper, GroupRange> groupAndHold(Scene& scene, const std::vector<Piece>& pieces, uint32_t groupSize,
+                                                 const std::function<GroupRange(const Scene&)>& hold, uint64_t& vertices,
+                                                 uint64_t& indices) {
   if (groupSize == 0) throw Error(ErrorCode::InvalidArgument, "group size must be at least 1");
   PieceGrouper grouper(pieces, groupSize);
   grouper.build();
   grouper.emit(scene);
   const GroupRange held = hold ? hold(scene) : GroupRange{0, uint32_t(scene.groups.size())};
   if (held.end() > scene.groups.size()) throw Error(ErrorCode::InvalidArgument, "the groups to hold run past the last group");
-  uint64_t vertices = 0, indices = 0;
+  vertices = 0, indices = 0;
   for (uint32_t g = held.first; g < held.end(); ++g) {
     for (uint32_t p : grouper.piecesOf(g)) vertices += pieces[p].vertices, indices += 3 * uint64_t{pieces[p].triangles};
   }
@@ -184,6 +189,15 @@ void buildPieceGroups(Scene& scene, const std::vector<Piece>& pieces, uint32_t g
                                                 "over more render ranks with distributed data)");
   }
   checkSceneFits(vertices, indices, scene.name);
+  return {std::move(grouper), held};
+}
+
+}  // namespace
+
+void buildPieceGroups(Scene& scene, const std::vector<Piece>& pieces, uint32_t groupSize, const AppendPiece& append,
+                      const std::function<GroupRange(const Scene&)>& hold) {
+  uint64_t vertices = 0, indices = 0;
+  const auto [grouper, held] = groupAndHold(scene, pieces, groupSize, hold, vertices, indices);
   scene.vertices.clear(), scene.indices.clear();
   scene.vertices.reserve(vertices), scene.indices.reserve(indices);
   for (uint32_t g = 0; g < scene.groups.size(); ++g) {
@@ -196,6 +210,25 @@ void buildPieceGroups(Scene& scene, const std::vector<Piece>& pieces, uint32_t g
     }
   }
   if (held.count != scene.groups.size()) scene.heldGroups = held;
+}
+
+std::vector<PiecePlacement> placePieceGroups(Scene& scene, const std::vector<Piece>& pieces, uint32_t groupSize,
+                                             const std::function<GroupRange(const Scene&)>& hold) {
+  uint64_t vertices = 0, indices = 0;
+  const auto [grouper, held] = groupAndHold(scene, pieces, groupSize, hold, vertices, indices);
+  scene.vertices.assign(vertices, Vertex{});
+  scene.indices.assign(indices, 0u);
+  std::vector<PiecePlacement> placements(pieces.size());
+  uint32_t vertex = 0, index = 0;
+  for (uint32_t g = held.first; g < held.end(); ++g) {
+    scene.groups[g].firstIndex = index;
+    for (uint32_t p : grouper.piecesOf(g)) {
+      placements[p] = {vertex, index};
+      vertex += pieces[p].vertices, index += 3 * pieces[p].triangles;
+    }
+  }
+  if (held.count != scene.groups.size()) scene.heldGroups = held;
+  return placements;
 }
 
 }  // namespace sb::detail

@@ -28,6 +28,20 @@ using AppendPiece = std::function<void(Scene& scene, uint32_t id)>;
 void buildPieceGroups(Scene& scene, const std::vector<Piece>& pieces, uint32_t groupSize, const AppendPiece& append,
                       const std::function<GroupRange(const Scene&)>& hold);
 
+/// Where a held piece's vertices and indices go in the scene; kNotHeld for the others.
+struct PiecePlacement {
+  static constexpr uint32_t kNotHeld = 0xffffffffu;
+  uint32_t firstVertex = kNotHeld;
+  uint32_t firstIndex = kNotHeld;
+  bool held() const { return firstIndex != kNotHeld; }
+};
+
+/// buildPieceGroups for a loader that fills pieces in its own order (a glTF file's
+/// primitives): the scene's vertices and indices are sized to the held share, and each
+/// held piece's place in them is returned, for the caller to write.
+std::vector<PiecePlacement> placePieceGroups(Scene& scene, const std::vector<Piece>& pieces, uint32_t groupSize,
+                                             const std::function<GroupRange(const Scene&)>& hold);
+
 /// Fits every tree node's bounds and oriented box to its groups (a leaf) or its
 /// children's boxes, children after parents in `tree` (as both group builders emit it).
 void fitGroupTreeBoxes(std::vector<GroupNode>& tree, const std::vector<DrawGroup>& groups);
