@@ -52,7 +52,8 @@ void GltfPieces::add(const PlacedPrimitive& instance) {
     mark.assign(span_.vertices.size(), PlacedPrimitive::kUnseen);
     for (const DrawGroup& c : span_.groups) {
       if (pieces_.size() == UINT32_MAX) throw Error(ErrorCode::InvalidArgument, "a glTF scene of more than 4G pieces");
-      const uint32_t vertices = forChunkVertices(span_, c, mark, [](uint32_t, uint32_t) {}, [](uint32_t, uint32_t) {});
+      const uint32_t vertices = forChunkVertices(
+          span_, c, mark, [](uint32_t, uint32_t) {}, [](uint32_t, uint32_t) {});
       pieces_.push_back({.bounds = c.bounds, .triangles = c.indexCount / 3, .vertices = vertices, .translucent = c.translucent});
     }
   }

@@ -41,7 +41,7 @@ class GltfPieces {
   std::vector<uint32_t> spanFirstPiece_;     // per span, in order
   std::vector<uint64_t> instanceFirstSpan_;  // per instance, in order
   std::vector<PiecePlacement> placements_;
-  Scene span_;                 // scratch: one span's vertices, indices and chunks
+  Scene span_;                  // scratch: one span's vertices, indices and chunks
   std::vector<uint32_t> seen_;  // scratch: per source vertex, PlacedPrimitive::kUnseen
 };
 

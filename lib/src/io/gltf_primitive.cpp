@@ -32,8 +32,8 @@ std::array<uint32_t, 3> PrimitiveSource::triangle(size_t t) const {
   return {corner(t + 1), corner(t), corner(t + 2)};  // odd strip triangles: keep the winding
 }
 
-PrimitiveSource readPrimitive(const GltfBuffers& buffers, const tinygltf::Primitive& p, const DracoPrimitive* draco, const std::string& file,
-                              const std::string& what) {
+PrimitiveSource readPrimitive(const GltfBuffers& buffers, const tinygltf::Primitive& p, const DracoPrimitive* draco,
+                              const std::string& file, const std::string& what) {
   auto fail = [&](const std::string& problem) { throw LoadError(file, problem); };
   if (p.mode > TINYGLTF_MODE_TRIANGLE_FAN) fail("primitive mode " + std::to_string(p.mode) + " is not valid glTF");
   PrimitiveSource s;
@@ -62,7 +62,8 @@ PrimitiveSource readPrimitive(const GltfBuffers& buffers, const tinygltf::Primit
     if (position < 0) fail(what + " has no POSITION attribute");
     s.positions = buffers.floatReader(position, "POSITION", {kFloat, kByte, kUByte, kShort, kUShort}, {3});
     // Integer colours and weights are normalized whatever the flag says (exporters forget it).
-    if (const int a = attribute("NORMAL"); (s.hasNormals = a >= 0)) s.normals = buffers.floatReader(a, "NORMAL", {kFloat, kByte, kShort}, {3});
+    if (const int a = attribute("NORMAL"); (s.hasNormals = a >= 0))
+      s.normals = buffers.floatReader(a, "NORMAL", {kFloat, kByte, kShort}, {3});
     if (const int a = attribute("COLOR_0"); (s.hasColors = a >= 0))
       s.colors = buffers.floatReader(a, "COLOR_0", {kFloat, kUByte, kUShort}, {3, 4}, true);
     if (const int a = attribute("WEIGHTS_0"); (s.hasWeights = a >= 0))
@@ -88,7 +89,8 @@ PrimitiveSource readPrimitive(const GltfBuffers& buffers, const tinygltf::Primit
   if (!s.implicitCorners) {
     for (size_t i = 0; i < s.corners.count(); ++i)
       if (const uint32_t v = s.corners.integer(i); v >= count)
-        fail("index " + std::to_string(v) + " at position " + std::to_string(i) + " is out of range (" + std::to_string(count) + " vertices)");
+        fail("index " + std::to_string(v) + " at position " + std::to_string(i) + " is out of range (" + std::to_string(count) +
+             " vertices)");
   }
   const size_t corners = s.implicitCorners ? count : s.corners.count();
   if (isList(s.mode) && corners % 3 != 0) fail("a triangle list has " + std::to_string(corners) + " indices, not a multiple of 3");
@@ -110,7 +112,8 @@ PlacedPrimitive::PlacedPrimitive(const PrimitiveSource& source, const Material& 
   normalsUsable_ = source_.hasNormals;
   for (uint32_t v = 0; v < count; ++v) {
     const glm::vec3 p = position(v);
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) fail("vertex " + std::to_string(v) + " has a non-finite position");
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      fail("vertex " + std::to_string(v) + " has a non-finite position");
     if (normalsUsable_ && !fileNormal(v)) normalsUsable_ = false;  // broken normals: recomputed from the faces
   }
 }

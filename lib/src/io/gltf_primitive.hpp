@@ -29,8 +29,8 @@ struct PrimitiveSource {
 
 /// Reads primitive p (what names it in messages) from its accessors or, when draco is
 /// set, from its decoded Draco stream. Throws sb::LoadError naming file.
-PrimitiveSource readPrimitive(const GltfBuffers& buffers, const tinygltf::Primitive& p, const DracoPrimitive* draco, const std::string& file,
-                              const std::string& what);
+PrimitiveSource readPrimitive(const GltfBuffers& buffers, const tinygltf::Primitive& p, const DracoPrimitive* draco,
+                              const std::string& file, const std::string& what);
 
 /// A primitive under one world transform with its material. Construction checks every
 /// vertex (finite position, skin joints) and decides whether the file's normals are usable.

@@ -10,6 +10,7 @@
 #include "scene/icosphere.hpp"
 #include "scene/bundled_molecule.hpp"
 #include "scene/molecule_geometry.hpp"
+#include "scene/piece_groups.hpp"
 #include "sortboth/builtin_scenes.hpp"
 #include "scene/memory_budget.hpp"
 #include "sortboth/error.hpp"
@@ -69,7 +70,8 @@ Scene makeMolecule(const std::string& name, const BuiltinSceneOptions& options, 
   if (atoms * sphere.vertices.size() > UINT32_MAX) {
     throw Error(ErrorCode::InvalidArgument, "builtin scene: too many triangles requested (" + std::to_string(options.triangles) + ")");
   }
-  detail::checkSceneFits(atoms * sphere.vertices.size(), atoms * sphere.indices.size(), "builtin scene " + name);
+  // A share is checked once it is known (buildPieceGroups).
+  if (!options.hold) detail::checkSceneFits(atoms * sphere.vertices.size(), atoms * sphere.indices.size(), "builtin scene " + name);
 
   SplitMix64 rng(options.seed);
   const uint32_t clusterCount = 4 + static_cast<uint32_t>(std::min<uint64_t>(20, atoms / 1500));
@@ -89,10 +91,15 @@ Scene makeMolecule(const std::string& name, const BuiltinSceneOptions& options, 
   }
   for (Cluster& c : clusters) c.sigma = 0.9f * std::cbrt(static_cast<float>(atoms) * c.weight / totalWeight + 1.0f);
 
-  Scene scene;
-  scene.name = name;
-  scene.vertices.reserve(atoms * sphere.vertices.size());
-  scene.indices.reserve(atoms * sphere.indices.size());
+  // Atoms first, then their groups (scene/piece_groups.hpp), then the held atoms' triangles.
+  struct Atom {
+    glm::vec3 center;
+    float radius;
+    uint32_t color;
+  };
+  std::vector<Atom> placed(atoms);
+  std::vector<detail::Piece> pieces(atoms);
+  const uint32_t sphereTriangles = uint32_t(sphere.indices.size() / 3), sphereVertices = uint32_t(sphere.vertices.size());
   for (uint64_t a = 0; a < atoms; ++a) {
     float pick = rng.uniform() * totalWeight;
     uint32_t ci = 0;
@@ -101,15 +108,18 @@ Scene makeMolecule(const std::string& name, const BuiltinSceneOptions& options, 
     const glm::vec3 center = c.center + glm::vec3(rng.gaussian(), rng.gaussian(), rng.gaussian()) * c.sigma;
     const Element& e = pickElement(rng.uniform());
     const float alpha = translucent && (ci % 2 == 1) ? 0.5f : 1.0f;
-    const uint32_t color = packColor(glm::vec4(e.cpk, alpha));
-    detail::appendSphere(scene, sphere, center, e.radius, color);
+    placed[a] = {center, e.radius, packColor(glm::vec4(e.cpk, alpha))};
+    detail::Piece& piece = pieces[a];
+    for (const glm::vec3& v : sphere.vertices) piece.bounds.extend(center + e.radius * v);
+    piece.triangles = sphereTriangles, piece.vertices = sphereVertices, piece.translucent = alpha < 1.0f;
   }
+  Scene scene;
+  scene.name = name;
   scene.atomCount = atoms;
-  buildSpatialGroups(scene, options.groupSize);
-  if (options.hold) {
-    const GroupRange keep = options.hold(scene);
-    if (keep != GroupRange{0, uint32_t(scene.groups.size())}) keepOnlyGroups(scene, keep);
-  }
+  detail::buildPieceGroups(
+      scene, pieces, options.groupSize,
+      [&](Scene& out, uint32_t id) { detail::appendSphere(out, sphere, placed[id].center, placed[id].radius, placed[id].color); },
+      options.hold);
   return scene;
 }
 
