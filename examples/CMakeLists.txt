@@ -9,7 +9,7 @@ add_executable(sortboth-render render/main.cpp)
 target_link_libraries(sortboth-render PRIVATE sortboth_cli_common CLI11::CLI11 fmt::fmt sortboth_warnings)
 
 add_executable(sortboth-bench bench/main.cpp bench/child_runs.cpp bench/render_bench.cpp bench/load_bench.cpp bench/groups_bench.cpp bench/partition_bench.cpp bench/calibrate_bench.cpp bench/composite_bench.cpp bench/synthetic_layer.cpp
-  bench/virtual_runs.cpp bench/simulate_bench.cpp bench/plan_bench.cpp)
+  bench/virtual_runs.cpp bench/simulate_bench.cpp bench/plan_bench.cpp bench/replay_bench.cpp)
 target_link_libraries(sortboth-bench PRIVATE sortboth_cli_common CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json sortboth_warnings)
 
 add_executable(sortboth-viewer viewer/main.cpp viewer/live_mode.cpp viewer/frame_sequence.cpp)

@@ -28,6 +28,7 @@ add_library(sortboth SHARED
   src/transport/in_process_transport.cpp
   src/transport/link_speed.cpp
   src/transport/message_header.cpp
+  src/transport/recording_transport.cpp
   src/composite/pieces.cpp
   src/composite/active_pixels.cpp
   src/composite/schedule.cpp
@@ -84,6 +85,7 @@ add_library(sortboth SHARED
   src/pipeline/cluster_renderer.cpp
   src/virtual_cluster/network_model.cpp
   src/virtual_cluster/timeline.cpp
+  src/virtual_cluster/trace_replay.cpp
   src/virtual_cluster/tracing_transport.cpp
   src/virtual_cluster/virtual_cluster.cpp
   src/planning/performance_model.cpp

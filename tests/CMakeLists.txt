@@ -15,7 +15,8 @@ set(vulkan_env "SB_VALIDATION=1;LP_NUM_THREADS=0;SB_TEST_OUTPUT=${test_output}")
 add_executable(sortboth_unit_tests
   unit/image_test.cpp unit/image_io_test.cpp unit/scene_test.cpp unit/slabs_test.cpp unit/arguments_test.cpp
   unit/gltf_loader_test.cpp unit/molecule_loader_test.cpp unit/partition_test.cpp unit/composite_test.cpp unit/timeline_test.cpp unit/performance_model_test.cpp
-  unit/render_feedback_test.cpp unit/frame_messages_test.cpp unit/gltf_extensions_test.cpp unit/display_tiles_test.cpp)
+  unit/render_feedback_test.cpp unit/frame_messages_test.cpp unit/gltf_extensions_test.cpp unit/display_tiles_test.cpp
+  unit/message_trace_test.cpp)
 target_link_libraries(sortboth_unit_tests PRIVATE sortboth_test_support sortboth_cli_common sortboth_warnings)
 target_include_directories(sortboth_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # internal pieces (composite wire format)
 gtest_discover_tests(sortboth_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit ENVIRONMENT "SB_TEST_OUTPUT=${test_output}")
@@ -124,6 +125,10 @@ add_test(NAME mpi.viewer.stats_add_up
   COMMAND ${CMAKE_COMMAND} -DVIEWER=$<TARGET_FILE:sortboth-viewer> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mpi-stats -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/stats_test.cmake)
 set_tests_properties(mpi.viewer.stats_add_up PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 300 RUN_SERIAL TRUE)
+add_test(NAME mpi.viewer.trace_replays_on_the_network_model
+  COMMAND ${CMAKE_COMMAND} -DVIEWER=$<TARGET_FILE:sortboth-viewer> -DBENCH=$<TARGET_FILE:sortboth-bench> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mpi-trace -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/trace_replay_test.cmake)
+set_tests_properties(mpi.viewer.trace_replays_on_the_network_model PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 300)
 add_test(NAME mpi.cluster_app.cameras_and_sizes_from_stdin
   COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:sortboth-cluster-app> -DRENDER=$<TARGET_FILE:sortboth-render>
     -DCOMPARE=$<TARGET_FILE:compare_images> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mpi-cluster-app

@@ -28,4 +28,7 @@ void addSimulateBench(CLI::App& app, int& exitCode);
 /// `sortboth-bench plan`: the performance model and the layout planner.
 void addPlanBench(CLI::App& app, int& exitCode);
 
+/// `sortboth-bench replay`: a recorded real run on the network model.
+void addReplayBench(CLI::App& app, int& exitCode);
+
 }  // namespace sb::bench

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   sb::bench::addCompositeBench(app, exitCode);
   sb::bench::addSimulateBench(app, exitCode);
   sb::bench::addPlanBench(app, exitCode);
+  sb::bench::addReplayBench(app, exitCode);
   const int status = sb::cli::runTool("sortboth-bench", app, argc, argv, {});
   return status != 0 ? status : exitCode;
 }

@@ -19,6 +19,7 @@
 #include "frame_sequence.hpp"
 #include "live_mode.hpp"
 #include "sortboth/cluster_renderer.hpp"
+#include "sortboth/message_trace.hpp"
 #include "sortboth/mpi_transport.hpp"
 #include "sortboth/performance_model.hpp"
 #include "sortboth/sortboth.hpp"
@@ -35,7 +36,7 @@ struct Options {
   uint32_t frames = 8, pipelineDepth = 1;
   double rankTimeout = 60;
   std::string out = "out/frame_%04d.exr", stats, camera = "orbit", network = "modern", calibration;
-  std::string dpbpDevice = "auto", compositeDevice = "auto", displayCompression = "lz4", data = "replicated";
+  std::string dpbpDevice = "auto", compositeDevice = "auto", displayCompression = "lz4", data = "replicated", traceMessages;
   bool overlay = false, pingPong = false, renderFeedback = true, sparse = true, balancedStrips = false, resume = false;
 };
 
@@ -66,9 +67,20 @@ sb::ClusterLayout chooseLayout(const Options& o, int worldSize, uint64_t triangl
   return layout;
 }
 
+// --trace-messages PREFIX: each rank's steps to PREFIX.<rank>.jsonl, once it is done.
+void writeTrace(sb::RecordingTransport* recorder, const std::string& prefix) {
+  if (recorder) sb::writeRankTrace(recorder->trace(), prefix + "." + std::to_string(recorder->trace().rank) + ".jsonl");
+}
+
 int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
   std::unique_ptr<sb::Transport> world = mpi.world();
   if (o.pingPong) return pingPong(*world);
+  sb::RecordingTransport* recorder = nullptr;
+  if (!o.traceMessages.empty()) {
+    auto recording = std::make_unique<sb::RecordingTransport>(std::move(world));
+    recorder = recording.get();
+    world = std::move(recording);
+  }
   const int rank = world->rank();
   const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
   sb::cli::frameFileName(o.out, 0);  // a bad pattern fails before any work, on every rank
@@ -138,13 +150,18 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
 
   if (!distributed) config.layout = chooseLayout(o, world->size(), scene->triangleCount(), rank == 0);
   sb::ClusterRenderer cluster(*world, *scene, config);
-  if (!cluster.isClient()) return cluster.serve(), 0;
+  if (!cluster.isClient()) {
+    cluster.serve();
+    writeTrace(recorder, o.traceMessages);
+    return 0;
+  }
   const auto renderOnCluster = [&](const sb::Camera& c, const sb::FrameRequest& r) { return cluster.renderFrame(c, r); };
   if (o.live.port) return serveLive(renderOnCluster, cluster.layout().text());
   const FrameSource source{.submit = [&](const sb::Camera& c, const sb::FrameRequest& r) { cluster.submitFrame(c, r); },
                            .collect = [&] { return cluster.collectFrame(); },
                            .depth = o.pipelineDepth};
   const RunSummary run = renderSequence(sequenceOptions(o), path, *scene, source);
+  if (recorder) cluster.close(), writeTrace(recorder, o.traceMessages);  // the close messages are part of the run
   const sb::ClusterLayout& layout = cluster.layout();
   fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes), data {}, DPBP on {}, compositing on {} -> {}\n",
              o.frames, o.mode, layout.text(), layout.clusters(), layout.nodes(), o.data, cluster.dpbpDevice(),
@@ -209,6 +226,8 @@ int main(int argc, char** argv) {
                  "Seconds a rank waits for a peer inside a frame before it ends the job naming that rank (0 = forever)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--trace-messages", o.traceMessages,
+                 "Record each rank's CPU work and messages to PREFIX.<rank>.jsonl, for sortboth-bench replay (docs/netlab.md)");
   app.add_flag("--resume", o.resume, "Skip frames whose files already exist (an interrupted run goes on where it stopped)");
   app.add_flag("--overlay", o.overlay, "Also write <frame>_overlay.png: which cluster (tile, dim colour) and node (slab) made each pixel");
   app.add_option("--camera", o.camera,

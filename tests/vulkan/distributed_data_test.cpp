@@ -152,7 +152,9 @@ TEST_F(DistributedDataTest, GltfRanksBuildOnlyTheirShare) {
     EXPECT_EQ(metadataFingerprint(share), metadataFingerprint(whole)) << "rank " << r;
     EXPECT_NO_THROW(share.validate()) << "rank " << r;
     for (uint32_t g = 0; g < share.groups.size(); ++g)
-      if (share.holdsGroup(g) && r > 0) EXPECT_TRUE(sameVertices(groupTriangles(share, g), groupTriangles(whole, g))) << r << " " << g;
+      if (share.holdsGroup(g) && r > 0) {
+        EXPECT_TRUE(sameVertices(groupTriangles(share, g), groupTriangles(whole, g))) << r << " " << g;
+      }
     heldVertices += share.vertices.size();
   }
   EXPECT_EQ(heldVertices, 2 * whole.vertices.size());  // each of the two clusters holds every vertex once

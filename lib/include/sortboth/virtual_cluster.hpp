@@ -37,6 +37,10 @@ struct LinkModel {
 
 enum class LinkClass { InsideCluster, BetweenClusters };
 
+/// The link between world ranks a and b: inside a cluster when both are nodes of one
+/// cluster of layout (node j is rank j + 1), else between clusters (rank 0 included).
+LinkClass linkClassBetween(const ClusterLayout& layout, int a, int b);
+
 /// The network of a virtual cluster. Inside a cluster: `intra`; between clusters and
 /// between the client/display and any node: `inter`.
 struct NetworkModel {
@@ -65,6 +69,9 @@ class Timeline {
   void compute(int node, double ms, const std::string& label);
   /// Posts a message; returns its id for the matching receive (thread-safe).
   uint64_t send(int from, int to, uint64_t bytes);
+  /// Posts a message under an id the caller chose (replaying recorded runs, whose
+  /// receives may come before their sends are added); ids must be unique and above 0.
+  void send(int from, int to, uint64_t bytes, uint64_t message);
   void receive(int node, uint64_t message);
   /// Records the node's clock under label when it gets there.
   void mark(int node, const std::string& label);

@@ -27,6 +27,13 @@ uint64_t Timeline::send(int from, int to, uint64_t bytes) {
   return id;
 }
 
+void Timeline::send(int from, int to, uint64_t bytes, uint64_t message) {
+  if (to < 0 || to >= nodes() || to == from) throw Error(ErrorCode::InvalidArgument, "timeline: bad message destination");
+  if (message == 0) throw Error(ErrorCode::InvalidArgument, "timeline: message ids start at 1");
+  programs_.at(size_t(from)).push_back({Op::Send, 0, to, bytes, message, {}});
+  for (uint64_t next = nextMessage_.load(); next <= message && !nextMessage_.compare_exchange_weak(next, message + 1);) {}
+}
+
 void Timeline::receive(int node, uint64_t message) { programs_.at(size_t(node)).push_back({Op::Receive, 0, -1, 0, message, {}}); }
 
 void Timeline::mark(int node, const std::string& label) { programs_.at(size_t(node)).push_back({Op::Mark, 0, -1, 0, 0, label}); }

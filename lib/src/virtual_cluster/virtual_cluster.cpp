@@ -28,16 +28,11 @@ constexpr const char* kTileReceived = "tile-received";
 constexpr const char* kSubmitted = "submitted";  // the client's end of phase 1: the nodes have their tiles
 constexpr uint32_t kPipelinedFrames = 8;         // back-to-back copies replayed for fps and latency
 
-LinkClass linkBetween(const ClusterLayout& layout, int a, int b) {
-  if (a == 0 || b == 0) return LinkClass::BetweenClusters;
-  return layout.clusterOf(uint32_t(a - 1)) == layout.clusterOf(uint32_t(b - 1)) ? LinkClass::InsideCluster : LinkClass::BetweenClusters;
-}
-
 // The steady state of back-to-back copies of one frame: the second half, once the
 // pipeline has filled.
 VirtualFrame::Pipelined pipelinedTiming(const Timeline& frame, uint32_t depth, const NetworkModel& network, const ClusterLayout& layout) {
   const Timeline::Result run =
-      frame.pipelined(kPipelinedFrames, depth, kSubmitted).run(network, [&](int a, int b) { return linkBetween(layout, a, b); });
+      frame.pipelined(kPipelinedFrames, depth, kSubmitted).run(network, [&](int a, int b) { return linkClassBetween(layout, a, b); });
   auto at = [&](const char* what, uint32_t i) { return run.marks[0].at(what + std::to_string(i)); };
   const uint32_t from = kPipelinedFrames / 2, last = kPipelinedFrames - 1, counted = last - from + 1;
   VirtualFrame::Pipelined out{.periodMs = (at("done#", last) - at("done#", from - 1)) / counted};
@@ -51,7 +46,7 @@ void VirtualFrame::retime(const NetworkModel& other) {
   if (!timeline) throw Error(ErrorCode::InvalidArgument, "virtual frame: no timeline recorded");
   VirtualFrame& f = *this;
   f.network = other;
-  const Timeline::Result result = timeline->run(other, [&](int a, int b) { return linkBetween(layout, a, b); });
+  const Timeline::Result result = timeline->run(other, [&](int a, int b) { return linkClassBetween(layout, a, b); });
   f.frameMs = result.endMs();
   f.bytesIntra = result.bytes[0];
   f.bytesInter = result.bytes[1];
@@ -72,6 +67,11 @@ void VirtualFrame::retime(const NetworkModel& other) {
   }
   f.depth1 = pipelinedTiming(*timeline, 1, other, layout);
   f.depth2 = pipelinedTiming(*timeline, 2, other, layout);
+}
+
+LinkClass linkClassBetween(const ClusterLayout& layout, int a, int b) {
+  if (a == 0 || b == 0) return LinkClass::BetweenClusters;
+  return layout.clusterOf(uint32_t(a - 1)) == layout.clusterOf(uint32_t(b - 1)) ? LinkClass::InsideCluster : LinkClass::BetweenClusters;
 }
 
 VirtualFrame VirtualFrame::timedOn(const NetworkModel& other) const {

@@ -1,0 +1,98 @@
+#pragma once
+// What each rank of a real run did, recorded for replay on the virtual cluster's network
+// model (sb::Timeline): the process's CPU time between transport calls as compute, every
+// message as a send and its receive, and marks (frames, strips finished). A transport
+// delivers the messages of one sender, tag and group in order, so the n-th receive of a
+// kind matches the n-th send of that kind: nothing is added to the payload, and the run
+// is the run it would have been (docs/netlab.md, "The model against real links").
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sortboth/pipeline.hpp"
+#include "sortboth/transport.hpp"
+#include "sortboth/virtual_cluster.hpp"
+
+namespace sb {
+
+/// One step of a rank's work.
+struct TraceOp {
+  enum class Kind { Compute, Send, Receive, Mark };
+  Kind kind = Kind::Compute;
+  double cpuMs = 0;   ///< compute: CPU time of the rank's process (one rank per process, as under MPI)
+  double wallMs = 0;  ///< when the step ended (CLOCK_MONOTONIC ms: comparable across processes of one machine)
+  int peer = -1;      ///< send: to; receive: from (world ranks)
+  uint64_t bytes = 0;
+  std::string key;    ///< send and receive: group, sender, receiver, tag and sequence number
+  std::string label;  ///< mark: "frame#F", "from-client#F" or "strips-finished#F"
+};
+
+/// One world rank's steps, in order.
+struct RankTrace {
+  int rank = 0;
+  std::vector<TraceOp> ops;
+};
+
+/// A Transport that records its rank's steps around another transport. Subgroups record
+/// into the same trace.
+class RecordingTransport final : public Transport {
+ public:
+  explicit RecordingTransport(std::unique_ptr<Transport> inner);
+  /// Around a transport owned elsewhere, which must outlive this.
+  explicit RecordingTransport(Transport& inner);
+  ~RecordingTransport() override;
+
+  /// The steps so far (the compute since the last transport call included).
+  const RankTrace& trace();
+
+  int rank() const override;
+  int size() const override;
+  int worldRank(int rank) const override;
+  void send(int to, int tag, std::span<const uint8_t> bytes) override;
+  void recv(int from, int tag, std::span<uint8_t> into) override;
+  std::vector<uint8_t> recvMessage(int from, int tag) override;
+  std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) override;
+  std::unique_ptr<Transport> subgroup(const std::vector<int>& members) override;
+  LinkCounters& counters() override;
+  void note(const char* what) override;
+  void setReceiveTimeout(double seconds) override;
+  void setFrameId(uint32_t frame) override;
+  void announceFailure(const std::string& what) override;
+
+  struct State;
+
+ private:
+  RecordingTransport(std::unique_ptr<Transport> inner, std::shared_ptr<State> state, std::string group);
+  std::string key(int fromWorld, int toWorld, int tag, bool sending);
+  void received(int from, const std::string& key, uint64_t bytes);
+
+  std::unique_ptr<Transport> owned_;
+  Transport* inner_;
+  std::shared_ptr<State> state_;
+  std::string group_;  // the members' world ranks: part of every key
+};
+
+/// Writes a trace as JSON lines (atomically); reads one back, throwing sb::LoadError.
+void writeRankTrace(const RankTrace& trace, const std::filesystem::path& path);
+RankTrace readRankTrace(const std::filesystem::path& path);
+
+/// A recorded run replayed on a network model, against its own wall clock.
+struct TraceReplay {
+  struct Frame {
+    uint32_t frame = 0;
+    double measuredMs = 0, modelledMs = 0;              ///< rank 0, from one frame's start to the next's
+    double measuredServerMs = 0, modelledServerMs = 0;  ///< first tile at a node to the last strip finished
+  };
+  std::vector<Frame> frames;  ///< every frame but the last (its end is the run's shutdown)
+  uint64_t bytes[2] = {0, 0};  ///< whole run, per LinkClass
+  std::vector<double> cpuMs;   ///< per world rank, whole run
+};
+
+/// Replays the traces of every world rank (traces[r].rank == r; rank 0 the client) on
+/// network, node j being world rank j + 1 of layout. Throws sb::Error(InvalidArgument)
+/// when a receive has no send or the ranks do not fit the layout.
+TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkModel& network, const ClusterLayout& layout);
+
+}  // namespace sb

@@ -1,0 +1,230 @@
+// Recording a real rank's work and messages for replay (sortboth/message_trace.hpp).
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.hpp"
+#include "sortboth/error.hpp"
+#include "sortboth/message_trace.hpp"
+
+namespace sb {
+namespace {
+
+double wallMs() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+// CPU time of the whole process: a renderer's queue thread (lavapipe's) works for the
+// rank too. One rank per process, as under MPI.
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+const char* kindName(TraceOp::Kind kind) {
+  switch (kind) {
+    case TraceOp::Kind::Compute:
+      return "compute";
+    case TraceOp::Kind::Send:
+      return "send";
+    case TraceOp::Kind::Receive:
+      return "receive";
+    case TraceOp::Kind::Mark:
+      return "mark";
+  }
+  return "?";
+}
+
+}  // namespace
+
+struct RecordingTransport::State {
+  RankTrace trace;
+  double lastCpuMs = processCpuMs();
+  uint32_t frame = 0;
+  std::map<std::string, uint64_t> sent, received;  // messages so far per (group, from, to, tag)
+
+  void flush() {
+    const double now = processCpuMs();
+    trace.ops.push_back({.kind = TraceOp::Kind::Compute, .cpuMs = std::max(0.0, now - lastCpuMs), .wallMs = wallMs()});
+    lastCpuMs = now;
+  }
+  void resume() { lastCpuMs = processCpuMs(); }
+  void mark(const std::string& what) {
+    trace.ops.push_back({.kind = TraceOp::Kind::Mark, .wallMs = wallMs(), .label = what + "#" + std::to_string(frame)});
+  }
+};
+
+RecordingTransport::RecordingTransport(std::unique_ptr<Transport> inner)
+    : RecordingTransport(std::move(inner), std::make_shared<State>(), "world") {
+  state_->trace.rank = inner_->worldRank(inner_->rank());
+}
+
+RecordingTransport::RecordingTransport(Transport& inner) : inner_(&inner), state_(std::make_shared<State>()), group_("world") {
+  state_->trace.rank = inner_->worldRank(inner_->rank());
+}
+
+RecordingTransport::RecordingTransport(std::unique_ptr<Transport> inner, std::shared_ptr<State> state, std::string group)
+    : owned_(std::move(inner)), inner_(owned_.get()), state_(std::move(state)), group_(std::move(group)) {}
+
+RecordingTransport::~RecordingTransport() = default;
+
+const RankTrace& RecordingTransport::trace() {
+  state_->flush();
+  state_->resume();
+  return state_->trace;
+}
+
+int RecordingTransport::rank() const { return inner_->rank(); }
+int RecordingTransport::size() const { return inner_->size(); }
+int RecordingTransport::worldRank(int r) const { return inner_->worldRank(r); }
+LinkCounters& RecordingTransport::counters() { return inner_->counters(); }
+void RecordingTransport::setReceiveTimeout(double seconds) { inner_->setReceiveTimeout(seconds); }
+void RecordingTransport::announceFailure(const std::string& what) { inner_->announceFailure(what); }
+
+std::string RecordingTransport::key(int fromWorld, int toWorld, int tag, bool sending) {
+  const std::string kind = group_ + "|" + std::to_string(fromWorld) + ">" + std::to_string(toWorld) + "|" + std::to_string(tag);
+  const uint64_t n = (sending ? state_->sent : state_->received)[kind]++;
+  return kind + "|" + std::to_string(n);
+}
+
+void RecordingTransport::send(int to, int tag, std::span<const uint8_t> bytes) {
+  state_->flush();
+  const int me = state_->trace.rank, peer = inner_->worldRank(to);
+  state_->trace.ops.push_back(
+      {.kind = TraceOp::Kind::Send, .wallMs = wallMs(), .peer = peer, .bytes = bytes.size(), .key = key(me, peer, tag, true)});
+  inner_->send(to, tag, bytes);
+  state_->resume();
+}
+
+void RecordingTransport::received(int from, const std::string& key, uint64_t bytes) {
+  const int peer = inner_->worldRank(from);
+  state_->trace.ops.push_back({.kind = TraceOp::Kind::Receive, .wallMs = wallMs(), .peer = peer, .bytes = bytes, .key = key});
+  if (peer == 0 && state_->trace.rank != 0 && state_->frame != 0) state_->mark("from-client");
+}
+
+void RecordingTransport::recv(int from, int tag, std::span<uint8_t> into) {
+  state_->flush();
+  const std::string k = key(inner_->worldRank(from), state_->trace.rank, tag, false);
+  inner_->recv(from, tag, into);
+  received(from, k, into.size());
+  state_->resume();
+}
+
+std::vector<uint8_t> RecordingTransport::recvMessage(int from, int tag) {
+  state_->flush();
+  const std::string k = key(inner_->worldRank(from), state_->trace.rank, tag, false);
+  std::vector<uint8_t> message = inner_->recvMessage(from, tag);
+  received(from, k, message.size());
+  state_->resume();
+  return message;
+}
+
+std::unique_ptr<PendingReceive> RecordingTransport::irecv(int from, int tag, std::span<uint8_t> into) {
+  // Matched in the order posted; recorded when waited for, which is when the rank needs it.
+  struct Pending final : PendingReceive {
+    RecordingTransport* self = nullptr;
+    std::unique_ptr<PendingReceive> inner;
+    int from = 0;
+    std::string key;
+    uint64_t bytes = 0;
+    void wait() override {
+      self->state_->flush();
+      inner->wait();
+      self->received(from, key, bytes);
+      self->state_->resume();
+    }
+  };
+  state_->flush();
+  auto pending = std::make_unique<Pending>();
+  pending->self = this, pending->from = from, pending->bytes = into.size();
+  pending->key = key(inner_->worldRank(from), state_->trace.rank, tag, false);
+  pending->inner = inner_->irecv(from, tag, into);
+  state_->resume();
+  return pending;
+}
+
+std::unique_ptr<Transport> RecordingTransport::subgroup(const std::vector<int>& members) {
+  std::string group;
+  for (int m : members) {
+    if (!group.empty()) group += ',';
+    group += std::to_string(inner_->worldRank(m));
+  }
+  std::unique_ptr<Transport> inner = inner_->subgroup(members);
+  if (!inner) return nullptr;
+  return std::unique_ptr<Transport>(new RecordingTransport(std::move(inner), state_, group));
+}
+
+void RecordingTransport::note(const char* what) {
+  state_->flush();
+  state_->mark(what);
+  state_->resume();
+}
+
+void RecordingTransport::setFrameId(uint32_t frame) {
+  inner_->setFrameId(frame);
+  if (frame == 0 || frame == state_->frame) return;
+  state_->flush();
+  state_->frame = frame;
+  state_->mark("frame");
+  state_->resume();
+}
+
+void writeRankTrace(const RankTrace& trace, const std::filesystem::path& path) {
+  detail::AtomicFile file(path);
+  {
+    std::ofstream out(file.temporaryPath());
+    out << nlohmann::json{{"rank", trace.rank}}.dump() << "\n";
+    for (const TraceOp& op : trace.ops) {
+      nlohmann::json line{{"op", kindName(op.kind)}, {"wall_ms", op.wallMs}};
+      if (op.kind == TraceOp::Kind::Compute) line["cpu_ms"] = op.cpuMs;
+      if (op.kind == TraceOp::Kind::Send || op.kind == TraceOp::Kind::Receive)
+        line.update({{"peer", op.peer}, {"bytes", op.bytes}, {"key", op.key}});
+      if (op.kind == TraceOp::Kind::Mark) line["label"] = op.label;
+      out << line.dump() << "\n";
+    }
+    if (!out) throw Error(ErrorCode::Io, "cannot write the message trace " + path.string());
+  }
+  file.commit();
+}
+
+RankTrace readRankTrace(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw LoadError(path.string(), "cannot open the message trace");
+  RankTrace trace;
+  std::string text;
+  size_t line = 0;
+  try {
+    while (std::getline(in, text)) {
+      const nlohmann::json j = nlohmann::json::parse(text);
+      if (line++ == 0) {
+        trace.rank = j.at("rank").get<int>();
+        continue;
+      }
+      TraceOp op;
+      const std::string kind = j.at("op").get<std::string>();
+      op.wallMs = j.at("wall_ms").get<double>();
+      if (kind == "compute") {
+        op.kind = TraceOp::Kind::Compute, op.cpuMs = j.at("cpu_ms").get<double>();
+        if (!(op.cpuMs >= 0)) throw LoadError(path.string(), "negative or NaN compute at line " + std::to_string(line));
+      } else if (kind == "send" || kind == "receive") {
+        op.kind = kind == "send" ? TraceOp::Kind::Send : TraceOp::Kind::Receive;
+        op.peer = j.at("peer").get<int>(), op.bytes = j.at("bytes").get<uint64_t>(), op.key = j.at("key").get<std::string>();
+      } else if (kind == "mark") {
+        op.kind = TraceOp::Kind::Mark, op.label = j.at("label").get<std::string>();
+      } else {
+        throw LoadError(path.string(), "unknown step '" + kind + "' at line " + std::to_string(line));
+      }
+      trace.ops.push_back(std::move(op));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw LoadError(path.string(), "line " + std::to_string(line) + " is not a trace step: " + e.what());
+  }
+  if (line == 0) throw LoadError(path.string(), "an empty message trace");
+  return trace;
+}
+
+}  // namespace sb

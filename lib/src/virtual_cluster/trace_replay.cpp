@@ -1,0 +1,93 @@
+// A recorded run replayed on the network model: every rank's measured CPU work and
+// messages become one Timeline, run on the links of a layout, and its frame and server
+// times are set beside the run's own wall clock.
+#include <algorithm>
+#include <map>
+
+#include "sortboth/composite.hpp"
+#include "sortboth/error.hpp"
+#include "sortboth/message_trace.hpp"
+
+namespace sb {
+namespace {
+
+// The first wall time of each label on one rank.
+std::map<std::string, double> wallMarks(const RankTrace& trace) {
+  std::map<std::string, double> marks;
+  for (const TraceOp& op : trace.ops)
+    if (op.kind == TraceOp::Kind::Mark) marks.emplace(op.label, op.wallMs);
+  return marks;
+}
+
+// From the first node told of frame f to the last strip finished, over render ranks.
+double serverSpan(const std::vector<std::map<std::string, double>>& marks, uint32_t f) {
+  double start = 1e300, end = -1e300;
+  for (size_t r = 1; r < marks.size(); ++r) {
+    if (const auto s = marks[r].find("from-client#" + std::to_string(f)); s != marks[r].end()) start = std::min(start, s->second);
+    if (const auto e = marks[r].find(std::string(kStripsFinished) + "#" + std::to_string(f)); e != marks[r].end()) end = std::max(end, e->second);
+  }
+  return end >= start ? end - start : 0.0;
+}
+
+}  // namespace
+
+TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkModel& network, const ClusterLayout& layout) {
+  const int ranks = int(traces.size());
+  if (ranks != int(layout.nodes()) + 1)
+    throw Error(ErrorCode::InvalidArgument, "trace replay: " + std::to_string(ranks) + " traces for a layout of " +
+                                                std::to_string(layout.nodes()) + " nodes (one per rank, rank 0 included)");
+  std::map<std::string, uint64_t> ids;
+  for (int r = 0; r < ranks; ++r) {
+    if (traces[size_t(r)].rank != r) throw Error(ErrorCode::InvalidArgument, "trace replay: trace " + std::to_string(r) + " is rank " + std::to_string(traces[size_t(r)].rank) + "'s");
+    for (const TraceOp& op : traces[size_t(r)].ops)
+      if (op.kind == TraceOp::Kind::Send && !ids.emplace(op.key, ids.size() + 1).second)
+        throw Error(ErrorCode::InvalidArgument, "trace replay: two sends are " + op.key);
+  }
+  Timeline timeline(ranks);
+  TraceReplay out;
+  out.cpuMs.assign(size_t(ranks), 0.0);
+  for (int r = 0; r < ranks; ++r) {
+    for (const TraceOp& op : traces[size_t(r)].ops) {
+      switch (op.kind) {
+        case TraceOp::Kind::Compute:
+          timeline.compute(r, op.cpuMs, "work");
+          out.cpuMs[size_t(r)] += op.cpuMs;
+          break;
+        case TraceOp::Kind::Send:
+          if (op.peer < 0 || op.peer >= ranks) throw Error(ErrorCode::InvalidArgument, "trace replay: a send to rank " + std::to_string(op.peer));
+          timeline.send(r, op.peer, op.bytes, ids.at(op.key));
+          break;
+        case TraceOp::Kind::Receive: {
+          const auto id = ids.find(op.key);
+          if (id == ids.end()) throw Error(ErrorCode::InvalidArgument, "trace replay: rank " + std::to_string(r) + " received " + op.key + ", which nobody sent");
+          timeline.receive(r, id->second);
+          break;
+        }
+        case TraceOp::Kind::Mark:
+          timeline.mark(r, op.label);
+          break;
+      }
+    }
+  }
+  const Timeline::Result run = timeline.run(network, [&](int a, int b) { return linkClassBetween(layout, a, b); });
+  out.bytes[0] = run.bytes[0], out.bytes[1] = run.bytes[1];
+  std::vector<std::map<std::string, double>> wall(static_cast<size_t>(ranks));
+  for (int r = 0; r < ranks; ++r) wall[size_t(r)] = wallMarks(traces[size_t(r)]);
+  // Rank 0's frames in the order it started them; a frame ends where the next starts.
+  std::vector<uint32_t> frames;
+  for (const TraceOp& op : traces[0].ops)
+    if (op.kind == TraceOp::Kind::Mark && op.label.starts_with("frame#")) frames.push_back(uint32_t(std::stoul(op.label.substr(6))));
+  // The last frame has no next start (its end is the run's shutdown): it is left out.
+  for (size_t i = 0; i + 1 < frames.size(); ++i) {
+    const std::string label = "frame#" + std::to_string(frames[i]), next = "frame#" + std::to_string(frames[i + 1]);
+    TraceReplay::Frame f{.frame = frames[i]};
+    f.measuredMs = wall[0].at(next) - wall[0].at(label);
+    f.modelledMs = run.marks[0].at(next) - run.marks[0].at(label);
+    f.measuredServerMs = serverSpan(wall, frames[i]);
+    f.modelledServerMs = serverSpan(run.marks, frames[i]);
+    out.frames.push_back(f);
+  }
+  return out;
+}
+
+}  // namespace sb
