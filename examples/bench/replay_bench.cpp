@@ -36,9 +36,11 @@ int runReplay(const ReplayOptions& o) {
   if (o.interLatencyUs >= 0) network.inter.latencyMs = o.interLatencyUs * 1e-3;
   const TraceReplay replay = replayTraces(traces, network, layout);
   if (replay.frames.size() <= o.skip) throw Error(ErrorCode::InvalidArgument, "replay: the trace has no frames after --skip");
-  fmt::print("{:>6} {:>12} {:>12} {:>7} {:>12} {:>12} {:>7}   (modelled: MODELLED on intra {:.3g} Gbit/s {:.3g} ms, inter {:.3g} Gbit/s {:.3g} ms)\n",
-             "frame", "measured ms", "modelled ms", "err", "server meas.", "server mod.", "err", network.intra.bitsPerSecond / 1e9,
-             network.intra.latencyMs, network.inter.bitsPerSecond / 1e9, network.inter.latencyMs);
+  fmt::print(
+      "{:>6} {:>12} {:>12} {:>7} {:>12} {:>12} {:>7}   (modelled: MODELLED on intra {:.3g} Gbit/s {:.3g} ms, inter {:.3g} Gbit/s {:.3g} "
+      "ms)\n",
+      "frame", "measured ms", "modelled ms", "err", "server meas.", "server mod.", "err", network.intra.bitsPerSecond / 1e9,
+      network.intra.latencyMs, network.inter.bitsPerSecond / 1e9, network.inter.latencyMs);
   std::vector<double> measured, modelled, serverMeasured, serverModelled;
   for (size_t i = o.skip; i < replay.frames.size(); ++i) {
     const TraceReplay::Frame& f = replay.frames[i];

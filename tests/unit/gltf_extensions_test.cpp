@@ -199,6 +199,7 @@ TEST_F(GltfExtensions, RequiredExtensionsLoadWarnOrAreAllNamed) {
 TEST_F(GltfExtensions, HostileCountsOffsetsAndHierarchiesAreLoadErrors) {
   const std::vector<std::pair<std::function<void(nlohmann::json&)>, const char*>> cases{
       {[](nlohmann::json& j) { j["accessors"][0]["count"] = 4611686018427387920ULL; }, "too many"},
+      {[](nlohmann::json& j) { j["meshes"][0]["primitives"][0]["mode"] = -2; }, "is not valid glTF"},
       {[](nlohmann::json& j) { j["bufferViews"][0]["byteOffset"] = 18446744073709551552ULL; }, "past the end"},
       {[](nlohmann::json& j) { j["accessors"][2]["byteOffset"] = 18446744073709539616ULL; }, "past the end"},
       {[](nlohmann::json& j) {

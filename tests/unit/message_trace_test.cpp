@@ -46,6 +46,7 @@ std::vector<RankTrace> recordedRun() {
     r.setFrameId(2);
     if (r.rank() == 0) {
       r.send(1, 8, bytes(1)), r.send(2, 8, bytes(1));
+      r.setFrameId(1);  // a pipelined client collects the older frame after starting the newer
     } else {
       std::vector<uint8_t> one(1);
       r.recv(0, 8, one);
@@ -98,7 +99,12 @@ TEST(MessageTrace, TracesThatDoNotAddUpAreRefused) {
     EXPECT_NE(std::string(e.what()).find("which nobody sent"), std::string::npos) << e.what();
   }
   const auto bad = std::filesystem::temp_directory_path() / "sortboth-bad-trace.jsonl";
-  std::ofstream(bad) << "{\"rank\":0}\n{\"op\":\"compute\",\"wall_ms\":1,\"cpu_ms\":-1}\n";
+  for (const char* step : {R"({"op":"compute","wall_ms":1,"cpu_ms":-1})", R"({"op":"send","wall_ms":1,"peer":1,"bytes":-1,"key":"k"})",
+                           R"({"op":"send","wall_ms":1,"peer":1e20,"bytes":1,"key":"k"})", R"({"op":"jump","wall_ms":1})", "not json"}) {
+    std::ofstream(bad) << "{\"rank\":0}\n" << step << "\n";
+    EXPECT_THROW(readRankTrace(bad), LoadError) << step;
+  }
+  std::ofstream(bad) << "{\"rank\":4294967296}\n";
   EXPECT_THROW(readRankTrace(bad), LoadError);
   std::filesystem::remove(bad);
 }

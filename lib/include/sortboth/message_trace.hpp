@@ -36,7 +36,8 @@ struct RankTrace {
 };
 
 /// A Transport that records its rank's steps around another transport. Subgroups record
-/// into the same trace.
+/// into the same trace. An irecv is matched in the order posted, as MPI matches it (the
+/// in-process transport matches at wait(): keep one kind's irecvs and recvs in order).
 class RecordingTransport final : public Transport {
  public:
   explicit RecordingTransport(std::unique_ptr<Transport> inner);
@@ -66,7 +67,6 @@ class RecordingTransport final : public Transport {
  private:
   RecordingTransport(std::unique_ptr<Transport> inner, std::shared_ptr<State> state, std::string group);
   std::string key(int fromWorld, int toWorld, int tag, bool sending);
-  void received(int from, const std::string& key, uint64_t bytes);
 
   std::unique_ptr<Transport> owned_;
   Transport* inner_;
@@ -85,7 +85,7 @@ struct TraceReplay {
     double measuredMs = 0, modelledMs = 0;              ///< rank 0, from one frame's start to the next's
     double measuredServerMs = 0, modelledServerMs = 0;  ///< first tile at a node to the last strip finished
   };
-  std::vector<Frame> frames;  ///< every frame but the last (its end is the run's shutdown)
+  std::vector<Frame> frames;   ///< every frame but the last (its end is the run's shutdown)
   uint64_t bytes[2] = {0, 0};  ///< whole run, per LinkClass
   std::vector<double> cpuMs;   ///< per world rank, whole run
 };

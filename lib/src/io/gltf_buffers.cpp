@@ -313,8 +313,8 @@ AccessorReader GltfBuffers::reader(int a, const std::string& what, const std::ve
   r.componentSize_ = gltfComponentSize(acc.componentType), r.count_ = acc.count;
   const size_t element = r.componentSize_ * size_t(std::max(r.components_, 0));
   if (acc.sparse.isSparse || acc.bufferView < 0) {
-    r.owned_ = raw(a, what).bytes;
-    r.data_ = r.owned_.data(), r.stride_ = element;
+    r.owned_ = std::make_shared<const std::vector<uint8_t>>(raw(a, what).bytes);
+    r.data_ = r.owned_->data(), r.stride_ = element;
     return r;
   }
   if (element == 0) fail(what + " has an unsupported component type or shape");

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,7 @@ class AccessorReader {
   size_t stride_ = 0, componentSize_ = 0, count_ = 0;
   int componentType_ = 0, components_ = 0;
   bool normalized_ = false;
-  std::vector<uint8_t> owned_;  // sparse or view-less: the elements, packed
+  std::shared_ptr<const std::vector<uint8_t>> owned_;  // sparse or view-less: the elements, packed (copies share them)
 };
 
 class GltfBuffers {

@@ -38,10 +38,10 @@ using detail::PlacedPrimitive;
 constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT, kByte = TINYGLTF_COMPONENT_TYPE_BYTE, kUByte = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
               kShort = TINYGLTF_COMPONENT_TYPE_SHORT, kUShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
 constexpr int kMaxNodeDepth = 256;
-// A model larger than this is refused before it is read (about 20G triangles: hours of
-// reading): a small file can expand to it through instances. One rank's share has the
-// limits of placePieceGroups and the memory check.
-constexpr double kMaxModelIndices = double(uint64_t{1} << 36);
+// Triangles a flattened scene may have, held whole (about 4 GB of indices) or spread
+// over ranks (the first walk alone then takes about an hour): a small file can expand to
+// any size through instances, so both the declared counts and the walk are held to it.
+constexpr uint64_t kMaxWholeTriangles = (uint64_t{1} << 30) / 3, kMaxSpreadTriangles = (uint64_t{1} << 34) / 3;
 
 // Textures are not drawn: accept the bytes without decoding them.
 bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; }
@@ -78,6 +78,15 @@ class GltfFlattener {
     bool cameras = false;  ///< also collect the viewpoints
   };
 
+  // Refuses a scene of more triangles than a load may walk.
+  void checkTriangles(double triangles, bool wholeSceneHeld) const {
+    const uint64_t limit = wholeSceneHeld ? kMaxWholeTriangles : kMaxSpreadTriangles;
+    if (triangles > double(limit))
+      fail("the scene would hold more than " + std::to_string(limit) +
+           " triangles (instances and meshes used by several nodes are expanded" +
+           (wholeSceneHeld ? "; spread it over render ranks with distributed data)" : ")"));
+  }
+
   void walk(const Visitor& visitor) {
     nextInstance_ = 0;
     for (int root : rootNodes()) visit(root, glm::dmat4(1.0), 0, visitor);
@@ -109,7 +118,7 @@ class GltfFlattener {
         if (ext != node.extensions.end() && ext->second.IsObject() && ext->second.Has("attributes")) {
           const tinygltf::Value& attributes = ext->second.Get("attributes");
           for (const char* name : {"TRANSLATION", "ROTATION", "SCALE"})
-            if (attributes.IsObject() && attributes.Has(name) && attributes.Get(name).IsInt())
+            if (attributes.IsObject() && attributes.Has(name) && (attributes.Get(name).IsInt() || attributes.Get(name).IsNumber()))
               copies = std::max(copies, count(attributes.Get(name).GetNumberAsInt()));
         }
         for (const tinygltf::Primitive& p : model_.meshes[size_t(node.mesh)].primitives) {
@@ -123,9 +132,7 @@ class GltfFlattener {
     };
     for (int root : rootNodes()) add(add, root, 0);
     if (wholeSceneHeld) detail::checkSceneFits(uint64_t(std::min(vertices, 1e18)), uint64_t(std::min(indices, 1e18)), file_);
-    if (indices > kMaxModelIndices)
-      fail("the scene would hold more than " + std::to_string(uint64_t(kMaxModelIndices / 3)) +
-           " triangles (instances and meshes used by several nodes are expanded)");
+    checkTriangles(indices / 3, wholeSceneHeld);
   }
 
  private:

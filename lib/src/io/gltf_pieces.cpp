@@ -37,7 +37,7 @@ void GltfPieces::chunk(const PlacedPrimitive& instance, size_t first, size_t end
   if (groupSize_ != kOneGroupInFileOrder) return buildSpatialGroups(span_, kChunkTriangles);
   DrawGroup whole{.indexCount = uint32_t(span_.indices.size())};
   for (const Vertex& v : span_.vertices) whole.bounds.extend(v.position);
-  whole.translucent = (span_.vertices[span_.indices[0]].color >> 24) < 255u;
+  for (int k = 0; k < 3; ++k) whole.translucent = whole.translucent || (span_.vertices[span_.indices[size_t(k)]].color >> 24) < 255u;
   span_.groups.push_back(whole);
 }
 
@@ -92,10 +92,15 @@ void GltfPieces::fill(uint64_t instance, PlacedPrimitive& placed, Scene& scene) 
     for (uint32_t c = 0; c < span_.groups.size(); ++c) {
       const PiecePlacement at = placements_[firstPiece + c];
       if (!at.held()) continue;
-      const uint32_t vertices = forChunkVertices(
-          span_, span_.groups[c], mark, [&](uint32_t k, uint32_t v) { scene.vertices[at.firstVertex + k] = span_.vertices[v]; },
+      // The place was sized by the first reading: check before writing into it.
+      const Piece& piece = pieces_[firstPiece + c];
+      const DrawGroup& chunk = span_.groups[c];
+      const auto ignore = [](uint32_t, uint32_t) {};
+      if (chunk.indexCount != 3 * piece.triangles || forChunkVertices(span_, chunk, mark, ignore, ignore) != piece.vertices)
+        throw Error(ErrorCode::Internal, "a glTF chunk has other triangles or vertices the second time");
+      forChunkVertices(
+          span_, chunk, mark, [&](uint32_t k, uint32_t v) { scene.vertices[at.firstVertex + k] = span_.vertices[v]; },
           [&](uint32_t i, uint32_t k) { scene.indices[at.firstIndex + i] = at.firstVertex + k; });
-      if (vertices != pieces_[firstPiece + c].vertices) throw Error(ErrorCode::Internal, "a glTF chunk has other vertices the second time");
     }
   }
 }

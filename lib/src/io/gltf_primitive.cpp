@@ -35,7 +35,7 @@ std::array<uint32_t, 3> PrimitiveSource::triangle(size_t t) const {
 PrimitiveSource readPrimitive(const GltfBuffers& buffers, const tinygltf::Primitive& p, const DracoPrimitive* draco,
                               const std::string& file, const std::string& what) {
   auto fail = [&](const std::string& problem) { throw LoadError(file, problem); };
-  if (p.mode > TINYGLTF_MODE_TRIANGLE_FAN) fail("primitive mode " + std::to_string(p.mode) + " is not valid glTF");
+  if (p.mode > TINYGLTF_MODE_TRIANGLE_FAN || p.mode < -1) fail("primitive mode " + std::to_string(p.mode) + " is not valid glTF");
   PrimitiveSource s;
   s.mode = p.mode;
   if (draco) {

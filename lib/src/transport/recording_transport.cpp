@@ -1,7 +1,9 @@
 // Recording a real rank's work and messages for replay (sortboth/message_trace.hpp).
+#include <cmath>
 #include <ctime>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.hpp"
@@ -44,7 +46,9 @@ const char* kindName(TraceOp::Kind kind) {
 struct RecordingTransport::State {
   RankTrace trace;
   double lastCpuMs = processCpuMs();
-  uint32_t frame = 0;
+  uint32_t frame = 0;                              // the newest frame started (pipelined frames are collected after newer ones start)
+  bool awaitingCommand = false;                    // a render rank between frames: the next message from rank 0 starts one
+  std::optional<size_t> command;                   // that message's mark, labelled once its frame is known
   std::map<std::string, uint64_t> sent, received;  // messages so far per (group, from, to, tag)
 
   void flush() {
@@ -55,6 +59,16 @@ struct RecordingTransport::State {
   void resume() { lastCpuMs = processCpuMs(); }
   void mark(const std::string& what) {
     trace.ops.push_back({.kind = TraceOp::Kind::Mark, .wallMs = wallMs(), .label = what + "#" + std::to_string(frame)});
+  }
+  void receivedFrom(int peer, const std::string& key, uint64_t bytes) {
+    trace.ops.push_back({.kind = TraceOp::Kind::Receive, .wallMs = wallMs(), .peer = peer, .bytes = bytes, .key = key});
+    if (peer != 0 || trace.rank == 0) return;
+    if (awaitingCommand && !command) {
+      command = trace.ops.size();
+      mark("from-client");  // relabelled when the frame id arrives
+    } else if (frame != 0 && !awaitingCommand) {
+      mark("from-client");
+    }
   }
 };
 
@@ -100,17 +114,11 @@ void RecordingTransport::send(int to, int tag, std::span<const uint8_t> bytes) {
   state_->resume();
 }
 
-void RecordingTransport::received(int from, const std::string& key, uint64_t bytes) {
-  const int peer = inner_->worldRank(from);
-  state_->trace.ops.push_back({.kind = TraceOp::Kind::Receive, .wallMs = wallMs(), .peer = peer, .bytes = bytes, .key = key});
-  if (peer == 0 && state_->trace.rank != 0 && state_->frame != 0) state_->mark("from-client");
-}
-
 void RecordingTransport::recv(int from, int tag, std::span<uint8_t> into) {
   state_->flush();
   const std::string k = key(inner_->worldRank(from), state_->trace.rank, tag, false);
   inner_->recv(from, tag, into);
-  received(from, k, into.size());
+  state_->receivedFrom(inner_->worldRank(from), k, into.size());
   state_->resume();
 }
 
@@ -118,7 +126,7 @@ std::vector<uint8_t> RecordingTransport::recvMessage(int from, int tag) {
   state_->flush();
   const std::string k = key(inner_->worldRank(from), state_->trace.rank, tag, false);
   std::vector<uint8_t> message = inner_->recvMessage(from, tag);
-  received(from, k, message.size());
+  state_->receivedFrom(inner_->worldRank(from), k, message.size());
   state_->resume();
   return message;
 }
@@ -126,22 +134,22 @@ std::vector<uint8_t> RecordingTransport::recvMessage(int from, int tag) {
 std::unique_ptr<PendingReceive> RecordingTransport::irecv(int from, int tag, std::span<uint8_t> into) {
   // Matched in the order posted; recorded when waited for, which is when the rank needs it.
   struct Pending final : PendingReceive {
-    RecordingTransport* self = nullptr;
+    std::shared_ptr<State> state;
     std::unique_ptr<PendingReceive> inner;
-    int from = 0;
+    int peer = 0;
     std::string key;
     uint64_t bytes = 0;
     void wait() override {
-      self->state_->flush();
+      state->flush();
       inner->wait();
-      self->received(from, key, bytes);
-      self->state_->resume();
+      state->receivedFrom(peer, key, bytes);
+      state->resume();
     }
   };
   state_->flush();
   auto pending = std::make_unique<Pending>();
-  pending->self = this, pending->from = from, pending->bytes = into.size();
-  pending->key = key(inner_->worldRank(from), state_->trace.rank, tag, false);
+  pending->state = state_, pending->peer = inner_->worldRank(from), pending->bytes = into.size();
+  pending->key = key(pending->peer, state_->trace.rank, tag, false);
   pending->inner = inner_->irecv(from, tag, into);
   state_->resume();
   return pending;
@@ -159,6 +167,7 @@ std::unique_ptr<Transport> RecordingTransport::subgroup(const std::vector<int>& 
 }
 
 void RecordingTransport::note(const char* what) {
+  inner_->note(what);
   state_->flush();
   state_->mark(what);
   state_->resume();
@@ -166,11 +175,18 @@ void RecordingTransport::note(const char* what) {
 
 void RecordingTransport::setFrameId(uint32_t frame) {
   inner_->setFrameId(frame);
-  if (frame == 0 || frame == state_->frame) return;
-  state_->flush();
-  state_->frame = frame;
-  state_->mark("frame");
-  state_->resume();
+  State& st = *state_;
+  if (frame == 0) {  // a render rank waiting for the next frame command
+    st.awaitingCommand = true;
+    return;
+  }
+  if (st.command) st.trace.ops[*st.command].label = "from-client#" + std::to_string(frame);
+  st.command.reset(), st.awaitingCommand = false;
+  if (frame <= st.frame) return;  // an older frame, collected (pipelined) or answered again
+  st.flush();
+  st.frame = frame;
+  st.mark("frame");
+  st.resume();
 }
 
 void writeRankTrace(const RankTrace& trace, const std::filesystem::path& path) {
@@ -197,31 +213,45 @@ RankTrace readRankTrace(const std::filesystem::path& path) {
   RankTrace trace;
   std::string text;
   size_t line = 0;
+  const auto bad = [&](const std::string& problem) { throw LoadError(path.string(), "line " + std::to_string(line) + ": " + problem); };
+  // nlohmann casts numbers silently: ranges are checked here.
+  const auto whole = [&](const nlohmann::json& j, const char* key, uint64_t most) {
+    const nlohmann::json& v = j.at(key);
+    if (!v.is_number_unsigned() || v.get<uint64_t>() > most)
+      bad(std::string(key) + " must be a whole number up to " + std::to_string(most));
+    return v.get<uint64_t>();
+  };
+  const auto real = [&](const nlohmann::json& j, const char* key) {
+    const nlohmann::json& v = j.at(key);
+    if (!v.is_number() || !(v.get<double>() >= 0) || !std::isfinite(v.get<double>()))
+      bad(std::string(key) + " must be a finite number >= 0");
+    return v.get<double>();
+  };
   try {
     while (std::getline(in, text)) {
+      ++line;
       const nlohmann::json j = nlohmann::json::parse(text);
-      if (line++ == 0) {
-        trace.rank = j.at("rank").get<int>();
+      if (line == 1) {
+        trace.rank = int(whole(j, "rank", 1u << 20));
         continue;
       }
       TraceOp op;
       const std::string kind = j.at("op").get<std::string>();
-      op.wallMs = j.at("wall_ms").get<double>();
+      op.wallMs = real(j, "wall_ms");
       if (kind == "compute") {
-        op.kind = TraceOp::Kind::Compute, op.cpuMs = j.at("cpu_ms").get<double>();
-        if (!(op.cpuMs >= 0)) throw LoadError(path.string(), "negative or NaN compute at line " + std::to_string(line));
+        op.kind = TraceOp::Kind::Compute, op.cpuMs = real(j, "cpu_ms");
       } else if (kind == "send" || kind == "receive") {
         op.kind = kind == "send" ? TraceOp::Kind::Send : TraceOp::Kind::Receive;
-        op.peer = j.at("peer").get<int>(), op.bytes = j.at("bytes").get<uint64_t>(), op.key = j.at("key").get<std::string>();
+        op.peer = int(whole(j, "peer", 1u << 20)), op.bytes = whole(j, "bytes", uint64_t{1} << 48), op.key = j.at("key").get<std::string>();
       } else if (kind == "mark") {
         op.kind = TraceOp::Kind::Mark, op.label = j.at("label").get<std::string>();
       } else {
-        throw LoadError(path.string(), "unknown step '" + kind + "' at line " + std::to_string(line));
+        bad("unknown step '" + kind + "'");
       }
       trace.ops.push_back(std::move(op));
     }
   } catch (const nlohmann::json::exception& e) {
-    throw LoadError(path.string(), "line " + std::to_string(line) + " is not a trace step: " + e.what());
+    bad(std::string("not a trace step: ") + e.what());
   }
   if (line == 0) throw LoadError(path.string(), "an empty message trace");
   return trace;

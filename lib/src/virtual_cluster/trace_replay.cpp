@@ -2,6 +2,8 @@
 // messages become one Timeline, run on the links of a layout, and its frame and server
 // times are set beside the run's own wall clock.
 #include <algorithm>
+#include <charconv>
+#include <optional>
 #include <map>
 
 #include "sortboth/composite.hpp"
@@ -24,9 +26,26 @@ double serverSpan(const std::vector<std::map<std::string, double>>& marks, uint3
   double start = 1e300, end = -1e300;
   for (size_t r = 1; r < marks.size(); ++r) {
     if (const auto s = marks[r].find("from-client#" + std::to_string(f)); s != marks[r].end()) start = std::min(start, s->second);
-    if (const auto e = marks[r].find(std::string(kStripsFinished) + "#" + std::to_string(f)); e != marks[r].end()) end = std::max(end, e->second);
+    if (const auto e = marks[r].find(std::string(kStripsFinished) + "#" + std::to_string(f)); e != marks[r].end())
+      end = std::max(end, e->second);
   }
   return end >= start ? end - start : 0.0;
+}
+
+// The frame number of a "frame#F" label, if it is one.
+std::optional<uint32_t> frameOf(const std::string& label) {
+  if (!label.starts_with("frame#")) return std::nullopt;
+  uint32_t f = 0;
+  const char* end = label.data() + label.size();
+  const auto [stop, error] = std::from_chars(label.data() + 6, end, f);
+  if (error != std::errc() || stop != end || f == 0) return std::nullopt;
+  return f;
+}
+
+double at(const std::map<std::string, double>& marks, const std::string& label, int rank) {
+  const auto m = marks.find(label);
+  if (m == marks.end()) throw Error(ErrorCode::InvalidArgument, "trace replay: rank " + std::to_string(rank) + " never reached " + label);
+  return m->second;
 }
 
 }  // namespace
@@ -38,7 +57,9 @@ TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkMode
                                                 std::to_string(layout.nodes()) + " nodes (one per rank, rank 0 included)");
   std::map<std::string, uint64_t> ids;
   for (int r = 0; r < ranks; ++r) {
-    if (traces[size_t(r)].rank != r) throw Error(ErrorCode::InvalidArgument, "trace replay: trace " + std::to_string(r) + " is rank " + std::to_string(traces[size_t(r)].rank) + "'s");
+    if (traces[size_t(r)].rank != r)
+      throw Error(ErrorCode::InvalidArgument,
+                  "trace replay: trace " + std::to_string(r) + " is rank " + std::to_string(traces[size_t(r)].rank) + "'s");
     for (const TraceOp& op : traces[size_t(r)].ops)
       if (op.kind == TraceOp::Kind::Send && !ids.emplace(op.key, ids.size() + 1).second)
         throw Error(ErrorCode::InvalidArgument, "trace replay: two sends are " + op.key);
@@ -54,12 +75,15 @@ TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkMode
           out.cpuMs[size_t(r)] += op.cpuMs;
           break;
         case TraceOp::Kind::Send:
-          if (op.peer < 0 || op.peer >= ranks) throw Error(ErrorCode::InvalidArgument, "trace replay: a send to rank " + std::to_string(op.peer));
+          if (op.peer < 0 || op.peer >= ranks)
+            throw Error(ErrorCode::InvalidArgument, "trace replay: a send to rank " + std::to_string(op.peer));
           timeline.send(r, op.peer, op.bytes, ids.at(op.key));
           break;
         case TraceOp::Kind::Receive: {
           const auto id = ids.find(op.key);
-          if (id == ids.end()) throw Error(ErrorCode::InvalidArgument, "trace replay: rank " + std::to_string(r) + " received " + op.key + ", which nobody sent");
+          if (id == ids.end())
+            throw Error(ErrorCode::InvalidArgument,
+                        "trace replay: rank " + std::to_string(r) + " received " + op.key + ", which nobody sent");
           timeline.receive(r, id->second);
           break;
         }
@@ -76,13 +100,14 @@ TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkMode
   // Rank 0's frames in the order it started them; a frame ends where the next starts.
   std::vector<uint32_t> frames;
   for (const TraceOp& op : traces[0].ops)
-    if (op.kind == TraceOp::Kind::Mark && op.label.starts_with("frame#")) frames.push_back(uint32_t(std::stoul(op.label.substr(6))));
+    if (const auto f = op.kind == TraceOp::Kind::Mark ? frameOf(op.label) : std::nullopt; f && (frames.empty() || *f > frames.back()))
+      frames.push_back(*f);
   // The last frame has no next start (its end is the run's shutdown): it is left out.
   for (size_t i = 0; i + 1 < frames.size(); ++i) {
     const std::string label = "frame#" + std::to_string(frames[i]), next = "frame#" + std::to_string(frames[i + 1]);
     TraceReplay::Frame f{.frame = frames[i]};
-    f.measuredMs = wall[0].at(next) - wall[0].at(label);
-    f.modelledMs = run.marks[0].at(next) - run.marks[0].at(label);
+    f.measuredMs = at(wall[0], next, 0) - at(wall[0], label, 0);
+    f.modelledMs = at(run.marks[0], next, 0) - at(run.marks[0], label, 0);
     f.measuredServerMs = serverSpan(wall, frames[i]);
     f.modelledServerMs = serverSpan(run.marks, frames[i]);
     out.frames.push_back(f);
