@@ -50,7 +50,7 @@ int runReplay(const ReplayOptions& o) {
     measured.push_back(f.measuredMs), modelled.push_back(f.modelledMs);
     serverMeasured.push_back(f.measuredServerMs), serverModelled.push_back(f.modelledServerMs);
   }
-  const double frames = double(replay.frames.size());
+  const double frames = double(replay.runFrames);  // the bytes are the whole run's
   const nlohmann::json summary{{"layout", layout.text()},
                                {"frames", replay.frames.size() - o.skip},
                                {"frame_ms_measured", median(measured)},

@@ -87,6 +87,7 @@ struct TraceReplay {
   };
   std::vector<Frame> frames;   ///< every frame but the last (its end is the run's shutdown)
   uint64_t bytes[2] = {0, 0};  ///< whole run, per LinkClass
+  uint32_t runFrames = 0;      ///< frames rank 0 started, the last included (bytes / runFrames: per frame)
   std::vector<double> cpuMs;   ///< per world rank, whole run
 };
 

@@ -102,6 +102,7 @@ TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkMode
   for (const TraceOp& op : traces[0].ops)
     if (const auto f = op.kind == TraceOp::Kind::Mark ? frameOf(op.label) : std::nullopt; f && (frames.empty() || *f > frames.back()))
       frames.push_back(*f);
+  out.runFrames = uint32_t(frames.size());
   // The last frame has no next start (its end is the run's shutdown): it is left out.
   for (size_t i = 0; i + 1 < frames.size(); ++i) {
     const std::string label = "frame#" + std::to_string(frames[i]), next = "frame#" + std::to_string(frames[i + 1]);
