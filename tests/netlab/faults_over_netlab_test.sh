@@ -2,6 +2,8 @@
 # Faults on real links (scripts/netlab, 2x2 at the 2004 rates):
 # - 5 % packet loss on the link of rank 2: the frames stay bit-identical to the
 #   single-process render, only slower;
+# - a 200 ms delay each way on the link of rank 1 (a userspace delay line): the frames
+#   stay bit-identical, each one slower by the delay's round trips;
 # - rank 3's link cut mid-run: the job ends within seconds of the rank timeout, a message
 #   names rank 3, and no partial frame is left.
 # Skips (77) where namespaces are not available.
@@ -28,6 +30,17 @@ lossy=$(seconds "$start" "$(now)")
 "$netlab" loss 2 0
 for f in 0000 0001 0002; do "$compare" "$work/ref_$f.exr" "$work/lossy_$f.exr"; done
 echo "netlab: 5 % loss on rank 2: frames equal the single render; run ${clean} s clean, ${lossy} s lossy"
+
+"$netlab" delay 1 200
+start=$(now)
+timeout 300 "$netlab" run -- "$viewer" "${common[@]}" --layout 2x2 --out "$work/late_%04d.exr" > "$work/late.log" 2>&1 ||
+  { cat "$work/late.log" >&2; exit 1; }
+late=$(seconds "$start" "$(now)")
+"$netlab" delay 1 0
+for f in 0000 0001 0002; do "$compare" "$work/ref_$f.exr" "$work/late_$f.exr"; done
+# Three frames, each with at least a command to rank 1 and its answer: 4 x 200 ms late, at least.
+awk "BEGIN { exit !($late - $clean >= 1.2) }" || { echo "FAIL: a 200 ms delay made the run only $late s against $clean s"; exit 1; }
+echo "netlab: 200 ms each way on rank 1: frames equal the single render; run ${clean} s clean, ${late} s late"
 
 mkdir "$work/cut"
 "$netlab" run -- "$viewer" --triangles 60000 --size 161x121 --frames 100000 --layout 2x2 --rank-timeout 3 \
