@@ -19,23 +19,23 @@ seconds() { awk "BEGIN { printf \"%.1f\", $2 - $1 }"; }
 
 common=(--triangles 60000 --group-size 1024 --size 161x121 --frames 3)
 "$viewer" "${common[@]}" --out "$work/ref_%04d.exr" > /dev/null
-start=$(now)
-timeout 300 "$netlab" run -- "$viewer" "${common[@]}" --layout 2x2 --out "$work/clean_%04d.exr" > "$work/clean.log" 2>&1
-clean=$(seconds "$start" "$(now)")
+# The viewer over the netlab into $work/NAME_%04d.exr; prints the seconds it took.
+timed_run() {
+  local start
+  start=$(now)
+  timeout 300 "$netlab" run -- "$viewer" "${common[@]}" --layout 2x2 --out "$work/$1_%04d.exr" > "$work/$1.log" 2>&1 ||
+    { cat "$work/$1.log" >&2; exit 1; }
+  seconds "$start" "$(now)"
+}
+clean=$(timed_run clean)
 "$netlab" loss 2 5
-start=$(now)
-timeout 300 "$netlab" run -- "$viewer" "${common[@]}" --layout 2x2 --out "$work/lossy_%04d.exr" > "$work/lossy.log" 2>&1 ||
-  { cat "$work/lossy.log" >&2; exit 1; }
-lossy=$(seconds "$start" "$(now)")
+lossy=$(timed_run lossy)
 "$netlab" loss 2 0
 for f in 0000 0001 0002; do "$compare" "$work/ref_$f.exr" "$work/lossy_$f.exr"; done
 echo "netlab: 5 % loss on rank 2: frames equal the single render; run ${clean} s clean, ${lossy} s lossy"
 
 "$netlab" delay 1 200
-start=$(now)
-timeout 300 "$netlab" run -- "$viewer" "${common[@]}" --layout 2x2 --out "$work/late_%04d.exr" > "$work/late.log" 2>&1 ||
-  { cat "$work/late.log" >&2; exit 1; }
-late=$(seconds "$start" "$(now)")
+late=$(timed_run late)
 "$netlab" delay 1 0
 for f in 0000 0001 0002; do "$compare" "$work/ref_$f.exr" "$work/late_$f.exr"; done
 # Three frames, each with at least a command to rank 1 and its answer: 4 x 200 ms late, at least.
