@@ -17,6 +17,7 @@ struct ReplayOptions {
   std::string prefix, layout, network = "2004", json;
   double intraGbps = 0, intraLatencyUs = -1, interGbps = 0, interLatencyUs = -1;
   uint32_t skip = 1;
+  uint64_t rendezvousBytes = 0;
 };
 
 double median(std::vector<double> v) {
@@ -34,6 +35,7 @@ int runReplay(const ReplayOptions& o) {
   if (o.intraLatencyUs >= 0) network.intra.latencyMs = o.intraLatencyUs * 1e-3;
   if (o.interGbps > 0) network.inter.bitsPerSecond = o.interGbps * 1e9;
   if (o.interLatencyUs >= 0) network.inter.latencyMs = o.interLatencyUs * 1e-3;
+  network.intra.rendezvousBytes = network.inter.rendezvousBytes = o.rendezvousBytes;
   const TraceReplay replay = replayTraces(traces, network, layout);
   if (replay.frames.size() <= o.skip) throw Error(ErrorCode::InvalidArgument, "replay: the trace has no frames after --skip");
   fmt::print(
@@ -78,6 +80,9 @@ void addReplayBench(CLI::App& app, int& exitCode) {
   c->add_option("--intra-latency-us", options->intraLatencyUs, "Intra-cluster latency (us)");
   c->add_option("--inter-gbps", options->interGbps, "Bandwidth between clusters and to the display (Gbit/s)");
   c->add_option("--inter-latency-us", options->interLatencyUs, "Latency between clusters and to the display (us)");
+  c->add_option("--rendezvous-bytes", options->rendezvousBytes,
+                "Messages above this pay two more latencies (MPI's rendezvous; OpenMPI over TCP: 65536); 0 = off")
+      ->capture_default_str();
   c->add_option("--skip", options->skip, "Leading frames left out of the medians (start-up)")->capture_default_str();
   c->add_option("--json", options->json, "Append the summary as one JSON line to FILE");
   c->callback([options, &exitCode] { exitCode = runReplay(*options); });

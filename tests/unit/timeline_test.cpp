@@ -27,6 +27,22 @@ TEST(NetworkModel, PresetsHaveTheIssuesValues) {
   EXPECT_THROW(NetworkModel::preset("1999"), Error);
 }
 
+TEST(Timeline, LargeMessagesPayARendezvousWhenTheLinkHasOne) {
+  NetworkModel network = slowNetwork();
+  for (const uint64_t rendezvous : {uint64_t{0}, uint64_t{65536}}) {
+    network.intra.rendezvousBytes = network.inter.rendezvousBytes = rendezvous;
+    Timeline t(2);
+    const uint64_t small = t.send(0, 1, 1000), large = t.send(0, 1, 100'000);
+    t.receive(1, small), t.receive(1, large);
+    t.mark(1, "done");
+    // 101,000 bytes at one per microsecond; the last one's latency: 1 ms, or 3 with a rendezvous.
+    EXPECT_NEAR(t.run(network, allIntra).marks[1].at("done"), 101.0 + (rendezvous ? 3.0 : 1.0), 1e-9) << rendezvous;
+  }
+  const LinkModel link{.latencyMs = 2, .rendezvousBytes = 10};
+  EXPECT_DOUBLE_EQ(link.latencyOf(10), 2.0);
+  EXPECT_DOUBLE_EQ(link.latencyOf(11), 6.0);
+}
+
 TEST(Timeline, OneTransferTakesLatencyPlusBytesOverBandwidth) {
   Timeline t(2);
   t.compute(0, 2.0, "work");

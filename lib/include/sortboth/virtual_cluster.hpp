@@ -30,7 +30,13 @@ class Renderer;
 struct LinkModel {
   double bitsPerSecond = 1e9;
   double latencyMs = 0.05;
-  double transferMs(uint64_t bytes) const { return latencyMs + serialMs(bytes); }
+  /// Messages larger than this go by a rendezvous, as MPI's large messages do: a request
+  /// and a clear-to-send cross the link before the data, two more latencies. 0: off (the
+  /// presets; OpenMPI's TCP transport switches at 65,536 bytes; docs/netlab.md).
+  uint64_t rendezvousBytes = 0;
+  /// The latency one message of this size pays.
+  double latencyOf(uint64_t bytes) const { return rendezvousBytes != 0 && bytes > rendezvousBytes ? 3 * latencyMs : latencyMs; }
+  double transferMs(uint64_t bytes) const { return latencyOf(bytes) + serialMs(bytes); }
   /// The part of a transfer that occupies the sender's and receiver's links.
   double serialMs(uint64_t bytes) const { return double(bytes) * 8.0 / bitsPerSecond * 1e3; }
 };

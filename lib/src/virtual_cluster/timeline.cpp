@@ -125,7 +125,7 @@ Timeline::Result Timeline::run(const NetworkModel& network, const std::function<
         }
         const double end = start + d;
         if (d > 0) outBusy[pick][start] = end, inBusy[to][start] = end;
-        arrival[op.message] = end + link.latencyMs;
+        arrival[op.message] = end + link.latencyOf(op.bytes);
         result.bytes[c == LinkClass::InsideCluster ? 0 : 1] += op.bytes;
         break;
       }
