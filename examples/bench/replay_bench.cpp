@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/benches.hpp"
+#include "bench/virtual_runs.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/message_trace.hpp"
 
@@ -30,11 +31,7 @@ int runReplay(const ReplayOptions& o) {
   const ClusterLayout layout = ClusterLayout::parse(o.layout);
   std::vector<RankTrace> traces;
   for (uint32_t r = 0; r <= layout.nodes(); ++r) traces.push_back(readRankTrace(o.prefix + "." + std::to_string(r) + ".jsonl"));
-  NetworkModel network = NetworkModel::preset(o.network);
-  if (o.intraGbps > 0) network.intra.bitsPerSecond = o.intraGbps * 1e9;
-  if (o.intraLatencyUs >= 0) network.intra.latencyMs = o.intraLatencyUs * 1e-3;
-  if (o.interGbps > 0) network.inter.bitsPerSecond = o.interGbps * 1e9;
-  if (o.interLatencyUs >= 0) network.inter.latencyMs = o.interLatencyUs * 1e-3;
+  NetworkModel network = withOverrides(NetworkModel::preset(o.network), o.intraGbps, o.intraLatencyUs, o.interGbps, o.interLatencyUs);
   network.intra.rendezvousBytes = network.inter.rendezvousBytes = o.rendezvousBytes;
   const TraceReplay replay = replayTraces(traces, network, layout);
   if (replay.frames.size() <= o.skip) throw Error(ErrorCode::InvalidArgument, "replay: the trace has no frames after --skip");

@@ -56,16 +56,19 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
   c.add_option("--inter-latency-us", o.interLatencyUs, "Custom latency between clusters and to the display (us)");
 }
 
+NetworkModel withOverrides(NetworkModel n, double intraGbps, double intraLatencyUs, double interGbps, double interLatencyUs) {
+  if (intraGbps > 0) n.intra.bitsPerSecond = intraGbps * 1e9, n.name += "+custom";
+  if (intraLatencyUs >= 0) n.intra.latencyMs = intraLatencyUs * 1e-3, n.name += "+custom";
+  if (interGbps > 0) n.inter.bitsPerSecond = interGbps * 1e9, n.name += "+custom";
+  if (interLatencyUs >= 0) n.inter.latencyMs = interLatencyUs * 1e-3, n.name += "+custom";
+  return n;
+}
+
 std::vector<NetworkModel> networks(const VirtualOptions& o) {
   std::vector<NetworkModel> out;
   std::stringstream list(o.network);
   for (std::string name; std::getline(list, name, ',');) {
-    NetworkModel n = NetworkModel::preset(name);
-    if (o.intraGbps > 0) n.intra.bitsPerSecond = o.intraGbps * 1e9, n.name += "+custom";
-    if (o.intraLatencyUs >= 0) n.intra.latencyMs = o.intraLatencyUs * 1e-3, n.name += "+custom";
-    if (o.interGbps > 0) n.inter.bitsPerSecond = o.interGbps * 1e9, n.name += "+custom";
-    if (o.interLatencyUs >= 0) n.inter.latencyMs = o.interLatencyUs * 1e-3, n.name += "+custom";
-    out.push_back(n);
+    out.push_back(withOverrides(NetworkModel::preset(name), o.intraGbps, o.intraLatencyUs, o.interGbps, o.interLatencyUs));
   }
   if (out.empty()) throw Error(ErrorCode::InvalidArgument, "--network needs at least one preset");
   return out;

@@ -43,6 +43,9 @@ void addVirtualOptions(CLI::App& command, VirtualOptions& o);
 /// The networks named by --network (comma list of presets) with the custom overrides.
 std::vector<NetworkModel> networks(const VirtualOptions& o);
 
+/// A network with the custom bandwidths (> 0, Gbit/s) and latencies (>= 0, us) applied.
+NetworkModel withOverrides(NetworkModel n, double intraGbps, double intraLatencyUs, double interGbps, double interLatencyUs);
+
 /// The scene, the cameras of the orbit and one renderer, set up once per run.
 class VirtualBench {
  public:

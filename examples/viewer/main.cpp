@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <utility>
@@ -77,6 +78,12 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
   if (o.pingPong) return pingPong(*world);
   sb::RecordingTransport* recorder = nullptr;
   if (!o.traceMessages.empty()) {
+    // The folder now, on every rank alike: a bad prefix fails before any work, not after the run.
+    const std::filesystem::path folder = std::filesystem::path(o.traceMessages).parent_path();
+    std::error_code error;
+    if (!folder.empty() && (std::filesystem::create_directories(folder, error), !std::filesystem::is_directory(folder)))
+      throw sb::Error(sb::ErrorCode::Io, "--trace-messages: cannot make the folder " + folder.string() +
+                                             (error ? " (" + error.message() + ")" : std::string()));
     auto recording = std::make_unique<sb::RecordingTransport>(std::move(world));
     recorder = recording.get();
     world = std::move(recording);

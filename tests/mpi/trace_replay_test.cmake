@@ -44,3 +44,10 @@ execute_process(COMMAND ${BENCH} replay ${trace} --layout 2x2 RESULT_VARIABLE re
 if(result EQUAL 0 OR NOT err MATCHES "depth1.3.jsonl")
   message(FATAL_ERROR "a missing trace was not refused clearly (${result}): ${err}")
 endif()
+# A trace prefix that cannot be written fails on every rank before any frame, naming it.
+execute_process(COMMAND ${MPIEXEC} --oversubscribe --bind-to none -np 3 ${VIEWER} --triangles 20000 --size 160x120 --frames 2
+                        --layout 1x2 --out ${WORK_DIR}/bad_%04d.exr --trace-messages /proc/sortboth-no-such/trace
+                RESULT_VARIABLE result ERROR_VARIABLE err TIMEOUT 60)
+if(result EQUAL 0 OR NOT err MATCHES "cannot make the folder /proc/sortboth-no-such" OR EXISTS ${WORK_DIR}/bad_0000.exr)
+  message(FATAL_ERROR "an unwritable trace prefix was not refused up front (${result}): ${err}")
+endif()

@@ -14,6 +14,11 @@
 
 namespace sb::detail {
 
+/// glTF component types, short (the loader's allowed-type lists).
+constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT, kByte = TINYGLTF_COMPONENT_TYPE_BYTE, kUByte = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+              kShort = TINYGLTF_COMPONENT_TYPE_SHORT, kUShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+              kUInt = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+
 /// Random access to one accessor's elements, read in place from its buffer view (a
 /// sparse or view-less accessor is materialised first), converted as GltfBuffers::floats
 /// and integers do: a loader can stream a large primitive without decoding it whole.

@@ -35,8 +35,7 @@ using detail::DracoPrimitive;
 using detail::GltfBuffers;
 using detail::PlacedPrimitive;
 
-constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT, kByte = TINYGLTF_COMPONENT_TYPE_BYTE, kUByte = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-              kShort = TINYGLTF_COMPONENT_TYPE_SHORT, kUShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+using detail::kByte, detail::kFloat, detail::kShort, detail::kUByte, detail::kUShort;
 constexpr int kMaxNodeDepth = 256;
 // Triangles a flattened scene may have, held whole (about 4 GB of indices) or spread
 // over ranks (the first walk alone then takes about an hour): a small file can expand to

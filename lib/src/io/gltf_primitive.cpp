@@ -10,10 +10,6 @@
 namespace sb::detail {
 namespace {
 
-constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT, kByte = TINYGLTF_COMPONENT_TYPE_BYTE, kUByte = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-              kShort = TINYGLTF_COMPONENT_TYPE_SHORT, kUShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-              kUInt = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-
 bool isList(int mode) { return mode == TINYGLTF_MODE_TRIANGLES || mode == -1; }
 
 }  // namespace
