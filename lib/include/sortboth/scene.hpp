@@ -145,8 +145,9 @@ uint64_t metadataMemoryBytes(const Scene& scene);
 /// Equal scenes loaded with different data placements hash alike.
 uint64_t metadataFingerprint(const Scene& scene);
 
-/// Drops the triangles and vertices of every group outside `keep`, for a rank of a
-/// distributed placement whose format had to load whole; sets heldGroups.
+/// Drops the triangles and vertices of every group outside `keep`, for a host app that
+/// built a whole scene itself and runs it distributed (the loaders build only the held
+/// groups); sets heldGroups.
 void keepOnlyGroups(Scene& scene, GroupRange keep);
 
 /// Per-vertex normals from the triangles around each vertex (area weighted).
