@@ -75,6 +75,7 @@ add_library(sortboth SHARED
   src/pipeline/assignments.cpp
   src/pipeline/data_placement.cpp
   src/pipeline/slab_shares.cpp
+  src/pipeline/response_shares.cpp
   src/pipeline/frame_messages.cpp
   src/pipeline/display_tiles.cpp
   src/pipeline/frame_stats.cpp

@@ -26,7 +26,7 @@ add_executable(sortboth_vulkan_tests
   vulkan/render_basic_test.cpp vulkan/tiles_test.cpp vulkan/slabs_test.cpp vulkan/depth_composite_test.cpp
   vulkan/validation_test.cpp vulkan/compute_kernel_test.cpp vulkan/partition_gpu_test.cpp vulkan/sort_both_test.cpp
   vulkan/gpu_compositor_test.cpp vulkan/virtual_cluster_test.cpp vulkan/cluster_renderer_test.cpp vulkan/gltf_variants_render_test.cpp
-  vulkan/distributed_data_test.cpp)
+  vulkan/distributed_data_test.cpp vulkan/response_feedback_test.cpp)
 sortboth_compile_shaders(TARGET sortboth_vulkan_tests SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/vulkan/shaders/scale_add.comp)
 target_include_directories(sortboth_vulkan_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # internal vk/ headers
 target_link_libraries(sortboth_vulkan_tests PRIVATE sortboth_test_support Vulkan::Vulkan PkgConfig::Imath sortboth_warnings)

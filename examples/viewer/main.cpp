@@ -38,7 +38,8 @@ struct Options {
   double rankTimeout = 60;
   std::string out = "out/frame_%04d.exr", stats, camera = "orbit", network = "modern", calibration;
   std::string dpbpDevice = "auto", compositeDevice = "auto", displayCompression = "lz4", data = "replicated", traceMessages;
-  bool overlay = false, pingPong = false, renderFeedback = true, sparse = true, balancedStrips = false, resume = false;
+  bool overlay = false, pingPong = false, renderFeedback = true, responseFeedback = false, sparse = true, balancedStrips = false,
+       resume = false;
 };
 
 sb::cli::SequenceOptions sequenceOptions(const Options& o) {
@@ -101,6 +102,7 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const Options& o) {
                            .sparse = o.sparse,
                            .balanceRows = o.balancedStrips,
                            .renderFeedback = o.renderFeedback,
+                           .responseFeedback = o.responseFeedback,
                            .displayCompression = sb::parseDisplayCompression(o.displayCompression),
                            .dpbpDevice = sb::parseComputeDevice(o.dpbpDevice),
                            .compositeDevice = sb::parseComputeDevice(o.compositeDevice),
@@ -197,6 +199,10 @@ int main(int argc, char** argv) {
   app.add_option("--capability,--weights", o.capability, "Node capabilities c1,c2,... (one per render node, relative speeds)");
   app.add_option("--render-feedback", o.renderFeedback,
                  "Balance by measured render times: the client's DPBP learns a screen cost map, heads learn slab shares (on/off)")
+      ->capture_default_str();
+  app.add_option("--response-feedback", o.responseFeedback,
+                 "With --render-feedback, also balance the clusters by when their tiles arrive at rank 0: a cluster behind "
+                 "a slow or late link gets less of the frame (needs --pipeline-depth 1) (on/off)")
       ->capture_default_str();
   app.add_option("--sparse", o.sparse, "Send layer pieces inside clusters in the active-pixel encoding: empty pixels are not sent (on/off)")
       ->capture_default_str();

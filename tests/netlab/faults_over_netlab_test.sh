@@ -3,7 +3,8 @@
 # - 5 % packet loss on the link of rank 2: the frames stay bit-identical to the
 #   single-process render, only slower;
 # - a 200 ms delay each way on the link of rank 1 (a userspace delay line): the frames
-#   stay bit-identical, each one slower by the delay's round trips;
+#   stay bit-identical, each one slower by the delay's round trips, and response feedback
+#   moves most of the frame away from rank 1's cluster;
 # - rank 3's link cut mid-run: the job ends within seconds of the rank timeout, a message
 #   names rank 3, and no partial frame is left.
 # Skips (77) where namespaces are not available.
@@ -19,11 +20,13 @@ seconds() { awk "BEGIN { printf \"%.1f\", $2 - $1 }"; }
 
 common=(--triangles 60000 --group-size 1024 --size 161x121 --frames 3)
 "$viewer" "${common[@]}" --out "$work/ref_%04d.exr" > /dev/null
-# The viewer over the netlab into $work/NAME_%04d.exr; prints the seconds it took.
+# The viewer over the netlab into $work/NAME_%04d.exr, with any further ARGS; prints the
+# seconds it took.
 timed_run() {
-  local start
+  local start name=$1
+  shift
   start=$(now)
-  timeout 300 "$netlab" run -- "$viewer" "${common[@]}" --layout 2x2 --out "$work/$1_%04d.exr" > "$work/$1.log" 2>&1 ||
+  timeout 300 "$netlab" run -- "$viewer" "${common[@]}" --layout 2x2 --out "$work/${name}_%04d.exr" "$@" > "$work/$name.log" 2>&1 ||
     { cat "$work/$1.log" >&2; exit 1; }
   seconds "$start" "$(now)"
 }
@@ -35,12 +38,22 @@ for f in 0000 0001 0002; do "$compare" "$work/ref_$f.exr" "$work/lossy_$f.exr"; 
 echo "netlab: 5 % loss on rank 2: frames equal the single render; run ${clean} s clean, ${lossy} s lossy"
 
 "$netlab" delay 1 200
-late=$(timed_run late)
+late=$(timed_run late --response-feedback on --stats "$work/late.jsonl")
 "$netlab" delay 1 0
 for f in 0000 0001 0002; do "$compare" "$work/ref_$f.exr" "$work/late_$f.exr"; done
 # Three frames, each with at least a command to rank 1 and its answer: 4 x 200 ms late, at least.
 awk "BEGIN { exit !($late - $clean >= 1.2) }" || { echo "FAIL: a 200 ms delay made the run only $late s against $clean s"; exit 1; }
-echo "netlab: 200 ms each way on rank 1: frames equal the single render; run ${clean} s clean, ${late} s late"
+# Rank 1 heads cluster 0 (ranks 1 and 2): its share of the triangles drawn, frame by frame.
+shares=$(python3 -c '
+import json, sys
+for line in open(sys.argv[1]):
+    t = json.loads(line)["node_triangles"]
+    print("%.3f" % ((t[0] + t[1]) / max(sum(t), 1)))' "$work/late.jsonl" | tr "\n" " ")
+read -r -a share <<< "$shares"
+awk "BEGIN { exit !(${share[2]} < 0.2) }" ||
+  { echo "FAIL: response feedback left rank 1's cluster ${share[2]} of the last frame (frames: $shares)"; exit 1; }
+echo "netlab: 200 ms each way on rank 1: frames equal the single render; run ${clean} s clean, ${late} s late;" \
+  "its cluster's share of the triangles by frame: $shares"
 
 mkdir "$work/cut"
 "$netlab" run -- "$viewer" --triangles 60000 --size 161x121 --frames 100000 --layout 2x2 --rank-timeout 3 \

@@ -31,6 +31,7 @@ class FailingTransport final : public Transport {
   void recv(int from, int tag, std::span<uint8_t> into) override { inner_.recv(from, tag, into); }
   std::vector<uint8_t> recvMessage(int from, int tag) override { return inner_.recvMessage(from, tag); }
   std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) override { return inner_.irecv(from, tag, into); }
+  int waitForFirst(std::span<const int> from, int tag) override { return inner_.waitForFirst(from, tag); }
   std::unique_ptr<Transport> subgroup(const std::vector<int>& members) override {
     auto sub = inner_.subgroup(members);
     if (!sub) return nullptr;

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <cstring>
 #include <mutex>
 #include <numeric>
+#include <thread>
 
 #include "composite/pieces.hpp"
 #include "composite/strip_split.hpp"
@@ -222,6 +224,45 @@ TEST(Transport, MessagesSubgroupsAndFailures) {
                                 t.recv(0, 3, {&one, 1});
                             }),
                Error);
+}
+
+TEST(Transport, WaitForFirstTakesMessagesInTheOrderTheyArrive) {
+  std::vector<int> order;
+  runInProcess(4, [&](Transport& t) {
+    t.setReceiveTimeout(5);  // taking them in rank order would wait for rank 1 in vain
+    if (t.rank() == 0) {
+      std::vector<int> waiting{1, 2, 3};
+      while (!waiting.empty()) {
+        const int from = t.waitForFirst(waiting, 5);
+        uint8_t got = 0;
+        t.recv(from, 5, {&got, 1});
+        EXPECT_EQ(got, from);
+        order.push_back(from);
+        waiting.erase(std::find(waiting.begin(), waiting.end(), from));
+        const uint8_t next = 0;
+        if (!waiting.empty()) t.send(waiting.back(), 6, {&next, 1});  // the highest rank left sends next
+      }
+      return;
+    }
+    if (t.rank() != 3) {  // 1 and 2 send only when rank 0 says so, 2 first
+      uint8_t go;
+      t.recv(0, 6, {&go, 1});
+    }
+    const uint8_t mine = uint8_t(t.rank());
+    t.send(0, 5, {&mine, 1});
+  });
+  EXPECT_EQ(order, (std::vector<int>{3, 2, 1}));
+  // A rank that never sends is named when the receive timeout runs out.
+  try {
+    runInProcess(3, [](Transport& t) {
+      t.setReceiveTimeout(0.2);
+      if (t.rank() == 0) t.waitForFirst(std::vector<int>{2, 1}, 5);
+      if (t.rank() == 1) std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    });
+    FAIL() << "expected a timeout";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("rank 2 did not answer rank 0"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Compositing, SparseEncodingSendsFewerBytesForMostlyEmptyLayers) {

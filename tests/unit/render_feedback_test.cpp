@@ -3,11 +3,13 @@
 // move work away from a cluster's slow nodes. All deterministic: the times are given.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numeric>
 
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/partition.hpp"
+#include "sortboth/response_shares.hpp"
 #include "sortboth/screen_cost_map.hpp"
 #include "sortboth/slab_shares.hpp"
 
@@ -107,6 +109,42 @@ TEST(SlabShares, SlowNodesGetLessMeanStaysOneAndIdleNodesTeachNothing) {
   EXPECT_THROW(shares.learn({1, -2, 1}), Error);
   EXPECT_THROW(shares.weights({1, 1}), Error);
   EXPECT_THROW(SlabShares(0), Error);
+}
+
+TEST(ResponseShares, ALateClusterGetsLessAndEqualOverheadsKeepTheCapabilities) {
+  ResponseShares shares({1, 2, 1});
+  EXPECT_EQ(shares.weights(), (std::vector<float>{1, 2, 1}));
+  // The same overhead everywhere moves nothing: shares stay by capability.
+  shares.learn({30, 30, 30}, {20, 20, 20});
+  EXPECT_NEAR(shares.weights()[0], 1.0f, 1e-5f);
+  EXPECT_NEAR(shares.weights()[1], 2.0f, 1e-5f);
+  // Then cluster 2 answers 24 ms after its render, the others at once. Work: 20*1 + 20*2 +
+  // 20*1 = 80 ms at speed 1. Overheads smoothed: 5, 5, 17. Level T = (80 + 5*1 + 5*2 +
+  // 17*1) / 4; share k = (T - overhead k) * capability k / 80, summing to 1.
+  ResponseShares late({1, 2, 1});
+  late.learn({30, 30, 30}, {20, 20, 20});
+  late.learn({20, 20, 44}, {20, 20, 20});
+  EXPECT_NEAR(late.overheadMs()[2], 0.5 * (10 + 24), 1e-12);
+  const double level = (80 + 5 * 1 + 5 * 2 + 17 * 1) / 4.0;
+  EXPECT_NEAR(late.weights()[0], (level - 5) * 1 / 80 * 4, 1e-5);
+  EXPECT_NEAR(late.weights()[2], (level - 17) * 1 / 80 * 4, 1e-5);
+  EXPECT_NEAR(late.weights()[0] + late.weights()[1] + late.weights()[2], 4.0f, 1e-5f);
+  // A link far slower than the whole frame's work: the least share, the rest by capability.
+  for (int i = 0; i < 10; ++i) late.learn({20, 20, 1000}, {20, 20, 20});
+  EXPECT_NEAR(late.weights()[2], ResponseShares::kLeastShare * 1, 1e-5);
+  EXPECT_NEAR(late.weights()[1] / late.weights()[0], 2.0f, 1e-4f);
+  // The link is well again: within a few frames its share is back.
+  for (int i = 0; i < 14; ++i) late.learn({30, 30, 30}, {20, 20, 20});
+  EXPECT_NEAR(late.weights()[2], 1.0f, 0.01f);
+  // A frame that drew nothing teaches nothing; bad input is refused.
+  const std::vector<float> before = late.weights();
+  late.learn({5, 900, 5}, {0, 0, 0});
+  EXPECT_EQ(late.weights(), before);
+  EXPECT_THROW(late.learn({1, 2}, {1, 2, 3}), Error);
+  EXPECT_THROW(late.learn({1, -2, 1}, {1, 1, 1}), Error);
+  EXPECT_THROW(late.learn({1, 2, 1}, {1, NAN, 1}), Error);
+  EXPECT_THROW(ResponseShares({}), Error);
+  EXPECT_THROW(ResponseShares({1, 0}), Error);
 }
 
 }  // namespace

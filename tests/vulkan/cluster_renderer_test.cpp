@@ -222,6 +222,8 @@ TEST_F(ClusterRendererTest, ImpossibleConfigurationsAreRefusedOnEveryRank) {
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .schedule = "nope"}, "unknown schedule");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .rankTimeoutSeconds = -1}, "timeout");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .pipelineDepth = 3}, "pipeline depth");
+  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .renderFeedback = false, .responseFeedback = true}, "part of render");
+  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .responseFeedback = true, .pipelineDepth = 2}, "depth 1");
   refusedEverywhere(3, {.layout = ClusterLayout{.sizes = {2, 0}}}, "no nodes");
   refusedEverywhere(3, {.layout = ClusterLayout{.sizes = {4294967295u, 2}}}, "ranks");
 }

@@ -32,6 +32,10 @@ struct ClusterConfig {
   /// Balance by measured render times: rank 0 learns a ScreenCostMap for DPBP, the heads
   /// learn SlabShares (docs/partitioning.md). Images do not change.
   bool renderFeedback = true;
+  /// With render feedback, also weigh the clusters by their response times (a tile's
+  /// arrival at rank 0 after its assignment), so that a cluster behind a slow or late link
+  /// gets less of the frame (ResponseShares). Needs pipeline depth 1. Images do not change.
+  bool responseFeedback = false;
   /// How heads send finished tiles to rank 0 (the active-pixel runs, compressed; or raw).
   DisplayCompression displayCompression = DisplayCompression::Lz4;
   ComputeDevice dpbpDevice = ComputeDevice::Auto;       ///< where rank 0 runs DPBP

@@ -35,7 +35,10 @@ struct FrameStats {
   std::string partitioner;     ///< the DPBP that ran ("dpbp", "dpbp-gpu"; "dpbp-auto" while timing both)
   std::vector<NodeFrameStats> nodes;
   uint64_t bytesClientToHeads = 0, bytesHeadsToNodes = 0, bytesInsideClusters = 0, bytesToDisplay = 0;
-  double displayDecodeMs = 0;       ///< rank 0 unpacking the tiles' display messages
+  double displayDecodeMs = 0;  ///< rank 0 unpacking the tiles' display messages
+  /// Per cluster: its tile assignment sent to its tile received at rank 0 (pipelined, a
+  /// frame's tiles may wait for collectFrame, and that is counted too).
+  std::vector<double> clusterResponseMs;
   uint64_t clientSceneBytes = 0;    ///< the scene rank 0 holds (metadata only with distributed data)
   uint64_t clientPeakRssBytes = 0;  ///< rank 0's peak resident memory so far
 };
@@ -50,7 +53,7 @@ std::string partitionMetricsJson(const PartitionMetrics& metrics);
 /// One frame as one line of JSON (no newline): frame, width, height, frame_ms, the
 /// partition's fields, partitioner, node_render_ms, node_composite_ms, node_triangles,
 /// node_composite_device, node_tile_encode_ms, bytes_client_to_heads, bytes_heads_to_nodes,
-/// bytes_inside_clusters, bytes_to_display, display_decode_ms, node_scene_bytes,
+/// bytes_inside_clusters, bytes_to_display, display_decode_ms, cluster_response_ms, node_scene_bytes,
 /// node_scene_buffer_bytes, node_peak_rss_bytes, client_scene_bytes, client_peak_rss_bytes.
 std::string frameStatsJson(const FrameStats& stats);
 

@@ -55,6 +55,7 @@ class RecordingTransport final : public Transport {
   void recv(int from, int tag, std::span<uint8_t> into) override;
   std::vector<uint8_t> recvMessage(int from, int tag) override;
   std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) override;
+  int waitForFirst(std::span<const int> from, int tag) override;
   std::unique_ptr<Transport> subgroup(const std::vector<int>& members) override;
   LinkCounters& counters() override;
   void note(const char* what) override;

@@ -61,6 +61,11 @@ class Transport {
   virtual std::vector<uint8_t> recvMessage(int from, int tag) = 0;
   /// Starts a receive; the buffer must stay valid until wait().
   virtual std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) = 0;
+  /// Waits until a message with `tag` from one of `from` is there and returns that rank
+  /// (then received with recv or recvMessage): messages taken in the order they arrive.
+  /// The receive timeout and failure notices apply as in recv. Transports that cannot
+  /// look without receiving return from.front() at once, which is receiving in order.
+  virtual int waitForFirst(std::span<const int> from, int /*tag*/) { return from.front(); }
   /// The transport of the members (ranks of this transport, in their new order), or null
   /// on ranks that are not members. Every rank of this transport must call it.
   virtual std::unique_ptr<Transport> subgroup(const std::vector<int>& members) = 0;

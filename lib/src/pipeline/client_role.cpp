@@ -9,7 +9,7 @@
 namespace sb::detail {
 
 ClientRole::ClientRole(const Scene& scene, const ClusterLayout& layout, const std::vector<float>& capability, bool renderFeedback,
-                       ComputeDevice dpbpDevice, VulkanDevice* device, PartitionOptions options)
+                       ComputeDevice dpbpDevice, VulkanDevice* device, PartitionOptions options, bool responseFeedback)
     : scene_(scene),
       layout_(layout),
       nodeCapability_(capability),
@@ -21,6 +21,7 @@ ClientRole::ClientRole(const Scene& scene, const ClusterLayout& layout, const st
     const auto first = nodeCapability_.begin() + layout_.firstNode(k);
     clusterCapability_.push_back(std::accumulate(first, first + layout_.sizes[k], 0.0f));
   }
+  if (responseFeedback) responseShares_.emplace(clusterCapability_);
 }
 
 Partition ClientRole::partition(const Camera& camera, uint32_t width, uint32_t height) {
@@ -41,7 +42,7 @@ Partition ClientRole::partition(const Camera& camera, uint32_t width, uint32_t h
                                  .frameHeight = height,
                                  .camera = &camera,
                                  .scene = &scene_,
-                                 .capability = clusterCapability_,
+                                 .capability = feedback_ && responseShares_ ? responseShares_->weights() : clusterCapability_,
                                  .options = options_,
                                  .costMap = feedback_ ? &costMaps_.front() : nullptr};
   Partition partition = dpbp_->partition(request);
@@ -55,13 +56,17 @@ TileAssignment ClientRole::assignment(const Partition& partition, uint32_t clust
   return {work.rects.at(0), work.groups};
 }
 
-void ClientRole::learn(const Partition& partition, const std::vector<double>& nodeRenderMs) {
+void ClientRole::learn(const Partition& partition, const std::vector<double>& nodeRenderMs, const std::vector<double>& clusterResponseMs) {
   if (!feedback_ || costMaps_.empty()) return;
   if (nodeRenderMs.size() != layout_.nodes()) throw Error(ErrorCode::Internal, "client: one render time per node expected");
   // Each cluster's render work at reference speed against the cost DPBP gave it.
-  std::vector<double> work(layout_.clusters(), 0.0);
-  for (uint32_t j = 0; j < layout_.nodes(); ++j) work[layout_.clusterOf(j)] += nodeRenderMs[j] * nodeCapability_[j];
+  std::vector<double> work(layout_.clusters(), 0.0), slowest(layout_.clusters(), 0.0);
+  for (uint32_t j = 0; j < layout_.nodes(); ++j) {
+    work[layout_.clusterOf(j)] += nodeRenderMs[j] * nodeCapability_[j];
+    slowest[layout_.clusterOf(j)] = std::max(slowest[layout_.clusterOf(j)], nodeRenderMs[j]);
+  }
   costMaps_.front().learn(partition, work);
+  if (responseShares_ && !clusterResponseMs.empty()) responseShares_->learn(clusterResponseMs, slowest);
 }
 
 }  // namespace sb::detail

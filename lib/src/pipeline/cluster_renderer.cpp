@@ -4,6 +4,7 @@
 // docs/architecture.md follows one frame through this file.
 #include "sortboth/cluster_renderer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -58,6 +59,12 @@ std::vector<float> checkedCapability(const ClusterConfig& config, const ClusterL
     throw Error(ErrorCode::InvalidArgument, "the pipeline depth must be 1 or 2, got " + std::to_string(config.pipelineDepth));
   }
   if (const std::string why = placementRefusal(config.mode, config.data); !why.empty()) throw Error(ErrorCode::InvalidArgument, why);
+  if (config.responseFeedback && !config.renderFeedback)
+    throw Error(ErrorCode::InvalidArgument, "response feedback is part of render feedback: turn that on too");
+  if (config.responseFeedback && config.pipelineDepth != 1) {
+    throw Error(ErrorCode::InvalidArgument,
+                "response feedback needs pipeline depth 1: with 2, a tile waits for rank 0 to collect it, and its arrival says nothing");
+  }
   return capability;
 }
 
@@ -118,6 +125,7 @@ struct ClusterRenderer::Impl {
     FrameRequest request;
     Partition partition;
     Clock::time_point start;
+    std::vector<Clock::time_point> assigned;  // per cluster: its tile assignment sent
     uint64_t bytesClientToHeads = 0;
   };
   std::deque<InFlight> inFlight;  // oldest first
@@ -173,7 +181,8 @@ struct ClusterRenderer::Impl {
         if (config.dpbpDevice == ComputeDevice::Gpu) throw;  // asked for explicitly
       }
     }
-    client.emplace(scene, layout, capability, config.renderFeedback, config.dpbpDevice, device);
+    client.emplace(scene, layout, capability, config.renderFeedback, config.dpbpDevice, device, pipelinePartitionOptions(),
+                   config.responseFeedback);
   }
 
   void setUpNode() {
@@ -299,13 +308,15 @@ struct ClusterRenderer::Impl {
     f.partition = client->partition(camera, w, h);
     for (uint32_t k = 0; k < layout.clusters(); ++k) {
       const std::vector<uint8_t> message = detail::ClientRole::assignment(f.partition, k).encode();
+      f.assigned.push_back(Clock::now());
       heads->send(int(k + 1), detail::tags::kTileAssignment, message);
       f.bytesClientToHeads += message.size();
     }
     inFlight.push_back(std::move(f));
   }
 
-  // Phase 3 of the oldest frame in flight: its tiles into place, the nodes' reports.
+  // Phase 3 of the oldest frame in flight: its tiles into place as they arrive, the nodes'
+  // reports.
   ClusterFrame clientCollect() {
     const InFlight f = std::move(inFlight.front());
     inFlight.pop_front();
@@ -317,14 +328,22 @@ struct ClusterRenderer::Impl {
     stats.bytesClientToHeads = f.bytesClientToHeads;
     out.image = Image(w, h);
     if (f.request.overlay) out.overlay.emplace(w, h);
-    for (uint32_t k = 0; k < layout.clusters(); ++k) {
+    stats.clusterResponseMs.assign(layout.clusters(), 0.0);
+    std::vector<int> waiting;  // heads in the heads' group
+    for (uint32_t k = 0; k < layout.clusters(); ++k) waiting.push_back(int(k + 1));
+    while (!waiting.empty()) {
+      const int from = heads->waitForFirst(waiting, detail::tags::kTile);
+      waiting.erase(std::find(waiting.begin(), waiting.end(), from));
+      const uint32_t k = uint32_t(from - 1);
       const Rect tile = partition.nodes[k].rects[0];
       Image piece(tile.width, tile.height);
       if (config.displayCompression == DisplayCompression::None) {  // straight into place, no copy
-        heads->recv(int(k + 1), detail::tags::kTile, piece.bytes());
+        heads->recv(from, detail::tags::kTile, piece.bytes());
+        stats.clusterResponseMs[k] = msSince(f.assigned[k]);
         stats.bytesToDisplay += piece.bytes().size();
       } else {
-        const std::vector<uint8_t> message = heads->recvMessage(int(k + 1), detail::tags::kTile);
+        const std::vector<uint8_t> message = heads->recvMessage(from, detail::tags::kTile);
+        stats.clusterResponseMs[k] = msSince(f.assigned[k]);
         const auto decodeStart = Clock::now();
         detail::decodeDisplayTile(message, config.displayCompression, piece);
         stats.displayDecodeMs += msSince(decodeStart);
@@ -332,7 +351,7 @@ struct ClusterRenderer::Impl {
       }
       pasteTile(out.image, piece, tile.x, tile.y);
       if (f.request.overlay) {
-        heads->recv(int(k + 1), detail::tags::kOverlay, piece.bytes());
+        heads->recv(from, detail::tags::kOverlay, piece.bytes());
         detail::decorateOwnerTile(piece, k);
         pasteTile(*out.overlay, piece, tile.x, tile.y);
       }
@@ -344,7 +363,7 @@ struct ClusterRenderer::Impl {
       stats.bytesInsideClusters += stats.nodes.back().bytesInCluster;
       stats.bytesHeadsToNodes += stats.nodes.back().bytesHeadToNodes;
     }
-    client->learn(partition, renderMs);
+    client->learn(partition, renderMs, stats.clusterResponseMs);
     stats.frame = f.frame, stats.width = w, stats.height = h;
     stats.partition = partition.metrics;
     stats.partitioner = client->partitionerName();

@@ -48,6 +48,7 @@ std::string frameStatsJson(const FrameStats& s) {
                {"bytes_inside_clusters", s.bytesInsideClusters},
                {"bytes_to_display", s.bytesToDisplay},
                {"display_decode_ms", s.displayDecodeMs},
+               {"cluster_response_ms", s.clusterResponseMs},
                {"node_scene_bytes", scene},
                {"node_scene_buffer_bytes", buffers},
                {"node_peak_rss_bytes", rss},

@@ -71,6 +71,28 @@ class Network {
     return bytes;
   }
 
+  // The first of keys whose mailbox has a message (waiting as take does).
+  size_t waitForAny(const std::vector<MailboxKey>& keys) {
+    std::unique_lock lock(mutex_);
+    size_t found = 0;
+    const auto ready = [&] {
+      for (found = 0; found < keys.size(); ++found)
+        if (const auto box = boxes_.find(keys[found]); box != boxes_.end() && !box->second.empty()) return true;
+      return failure_.has_value();
+    };
+    const int to = std::get<2>(keys.front());
+    std::condition_variable& arrived = arrived_[size_t(to)];
+    const double timeoutS = timeoutS_[size_t(to)];
+    if (timeoutS <= 0) {
+      arrived.wait(lock, ready);
+    } else if (!arrived.wait_for(lock, std::chrono::duration<double>(timeoutS), ready)) {
+      throw Error(ErrorCode::Transport, "rank " + std::to_string(std::get<1>(keys.front())) + " did not answer rank " + std::to_string(to) +
+                                            " within " + std::to_string(int(timeoutS)) + " s (stopped, stuck or cut off?)");
+    }
+    if (failure_) throw Error(ErrorCode::Transport, *failure_);
+    return found;
+  }
+
   // Wakes every waiting rank when one fails, so no rank hangs on a message that never
   // comes; the first failure's words are what every rank reports.
   void fail(int worldRank, const std::string& what) {
@@ -127,6 +149,13 @@ class InProcessTransport final : public Transport {
   std::vector<uint8_t> recvMessage(int from, int tag) override {
     check(from);
     return network_.take({context_, world_[size_t(from)], world_[size_t(rank_)], tag});
+  }
+
+  int waitForFirst(std::span<const int> from, int tag) override {
+    if (from.empty()) throw Error(ErrorCode::InvalidArgument, "waitForFirst: no rank to wait for");
+    std::vector<MailboxKey> keys;
+    for (const int r : from) check(r), keys.emplace_back(context_, world_[size_t(r)], world_[size_t(rank_)], tag);
+    return from[network_.waitForAny(keys)];
   }
 
   std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) override {

@@ -306,6 +306,20 @@ class MpiTransport final : public Transport {
     return r;
   }
 
+  int waitForFirst(std::span<const int> from, int tag) override {
+    if (from.empty()) throw Error(ErrorCode::InvalidArgument, "waitForFirst: no rank to wait for");
+    int first = -1;
+    pollUntil(*failures_, worldRank(from.front()), [&] {  // a silent rank is named as recv names it
+      for (const int r : from) {
+        int arrived = 0;
+        check(MPI_Iprobe(r, tag, comm_, &arrived, MPI_STATUS_IGNORE), "MPI_Iprobe");
+        if (arrived) return first = r, true;
+      }
+      return false;
+    });
+    return first;
+  }
+
   std::unique_ptr<Transport> subgroup(const std::vector<int>& members) override {
     int index = -1;
     for (size_t i = 0; i < members.size(); ++i)

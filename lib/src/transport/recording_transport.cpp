@@ -155,6 +155,13 @@ std::unique_ptr<PendingReceive> RecordingTransport::irecv(int from, int tag, std
   return pending;
 }
 
+int RecordingTransport::waitForFirst(std::span<const int> from, int tag) {
+  state_->flush();  // waiting is not compute; the receive that follows is recorded
+  const int first = inner_->waitForFirst(from, tag);
+  state_->resume();
+  return first;
+}
+
 std::unique_ptr<Transport> RecordingTransport::subgroup(const std::vector<int>& members) {
   std::string group;
   for (int m : members) {
