@@ -27,7 +27,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         break;
       case 4:
         for (const uint32_t frame : {0u, 1u, 7u}) {
-          if (!sb::detail::messageHeaderProblem(bytes, 20, frame) && bytes.size() < sb::detail::kMessageHeaderBytes) __builtin_trap();
+          uint64_t payload = 0;
+          if (!sb::detail::messageHeaderProblem(bytes, 20, frame, payload) && bytes.size() != sb::detail::kMessageHeaderBytes)
+            __builtin_trap();
         }
         break;
       case 6:

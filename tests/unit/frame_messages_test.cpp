@@ -93,18 +93,22 @@ TEST(FrameMessages, TilesAndGroupsAreCheckedAgainstTheFrameAndScene) {
 }
 
 TEST(FrameMessages, MessageHeadersNameWhatIsWrong) {
-  std::vector<uint8_t> message(kMessageHeaderBytes + 5);
-  writeMessageHeader(std::span<uint8_t, kMessageHeaderBytes>(message.data(), kMessageHeaderBytes), 20, 3, 5);
-  EXPECT_EQ(messageHeaderProblem(message, 20, 3), std::nullopt);
-  EXPECT_EQ(messageHeaderProblem(message, 20, 0), std::nullopt);  // 0: any frame
-  EXPECT_EQ(messageHeaderProblem(message, 30, 3).value_or(""), "a message of the wrong kind");
-  EXPECT_EQ(messageHeaderProblem(message, 20, 4).value_or(""), "a message of frame 3");
-  EXPECT_EQ(messageHeaderProblem({message.data(), message.size() - 1}, 20, 3).value_or(""), "a 5-byte message where 4 were expected");
-  EXPECT_EQ(messageHeaderProblem({message.data(), 23}, 20, 3).value_or(""), "a message shorter than its header");
-  message[4] = 9;  // version
-  EXPECT_EQ(messageHeaderProblem(message, 20, 3).value_or(""), "a message of protocol version 9");
-  message[0] ^= 1;
-  EXPECT_EQ(messageHeaderProblem(message, 20, 3).value_or(""), "a message with a bad magic number");
+  std::vector<uint8_t> header(kMessageHeaderBytes);
+  writeMessageHeader(std::span<uint8_t, kMessageHeaderBytes>(header.data(), kMessageHeaderBytes), 20, 3, 5);
+  uint64_t payload = 0;
+  EXPECT_EQ(messageHeaderProblem(header, 20, 3, payload), std::nullopt);
+  EXPECT_EQ(payload, 5u);
+  EXPECT_EQ(messageHeaderProblem(header, 20, 0, payload), std::nullopt);  // 0: any frame
+  EXPECT_EQ(messageHeaderProblem(header, 30, 3, payload).value_or(""), "a message of the wrong kind");
+  EXPECT_EQ(messageHeaderProblem(header, 20, 4, payload).value_or(""), "a message of frame 3");
+  EXPECT_EQ(messageHeaderProblem({header.data(), 23}, 20, 3, payload).value_or(""), "a header of 23 bytes");
+  header.push_back(0);
+  EXPECT_EQ(messageHeaderProblem(header, 20, 3, payload).value_or(""), "a header of 25 bytes");
+  header.pop_back();
+  header[4] = 9;  // version
+  EXPECT_EQ(messageHeaderProblem(header, 20, 3, payload).value_or(""), "a message of protocol version 9");
+  header[0] ^= 1;
+  EXPECT_EQ(messageHeaderProblem(header, 20, 3, payload).value_or(""), "a message with a bad magic number");
 }
 
 }  // namespace

@@ -22,7 +22,8 @@ class ResponseFeedbackTest : public VulkanTest {
  protected:
   // Each frame's share of the drawn triangles that the late rank drew.
   std::vector<double> lateShares(const Scene& scene, const Camera& camera, bool responseFeedback, const Image& expected) {
-    const ClusterConfig config{.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("4x1"), .responseFeedback = responseFeedback};
+    const ClusterConfig config{
+        .mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("4x1"), .responseFeedback = responseFeedback};
     std::vector<ClusterFrame> frames;
     std::mutex logMutex;
     std::vector<std::string> validation;

@@ -5,7 +5,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "sortboth/geometry.hpp"
@@ -23,6 +25,28 @@ uint32_t bytesPerPixel(PixelFormat format);
 /// "rgba8" or "rgba16f".
 const char* pixelFormatName(PixelFormat format);
 
+namespace detail {
+/// An allocator whose resize leaves new bytes as they are (std::vector would zero them).
+template <typename T>
+struct UnfilledAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = UnfilledAllocator<U>;
+  };
+  UnfilledAllocator() = default;
+  template <typename U>
+  UnfilledAllocator(const UnfilledAllocator<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+}  // namespace detail
+
 /// A premultiplied RGBA picture with optional depth; empty pixels are (0,0,0,0).
 class Image {
  public:
@@ -33,6 +57,9 @@ class Image {
   /// and, unless empty, of `depth` (one float per pixel); throws on a zero size or spans
   /// of the wrong length.
   Image(uint32_t width, uint32_t height, PixelFormat format, std::span<const uint8_t> pixels, std::span<const float> depth = {});
+  /// A width x height image whose pixels are not cleared, for code that writes every one
+  /// of them next (a gather, a decode); throws on a zero size.
+  static Image unfilled(uint32_t width, uint32_t height, PixelFormat format = PixelFormat::Rgba8);
 
   uint32_t width() const { return width_; }
   uint32_t height() const { return height_; }
@@ -66,7 +93,7 @@ class Image {
   uint32_t width_ = 0;
   uint32_t height_ = 0;
   PixelFormat format_ = PixelFormat::Rgba8;
-  std::vector<uint8_t> pixels_;
+  std::vector<uint8_t, detail::UnfilledAllocator<uint8_t>> pixels_;
   std::vector<float> depth_;
 };
 

@@ -52,6 +52,7 @@ class RecordingTransport final : public Transport {
   int size() const override;
   int worldRank(int rank) const override;
   void send(int to, int tag, std::span<const uint8_t> bytes) override;
+  void sendOwned(int to, int tag, std::vector<uint8_t> bytes) override;
   void recv(int from, int tag, std::span<uint8_t> into) override;
   std::vector<uint8_t> recvMessage(int from, int tag) override;
   std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) override;
@@ -68,6 +69,7 @@ class RecordingTransport final : public Transport {
  private:
   RecordingTransport(std::unique_ptr<Transport> inner, std::shared_ptr<State> state, std::string group);
   std::string key(int fromWorld, int toWorld, int tag, bool sending);
+  void recordSend(int to, int tag, uint64_t bytes);  // then the inner send, then state_->resume()
 
   std::unique_ptr<Transport> owned_;
   Transport* inner_;

@@ -55,6 +55,9 @@ class Transport {
   virtual int worldRank(int rank) const = 0;
   /// Sends bytes to `to` with `tag`; returns when the buffer may be reused.
   virtual void send(int to, int tag, std::span<const uint8_t> bytes) = 0;
+  /// Sends bytes it may keep until they are on their way (no copy where the transport can
+  /// send from them; the others copy them as send does).
+  virtual void sendOwned(int to, int tag, std::vector<uint8_t> bytes) { send(to, tag, bytes); }
   /// Receives exactly into.size() bytes from `from` with `tag`; a size mismatch is an error.
   virtual void recv(int from, int tag, std::span<uint8_t> into) = 0;
   /// Receives one message of whatever size it has (variable-size payloads).

@@ -91,12 +91,12 @@ void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first,
     const uint64_t offset = uint64_t{first} * image.width();
     const float* depth = mode == CompositeMode::Depth && image.hasDepth() ? image.depth().data() + offset : nullptr;
     if (mode == CompositeMode::Depth && !depth) {
-      t.send(to, tag, encodeSparse(rowsOf(image, first, count, mode), mode));  // no depth yet: all at the far plane
+      t.sendOwned(to, tag, encodeSparse(rowsOf(image, first, count, mode), mode));  // no depth yet: all at the far plane
       return;
     }
-    t.send(to, tag,
-           encodeActivePixels(image.bytes().data() + offset * bytesPerPixel(image.format()), depth, uint64_t{count} * image.width(),
-                              bytesPerPixel(image.format())));
+    t.sendOwned(to, tag,
+                encodeActivePixels(image.bytes().data() + offset * bytesPerPixel(image.format()), depth, uint64_t{count} * image.width(),
+                                   bytesPerPixel(image.format())));
     return;
   }
   // Dense rows are contiguous in the image: colour goes straight from it; depth mode

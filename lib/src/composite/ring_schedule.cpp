@@ -77,7 +77,7 @@ class RingSchedule final : public CompositingSchedule {
       append(back, sparse);
       if (front) append(*front, false);
     }
-    t.send(to, tag, bytes);
+    t.sendOwned(to, tag, std::move(bytes));
   }
 
   static std::pair<Image, std::optional<Image>> receive(Transport& t, int from, int tag, uint32_t width, uint32_t rows, PixelFormat format,

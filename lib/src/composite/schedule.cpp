@@ -1,8 +1,11 @@
 // The common part of every schedule: checks, depth order, timing, the gather, the
 // registry, and the C++ reference.
+#include <algorithm>
 #include <cstring>
 #include <chrono>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "composite/active_pixels.hpp"
 #include "composite/pieces.hpp"
@@ -95,14 +98,21 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
     transport.send(job.gatherRank, kGatherHeaderTag, {reinterpret_cast<const uint8_t*>(header), sizeof header});
     if (asRuns) {
       const Image& strip = *result.strip;
-      transport.send(job.gatherRank, kGatherDataTag,
-                     detail::encodeActivePixels(strip.bytes().data(), nullptr, strip.pixelCount(), bytesPerPixel(strip.format())));
+      transport.sendOwned(job.gatherRank, kGatherDataTag,
+                          detail::encodeActivePixels(strip.bytes().data(), nullptr, strip.pixelCount(), bytesPerPixel(strip.format())));
     } else if (rows > 0) {
       transport.send(job.gatherRank, kGatherDataTag, result.strip->bytes());  // straight from the strip
     }
   } else {
-    Image image(layer.width(), layer.height(), layer.format());
-    if (rows > 0) pasteTile(image, *result.strip, 0, result.firstRow);  // strips keep the layer's format
+    // Not cleared first: every row is written once (a strip's active runs with the empty
+    // pixels between them), and rows no strip reported are cleared at the end.
+    Image image = Image::unfilled(layer.width(), layer.height(), layer.format());
+    const uint64_t rowBytes = image.rowBytes();
+    std::vector<std::pair<uint32_t, uint32_t>> written;  // [first, end) rows
+    if (rows > 0) {                                      // colour only: the gathered tile has no depth
+      std::memcpy(image.bytes().data() + uint64_t{result.firstRow} * rowBytes, result.strip->bytes().data(), uint64_t{rows} * rowBytes);
+      written.emplace_back(result.firstRow, result.firstRow + rows);
+    }
     for (int r = 0; r < n; ++r) {
       if (r == transport.rank()) continue;
       uint32_t header[2];
@@ -113,16 +123,28 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
       if (uint64_t{header[0]} + header[1] > layer.height()) {
         throw Error(ErrorCode::Transport, "composite: rank " + std::to_string(r) + " reported rows outside the image");
       }
-      const std::span<uint8_t> rowsOf =
-          image.bytes().subspan(uint64_t{header[0]} * image.rowBytes(), uint64_t{header[1]} * image.rowBytes());
-      if (asRuns) {  // only the active runs are copied; the rest of the image is already empty
+      const std::span<uint8_t> rowsOf = image.bytes().subspan(uint64_t{header[0]} * rowBytes, uint64_t{header[1]} * rowBytes);
+      if (asRuns) {
         const uint32_t bpp = bytesPerPixel(image.format());
-        detail::forEachActiveRun(
-            transport.recvMessage(r, kGatherDataTag), uint64_t{header[1]} * image.width(), bpp, false,
-            [&](const detail::ActiveRun& run) { std::memcpy(rowsOf.data() + run.pixel * bpp, run.colour, run.count * bpp); });
+        uint64_t done = 0;  // pixels of these rows written so far
+        detail::forEachActiveRun(transport.recvMessage(r, kGatherDataTag), uint64_t{header[1]} * image.width(), bpp, false,
+                                 [&](const detail::ActiveRun& run) {
+                                   std::memset(rowsOf.data() + done * bpp, 0, (run.pixel - done) * bpp);
+                                   if (run.count > 0) std::memcpy(rowsOf.data() + run.pixel * bpp, run.colour, run.count * bpp);
+                                   done = run.pixel + run.count;
+                                 });
+        std::memset(rowsOf.data() + done * bpp, 0, rowsOf.size() - done * bpp);
       } else {
         transport.recv(r, kGatherDataTag, rowsOf);  // strips are whole rows: straight into the image
       }
+      written.emplace_back(header[0], header[0] + header[1]);
+    }
+    std::sort(written.begin(), written.end());
+    uint32_t cleared = 0;  // rows before this are written or cleared
+    written.emplace_back(layer.height(), layer.height());
+    for (const auto& [first, end] : written) {
+      if (first > cleared) std::memset(image.bytes().data() + uint64_t{cleared} * rowBytes, 0, uint64_t{first - cleared} * rowBytes);
+      cleared = std::max(cleared, end);
     }
     result.image = std::move(image);
   }

@@ -35,6 +35,16 @@ Image::Image(uint32_t width, uint32_t height, PixelFormat format, std::span<cons
   depth_.assign(depth.begin(), depth.end());
 }
 
+Image Image::unfilled(uint32_t width, uint32_t height, PixelFormat format) {
+  if (width == 0 || height == 0) {
+    throw Error(ErrorCode::InvalidArgument, "image size must be positive, got " + std::to_string(width) + "x" + std::to_string(height));
+  }
+  Image image;
+  image.width_ = width, image.height_ = height, image.format_ = format;
+  image.pixels_.resize(image.pixelCount() * bytesPerPixel(format));  // left as the allocator found them
+  return image;
+}
+
 glm::vec4 Image::pixelValue(uint32_t x, uint32_t y) const {
   const uint8_t* p = pixel(x, y);
   if (format_ == PixelFormat::Rgba8) return glm::vec4(p[0], p[1], p[2], p[3]) / 255.0f;

@@ -430,9 +430,9 @@ struct ClusterRenderer::Impl {
         heads->send(0, detail::tags::kTile, out.tile->bytes());
       } else {
         const auto encodeStart = Clock::now();
-        const std::vector<uint8_t> message = detail::encodeDisplayTile(*out.tile, config.displayCompression);
+        std::vector<uint8_t> message = detail::encodeDisplayTile(*out.tile, config.displayCompression);
         out.report.tileEncodeMs = msSince(encodeStart);
-        heads->send(0, detail::tags::kTile, message);
+        heads->sendOwned(0, detail::tags::kTile, std::move(message));
       }
       if (command.overlay) heads->send(0, detail::tags::kOverlay, out.overlay->bytes());
     }

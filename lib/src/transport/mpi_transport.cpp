@@ -9,6 +9,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstring>
 #include <list>
@@ -24,6 +25,7 @@ namespace sb {
 
 struct MpiSession::Unfinished {
   std::vector<std::unique_ptr<uint8_t[]>> buffers;
+  std::vector<std::vector<uint8_t>> messages;  // headers and payloads of unfinished sends
   std::vector<std::unique_ptr<std::string>> texts;
 };
 
@@ -214,15 +216,19 @@ class MpiTransport final : public Transport {
   ~MpiTransport() override {
     for (auto& pending : sends_) {
       if (!failures_->failure) {
-        MPI_Wait(&pending.request, MPI_STATUS_IGNORE);
+        MPI_Waitall(2, pending.requests, MPI_STATUSES_IGNORE);
         continue;
       }
       // After a failure the receiver may never post its receive: do not wait for it. The
-      // buffer stays with the session until MPI_Finalize since a started transfer may
-      // still read it.
+      // buffers stay with the session until MPI_Finalize since a started transfer may
+      // still read them.
       int done = 0;
-      MPI_Test(&pending.request, &done, MPI_STATUS_IGNORE);
-      if (!done) MPI_Request_free(&pending.request), failures_->unfinished->buffers.push_back(std::move(pending.buffer));
+      MPI_Testall(2, pending.requests, &done, MPI_STATUSES_IGNORE);
+      if (done) continue;
+      for (MPI_Request& r : pending.requests)
+        if (r != MPI_REQUEST_NULL) MPI_Request_free(&r);
+      failures_->unfinished->messages.push_back(std::move(pending.header));
+      failures_->unfinished->messages.push_back(std::move(pending.payload));
     }
     if (owned_) MPI_Comm_free(&comm_);
   }
@@ -233,42 +239,48 @@ class MpiTransport final : public Transport {
   LinkCounters& counters() override { return *counters_; }
   void setFrameId(uint32_t frame) override { frame_ = frame; }
 
+  // A message is two MPI messages with the same tag, which MPI keeps in order: the
+  // header, then (unless empty) the payload straight from its buffer, received straight
+  // into its destination. One message with the header in front cost a copy on each side.
   void send(int to, int tag, std::span<const uint8_t> bytes) override {
+    sendOwned(to, tag, std::vector<uint8_t>(bytes.begin(), bytes.end()));  // the caller may reuse bytes at once
+  }
+
+  void sendOwned(int to, int tag, std::vector<uint8_t> bytes) override {
     reap();
     if (bytes.size() > kMaxMessageBytes) {
       throw Error(ErrorCode::Transport, "a message of " + std::to_string(bytes.size()) + " bytes to rank " + std::to_string(worldRank(to)) +
                                             " is larger than MPI's " + std::to_string(kMaxMessageBytes) + "-byte limit (a smaller frame?)");
     }
-    Pending p;
-    p.size = kHeader + bytes.size();
-    p.buffer.reset(new uint8_t[p.size]);  // not zero-filled: every byte is written next
-    detail::writeMessageHeader(std::span<uint8_t, kHeader>(p.buffer.get(), kHeader), tag, frame_, bytes.size());
-    if (!bytes.empty()) std::memcpy(p.buffer.get() + kHeader, bytes.data(), bytes.size());
-    sends_.push_back(std::move(p));
-    Pending& last = sends_.back();
-    check(MPI_Isend(last.buffer.get(), static_cast<int>(last.size), MPI_BYTE, to, tag, comm_, &last.request), "MPI_Isend");
-    counters_->add(worldRank(rank_), worldRank(to), bytes.size());
+    Pending& p = sends_.emplace_back();
+    p.header.resize(kHeader);
+    detail::writeMessageHeader(std::span<uint8_t, kHeader>(p.header.data(), kHeader), tag, frame_, bytes.size());
+    p.payload = std::move(bytes);
+    check(MPI_Isend(p.header.data(), int(kHeader), MPI_BYTE, to, tag, comm_, &p.requests[0]), "MPI_Isend");
+    if (!p.payload.empty())
+      check(MPI_Isend(p.payload.data(), int(p.payload.size()), MPI_BYTE, to, tag, comm_, &p.requests[1]), "MPI_Isend");
+    counters_->add(worldRank(rank_), worldRank(to), p.payload.size());
   }
 
   void recv(int from, int tag, std::span<uint8_t> into) override {
-    const size_t size = kHeader + into.size();
-    const std::unique_ptr<uint8_t[]> buffer(new uint8_t[size]);  // not zero-filled: MPI writes it
-    MPI_Status status;
-    probe(from, tag, status);
-    check(MPI_Recv(buffer.get(), static_cast<int>(size), MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
-    unpack({buffer.get(), size}, status, from, tag, into);
+    const uint64_t size = receiveHeader(from, tag);
+    if (size != into.size())
+      fail(from, tag, "a " + std::to_string(size) + "-byte message where " + std::to_string(into.size()) + " were expected");
+    receivePayload(from, tag, into);
   }
 
   std::vector<uint8_t> recvMessage(int from, int tag) override {
+    const uint64_t size = receiveHeader(from, tag);
+    if (size == 0) return {};
     MPI_Status status;
-    probe(from, tag, status);
+    probe(from, tag, status);  // the payload's real size, before anything is allocated for it
     int count = 0;
     MPI_Get_count(&status, MPI_BYTE, &count);
-    const auto size = size_t(std::max(count, 0));
-    const std::unique_ptr<uint8_t[]> buffer(new uint8_t[std::max<size_t>(size, 1)]);  // not zero-filled: MPI writes it
-    check(MPI_Recv(buffer.get(), count, MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
-    validate({buffer.get(), size}, from, tag);
-    return std::vector<uint8_t>(buffer.get() + kHeader, buffer.get() + size);
+    if (uint64_t(std::max(count, 0)) != size)
+      fail(from, tag, "a payload of " + std::to_string(count) + " bytes under a header of " + std::to_string(size));
+    std::vector<uint8_t> bytes(size);
+    receivePayload(from, tag, bytes);
+    return bytes;
   }
 
   std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) override {
@@ -276,33 +288,37 @@ class MpiTransport final : public Transport {
       MpiTransport* self;
       int from, tag;
       std::span<uint8_t> into;
-      std::unique_ptr<uint8_t[]> buffer;
-      size_t size = 0;
-      MPI_Request request = MPI_REQUEST_NULL;
+      std::array<uint8_t, kHeader> header;
+      MPI_Request requests[2] = {MPI_REQUEST_NULL, MPI_REQUEST_NULL};
       bool done = false;
       ~Receive() override {
-        if (done || request == MPI_REQUEST_NULL) return;
-        // Never waited for (or the wait threw): withdraw the receive before its buffer goes.
-        int finished = 0;
-        MPI_Test(&request, &finished, MPI_STATUS_IGNORE);
-        if (!finished) MPI_Cancel(&request), MPI_Wait(&request, MPI_STATUS_IGNORE);
+        if (done) return;
+        // Never waited for (or the wait threw): withdraw the receives before their buffers go.
+        for (MPI_Request& r : requests) {
+          if (r == MPI_REQUEST_NULL) continue;
+          int finished = 0;
+          MPI_Test(&r, &finished, MPI_STATUS_IGNORE);
+          if (!finished) MPI_Cancel(&r), MPI_Wait(&r, MPI_STATUS_IGNORE);
+        }
       }
       void wait() override {
-        MPI_Status status;
+        MPI_Status status[2];
         pollUntil(*self->failures_, self->worldRank(from), [&] {
           int finished = 0;
-          check(MPI_Test(&request, &finished, &status), "MPI_Test");
+          check(MPI_Testall(2, requests, &finished, status), "MPI_Testall");
           return finished != 0;
         });
         done = true;
-        self->unpack({buffer.get(), size}, status, from, tag, into);
+        const uint64_t size = self->checkHeader(header, from, tag);
+        int count = 0;
+        if (!into.empty()) MPI_Get_count(&status[1], MPI_BYTE, &count);
+        if (size != into.size() || uint64_t(std::max(count, 0)) != into.size()) self->fail(from, tag, "a message of the wrong size");
       }
     };
     auto r = std::make_unique<Receive>();
     r->self = this, r->from = from, r->tag = tag, r->into = into;
-    r->size = kHeader + into.size();
-    r->buffer.reset(new uint8_t[r->size]);  // not zero-filled: MPI writes it
-    check(MPI_Irecv(r->buffer.get(), static_cast<int>(r->size), MPI_BYTE, from, tag, comm_, &r->request), "MPI_Irecv");
+    check(MPI_Irecv(r->header.data(), int(kHeader), MPI_BYTE, from, tag, comm_, &r->requests[0]), "MPI_Irecv");
+    if (!into.empty()) check(MPI_Irecv(into.data(), int(into.size()), MPI_BYTE, from, tag, comm_, &r->requests[1]), "MPI_Irecv");
     return r;
   }
 
@@ -337,9 +353,8 @@ class MpiTransport final : public Transport {
 
  private:
   struct Pending {
-    std::unique_ptr<uint8_t[]> buffer;  // header + payload, alive until the send completes
-    size_t size = 0;
-    MPI_Request request = MPI_REQUEST_NULL;
+    std::vector<uint8_t> header, payload;  // alive until both sends complete
+    MPI_Request requests[2] = {MPI_REQUEST_NULL, MPI_REQUEST_NULL};
   };
 
   // Waits for a matching message to be there (MPI_Probe would busy-poll a core).
@@ -351,10 +366,49 @@ class MpiTransport final : public Transport {
     });
   }
 
+  // The next header from `from`, checked; returns its payload size.
+  uint64_t receiveHeader(int from, int tag) {
+    MPI_Status status;
+    probe(from, tag, status);
+    int count = 0;
+    MPI_Get_count(&status, MPI_BYTE, &count);
+    if (count != int(kHeader)) fail(from, tag, "a message shorter or longer than its header");
+    std::array<uint8_t, kHeader> header;
+    check(MPI_Recv(header.data(), int(kHeader), MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
+    return checkHeader(header, from, tag);
+  }
+
+  uint64_t checkHeader(const std::array<uint8_t, kHeader>& header, int from, int tag) const {
+    uint64_t size = 0;
+    if (const auto problem = detail::messageHeaderProblem(header, tag, frame_, size)) fail(from, tag, *problem);
+    return size;
+  }
+
+  // The payload after its header, straight into `into` (its size already checked).
+  void receivePayload(int from, int tag, std::span<uint8_t> into) {
+    if (into.empty()) return;
+    MPI_Request request = MPI_REQUEST_NULL;
+    check(MPI_Irecv(into.data(), int(into.size()), MPI_BYTE, from, tag, comm_, &request), "MPI_Irecv");
+    MPI_Status status;
+    try {
+      pollUntil(*failures_, worldRank(from), [&] {
+        int finished = 0;
+        check(MPI_Test(&request, &finished, &status), "MPI_Test");
+        return finished != 0;
+      });
+    } catch (...) {
+      MPI_Cancel(&request), MPI_Wait(&request, MPI_STATUS_IGNORE);  // into may go away
+      throw;
+    }
+    int count = 0;
+    MPI_Get_count(&status, MPI_BYTE, &count);
+    if (uint64_t(std::max(count, 0)) != into.size()) fail(from, tag, "a payload of the wrong size");
+  }
+
   void reap() {
     for (auto it = sends_.begin(); it != sends_.end();) {
       int done = 0;
-      MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
+      MPI_Testall(2, it->requests, &done, MPI_STATUSES_IGNORE);
       it = done ? sends_.erase(it) : std::next(it);
     }
   }
@@ -362,19 +416,6 @@ class MpiTransport final : public Transport {
   [[noreturn]] void fail(int from, int tag, const std::string& what) const {
     throw Error(ErrorCode::Transport, "rank " + std::to_string(worldRank(rank_)) + " got " + what + " from rank " +
                                           std::to_string(worldRank(from)) + " (kind " + std::to_string(tag) + ")");
-  }
-
-  void validate(std::span<const uint8_t> message, int from, int tag) const {
-    if (const auto problem = detail::messageHeaderProblem(message, tag, frame_)) fail(from, tag, *problem);
-  }
-
-  void unpack(std::span<const uint8_t> buffer, const MPI_Status& status, int from, int tag, std::span<uint8_t> into) const {
-    int count = 0;
-    MPI_Get_count(&status, MPI_BYTE, &count);
-    const auto size = std::min(buffer.size(), size_t(std::max(count, 0)));
-    validate(buffer.first(size), from, tag);
-    if (size - kHeader != into.size()) fail(from, tag, "a message of the wrong size");
-    std::memcpy(into.data(), buffer.data() + kHeader, into.size());
   }
 
   MPI_Comm comm_;

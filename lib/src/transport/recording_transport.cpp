@@ -105,12 +105,22 @@ std::string RecordingTransport::key(int fromWorld, int toWorld, int tag, bool se
   return kind + "|" + std::to_string(n);
 }
 
-void RecordingTransport::send(int to, int tag, std::span<const uint8_t> bytes) {
+void RecordingTransport::recordSend(int to, int tag, uint64_t bytes) {
   state_->flush();
   const int me = state_->trace.rank, peer = inner_->worldRank(to);
   state_->trace.ops.push_back(
-      {.kind = TraceOp::Kind::Send, .wallMs = wallMs(), .peer = peer, .bytes = bytes.size(), .key = key(me, peer, tag, true)});
+      {.kind = TraceOp::Kind::Send, .wallMs = wallMs(), .peer = peer, .bytes = bytes, .key = key(me, peer, tag, true)});
+}
+
+void RecordingTransport::send(int to, int tag, std::span<const uint8_t> bytes) {
+  recordSend(to, tag, bytes.size());
   inner_->send(to, tag, bytes);
+  state_->resume();
+}
+
+void RecordingTransport::sendOwned(int to, int tag, std::vector<uint8_t> bytes) {
+  recordSend(to, tag, bytes.size());
+  inner_->sendOwned(to, tag, std::move(bytes));
   state_->resume();
 }
 
