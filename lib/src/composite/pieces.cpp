@@ -130,7 +130,6 @@ void receiveBehind(Transport& t, int from, int tag, Image& front, const Composit
     return;
   }
   const bool depth = mode == CompositeMode::Depth;
-  std::vector<uint8_t> behind;  // over: the run's back pixels, composited under front
   std::vector<float> runDepth;  // depth: the run's depths (the message is not float-aligned)
   uint8_t* colour = front.bytes().data();
   float* z = depth ? front.depth().data() : nullptr;
@@ -142,9 +141,7 @@ void receiveBehind(Transport& t, int from, int tag, Image& front, const Composit
       std::memcpy(runDepth.data(), run.depth, run.count * 4);
       mergeNearer(colour + run.pixel * 4, z + run.pixel, run.colour, runDepth.data(), run.count, 4);  // ties keep front
     } else {
-      behind.assign(run.colour, run.colour + run.count * 4);
-      overRgba8Into(colour + run.pixel * 4, behind.data(), behind.size());
-      std::memcpy(colour + run.pixel * 4, behind.data(), behind.size());
+      overRgba8Under(colour + run.pixel * 4, run.colour, run.count * 4);
     }
   });
 }

@@ -39,16 +39,16 @@ void overRgba16F(const uint8_t* front, const uint8_t* back, uint8_t* out, uint64
 
 namespace {
 
-// acc = front over acc for `bytes` bytes of RGBA8: out = min(255, f + round((255 - f.a) * b
-// / 255)), exact integer arithmetic in 16-bit lanes (x = t * a + 128 <= 65153; (x + (x >> 8)) >> 8 = round(t * a / 255); the clamped
-// sum is a saturating byte add).
-void overIntoGeneric(const uint8_t* front, uint8_t* acc, size_t bytes) {
+// out = front over back for `bytes` bytes of RGBA8 (out may be front or back): min(255, f +
+// round((255 - f.a) * b / 255)), exact integer arithmetic in 16-bit lanes (x = t * b + 128
+// <= 65153; (x + (x >> 8)) >> 8 = round(t * b / 255); the clamped sum is a saturating byte add).
+void overGeneric(const uint8_t* front, const uint8_t* back, uint8_t* out, size_t bytes) {
   for (size_t k = 0; k < bytes; k += 4) {
     const uint16_t t = static_cast<uint16_t>(255u - front[k + 3]);
     for (size_t c = k; c < k + 4; ++c) {
-      const uint16_t x = static_cast<uint16_t>(t * acc[c] + 128u);
+      const uint16_t x = static_cast<uint16_t>(t * back[c] + 128u);
       const uint16_t sum = static_cast<uint16_t>(front[c] + ((x + (x >> 8)) >> 8));
-      acc[c] = static_cast<uint8_t>(sum > 255u ? 255u : sum);
+      out[c] = static_cast<uint8_t>(sum > 255u ? 255u : sum);
     }
   }
 }
@@ -62,45 +62,45 @@ __attribute__((target("avx2"))) inline __m256i roundedProductAvx2(__m256i t, __m
   return _mm256_srli_epi16(_mm256_add_epi16(x, _mm256_srli_epi16(x, 8)), 8);
 }
 
-__attribute__((target("avx2"))) void overIntoAvx2(const uint8_t* front, uint8_t* acc, size_t bytes) {
+__attribute__((target("avx2"))) void overAvx2(const uint8_t* front, const uint8_t* back, uint8_t* out, size_t bytes) {
   const __m256i alpha = _mm256_setr_epi8(3, 3, 3, 3, 7, 7, 7, 7, 11, 11, 11, 11, 15, 15, 15, 15,  //
                                          3, 3, 3, 3, 7, 7, 7, 7, 11, 11, 11, 11, 15, 15, 15, 15);
   const __m256i zero = _mm256_setzero_si256(), ones = _mm256_set1_epi8(-1), half = _mm256_set1_epi16(128);
   size_t k = 0;
   for (; k + 32 <= bytes; k += 32) {
     const __m256i f = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(front + k));
-    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(acc + k));
+    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(back + k));
     const __m256i t = _mm256_xor_si256(_mm256_shuffle_epi8(f, alpha), ones);  // 255 - alpha, per channel
     // Rendered layers are mostly opaque or empty pixels: t = 0 gives f exactly, t = 255
     // gives f + a exactly (round(255 a / 255) = a), both without the 16-bit products.
     const int opaque = _mm256_movemask_epi8(_mm256_cmpeq_epi8(t, zero));
     if (opaque == -1) {
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + k), f);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + k), f);
       continue;
     }
     if (_mm256_movemask_epi8(_mm256_cmpeq_epi8(t, ones)) == -1) {
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + k), _mm256_adds_epu8(f, a));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + k), _mm256_adds_epu8(f, a));
       continue;
     }
     const __m256i low = roundedProductAvx2(_mm256_unpacklo_epi8(t, zero), _mm256_unpacklo_epi8(a, zero), half);
     const __m256i high = roundedProductAvx2(_mm256_unpackhi_epi8(t, zero), _mm256_unpackhi_epi8(a, zero), half);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(acc + k), _mm256_adds_epu8(f, _mm256_packus_epi16(low, high)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + k), _mm256_adds_epu8(f, _mm256_packus_epi16(low, high)));
   }
-  overIntoGeneric(front + k, acc + k, bytes - k);
+  overGeneric(front + k, back + k, out + k, bytes - k);
 }
 #endif
 
-using OverInto = void (*)(const uint8_t*, uint8_t*, size_t);
+using Over = void (*)(const uint8_t*, const uint8_t*, uint8_t*, size_t);
 
-OverInto chooseOverInto() {
+Over chooseOver() {
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (__builtin_cpu_supports("avx2")) return overIntoAvx2;
+  if (__builtin_cpu_supports("avx2")) return overAvx2;
 #endif
-  return overIntoGeneric;
+  return overGeneric;
 }
 
-OverInto overIntoChosen() {
-  static const OverInto chosen = chooseOverInto();  // the CPU does not change
+Over overChosen() {
+  static const Over chosen = chooseOver();  // the CPU does not change
   return chosen;
 }
 
@@ -108,7 +108,7 @@ OverInto overIntoChosen() {
 // cache while every layer is composited into it, so each layer is read once (the memory
 // floor) and the result is bit-identical to pairwise compositing.
 Image compositeRgba8Layers(std::span<const Image> layers) {
-  const OverInto overInto = overIntoChosen();
+  const Over over = overChosen();
   constexpr size_t kChunk = 1024;  // pixels: every layer's chunk and the accumulator fit in L1/L2
   const Image& back = layers.back();
   Image out(back.width(), back.height(), PixelFormat::Rgba8);
@@ -117,7 +117,7 @@ Image compositeRgba8Layers(std::span<const Image> layers) {
   for (uint64_t start = 0; start < pixels; start += kChunk) {
     const size_t bytes = static_cast<size_t>(std::min<uint64_t>(kChunk, pixels - start)) * 4;
     std::memcpy(acc, back.bytes().data() + start * 4, bytes);
-    for (size_t l = layers.size() - 1; l-- > 0;) overInto(layers[l].bytes().data() + start * 4, acc, bytes);
+    for (size_t l = layers.size() - 1; l-- > 0;) over(layers[l].bytes().data() + start * 4, acc, acc, bytes);
     std::memcpy(out.bytes().data() + start * 4, acc, bytes);
   }
   return out;
@@ -127,10 +127,9 @@ Image compositeRgba8Layers(std::span<const Image> layers) {
 
 Image compositeOver(const Image& front, const Image& back) {
   requireSameShape(front, back, "compositeOver");
-  if (front.format() == PixelFormat::Rgba8) {  // the one-pass kernel's arithmetic, into a copy of back
-    Image out(back);
-    out.clearDepth();
-    overIntoChosen()(front.bytes().data(), out.bytes().data(), out.bytes().size());
+  if (front.format() == PixelFormat::Rgba8) {  // the one-pass kernel's arithmetic, every pixel written
+    Image out = Image::unfilled(back.width(), back.height(), PixelFormat::Rgba8);
+    overChosen()(front.bytes().data(), back.bytes().data(), out.bytes().data(), out.bytes().size());
     return out;
   }
   Image out(front.width(), front.height(), front.format());
@@ -170,7 +169,8 @@ Image compositeByDepth(std::span<const Image> layers) {
 
 namespace detail {
 
-void overRgba8Into(const uint8_t* front, uint8_t* acc, size_t bytes) { overIntoChosen()(front, acc, bytes); }
+void overRgba8Into(const uint8_t* front, uint8_t* acc, size_t bytes) { overChosen()(front, acc, acc, bytes); }
+void overRgba8Under(uint8_t* front, const uint8_t* back, size_t bytes) { overChosen()(front, back, front, bytes); }
 
 }  // namespace detail
 }  // namespace sb

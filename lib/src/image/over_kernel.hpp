@@ -8,5 +8,7 @@ namespace sb::detail {
 
 /// acc = front over acc for `bytes` bytes of premultiplied RGBA8 (exact, as compositeOver).
 void overRgba8Into(const uint8_t* front, uint8_t* acc, size_t bytes);
+/// front = front over back, in place in the front run (exact, as compositeOver).
+void overRgba8Under(uint8_t* front, const uint8_t* back, size_t bytes);
 
 }  // namespace sb::detail
