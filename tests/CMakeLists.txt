@@ -147,6 +147,12 @@ foreach(failing 0 2)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/cluster_failure_test.cmake)
   set_tests_properties(mpi.cluster.failure_on_rank_${failing}_reaches_every_rank PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 90 RUN_SERIAL TRUE)
 endforeach()
+add_executable(mpi_transport_program mpi/transport_main.cpp)
+target_link_libraries(mpi_transport_program PRIVATE sortboth::sortboth sortboth::mpi fmt::fmt)
+add_test(NAME mpi.transport.payloads_order_and_mismatches
+  COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --bind-to none -np 3 $<TARGET_FILE:mpi_transport_program>)
+set_tests_properties(mpi.transport.payloads_order_and_mismatches PROPERTIES LABELS mpi ENVIRONMENT "${mpi_env}" TIMEOUT 60
+                     PASS_REGULAR_EXPRESSION "transport: ok")
 add_test(NAME mpi.viewer.resume_after_kill
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/resume_test.sh $<TARGET_FILE:sortboth-viewer> ${MPIEXEC_EXECUTABLE}
           $<TARGET_FILE:compare_images> ${CMAKE_CURRENT_BINARY_DIR}/mpi-resume)

@@ -113,8 +113,12 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
       std::memcpy(image.bytes().data() + uint64_t{result.firstRow} * rowBytes, result.strip->bytes().data(), uint64_t{rows} * rowBytes);
       written.emplace_back(result.firstRow, result.firstRow + rows);
     }
-    for (int r = 0; r < n; ++r) {
-      if (r == transport.rank()) continue;
+    std::vector<int> waiting;  // strips are taken in the order they arrive
+    for (int r = 0; r < n; ++r)
+      if (r != transport.rank()) waiting.push_back(r);
+    while (!waiting.empty()) {
+      const int r = transport.waitForFirst(waiting, kGatherHeaderTag);
+      waiting.erase(std::find(waiting.begin(), waiting.end(), r));
       uint32_t header[2];
       transport.recv(r, kGatherHeaderTag, {reinterpret_cast<uint8_t*>(header), sizeof header});
       const bool asRuns = (header[1] & kRunsFlag) != 0;

@@ -36,6 +36,7 @@ constexpr int kFailureTag = 1;                               // on the failure c
 constexpr int kPingTag = 2, kPongTag = 3;                    // liveness checks, on it too
 constexpr size_t kMaxFailureText = 2048;                     // small enough to be sent eagerly
 constexpr size_t kMaxMessageBytes = size_t(INT32_MAX) - 64;  // MPI counts are int
+constexpr size_t kInlineBytes = 4096 - kHeader;              // with its header, one eager message (OpenMPI's shared memory)
 
 void check(int code, const char* call) {
   if (code != MPI_SUCCESS) {
@@ -239,47 +240,45 @@ class MpiTransport final : public Transport {
   LinkCounters& counters() override { return *counters_; }
   void setFrameId(uint32_t frame) override { frame_ = frame; }
 
-  // A message is two MPI messages with the same tag, which MPI keeps in order: the
-  // header, then (unless empty) the payload straight from its buffer, received straight
-  // into its destination. One message with the header in front cost a copy on each side.
+  // A payload of up to kInlineBytes travels behind its header in one MPI message. A larger
+  // one is a second MPI message with the same tag (MPI keeps the two in order), sent
+  // straight from its buffer and received straight into its destination: with the header
+  // in front of it, it cost a copy on each side.
   void send(int to, int tag, std::span<const uint8_t> bytes) override {
+    if (bytes.size() <= kInlineBytes) return sendInline(to, tag, bytes);
     sendOwned(to, tag, std::vector<uint8_t>(bytes.begin(), bytes.end()));  // the caller may reuse bytes at once
   }
 
   void sendOwned(int to, int tag, std::vector<uint8_t> bytes) override {
-    reap();
+    if (bytes.size() <= kInlineBytes) return sendInline(to, tag, bytes);
     if (bytes.size() > kMaxMessageBytes) {
       throw Error(ErrorCode::Transport, "a message of " + std::to_string(bytes.size()) + " bytes to rank " + std::to_string(worldRank(to)) +
                                             " is larger than MPI's " + std::to_string(kMaxMessageBytes) + "-byte limit (a smaller frame?)");
     }
+    reap();
     Pending& p = sends_.emplace_back();
     p.header.resize(kHeader);
     detail::writeMessageHeader(std::span<uint8_t, kHeader>(p.header.data(), kHeader), tag, frame_, bytes.size());
     p.payload = std::move(bytes);
     check(MPI_Isend(p.header.data(), int(kHeader), MPI_BYTE, to, tag, comm_, &p.requests[0]), "MPI_Isend");
-    if (!p.payload.empty())
-      check(MPI_Isend(p.payload.data(), int(p.payload.size()), MPI_BYTE, to, tag, comm_, &p.requests[1]), "MPI_Isend");
+    check(MPI_Isend(p.payload.data(), int(p.payload.size()), MPI_BYTE, to, tag, comm_, &p.requests[1]), "MPI_Isend");
     counters_->add(worldRank(rank_), worldRank(to), p.payload.size());
   }
 
   void recv(int from, int tag, std::span<uint8_t> into) override {
-    const uint64_t size = receiveHeader(from, tag);
-    if (size != into.size())
-      fail(from, tag, "a " + std::to_string(size) + "-byte message where " + std::to_string(into.size()) + " were expected");
-    receivePayload(from, tag, into);
+    receive(from, tag, [&](uint64_t size) {
+      if (size != into.size())
+        fail(from, tag, "a " + std::to_string(size) + "-byte message where " + std::to_string(into.size()) + " were expected");
+      return into;
+    });
   }
 
   std::vector<uint8_t> recvMessage(int from, int tag) override {
-    const uint64_t size = receiveHeader(from, tag);
-    if (size == 0) return {};
-    MPI_Status status;
-    probe(from, tag, status);  // the payload's real size, before anything is allocated for it
-    int count = 0;
-    MPI_Get_count(&status, MPI_BYTE, &count);
-    if (uint64_t(std::max(count, 0)) != size)
-      fail(from, tag, "a payload of " + std::to_string(count) + " bytes under a header of " + std::to_string(size));
-    std::vector<uint8_t> bytes(size);
-    receivePayload(from, tag, bytes);
+    std::vector<uint8_t> bytes;
+    receive(from, tag, [&](uint64_t size) {
+      bytes.resize(size);
+      return std::span<uint8_t>(bytes);
+    });
     return bytes;
   }
 
@@ -288,7 +287,7 @@ class MpiTransport final : public Transport {
       MpiTransport* self;
       int from, tag;
       std::span<uint8_t> into;
-      std::array<uint8_t, kHeader> header;
+      std::array<uint8_t, kHeader + kInlineBytes> message;  // the header, and an inline payload
       MPI_Request requests[2] = {MPI_REQUEST_NULL, MPI_REQUEST_NULL};
       bool done = false;
       ~Receive() override {
@@ -309,16 +308,22 @@ class MpiTransport final : public Transport {
           return finished != 0;
         });
         done = true;
-        const uint64_t size = self->checkHeader(header, from, tag);
-        int count = 0;
-        if (!into.empty()) MPI_Get_count(&status[1], MPI_BYTE, &count);
-        if (size != into.size() || uint64_t(std::max(count, 0)) != into.size()) self->fail(from, tag, "a message of the wrong size");
+        int count = 0, payload = 0;
+        MPI_Get_count(&status[0], MPI_BYTE, &count);
+        if (count < int(kHeader)) self->fail(from, tag, "a message shorter than its header");
+        const uint64_t size = self->checkHeader({message.data(), kHeader}, from, tag);
+        const bool inlined = into.size() <= kInlineBytes;
+        if (inlined) payload = count - int(kHeader);
+        if (!inlined) MPI_Get_count(&status[1], MPI_BYTE, &payload);
+        if (size != into.size() || uint64_t(std::max(payload, 0)) != into.size()) self->fail(from, tag, "a message of the wrong size");
+        if (inlined && !into.empty()) std::memcpy(into.data(), message.data() + kHeader, into.size());
       }
     };
     auto r = std::make_unique<Receive>();
     r->self = this, r->from = from, r->tag = tag, r->into = into;
-    check(MPI_Irecv(r->header.data(), int(kHeader), MPI_BYTE, from, tag, comm_, &r->requests[0]), "MPI_Irecv");
-    if (!into.empty()) check(MPI_Irecv(into.data(), int(into.size()), MPI_BYTE, from, tag, comm_, &r->requests[1]), "MPI_Irecv");
+    check(MPI_Irecv(r->message.data(), int(r->message.size()), MPI_BYTE, from, tag, comm_, &r->requests[0]), "MPI_Irecv");
+    if (into.size() > kInlineBytes)
+      check(MPI_Irecv(into.data(), int(into.size()), MPI_BYTE, from, tag, comm_, &r->requests[1]), "MPI_Irecv");
     return r;
   }
 
@@ -366,19 +371,51 @@ class MpiTransport final : public Transport {
     });
   }
 
-  // The next header from `from`, checked; returns its payload size.
-  uint64_t receiveHeader(int from, int tag) {
+  void sendInline(int to, int tag, std::span<const uint8_t> bytes) {
+    reap();
+    Pending& p = sends_.emplace_back();
+    p.header.resize(kHeader + bytes.size());
+    detail::writeMessageHeader(std::span<uint8_t, kHeader>(p.header.data(), kHeader), tag, frame_, bytes.size());
+    if (!bytes.empty()) std::memcpy(p.header.data() + kHeader, bytes.data(), bytes.size());
+    check(MPI_Isend(p.header.data(), int(p.header.size()), MPI_BYTE, to, tag, comm_, &p.requests[0]), "MPI_Isend");
+    counters_->add(worldRank(rank_), worldRank(to), bytes.size());
+  }
+
+  // Receives the next message from `from`; destination(size) says where its checked
+  // payload goes. A payload's real size is known before anything is allocated for it.
+  template <typename Destination>
+  void receive(int from, int tag, Destination destination) {
     MPI_Status status;
     probe(from, tag, status);
     int count = 0;
     MPI_Get_count(&status, MPI_BYTE, &count);
-    if (count != int(kHeader)) fail(from, tag, "a message shorter or longer than its header");
+    if (count < int(kHeader)) fail(from, tag, "a message shorter than its header");
+    if (count > int(kHeader)) {  // the payload inline
+      if (count > int(kHeader + kInlineBytes)) fail(from, tag, "an inline payload of " + std::to_string(count - int(kHeader)) + " bytes");
+      std::array<uint8_t, kHeader + kInlineBytes> message;
+      check(MPI_Recv(message.data(), count, MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
+      const uint64_t size = checkHeader({message.data(), kHeader}, from, tag);
+      if (size != uint64_t(count) - kHeader) fail(from, tag, "a header of " + std::to_string(size) + " bytes over an inline payload");
+      const std::span<uint8_t> into = destination(size);
+      std::memcpy(into.data(), message.data() + kHeader, size);
+      return;
+    }
     std::array<uint8_t, kHeader> header;
     check(MPI_Recv(header.data(), int(kHeader), MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
-    return checkHeader(header, from, tag);
+    const uint64_t size = checkHeader(header, from, tag);
+    if (size == 0) {
+      destination(0);
+      return;
+    }
+    if (size <= kInlineBytes) fail(from, tag, "a header of " + std::to_string(size) + " bytes without its inline payload");
+    probe(from, tag, status);
+    MPI_Get_count(&status, MPI_BYTE, &count);
+    if (uint64_t(std::max(count, 0)) != size)
+      fail(from, tag, "a payload of " + std::to_string(count) + " bytes under a header of " + std::to_string(size));
+    receivePayload(from, tag, destination(size));
   }
 
-  uint64_t checkHeader(const std::array<uint8_t, kHeader>& header, int from, int tag) const {
+  uint64_t checkHeader(std::span<const uint8_t> header, int from, int tag) const {
     uint64_t size = 0;
     if (const auto problem = detail::messageHeaderProblem(header, tag, frame_, size)) fail(from, tag, *problem);
     return size;
