@@ -3,24 +3,21 @@
 // failure in the middle of a frame, for the failure-propagation tests.
 #include <atomic>
 #include <chrono>
-#include <thread>
 #include <memory>
+#include <thread>
 
 #include "sortboth/error.hpp"
-#include "sortboth/transport.hpp"
+#include "support/forwarding_transport.hpp"
 
 namespace sb::test {
 
-class FailingTransport final : public Transport {
+class FailingTransport final : public ForwardingTransport {
  public:
   /// stallSeconds > 0: the n-th send stalls that long, then goes on (a rank that stops
   /// answering for a while) instead of failing.
   FailingTransport(Transport& inner, std::shared_ptr<std::atomic<int>> sendsLeft, std::unique_ptr<Transport> owned = {},
                    double stallSeconds = 0)
-      : inner_(inner), sendsLeft_(std::move(sendsLeft)), owned_(std::move(owned)), stallSeconds_(stallSeconds) {}
-  int rank() const override { return inner_.rank(); }
-  int size() const override { return inner_.size(); }
-  int worldRank(int r) const override { return inner_.worldRank(r); }
+      : ForwardingTransport(inner, std::move(owned)), sendsLeft_(std::move(sendsLeft)), stallSeconds_(stallSeconds) {}
   void send(int to, int tag, std::span<const uint8_t> bytes) override {
     if (--*sendsLeft_ == 0) {
       if (stallSeconds_ <= 0) throw Error(ErrorCode::Io, "injected failure");
@@ -28,24 +25,14 @@ class FailingTransport final : public Transport {
     }
     inner_.send(to, tag, bytes);
   }
-  void recv(int from, int tag, std::span<uint8_t> into) override { inner_.recv(from, tag, into); }
-  std::vector<uint8_t> recvMessage(int from, int tag) override { return inner_.recvMessage(from, tag); }
-  std::unique_ptr<PendingReceive> irecv(int from, int tag, std::span<uint8_t> into) override { return inner_.irecv(from, tag, into); }
-  int waitForFirst(std::span<const int> from, int tag) override { return inner_.waitForFirst(from, tag); }
-  std::unique_ptr<Transport> subgroup(const std::vector<int>& members) override {
-    auto sub = inner_.subgroup(members);
-    if (!sub) return nullptr;
-    Transport& ref = *sub;
-    return std::make_unique<FailingTransport>(ref, sendsLeft_, std::move(sub), stallSeconds_);
+
+ protected:
+  std::unique_ptr<Transport> wrap(Transport& inner, std::unique_ptr<Transport> owned) override {
+    return std::make_unique<FailingTransport>(inner, sendsLeft_, std::move(owned), stallSeconds_);
   }
-  LinkCounters& counters() override { return inner_.counters(); }
-  void announceFailure(const std::string& what) override { inner_.announceFailure(what); }
-  void setReceiveTimeout(double seconds) override { inner_.setReceiveTimeout(seconds); }
 
  private:
-  Transport& inner_;
   std::shared_ptr<std::atomic<int>> sendsLeft_;
-  std::unique_ptr<Transport> owned_;
   double stallSeconds_ = 0;
 };
 

@@ -3,10 +3,10 @@
 // render, and without response feedback its share stays.
 #include <gtest/gtest.h>
 
-#include <mutex>
 #include <numeric>
 
 #include "sortboth/cluster_renderer.hpp"
+#include "support/cluster_shots.hpp"
 #include "support/image_expectations.hpp"
 #include "support/late_transport.hpp"
 #include "support/test_scenes.hpp"
@@ -25,25 +25,13 @@ class ResponseFeedbackTest : public VulkanTest {
     const ClusterConfig config{
         .mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("4x1"), .responseFeedback = responseFeedback};
     std::vector<ClusterFrame> frames;
-    std::mutex logMutex;
-    std::vector<std::string> validation;
-    runInProcess(5, [&](Transport& world) {
+    runWithValidatedDevices(5, [&](Transport& world, VulkanDevice& device) {
       LateTransport late(world, world.rank() == kLateRank ? 40.0 : 0.0);
-      ValidationLog log;
-      {
-        VulkanDevice device({.validation = true, .log = &log});
-        ClusterRenderer cluster(late, scene, config, &device);
-        if (cluster.isClient()) {
-          for (uint32_t f = 0; f < kFrames; ++f) frames.push_back(cluster.renderFrame(camera, {.width = kWidth, .height = kHeight}));
-          cluster.close();
-        } else {
-          cluster.serve();
-        }
-      }
-      std::lock_guard lock(logMutex);
-      for (const std::string& m : log.messages()) validation.push_back(m);
+      ClusterRenderer cluster(late, scene, config, &device);
+      if (!cluster.isClient()) return cluster.serve();
+      for (uint32_t f = 0; f < kFrames; ++f) frames.push_back(cluster.renderFrame(camera, {.width = kWidth, .height = kHeight}));
+      cluster.close();
     });
-    for (const std::string& m : validation) ADD_FAILURE() << "Vulkan validation: " << m;
     std::vector<double> shares;
     for (const ClusterFrame& frame : frames) {
       EXPECT_IMAGES_EQUAL(expected, frame.image, responseFeedback ? "response_feedback" : "render_feedback");
