@@ -54,18 +54,7 @@ class Network {
 
   std::vector<uint8_t> take(const MailboxKey& key) {
     std::unique_lock lock(mutex_);
-    const auto ready = [&] { return failure_ || (boxes_.count(key) && !boxes_[key].empty()); };
-    std::condition_variable& arrived = arrived_[size_t(std::get<2>(key))];
-    const double timeoutS = timeoutS_[size_t(std::get<2>(key))];
-    if (timeoutS <= 0) {
-      arrived.wait(lock, ready);
-    } else if (!arrived.wait_for(lock, std::chrono::duration<double>(timeoutS), ready)) {
-      throw Error(ErrorCode::Transport, "rank " + std::to_string(std::get<1>(key)) + " did not answer rank " +
-                                            std::to_string(std::get<2>(key)) + " within " + std::to_string(int(timeoutS)) +
-                                            " s (stopped, stuck or cut off?)");
-    }
-    // A failure wins over a message that is there: the frame it belongs to is lost anyway.
-    if (failure_) throw Error(ErrorCode::Transport, *failure_);
+    waitUntil(lock, std::get<1>(key), std::get<2>(key), [&] { return boxes_.count(key) && !boxes_[key].empty(); });
     std::vector<uint8_t> bytes = std::move(boxes_[key].front());
     boxes_[key].pop_front();
     return bytes;
@@ -75,21 +64,11 @@ class Network {
   size_t waitForAny(const std::vector<MailboxKey>& keys) {
     std::unique_lock lock(mutex_);
     size_t found = 0;
-    const auto ready = [&] {
+    waitUntil(lock, std::get<1>(keys.front()), std::get<2>(keys.front()), [&] {
       for (found = 0; found < keys.size(); ++found)
         if (const auto box = boxes_.find(keys[found]); box != boxes_.end() && !box->second.empty()) return true;
-      return failure_.has_value();
-    };
-    const int to = std::get<2>(keys.front());
-    std::condition_variable& arrived = arrived_[size_t(to)];
-    const double timeoutS = timeoutS_[size_t(to)];
-    if (timeoutS <= 0) {
-      arrived.wait(lock, ready);
-    } else if (!arrived.wait_for(lock, std::chrono::duration<double>(timeoutS), ready)) {
-      throw Error(ErrorCode::Transport, "rank " + std::to_string(std::get<1>(keys.front())) + " did not answer rank " + std::to_string(to) +
-                                            " within " + std::to_string(int(timeoutS)) + " s (stopped, stuck or cut off?)");
-    }
-    if (failure_) throw Error(ErrorCode::Transport, *failure_);
+      return false;
+    });
     return found;
   }
 
@@ -112,6 +91,22 @@ class Network {
   }
 
  private:
+  // Waits (lock held) until there() or a failure; with a receive timeout on `to`, a silent
+  // `from` is named. A failure wins over a message that is there: its frame is lost anyway.
+  template <typename There>
+  void waitUntil(std::unique_lock<std::mutex>& lock, int from, int to, There there) {
+    const auto ready = [&] { return failure_.has_value() || there(); };
+    std::condition_variable& arrived = arrived_[size_t(to)];
+    const double timeoutS = timeoutS_[size_t(to)];
+    if (timeoutS <= 0) {
+      arrived.wait(lock, ready);
+    } else if (!arrived.wait_for(lock, std::chrono::duration<double>(timeoutS), ready)) {
+      throw Error(ErrorCode::Transport, "rank " + std::to_string(from) + " did not answer rank " + std::to_string(to) + " within " +
+                                            std::to_string(int(timeoutS)) + " s (stopped, stuck or cut off?)");
+    }
+    if (failure_) throw Error(ErrorCode::Transport, *failure_);
+  }
+
   int size_;
   LinkCounters& counters_;
   std::mutex mutex_;
