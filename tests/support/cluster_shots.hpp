@@ -3,8 +3,10 @@
 // device per rank) for a fixed list of cameras and frame sizes.
 #include <gtest/gtest.h>
 
+#include <barrier>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,15 +26,34 @@ struct Shot {
 inline const std::vector<Shot> kShots{{{35, 15, 0.9f}, 160, 120}, {{200, -30, 1.3f}, 97, 131}, {{80, 60, 0.7f}, 211, 64}};
 
 // Runs body(transport, device) on ranks threads over the in-process transport, each with
-// its own validated device. Validation messages fail the test.
+// its own validated device. Validation messages fail the test. No rank uses its device
+// while another makes or destroys one: the validation layer's device tables are not safe
+// for that (it crashed looking up a device's functions, about 1 run in 40).
 inline void runWithValidatedDevices(int ranks, const std::function<void(Transport&, VulkanDevice&)>& body) {
   std::mutex logMutex;
   std::vector<std::string> validation;
+  std::barrier devicesMade(ranks), bodiesDone(ranks);
   runInProcess(ranks, [&](Transport& world) {
     ValidationLog log;
     {
-      VulkanDevice device({.validation = true, .log = &log});
-      body(world, device);
+      std::optional<VulkanDevice> device;
+      try {
+        device.emplace(VulkanDeviceOptions{.validation = true, .log = &log});
+      } catch (...) {
+        devicesMade.arrive_and_drop(), bodiesDone.arrive_and_drop();
+        throw;
+      }
+      devicesMade.arrive_and_wait();
+      struct WaitForAll {
+        std::barrier<>& done;
+        ~WaitForAll() { done.arrive_and_wait(); }
+      } waitForAll{bodiesDone};
+      try {
+        body(world, *device);
+      } catch (const std::exception& e) {
+        world.announceFailure(e.what());  // the others stop waiting on this rank and arrive too
+        throw;
+      }
     }
     std::lock_guard lock(logMutex);
     for (const std::string& m : log.messages()) validation.push_back(m);

@@ -1,4 +1,5 @@
 // sb::VulkanDevice: instance, device, queue and command pool, created in that order.
+#include <mutex>
 #include <cstdlib>
 
 #include "sortboth/process_tuning.hpp"
@@ -53,7 +54,19 @@ void createDevice(VulkanDevice::Impl& impl) {
 
 }  // namespace
 
+namespace {
+
+// Devices are made and destroyed one at a time in a process: the validation layer crashed
+// (inside its vkGetDeviceProcAddr) when ranks on threads created theirs at once.
+std::mutex& deviceLifetimeMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+}  // namespace
+
 VulkanDevice::VulkanDevice(const VulkanDeviceOptions& options) : impl_(std::make_unique<Impl>()) {
+  const std::lock_guard lock(deviceLifetimeMutex());
   impl_->log = options.log;
   impl_->validation = options.validation.value_or(environment("SB_VALIDATION").value_or("0") == "1");
   const std::string selector = options.device.value_or(environment("SB_VK_DEVICE").value_or(""));
@@ -71,7 +84,10 @@ VulkanDevice::VulkanDevice(const VulkanDeviceOptions& options) : impl_(std::make
 }
 
 VulkanDevice::~VulkanDevice() {
-  if (impl_ && *impl_->device) impl_->device.waitIdle();
+  if (!impl_) return;  // moved from
+  if (*impl_->device) impl_->device.waitIdle();
+  const std::lock_guard lock(deviceLifetimeMutex());
+  impl_.reset();
 }
 VulkanDevice::VulkanDevice(VulkanDevice&&) noexcept = default;
 VulkanDevice& VulkanDevice::operator=(VulkanDevice&&) noexcept = default;
