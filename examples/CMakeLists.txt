@@ -12,7 +12,7 @@ add_executable(sortboth-bench bench/main.cpp bench/child_runs.cpp bench/render_b
   bench/virtual_runs.cpp bench/simulate_bench.cpp bench/plan_bench.cpp bench/replay_bench.cpp)
 target_link_libraries(sortboth-bench PRIVATE sortboth_cli_common CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json sortboth_warnings)
 
-add_executable(sortboth-viewer viewer/main.cpp viewer/live_mode.cpp viewer/frame_sequence.cpp)
+add_executable(sortboth-viewer viewer/main.cpp viewer/viewer_options.cpp viewer/live_mode.cpp viewer/frame_sequence.cpp)
 target_link_libraries(sortboth-viewer PRIVATE sortboth_cli_common sortboth::mpi sortboth::live CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json sortboth_warnings)
 
 add_executable(sortboth-bench-mpi bench/mpi_composite_main.cpp bench/synthetic_layer.cpp bench/child_runs.cpp)

@@ -21,6 +21,24 @@ target_link_libraries(sortboth_unit_tests PRIVATE sortboth_test_support sortboth
 target_include_directories(sortboth_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # internal pieces (composite wire format)
 gtest_discover_tests(sortboth_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit ENVIRONMENT "SB_TEST_OUTPUT=${test_output}")
 
+# unit: every fuzz target replays its kept regressions and seeds (tests/data/fuzz_regressions/<target>/)
+# and the test data it was seeded from, without libFuzzer.
+include(fuzz/targets.cmake)
+set(fuzz_inputs_gltf data/gltf_khronos data/malformed_gltf)
+set(fuzz_inputs_molecule data/molecules)
+set(fuzz_inputs_camera_path data/camera_path.json data/camera_path_infinite.json)
+foreach(target ${SORTBOTH_FUZZ_TARGETS})
+  add_executable(fuzz_replay_${target} fuzz/fuzz_${target}.cpp fuzz/replay_main.cpp)
+  target_include_directories(fuzz_replay_${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib/src)
+  target_link_libraries(fuzz_replay_${target} PRIVATE sortboth::sortboth sortboth::live sortboth_cli_common)
+  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/data/fuzz_regressions/${target})
+  foreach(input ${fuzz_inputs_${target}})
+    list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/${input})
+  endforeach()
+  add_test(NAME unit.fuzz_regressions.${target} COMMAND fuzz_replay_${target} ${inputs})
+  set_tests_properties(unit.fuzz_regressions.${target} PROPERTIES LABELS unit TIMEOUT 120)
+endforeach()
+
 # vulkan: lavapipe with validation layers; any validation message fails the test.
 add_executable(sortboth_vulkan_tests
   vulkan/render_basic_test.cpp vulkan/tiles_test.cpp vulkan/slabs_test.cpp vulkan/depth_composite_test.cpp
@@ -108,6 +126,11 @@ sortboth_viewer_test(bad_out_pattern 3 "--layout 1x2 --out ${CMAKE_CURRENT_BINAR
 sortboth_viewer_test(frame_beyond_device_limit 3 "--layout 1x2 --size 20000x100" EXIT_CODE 2 EXPECT_FAILURE "at most 16384 pixels")
 sortboth_viewer_test(pipelined_live 3 "--layout 1x2 --pipeline-depth 2 --serve 8123" EXIT_CODE 2 EXPECT_FAILURE "leave out --pipeline-depth")
 sortboth_viewer_test(radius_scale_negative 3 "--layout 1x2 --radius-scale -1" EXIT_CODE 2 EXPECT_FAILURE "not in range")
+# Options the mode cannot honour are refused on every rank, not dropped.
+sortboth_viewer_test(overlay_one_process 1 "--overlay" EXIT_CODE 2 EXPECT_FAILURE "--overlay shows which cluster and node")
+sortboth_viewer_test(serve_with_stats 1 "--serve 0 --stats s.jsonl" EXIT_CODE 2 EXPECT_FAILURE "--stats: the batch sequence's options")
+sortboth_viewer_test(serve_with_resume_2x2 5 "--layout 2x2 --serve 0 --resume --camera orbit" EXIT_CODE 2
+  EXPECT_FAILURE "--resume, --camera: the batch sequence's options")
 sortboth_viewer_test(keyframes_not_finite 3 "--layout 1x2 --camera ${CMAKE_CURRENT_SOURCE_DIR}/data/camera_path_infinite.json"
   EXIT_CODE 2 EXPECT_FAILURE "must be finite numbers")
 if(NOT SORTBOTH_SANITIZE)  # a sanitizer's shadow memory does not start under an address-space limit

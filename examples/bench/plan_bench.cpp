@@ -40,7 +40,10 @@ VirtualFrame atReferenceSpeed(VirtualFrame f, double reference) {
 }
 
 int plan(const PlanOptions& o) {
-  const NetworkModel network = networks(o.v).at(0);
+  const std::vector<NetworkModel> presets = networks(o.v);
+  if (presets.size() != 1)
+    throw Error(ErrorCode::InvalidArgument, "plan takes one --network, not '" + o.v.network + "' (run plan once per network)");
+  const NetworkModel& network = presets.front();
   VirtualBench bench(o.v);
   JsonLines out(o.v.json);
   const uint32_t n = o.nodes, w = bench.width(), h = bench.height();

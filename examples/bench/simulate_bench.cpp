@@ -11,6 +11,7 @@
 #include "bench/benches.hpp"
 #include "bench/virtual_runs.hpp"
 #include "common/arguments.hpp"
+#include "common/cli_main.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/frame_stats.hpp"
 #include "sortboth/partition.hpp"
@@ -328,11 +329,20 @@ void addSimulateBench(CLI::App& app, int& exitCode) {
       "run", "One mode and layout; prints its JSON line per network", [o] { return single(*o); }, false);
   one->add_option("--mode", o->mode, "Pipeline mode")->capture_default_str();
   one->add_option("--layout", o->layout, "KxN or a,b,c")->capture_default_str();
-  add("imbalance", "Fig. 4.9: DPBP load imbalance over the frames of an orbit (partition only)",
-      [o] { return partitionOverFrames(*o, false); });
-  add(
-      "overlap", "Fig. 4.11: measured vs predicted overlap factor vs number of tiles (partition only)",
-      [o] { return partitionOverFrames(*o, true); }, false);
+  // Partition only: the network, compositing, rendering and DPBP tuning options do not apply.
+  const std::vector<std::string> unused{"--network",       "--schedule",   "--sparse",     "--display-compression", "--balanced-strips",
+                                        "--pieces",        "--cost-cells", "--cost-k",     "--render-repeats",      "--render-feedback",
+                                        "--warmup-frames", "--intra-gbps", "--inter-gbps", "--intra-latency-us",    "--inter-latency-us"};
+  for (const bool overlap : {false, true}) {
+    auto* c = add(overlap ? "overlap" : "imbalance",
+                  overlap ? "Fig. 4.11: measured vs predicted overlap factor vs number of tiles (partition only)"
+                          : "Fig. 4.9: DPBP load imbalance over the frames of an orbit (partition only)",
+                  {}, !overlap);
+    c->callback([c, o, overlap, unused, &exitCode] {
+      cli::refuseGiven(*c, unused, "simulate imbalance and overlap only partition (DPBP as in the dissertation: no network, no rendering)");
+      exitCode = partitionOverFrames(*o, overlap);
+    });
+  }
 }
 
 }  // namespace sb::bench

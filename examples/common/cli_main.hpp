@@ -7,10 +7,22 @@
 
 #include <functional>
 #include <new>
+#include <string>
+#include <vector>
 
 #include "sortboth/error.hpp"
 
 namespace sb::cli {
+
+/// Refuses, with one sb::Error(InvalidArgument) naming them all ("--a, --b: why"), the
+/// options of `names` given on app (options left at their defaults do not count). For
+/// options a tool accepts in general but cannot honour in the mode asked for.
+inline void refuseGiven(const CLI::App& app, const std::vector<std::string>& names, const std::string& why) {
+  std::string given;
+  for (const std::string& name : names)
+    if (app.count(name) > 0) given += (given.empty() ? "" : ", ") + name;
+  if (!given.empty()) throw Error(ErrorCode::InvalidArgument, given + ": " + why);
+}
 
 /// Parses argv into app, then runs body (which may also be empty when the work happens
 /// in subcommand callbacks). Never throws. onUnexpected, when set, runs after the message

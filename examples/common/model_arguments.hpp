@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sortboth/model_loading.hpp"
 #include "sortboth/scene.hpp"
@@ -23,12 +24,18 @@ struct ModelArguments {
   bool bonds = false;
   uint64_t seed = 1;
   uint32_t groupSize = kDefaultGroupSize;
+  /// The molecule options and --seed that were given (filled while parsing; defaults do
+  /// not count), so that loadScene refuses what the model cannot use. Shared options
+  /// structs of several subcommands see only what the command line gave.
+  std::vector<std::string> given;
 };
 
 /// Registers MODEL (positional) and the model options on app.
 void addModelOptions(CLI::App& app, ModelArguments& args);
 
-/// Loads the file or builds the built-in scene; hold: the groups to keep triangles of
+/// Loads the file or builds the built-in scene; the molecule options go to molecule files
+/// and 1hpv (refused for the others), --seed to the synthetic scenes (refused for the
+/// others), as sb::Error(InvalidArgument). hold: the groups to keep triangles of
 /// (distributed data, ModelOptions::hold).
 Scene loadScene(const ModelArguments& args, const GroupsToHold& hold = {});
 

@@ -162,12 +162,12 @@ def check_hostile_sockets(driver):
     assert driver.execute_script("return sbLive.connected"), "the page's own socket closed"
 
 
-def session_cpu_seconds(session, exclude_pid):
-    """CPU seconds of the job's processes (the render ranks), rank 0 excluded."""
+def session_cpu_seconds(session):
+    """CPU seconds of every viewer process of the job (rank 0 and the render ranks)."""
     ticks = os.sysconf("SC_CLK_TCK")
     total = 0.0
     for pid in os.listdir("/proc"):
-        if not pid.isdigit() or int(pid) == exclude_pid:
+        if not pid.isdigit():
             continue
         try:
             with open(f"/proc/{pid}/stat") as f:
@@ -240,14 +240,14 @@ def main():
         time.sleep(0.5)  # let the last still's acknowledgement settle
         frames = driver.execute_script("return sbLive.frames")
         rendered = driver.execute_script("return sbLive.lastHeader.rendered")
-        cpu_before = session_cpu_seconds(server.process.pid, server.rank0_pid)
+        cpu_before = session_cpu_seconds(server.process.pid)
         time.sleep(2.0)
-        cpu = session_cpu_seconds(server.process.pid, server.rank0_pid) - cpu_before
+        cpu = session_cpu_seconds(server.process.pid) - cpu_before
         assert driver.execute_script("return sbLive.frames") == frames, "frames arrived while idle"
         driver.find_element(By.ID, "sparse").click()  # a settings change renders once more: the count goes on from `rendered`
         wait_for(driver, f"sbLive.lastHeader.rendered == {rendered + 1}", what="the frame after idle")
-        assert cpu < 0.5, f"the other processes used {cpu:.2f} CPU s in 2 s of idle"
-        print(f"idle: ok, 0 frames in 2 s, other processes {cpu:.2f} CPU s")
+        assert cpu < 0.5, f"the viewer's processes used {cpu:.2f} CPU s in 2 s of idle"
+        print(f"idle: ok, 0 frames in 2 s, the viewer's processes {cpu:.2f} CPU s")
 
         driver.quit()
         driver = None

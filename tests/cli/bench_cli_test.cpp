@@ -61,6 +61,11 @@ TEST_F(BenchCli, BadInputFailsWithOneClearMessage) {
       {"simulate layouts --nodes 4,8", "one --nodes value"},
       {"plan --model-only --calibration /no/such/model.json", "cannot read the performance model"},
       {"simulate speedup /no/such/file.pdb", "no such file"},
+      // Accepted by the sibling subcommands, refused where they cannot apply:
+      {"simulate imbalance --network modern", "--network: simulate imbalance and overlap only partition"},
+      {"simulate overlap --schedule radix-k --sparse off", "--schedule, --sparse: simulate imbalance and overlap"},
+      {"plan --model-only --network 2004,modern", "plan takes one --network, not '2004,modern'"},
+      {"simulate speedup --seed 3", "--seed varies the synthetic scenes"},
   };
   for (const auto& [args, expected] : cases) {
     const RunResult r = run(args + " --triangles 2000 --frames 1 --size 64x48");

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "sortboth/image_io.hpp"
@@ -107,6 +108,36 @@ TEST_F(RenderCli, InfoPrintsOneJsonObjectAndBadModelsFail) {
     EXPECT_EQ(r.exitCode, 1) << bad;
     EXPECT_NE(r.stderrText.find(fs::path(bad).filename().string()), std::string::npos) << r.stderrText;
     EXPECT_EQ(fileCount(), 0u);
+  }
+}
+
+// The bundled default molecule is a PDB: the molecule options apply to it, and options
+// that a model cannot use are refused (exit 2), never dropped.
+TEST_F(RenderCli, MoleculeOptionsApplyToTheBundledMoleculeAndOthersAreRefused) {
+  const auto info = [&](const std::string& args) {
+    const RunResult r = run("--info " + args);
+    EXPECT_EQ(r.exitCode, 0) << args << ": " << r.stderrText;
+    return nlohmann::json::parse(r.stdoutText);
+  };
+  const nlohmann::json coarse = info("--detail 0");
+  EXPECT_EQ(coarse["atoms"], 1631);
+  EXPECT_EQ(coarse["triangles"], 1631 * 20);
+  EXPECT_LT(info("--detail 0 --no-waters")["atoms"].get<int>(), 1631);
+  EXPECT_GT(info("--detail 0 --bonds")["triangles"].get<int>(), 1631 * 20);
+  const nlohmann::json bigger = info("--detail 0 --radius-scale 2");
+  EXPECT_GT(bigger["bounds"][1][0].get<double>() - bigger["bounds"][0][0].get<double>(),
+            coarse["bounds"][1][0].get<double>() - coarse["bounds"][0][0].get<double>());
+  EXPECT_EQ(info("--builtin molecule --triangles 2000 --seed 7")["file"], "builtin:molecule");
+  const std::vector<std::pair<std::string, std::string>> refused{
+      {"--builtin molecule --detail 2", "--detail: molecule options apply to molecule files and --builtin 1hpv"},
+      {"--builtin translucent --bonds --no-waters", "--no-waters, --bonds: molecule options apply"},
+      {"--seed 5", "--seed varies the synthetic scenes"},
+      {"'" + std::string(SORTBOTH_TEST_DATA) + "/molecules/1hpv.pdb' --seed 5", "--seed varies the synthetic scenes"},
+  };
+  for (const auto& [args, expected] : refused) {
+    const RunResult r = run("--info " + args);
+    EXPECT_EQ(r.exitCode, 2) << args;
+    EXPECT_NE(r.stderrText.find(expected), std::string::npos) << args << " printed: " << r.stderrText;
   }
 }
 

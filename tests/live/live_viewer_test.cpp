@@ -239,8 +239,18 @@ TEST_F(LiveFixture, SavesAreOnePerPageAtATime) {
   Page page(port(), token());
   page.ack(*page.nextFrame());
   for (int i = 0; i < 20; ++i) page.send({{"type", "save"}});
+  // The first save must arrive; the other 19 requests fold into at most two more.
+  bool saved = false;
+  for (const auto deadline = Clock::now() + std::chrono::seconds(10); !saved && Clock::now() < deadline;) {
+    const auto message = page.client.readFor(std::chrono::seconds(10));
+    if (!message) break;
+    saved = page.client.ws.got_text() && json::parse(*message)["type"] == "saved";
+  }
+  ASSERT_TRUE(saved) << "no save was acknowledged";
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
-  EXPECT_LE(std::distance(std::filesystem::directory_iterator(saves), std::filesystem::directory_iterator{}), 3);
+  const auto files = std::distance(std::filesystem::directory_iterator(saves), std::filesystem::directory_iterator{});
+  EXPECT_GE(files, 1);
+  EXPECT_LE(files, 3);
 }
 
 TEST(LiveViewerOptions, BadOptionsAreRefused) {

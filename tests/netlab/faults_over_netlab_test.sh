@@ -27,7 +27,7 @@ timed_run() {
   shift
   start=$(now)
   timeout 300 "$netlab" run -- "$viewer" "${common[@]}" --layout 2x2 --out "$work/${name}_%04d.exr" "$@" > "$work/$name.log" 2>&1 ||
-    { cat "$work/$1.log" >&2; exit 1; }
+    { cat "$work/$name.log" >&2; exit 1; }
   seconds "$start" "$(now)"
 }
 clean=$(timed_run clean)

@@ -97,27 +97,3 @@ TEST(MoleculeLoader, BrokenFilesAreLoadErrors) {
 
 }  // namespace
 }  // namespace sb
-
-namespace sb {
-namespace {
-
-// Inputs that scripts/fuzz found (kept in tests/data/fuzz_regressions/): each loads or is
-// a clean LoadError.
-TEST(FuzzRegressions, EveryKeptInputLoadsOrFailsCleanly) {
-  const std::filesystem::path root = std::filesystem::path(SORTBOTH_TEST_DATA) / "fuzz_regressions";
-  size_t files = 0;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-    if (!entry.is_regular_file()) continue;
-    ++files;
-    const std::string kind = entry.path().parent_path().filename().string();
-    std::ifstream in(entry.path(), std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    try {
-      if (kind == "molecule") loadMoleculeFromPdbText(bytes, entry.path().filename().string(), {.detail = 0});
-    } catch (const Error&) {}
-  }
-  EXPECT_GT(files, 0u);
-}
-
-}  // namespace
-}  // namespace sb

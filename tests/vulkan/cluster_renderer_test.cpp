@@ -5,12 +5,16 @@
 // on every rank alike.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <mutex>
+#include <set>
 
 #include "sortboth/cluster_renderer.hpp"
 #include "sortboth/error.hpp"
+#include "pipeline/owner_overlay.hpp"
 #include "support/cluster_shots.hpp"
 #include "support/failing_transport.hpp"
 #include "support/image_expectations.hpp"
@@ -144,12 +148,39 @@ TEST_F(ClusterRendererTest, AutoDevicesDecideAfterTheTrialFrames) {
 TEST_F(ClusterRendererTest, OverlayShowsEveryClusterAndCoversTheFrame) {
   const Scene scene = smallMolecule();
   const std::vector<ClusterFrame> frames = renderShots(scene, {.layout = ClusterLayout::parse("2x2")}, 5, true);
+  // The palette as the library paints it: node j's footprint, cluster k's empty pixels.
+  const auto colourOf = [](const Image& image, uint32_t x, uint32_t y) {
+    const uint8_t* p = image.pixel(x, y);
+    return std::array<uint8_t, 4>{p[0], p[1], p[2], p[3]};
+  };
+  Image covered(1, 1);
+  covered.setPixelValue(0, 0, glm::vec4(1));
+  std::map<std::array<uint8_t, 4>, std::string> palette;
+  for (uint32_t j = 0; j < 4; ++j) palette[colourOf(detail::ownerLayer(covered, j), 0, 0)] = "node " + std::to_string(j);
+  for (uint32_t k = 0; k < 2; ++k) {
+    Image empty(2, 2);
+    detail::decorateOwnerTile(empty, k);
+    palette[colourOf(empty, 1, 1)] = "cluster " + std::to_string(k);
+  }
+  ASSERT_EQ(palette.size(), 6u) << "the six owner colours are not distinct";
+  std::set<std::string> seen;
   for (const ClusterFrame& f : frames) {
     ASSERT_TRUE(f.overlay);
     ASSERT_EQ(f.overlay->width(), f.image.width());
+    ASSERT_EQ(f.overlay->height(), f.image.height());
     for (uint32_t y = 0; y < f.overlay->height(); ++y)
-      for (uint32_t x = 0; x < f.overlay->width(); ++x) ASSERT_EQ(f.overlay->pixel(x, y)[3], 255) << "overlay pixel " << x << "," << y;
+      for (uint32_t x = 0; x < f.overlay->width(); ++x) {
+        const auto c = colourOf(*f.overlay, x, y);
+        ASSERT_EQ(c[3], 255) << "overlay pixel " << x << "," << y;
+        if (c == std::array<uint8_t, 4>{255, 255, 255, 255}) continue;  // a tile's border
+        const auto owner = palette.find(c);
+        ASSERT_NE(owner, palette.end()) << "overlay pixel " << x << "," << y << " is in no owner's colour";
+        const bool drawn = f.image.pixel(x, y)[3] > 0;
+        ASSERT_EQ(drawn, owner->second.starts_with("node")) << "pixel " << x << "," << y << " shows " << owner->second;
+        seen.insert(owner->second);
+      }
   }
+  for (const auto& [colour, owner] : palette) EXPECT_TRUE(seen.contains(owner)) << owner << " never shows in the overlay";
 }
 
 // Runs 4 frames of a 2x2 cluster on 5 ranks where rank `faulty` misbehaves on its 4th

@@ -17,6 +17,10 @@ struct BuiltinSceneOptions {
   /// The groups to keep triangles of (distributed data): "1hpv" tessellates only these,
   /// the synthetic scenes are built whole and then drop the others. Unset: all.
   GroupsToHold hold;
+  /// "1hpv" only: how its atoms become triangles (detail, radius, waters, hydrogens,
+  /// bonds); `triangles` above is its target unless molecule.detail is set. The synthetic
+  /// scenes refuse anything but the defaults.
+  MoleculeOptions molecule;
 };
 
 /// Names accepted by makeBuiltinScene: "1hpv" (the bundled HIV-1 protease, 1631 atoms,

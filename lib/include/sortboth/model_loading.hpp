@@ -50,6 +50,9 @@ constexpr uint32_t kDefaultSphereDetail = 1;
 /// The icosphere level (0..5) whose total atoms * 20 * 4^level is closest to triangles.
 uint32_t sphereDetailForTriangles(uint64_t atoms, uint64_t triangles);
 
+/// Whether loadModel reads this file as a molecule (.pdb, .ent, .cif, .mmcif, .mcif, optionally .gz).
+bool isMoleculeFile(const std::filesystem::path& path);
+
 /// Loads a model by its extension; throws sb::LoadError (or InvalidArgument for options).
 Scene loadModel(const std::filesystem::path& path, const ModelOptions& options = {});
 

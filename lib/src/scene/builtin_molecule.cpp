@@ -131,6 +131,12 @@ Scene makeBuiltinScene(const std::string& name, const BuiltinSceneOptions& optio
   if (options.triangles == 0) throw Error(ErrorCode::InvalidArgument, "builtin scene: triangle count must be positive");
   try {
     if (name == "1hpv") return detail::bundledMolecule(options);
+    const MoleculeOptions& m = options.molecule;
+    const bool moleculeOptions =
+        m.detail || m.triangles || m.radiusScale != 1.0f || m.dropWaters || m.dropHydrogens || m.allModels || m.bonds;
+    if (moleculeOptions && (name == "molecule" || name == "translucent"))
+      throw Error(ErrorCode::InvalidArgument,
+                  "builtin scene " + name + ": molecule options apply to 1hpv and molecule files, not to the synthetic scenes");
     if (name == "molecule") return makeMolecule(name, options, false);
     if (name == "translucent") return makeMolecule(name, options, true);
   } catch (const std::bad_alloc&) {

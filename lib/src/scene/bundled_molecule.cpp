@@ -10,7 +10,9 @@ namespace {
 }  // namespace
 
 Scene bundledMolecule(const BuiltinSceneOptions& options) {
-  return loadMoleculeFromPdbText(kBundled1hpv, "1hpv (bundled)", {.triangles = options.triangles}, options.groupSize, options.hold);
+  MoleculeOptions molecule = options.molecule;
+  molecule.triangles = options.triangles;  // molecule.detail, when set, wins
+  return loadMoleculeFromPdbText(kBundled1hpv, "1hpv (bundled)", molecule, options.groupSize, options.hold);
 }
 
 }  // namespace sb::detail
