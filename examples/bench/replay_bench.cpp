@@ -29,11 +29,9 @@ double median(std::vector<double> v) {
 
 int runReplay(const ReplayOptions& o) {
   const ClusterLayout layout = ClusterLayout::parse(o.layout);
-  std::vector<RankTrace> traces;
-  for (uint32_t r = 0; r <= layout.nodes(); ++r) traces.push_back(readRankTrace(o.prefix + "." + std::to_string(r) + ".jsonl"));
   NetworkModel network = withOverrides(NetworkModel::preset(o.network), o.intraGbps, o.intraLatencyUs, o.interGbps, o.interLatencyUs);
   network.intra.rendezvousBytes = network.inter.rendezvousBytes = o.rendezvousBytes;
-  const TraceReplay replay = replayTraces(traces, network, layout);
+  const TraceReplay replay = replayRecordedRun(o.prefix, network, layout);
   if (replay.frames.size() <= o.skip) throw Error(ErrorCode::InvalidArgument, "replay: the trace has no frames after --skip");
   fmt::print(
       "{:>6} {:>12} {:>12} {:>7} {:>12} {:>12} {:>7}   (modelled: MODELLED on intra {:.3g} Gbit/s {:.3g} ms, inter {:.3g} Gbit/s {:.3g} "

@@ -71,7 +71,7 @@ sb::RecordingTransport* recordMessages(std::unique_ptr<sb::Transport>& world, co
 
 // Each rank's steps to PREFIX.<rank>.jsonl, once it is done.
 void writeTrace(sb::RecordingTransport* recorder, const std::string& prefix) {
-  if (recorder) sb::writeRankTrace(recorder->trace(), prefix + "." + std::to_string(recorder->trace().rank) + ".jsonl");
+  if (recorder) sb::writeRankTrace(recorder->trace(), prefix + "." + std::to_string(recorder->rank()) + ".jsonl");
 }
 
 sb::ClusterConfig clusterConfig(const ViewerOptions& o) {

@@ -1,6 +1,7 @@
 // libFuzzer target: every wire-format decode a peer's bytes reach: tile and slab
 // assignments, the frame command, the node report, the MPI message header, active-pixel
 // pieces and display tiles; the first byte picks which.
+#include "pipeline/assignments.hpp"
 #include "composite/pieces.hpp"
 #include "fuzz/fuzz_input.hpp"
 #include "pipeline/display_tiles.hpp"

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pipeline/assignments.hpp"
 #include "pipeline/frame_messages.hpp"
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/cluster_renderer.hpp"

@@ -10,6 +10,7 @@
 #include "sortboth/composite.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/message_trace.hpp"
+#include "transport/rank_trace.hpp"
 
 namespace sb {
 namespace {

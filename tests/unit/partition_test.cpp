@@ -13,6 +13,8 @@
 
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/error.hpp"
+#include "partition/partition_rate_tree.hpp"
+#include "partition/screen_projection.hpp"
 #include "sortboth/partition.hpp"
 
 namespace sb {

@@ -9,9 +9,9 @@
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/partition.hpp"
-#include "sortboth/response_shares.hpp"
+#include "pipeline/response_shares.hpp"
 #include "sortboth/screen_cost_map.hpp"
-#include "sortboth/slab_shares.hpp"
+#include "pipeline/slab_shares.hpp"
 
 namespace sb {
 namespace {

@@ -2,9 +2,11 @@
 // hand-built schedules give their hand-computed critical paths.
 #include <gtest/gtest.h>
 
+#include "pipeline/assignments.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/pipeline.hpp"
 #include "sortboth/virtual_cluster.hpp"
+#include "virtual_cluster/timeline.hpp"
 
 namespace sb {
 namespace {

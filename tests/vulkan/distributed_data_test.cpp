@@ -9,6 +9,7 @@
 #include <cstring>
 #include <map>
 
+#include "pipeline/assignments.hpp"
 #include "sortboth/builtin_scenes.hpp"
 #include "sortboth/cluster_renderer.hpp"
 #include "sortboth/error.hpp"

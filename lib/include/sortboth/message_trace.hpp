@@ -17,23 +17,7 @@
 
 namespace sb {
 
-/// One step of a rank's work.
-struct TraceOp {
-  enum class Kind { Compute, Send, Receive, Mark };
-  Kind kind = Kind::Compute;
-  double cpuMs = 0;   ///< compute: CPU time of the rank's process (one rank per process, as under MPI)
-  double wallMs = 0;  ///< when the step ended (CLOCK_MONOTONIC ms: comparable across processes of one machine)
-  int peer = -1;      ///< send: to; receive: from (world ranks)
-  uint64_t bytes = 0;
-  std::string key;    ///< send and receive: group, sender, receiver, tag and sequence number
-  std::string label;  ///< mark: "frame#F", "from-client#F" or "strips-finished#F"
-};
-
-/// One world rank's steps, in order.
-struct RankTrace {
-  int rank = 0;
-  std::vector<TraceOp> ops;
-};
+struct RankTrace;  // one rank's recorded steps (lib/src/transport/rank_trace.hpp)
 
 /// A Transport that records its rank's steps around another transport. Subgroups record
 /// into the same trace. An irecv is matched in the order posted, as MPI matches it (the
@@ -77,9 +61,8 @@ class RecordingTransport final : public Transport {
   std::string group_;  // the members' world ranks: part of every key
 };
 
-/// Writes a trace as JSON lines (atomically); reads one back, throwing sb::LoadError.
+/// Writes a trace as JSON lines (atomically), for replayRecordedRun.
 void writeRankTrace(const RankTrace& trace, const std::filesystem::path& path);
-RankTrace readRankTrace(const std::filesystem::path& path);
 
 /// A recorded run replayed on a network model, against its own wall clock.
 struct TraceReplay {
@@ -94,9 +77,10 @@ struct TraceReplay {
   std::vector<double> cpuMs;   ///< per world rank, whole run
 };
 
-/// Replays the traces of every world rank (traces[r].rank == r; rank 0 the client) on
-/// network, node j being world rank j + 1 of layout. Throws sb::Error(InvalidArgument)
-/// when a receive has no send or the ranks do not fit the layout.
-TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkModel& network, const ClusterLayout& layout);
+/// Replays the run recorded as PREFIX.<rank>.jsonl (sortboth-viewer --trace-messages
+/// PREFIX; every world rank of layout, rank 0 the client) on network. Throws sb::LoadError
+/// for a missing or malformed trace, sb::Error(InvalidArgument) when a receive has no send
+/// or the ranks do not fit the layout.
+TraceReplay replayRecordedRun(const std::string& prefix, const NetworkModel& network, const ClusterLayout& layout);
 
 }  // namespace sb

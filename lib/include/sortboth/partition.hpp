@@ -32,6 +32,20 @@ struct CostSample {
   double ms;         ///< measured render time
 };
 
+/// What to render for one calibration sample: a tile and the groups to draw in it, with
+/// the triangles and pixels (N_prim, N_pixel) the cost model counts for them.
+struct CostProbe {
+  Rect tile;
+  std::vector<uint32_t> groups;
+  double triangles = 0;
+  double pixels = 0;
+};
+
+/// Probes of many sizes for calibrating k: centred tiles from 1/64 of the frame to all of
+/// it, each with every 1st, 2nd or 4th on-screen unit (12 in all). Render each, time it,
+/// and give the CostSamples to fitCostModel.
+std::vector<CostProbe> costProbes(const Scene& scene, const Camera& camera, uint32_t width, uint32_t height);
+
 /// Least-squares fit ms = t0 + a * triangles + b * pixels; k = b / a.
 struct CostCalibration {
   double k = 0;
@@ -47,16 +61,6 @@ CostCalibration fitCostModel(const std::vector<CostSample>& samples);
 /// Writes / reads {"device","k","ms_per_triangle","ms_per_pixel","fixed_ms"}.
 void saveCostCalibration(const std::string& path, const CostCalibration& calibration);
 CostCalibration loadCostCalibration(const std::string& path);
-
-/// The screen footprint of one partition unit (a group or a coarse tree node): inclusive
-/// pixel columns x0..x1 and rows y0..y1, clipped to the frame. Computed once per frame on
-/// the host by projectUnits() and fed unchanged to every algorithm, CPU and GPU alike, so
-/// both see bit-identical input.
-struct ScreenInterval {
-  uint32_t unit;  ///< index into Scene::groupTree
-  uint32_t x0, x1, y0, y1;
-  uint32_t weight;  ///< triangles + round(k * pixels of the interval), saturated
-};
 
 /// Tunables of a partition call.
 struct PartitionOptions {
@@ -166,11 +170,7 @@ class Partitioner {
   /// Partitions one frame; throws sb::Error(InvalidArgument) for impossible requests
   /// (frame smaller than n pixels, zero/negative capabilities, no camera or scene, an option
   /// the algorithm does not have).
-  virtual Partition partition(const PartitionRequest& request);
-
- protected:
-  /// The algorithm: rectangles per node (groups are assigned afterwards, the same way for all).
-  virtual std::vector<std::vector<Rect>> regions(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) = 0;
+  virtual Partition partition(const PartitionRequest& request) = 0;
 };
 
 /// "dpbp", "static", "interleaved", "median-cut", "mahd"; "dpbp-gpu" needs a device.
@@ -182,22 +182,5 @@ std::unique_ptr<Partitioner> makeDpbpPartitioner(ComputeDevice where, VulkanDevi
 std::vector<std::string> partitionerNames();
 /// The registry: every algorithm with its capabilities, in the order of partitionerNames().
 const std::vector<PartitionerInfo>& partitionerRegistry();
-
-/// Projects the units (tree nodes coarseLevels above the leaves) to clipped pixel
-/// intervals; units entirely off-screen or outside near/far are dropped. With
-/// options.costCells a leaf with cells gives one interval per on-screen cell.
-std::vector<ScreenInterval> projectUnits(const Scene& scene, const Camera& camera, uint32_t width, uint32_t height,
-                                         const PartitionOptions& options);
-
-/// The partition-rate tree (§4.2.5): a minimum-height binary tree over n leaves; each
-/// inner node splits its leaves [first, first + count) as floor(count/2) : the rest,
-/// with split ratio weight(left) : weight(right).
-struct RateTreeNode {
-  uint32_t firstLeaf = 0;
-  uint32_t leafCount = 1;
-  int32_t children[2] = {-1, -1};
-  double weight = 0;  ///< sum of the leaves' capabilities
-};
-std::vector<RateTreeNode> buildPartitionRateTree(const std::vector<float>& capability);
 
 }  // namespace sb

@@ -1,9 +1,9 @@
 #pragma once
-// The steps of one sort-both frame that every executor shares (the MPI viewer and the
-// virtual cluster): the layout of clusters, the client's tile assignments, the head's
-// split of its tile into per-node slab assignments, and their wire format.
+// What every executor of a frame shares (the MPI viewer and the virtual cluster): the
+// modes, where the data lives, the layout of clusters and the pipeline's DPBP options.
+// The assignments that travel between client, heads and nodes are internal
+// (lib/src/pipeline/assignments.hpp).
 #include <cstdint>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -19,7 +19,7 @@ namespace sb {
 enum class PipelineMode {
   SortFirst,      ///< one node per cluster: DPBP tiles only
   SortLast,       ///< one cluster: ILCA depth slabs of the whole frame, over-compositing
-  SortLastDepth,  ///< one cluster: object split (every n-th group), depth compositing
+  SortLastDepth,  ///< one cluster: object split (contiguous runs of groups), depth compositing
   SortBoth,       ///< DPBP tiles across clusters, ILCA slabs inside each
   SortBothDepth,  ///< DPBP tiles across clusters, object split + depth compositing inside (the baseline of Fig. 6.10)
 };
@@ -40,9 +40,6 @@ enum class DataPlacement {
 /// "replicated", "distributed"; throws sb::Error(InvalidArgument) on others.
 DataPlacement parseDataPlacement(const std::string& text);
 const char* dataPlacementName(DataPlacement placement);
-/// Why the mode cannot run with this placement, or "" when it can: distributed data
-/// needs a depth mode (sort-both-depth, sort-last-depth).
-std::string placementRefusal(PipelineMode mode, DataPlacement placement);
 
 /// The distributed placement inside one cluster: node j owns the j-th contiguous run of
 /// all groups, sized by triangles in proportion to capability. Contiguous runs keep the
@@ -81,24 +78,6 @@ struct ClusterLayout {
   std::string text() const;
 };
 
-/// What the client sends a cluster head: its tile and the groups touching it.
-struct TileAssignment {
-  Rect tile;
-  std::vector<uint32_t> groups;
-  std::vector<uint8_t> encode() const;
-  /// Throws sb::Error(Io) on a malformed message.
-  static TileAssignment decode(std::span<const uint8_t> bytes);
-};
-
-/// What a head sends each node of its cluster (and keeps for itself).
-struct SlabAssignment {
-  Rect tile;
-  DepthSlab slab;  ///< the head's floats, bit for bit: neighbours share boundaries
-  std::vector<uint32_t> groups;
-  std::vector<uint8_t> encode() const;
-  static SlabAssignment decode(std::span<const uint8_t> bytes);
-};
-
 /// DPBP's options in the pipeline: cost cells, and group boxes cut into 4 x 4 pieces for
 /// scenes without them, because the renderer culls runs of triangles inside groups (a
 /// group crossing a tile border costs each side only its share; docs/partitioning.md,
@@ -106,13 +85,5 @@ struct SlabAssignment {
 /// previous frame (warmStart) and no cut search, because the partition is on the critical
 /// path (docs/partitioning.md, "The pipeline's DPBP").
 PartitionOptions pipelinePartitionOptions();
-
-/// Phase 2 at a head: the tile's groups split among the cluster's nodes by capability,
-/// as depth slabs (ILCA) or, for the depth modes, contiguous runs of groups (object split).
-std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
-                                      const TileAssignment& tile, const std::vector<float>& nodeCapability, PipelineMode mode);
-
-/// Phase 2 at a head with distributed data: each node gets the tile's groups it owns.
-std::vector<SlabAssignment> splitTileByOwner(const TileAssignment& tile, const std::vector<GroupRange>& owners);
 
 }  // namespace sb

@@ -10,7 +10,6 @@
 #include "sortboth/geometry.hpp"
 #include "sortboth/image.hpp"
 #include "sortboth/image_io.hpp"
-#include "sortboth/process_tuning.hpp"
 #include "sortboth/memory_budget.hpp"
 #include "sortboth/model_loading.hpp"
 #include "sortboth/renderer.hpp"

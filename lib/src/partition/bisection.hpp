@@ -9,6 +9,8 @@
 #include <optional>
 #include <vector>
 
+#include "partition/partition_rate_tree.hpp"
+#include "partition/region_partitioner.hpp"
 #include "sortboth/partition.hpp"
 
 namespace sb::detail {
@@ -35,12 +37,15 @@ inline std::pair<uint32_t, uint32_t> extentAlong(const ScreenInterval& s, const 
 uint32_t proportionalCut(const CutProblem& p);
 
 /// A partitioner that knows which units each node got (so lists need no second pass).
-class ListingPartitioner : public Partitioner {
+class ListingPartitioner : public RegionPartitioner {
  public:
   /// Units per node from the last regions() call (indices into workingIntervals()).
   virtual const std::vector<std::vector<uint32_t>>& nodeItems() const = 0;
   /// The intervals those indices refer to (the frame's, plus any refined ones).
   virtual const std::vector<ScreenInterval>& workingIntervals() const = 0;
+
+ protected:
+  std::optional<UnitListing> unitListing() const override { return UnitListing{&nodeItems(), &workingIntervals()}; }
 };
 
 /// left : right of a rate-tree node as integers summing to 2^20 (shared by CPU and GPU).

@@ -1,13 +1,37 @@
 // The cost model's k from measured render times (§4.1.1): a least-squares plane through
 // (triangles, pixels, ms), stored as JSON so runs can reuse it.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "partition/screen_projection.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/partition.hpp"
 
 namespace sb {
+
+std::vector<CostProbe> costProbes(const Scene& scene, const Camera& camera, uint32_t width, uint32_t height) {
+  const std::vector<ScreenInterval> intervals = projectUnits(scene, camera, width, height, {});
+  std::vector<CostProbe> probes;
+  for (const uint32_t divisions : {1u, 2u, 4u, 8u}) {
+    for (const uint32_t stride : {1u, 2u, 4u}) {
+      const uint32_t w = width / divisions, h = height / divisions;
+      CostProbe probe{.tile = Rect{(width - w) / 2, (height - h) / 2, w, h}};  // centred: where the scene is
+      for (size_t i = 0; i < intervals.size(); i += stride) {
+        const ScreenInterval& s = intervals[i];
+        const uint32_t x0 = std::max(s.x0, probe.tile.x), x1 = std::min(s.x1, probe.tile.x + w - 1);
+        const uint32_t y0 = std::max(s.y0, probe.tile.y), y1 = std::min(s.y1, probe.tile.y + h - 1);
+        if (x0 > x1 || y0 > y1) continue;
+        probe.groups.push_back(scene.groupTree[s.unit].firstGroup);
+        probe.triangles += double(scene.groupTree[s.unit].triangles);
+        probe.pixels += double(x1 - x0 + 1) * double(y1 - y0 + 1);
+      }
+      probes.push_back(std::move(probe));
+    }
+  }
+  return probes;
+}
 
 CostCalibration fitCostModel(const std::vector<CostSample>& samples) {
   if (samples.size() < 3) throw Error(ErrorCode::InvalidArgument, "cost calibration needs at least 3 samples");

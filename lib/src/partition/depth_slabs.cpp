@@ -7,6 +7,7 @@
 #include <string>
 
 #include "partition/dpbp.hpp"
+#include "partition/partition_rate_tree.hpp"
 #include "partition/screen_projection.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/slabs.hpp"
@@ -23,7 +24,7 @@ constexpr uint32_t kPiecesPerGroup = 8;
 SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight, const Rect& tile,
                              const std::vector<float>& weights, const std::vector<uint32_t>* groups) {
   const auto n = static_cast<uint32_t>(weights.size());
-  buildPartitionRateTree(weights);  // validates
+  checkNodeWeights(weights);
   if (n > kDepthBuckets) throw Error(ErrorCode::InvalidArgument, "at most " + std::to_string(kDepthBuckets) + " slabs");
   // Leaf units that are on screen and reach the tile, with their eye-distance range.
   std::vector<uint32_t> units;

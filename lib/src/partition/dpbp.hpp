@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "partition/screen_projection.hpp"
 #include "sortboth/partition.hpp"
 
 namespace sb::detail {

@@ -16,7 +16,6 @@ class MeasuredDpbpPartitioner final : public Partitioner {
   const char* name() const override { return chosen_ ? chosen_->name() : "dpbp-auto"; }
   PartitionerCapabilities capabilities() const override { return cpu_->capabilities(); }
 
-  // Forwards whole partition calls instead of implementing regions().
   Partition partition(const PartitionRequest& request) override {
     if (chosen_) return chosen_->partition(request);
     const auto time = [&](Partitioner& p, Partition& out) {
@@ -33,11 +32,6 @@ class MeasuredDpbpPartitioner final : public Partitioner {
       chosen_ = cpuMs_[kTrials / 2] <= gpuMs_[kTrials / 2] ? cpu_.get() : gpu_.get();
     }
     return fromCpu;
-  }
-
- protected:
-  std::vector<std::vector<Rect>> regions(const PartitionRequest&, const std::vector<ScreenInterval>&) override {
-    throw Error(ErrorCode::Internal, "the measured DPBP forwards whole calls");
   }
 
  private:

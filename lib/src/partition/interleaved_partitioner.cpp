@@ -4,12 +4,13 @@
 #include <cmath>
 
 #include "sortboth/error.hpp"
+#include "partition/region_partitioner.hpp"
 #include "sortboth/partition.hpp"
 
 namespace sb::detail {
 namespace {
 
-class InterleavedPartitioner final : public Partitioner {
+class InterleavedPartitioner final : public detail::RegionPartitioner {
  public:
   const char* name() const override { return "interleaved"; }
 

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "sortboth/error.hpp"
-#include "sortboth/partition.hpp"
+#include "partition/partition_rate_tree.hpp"
 
 namespace sb {
 namespace {
@@ -24,13 +24,17 @@ int32_t build(std::vector<RateTreeNode>& nodes, const std::vector<float>& weight
 
 }  // namespace
 
-std::vector<RateTreeNode> buildPartitionRateTree(const std::vector<float>& weights) {
+void checkNodeWeights(const std::vector<float>& weights) {
   if (weights.empty()) throw Error(ErrorCode::InvalidArgument, "the partition needs at least one node");
   for (float w : weights) {
     if (!(w > 0.0f) || !std::isfinite(w)) {
       throw Error(ErrorCode::InvalidArgument, "node capabilities must be positive numbers, got " + std::to_string(w));
     }
   }
+}
+
+std::vector<RateTreeNode> buildPartitionRateTree(const std::vector<float>& weights) {
+  checkNodeWeights(weights);
   std::vector<RateTreeNode> nodes;
   nodes.reserve(2 * weights.size());
   build(nodes, weights, 0, static_cast<uint32_t>(weights.size()));

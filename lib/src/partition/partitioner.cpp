@@ -7,6 +7,8 @@
 #include <string>
 
 #include "partition/bisection.hpp"
+#include "partition/partition_rate_tree.hpp"
+#include "partition/region_partitioner.hpp"
 #include "partition/screen_projection.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/partition.hpp"
@@ -52,7 +54,7 @@ std::vector<ScreenInterval> cutIntoPieces(const Scene& scene, const std::vector<
 
 }  // namespace
 
-Partition Partitioner::partition(const PartitionRequest& original) {
+Partition detail::RegionPartitioner::partition(const PartitionRequest& original) {
   if (!original.camera || !original.scene) throw Error(ErrorCode::InvalidArgument, "partition: camera and scene are required");
   if (original.frameWidth == 0 || original.frameHeight == 0) throw Error(ErrorCode::InvalidArgument, "partition: empty frame");
   PartitionRequest request = original;
@@ -60,7 +62,7 @@ Partition Partitioner::partition(const PartitionRequest& original) {
     throw Error(ErrorCode::InvalidArgument, std::string("partitioner ") + name() + " cannot warm-start (dpbp and dpbp-gpu can)");
   }
   if (request.capability.empty()) request.capability.assign(std::max(1u, request.nodes), 1.0f);
-  buildPartitionRateTree(request.capability);  // validates the weights
+  checkNodeWeights(request.capability);
   const uint64_t n = request.capability.size();
   if (uint64_t{request.frameWidth} * request.frameHeight < n) {
     throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(request.frameWidth) + "x" + std::to_string(request.frameHeight) +
@@ -80,11 +82,11 @@ Partition Partitioner::partition(const PartitionRequest& original) {
   const std::vector<ScreenInterval> intervals =
       pieces > 1 ? cutIntoPieces(*request.scene, projected, pieces, request.options.costCells) : projected;
   const std::vector<std::vector<Rect>> rects = regions(request, intervals);
-  const auto* bisection = dynamic_cast<const detail::ListingPartitioner*>(this);
-  const std::vector<ScreenInterval>& working = bisection ? bisection->workingIntervals() : intervals;
+  const std::optional<detail::UnitListing> listing = unitListing();
+  const std::vector<ScreenInterval>& working = listing ? *listing->intervals : intervals;
   std::vector<std::vector<uint32_t>> overlapItems;
-  if (!bisection) overlapItems = assignByOverlap(rects, intervals);
-  const std::vector<std::vector<uint32_t>>& items = bisection ? bisection->nodeItems() : overlapItems;
+  if (!listing) overlapItems = assignByOverlap(rects, intervals);
+  const std::vector<std::vector<uint32_t>>& items = listing ? *listing->nodeItems : overlapItems;
 
   Partition result;
   result.nodes.resize(n);

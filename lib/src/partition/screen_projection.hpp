@@ -1,9 +1,31 @@
 #pragma once
-// Internal pieces of the projection that DPBP's refinement reuses.
+// The projection of draw-group units to screen intervals that every partitioner takes as
+// input, and the pieces of it that DPBP's refinement reuses.
+#include <cstdint>
 #include <optional>
 #include <vector>
 
 #include "sortboth/partition.hpp"
+
+namespace sb {
+
+/// The screen footprint of one partition unit (a group or a coarse tree node): inclusive
+/// pixel columns x0..x1 and rows y0..y1, clipped to the frame. Computed once per frame on
+/// the host by projectUnits() and fed unchanged to every algorithm, CPU and GPU alike, so
+/// both see bit-identical input.
+struct ScreenInterval {
+  uint32_t unit;  ///< index into Scene::groupTree
+  uint32_t x0, x1, y0, y1;
+  uint32_t weight;  ///< triangles + round(k * pixels of the interval), saturated
+};
+
+/// Projects the units (tree nodes coarseLevels above the leaves) to clipped pixel
+/// intervals; units entirely off-screen or outside near/far are dropped. With
+/// options.costCells a leaf with cells gives one interval per on-screen cell.
+std::vector<ScreenInterval> projectUnits(const Scene& scene, const Camera& camera, uint32_t width, uint32_t height,
+                                         const PartitionOptions& options);
+
+}  // namespace sb
 
 namespace sb::detail {
 

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <numeric>
 
+#include "pipeline/assignments.hpp"
 #include "pipeline/group_runs.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/pipeline.hpp"

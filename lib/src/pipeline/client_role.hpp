@@ -9,10 +9,11 @@
 #include <optional>
 #include <vector>
 
+#include "pipeline/assignments.hpp"
 #include "sortboth/compute_device.hpp"
 #include "sortboth/partition.hpp"
 #include "sortboth/pipeline.hpp"
-#include "sortboth/response_shares.hpp"
+#include "pipeline/response_shares.hpp"
 #include "sortboth/screen_cost_map.hpp"
 
 namespace sb::detail {

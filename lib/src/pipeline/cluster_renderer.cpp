@@ -2,6 +2,7 @@
 // time: rank 0 sends every render rank the frame command (camera and size), runs the
 // client role and assembles the tiles; render ranks run the head and node roles.
 // docs/architecture.md follows one frame through this file.
+#include "pipeline/assignments.hpp"
 #include "sortboth/cluster_renderer.hpp"
 
 #include <algorithm>

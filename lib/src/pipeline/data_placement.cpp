@@ -2,6 +2,7 @@
 // is distributed (docs/data-distribution.md), and the head's split by owner.
 #include <numeric>
 
+#include "pipeline/assignments.hpp"
 #include "pipeline/group_runs.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/pipeline.hpp"

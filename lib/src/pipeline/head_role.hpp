@@ -5,8 +5,9 @@
 // the virtual cluster both run this class.
 #include <vector>
 
+#include "pipeline/assignments.hpp"
 #include "sortboth/pipeline.hpp"
-#include "sortboth/slab_shares.hpp"
+#include "pipeline/slab_shares.hpp"
 
 namespace sb::detail {
 

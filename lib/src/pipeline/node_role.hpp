@@ -8,6 +8,7 @@
 
 #include "sortboth/composite.hpp"
 #include "sortboth/frame_stats.hpp"
+#include "pipeline/assignments.hpp"
 #include "sortboth/pipeline.hpp"
 #include "sortboth/renderer.hpp"
 

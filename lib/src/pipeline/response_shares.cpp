@@ -1,4 +1,4 @@
-#include "sortboth/response_shares.hpp"
+#include "pipeline/response_shares.hpp"
 
 #include <algorithm>
 #include <cmath>

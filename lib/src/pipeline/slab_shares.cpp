@@ -1,4 +1,4 @@
-#include "sortboth/slab_shares.hpp"
+#include "pipeline/slab_shares.hpp"
 
 #include <algorithm>
 #include <cmath>

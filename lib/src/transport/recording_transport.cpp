@@ -9,6 +9,7 @@
 #include "io/atomic_file.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/message_trace.hpp"
+#include "transport/rank_trace.hpp"
 
 namespace sb {
 namespace {

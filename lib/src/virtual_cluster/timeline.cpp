@@ -8,6 +8,7 @@
 
 #include "sortboth/error.hpp"
 #include "sortboth/virtual_cluster.hpp"
+#include "virtual_cluster/timeline.hpp"
 
 namespace sb {
 

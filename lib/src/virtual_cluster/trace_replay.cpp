@@ -9,6 +9,8 @@
 #include "sortboth/composite.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/message_trace.hpp"
+#include "transport/rank_trace.hpp"
+#include "virtual_cluster/timeline.hpp"
 
 namespace sb {
 namespace {
@@ -114,6 +116,12 @@ TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkMode
     out.frames.push_back(f);
   }
   return out;
+}
+
+TraceReplay replayRecordedRun(const std::string& prefix, const NetworkModel& network, const ClusterLayout& layout) {
+  std::vector<RankTrace> traces;
+  for (uint32_t r = 0; r <= layout.nodes(); ++r) traces.push_back(readRankTrace(prefix + "." + std::to_string(r) + ".jsonl"));
+  return replayTraces(traces, network, layout);
 }
 
 }  // namespace sb

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <optional>
 
+#include "pipeline/assignments.hpp"
 #include "pipeline/client_role.hpp"
 #include "pipeline/display_tiles.hpp"
 #include "pipeline/head_role.hpp"
@@ -16,6 +17,7 @@
 #include "sortboth/error.hpp"
 #include "sortboth/renderer.hpp"
 #include "sortboth/virtual_cluster.hpp"
+#include "virtual_cluster/timeline.hpp"
 #include "virtual_cluster/tracing_transport.hpp"
 
 namespace sb {
