@@ -105,6 +105,13 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${bundled_pdb})
 file(READ ${bundled_pdb} bundled_pdb_text)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/bundled_1hpv.inc
      "constexpr const char* kBundled1hpv = R\"sbpdb(${bundled_pdb_text})sbpdb\";\n")
+# The built-in lavapipe performance model is the committed fit (scripts/make-results):
+# no copy of its numbers to go stale.
+set(builtin_model ${PROJECT_SOURCE_DIR}/results/model_modern.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${builtin_model})
+file(READ ${builtin_model} builtin_model_text)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_model.inc
+     "constexpr const char* kBuiltinModelJson = R\"sbmodel(${builtin_model_text})sbmodel\";\n")
 set_target_properties(sortboth PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME sortboth)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <numeric>
 
@@ -227,46 +228,50 @@ void savePerformanceModel(const std::string& path, const PerformanceModel& m) {
   if (!out) throw Error(ErrorCode::Io, "cannot write " + path);
 }
 
-PerformanceModel loadPerformanceModel(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(ErrorCode::Io, "cannot read the performance model " + path);
+namespace {
+
+#include "builtin_model.inc"  // kBuiltinModelJson: results/model_modern.json (lib/CMakeLists.txt)
+
+// The model in JSON text; `where` names it in messages.
+PerformanceModel parseModel(std::istream& in, const std::string& where) {
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
     PerformanceModel m;
-    m.msPerTriangle = j.at("ms_per_triangle"), m.msPerTilePixel = j.at("ms_per_tile_pixel"), m.fixedMs = j.at("fixed_ms");
-    m.pixelsPerMs = j.at("composite_pixels_per_ms"), m.boxEdgePixels = j.at("box_edge_pixels");
+    m.msPerTriangle = j.at("ms_per_triangle");
+    m.msPerTilePixel = j.at("ms_per_tile_pixel");
+    m.fixedMs = j.at("fixed_ms");
+    m.pixelsPerMs = j.at("composite_pixels_per_ms");
+    m.boxEdgePixels = j.at("box_edge_pixels");
     m.slabOverlap = j.value("slab_overlap", 0.0);
     m.renderImbalance = j.value("render_imbalance", 1.0);
     m.slabImbalance = j.value("slab_imbalance", m.renderImbalance);
     m.byteFraction = j.value("byte_fraction", 1.0);
     m.msPerExtraTriangle = j.value("ms_per_extra_triangle", 0.0);
     m.perPeerMs = j.value("per_peer_ms", 0.0);
-    m.calibrationWidth = j.at("calibration_size").at(0), m.calibrationHeight = j.at("calibration_size").at(1);
+    m.calibrationWidth = j.at("calibration_size").at(0);
+    m.calibrationHeight = j.at("calibration_size").at(1);
     m.device = j.value("device", "");
-    if (!(m.msPerTriangle > 0) || !(m.pixelsPerMs > 0)) throw Error(ErrorCode::Load, path + ": rates must be positive");
+    if (!(m.msPerTriangle > 0) || !(m.pixelsPerMs > 0)) throw Error(ErrorCode::Load, where + ": rates must be positive");
     return m;
   } catch (const nlohmann::json::exception& e) {
-    throw LoadError(path, std::string("not a performance model: ") + e.what());
+    throw LoadError(where, std::string("not a performance model: ") + e.what());
   }
 }
 
+}  // namespace
+
+PerformanceModel loadPerformanceModel(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorCode::Io, "cannot read the performance model " + path);
+  return parseModel(in, path);
+}
+
 PerformanceModel defaultLavapipeModel() {
-  // `sortboth-bench plan --triangles 1453290 --nodes 32 --network modern --sparse --save`
-  // on the 2-core development machine (results/model_modern.json; the 2004 fit of the same
-  // run agrees within 20 % on every term), rounded; sigma is left at 1 (dense layers),
-  // since the viewer's default is dense. e = 0.25: a triangle beyond the node's share
-  // costs a quarter of one it rasterises (the scissor or the slab cull drops it early).
-  PerformanceModel m;
-  m.msPerTriangle = 1.4e-4;
-  m.msPerExtraTriangle = 3.5e-5;
-  m.msPerTilePixel = 3.9e-6;
-  m.fixedMs = 0.0;
-  m.pixelsPerMs = 1.4e6;
-  m.boxEdgePixels = 82;
-  m.slabOverlap = 0.050;
-  m.renderImbalance = 1.19;
-  m.slabImbalance = 1.14;
-  m.perPeerMs = 0.60;
+  // The modern-network fit of the last scripts/make-results run, as committed; sigma goes
+  // back to 1 (dense layers), the viewer's default being dense.
+  std::istringstream in(kBuiltinModelJson);
+  PerformanceModel m = parseModel(in, "results/model_modern.json (built in)");
+  m.byteFraction = 1.0;
   m.device = "lavapipe (built-in)";
   return m;
 }
