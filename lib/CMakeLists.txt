@@ -1,9 +1,9 @@
 add_library(sortboth SHARED
   src/image/image.cpp
-  src/image/composite_reference.cpp
+  src/image/cpu_compositor.cpp
   src/io/atomic_file.cpp
-  src/io/process_tuning.cpp
-  src/io/shutdown_signals.cpp
+  src/process/process_tuning.cpp
+  src/process/shutdown_signals.cpp
   src/io/image_io.cpp
   src/io/frame_writer.cpp
   src/io/gltf_loader.cpp

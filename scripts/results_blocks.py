@@ -268,5 +268,7 @@ def render(root, name):
         raise BlockError(f"no generator named '{name}' (known: {', '.join(sorted(COMPUTED))}, or a results/*.md file)")
     try:
         return COMPUTED[name](root)
+    except OSError as e:
+        raise BlockError(f"cannot read {e.filename}: {e.strerror}")
     except (KeyError, StopIteration, ValueError) as e:
         raise BlockError(f"results/ lacks what it needs: {e!r}")

@@ -39,6 +39,13 @@ foreach(target ${SORTBOTH_FUZZ_TARGETS})
   set_tests_properties(unit.fuzz_regressions.${target} PROPERTIES LABELS unit TIMEOUT 120)
 endforeach()
 
+# unit: the docs against results/ and the tools' --help (scripts/check-docs), and a planted
+# stale figure caught.
+add_test(NAME unit.check_docs_catches_stale_figures
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/check-docs)
+set_tests_properties(unit.check_docs_catches_stale_figures PROPERTIES LABELS unit TIMEOUT 300)
+
 # vulkan: lavapipe with validation layers; any validation message fails the test.
 add_executable(sortboth_vulkan_tests
   vulkan/render_basic_test.cpp vulkan/tiles_test.cpp vulkan/slabs_test.cpp vulkan/depth_composite_test.cpp

@@ -30,7 +30,8 @@ int run(const CalibrateOptions& o) {
   const Camera camera = Camera::orbit(scene.bounds, {}, float(size.width) / float(size.height));
   std::vector<CostSample> samples;
   for (const CostProbe& probe : costProbes(scene, camera, size.width, size.height)) {
-    const RenderRequest request{.frameWidth = size.width, .frameHeight = size.height, .tile = probe.tile, .groups = probe.groups};
+    const RenderRequest request{
+        .frameWidth = size.width, .frameHeight = size.height, .tile = probe.tile, .groups = probe.groups};
     renderer.render(camera, request);  // warm-up
     std::vector<double> ms;
     for (uint32_t r = 0; r < o.repeats; ++r) {
@@ -38,14 +39,14 @@ int run(const CalibrateOptions& o) {
       ms.push_back(renderer.lastStats().executeMs);
     }
     samples.push_back({probe.triangles, probe.pixels, median(ms)});
-    fmt::print("  tile {}x{} (centred), {} groups: {:>9.0f} triangles {:>10.0f} pixels {:>8.2f} ms\n", probe.tile.width, probe.tile.height,
-               probe.groups.size(), probe.triangles, probe.pixels, samples.back().ms);
+    fmt::print("  tile {}x{} (centred), {} groups: {:>9.0f} triangles {:>10.0f} pixels {:>8.2f} ms\n", probe.tile.width,
+               probe.tile.height, probe.groups.size(), probe.triangles, probe.pixels, samples.back().ms);
   }
   CostCalibration c = fitCostModel(samples);
   c.device = device.deviceName();
   saveCostCalibration(o.out, c);
-  fmt::print("k = {:.4f} (ms/triangle {:.3e}, ms/pixel {:.3e}, fixed {:.2f} ms) on {} -> {}\n", c.k, c.msPerTriangle, c.msPerPixel,
-             c.fixedMs, c.device, o.out);
+  fmt::print("k = {:.4f} (ms/triangle {:.3e}, ms/pixel {:.3e}, fixed {:.2f} ms) on {} -> {}\n", c.k, c.msPerTriangle,
+             c.msPerPixel, c.fixedMs, c.device, o.out);
   return 0;
 }
 
@@ -53,11 +54,14 @@ int run(const CalibrateOptions& o) {
 
 void addCalibrateBench(CLI::App& app, int& exitCode) {
   auto o = std::make_shared<CalibrateOptions>();
-  CLI::App* sub = app.add_subcommand("calibrate", "Measure k of the cost model (triangles + k * pixels) for this device");
+  CLI::App* sub =
+      app.add_subcommand("calibrate", "Measure k of the cost model (triangles + k * pixels) for this device");
   cli::addModelOptions(*sub, o->model);
   sub->add_option("--size", o->size, "Frame size WxH")->capture_default_str();
   sub->add_option("--out", o->out, "Where to write the calibration JSON")->capture_default_str();
-  sub->add_option("--repeats", o->repeats, "Timed renders per sample")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--repeats", o->repeats, "Timed renders per sample")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->callback([o, &exitCode] { exitCode = run(*o); });
 }
 

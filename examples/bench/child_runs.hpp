@@ -28,7 +28,8 @@ inline std::string selfPath() { return std::filesystem::read_symlink("/proc/self
 /// Runs `environment self arguments` and returns the JSON lines it printed; throws when
 /// the child fails. onLine sees each object as it arrives (progress).
 template <typename OnLine>
-std::vector<nlohmann::json> runChildProcess(const std::string& environment, const std::string& arguments, OnLine&& onLine) {
+std::vector<nlohmann::json> runChildProcess(const std::string& environment, const std::string& arguments,
+                                            OnLine&& onLine) {
   const std::string command = environment + " " + shellQuote(selfPath()) + " " + arguments;
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
   if (!pipe) throw Error(ErrorCode::Io, "cannot start " + selfPath());

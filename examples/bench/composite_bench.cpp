@@ -38,15 +38,17 @@ std::vector<std::string> split(const std::string& text) {
   return parts;
 }
 
-double nowMs() { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double nowMs() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 int run(const CompositeBenchOptions& o) {
-  keepFreedMemoryMapped();                                                     // as a rendering rank would (its VulkanDevice does this)
+  keepFreedMemoryMapped();  // as a rendering rank would (its VulkanDevice does this)
   const std::vector<CompositeMode> modes = cli::parseCompositeModes(o.modes);  // bad input fails before any work
   std::ofstream json;
   if (!o.json.empty()) json.open(o.json);
-  fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10} {:>10} {:>12}\n", "schedule", "mode", "layers", "size", "ms median", "MB total",
-             "MB max rank");
+  fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10} {:>10} {:>12}\n", "schedule", "mode", "layers", "size", "ms median",
+             "MB total", "MB max rank");
   for (const std::string& sizeText : split(o.sizes)) {
     const cli::FrameSize size = cli::parseSize(sizeText);
     for (uint64_t n : cli::parseCountList(o.layers)) {
@@ -63,7 +65,8 @@ int run(const CompositeBenchOptions& o) {
             runInProcess(
                 static_cast<int>(n),
                 [&](Transport& t) {
-                  makeSchedule(name)->run(t, {.layer = &layers[size_t(t.rank())], .mode = mode, .gatherRank = 0, .sparse = o.sparse});
+                  makeSchedule(name)->run(
+                      t, {.layer = &layers[size_t(t.rank())], .mode = mode, .gatherRank = 0, .sparse = o.sparse});
                 },
                 &counters);
             ms.push_back(nowMs() - start);
@@ -71,8 +74,8 @@ int run(const CompositeBenchOptions& o) {
             busiest = 0;
             for (int k = 0; k < int(n); ++k) busiest = std::max(busiest, counters.sentBy(k));
           }
-          fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10.2f} {:>10.2f} {:>12.2f}\n", name, modeName, n, sizeText, median(ms), total / 1e6,
-                     busiest / 1e6);
+          fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10.2f} {:>10.2f} {:>12.2f}\n", name, modeName, n, sizeText,
+                     median(ms), total / 1e6, busiest / 1e6);
           if (json) {
             json << nlohmann::json{{"schedule", name},    {"mode", modeName},      {"layers", n},
                                    {"width", size.width}, {"height", size.height}, {"sparse", o.sparse},
@@ -96,12 +99,15 @@ int run(const CompositeBenchOptions& o) {
     const Image out = compositeBackToFront(eight);
     over.push_back(nowMs() - start);
     start = nowMs();
-    for (size_t i = 0; i < eight.size(); ++i) std::memcpy(targets[i].data(), eight[i].bytes().data(), targets[i].size());
+    for (size_t i = 0; i < eight.size(); ++i)
+      std::memcpy(targets[i].data(), eight[i].bytes().data(), targets[i].size());
     copy.push_back(nowMs() - start);
     if (out.width() == 0) return 1;
   }
-  fmt::print("over kernel (one-pass C++), 8 x 1280x960 RGBA8 opaque layers: {:.2f} ms; memcpy of the same 39 MB {:.2f} ms; ratio {:.2f}\n",
-             median(over), median(copy), median(over) / median(copy));
+  fmt::print(
+      "over kernel (one-pass C++), 8 x 1280x960 RGBA8 opaque layers: {:.2f} ms; memcpy of the same 39 MB {:.2f} ms; "
+      "ratio {:.2f}\n",
+      median(over), median(copy), median(over) / median(copy));
   // The same layers at alpha 128 (premultiplied): every pixel takes the full arithmetic.
   for (Image& layer : eight)
     for (uint64_t i = 0; i < layer.pixelCount(); ++i) {
@@ -125,8 +131,8 @@ int run(const CompositeBenchOptions& o) {
     gpu.composite(eight, CompositeMode::Over);
     if (r > 0) kernel.push_back(gpu.lastKernelMs());  // the first dispatch compiles the shader
   }
-  fmt::print("over kernel (GLSL on {}), same layers: {:.2f} ms device time; ratio to memcpy {:.2f}\n", device.deviceName(), median(kernel),
-             median(kernel) / median(copy));
+  fmt::print("over kernel (GLSL on {}), same layers: {:.2f} ms device time; ratio to memcpy {:.2f}\n",
+             device.deviceName(), median(kernel), median(kernel) / median(copy));
   return 0;
 }
 
@@ -134,7 +140,8 @@ int run(const CompositeBenchOptions& o) {
 
 void addCompositeBench(CLI::App& app, int& exitCode) {
   auto o = std::make_shared<CompositeBenchOptions>();
-  CLI::App* sub = app.add_subcommand("composite", "Compositing schedules (in-process): ms, bytes total and on the busiest rank");
+  CLI::App* sub =
+      app.add_subcommand("composite", "Compositing schedules (in-process): ms, bytes total and on the busiest rank");
   sub->add_option("--schedule", o->schedules, "Schedules, comma separated")->capture_default_str();
   sub->add_option("--mode", o->modes, "over,depth")->capture_default_str();
   sub->add_option("--layers", o->layers, "Layer counts (ranks), comma separated")->capture_default_str();

@@ -30,8 +30,8 @@ struct Totals {
 int run(const GroupsBenchOptions& o) {
   const cli::FrameSize size = cli::parseSize(o.size);
   VulkanDevice device;
-  fmt::print("{:>7} {:>7} {:>9} | {:>10} {:>8} {:>8} | {:>10} {:>8} {:>8}\n", "G", "groups", "full ms", "tiles ms", "draws", "overlap",
-             "slabs ms", "draws", "overlap");
+  fmt::print("{:>7} {:>7} {:>9} | {:>10} {:>8} {:>8} | {:>10} {:>8} {:>8}\n", "G", "groups", "full ms", "tiles ms",
+             "draws", "overlap", "slabs ms", "draws", "overlap");
   for (uint64_t g : cli::parseCountList(o.groupSizes)) {
     cli::ModelArguments args = o.model;
     args.groupSize = static_cast<uint32_t>(g);
@@ -40,7 +40,8 @@ int run(const GroupsBenchOptions& o) {
     std::vector<double> full;
     Totals tiles, slabs;
     for (uint32_t f = 0; f < o.frames + 1; ++f) {
-      const Camera camera = Camera::orbit(scene.bounds, {30.0f + 40.0f * float(f), 20.0f, 1.0f}, float(size.width) / float(size.height));
+      const Camera camera =
+          Camera::orbit(scene.bounds, {30.0f + 40.0f * float(f), 20.0f, 1.0f}, float(size.width) / float(size.height));
       RenderRequest request{.frameWidth = size.width, .frameHeight = size.height};
       renderer.render(camera, request);
       const bool timed = f > 0;  // frame 0 warms up
@@ -51,24 +52,29 @@ int run(const GroupsBenchOptions& o) {
           const uint32_t y0 = size.height * ty / o.tiles, y1 = size.height * (ty + 1) / o.tiles;
           request.tile = Rect{x0, y0, x1 - x0, y1 - y0};
           renderer.render(camera, request);
-          if (timed)
-            tiles.ms += renderer.lastStats().totalMs, tiles.draws += renderer.lastStats().drawCalls,
-                tiles.triangles += renderer.lastStats().trianglesDrawn;
+          if (timed) {
+            tiles.ms += renderer.lastStats().totalMs;
+            tiles.draws += renderer.lastStats().drawCalls;
+            tiles.triangles += renderer.lastStats().trianglesDrawn;
+          }
         }
       }
       request.tile.reset();
       for (uint32_t s = 0; s < o.slabs; ++s) {
         request.slab = equalSlab(camera, scene.bounds, s, o.slabs);
         renderer.render(camera, request);
-        if (timed)
-          slabs.ms += renderer.lastStats().totalMs, slabs.draws += renderer.lastStats().drawCalls,
-              slabs.triangles += renderer.lastStats().trianglesDrawn;
+        if (timed) {
+          slabs.ms += renderer.lastStats().totalMs;
+          slabs.draws += renderer.lastStats().drawCalls;
+          slabs.triangles += renderer.lastStats().trianglesDrawn;
+        }
       }
     }
     const double frames = o.frames, total = static_cast<double>(scene.triangleCount());
-    fmt::print("{:>7} {:>7} {:>9.1f} | {:>10.1f} {:>8.0f} {:>8.3f} | {:>10.1f} {:>8.0f} {:>8.3f}\n", g, scene.groups.size(), median(full),
-               tiles.ms / frames, double(tiles.draws) / frames, double(tiles.triangles) / frames / total, slabs.ms / frames,
-               double(slabs.draws) / frames, double(slabs.triangles) / frames / total);
+    fmt::print("{:>7} {:>7} {:>9.1f} | {:>10.1f} {:>8.0f} {:>8.3f} | {:>10.1f} {:>8.0f} {:>8.3f}\n", g,
+               scene.groups.size(), median(full), tiles.ms / frames, double(tiles.draws) / frames,
+               double(tiles.triangles) / frames / total, slabs.ms / frames, double(slabs.draws) / frames,
+               double(slabs.triangles) / frames / total);
   }
   return 0;
 }

@@ -27,7 +27,9 @@ struct Options {
   std::string json;
 };
 
-double nowMs() { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double nowMs() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 int run(sb::MpiSession& mpi, const Options& o) {
   sb::keepFreedMemoryMapped();
@@ -40,13 +42,16 @@ int run(sb::MpiSession& mpi, const Options& o) {
   std::ofstream json;
   if (rank == 0 && !o.json.empty()) json.open(o.json);
   if (rank == 0) {
-    fmt::print("{} ranks, {}x{}, RGBA8 at alpha {}, image collected at rank 0; median of {} composites at rank 0 (ms)\n", ranks, size.width,
-               size.height, o.alpha, o.repeats);
-    fmt::print("{:<12} {:<6} {:>9} {:>8} {:>10} {:>10}\n", "schedule", "mode", "coverage", "sparse", "ms median", "ms min");
+    fmt::print(
+        "{} ranks, {}x{}, RGBA8 at alpha {}, image collected at rank 0; median of {} composites at rank 0 (ms)\n",
+        ranks, size.width, size.height, o.alpha, o.repeats);
+    fmt::print("{:<12} {:<6} {:>9} {:>8} {:>10} {:>10}\n", "schedule", "mode", "coverage", "sparse", "ms median",
+               "ms min");
   }
   for (const std::string& coverageText : CLI::detail::split(o.coverages, ',')) {
     const double coverage = std::stod(coverageText);
-    if (!(coverage >= 0 && coverage <= 1)) throw sb::Error(sb::ErrorCode::InvalidArgument, "coverage must be in [0, 1]");
+    if (!(coverage >= 0 && coverage <= 1))
+      throw sb::Error(sb::ErrorCode::InvalidArgument, "coverage must be in [0, 1]");
     sb::Image layer = sb::bench::syntheticLayer(size.width, size.height, uint32_t(rank), coverage, uint8_t(o.alpha));
     for (sb::CompositeMode mode : modes) {
       for (const auto& schedule : schedules) {
@@ -60,11 +65,17 @@ int run(sb::MpiSession& mpi, const Options& o) {
           }
           if (rank != 0) continue;
           const char* modeName = mode == sb::CompositeMode::Depth ? "depth" : "over";
-          fmt::print("{:<12} {:<6} {:>9.2f} {:>8} {:>10.2f} {:>10.2f}\n", schedule->name(), modeName, coverage, sparse ? "yes" : "no",
-                     sb::bench::median(ms), *std::min_element(ms.begin(), ms.end()));
+          fmt::print("{:<12} {:<6} {:>9.2f} {:>8} {:>10.2f} {:>10.2f}\n", schedule->name(), modeName, coverage,
+                     sparse ? "yes" : "no", sb::bench::median(ms), *std::min_element(ms.begin(), ms.end()));
           if (json) {
-            json << nlohmann::json{{"schedule", schedule->name()}, {"mode", modeName},     {"ranks", ranks},   {"width", size.width},
-                                   {"height", size.height},        {"coverage", coverage}, {"sparse", sparse}, {"alpha", o.alpha},
+            json << nlohmann::json{{"schedule", schedule->name()},
+                                   {"mode", modeName},
+                                   {"ranks", ranks},
+                                   {"width", size.width},
+                                   {"height", size.height},
+                                   {"coverage", coverage},
+                                   {"sparse", sparse},
+                                   {"alpha", o.alpha},
                                    {"ms", sb::bench::median(ms)}}
                         .dump()
                  << "\n";
@@ -85,9 +96,13 @@ int main(int argc, char** argv) {
   app.add_option("--schedule", o.schedules, "Schedules, comma separated")->capture_default_str();
   app.add_option("--mode", o.modes, "over, depth or both")->capture_default_str();
   app.add_option("--size", o.size, "Layer size WxH")->capture_default_str();
-  app.add_option("--coverage", o.coverages, "Shares of covered rows, comma separated (1.0 = full-screen layers)")->capture_default_str();
-  app.add_option("--repeats", o.repeats, "Timed composites per case")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--alpha", o.alpha, "Alpha of the covered pixels, colour premultiplied (255: opaque, where over skips the blend)")
+  app.add_option("--coverage", o.coverages, "Shares of covered rows, comma separated (1.0 = full-screen layers)")
+      ->capture_default_str();
+  app.add_option("--repeats", o.repeats, "Timed composites per case")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--alpha", o.alpha,
+                 "Alpha of the covered pixels, colour premultiplied (255: opaque, where over skips the blend)")
       ->capture_default_str()
       ->check(CLI::Range(1, 255));
   app.add_option("--json", o.json, "One JSON line per case (rank 0)");

@@ -34,7 +34,9 @@ VirtualFrame atReferenceSpeed(VirtualFrame f, double reference) {
   const double scale = reference / f.referenceMs;
   for (double& ms : f.nodeRenderMs) ms *= scale;
   for (double& ms : f.nodeCompositeMs) ms *= scale;
-  f.renderMsMax *= scale, f.serverMs *= scale, f.compositeMsMax *= scale;
+  f.renderMsMax *= scale;
+  f.serverMs *= scale;
+  f.compositeMsMax *= scale;
   f.referenceMs = reference;
   return f;
 }
@@ -42,7 +44,8 @@ VirtualFrame atReferenceSpeed(VirtualFrame f, double reference) {
 int plan(const PlanOptions& o) {
   const std::vector<NetworkModel> presets = networks(o.v);
   if (presets.size() != 1)
-    throw Error(ErrorCode::InvalidArgument, "plan takes one --network, not '" + o.v.network + "' (run plan once per network)");
+    throw Error(ErrorCode::InvalidArgument,
+                "plan takes one --network, not '" + o.v.network + "' (run plan once per network)");
   const NetworkModel& network = presets.front();
   VirtualBench bench(o.v);
   JsonLines out(o.v.json);
@@ -67,9 +70,11 @@ int plan(const PlanOptions& o) {
       const LayoutPlan::Option& option = shape.options[i];
       const uint32_t k = option.clusters;
       if (!option.infeasible.empty() && k != n) continue;
-      showProgress(fmt::format("plan: virtual cluster K={}, {}, {} data", k, pipelineModeName(option.mode), dataPlacementName(option.data)),
+      showProgress(fmt::format("plan: virtual cluster K={}, {}, {} data", k, pipelineModeName(option.mode),
+                               dataPlacementName(option.data)),
                    i, shape.options.size());
-      virtualFrames[k] = bench.run(option.mode, ClusterLayout::parse(fmt::format("{}x{}", k, n / k)), {}, 0, 0, option.data);
+      virtualFrames[k] =
+          bench.run(option.mode, ClusterLayout::parse(fmt::format("{}x{}", k, n / k)), {}, 0, 0, option.data);
     }
     showProgress("plan: virtual cluster done", shape.options.size(), shape.options.size());
   }
@@ -94,19 +99,23 @@ int plan(const PlanOptions& o) {
   }
   if (!o.save.empty()) savePerformanceModel(o.save, model);
   fmt::print(
-      "model: t0 {:.2f} ms, DC {:.0f} triangles/ms, e {:.2f}, kP {:.2e} ms/pixel, C {:.0f} pixels/ms, w {:.1f} px, z {:.3f}, "
-      "beta {:.2f} (slabs {:.2f}), sigma {:.2f}, tau {:.2f} ms; network {}; times at the speed of a {:.1f} ms single-node render\n",
-      model.fixedMs, 1.0 / model.msPerTriangle, model.msPerExtraTriangle > 0 ? model.msPerExtraTriangle / model.msPerTriangle : 1.0,
-      model.msPerTilePixel, model.pixelsPerMs, model.boxEdgePixels, model.slabOverlap, model.renderImbalance, model.slabImbalance,
+      "model: t0 {:.2f} ms, DC {:.0f} triangles/ms, e {:.2f}, kP {:.2e} ms/pixel, C {:.0f} pixels/ms, w {:.1f} px, z "
+      "{:.3f}, "
+      "beta {:.2f} (slabs {:.2f}), sigma {:.2f}, tau {:.2f} ms; network {}; times at the speed of a {:.1f} ms "
+      "single-node render\n",
+      model.fixedMs, 1.0 / model.msPerTriangle,
+      model.msPerExtraTriangle > 0 ? model.msPerExtraTriangle / model.msPerTriangle : 1.0, model.msPerTilePixel,
+      model.pixelsPerMs, model.boxEdgePixels, model.slabOverlap, model.renderImbalance, model.slabImbalance,
       model.byteFraction, model.perPeerMs, network.name, reference);
   const LayoutPlan planned = planLayout(model, n, w, h, triangles, network, memory);
   if (memory.budgetBytes > 0) {
     fmt::print(
-        "memory: model {:.0f} MB (scene + device buffers), metadata {:.1f} MB, process overhead {:.0f} MB, budget {:.0f} MB per node\n",
+        "memory: model {:.0f} MB (scene + device buffers), metadata {:.1f} MB, process overhead {:.0f} MB, budget "
+        "{:.0f} MB per node\n",
         double(memory.modelBytes) / 1e6, double(memory.metadataBytes) / 1e6, o.processOverheadMb, o.nodeMemoryMb);
   }
-  fmt::print("{:>4} {:>8} {:<16} {:<12} {:>8} {:>12} {:>14} {:>8}   (MODELLED; N = {}, {}x{}, {} triangles)\n", "K", "layout", "mode",
-             "data", "node MB", "model ms", "virtual ms", "error", n, w, h, triangles);
+  fmt::print("{:>4} {:>8} {:<16} {:<12} {:>8} {:>12} {:>14} {:>8}   (MODELLED; N = {}, {}x{}, {} triangles)\n", "K",
+             "layout", "mode", "data", "node MB", "model ms", "virtual ms", "error", n, w, h, triangles);
   // The virtual cluster's median server time per K on this network (re-timed once each).
   std::map<uint32_t, double> virtualMs;
   for (const LayoutPlan::Option& option : planned.options)
@@ -122,9 +131,10 @@ int plan(const PlanOptions& o) {
   for (const LayoutPlan::Option& option : planned.options) {
     const uint32_t k = option.clusters;
     const double measured = virtualMs.count(k) ? virtualMs[k] : std::nan("");
-    fmt::print("{:>4} {:>8} {:<16} {:<12} {:>8.0f} {:>12.2f} {:>14.2f} {:>7.1f}%{}\n", k, fmt::format("{}x{}", k, n / k),
-               pipelineModeName(option.mode), dataPlacementName(option.data), double(option.nodeBytes) / 1e6, option.serverMs, measured,
-               100 * (option.serverMs - measured) / measured, option.infeasible.empty() ? "" : "  ruled out: " + option.infeasible);
+    fmt::print("{:>4} {:>8} {:<16} {:<12} {:>8.0f} {:>12.2f} {:>14.2f} {:>7.1f}%{}\n", k,
+               fmt::format("{}x{}", k, n / k), pipelineModeName(option.mode), dataPlacementName(option.data),
+               double(option.nodeBytes) / 1e6, option.serverMs, measured, 100 * (option.serverMs - measured) / measured,
+               option.infeasible.empty() ? "" : "  ruled out: " + option.infeasible);
     out.write(nlohmann::json{
         {"experiment", "plan"},
         {"nodes", n},
@@ -141,11 +151,11 @@ int plan(const PlanOptions& o) {
         {"modelled",
          true}}.dump());
   }
-  fmt::print("planner: {} ({} clusters of {}, {}, {} data)", planned.layout().text(), planned.bestClusters, n / planned.bestClusters,
-             pipelineModeName(planned.best().mode), dataPlacementName(planned.best().data));
+  fmt::print("planner: {} ({} clusters of {}, {}, {} data)", planned.layout().text(), planned.bestClusters,
+             n / planned.bestClusters, pipelineModeName(planned.best().mode), dataPlacementName(planned.best().data));
   if (!virtualMs.empty()) {
-    const auto best =
-        std::min_element(virtualMs.begin(), virtualMs.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    const auto best = std::min_element(virtualMs.begin(), virtualMs.end(),
+                                       [](const auto& a, const auto& b) { return a.second < b.second; });
     fmt::print("; virtual cluster's best{}: {}x{} ({:.2f} ms); planner's layout is {:.1f}% slower",
                memory.budgetBytes > 0 ? " in the budget" : "", best->first, n / best->first, best->second,
                100 * (virtualMs[planned.bestClusters] / best->second - 1));
@@ -158,15 +168,18 @@ int plan(const PlanOptions& o) {
 
 void addPlanBench(CLI::App& app, int& exitCode) {
   auto o = std::make_shared<PlanOptions>();
-  auto* c = app.add_subcommand("plan", "Performance model and layout planner: T(K) for every K | N, model vs virtual cluster");
+  auto* c = app.add_subcommand("plan",
+                               "Performance model and layout planner: T(K) for every K | N, model vs virtual cluster");
   addVirtualOptions(*c, o->v);
   c->add_option("--nodes", o->nodes, "Render nodes N")->capture_default_str()->check(CLI::Range(1, 256));
   c->add_option("--save", o->save, "Write the calibrated model (JSON) for --layout auto");
   c->add_option("--calibration", o->calibration, "Use this model instead of calibrating");
-  c->add_flag("--model-only", o->modelOnly, "Skip the virtual cluster (uses --calibration or the built-in lavapipe model)");
-  c->add_option("--node-memory", o->nodeMemoryMb,
-                "Memory budget per node (MB): a layout whose nodes cannot hold the model replicated runs its depth mode with "
-                "distributed data (1/n per node), or is ruled out")
+  c->add_flag("--model-only", o->modelOnly,
+              "Skip the virtual cluster (uses --calibration or the built-in lavapipe model)");
+  c->add_option(
+       "--node-memory", o->nodeMemoryMb,
+       "Memory budget per node (MB): a layout whose nodes cannot hold the model replicated runs its depth mode with "
+       "distributed data (1/n per node), or is ruled out")
       ->check(CLI::PositiveNumber);
   c->add_option("--process-overhead", o->processOverheadMb,
                 "With --node-memory: MB a render process holds besides its scene (driver, frame targets; measured by "

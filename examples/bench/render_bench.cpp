@@ -76,10 +76,12 @@ void runChild(const RenderBenchOptions& o) {
       std::vector<double> total, readback, memcpyMs, invocations;
       for (uint32_t f = 0; f < o.warmup + o.frames; ++f) {
         const OrbitView view{30.0f + 360.0f * static_cast<float>(f) / static_cast<float>(o.frames), 20.0f, 1.0f};
-        renderer.render(Camera::orbit(scene.bounds, view, aspect), {.frameWidth = size.width, .frameHeight = size.height});
+        renderer.render(Camera::orbit(scene.bounds, view, aspect),
+                        {.frameWidth = size.width, .frameHeight = size.height});
         const auto copyStart = std::chrono::steady_clock::now();
         std::memcpy(copyTo.data(), copyFrom.data(), frameBytes);
-        const double copied = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - copyStart).count();
+        const double copied =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - copyStart).count();
         if (f < o.warmup) continue;  // shaders compile at the first draw
         total.push_back(renderer.lastStats().totalMs);
         readback.push_back(renderer.lastStats().copyMs + renderer.lastStats().readbackMs);  // device copy + memcpy
@@ -119,25 +121,29 @@ int runParent(const RenderBenchOptions& o) {
     fmt::print(stderr, "running LP_NUM_THREADS={} ...\n", threads);
     const auto lines = runChildProcess(
         fmt::format("LP_NUM_THREADS={}", threads),
-        fmt::format("render --child --builtin {} --triangles {} --size {} --frames {} --warmup {} --order {}{}", shellQuote(o.scenes),
-                    shellQuote(o.triangles), shellQuote(o.size), o.frames, o.warmup, shellQuote(o.orders), models),
+        fmt::format("render --child --builtin {} --triangles {} --size {} --frames {} --warmup {} --order {}{}",
+                    shellQuote(o.scenes), shellQuote(o.triangles), shellQuote(o.size), o.frames, o.warmup,
+                    shellQuote(o.orders), models),
         [](const nlohmann::json& r) {
-          fmt::print(stderr, "  {} {} triangles: {:.1f} ms\n", r["scene"].get<std::string>(), r["triangles"].get<uint64_t>(),
-                     r["ms_median"].get<double>());
+          fmt::print(stderr, "  {} {} triangles: {:.1f} ms\n", r["scene"].get<std::string>(),
+                     r["triangles"].get<uint64_t>(), r["ms_median"].get<double>());
         });
     rows.insert(rows.end(), lines.begin(), lines.end());
   }
 
-  fmt::print("{:<24} {:>7} {:>10} {:>11} {:>4} {:>10} {:>9} {:>9} {:>11} {:>9} {:>10} {:>9} {:>10}\n", "scene", "order", "triangles",
-             "size", "lp", "ms median", "ms min", "ms max", "readback ms", "readback%", "memcpy ms", "Mtri/s", "VS invoc.");
+  fmt::print("{:<24} {:>7} {:>10} {:>11} {:>4} {:>10} {:>9} {:>9} {:>11} {:>9} {:>10} {:>9} {:>10}\n", "scene", "order",
+             "triangles", "size", "lp", "ms median", "ms min", "ms max", "readback ms", "readback%", "memcpy ms",
+             "Mtri/s", "VS invoc.");
   for (const auto& r : rows) {
     const double ms = r["ms_median"].get<double>();
-    fmt::print("{:<24} {:>7} {:>10} {:>11} {:>4} {:>10.1f} {:>9.1f} {:>9.1f} {:>11.2f} {:>8.1f}% {:>10.2f} {:>9.2f} {:>10.0f}\n",
-               std::filesystem::path(r["scene"].get<std::string>()).filename().string(), r["order"].get<std::string>(),
-               r["triangles"].get<uint64_t>(), fmt::format("{}x{}", r["width"].get<uint32_t>(), r["height"].get<uint32_t>()),
-               r["lp_threads"].get<int>(), ms, r["ms_min"].get<double>(), r["ms_max"].get<double>(), r["readback_ms"].get<double>(),
-               100.0 * r["readback_ms"].get<double>() / ms, r["memcpy_ms"].get<double>(), r["triangles_per_s"].get<double>() / 1e6,
-               r["vs_invocations"].get<double>());
+    fmt::print(
+        "{:<24} {:>7} {:>10} {:>11} {:>4} {:>10.1f} {:>9.1f} {:>9.1f} {:>11.2f} {:>8.1f}% {:>10.2f} {:>9.2f} "
+        "{:>10.0f}\n",
+        std::filesystem::path(r["scene"].get<std::string>()).filename().string(), r["order"].get<std::string>(),
+        r["triangles"].get<uint64_t>(), fmt::format("{}x{}", r["width"].get<uint32_t>(), r["height"].get<uint32_t>()),
+        r["lp_threads"].get<int>(), ms, r["ms_min"].get<double>(), r["ms_max"].get<double>(),
+        r["readback_ms"].get<double>(), 100.0 * r["readback_ms"].get<double>() / ms, r["memcpy_ms"].get<double>(),
+        r["triangles_per_s"].get<double>() / 1e6, r["vs_invocations"].get<double>());
   }
   if (!o.json.empty()) {
     std::ofstream file(o.json);
@@ -151,16 +157,20 @@ int runParent(const RenderBenchOptions& o) {
 
 void addRenderBench(CLI::App& app, int& exitCode) {
   auto options = std::make_shared<RenderBenchOptions>();
-  CLI::App* sub = app.add_subcommand("render", "Per-node renderer: ms/frame (median over an orbit), triangles/s, readback share");
+  CLI::App* sub =
+      app.add_subcommand("render", "Per-node renderer: ms/frame (median over an orbit), triangles/s, readback share");
   sub->add_option("models", options->models, "Model files to render instead of built-in scenes");
   sub->add_option("--builtin", options->scenes, "Built-in scenes, comma separated")->capture_default_str();
   sub->add_option("--triangles", options->triangles, "Triangle counts, comma separated")->capture_default_str();
   sub->add_option("--size", options->size, "Frame size WxH")->capture_default_str();
   sub->add_option("--lp-threads", options->lpThreads, "LP_NUM_THREADS values, comma separated")->capture_default_str();
-  sub->add_option("--frames", options->frames, "Timed frames per run")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--frames", options->frames, "Timed frames per run")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--warmup", options->warmup, "Untimed frames first (shader compilation)")->capture_default_str();
   sub->add_option("--order", options->orders,
-                  "Triangle orders, comma separated: grouped (the draw groups, each in vertex-cache order) and file (the input's "
+                  "Triangle orders, comma separated: grouped (the draw groups, each in vertex-cache order) and file "
+                  "(the input's "
                   "order as one draw: the baseline)")
       ->capture_default_str()
       ->check([](const std::string& text) {

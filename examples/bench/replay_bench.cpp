@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/benches.hpp"
+#include "bench/child_runs.hpp"
 #include "bench/virtual_runs.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/message_trace.hpp"
@@ -21,31 +22,32 @@ struct ReplayOptions {
   uint64_t rendezvousBytes = 0;
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 int runReplay(const ReplayOptions& o) {
   const ClusterLayout layout = ClusterLayout::parse(o.layout);
-  NetworkModel network = withOverrides(NetworkModel::preset(o.network), o.intraGbps, o.intraLatencyUs, o.interGbps, o.interLatencyUs);
+  NetworkModel network =
+      withOverrides(NetworkModel::preset(o.network), o.intraGbps, o.intraLatencyUs, o.interGbps, o.interLatencyUs);
   network.intra.rendezvousBytes = network.inter.rendezvousBytes = o.rendezvousBytes;
   const TraceReplay replay = replayRecordedRun(o.prefix, network, layout);
-  if (replay.frames.size() <= o.skip) throw Error(ErrorCode::InvalidArgument, "replay: the trace has no frames after --skip");
+  if (replay.frames.size() <= o.skip)
+    throw Error(ErrorCode::InvalidArgument, "replay: the trace has no frames after --skip");
   fmt::print(
-      "{:>6} {:>12} {:>12} {:>7} {:>12} {:>12} {:>7}   (modelled: MODELLED on intra {:.3g} Gbit/s {:.3g} ms, inter {:.3g} Gbit/s {:.3g} "
+      "{:>6} {:>12} {:>12} {:>7} {:>12} {:>12} {:>7}   (modelled: MODELLED on intra {:.3g} Gbit/s {:.3g} ms, inter "
+      "{:.3g} Gbit/s {:.3g} "
       "ms)\n",
-      "frame", "measured ms", "modelled ms", "err", "server meas.", "server mod.", "err", network.intra.bitsPerSecond / 1e9,
-      network.intra.latencyMs, network.inter.bitsPerSecond / 1e9, network.inter.latencyMs);
+      "frame", "measured ms", "modelled ms", "err", "server meas.", "server mod.", "err",
+      network.intra.bitsPerSecond / 1e9, network.intra.latencyMs, network.inter.bitsPerSecond / 1e9,
+      network.inter.latencyMs);
   std::vector<double> measured, modelled, serverMeasured, serverModelled;
   for (size_t i = o.skip; i < replay.frames.size(); ++i) {
     const TraceReplay::Frame& f = replay.frames[i];
     auto err = [](double model, double real) { return real > 0 ? 100.0 * (model - real) / real : 0.0; };
-    fmt::print("{:>6} {:>12.1f} {:>12.1f} {:>6.0f}% {:>12.1f} {:>12.1f} {:>6.0f}%\n", f.frame, f.measuredMs, f.modelledMs,
-               err(f.modelledMs, f.measuredMs), f.measuredServerMs, f.modelledServerMs, err(f.modelledServerMs, f.measuredServerMs));
-    measured.push_back(f.measuredMs), modelled.push_back(f.modelledMs);
-    serverMeasured.push_back(f.measuredServerMs), serverModelled.push_back(f.modelledServerMs);
+    fmt::print("{:>6} {:>12.1f} {:>12.1f} {:>6.0f}% {:>12.1f} {:>12.1f} {:>6.0f}%\n", f.frame, f.measuredMs,
+               f.modelledMs, err(f.modelledMs, f.measuredMs), f.measuredServerMs, f.modelledServerMs,
+               err(f.modelledServerMs, f.measuredServerMs));
+    measured.push_back(f.measuredMs);
+    modelled.push_back(f.modelledMs);
+    serverMeasured.push_back(f.measuredServerMs);
+    serverModelled.push_back(f.modelledServerMs);
   }
   const double frames = double(replay.runFrames);  // the bytes are the whole run's
   const nlohmann::json summary{{"layout", layout.text()},
@@ -66,11 +68,14 @@ int runReplay(const ReplayOptions& o) {
 
 void addReplayBench(CLI::App& app, int& exitCode) {
   auto options = std::make_shared<ReplayOptions>();
-  CLI::App* c = app.add_subcommand(
-      "replay", "A run recorded with sortboth-viewer --trace-messages, replayed on the network model (MODELLED) against its wall clock");
-  c->add_option("prefix", options->prefix, "The viewer's --trace-messages PREFIX (reads PREFIX.<rank>.jsonl)")->required();
+  CLI::App* c = app.add_subcommand("replay",
+                                   "A run recorded with sortboth-viewer --trace-messages, replayed on the network "
+                                   "model (MODELLED) against its wall clock");
+  c->add_option("prefix", options->prefix, "The viewer's --trace-messages PREFIX (reads PREFIX.<rank>.jsonl)")
+      ->required();
   c->add_option("--layout", options->layout, "The run's layout (KxN or a,b,c)")->required();
-  c->add_option("--network", options->network, "Network preset the custom values below override (2004, modern)")->capture_default_str();
+  c->add_option("--network", options->network, "Network preset the custom values below override (2004, modern)")
+      ->capture_default_str();
   c->add_option("--intra-gbps", options->intraGbps, "Intra-cluster bandwidth (Gbit/s)");
   c->add_option("--intra-latency-us", options->intraLatencyUs, "Intra-cluster latency (us)");
   c->add_option("--inter-gbps", options->interGbps, "Bandwidth between clusters and to the display (Gbit/s)");

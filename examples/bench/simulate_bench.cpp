@@ -41,7 +41,8 @@ const std::map<uint32_t, std::array<double, 3>>* dissertationRow(uint64_t triang
 
 // Speedups per frame against the reference render timed next to it (VirtualFrame::referenceMs,
 // else singleMs), then the median: the machine's speed drifts by 20-40 % over minutes.
-nlohmann::json frameJson(PipelineMode mode, const ClusterLayout& layout, const std::vector<VirtualFrame>& frames, double singleMs) {
+nlohmann::json frameJson(PipelineMode mode, const ClusterLayout& layout, const std::vector<VirtualFrame>& frames,
+                         double singleMs) {
   auto reference = [singleMs](const VirtualFrame& f) { return f.referenceMs > 0 ? f.referenceMs : singleMs; };
   const double server = medianOf(frames, [](const VirtualFrame& f) { return f.serverMs; });
   const double render = medianOf(frames, [](const VirtualFrame& f) { return f.renderMsMax; });
@@ -71,28 +72,35 @@ nlohmann::json frameJson(PipelineMode mode, const ClusterLayout& layout, const s
           {"imbalance_cost", medianOf(frames, [](const VirtualFrame& f) { return f.partition.imbalanceCost; })},
           {"overlap", medianOf(frames, [](const VirtualFrame& f) { return f.partition.overlapMeasured; })},
           // What the nodes really drew (after culling) and rendered in all: the work the layout costs.
-          {"triangles_drawn",
-           medianOf(frames, [](const VirtualFrame& f) { return std::accumulate(f.nodeTriangles.begin(), f.nodeTriangles.end(), 0.0); })},
-          {"render_ms_sum",
-           medianOf(frames, [](const VirtualFrame& f) { return std::accumulate(f.nodeRenderMs.begin(), f.nodeRenderMs.end(), 0.0); })},
+          {"triangles_drawn", medianOf(frames,
+                                       [](const VirtualFrame& f) {
+                                         return std::accumulate(f.nodeTriangles.begin(), f.nodeTriangles.end(), 0.0);
+                                       })},
+          {"render_ms_sum", medianOf(frames,
+                                     [](const VirtualFrame& f) {
+                                       return std::accumulate(f.nodeRenderMs.begin(), f.nodeRenderMs.end(), 0.0);
+                                     })},
           {"single_node_ms", medianOf(frames, reference)},
           {"frames", frames.size()},
           {"modelled", true}};
 }
 
 void printRow(const nlohmann::json& j) {
-  fmt::print("{:<8} {:<16} {:>5} {:>8} {:>8.1f} {:>10.2f} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>9.2f} {:>7.1f} {:>7.1f} {:>8.1f}\n",
-             j["network"].get<std::string>(), j["mode"].get<std::string>(), j["nodes"].get<uint32_t>(), j["layout"].get<std::string>(),
-             j["speedup"].get<double>(), j["server_ms"].get<double>(), j["render_ms_max"].get<double>(),
-             j["redistribution_ms"].get<double>(), j["frame_ms"].get<double>(), j["bytes_intra"].get<double>() / 1e6,
-             j["pixel_bytes"].get<double>() / 1e6, j["fps_end_to_end"].get<double>(), j["fps_end_to_end_depth2"].get<double>(),
-             j["latency_ms_depth2"].get<double>());
+  fmt::print(
+      "{:<8} {:<16} {:>5} {:>8} {:>8.1f} {:>10.2f} {:>10.2f} {:>10.2f} {:>10.2f} {:>9.2f} {:>9.2f} {:>7.1f} {:>7.1f} "
+      "{:>8.1f}\n",
+      j["network"].get<std::string>(), j["mode"].get<std::string>(), j["nodes"].get<uint32_t>(),
+      j["layout"].get<std::string>(), j["speedup"].get<double>(), j["server_ms"].get<double>(),
+      j["render_ms_max"].get<double>(), j["redistribution_ms"].get<double>(), j["frame_ms"].get<double>(),
+      j["bytes_intra"].get<double>() / 1e6, j["pixel_bytes"].get<double>() / 1e6, j["fps_end_to_end"].get<double>(),
+      j["fps_end_to_end_depth2"].get<double>(), j["latency_ms_depth2"].get<double>());
 }
 
 void printHeader() {
-  fmt::print("{:<8} {:<16} {:>5} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>7} {:>7} {:>8}   (all MODELLED)\n", "network",
-             "mode", "nodes", "layout", "speedup", "server ms", "render ms", "redist ms", "frame ms", "MB intra", "MB pixels", "fps d1",
-             "fps d2", "lat d2");
+  fmt::print(
+      "{:<8} {:<16} {:>5} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>7} {:>7} {:>8}   (all MODELLED)\n",
+      "network", "mode", "nodes", "layout", "speedup", "server ms", "render ms", "redist ms", "frame ms", "MB intra",
+      "MB pixels", "fps d1", "fps d2", "lat d2");
 }
 
 struct Config {
@@ -101,18 +109,20 @@ struct Config {
 };
 
 // Runs configs once each and reports them on every network.
-std::vector<nlohmann::json> runConfigs(VirtualBench& bench, const VirtualOptions& o, const std::vector<Config>& configs, JsonLines& out,
-                                       const std::string& experiment, uint32_t w = 0, uint32_t h = 0,
+std::vector<nlohmann::json> runConfigs(VirtualBench& bench, const VirtualOptions& o, const std::vector<Config>& configs,
+                                       JsonLines& out, const std::string& experiment, uint32_t w = 0, uint32_t h = 0,
                                        const std::vector<float>& capability = {}) {
   const double single = median(bench.singleNodeMs());
   std::vector<nlohmann::json> rows;
   size_t done = 0;
   for (const Config& c : configs) {
-    showProgress(fmt::format("{} {} {} {}", experiment, pipelineModeName(c.mode), c.layout.text(), w ? fmt::format("{}x{}", w, h) : ""),
+    showProgress(fmt::format("{} {} {} {}", experiment, pipelineModeName(c.mode), c.layout.text(),
+                             w ? fmt::format("{}x{}", w, h) : ""),
                  done++, configs.size());
-    const std::vector<VirtualFrame> frames =
-        bench.run(c.mode, c.layout,
-                  capability.empty() ? capability : std::vector<float>(capability.begin(), capability.begin() + c.layout.nodes()), w, h);
+    const std::vector<VirtualFrame> frames = bench.run(
+        c.mode, c.layout,
+        capability.empty() ? capability : std::vector<float>(capability.begin(), capability.begin() + c.layout.nodes()),
+        w, h);
     for (const NetworkModel& net : networks(o)) {
       std::vector<VirtualFrame> timed;
       for (const VirtualFrame& f : frames) timed.push_back(f.timedOn(net));
@@ -135,7 +145,8 @@ std::vector<Config> modesFor(uint32_t n, bool depthBaselines = false) {
   for (uint32_t k : divisors(n)) {
     if (k == 1 || k == n) continue;
     c.push_back({PipelineMode::SortBoth, ClusterLayout::parse(fmt::format("{}x{}", k, n / k))});
-    if (depthBaselines) c.push_back({PipelineMode::SortBothDepth, ClusterLayout::parse(fmt::format("{}x{}", k, n / k))});
+    if (depthBaselines)
+      c.push_back({PipelineMode::SortBothDepth, ClusterLayout::parse(fmt::format("{}x{}", k, n / k))});
   }
   return c;
 }
@@ -149,13 +160,15 @@ int speedup(const SimulateOptions& o) {
     for (const Config& c : modesFor(uint32_t(n))) configs.push_back(c);
   }
   const std::vector<nlohmann::json> rows = runConfigs(bench, o.v, configs, out, "speedup");
-  fmt::print("single-node render (measured, median of {} frames): {:.1f} ms\n", bench.cameras().size(), median(bench.singleNodeMs()));
+  fmt::print("single-node render (measured, median of {} frames): {:.1f} ms\n", bench.cameras().size(),
+             median(bench.singleNodeMs()));
   printHeader();
   for (const auto& j : rows) printRow(j);
   // The summary: Table 6.1 (speedup = single-node render / server time).
   const auto* paper = dissertationRow(bench.scene().triangleCount());
   fmt::print("\nTable 6.1 form, speedup over server time (MODELLED){}:\n", paper ? "; dissertation in brackets" : "");
-  fmt::print("{:<8} {:>5} {:>14} {:>14} {:>22} {:>10}\n", "network", "nodes", "sort-first", "sort-last", "sort-both (best K)", "fastest");
+  fmt::print("{:<8} {:>5} {:>14} {:>14} {:>22} {:>10}\n", "network", "nodes", "sort-first", "sort-last",
+             "sort-both (best K)", "fastest");
   std::map<std::pair<std::string, uint32_t>, std::array<nlohmann::json, 3>> best;
   for (const auto& j : rows) {
     auto& b = best[{j["network"], j["nodes"]}];
@@ -173,7 +186,9 @@ int speedup(const SimulateOptions& o) {
     };
     int fastest = 0;
     for (int i = 1; i < 3; ++i)
-      if (!b[size_t(i)].is_null() && (b[size_t(fastest)].is_null() || b[size_t(i)]["speedup"] > b[size_t(fastest)]["speedup"])) fastest = i;
+      if (!b[size_t(i)].is_null() &&
+          (b[size_t(fastest)].is_null() || b[size_t(i)]["speedup"] > b[size_t(fastest)]["speedup"]))
+        fastest = i;
     fmt::print("{:<8} {:>5} {:>14} {:>14} {:>22} {:>10}\n", key.first, key.second, cell(0), cell(1), cell(2),
                std::array{"sort-first", "sort-last", "sort-both"}[size_t(fastest)]);
   }
@@ -212,20 +227,23 @@ int compositing(const SimulateOptions& o, bool acrossK) {
     std::vector<Config> configs;
     if (acrossK) {
       for (uint32_t k : divisors(n))
-        if (k > 1 && k < n) configs.push_back({PipelineMode::SortBoth, ClusterLayout::parse(fmt::format("{}x{}", k, n / k))});
+        if (k > 1 && k < n)
+          configs.push_back({PipelineMode::SortBoth, ClusterLayout::parse(fmt::format("{}x{}", k, n / k))});
     } else {
       configs = {{PipelineMode::SortLast, ClusterLayout::parse(fmt::format("1x{}", n))},
                  {PipelineMode::SortLastDepth, ClusterLayout::parse(fmt::format("1x{}", n))}};
     }
-    for (auto& j : runConfigs(bench, o.v, configs, out, acrossK ? "redistribution" : "compositing", size.width, size.height))
+    for (auto& j :
+         runConfigs(bench, o.v, configs, out, acrossK ? "redistribution" : "compositing", size.width, size.height))
       rows.push_back(j);
   }
-  fmt::print("{:<8} {:<16} {:>10} {:>8} {:>12} {:>14} {:>10}   (MODELLED)\n", "network", "mode", "size", "layout", "redist ms",
-             "composite cpu", "MB pixels");
+  fmt::print("{:<8} {:<16} {:>10} {:>8} {:>12} {:>14} {:>10}   (MODELLED)\n", "network", "mode", "size", "layout",
+             "redist ms", "composite cpu", "MB pixels");
   for (const auto& j : rows) {
-    fmt::print("{:<8} {:<16} {:>10} {:>8} {:>12.2f} {:>14.2f} {:>10.2f}\n", j["network"].get<std::string>(), j["mode"].get<std::string>(),
-               j["size"].get<std::string>(), j["layout"].get<std::string>(), j["redistribution_ms"].get<double>(),
-               j["composite_cpu_ms_max"].get<double>(), j["pixel_bytes"].get<double>() / 1e6);
+    fmt::print("{:<8} {:<16} {:>10} {:>8} {:>12.2f} {:>14.2f} {:>10.2f}\n", j["network"].get<std::string>(),
+               j["mode"].get<std::string>(), j["size"].get<std::string>(), j["layout"].get<std::string>(),
+               j["redistribution_ms"].get<double>(), j["composite_cpu_ms_max"].get<double>(),
+               j["pixel_bytes"].get<double>() / 1e6);
   }
   return 0;
 }
@@ -244,15 +262,17 @@ int heterogeneous(const SimulateOptions& o) {
     for (auto& j : runConfigs(bench, o.v, configs, out, "heterogeneous", 0, 0, capability)) rows.push_back(j);
   }
   fmt::print(
-      "capabilities cycle {}, cost k = {}; imbalance = (max - min) * J / sum over the J tiles of estimated cost / capacity "
+      "capabilities cycle {}, cost k = {}; imbalance = (max - min) * J / sum over the J tiles of estimated cost / "
+      "capacity "
       "(DPBP's), and over the N nodes of render time / capability (MODELLED)\n",
       o.capabilities, o.v.costK);
-  fmt::print("{:<8} {:<12} {:>6} {:>8} {:>16} {:>16}\n", "network", "mode", "nodes", "layout", "imbalance cost", "imbalance time");
+  fmt::print("{:<8} {:<12} {:>6} {:>8} {:>16} {:>16}\n", "network", "mode", "nodes", "layout", "imbalance cost",
+             "imbalance time");
   for (const auto& j : rows)
     if (j["network"] == networks(o.v)[0].name)
-      fmt::print("{:<8} {:<12} {:>6} {:>8} {:>15.1f}% {:>15.1f}%\n", j["network"].get<std::string>(), j["mode"].get<std::string>(),
-                 j["nodes"].get<uint32_t>(), j["layout"].get<std::string>(), 100 * j["imbalance_cost"].get<double>(),
-                 100 * j["imbalance_render"].get<double>());
+      fmt::print("{:<8} {:<12} {:>6} {:>8} {:>15.1f}% {:>15.1f}%\n", j["network"].get<std::string>(),
+                 j["mode"].get<std::string>(), j["nodes"].get<uint32_t>(), j["layout"].get<std::string>(),
+                 100 * j["imbalance_cost"].get<double>(), 100 * j["imbalance_render"].get<double>());
   return 0;
 }
 
@@ -263,24 +283,32 @@ int partitionOverFrames(const SimulateOptions& o, bool overlap) {
   const Scene scene = cli::loadScene(v.model);
   JsonLines out(v.json);
   auto dpbp = makePartitioner("dpbp");
-  const std::vector<uint64_t> tiles = overlap ? std::vector<uint64_t>{2, 4, 8, 16, 32, 64, 128, 256} : cli::parseCountList(o.nodes);
+  const std::vector<uint64_t> tiles =
+      overlap ? std::vector<uint64_t>{2, 4, 8, 16, 32, 64, 128, 256} : cli::parseCountList(o.nodes);
   fmt::print("{:<6} {:>7} {:>14} {:>14} {:>14}\n", "tiles", "frames", overlap ? "overlap meas." : "imb. median",
              overlap ? "overlap pred." : "imb. max", overlap ? "ratio" : "imb. mean");
   for (uint64_t n : tiles) {
     std::vector<double> a, b;
     for (uint32_t f = 0; f < v.frames; ++f) {
-      const Camera camera =
-          Camera::orbit(scene.bounds, {360.0f * float(f) / float(v.frames), 20.0f, 0.9f}, float(size.width) / float(size.height));
-      const Partition p =
-          dpbp->partition({.frameWidth = size.width, .frameHeight = size.height, .camera = &camera, .scene = &scene, .nodes = uint32_t(n)});
+      const Camera camera = Camera::orbit(scene.bounds, {360.0f * float(f) / float(v.frames), 20.0f, 0.9f},
+                                          float(size.width) / float(size.height));
+      const Partition p = dpbp->partition({.frameWidth = size.width,
+                                           .frameHeight = size.height,
+                                           .camera = &camera,
+                                           .scene = &scene,
+                                           .nodes = uint32_t(n)});
       a.push_back(overlap ? p.metrics.overlapMeasured : p.metrics.imbalanceTriangles);
       b.push_back(p.metrics.overlapPredicted);
-      nlohmann::json j{{"experiment", overlap ? "overlap" : "imbalance"}, {"tiles", n}, {"frame", f}, {"triangles", scene.triangleCount()}};
+      nlohmann::json j{{"experiment", overlap ? "overlap" : "imbalance"},
+                       {"tiles", n},
+                       {"frame", f},
+                       {"triangles", scene.triangleCount()}};
       j.update(nlohmann::json::parse(partitionMetricsJson(p.metrics)));  // the names every tool writes
       out.write(j.dump());
     }
     if (overlap) {
-      fmt::print("{:<6} {:>7} {:>14.3f} {:>14.3f} {:>14.2f}\n", n, v.frames, median(a), median(b), median(a) / median(b));
+      fmt::print("{:<6} {:>7} {:>14.3f} {:>14.3f} {:>14.2f}\n", n, v.frames, median(a), median(b),
+                 median(a) / median(b));
     } else {
       double mean = 0;
       for (double x : a) mean += x / double(a.size());
@@ -295,7 +323,8 @@ int partitionOverFrames(const SimulateOptions& o, bool overlap) {
 int single(const SimulateOptions& o) {
   VirtualBench bench(o.v);
   JsonLines out(o.v.json);
-  for (const auto& j : runConfigs(bench, o.v, {{parsePipelineMode(o.mode), ClusterLayout::parse(o.layout)}}, out, "run"))
+  for (const auto& j :
+       runConfigs(bench, o.v, {{parsePipelineMode(o.mode), ClusterLayout::parse(o.layout)}}, out, "run"))
     fmt::print("{}\n", j.dump());
   return 0;
 }
@@ -303,7 +332,8 @@ int single(const SimulateOptions& o) {
 }  // namespace
 
 void addSimulateBench(CLI::App& app, int& exitCode) {
-  auto* simulate = app.add_subcommand("simulate", "The dissertation's experiments on the virtual cluster (MODELLED times)");
+  auto* simulate =
+      app.add_subcommand("simulate", "The dissertation's experiments on the virtual cluster (MODELLED times)");
   simulate->require_subcommand(1);
   auto o = std::make_shared<SimulateOptions>();
   auto add = [&](const char* name, const char* help, std::function<int()> run, bool nodes = true, bool sizes = false) {
@@ -314,14 +344,16 @@ void addSimulateBench(CLI::App& app, int& exitCode) {
     c->callback([run, &exitCode] { exitCode = run(); });
     return c;
   };
-  add("speedup", "Table 6.1: speedup of sort-first, sort-last and sort-both (every K) per node count", [o] { return speedup(*o); });
-  add("layouts", "Fig. 6.10: server time and bytes per frame for every K at one node count", [o] { return layouts(*o); });
+  add("speedup", "Table 6.1: speedup of sort-first, sort-last and sort-both (every K) per node count",
+      [o] { return speedup(*o); });
+  add("layouts", "Fig. 6.10: server time and bytes per frame for every K at one node count",
+      [o] { return layouts(*o); });
   add(
-      "compositing", "Figs. 5.18-5.19: ILCA vs depth compositing time vs resolution (sort-last)", [o] { return compositing(*o, false); },
-      true, true);
+      "compositing", "Figs. 5.18-5.19: ILCA vs depth compositing time vs resolution (sort-last)",
+      [o] { return compositing(*o, false); }, true, true);
   add(
-      "redistribution", "Figs. 6.8-6.9: pixel redistribution vs resolution and K (sort-both)", [o] { return compositing(*o, true); }, true,
-      true);
+      "redistribution", "Figs. 6.8-6.9: pixel redistribution vs resolution and K (sort-both)",
+      [o] { return compositing(*o, true); }, true, true);
   add("heterogeneous", "Imbalance of render time / capability with uneven nodes", [o] { return heterogeneous(*o); })
       ->add_option("--capabilities", o->capabilities, "Capability pattern, repeated over the nodes")
       ->capture_default_str();
@@ -330,16 +362,19 @@ void addSimulateBench(CLI::App& app, int& exitCode) {
   one->add_option("--mode", o->mode, "Pipeline mode")->capture_default_str();
   one->add_option("--layout", o->layout, "KxN or a,b,c")->capture_default_str();
   // Partition only: the network, compositing, rendering and DPBP tuning options do not apply.
-  const std::vector<std::string> unused{"--network",       "--schedule",   "--sparse",     "--display-compression", "--balanced-strips",
-                                        "--pieces",        "--cost-cells", "--cost-k",     "--render-repeats",      "--render-feedback",
-                                        "--warmup-frames", "--intra-gbps", "--inter-gbps", "--intra-latency-us",    "--inter-latency-us"};
+  const std::vector<std::string> unused{
+      "--network",       "--schedule",   "--sparse",     "--display-compression", "--balanced-strips",
+      "--pieces",        "--cost-cells", "--cost-k",     "--render-repeats",      "--render-feedback",
+      "--warmup-frames", "--intra-gbps", "--inter-gbps", "--intra-latency-us",    "--inter-latency-us"};
   for (const bool overlap : {false, true}) {
     auto* c = add(overlap ? "overlap" : "imbalance",
                   overlap ? "Fig. 4.11: measured vs predicted overlap factor vs number of tiles (partition only)"
                           : "Fig. 4.9: DPBP load imbalance over the frames of an orbit (partition only)",
                   {}, !overlap);
     c->callback([c, o, overlap, unused, &exitCode] {
-      cli::refuseGiven(*c, unused, "simulate imbalance and overlap only partition (DPBP as in the dissertation: no network, no rendering)");
+      cli::refuseGiven(
+          *c, unused,
+          "simulate imbalance and overlap only partition (DPBP as in the dissertation: no network, no rendering)");
       exitCode = partitionOverFrames(*o, overlap);
     });
   }

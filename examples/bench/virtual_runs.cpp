@@ -23,26 +23,31 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   c.add_option("--schedule", o.schedule, "Compositing schedule inside clusters")->capture_default_str();
-  c.add_option("--sparse", o.sparse, "Active-pixel encoding of layer pieces inside clusters (on/off)")->capture_default_str();
-  c.add_option(
-       "--display-compression", o.displayCompression,
-       "Tiles to the display: none (raw RGBA8), lz4 or zstd (active-pixel runs compressed, the heads' and display's CPU time charged)")
+  c.add_option("--sparse", o.sparse, "Active-pixel encoding of layer pieces inside clusters (on/off)")
+      ->capture_default_str();
+  c.add_option("--display-compression", o.displayCompression,
+               "Tiles to the display: none (raw RGBA8), lz4 or zstd (active-pixel runs compressed, the heads' and "
+               "display's CPU time charged)")
       ->capture_default_str();
   c.add_option("--balanced-strips", o.balancedStrips,
-               "With --sparse: compositing strips split where the layers' active pixels are equal, not into equal rows (on/off)")
+               "With --sparse: compositing strips split where the layers' active pixels are equal, not into equal rows "
+               "(on/off)")
       ->capture_default_str();
   c.add_option("--pieces", o.pieces, "DPBP: cut each group box into PxP pieces sharing its weight (1 = whole groups)")
       ->capture_default_str()
       ->check(CLI::Range(1, 16));
-  c.add_option("--cost-cells", o.costCells, "DPBP: weigh groups by their cost cells' boxes instead of pieces of the group box (on/off)")
+  c.add_option("--cost-cells", o.costCells,
+               "DPBP: weigh groups by their cost cells' boxes instead of pieces of the group box (on/off)")
       ->capture_default_str();
   c.add_option("--cost-k", o.costK, "DPBP cost model k (triangles + k * pixels; see sortboth-bench calibrate)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  c.add_option("--render-repeats", o.renderRepeats, "Time each node's render this many times, the fastest counts (filters interference)")
+  c.add_option("--render-repeats", o.renderRepeats,
+               "Time each node's render this many times, the fastest counts (filters interference)")
       ->capture_default_str()
       ->check(CLI::Range(1, 16));
-  c.add_option("--render-feedback", o.renderFeedback, "DPBP learns a screen cost map from each frame's measured render times (on/off)")
+  c.add_option("--render-feedback", o.renderFeedback,
+               "DPBP learns a screen cost map from each frame's measured render times (on/off)")
       ->capture_default_str();
   c.add_option("--warmup-frames", o.warmupFrames,
                "Untimed frames before each timed one, 1 degree of orbit apart and leading up to it (the coherent "
@@ -56,11 +61,24 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
   c.add_option("--inter-latency-us", o.interLatencyUs, "Custom latency between clusters and to the display (us)");
 }
 
-NetworkModel withOverrides(NetworkModel n, double intraGbps, double intraLatencyUs, double interGbps, double interLatencyUs) {
-  if (intraGbps > 0) n.intra.bitsPerSecond = intraGbps * 1e9, n.name += "+custom";
-  if (intraLatencyUs >= 0) n.intra.latencyMs = intraLatencyUs * 1e-3, n.name += "+custom";
-  if (interGbps > 0) n.inter.bitsPerSecond = interGbps * 1e9, n.name += "+custom";
-  if (interLatencyUs >= 0) n.inter.latencyMs = interLatencyUs * 1e-3, n.name += "+custom";
+NetworkModel withOverrides(NetworkModel n, double intraGbps, double intraLatencyUs, double interGbps,
+                           double interLatencyUs) {
+  if (intraGbps > 0) {
+    n.intra.bitsPerSecond = intraGbps * 1e9;
+    n.name += "+custom";
+  }
+  if (intraLatencyUs >= 0) {
+    n.intra.latencyMs = intraLatencyUs * 1e-3;
+    n.name += "+custom";
+  }
+  if (interGbps > 0) {
+    n.inter.bitsPerSecond = interGbps * 1e9;
+    n.name += "+custom";
+  }
+  if (interLatencyUs >= 0) {
+    n.inter.latencyMs = interLatencyUs * 1e-3;
+    n.name += "+custom";
+  }
   return n;
 }
 
@@ -68,7 +86,8 @@ std::vector<NetworkModel> networks(const VirtualOptions& o) {
   std::vector<NetworkModel> out;
   std::stringstream list(o.network);
   for (std::string name; std::getline(list, name, ',');) {
-    out.push_back(withOverrides(NetworkModel::preset(name), o.intraGbps, o.intraLatencyUs, o.interGbps, o.interLatencyUs));
+    out.push_back(
+        withOverrides(NetworkModel::preset(name), o.intraGbps, o.intraLatencyUs, o.interGbps, o.interLatencyUs));
   }
   if (out.empty()) throw Error(ErrorCode::InvalidArgument, "--network needs at least one preset");
   return out;
@@ -85,16 +104,19 @@ VirtualBench::VirtualBench(const VirtualOptions& o) : options_(o) {
   setenv("LP_NUM_THREADS", "0", 0);
   networks(o);  // bad presets fail before the long load
   const cli::FrameSize size = cli::parseSize(o.size);
-  width_ = size.width, height_ = size.height;
+  width_ = size.width;
+  height_ = size.height;
   scene_ = cli::loadScene(o.model);
   const cli::CameraPath path = cli::CameraPath::parse("orbit");
-  for (uint32_t f = 0; f < o.frames; ++f) cameras_.push_back(path.at(scene_, f, std::max(o.frames, 8u), float(width_) / float(height_)));
+  for (uint32_t f = 0; f < o.frames; ++f)
+    cameras_.push_back(path.at(scene_, f, std::max(o.frames, 8u), float(width_) / float(height_)));
   vulkan_ = std::make_unique<Vulkan>(scene_);
   // Warm-up before anything is timed: pipeline creation and first-touch memory.
   vulkan_->renderer.render(cameras_[0], {.frameWidth = width_, .frameHeight = height_});
-  vulkan_->renderer.render(
-      cameras_[0],
-      {.frameWidth = width_, .frameHeight = height_, .tile = Rect{0, 0, 1, 1}, .slab = DepthSlab{0.5f, 0.6f}});  // the culled-index path
+  vulkan_->renderer.render(cameras_[0], {.frameWidth = width_,
+                                         .frameHeight = height_,
+                                         .tile = Rect{0, 0, 1, 1},
+                                         .slab = DepthSlab{0.5f, 0.6f}});  // the culled-index path
   std::fprintf(stderr, "simulate: %llu triangles, %zu groups, %ux%u, LP_NUM_THREADS=%s; every time below is MODELLED\n",
                static_cast<unsigned long long>(scene_.triangleCount()), scene_.groups.size(), width_, height_,
                std::getenv("LP_NUM_THREADS"));
@@ -117,8 +139,9 @@ const std::vector<double>& VirtualBench::singleNodeMs() {
   return single_;
 }
 
-std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayout& layout, const std::vector<float>& capability,
-                                            uint32_t width, uint32_t height, DataPlacement data) {
+std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayout& layout,
+                                            const std::vector<float>& capability, uint32_t width, uint32_t height,
+                                            DataPlacement data) {
   VirtualClusterConfig config{.mode = mode,
                               .layout = layout,
                               .capability = capability,

@@ -26,7 +26,7 @@ struct VirtualOptions {
   uint32_t pieces = pipelinePartitionOptions().piecesPerAxis;  ///< DPBP pieces per axis of a group box
   bool costCells = pipelinePartitionOptions().costCells;       ///< PartitionOptions::costCells
   bool renderFeedback = true;                                  ///< VirtualClusterConfig::renderFeedback
-  uint32_t warmupFrames = 2;                                   ///< untimed frames before each timed one (kWarmupStepDegrees apart)
+  uint32_t warmupFrames = 2;   ///< untimed frames before each timed one (kWarmupStepDegrees apart)
   uint32_t renderRepeats = 2;  ///< fastest of this many renders per node (VirtualClusterConfig::renderRepeats)
   double costK = 0;            ///< DPBP's cost model: triangles + k * pixels (0 = the dissertation's primitive balance)
   std::string json;
@@ -44,7 +44,8 @@ void addVirtualOptions(CLI::App& command, VirtualOptions& o);
 std::vector<NetworkModel> networks(const VirtualOptions& o);
 
 /// A network with the custom bandwidths (> 0, Gbit/s) and latencies (>= 0, us) applied.
-NetworkModel withOverrides(NetworkModel n, double intraGbps, double intraLatencyUs, double interGbps, double interLatencyUs);
+NetworkModel withOverrides(NetworkModel n, double intraGbps, double intraLatencyUs, double interGbps,
+                           double interLatencyUs);
 
 /// The scene, the cameras of the orbit and one renderer, set up once per run.
 class VirtualBench {
@@ -58,8 +59,9 @@ class VirtualBench {
   /// The single-node render time of each frame (measured, ms).
   const std::vector<double>& singleNodeMs();
   /// Runs one configuration on every frame (network = the first of networks()).
-  std::vector<VirtualFrame> run(PipelineMode mode, const ClusterLayout& layout, const std::vector<float>& capability = {},
-                                uint32_t width = 0, uint32_t height = 0, DataPlacement data = DataPlacement::Replicated);
+  std::vector<VirtualFrame> run(PipelineMode mode, const ClusterLayout& layout,
+                                const std::vector<float>& capability = {}, uint32_t width = 0, uint32_t height = 0,
+                                DataPlacement data = DataPlacement::Replicated);
   Renderer& renderer();
 
  private:

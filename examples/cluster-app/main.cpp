@@ -16,7 +16,8 @@
 namespace {
 
 // One request line; throws on anything malformed, which skips the line.
-sb::ClusterFrame renderLine(sb::ClusterRenderer& cluster, const sb::Scene& scene, const std::string& line, std::string& out) {
+sb::ClusterFrame renderLine(sb::ClusterRenderer& cluster, const sb::Scene& scene, const std::string& line,
+                            std::string& out) {
   const nlohmann::json j = nlohmann::json::parse(line);
   const sb::FrameRequest request{.width = j.value("width", 640u), .height = j.value("height", 480u)};
   const sb::OrbitView view{j.value("azimuth", 30.0f), j.value("elevation", 20.0f), j.value("distance", 1.0f)};
@@ -62,9 +63,11 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
       } catch (const sb::Error& e) {
         if (e.code() != sb::ErrorCode::InvalidArgument && e.code() != sb::ErrorCode::Io) throw;  // the cluster is gone
-        std::fprintf(stderr, "cluster-app: skipped a request: %s\n", e.what()), ++failures;
+        std::fprintf(stderr, "cluster-app: skipped a request: %s\n", e.what());
+        ++failures;
       } catch (const nlohmann::json::exception& e) {
-        std::fprintf(stderr, "cluster-app: skipped a line that is not a camera: %s\n", e.what()), ++failures;
+        std::fprintf(stderr, "cluster-app: skipped a line that is not a camera: %s\n", e.what());
+        ++failures;
       }
     }
     return failures == 0 ? 0 : 1;

@@ -56,7 +56,8 @@ FrameSize parseSize(const std::string& text) {
   const FrameSize size{parseU32(parts[0], "size", text), parseU32(parts[1], "size", text)};
   if (size.width == 0 || size.height == 0) fail("size (width and height must be positive)", text);
   if (size.width > kMaxFrameSide || size.height > kMaxFrameSide) {
-    throw Error(ErrorCode::InvalidArgument, "--size " + text + ": at most " + std::to_string(kMaxFrameSide) + " pixels on each side");
+    throw Error(ErrorCode::InvalidArgument,
+                "--size " + text + ": at most " + std::to_string(kMaxFrameSide) + " pixels on each side");
   }
   checkFrameFits(size.width, size.height);  // before any work: nothing allocated, nothing written
   return size;
@@ -84,7 +85,8 @@ std::pair<float, float> parseFloatPair(const std::string& text) {
 OrbitView parseView(const std::string& text) {
   const auto parts = split(text, ',');
   if (parts.size() != 3) fail("view (expected AZ,EL,DIST)", text);
-  OrbitView view{parseFloat(parts[0], "view", text), parseFloat(parts[1], "view", text), parseFloat(parts[2], "view", text)};
+  OrbitView view{parseFloat(parts[0], "view", text), parseFloat(parts[1], "view", text),
+                 parseFloat(parts[2], "view", text)};
   if (view.distanceScale <= 0.0f) fail("view (DIST must be positive)", text);
   return view;
 }
@@ -123,7 +125,8 @@ std::vector<float> parseCapabilityList(const std::string& text) {
 
 std::string frameFileName(const std::string& pattern, uint32_t frame) {
   auto bad = [&](const std::string& why) {
-    return Error(ErrorCode::InvalidArgument, "the output pattern '" + pattern + "' " + why + " (use one %d, e.g. out/frame_%04d.exr)");
+    return Error(ErrorCode::InvalidArgument,
+                 "the output pattern '" + pattern + "' " + why + " (use one %d, e.g. out/frame_%04d.exr)");
   };
   std::string out;
   int conversions = 0;
@@ -133,7 +136,8 @@ std::string frameFileName(const std::string& pattern, uint32_t frame) {
       continue;
     }
     if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
-      out += '%', ++i;
+      out += '%';
+      ++i;
       continue;
     }
     size_t j = i + 1;

@@ -30,14 +30,17 @@ CameraPath CameraPath::parse(const std::string& spec) {
     const nlohmann::json j = nlohmann::json::parse(file);
     for (const auto& k : j.at("keyframes")) {
       Key key{k.at("frame").get<double>(),
-              {k.value("azimuth", 30.0f), k.value("elevation", 20.0f), k.value("distance", 1.0f), k.value("pan_right", 0.0f),
-               k.value("pan_up", 0.0f)}};
+              {k.value("azimuth", 30.0f), k.value("elevation", 20.0f), k.value("distance", 1.0f),
+               k.value("pan_right", 0.0f), k.value("pan_up", 0.0f)}};
       // Values a user typed: bad ones are bad arguments (exit 2), not an unreadable file.
-      auto refuse = [&](const std::string& why) { return Error(ErrorCode::InvalidArgument, "camera path " + spec + ": " + why); };
+      auto refuse = [&](const std::string& why) {
+        return Error(ErrorCode::InvalidArgument, "camera path " + spec + ": " + why);
+      };
       if (!(key.view.distanceScale > 0.0f)) throw refuse("key frame distance must be positive");
       // 1e39 reads as an infinite float: every value must stay finite (and the distance sane).
       if (!std::isfinite(key.frame) || !std::isfinite(key.view.azimuthDeg) || !std::isfinite(key.view.elevationDeg) ||
-          !(key.view.distanceScale <= 1e6f) || !(std::abs(key.view.panRight) <= 1e6f) || !(std::abs(key.view.panUp) <= 1e6f)) {
+          !(key.view.distanceScale <= 1e6f) || !(std::abs(key.view.panRight) <= 1e6f) ||
+          !(std::abs(key.view.panUp) <= 1e6f)) {
         throw refuse("key frame values must be finite numbers (distance and pans at most 1e6)");
       }
       path.keys_.push_back(key);
@@ -76,7 +79,8 @@ Camera CameraPath::at(const Scene& scene, uint32_t frame, uint32_t frames, float
       const OrbitView v{a.view.azimuthDeg + t * (b.view.azimuthDeg - a.view.azimuthDeg),
                         a.view.elevationDeg + t * (b.view.elevationDeg - a.view.elevationDeg),
                         a.view.distanceScale + t * (b.view.distanceScale - a.view.distanceScale),
-                        a.view.panRight + t * (b.view.panRight - a.view.panRight), a.view.panUp + t * (b.view.panUp - a.view.panUp)};
+                        a.view.panRight + t * (b.view.panRight - a.view.panRight),
+                        a.view.panUp + t * (b.view.panUp - a.view.panUp)};
       return Camera::orbit(scene.bounds, v, aspect);
     }
   }

@@ -44,7 +44,8 @@ inline int runTool(const char* tool, CLI::App& app, int argc, char** argv, const
     if (onUnexpected && e.code() != ErrorCode::InvalidArgument && e.code() != ErrorCode::Load) onUnexpected();
     return e.code() == ErrorCode::InvalidArgument ? 2 : 1;
   } catch (const std::bad_alloc&) {  // the up-front estimates missed it: still say what to change
-    fmt::print(stderr, "{}: ran out of memory (std::bad_alloc); a smaller --size, --triangles or --detail needs less\n", tool);
+    fmt::print(stderr, "{}: ran out of memory (std::bad_alloc); a smaller --size, --triangles or --detail needs less\n",
+               tool);
     if (onUnexpected) onUnexpected();
     return 1;
   } catch (const std::exception& e) {

@@ -19,9 +19,9 @@ int main(int argc, char** argv) {
     request.frameHeight = height;
     const sb::Image image = renderer.render(camera, request);
     sb::writeImage(out, image);
-    std::printf("host-app: %s, %llu triangles on %s, coverage %.1f %%, embedded shader of %zu words -> %s\n", scene.name.c_str(),
-                static_cast<unsigned long long>(scene.triangleCount()), device.deviceName().c_str(), image.coverage() * 100.0,
-                sizeof(check_comp_spv) / sizeof(uint32_t), out);
+    std::printf("host-app: %s, %llu triangles on %s, coverage %.1f %%, embedded shader of %zu words -> %s\n",
+                scene.name.c_str(), static_cast<unsigned long long>(scene.triangleCount()), device.deviceName().c_str(),
+                image.coverage() * 100.0, sizeof(check_comp_spv) / sizeof(uint32_t), out);
     return image.coverage() > 0.05 ? 0 : 1;
   } catch (const sb::Error& e) {
     std::fprintf(stderr, "host-app: %s\n", e.what());

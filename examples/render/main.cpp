@@ -43,7 +43,8 @@ int run(const Options& o) {
   if (!o.slab.empty()) {
     slabIndex = sb::cli::parseSlabIndex(o.slab);
     if (slabIndex->second == 0 || slabIndex->first >= slabIndex->second) {
-      throw sb::Error(sb::ErrorCode::InvalidArgument, fmt::format("slab {} is out of range: need K >= 1 and 0 <= I < K", o.slab));
+      throw sb::Error(sb::ErrorCode::InvalidArgument,
+                      fmt::format("slab {} is out of range: need K >= 1 and 0 <= I < K", o.slab));
     }
   }
   std::optional<std::pair<float, float>> slabRange;
@@ -58,7 +59,8 @@ int run(const Options& o) {
   }
   const std::filesystem::path out(o.out);
   const auto ext = out.extension().string();
-  if (ext != ".exr" && ext != ".png") throw sb::Error(sb::ErrorCode::InvalidArgument, "--out must end in .exr or .png: " + o.out);
+  if (ext != ".exr" && ext != ".png")
+    throw sb::Error(sb::ErrorCode::InvalidArgument, "--out must end in .exr or .png: " + o.out);
   if (!o.depthOut.empty() && std::filesystem::path(o.depthOut).extension() != ".exr") {
     throw sb::Error(sb::ErrorCode::InvalidArgument, "--depth-out must end in .exr: " + o.depthOut);
   }
@@ -72,8 +74,8 @@ int run(const Options& o) {
   sb::Camera camera = sb::Camera::orbit(scene.bounds, view, aspect);
   if (o.cameraIndex) {
     if (*o.cameraIndex >= scene.cameras.size()) {
-      throw sb::Error(sb::ErrorCode::InvalidArgument,
-                      fmt::format("--camera-index {}: the model has {} camera(s)", *o.cameraIndex, scene.cameras.size()));
+      throw sb::Error(sb::ErrorCode::InvalidArgument, fmt::format("--camera-index {}: the model has {} camera(s)",
+                                                                  *o.cameraIndex, scene.cameras.size()));
     }
     camera = sb::Camera::fromSceneCamera(scene.cameras[*o.cameraIndex], scene.bounds, aspect);
   }
@@ -99,19 +101,21 @@ int run(const Options& o) {
       throw;
     }
   }
-  fmt::print("wrote {} ({}x{} {}, '{}' {} triangles, {} drawn in {} draws, {:.1f} ms on {})\n", out.string(), image.width(), image.height(),
-             sb::pixelFormatName(image.format()), scene.name, scene.triangleCount(), stats.trianglesDrawn, stats.drawCalls, stats.totalMs,
-             device.deviceName());
+  fmt::print("wrote {} ({}x{} {}, '{}' {} triangles, {} drawn in {} draws, {:.1f} ms on {})\n", out.string(),
+             image.width(), image.height(), sb::pixelFormatName(image.format()), scene.name, scene.triangleCount(),
+             stats.trianglesDrawn, stats.drawCalls, stats.totalMs, device.deviceName());
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Render one frame, tile or depth slab of a model or built-in scene with sortboth's per-node Vulkan renderer."};
+  CLI::App app{
+      "Render one frame, tile or depth slab of a model or built-in scene with sortboth's per-node Vulkan renderer."};
   Options o;
   sb::cli::addModelOptions(app, o.model);
-  app.add_flag("--info", o.info, "Print the scene as one JSON object (file, triangles, groups, atoms, bounds) and exit");
+  app.add_flag("--info", o.info,
+               "Print the scene as one JSON object (file, triangles, groups, atoms, bounds) and exit");
   app.add_option("--camera-index", o.cameraIndex, "Use the model's camera N (glTF cameras) instead of --view");
   app.add_option("--size", o.size, "Frame size WxH")->capture_default_str();
   app.add_option("--out", o.out, "Output image, .exr (half RGBA) or .png")->capture_default_str();
@@ -120,7 +124,8 @@ int main(int argc, char** argv) {
   auto* range = app.add_option("--slab-range", o.slabRange, "Depth slab NEAR,FAR in eye-space distance");
   slab->excludes(range);
   app.add_option("--depth-out", o.depthOut, "Also write the window depth as a float EXR (channel Z)");
-  app.add_option("--view", o.view, "Camera AZ,EL,DIST: degrees, degrees, multiple of the framing distance")->capture_default_str();
+  app.add_option("--view", o.view, "Camera AZ,EL,DIST: degrees, degrees, multiple of the framing distance")
+      ->capture_default_str();
   app.add_option("--format", o.format, "Colour format: rgba8 or rgba16f")->capture_default_str();
   app.footer(
       "Environment: SB_VALIDATION=1 enables Vulkan validation; SB_VK_DEVICE=<index|name> picks a device;\n"

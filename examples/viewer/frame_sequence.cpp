@@ -27,20 +27,27 @@ std::string overlayPath(const std::string& framePath) {
 
 }  // namespace
 
-RunSummary renderSequence(const SequenceOptions& o, const CameraPath& path, const Scene& scene, const FrameSource& source) {
+RunSummary renderSequence(const SequenceOptions& o, const CameraPath& path, const Scene& scene,
+                          const FrameSource& source) {
   const FrameSize size = parseSize(o.size);
   std::ofstream stats = openStatsFile(o.stats, o.resume);
   if (o.resume) {  // what an interrupted run left half-written never became a frame
     std::vector<std::filesystem::path> files;
-    for (uint32_t f = 0; f < o.frames; ++f) files.push_back(frameFileName(o.out, f)), files.push_back(overlayPath(files.back()));
+    for (uint32_t f = 0; f < o.frames; ++f) {
+      files.push_back(frameFileName(o.out, f));
+      files.push_back(overlayPath(files.back()));
+    }
     if (const size_t removed = removeUnfinishedWrites(files))
       fmt::print(stderr, "sortboth-viewer: --resume removed {} unfinished writes\n", removed);
   }
   // --resume: frames are written atomically, so a frame file that exists is complete.
-  const auto done = [](const std::string& file) { return std::filesystem::is_regular_file(file) && std::filesystem::file_size(file) > 0; };
+  const auto done = [](const std::string& file) {
+    return std::filesystem::is_regular_file(file) && std::filesystem::file_size(file) > 0;
+  };
   std::vector<uint32_t> toRender;
   for (uint32_t f = 0; f < o.frames; ++f) {
-    if (o.resume && done(frameFileName(o.out, f)) && (!o.overlay || done(overlayPath(frameFileName(o.out, f))))) continue;
+    if (o.resume && done(frameFileName(o.out, f)) && (!o.overlay || done(overlayPath(frameFileName(o.out, f)))))
+      continue;
     toRender.push_back(f);
   }
   FrameWriter writer;

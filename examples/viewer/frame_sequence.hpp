@@ -36,6 +36,7 @@ struct RunSummary {
 };
 
 /// Renders the path's frames through source and writes them; returns their timings.
-RunSummary renderSequence(const SequenceOptions& o, const CameraPath& path, const Scene& scene, const FrameSource& source);
+RunSummary renderSequence(const SequenceOptions& o, const CameraPath& path, const Scene& scene,
+                          const FrameSource& source);
 
 }  // namespace sb::cli

@@ -29,6 +29,7 @@ struct LiveStart {
 };
 
 /// Serves the page until SIGINT or SIGTERM; prints the URL first.
-int serveLive(const LiveArguments& args, ShutdownSignals& signals, const Scene& scene, LiveRenderFunction render, const LiveStart& start);
+int serveLive(const LiveArguments& args, ShutdownSignals& signals, const Scene& scene, LiveRenderFunction render,
+              const LiveStart& start);
 
 }  // namespace sb::cli

@@ -34,7 +34,8 @@ using sb::cli::ViewerOptions;
 int pingPong(sb::Transport& world) {
   const sb::LinkSpeed link = sb::measureLinkSpeed(world);
   if (world.rank() == 0)
-    fmt::print("{}\n", nlohmann::json{{"latency_us", link.latencyUs}, {"gbps", link.gbps}, {"ranks", world.size()}}.dump());
+    fmt::print("{}\n",
+               nlohmann::json{{"latency_us", link.latencyUs}, {"gbps", link.gbps}, {"ranks", world.size()}}.dump());
   return 0;
 }
 
@@ -42,13 +43,14 @@ int pingPong(sb::Transport& world) {
 sb::ClusterLayout chooseLayout(const ViewerOptions& o, int worldSize, uint64_t triangles, bool print) {
   if (o.layout != "auto") return sb::ClusterLayout::parse(o.layout);
   const sb::cli::FrameSize size = sb::cli::parseSize(o.size);
-  const sb::PerformanceModel model = o.calibration.empty() ? sb::defaultLavapipeModel() : sb::loadPerformanceModel(o.calibration);
+  const sb::PerformanceModel model =
+      o.calibration.empty() ? sb::defaultLavapipeModel() : sb::loadPerformanceModel(o.calibration);
   const auto nodes = static_cast<uint32_t>(std::max(worldSize - 1, 1));
   const sb::ClusterLayout layout =
       sb::planLayout(model, nodes, size.width, size.height, triangles, sb::NetworkModel::preset(o.network)).layout();
   if (print) {
-    fmt::print("sortboth-viewer: --layout auto chose {} for {} render nodes (network {}, model {})\n", layout.text(), nodes, o.network,
-               o.calibration.empty() ? "built-in lavapipe" : o.calibration);
+    fmt::print("sortboth-viewer: --layout auto chose {} for {} render nodes (network {}, model {})\n", layout.text(),
+               nodes, o.network, o.calibration.empty() ? "built-in lavapipe" : o.calibration);
   }
   return layout;
 }
@@ -61,8 +63,8 @@ sb::RecordingTransport* recordMessages(std::unique_ptr<sb::Transport>& world, co
   std::error_code error;
   if (!folder.empty()) std::filesystem::create_directories(folder, error);
   if (!folder.empty() && !std::filesystem::is_directory(folder))
-    throw sb::Error(sb::ErrorCode::Io,
-                    "--trace-messages: cannot make the folder " + folder.string() + (error ? " (" + error.message() + ")" : std::string()));
+    throw sb::Error(sb::ErrorCode::Io, "--trace-messages: cannot make the folder " + folder.string() +
+                                           (error ? " (" + error.message() + ")" : std::string()));
   auto recording = std::make_unique<sb::RecordingTransport>(std::move(world));
   sb::RecordingTransport* recorder = recording.get();
   world = std::move(recording);
@@ -94,7 +96,8 @@ sb::ClusterConfig clusterConfig(const ViewerOptions& o) {
 // The scene on every rank (with --data distributed: its share, chosen from the metadata
 // once grouping is done, which also fixes config.layout); a failure anywhere stops
 // everyone together.
-sb::Scene loadOnEveryRank(sb::MpiSession& mpi, const sb::Transport& world, const ViewerOptions& o, sb::ClusterConfig& config) {
+sb::Scene loadOnEveryRank(sb::MpiSession& mpi, const sb::Transport& world, const ViewerOptions& o,
+                          sb::ClusterConfig& config) {
   const bool distributed = config.data == sb::DataPlacement::Distributed;
   std::optional<sb::Scene> scene;
   std::string loadError;
@@ -122,7 +125,8 @@ sb::cli::LiveStart liveStart(const ViewerOptions& o, const std::string& layout) 
 }
 
 // One process: the reference frames.
-int runSingleProcess(sb::ShutdownSignals& signals, const ViewerOptions& o, const sb::Scene& scene, const sb::cli::CameraPath& path) {
+int runSingleProcess(sb::ShutdownSignals& signals, const ViewerOptions& o, const sb::Scene& scene,
+                     const sb::cli::CameraPath& path) {
   sb::VulkanDevice device;
   sb::Renderer renderer(device, scene);
   const auto renderOne = [&](const sb::Camera& camera, const sb::FrameRequest& r) {
@@ -133,8 +137,9 @@ int runSingleProcess(sb::ShutdownSignals& signals, const ViewerOptions& o, const
   };
   if (o.live.port) return sb::cli::serveLive(o.live, signals, scene, renderOne, liveStart(o, sb::cli::kSingleProcess));
   std::optional<sb::ClusterFrame> rendered;
-  const FrameSource source{.submit = [&](const sb::Camera& c, const sb::FrameRequest& r) { rendered = renderOne(c, r); },
-                           .collect = [&] { return std::move(*std::exchange(rendered, std::nullopt)); }};
+  const FrameSource source{
+      .submit = [&](const sb::Camera& c, const sb::FrameRequest& r) { rendered = renderOne(c, r); },
+      .collect = [&] { return std::move(*std::exchange(rendered, std::nullopt)); }};
   const RunSummary run = renderSequence(sb::cli::sequenceOptions(o), path, scene, source);
   fmt::print("sortboth-viewer: {} frames (single process) -> {}\n", o.frames, sb::cli::frameFileName(o.out, 0));
   sb::cli::printFrameSummary(run.frameMs, run.intervalMs);
@@ -143,23 +148,31 @@ int runSingleProcess(sb::ShutdownSignals& signals, const ViewerOptions& o, const
 }
 
 // Rank 0 of a cluster run: the sequence (or the live page) through sb::ClusterRenderer.
-int runClient(sb::ShutdownSignals& signals, const ViewerOptions& o, const sb::Scene& scene, const sb::cli::CameraPath& path,
-              sb::ClusterRenderer& cluster, sb::RecordingTransport* recorder) {
+int runClient(sb::ShutdownSignals& signals, const ViewerOptions& o, const sb::Scene& scene,
+              const sb::cli::CameraPath& path, sb::ClusterRenderer& cluster, sb::RecordingTransport* recorder) {
   if (o.live.port) {
     const auto render = [&](const sb::Camera& c, const sb::FrameRequest& r) { return cluster.renderFrame(c, r); };
     const int status = sb::cli::serveLive(o.live, signals, scene, render, liveStart(o, cluster.layout().text()));
-    if (recorder) cluster.close(), writeTrace(recorder, o.traceMessages);
+    if (recorder) {
+      cluster.close();
+      writeTrace(recorder, o.traceMessages);
+    }
     return status;
   }
   const FrameSource source{.submit = [&](const sb::Camera& c, const sb::FrameRequest& r) { cluster.submitFrame(c, r); },
                            .collect = [&] { return cluster.collectFrame(); },
                            .depth = o.pipelineDepth};
   const RunSummary run = renderSequence(sb::cli::sequenceOptions(o), path, scene, source);
-  if (recorder) cluster.close(), writeTrace(recorder, o.traceMessages);  // the close messages are part of the run
+  if (recorder) {  // the close messages are part of the run
+    cluster.close();
+    writeTrace(recorder, o.traceMessages);
+  }
   const sb::ClusterLayout& layout = cluster.layout();
-  fmt::print("sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes), data {}, DPBP on {}, compositing on {} -> {}\n",
-             o.frames, o.mode, layout.text(), layout.clusters(), layout.nodes(), o.data, cluster.dpbpDevice(),
-             sb::cli::compositeDevices(run.last), sb::cli::frameFileName(o.out, 0));
+  fmt::print(
+      "sortboth-viewer: {} frames, mode {}, layout {} ({} clusters, {} nodes), data {}, DPBP on {}, compositing on {} "
+      "-> {}\n",
+      o.frames, o.mode, layout.text(), layout.clusters(), layout.nodes(), o.data, cluster.dpbpDevice(),
+      sb::cli::compositeDevices(run.last), sb::cli::frameFileName(o.out, 0));
   sb::cli::printMemorySummary(run.last);  // before the table: scripts read its last line
   sb::cli::printFrameSummary(run.frameMs, run.intervalMs);
   if (run.skipped > 0) fmt::print("sortboth-viewer: --resume skipped {} frames already on disk\n", run.skipped);
@@ -178,7 +191,8 @@ int run(sb::MpiSession& mpi, sb::ShutdownSignals& signals, const ViewerOptions& 
   sb::ClusterConfig config = clusterConfig(o);
   const bool distributed = config.data == sb::DataPlacement::Distributed;
   if (distributed && o.layout.empty())
-    throw sb::Error(sb::ErrorCode::InvalidArgument, "--data distributed spreads the model over render ranks: it needs --layout");
+    throw sb::Error(sb::ErrorCode::InvalidArgument,
+                    "--data distributed spreads the model over render ranks: it needs --layout");
   const sb::Scene scene = loadOnEveryRank(mpi, *world, o, config);
   path.at(scene, 0, o.frames, float(size.width) / float(size.height));  // a bad gltf:N fails here, on every rank alike
   if (o.layout.empty()) return runSingleProcess(signals, o, scene, path);

@@ -19,9 +19,10 @@ struct ViewerOptions {
   uint32_t frames = 8, pipelineDepth = 1;
   double rankTimeout = 60;
   std::string out = "out/frame_%04d.exr", stats, camera = "orbit", network = "modern", calibration;
-  std::string dpbpDevice = "auto", compositeDevice = "auto", displayCompression = "lz4", data = "replicated", traceMessages;
-  bool overlay = false, pingPong = false, renderFeedback = true, responseFeedback = false, sparse = true, balancedStrips = false,
-       resume = false;
+  std::string dpbpDevice = "auto", compositeDevice = "auto", displayCompression = "lz4", data = "replicated",
+              traceMessages;
+  bool overlay = false, pingPong = false, renderFeedback = true, responseFeedback = false, sparse = true,
+       balancedStrips = false, resume = false;
 };
 
 /// Registers every viewer option on app.

@@ -21,7 +21,8 @@ constexpr const char* kSmall = "--builtin molecule --triangles 8000 --size 96x72
 TEST_F(BenchCli, SimulateRunWritesAModelledLinePerNetwork) {
   const RunResult r =
       run(std::string("simulate run ") + kSmall +
-          " --mode sort-both --layout 2x2 --network 2004,modern --sparse off --display-compression none --json " + out("run.jsonl"));
+          " --mode sort-both --layout 2x2 --network 2004,modern --sparse off --display-compression none --json " +
+          out("run.jsonl"));
   ASSERT_EQ(r.exitCode, 0) << r.stderrText;
   EXPECT_NE(r.stderrText.find("MODELLED"), std::string::npos);
   std::ifstream in(out("run.jsonl"));
@@ -37,7 +38,8 @@ TEST_F(BenchCli, SimulateRunWritesAModelledLinePerNetwork) {
     EXPECT_GE(j["frame_ms"].get<double>(), j["server_ms"].get<double>());
     EXPECT_EQ(j["pixel_bytes"].get<double>(), 2.0 * 96 * 72 * 4);  // dense: two layers of each tile leave their nodes
     EXPECT_EQ(j["bytes_to_display"].get<double>(), 96.0 * 72 * 4);
-    EXPECT_NEAR(j["fps_end_to_end"].get<double>(), 1000.0 / j["frame_ms"].get<double>(), 0.01 * j["fps_end_to_end"].get<double>());
+    EXPECT_NEAR(j["fps_end_to_end"].get<double>(), 1000.0 / j["frame_ms"].get<double>(),
+                0.01 * j["fps_end_to_end"].get<double>());
     EXPECT_GE(j["fps_end_to_end_depth2"].get<double>(), j["fps_end_to_end"].get<double>() * 0.9999);
   }
   EXPECT_EQ(lines[0]["network"], "2004");
@@ -47,7 +49,8 @@ TEST_F(BenchCli, SimulateRunWritesAModelledLinePerNetwork) {
 TEST_F(BenchCli, PlanPrintsEveryDivisorAndALayout) {
   const RunResult r = run("plan --model-only --nodes 12 --builtin molecule --triangles 8000 --size 96x72 --frames 1");
   ASSERT_EQ(r.exitCode, 0) << r.stderrText;
-  for (const char* k : {"   1 ", "   2 ", "   3 ", "   4 ", "   6 ", "  12 "}) EXPECT_NE(r.stdoutText.find(k), std::string::npos) << k;
+  for (const char* k : {"   1 ", "   2 ", "   3 ", "   4 ", "   6 ", "  12 "})
+    EXPECT_NE(r.stdoutText.find(k), std::string::npos) << k;
   EXPECT_NE(r.stdoutText.find("planner: "), std::string::npos) << r.stdoutText;
 }
 

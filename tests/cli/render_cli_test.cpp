@@ -86,13 +86,15 @@ TEST_F(RenderCli, FramesThatCannotFitInMemoryAreRefusedBeforeWork) {
   std::filesystem::remove(out("fits.png"));
   const RunResult big = runTool("/usr/bin/prlimit", limited + "--size 16000x16000 --out " + out("big.png"), folder_);
   EXPECT_EQ(big.exitCode, 2) << big.stderrText;
-  EXPECT_NE(big.stderrText.find("a 16000x16000 frame's buffers need about 13.3 GB, more than the"), std::string::npos) << big.stderrText;
+  EXPECT_NE(big.stderrText.find("a 16000x16000 frame's buffers need about 13.3 GB, more than the"), std::string::npos)
+      << big.stderrText;
   EXPECT_EQ(fileCount(), 0u);
 }
 
 TEST_F(RenderCli, InfoPrintsOneJsonObjectAndBadModelsFail) {
   const std::string pdb = std::string(SORTBOTH_TEST_DATA) + "/molecules/1hpv.pdb";
-  const std::string command = "'" + std::string(SORTBOTH_RENDER_EXE) + "' '" + pdb + "' --info > '" + out("info.json") + "'";
+  const std::string command =
+      "'" + std::string(SORTBOTH_RENDER_EXE) + "' '" + pdb + "' --info > '" + out("info.json") + "'";
   ASSERT_EQ(std::system(command.c_str()), 0);
   std::ifstream in(out("info.json"));
   std::string line;
@@ -102,8 +104,8 @@ TEST_F(RenderCli, InfoPrintsOneJsonObjectAndBadModelsFail) {
   }
   fs::remove(out("info.json"));
   const std::string corpus = std::string(SORTBOTH_TEST_DATA) + "/malformed_gltf/assimp/";
-  for (const std::string& bad : {corpus + "RecursiveNodes/RecursiveNodes.gltf", corpus + "IndexOutOfRange/IndexOutOfRange.gltf",
-                                 std::string("/no/such/model.glb")}) {
+  for (const std::string& bad : {corpus + "RecursiveNodes/RecursiveNodes.gltf",
+                                 corpus + "IndexOutOfRange/IndexOutOfRange.gltf", std::string("/no/such/model.glb")}) {
     const RunResult r = run("'" + bad + "' --out " + out("bad.png"));
     EXPECT_EQ(r.exitCode, 1) << bad;
     EXPECT_NE(r.stderrText.find(fs::path(bad).filename().string()), std::string::npos) << r.stderrText;
@@ -147,8 +149,9 @@ TEST_F(RenderCli, HelpDocumentsEveryOption) {
   std::ifstream in(out("help.txt"));
   std::stringstream text;
   text << in.rdbuf();
-  for (const char* option : {"--builtin", "--triangles", "--size", "--out", "--tile", "--slab", "--slab-range", "--depth-out", "--view",
-                             "--format", "--info", "--detail", "--no-waters", "--bonds", "SB_VALIDATION"}) {
+  for (const char* option :
+       {"--builtin", "--triangles", "--size", "--out", "--tile", "--slab", "--slab-range", "--depth-out", "--view",
+        "--format", "--info", "--detail", "--no-waters", "--bonds", "SB_VALIDATION"}) {
     EXPECT_NE(text.str().find(option), std::string::npos) << option;
   }
 }

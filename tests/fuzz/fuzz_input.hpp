@@ -16,7 +16,8 @@ namespace sb::fuzz {
 
 /// The input as a file named sortboth-fuzz-<pid><extension> in the temporary folder.
 inline std::filesystem::path inputFile(const uint8_t* data, size_t size, const std::string& extension) {
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / ("sortboth-fuzz-" + std::to_string(getpid()) + extension);
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("sortboth-fuzz-" + std::to_string(getpid()) + extension);
   std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data), std::streamsize(size));
   return path;
 }

@@ -29,7 +29,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       case 4:
         for (const uint32_t frame : {0u, 1u, 7u}) {
           uint64_t payload = 0;
-          if (!sb::detail::messageHeaderProblem(bytes, 20, frame, payload) && bytes.size() != sb::detail::kMessageHeaderBytes)
+          if (!sb::detail::messageHeaderProblem(bytes, 20, frame, payload) &&
+              bytes.size() != sb::detail::kMessageHeaderBytes)
             __builtin_trap();
         }
         break;

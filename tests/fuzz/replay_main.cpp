@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::filesystem::path root = argv[i];
     if (std::filesystem::is_regular_file(root)) {
-      replay(root), ++inputs;
+      replay(root);
+      ++inputs;
       continue;
     }
     if (!std::filesystem::is_directory(root)) {
@@ -35,7 +36,10 @@ int main(int argc, char** argv) {
       return 1;
     }
     for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-      if (entry.is_regular_file()) replay(entry.path()), ++inputs;
+      if (entry.is_regular_file()) {
+        replay(entry.path());
+        ++inputs;
+      }
     }
   }
   if (inputs == 0) {

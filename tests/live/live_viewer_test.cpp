@@ -43,8 +43,12 @@ struct StandInRenderer {
     }
     ClusterFrame frame{.image = Image(r.width, r.height)};
     const auto shade = static_cast<uint8_t>(std::abs(camera.view[0][0]) * 255.0f);
-    for (uint64_t i = 0; i < frame.image.pixelCount(); ++i) frame.image.bytes()[4 * i] = shade, frame.image.bytes()[4 * i + 3] = 255;
-    frame.stats.width = r.width, frame.stats.height = r.height;
+    for (uint64_t i = 0; i < frame.image.pixelCount(); ++i) {
+      frame.image.bytes()[4 * i] = shade;
+      frame.image.bytes()[4 * i + 3] = 255;
+    }
+    frame.stats.width = r.width;
+    frame.stats.height = r.height;
     return frame;
   }
   size_t count() {
@@ -64,7 +68,8 @@ struct Page {
     return *text;
   }
   // The next frame's header (text messages on the way are skipped); nullopt on timeout.
-  std::optional<json> nextFrame(std::chrono::milliseconds timeout = std::chrono::seconds(10), std::string* image = nullptr) {
+  std::optional<json> nextFrame(std::chrono::milliseconds timeout = std::chrono::seconds(10),
+                                std::string* image = nullptr) {
     while (true) {
       const auto bytes = client.readFor(timeout);
       if (!bytes) return std::nullopt;
@@ -77,7 +82,13 @@ struct Page {
   }
   void send(const json& j) { client.ws.write(detail::net::buffer(j.dump())); }
   void view(uint64_t input, float azimuth) {
-    send({{"type", "view"}, {"input", input}, {"azimuth", azimuth}, {"elevation", 10}, {"distance", 1}, {"pan_right", 0}, {"pan_up", 0}});
+    send({{"type", "view"},
+          {"input", input},
+          {"azimuth", azimuth},
+          {"elevation", 10},
+          {"distance", 1},
+          {"pan_right", 0},
+          {"pan_up", 0}});
   }
   void ack(const json& frame) { send({{"type", "ack"}, {"frame", frame["frame"]}}); }
 };
@@ -87,7 +98,8 @@ struct LiveFixture : ::testing::Test {
   StandInRenderer renderer;
   std::optional<LiveViewer> viewer;
   std::thread thread;
-  std::filesystem::path saves = std::filesystem::temp_directory_path() / ("sb_live_saves_" + std::to_string(::getpid()));
+  std::filesystem::path saves =
+      std::filesystem::temp_directory_path() / ("sb_live_saves_" + std::to_string(::getpid()));
 
   void start(LiveOptions options = {}) {
     options.port = 0;
@@ -101,7 +113,11 @@ struct LiveFixture : ::testing::Test {
   uint16_t port() const { return uint16_t(std::stoi(viewer->url().substr(viewer->url().rfind(':') + 1))); }
   std::string token() const { return viewer->url().substr(viewer->url().find("token=") + 6); }
   void TearDown() override {
-    if (viewer) viewer->stop(), thread.join(), viewer.reset();
+    if (viewer) {
+      viewer->stop();
+      thread.join();
+      viewer.reset();
+    }
     std::filesystem::remove_all(saves);
   }
 };
@@ -117,7 +133,8 @@ TEST_F(LiveFixture, TheFirstPageGetsOneStillAndNothingRendersWhileIdle) {
   ASSERT_TRUE(first);
   EXPECT_EQ((*first)["kind"], "png");
   int w = 0, h = 0, channels = 0;
-  stbi_uc* pixels = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(png.data()), int(png.size()), &w, &h, &channels, 0);
+  stbi_uc* pixels =
+      stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(png.data()), int(png.size()), &w, &h, &channels, 0);
   ASSERT_NE(pixels, nullptr);
   EXPECT_EQ(w, 64);
   EXPECT_EQ(h, 48);
@@ -205,7 +222,8 @@ TEST_F(LiveFixture, ARefusedSettingIsRevertedAndThePageTold) {
   start();
   Page page(port(), token());
   page.ack(*page.nextFrame());
-  page.send({{"type", "settings"}, {"overlay", false}, {"render_feedback", true}, {"sparse", false}, {"size", "32x24"}});
+  page.send(
+      {{"type", "settings"}, {"overlay", false}, {"render_feedback", true}, {"sparse", false}, {"size", "32x24"}});
   std::string error;
   while (error.empty()) {
     const json reply = json::parse(page.readText());
@@ -261,7 +279,8 @@ TEST(LiveViewerOptions, BadOptionsAreRefused) {
   EXPECT_THROW(LiveViewer(scene, render, {.port = 0, .jpegQuality = 0}), Error);
   EXPECT_THROW(LiveViewer(scene, render, {.port = 0, .movingScale = 0}), Error);
   EXPECT_THROW(LiveViewer(scene, {}, {.port = 0}), Error);
-  EXPECT_THROW(LiveViewer(scene, render, {.port = 0, .startView = {0, 120, 1}}), Error);  // the page could not send it back
+  EXPECT_THROW(LiveViewer(scene, render, {.port = 0, .startView = {0, 120, 1}}),
+               Error);  // the page could not send it back
 }
 
 }  // namespace

@@ -36,7 +36,8 @@ struct TestServer {
                                            .connected = [this](uint64_t) { ++connected; },
                                            .message =
                                                [this](uint64_t, std::string_view text) {
-                                                 if (text != R"({"ok":true})") throw Error(ErrorCode::InvalidArgument, "bad message");
+                                                 if (text != R"({"ok":true})")
+                                                   throw Error(ErrorCode::InvalidArgument, "bad message");
                                                  std::lock_guard lock(mutex);
                                                  messages.emplace_back(text);
                                                },
@@ -81,7 +82,8 @@ TEST(LiveWebServer, AHostileSocketIsClosedAndTheOthersKeepWorking) {
   beast::flat_buffer buffer;
   good.ws.read(buffer);
   EXPECT_EQ(beast::buffers_to_string(buffer.data()), "hi");
-  for (int wait = 0; wait < 1000 && t.messages.empty(); ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  for (int wait = 0; wait < 1000 && t.messages.empty(); ++wait)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::lock_guard lock(t.mutex);
   EXPECT_EQ(t.messages.size(), 1u);
   size_t closed = 0;
@@ -93,7 +95,8 @@ TEST(LiveWebServer, FramesGoToEveryClientAndStaleOnesAreDropped) {
   TestServer t;
   Client a(t.port(), kToken), b(t.port(), kToken);
   while (t.connected < 2) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  for (int f = 0; f < 50; ++f) t.server->sendFrame(0, std::make_shared<const std::string>(std::to_string(f) + std::string(200000, 'f')));
+  for (int f = 0; f < 50; ++f)
+    t.server->sendFrame(0, std::make_shared<const std::string>(std::to_string(f) + std::string(200000, 'f')));
   for (Client* c : {&a, &b}) {
     int last = -1, received = 0;
     while (last != 49) {
@@ -101,7 +104,8 @@ TEST(LiveWebServer, FramesGoToEveryClientAndStaleOnesAreDropped) {
       c->ws.read(buffer);
       const int f = std::stoi(beast::buffers_to_string(buffer.data()).substr(0, 2));
       EXPECT_GT(f, last);  // in order, never an older frame after a newer one
-      last = f, ++received;
+      last = f;
+      ++received;
     }
     EXPECT_LE(received, 50);
   }

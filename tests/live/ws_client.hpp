@@ -69,8 +69,8 @@ struct Client {
     beast::error_code ec;
     while (readFor(std::chrono::seconds(10), &ec)) {}
     // A close frame, or (when the server closed first, as for a message over the limit) the socket gone.
-    return ec == websocket::error::closed || ec == net::error::eof || ec == net::error::connection_reset || ec == net::error::broken_pipe ||
-           ec == net::error::not_connected;
+    return ec == websocket::error::closed || ec == net::error::eof || ec == net::error::connection_reset ||
+           ec == net::error::broken_pipe || ec == net::error::not_connected;
   }
 };
 

@@ -41,7 +41,8 @@ void roundTrips(sb::Transport& t) {
     std::vector<uint8_t> into(kSizes[k]);
     t.recv(1, 10, into);
     expect(into == pattern(kSizes[k], uint32_t(k)), "recv of " + std::to_string(kSizes[k]) + " bytes");
-    expect(t.recvMessage(1, 11) == pattern(kSizes[k], uint32_t(k + 50)), "recvMessage of " + std::to_string(kSizes[k]) + " bytes");
+    expect(t.recvMessage(1, 11) == pattern(kSizes[k], uint32_t(k + 50)),
+           "recvMessage of " + std::to_string(kSizes[k]) + " bytes");
     std::vector<uint8_t> later(kSizes[k]);
     t.irecv(1, 12, later)->wait();
     expect(later == pattern(kSizes[k], uint32_t(k + 100)), "irecv of " + std::to_string(kSizes[k]) + " bytes");
@@ -80,7 +81,8 @@ void subgroupAndMismatch(sb::Transport& t) {
       t.recv(1, 31, wrong);
       expect(false, "a 3000-byte message into 2999 bytes was accepted");
     } catch (const sb::Error& e) {
-      expect(std::string(e.what()).find("from rank 1") != std::string::npos, std::string("the error names no sender: ") + e.what());
+      expect(std::string(e.what()).find("from rank 1") != std::string::npos,
+             std::string("the error names no sender: ") + e.what());
     }
   }
 }

@@ -23,7 +23,8 @@ struct Shot {
 };
 
 // Different cameras and sizes, announced to nobody in advance.
-inline const std::vector<Shot> kShots{{{35, 15, 0.9f}, 160, 120}, {{200, -30, 1.3f}, 97, 131}, {{80, 60, 0.7f}, 211, 64}};
+inline const std::vector<Shot> kShots{
+    {{35, 15, 0.9f}, 160, 120}, {{200, -30, 1.3f}, 97, 131}, {{80, 60, 0.7f}, 211, 64}};
 
 // Runs body(transport, device) on ranks threads over the in-process transport, each with
 // its own validated device. Validation messages fail the test. No rank uses its device
@@ -40,7 +41,8 @@ inline void runWithValidatedDevices(int ranks, const std::function<void(Transpor
       try {
         device.emplace(VulkanDeviceOptions{.validation = true, .log = &log});
       } catch (...) {
-        devicesMade.arrive_and_drop(), bodiesDone.arrive_and_drop();
+        devicesMade.arrive_and_drop();
+        bodiesDone.arrive_and_drop();
         throw;
       }
       devicesMade.arrive_and_wait();
@@ -64,7 +66,8 @@ inline void runWithValidatedDevices(int ranks, const std::function<void(Transpor
 // Runs a ClusterRenderer on ranks threads, each with its own validated device; rank 0
 // renders kShots and the frames come back in order.
 // sceneOf(rank), when given, is the scene of each rank (distributed data); else all share scene.
-inline std::vector<ClusterFrame> renderShots(const Scene& scene, const ClusterConfig& config, int ranks, bool overlay = false,
+inline std::vector<ClusterFrame> renderShots(const Scene& scene, const ClusterConfig& config, int ranks,
+                                             bool overlay = false,
                                              const std::function<const Scene&(int)>& sceneOf = {}) {
   std::vector<ClusterFrame> frames;
   runWithValidatedDevices(ranks, [&](Transport& world, VulkanDevice& device) {

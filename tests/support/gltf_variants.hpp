@@ -19,7 +19,8 @@ inline GltfDocument moleculeDocument(uint64_t triangles) {
     mesh.positions.push_back(v.position);
     mesh.normals.push_back(v.normal);
     const uint32_t c = v.color;
-    mesh.colors.emplace_back(float(c & 255) / 255.0f, float((c >> 8) & 255) / 255.0f, float((c >> 16) & 255) / 255.0f, 1.0f);
+    mesh.colors.emplace_back(float(c & 255) / 255.0f, float((c >> 8) & 255) / 255.0f, float((c >> 16) & 255) / 255.0f,
+                             1.0f);
   }
   mesh.indices = scene.indices;
   return {.meshes = {mesh}, .nodes = {{.mesh = 0}}, .sceneNodes = {0}};

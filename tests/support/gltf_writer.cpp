@@ -37,7 +37,10 @@ class Builder {
     json accessor{{"bufferView", views.size() - 1}, {"componentType", componentType}, {"count", count}, {"type", type}};
     if (minMax && points && !points->empty()) {
       glm::vec3 lo = points->front(), hi = points->front();
-      for (const auto& p : *points) lo = glm::min(lo, p), hi = glm::max(hi, p);
+      for (const auto& p : *points) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+      }
       accessor["min"] = {lo.x, lo.y, lo.z};
       accessor["max"] = {hi.x, hi.y, hi.z};
     }
@@ -55,11 +58,15 @@ void writeGltf(const GltfDocument& doc, const std::filesystem::path& path, GltfC
   Builder b;
   json meshes = json::array();
   for (const GltfMeshSpec& m : doc.meshes) {
-    json attributes{{"POSITION", b.add(m.positions.data(), m.positions.size() * 12, m.positions.size(), 5126, "VEC3", true, &m.positions)}};
-    if (!m.normals.empty()) attributes["NORMAL"] = b.add(m.normals.data(), m.normals.size() * 12, m.normals.size(), 5126, "VEC3");
-    if (!m.colors.empty()) attributes["COLOR_0"] = b.add(m.colors.data(), m.colors.size() * 16, m.colors.size(), 5126, "VEC4");
+    json attributes{{"POSITION", b.add(m.positions.data(), m.positions.size() * 12, m.positions.size(), 5126, "VEC3",
+                                       true, &m.positions)}};
+    if (!m.normals.empty())
+      attributes["NORMAL"] = b.add(m.normals.data(), m.normals.size() * 12, m.normals.size(), 5126, "VEC3");
+    if (!m.colors.empty())
+      attributes["COLOR_0"] = b.add(m.colors.data(), m.colors.size() * 16, m.colors.size(), 5126, "VEC4");
     json primitive{{"attributes", attributes}, {"mode", m.mode}};
-    if (!m.indices.empty()) primitive["indices"] = b.add(m.indices.data(), m.indices.size() * 4, m.indices.size(), 5125, "SCALAR");
+    if (!m.indices.empty())
+      primitive["indices"] = b.add(m.indices.data(), m.indices.size() * 4, m.indices.size(), 5125, "SCALAR");
     if (m.material >= 0) primitive["material"] = m.material;
     meshes.push_back({{"primitives", json::array({primitive})}});
   }
@@ -75,10 +82,11 @@ void writeGltf(const GltfDocument& doc, const std::filesystem::path& path, GltfC
   }
   json materials = json::array();
   for (const GltfMaterialSpec& m : doc.materials) {
-    materials.push_back({{"pbrMetallicRoughness", {{"baseColorFactor", {m.baseColor.r, m.baseColor.g, m.baseColor.b, m.baseColor.a}}}},
-                         {"alphaMode", m.alphaMode},
-                         {"alphaCutoff", m.alphaCutoff},
-                         {"doubleSided", m.doubleSided}});
+    materials.push_back(
+        {{"pbrMetallicRoughness", {{"baseColorFactor", {m.baseColor.r, m.baseColor.g, m.baseColor.b, m.baseColor.a}}}},
+         {"alphaMode", m.alphaMode},
+         {"alphaCutoff", m.alphaCutoff},
+         {"doubleSided", m.doubleSided}});
   }
   json root{{"asset", {{"version", "2.0"}, {"generator", "sortboth tests"}}},
             {"scene", 0},
@@ -94,7 +102,8 @@ void writeGltf(const GltfDocument& doc, const std::filesystem::path& path, GltfC
   json buffer{{"byteLength", b.bin.size()}};
   if (container == GltfContainer::ExternalBin) {
     const std::filesystem::path binPath = path.string() + ".bin";
-    std::ofstream(binPath, std::ios::binary).write(reinterpret_cast<const char*>(b.bin.data()), static_cast<std::streamsize>(b.bin.size()));
+    std::ofstream(binPath, std::ios::binary)
+        .write(reinterpret_cast<const char*>(b.bin.data()), static_cast<std::streamsize>(b.bin.size()));
     buffer["uri"] = binPath.filename().string();
   } else if (container == GltfContainer::EmbeddedBase64) {
     buffer["uri"] = "data:application/octet-stream;base64," + base64(b.bin);
@@ -110,10 +119,14 @@ void writeGltf(const GltfDocument& doc, const std::filesystem::path& path, GltfC
   std::vector<uint8_t> bin = b.bin;
   while (bin.size() % 4) bin.push_back(0);
   auto u32 = [&](uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
-  u32(0x46546C67), u32(2), u32(static_cast<uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
-  u32(static_cast<uint32_t>(text.size())), u32(0x4E4F534A);
+  u32(0x46546C67);
+  u32(2);
+  u32(static_cast<uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
+  u32(static_cast<uint32_t>(text.size()));
+  u32(0x4E4F534A);
   out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  u32(static_cast<uint32_t>(bin.size())), u32(0x004E4942);
+  u32(static_cast<uint32_t>(bin.size()));
+  u32(0x004E4942);
   out.write(reinterpret_cast<const char*>(bin.data()), static_cast<std::streamsize>(bin.size()));
 }
 

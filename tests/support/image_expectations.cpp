@@ -26,14 +26,16 @@ std::string testOutputFolder() {
       }
     }
   }
-  const double farShare = expected.pixelCount() ? static_cast<double>(far) / static_cast<double>(expected.pixelCount()) : 0.0;
+  const double farShare =
+      expected.pixelCount() ? static_cast<double>(far) / static_cast<double>(expected.pixelCount()) : 0.0;
   if (diff.sameShape && farShare <= tolerance.farShare) return ::testing::AssertionSuccess();
   std::ostringstream message;
-  message << name << ": " << diff.differingPixels << " of " << expected.pixelCount() << " pixels differ, " << far << " by more than "
-          << tolerance.close * 255.0f << "/255 (" << farShare * 100.0 << " %, allowed " << tolerance.farShare * 100.0
-          << " %), max difference " << diff.maxDifference * 255.0f << "/255";
+  message << name << ": " << diff.differingPixels << " of " << expected.pixelCount() << " pixels differ, " << far
+          << " by more than " << tolerance.close * 255.0f << "/255 (" << farShare * 100.0 << " %, allowed "
+          << tolerance.farShare * 100.0 << " %), max difference " << diff.maxDifference * 255.0f << "/255";
   if (!diff.sameShape) {
-    message << "; shapes differ: " << expected.width() << "x" << expected.height() << " vs " << actual.width() << "x" << actual.height();
+    message << "; shapes differ: " << expected.width() << "x" << expected.height() << " vs " << actual.width() << "x"
+            << actual.height();
   }
   try {
     const std::filesystem::path folder = testOutputFolder();

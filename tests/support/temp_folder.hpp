@@ -18,7 +18,8 @@ class TempFolderTest : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(folder_); }
   /// How many entries the folder holds (outputs only: temporaries must be gone).
   size_t fileCount() const {
-    return static_cast<size_t>(std::distance(std::filesystem::directory_iterator(folder_), std::filesystem::directory_iterator()));
+    return static_cast<size_t>(
+        std::distance(std::filesystem::directory_iterator(folder_), std::filesystem::directory_iterator()));
   }
   std::string out(const char* name) const { return (folder_ / name).string(); }
 

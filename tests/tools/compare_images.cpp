@@ -13,7 +13,10 @@
 
 int main(int argc, char** argv) {
   const bool rgbOnly = argc > 1 && std::strcmp(argv[1], "--rgb") == 0;
-  if (rgbOnly) --argc, ++argv;
+  if (rgbOnly) {
+    --argc;
+    ++argv;
+  }
   if (argc != 3 && argc != 5) {
     std::fprintf(stderr, "usage: compare_images [--rgb] A B [CLOSE_IN_255THS FAR_SHARE]\n");
     return 2;
@@ -24,7 +27,8 @@ int main(int argc, char** argv) {
     if (d.identical() && !rgbOnly) return 0;
     const bool sameSize = a.width() == b.width() && a.height() == b.height();
     if ((argc == 5 && d.sameShape) || (rgbOnly && sameSize)) {
-      const double close = (argc == 5 ? std::atof(argv[3]) : 0.5) / 255.0 + 1e-6, allowed = argc == 5 ? std::atof(argv[4]) : 0.0;
+      const double close = (argc == 5 ? std::atof(argv[3]) : 0.5) / 255.0 + 1e-6,
+                   allowed = argc == 5 ? std::atof(argv[4]) : 0.0;
       uint64_t far = 0;
       for (uint32_t y = 0; y < a.height(); ++y)
         for (uint32_t x = 0; x < a.width(); ++x) {
@@ -37,7 +41,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::fprintf(stderr, "%s vs %s: %llu pixels differ, max %.2f/255%s\n", argv[1], argv[2],
-                 static_cast<unsigned long long>(d.differingPixels), d.maxDifference * 255.0f, d.sameShape ? "" : " (shapes differ)");
+                 static_cast<unsigned long long>(d.differingPixels), d.maxDifference * 255.0f,
+                 d.sameShape ? "" : " (shapes differ)");
     return 1;
   } catch (const sb::Error& e) {
     std::fprintf(stderr, "compare_images: %s\n", e.what());

@@ -68,8 +68,9 @@ TEST(CameraPaths, KeyFramesInterpolateAndHold) {
   std::ofstream(file) << R"({"keyframes":[{"frame":1e400}]})";  // JSON that overflows a double: not readable
   EXPECT_THROW(CameraPath::parse(file.string()), LoadError);
   // Values that are not finite are bad arguments (exit 2), named.
-  for (const char* bad : {R"({"keyframes":[{"frame":0,"azimuth":1e39}]})", R"({"keyframes":[{"frame":0,"distance":1e30}]})",
-                          R"({"keyframes":[{"frame":0,"elevation":-1e39}]})"}) {
+  for (const char* bad :
+       {R"({"keyframes":[{"frame":0,"azimuth":1e39}]})", R"({"keyframes":[{"frame":0,"distance":1e30}]})",
+        R"({"keyframes":[{"frame":0,"elevation":-1e39}]})"}) {
     std::ofstream(file) << bad;
     try {
       CameraPath::parse(file.string());

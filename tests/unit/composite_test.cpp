@@ -58,8 +58,11 @@ Image runSchedule(const Case& c, const std::vector<Image>& frontToBack, const st
       static_cast<int>(c.n),
       [&](Transport& t) {
         auto own = makeSchedule(c.schedule);  // one instance per rank, as on separate hosts
-        CompositeJob job{
-            .layer = layerOfRank[size_t(t.rank())], .rankAtPosition = rankAtPosition, .mode = c.mode, .gatherRank = 0, .sparse = sparse};
+        CompositeJob job{.layer = layerOfRank[size_t(t.rank())],
+                         .rankAtPosition = rankAtPosition,
+                         .mode = c.mode,
+                         .gatherRank = 0,
+                         .sparse = sparse};
         CompositeResult r = own->run(t, job);
         if (t.rank() == 0) {
           std::lock_guard lock(m);
@@ -78,7 +81,8 @@ TEST(Compositing, EveryScheduleModeCountAndSizeMatchesTheReference) {
         for (auto [w, h] : {std::pair{13u, 11u}, std::pair{16u, 9u}, std::pair{5u, 3u}}) {
           const Case c{schedule, mode, n, w, h, Content::Opaque};
           std::vector<Image> layers;
-          for (uint32_t p = 0; p < n; ++p) layers.push_back(makeLayer(w, h, p, c.content, mode == CompositeMode::Depth));
+          for (uint32_t p = 0; p < n; ++p)
+            layers.push_back(makeLayer(w, h, p, c.content, mode == CompositeMode::Depth));
           std::vector<int> order(n);
           std::iota(order.begin(), order.end(), 0);
           std::rotate(order.begin(), order.begin() + n / 2, order.end());  // depth order != rank order
@@ -111,7 +115,8 @@ TEST(Compositing, DepthTiesGoToTheNearerPositionInEverySchedule) {
       std::iota(order.rbegin(), order.rend(), 0);  // depth order reversed against rank order
       const Image expected = compositeReference(layers, CompositeMode::Depth);
       for (const bool sparse : {false, true}) {
-        const Image actual = runSchedule({schedule, CompositeMode::Depth, n, 17, 12, Content::Opaque}, layers, order, nullptr, sparse);
+        const Image actual =
+            runSchedule({schedule, CompositeMode::Depth, n, 17, 12, Content::Opaque}, layers, order, nullptr, sparse);
         EXPECT_TRUE(compareImages(expected, actual).identical()) << schedule << " n " << n << (sparse ? " sparse" : "");
       }
     }
@@ -130,7 +135,8 @@ TEST(Compositing, TranslucentLayersStayWithinOneStep) {
       const Image actual = runSchedule({schedule, CompositeMode::Over, n, 17, 9, Content::Translucent}, layers, order);
       const ImageDifference d = compareImages(compositeReference(layers, CompositeMode::Over), actual);
       // Active-pixel pieces composite exactly like dense ones.
-      const Image sparse = runSchedule({schedule, CompositeMode::Over, n, 17, 9, Content::Translucent}, layers, order, nullptr, true);
+      const Image sparse =
+          runSchedule({schedule, CompositeMode::Over, n, 17, 9, Content::Translucent}, layers, order, nullptr, true);
       EXPECT_TRUE(compareImages(actual, sparse).identical()) << schedule << " sparse n " << n;
       const bool sameOrder = schedule == "serial" || schedule == "direct-send";
       if (sameOrder) {
@@ -149,7 +155,9 @@ TEST(Compositing, EmptyLayersAndOneLayer) {
     const Image result = runSchedule({schedule, CompositeMode::Over, 5, 9, 7, Content::Empty}, empty, {0, 1, 2, 3, 4});
     EXPECT_EQ(result.coverage(), 0.0) << schedule;
     const std::vector<Image> one{makeLayer(9, 7, 3, Content::Translucent, false)};
-    EXPECT_TRUE(compareImages(runSchedule({schedule, CompositeMode::Over, 1, 9, 7, Content::Translucent}, one, {0}), one[0]).identical());
+    EXPECT_TRUE(
+        compareImages(runSchedule({schedule, CompositeMode::Over, 1, 9, 7, Content::Translucent}, one, {0}), one[0])
+            .identical());
   }
 }
 
@@ -277,7 +285,8 @@ TEST(Compositing, SparseEncodingSendsFewerBytesForMostlyEmptyLayers) {
     uint64_t bytes[2];
     for (const bool sparse : {false, true}) {
       LinkCounters counters(4);
-      const Image out = runSchedule({schedule, CompositeMode::Over, 4, 64, 48, Content::Opaque}, layers, {0, 1, 2, 3}, &counters, sparse);
+      const Image out = runSchedule({schedule, CompositeMode::Over, 4, 64, 48, Content::Opaque}, layers, {0, 1, 2, 3},
+                                    &counters, sparse);
       EXPECT_TRUE(compareImages(compositeReference(layers, CompositeMode::Over), out).identical()) << schedule;
       bytes[sparse] = counters.total();
     }
@@ -338,7 +347,8 @@ TEST(Compositing, BalancedStripsMatchTheReferenceAndEvenOutWhatRanksReceive) {
       runInProcess(
           int(n),
           [&](Transport& t) {
-            const CompositeJob job{.layer = &layers[size_t(t.rank())], .gatherRank = -1, .sparse = true, .balanceRows = balance};
+            const CompositeJob job{
+                .layer = &layers[size_t(t.rank())], .gatherRank = -1, .sparse = true, .balanceRows = balance};
             CompositeResult r = makeSchedule(schedule)->run(t, job);
             std::lock_guard lock(m);
             if (!r.strip) return;
@@ -346,7 +356,8 @@ TEST(Compositing, BalancedStripsMatchTheReferenceAndEvenOutWhatRanksReceive) {
             for (uint32_t y = r.firstRow; y < r.firstRow + r.strip->height(); ++y) ++owners[y];
           },
           &counters);
-      EXPECT_TRUE(std::all_of(owners.begin(), owners.end(), [](uint32_t o) { return o == 1; })) << "every row has one owner";
+      EXPECT_TRUE(std::all_of(owners.begin(), owners.end(), [](uint32_t o) { return o == 1; }))
+          << "every row has one owner";
       EXPECT_TRUE(compareImages(reference, assembled).identical()) << schedule << " balance " << balance;
       for (int to = 0; to < int(n); ++to) {
         uint64_t received = 0;
@@ -368,12 +379,14 @@ TEST(Compositing, BalancedStripsMatchTheReferenceAndEvenOutWhatRanksReceive) {
       }
       try {
         runInProcess(int(n), [&](Transport& t) {
-          makeSchedule(info.name)->run(t, {.layer = &layers[size_t(t.rank())], .gatherRank = -1, .sparse = sparse, .balanceRows = true});
+          makeSchedule(info.name)->run(
+              t, {.layer = &layers[size_t(t.rank())], .gatherRank = -1, .sparse = sparse, .balanceRows = true});
         });
         ADD_FAILURE() << info.name << " ran balanced rows" << (sparse ? "" : " with dense pieces");
       } catch (const Error& e) {
         EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
-        EXPECT_NE(std::string(e.what()).find(info.capabilities.balancedRows ? "need sparse" : "cannot balance"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find(info.capabilities.balancedRows ? "need sparse" : "cannot balance"),
+                  std::string::npos)
             << e.what();
       }
     }
@@ -408,8 +421,10 @@ TEST(Compositing, MergingRunsInFrontEqualsCombine) {
     const Image front = makeLayer(67, 9, 5, Content::Translucent, depth);
     Image back = makeLayer(67, 9, 6, Content::Translucent, depth);
     if (depth) {  // pixels that are not nearer than an empty front pixel: an empty front wins the tie
-      back.pixel(3, 0)[0] = 9, back.depth()[3] = 1.0f;
-      back.pixel(4, 0)[1] = 9, back.depth()[4] = 1.5f;
+      back.pixel(3, 0)[0] = 9;
+      back.depth()[3] = 1.0f;
+      back.pixel(4, 0)[1] = 9;
+      back.depth()[4] = 1.5f;
       back.depth()[5] = std::nanf("");
     }
     const Image expected = detail::combine(front, back, mode);
@@ -420,7 +435,8 @@ TEST(Compositing, MergingRunsInFrontEqualsCombine) {
 }
 
 TEST(Compositing, RadixKWithExplicitVectors) {
-  for (const std::vector<uint32_t>& k : {std::vector<uint32_t>{2, 3}, std::vector<uint32_t>{3, 2}, std::vector<uint32_t>{6}}) {
+  for (const std::vector<uint32_t>& k :
+       {std::vector<uint32_t>{2, 3}, std::vector<uint32_t>{3, 2}, std::vector<uint32_t>{6}}) {
     std::vector<Image> layers;
     for (uint32_t p = 0; p < 6; ++p) layers.push_back(makeLayer(11, 13, p, Content::Opaque, false));
     Image gathered;
@@ -440,9 +456,15 @@ TEST(Compositing, RadixKWithExplicitVectors) {
 
 TEST(Compositing, BadJobsAreErrors) {
   const Image layer = makeLayer(4, 4, 0, Content::Opaque, false);
-  EXPECT_THROW(runInProcess(2, [&](Transport& t) { makeSchedule("ilca")->run(t, {.layer = &layer, .rankAtPosition = {0, 0}}); }), Error);
-  EXPECT_THROW(runInProcess(1, [&](Transport& t) { makeSchedule("ilca")->run(t, {.layer = &layer, .mode = CompositeMode::Depth}); }),
+  EXPECT_THROW(runInProcess(2,
+                            [&](Transport& t) {
+                              makeSchedule("ilca")->run(t, {.layer = &layer, .rankAtPosition = {0, 0}});
+                            }),
                Error);
+  EXPECT_THROW(
+      runInProcess(
+          1, [&](Transport& t) { makeSchedule("ilca")->run(t, {.layer = &layer, .mode = CompositeMode::Depth}); }),
+      Error);
   EXPECT_THROW(makeSchedule("tree"), Error);
 }
 
@@ -469,7 +491,8 @@ TEST(ActivePixels, RunsAcrossMaskWordsRoundTripExactly) {
           piece.bytes()[4 * i + (i % 4)] = uint8_t(1 + i % 250);  // one non-zero channel is enough to be active
           depth[i] = 0.25f + float(i % 7) * 0.1f;
         }
-        pixel += length, active = !active;
+        pixel += length;
+        active = !active;
       }
       if (mode == CompositeMode::Depth) depth[0] = 0.5f;  // colour zero but nearer than far: active in depth mode
       const std::vector<uint8_t> bytes = detail::encodeSparse(piece, mode);

@@ -70,7 +70,8 @@ TEST(DisplayTiles, CorruptMessagesAreTransportErrors) {
     std::vector<uint8_t> bad = good;
     bad[0] ^= 1;  // magic
     EXPECT_TRUE(refused(bad, codec));
-    bad = good, bad[4] = 9;  // codec
+    bad = good;  // codec
+    bad[4] = 9;
     EXPECT_TRUE(refused(bad, codec));
     bad = good;
     const uint64_t huge = uint64_t{1} << 40;  // a declared size no tile of this size can have

@@ -43,7 +43,8 @@ TEST(FrameMessages, CommandsRoundTripBitForBit) {
   EXPECT_EQ(back.camera.view, c.camera.view);
   EXPECT_EQ(back.camera.projection, c.camera.projection);
   EXPECT_EQ(back.camera.farPlane, c.camera.farPlane);
-  EXPECT_EQ(FrameCommand::decode(FrameCommand{.kind = FrameCommand::Kind::Close}.encode()).kind, FrameCommand::Kind::Close);
+  EXPECT_EQ(FrameCommand::decode(FrameCommand{.kind = FrameCommand::Kind::Close}.encode()).kind,
+            FrameCommand::Kind::Close);
 }
 
 TEST(FrameMessages, MalformedCommandsAreTransportErrors) {

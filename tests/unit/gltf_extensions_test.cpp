@@ -59,7 +59,8 @@ TEST_F(GltfExtensions, KhronosBoxVariantsGiveTheBox) {
 TEST_F(GltfExtensions, KhronosDracoEngineLoads) {
   // 2CylinderEngine as Khronos ships it with Draco; the encoder dropped the uncompressed
   // file's zero-area faces (110,342 there, after our own drop of faces that repeat a corner).
-  const Scene engine = loadModel(std::filesystem::path(SORTBOTH_TEST_DATA) / "malformed_gltf/assimp/draco_required/2CylinderEngine.gltf");
+  const Scene engine = loadModel(std::filesystem::path(SORTBOTH_TEST_DATA) /
+                                 "malformed_gltf/assimp/draco_required/2CylinderEngine.gltf");
   EXPECT_EQ(engine.triangleCount(), 110336u);
   EXPECT_NEAR(engine.bounds.min.x, -371.69f, 0.01f);
   EXPECT_NEAR(engine.bounds.max.y, 92.04f, 0.05f);
@@ -68,7 +69,8 @@ TEST_F(GltfExtensions, KhronosDracoEngineLoads) {
 // Made at test time from a molecule: every compressed and quantized form that Debian's
 // tools write, against the plain file.
 TEST_F(GltfExtensions, ToolMadeVariantsMatchThePlainFile) {
-  ASSERT_TRUE(haveProgram("gltfpack") && haveProgram("draco_transcoder")) << "gltfpack and draco_transcoder: run scripts/install-deps";
+  ASSERT_TRUE(haveProgram("gltfpack") && haveProgram("draco_transcoder"))
+      << "gltfpack and draco_transcoder: run scripts/install-deps";
   const std::filesystem::path plainFile = folder_ / "molecule.glb";
   writeGltf(moleculeDocument(6000), plainFile, GltfContainer::Binary);
   const Scene plain = loadModel(plainFile);
@@ -79,7 +81,8 @@ TEST_F(GltfExtensions, ToolMadeVariantsMatchThePlainFile) {
       {"meshopt", "gltfpack -i " + in + " -o '" + out("meshopt.glb") + "' -c", extent(plain) / 16383},
       {"meshopt-cc", "gltfpack -i " + in + " -o '" + out("meshopt-cc.glb") + "' -cc", extent(plain) / 16383},
       {"quantized", "gltfpack -i " + in + " -o '" + out("quantized.glb") + "'", extent(plain) / 16383},
-      {"quantized-normalized", "gltfpack -i " + in + " -o '" + out("quantized-normalized.glb") + "' -vpn", extent(plain) / 16383},
+      {"quantized-normalized", "gltfpack -i " + in + " -o '" + out("quantized-normalized.glb") + "' -vpn",
+       extent(plain) / 16383},
   };
   for (const auto& [name, command, step] : variants) {
     ASSERT_TRUE(runQuietly(command)) << command;
@@ -96,7 +99,8 @@ TEST_F(GltfExtensions, AccessorCountsBeyondMemoryAreRefusedUpFront) {
     j["accessors"].push_back({{"count", 4000000000ULL}, {"type", "VEC3"}, {"componentType", 5126}});
     const auto translations = j["accessors"].size() - 1;
     for (auto& node : j["nodes"])
-      if (node.contains("mesh")) node["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["TRANSLATION"] = translations;
+      if (node.contains("mesh"))
+        node["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["TRANSLATION"] = translations;
     j["extensionsUsed"].push_back("EXT_mesh_gpu_instancing");
   });
   try {
@@ -157,10 +161,14 @@ TEST_F(GltfExtensions, SkinsAreDrawnInTheRestPoseIgnoringTheirNode) {
   EXPECT_EQ(rest.bounds.min, glm::vec3(-0.5f, 0.0f, 0.0f));
   EXPECT_EQ(rest.bounds.max, glm::vec3(0.5f, 2.0f, 0.0f));
   // The skinned mesh's own node transform is ignored (glTF 2.0, skins).
-  const Scene moved = loadModel(edited("SimpleSkin.gltf", [](nlohmann::json& j) { j["nodes"][0]["translation"] = {10.0, 0.0, 0.0}; }));
+  const Scene moved = loadModel(edited("SimpleSkin.gltf", [](nlohmann::json& j) {
+    j["nodes"][0]["translation"] = {10.0, 0.0, 0.0};
+  }));
   EXPECT_EQ(moved.bounds.min, rest.bounds.min);
   // Moving the root joint up by 2 moves every vertex up by 2 (both joints follow it).
-  const Scene raised = loadModel(edited("SimpleSkin.gltf", [](nlohmann::json& j) { j["nodes"][1]["translation"] = {0.0, 3.0, 0.0}; }));
+  const Scene raised = loadModel(edited("SimpleSkin.gltf", [](nlohmann::json& j) {
+    j["nodes"][1]["translation"] = {0.0, 3.0, 0.0};
+  }));
   EXPECT_NEAR(raised.bounds.min.y, 2.0f, 1e-6f);
   EXPECT_NEAR(raised.bounds.max.y, 4.0f, 1e-6f);
   // Rotating the upper joint 90 degrees about z swings the top of the strip sideways.
@@ -174,12 +182,15 @@ TEST_F(GltfExtensions, SkinsAreDrawnInTheRestPoseIgnoringTheirNode) {
 }
 
 TEST_F(GltfExtensions, RequiredExtensionsLoadWarnOrAreAllNamed) {
-  const Scene coat =
-      loadModel(edited("Box.gltf", [](nlohmann::json& j) { j["extensionsUsed"] = j["extensionsRequired"] = {"KHR_materials_clearcoat"}; }));
+  const Scene coat = loadModel(edited("Box.gltf", [](nlohmann::json& j) {
+    j["extensionsUsed"] = j["extensionsRequired"] = {"KHR_materials_clearcoat"};
+  }));
   ASSERT_EQ(coat.warnings.size(), 1u);
   EXPECT_NE(coat.warnings[0].find("KHR_materials_clearcoat"), std::string::npos);
   try {
-    loadModel(edited("Box.gltf", [](nlohmann::json& j) { j["extensionsRequired"] = {"EXT_foo", "KHR_materials_sheen", "EXT_bar"}; }));
+    loadModel(edited("Box.gltf", [](nlohmann::json& j) {
+      j["extensionsRequired"] = {"EXT_foo", "KHR_materials_sheen", "EXT_bar"};
+    }));
     ADD_FAILURE() << "unknown required extensions loaded";
   } catch (const LoadError& e) {
     const std::string what = e.what();
@@ -190,7 +201,8 @@ TEST_F(GltfExtensions, RequiredExtensionsLoadWarnOrAreAllNamed) {
   // Specular-glossiness keeps its base colour in diffuseFactor.
   const Scene green = loadModel(edited("Box.gltf", [](nlohmann::json& j) {
     j["extensionsUsed"] = j["extensionsRequired"] = {"KHR_materials_pbrSpecularGlossiness"};
-    j["materials"][0] = {{"extensions", {{"KHR_materials_pbrSpecularGlossiness", {{"diffuseFactor", {0.0, 1.0, 0.0, 1.0}}}}}}};
+    j["materials"][0] = {
+        {"extensions", {{"KHR_materials_pbrSpecularGlossiness", {{"diffuseFactor", {0.0, 1.0, 0.0, 1.0}}}}}}};
   }));
   EXPECT_EQ(green.vertices[0].color, packColor({0, 1, 0, 1}));
   EXPECT_TRUE(green.warnings.empty());
@@ -203,7 +215,8 @@ TEST_F(GltfExtensions, HostileCountsOffsetsAndHierarchiesAreLoadErrors) {
       {[](nlohmann::json& j) { j["bufferViews"][0]["byteOffset"] = 18446744073709551552ULL; }, "past the end"},
       {[](nlohmann::json& j) { j["accessors"][2]["byteOffset"] = 18446744073709539616ULL; }, "past the end"},
       {[](nlohmann::json& j) {
-         j["nodes"].push_back({{"children", {1}}}), j["scenes"][0]["nodes"].push_back(2);
+         j["nodes"].push_back({{"children", {1}}});
+         j["scenes"][0]["nodes"].push_back(2);
        },
        "two parents"},
   };
@@ -225,7 +238,8 @@ TEST_F(GltfExtensions, MalformedCompressedStreamsAreLoadErrors) {
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     uint32_t jsonLength = 0;
     std::memcpy(&jsonLength, bytes.data() + 12, 4);
-    for (size_t i = 20 + jsonLength + 8; i < bytes.size(); ++i) bytes[i] = char(bytes[i] ^ 0x5a);  // the BIN chunk's data
+    for (size_t i = 20 + jsonLength + 8; i < bytes.size(); ++i)
+      bytes[i] = char(bytes[i] ^ 0x5a);  // the BIN chunk's data
     const std::filesystem::path broken = folder_ / (std::string("broken_") + file);
     std::ofstream(broken, std::ios::binary) << bytes;
     try {

@@ -42,7 +42,8 @@ TEST_F(GltfLoader, ContainersGiveTheSameScene) {
     EXPECT_EQ(s->bounds.max, glm::vec3(1.5f, 2.5f, 3.5f));
     EXPECT_NO_THROW(s->validate());
   }
-  EXPECT_EQ(0, std::memcmp(external.vertices.data(), binary.vertices.data(), external.vertices.size() * sizeof(Vertex)));
+  EXPECT_EQ(0,
+            std::memcmp(external.vertices.data(), binary.vertices.data(), external.vertices.size() * sizeof(Vertex)));
 }
 
 TEST_F(GltfLoader, NodeHierarchyTransformsAndInstancing) {
@@ -70,7 +71,8 @@ TEST_F(GltfLoader, AlphaModes) {
     cube.material = static_cast<int>(doc.materials.size());
     doc.materials.push_back({.baseColor = {1.0f, 0.5f, 0.25f, 0.4f}, .alphaMode = mode, .alphaCutoff = 0.5f});
     doc.meshes.push_back(cube);
-    doc.nodes.push_back({.mesh = static_cast<int>(doc.meshes.size() - 1), .translation = {3.0f * float(doc.nodes.size()), 0, 0}});
+    doc.nodes.push_back(
+        {.mesh = static_cast<int>(doc.meshes.size() - 1), .translation = {3.0f * float(doc.nodes.size()), 0, 0}});
     doc.sceneNodes.push_back(static_cast<int>(doc.nodes.size() - 1));
   }
   const Scene s = write(doc, "alpha.gltf");
@@ -119,8 +121,8 @@ TEST_F(GltfLoader, MirroringTransformKeepsFacesOutward) {
   const Scene s = write(doc, "mirrored.gltf");
   for (size_t t = 0; t < s.indices.size(); t += 3) {
     const Vertex& a = s.vertices[s.indices[t]];
-    const glm::vec3 face =
-        glm::cross(s.vertices[s.indices[t + 1]].position - a.position, s.vertices[s.indices[t + 2]].position - a.position);
+    const glm::vec3 face = glm::cross(s.vertices[s.indices[t + 1]].position - a.position,
+                                      s.vertices[s.indices[t + 2]].position - a.position);
     EXPECT_GT(glm::dot(face, a.normal), 0.0f) << "winding agrees with the normal";
   }
 }
@@ -165,9 +167,9 @@ TEST_F(GltfLoader, MalformedCorpusGivesLoadErrors) {
   }
   // Wrong types only in fields sortboth does not use (names, textures), bad normals
   // (recomputed from the faces): these load, and the result is sound.
-  for (const char* file :
-       {"wrongTypes/badNumber.gltf", "wrongTypes/badString.gltf", "wrongTypes/badUint.gltf", "wrongTypes/badExtension.gltf",
-        "BoxBadNormals-glTF-Binary/BoxBadNormals.glb", "issue_3269/texcoord_crash.gltf"}) {
+  for (const char* file : {"wrongTypes/badNumber.gltf", "wrongTypes/badString.gltf", "wrongTypes/badUint.gltf",
+                           "wrongTypes/badExtension.gltf", "BoxBadNormals-glTF-Binary/BoxBadNormals.glb",
+                           "issue_3269/texcoord_crash.gltf"}) {
     const Scene s = loadModel(corpus / file);
     EXPECT_GT(s.triangleCount(), 0u) << file;
     EXPECT_NO_THROW(s.validate()) << file;

@@ -20,8 +20,9 @@ Image gradient(uint32_t w, uint32_t h, PixelFormat f, bool translucent) {
     for (uint32_t x = 0; x < w; ++x) {
       if ((x + y) % 5 == 0) continue;  // empty pixels stay (0,0,0,0)
       const float a = translucent ? 0.2f + 0.8f * static_cast<float>(x) / static_cast<float>(w) : 1.0f;
-      image.setPixelValue(
-          x, y, glm::vec4(float(x) / float(w), float(y) / float(h), 0.3f, 1.0f) * glm::vec4(a, a, a, 1.0f) * glm::vec4(1, 1, 1, a));
+      image.setPixelValue(x, y,
+                          glm::vec4(float(x) / float(w), float(y) / float(h), 0.3f, 1.0f) * glm::vec4(a, a, a, 1.0f) *
+                              glm::vec4(1, 1, 1, a));
     }
   }
   return image;

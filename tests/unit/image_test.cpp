@@ -42,15 +42,22 @@ TEST(Over, Rgba8MatchesRoundedFormulaForEveryAlpha) {
   for (uint32_t a = 0; a < 256; ++a) {
     const uint8_t c = static_cast<uint8_t>(a / 2);  // premultiplied: colour <= alpha
     uint8_t* f = front.pixel(a, 0);
-    f[0] = c, f[1] = 0, f[2] = static_cast<uint8_t>(a), f[3] = static_cast<uint8_t>(a);
+    f[0] = c;
+    f[1] = 0;
+    f[2] = static_cast<uint8_t>(a);
+    f[3] = static_cast<uint8_t>(a);
     uint8_t* b = back.pixel(a, 0);
-    b[0] = 200, b[1] = 17, b[2] = 255, b[3] = 255;
+    b[0] = 200;
+    b[1] = 17;
+    b[2] = 255;
+    b[3] = 255;
   }
   const Image out = compositeOver(front, back);
   for (uint32_t a = 0; a < 256; ++a) {
     for (int c = 0; c < 4; ++c) {
       const double exact = front.pixel(a, 0)[c] + (255.0 - a) * back.pixel(a, 0)[c] / 255.0;
-      EXPECT_EQ(out.pixel(a, 0)[c], static_cast<int>(std::min(255.0, std::floor(exact + 0.5)))) << "alpha " << a << " channel " << c;
+      EXPECT_EQ(out.pixel(a, 0)[c], static_cast<int>(std::min(255.0, std::floor(exact + 0.5))))
+          << "alpha " << a << " channel " << c;
     }
   }
 }
@@ -104,7 +111,8 @@ TEST(Tiles, CropThenPasteRebuildsTheImage) {
     for (uint32_t x = 0; x < 7; ++x) image.setPixelValue(x, y, {float(x) / 7.0f, float(y) / 5.0f, 0.5f, 1.0f});
   image.depth()[12] = 0.25f;
   Image rebuilt(7, 5, PixelFormat::Rgba16F);
-  for (const Rect r : {Rect{0, 0, 3, 2}, Rect{3, 0, 4, 2}, Rect{0, 2, 7, 3}}) pasteTile(rebuilt, cropImage(image, r), r.x, r.y);
+  for (const Rect r : {Rect{0, 0, 3, 2}, Rect{3, 0, 4, 2}, Rect{0, 2, 7, 3}})
+    pasteTile(rebuilt, cropImage(image, r), r.x, r.y);
   const ImageDifference d = compareImages(image, rebuilt);
   EXPECT_TRUE(d.identical());
   EXPECT_EQ(d.depthDifferingPixels, 0u);
@@ -162,8 +170,14 @@ TEST(Over, OnePassKernelEqualsPairwiseOverBitForBit) {
     for (uint32_t x = 0; x < 256; ++x) {
       uint8_t* f = front.pixel(x, y);
       uint8_t* b = back.pixel(x, y);
-      f[0] = uint8_t(x), f[1] = uint8_t(y), f[2] = uint8_t(x + y), f[3] = uint8_t(y);
-      b[0] = uint8_t(x * 7 + y * 13), b[1] = uint8_t(255 - x), b[2] = 255, b[3] = uint8_t(x ^ y);
+      f[0] = uint8_t(x);
+      f[1] = uint8_t(y);
+      f[2] = uint8_t(x + y);
+      f[3] = uint8_t(y);
+      b[0] = uint8_t(x * 7 + y * 13);
+      b[1] = uint8_t(255 - x);
+      b[2] = 255;
+      b[3] = uint8_t(x ^ y);
     }
   // Against the formula itself: out = min(255, f + round((255 - f.a) * b / 255)).
   Image expected(256, 257);

@@ -26,7 +26,8 @@ std::vector<RankTrace> recordedRun() {
     r.setFrameId(1);
     const std::unique_ptr<Transport> pair = r.subgroup({1, 2});
     if (r.rank() == 0) {
-      r.send(1, 5, bytes(1000)), r.send(2, 5, bytes(2000));
+      r.send(1, 5, bytes(1000));
+      r.send(2, 5, bytes(2000));
       EXPECT_EQ(r.recvMessage(1, 6).size(), 300u);
       std::vector<uint8_t> ten(10);
       r.recv(2, 6, ten);
@@ -46,7 +47,8 @@ std::vector<RankTrace> recordedRun() {
     }
     r.setFrameId(2);
     if (r.rank() == 0) {
-      r.send(1, 8, bytes(1)), r.send(2, 8, bytes(1));
+      r.send(1, 8, bytes(1));
+      r.send(2, 8, bytes(1));
       r.setFrameId(1);  // a pipelined client collects the older frame after starting the newer
     } else {
       std::vector<uint8_t> one(1);
@@ -100,8 +102,9 @@ TEST(MessageTrace, TracesThatDoNotAddUpAreRefused) {
     EXPECT_NE(std::string(e.what()).find("which nobody sent"), std::string::npos) << e.what();
   }
   const auto bad = std::filesystem::temp_directory_path() / "sortboth-bad-trace.jsonl";
-  for (const char* step : {R"({"op":"compute","wall_ms":1,"cpu_ms":-1})", R"({"op":"send","wall_ms":1,"peer":1,"bytes":-1,"key":"k"})",
-                           R"({"op":"send","wall_ms":1,"peer":1e20,"bytes":1,"key":"k"})", R"({"op":"jump","wall_ms":1})", "not json"}) {
+  for (const char* step :
+       {R"({"op":"compute","wall_ms":1,"cpu_ms":-1})", R"({"op":"send","wall_ms":1,"peer":1,"bytes":-1,"key":"k"})",
+        R"({"op":"send","wall_ms":1,"peer":1e20,"bytes":1,"key":"k"})", R"({"op":"jump","wall_ms":1})", "not json"}) {
     std::ofstream(bad) << "{\"rank\":0}\n" << step << "\n";
     EXPECT_THROW(readRankTrace(bad), LoadError) << step;
   }

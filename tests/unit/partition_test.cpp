@@ -26,7 +26,8 @@ struct Frame {
   uint32_t width, height;
 };
 
-Frame makeFrame(uint32_t width, uint32_t height, uint64_t triangles = 30000, uint32_t groupSize = 300, OrbitView view = {40, 25, 0.9f}) {
+Frame makeFrame(uint32_t width, uint32_t height, uint64_t triangles = 30000, uint32_t groupSize = 300,
+                OrbitView view = {40, 25, 0.9f}) {
   Frame f{makeBuiltinScene("molecule", {.triangles = triangles, .seed = 5, .groupSize = groupSize}), {}, width, height};
   f.camera = Camera::orbit(f.scene.bounds, view, float(width) / float(height));
   return f;
@@ -40,7 +41,8 @@ PartitionRequest requestFor(const Frame& f, uint32_t n, std::vector<float> weigh
 
 const std::vector<std::string> kCpuAlgorithms{"dpbp", "static", "interleaved", "median-cut", "mahd"};
 
-void expectCoverAndExactLists(const Partition& p, const Frame& f, const PartitionOptions& options, const std::string& label) {
+void expectCoverAndExactLists(const Partition& p, const Frame& f, const PartitionOptions& options,
+                              const std::string& label) {
   // Every pixel in exactly one rect.
   std::vector<uint8_t> owners(size_t{f.width} * f.height, 0);
   for (const NodeWork& node : p.nodes) {
@@ -89,7 +91,8 @@ TEST(PartitionRateTree, MinimumHeightForAnyCount) {
       EXPECT_EQ(a.leafCount + b.leafCount, node.leafCount);
       EXPECT_EQ(b.firstLeaf, a.firstLeaf + a.leafCount);
       EXPECT_NEAR(a.weight + b.weight, node.weight, 1e-9);
-      walk(node.children[0], depth + 1), walk(node.children[1], depth + 1);
+      walk(node.children[0], depth + 1);
+      walk(node.children[1], depth + 1);
     };
     walk(0, 0);
     EXPECT_EQ(height, n == 1 ? 0u : static_cast<uint32_t>(std::ceil(std::log2(double(n))))) << n;
@@ -123,9 +126,11 @@ TEST(Partitioners, PiecesOfGroupBoxesKeepTheListsExact) {
         PartitionRequest request = requestFor(f, n);
         request.options.piecesPerAxis = pieces;
         const Partition p = makePartitioner(algo)->partition(request);
-        expectCoverAndExactLists(p, f, request.options, algo + " pieces=" + std::to_string(pieces) + " n=" + std::to_string(n));
+        expectCoverAndExactLists(p, f, request.options,
+                                 algo + " pieces=" + std::to_string(pieces) + " n=" + std::to_string(n));
         const Partition whole = makePartitioner(algo)->partition(requestFor(f, n));
-        EXPECT_EQ(p.metrics.trianglesInFrame, whole.metrics.trianglesInFrame) << algo;  // pieces of one group count once
+        EXPECT_EQ(p.metrics.trianglesInFrame, whole.metrics.trianglesInFrame)
+            << algo;  // pieces of one group count once
         EXPECT_EQ(p.metrics.unitsInFrame, whole.metrics.unitsInFrame) << algo;
         for (const NodeWork& node : p.nodes) {
           uint64_t triangles = 0;
@@ -177,7 +182,8 @@ TEST(CostCells, OneIntervalPerCellOnScreenWeighingItsTriangles) {
   // Each cell's interval lies inside its group's (a box inside a box, same margins), up to
   // a pixel of rounding.
   for (const ScreenInterval& c : cells) {
-    const auto g = std::find_if(groups.begin(), groups.end(), [&](const ScreenInterval& s) { return s.unit == c.unit; });
+    const auto g =
+        std::find_if(groups.begin(), groups.end(), [&](const ScreenInterval& s) { return s.unit == c.unit; });
     ASSERT_NE(g, groups.end());
     EXPECT_GE(int(c.x0) + 1, int(g->x0));
     EXPECT_LE(c.x1, g->x1 + 1);
@@ -215,7 +221,8 @@ TEST(Partitioners, ImpossibleRequestsAreClearErrors) {
     auto partitioner = makePartitioner(algo);
     EXPECT_THROW(partitioner->partition(requestFor(f, 4)), Error) << algo << ": 3 pixels for 4 tiles";
     EXPECT_NO_THROW(partitioner->partition(requestFor(f, 3))) << algo;
-    for (const std::vector<float>& bad : {std::vector<float>{1, 0}, std::vector<float>{1, -2}, std::vector<float>{NAN, 1}}) {
+    for (const std::vector<float>& bad :
+         {std::vector<float>{1, 0}, std::vector<float>{1, -2}, std::vector<float>{NAN, 1}}) {
       try {
         partitioner->partition(requestFor(f, 2, bad));
         ADD_FAILURE() << algo << " accepted bad weights";
@@ -250,7 +257,8 @@ TEST(Dpbp, BeatsEveryBaselineOnImbalance) {
     const double dpbp = makePartitioner("dpbp")->partition(requestFor(f, n)).metrics.imbalanceTriangles;
     EXPECT_LT(dpbp, 0.10) << n;
     for (const char* baseline : {"static", "interleaved", "median-cut", "mahd"}) {
-      EXPECT_LT(dpbp, makePartitioner(baseline)->partition(requestFor(f, n)).metrics.imbalanceTriangles) << baseline << " n=" << n;
+      EXPECT_LT(dpbp, makePartitioner(baseline)->partition(requestFor(f, n)).metrics.imbalanceTriangles)
+          << baseline << " n=" << n;
     }
   }
 }
@@ -270,7 +278,8 @@ TEST(Dpbp, CutSearchNeverRaisesTheImbalanceAndStaysExact) {
     if (n >= 24) EXPECT_LT(b.metrics.imbalanceTriangles, a.metrics.imbalanceTriangles) << n;
     PartitionRequest escalated = searched;
     escalated.options.cutSearchEscalate = true;
-    EXPECT_LE(makePartitioner("dpbp")->partition(escalated).metrics.imbalanceTriangles, b.metrics.imbalanceTriangles) << n;
+    EXPECT_LE(makePartitioner("dpbp")->partition(escalated).metrics.imbalanceTriangles, b.metrics.imbalanceTriangles)
+        << n;
     // The moved cuts still tile the frame, and every listed group touches its tile.
     uint64_t area = 0;
     for (const NodeWork& node : b.nodes) area += uint64_t{node.rects[0].width} * node.rects[0].height;

@@ -22,7 +22,8 @@ double nodeMs(double t, double drawnInAll, double tilePixels) {
   return 0.5 + 1e-4 * own + 2.5e-5 * (t - own) + 2e-6 * tilePixels;
 }
 
-VirtualFrame syntheticFrame(const char* layout, double tilePixels, std::vector<uint64_t> triangles, double compositeMs) {
+VirtualFrame syntheticFrame(const char* layout, double tilePixels, std::vector<uint64_t> triangles,
+                            double compositeMs) {
   VirtualFrame f;
   f.layout = ClusterLayout::parse(layout);
   f.tilePixels = tilePixels;
@@ -49,8 +50,8 @@ TEST(PerformanceModel, FitRecoversTheConstantsThatMadeTheSamples) {
   EXPECT_NEAR(m.pixelsPerMs, 1280.0 * 960 / 6.0, 1.0);  // the median of the compositing nodes' rates
   // The slowest node over the mean: sort-first frames for tiles, the others for slabs.
   const double tilePixels = 1280.0 * 960 / 4, drawn = 460000;
-  const double sortFirstMean = (nodeMs(120000, drawn, tilePixels) + nodeMs(100000, drawn, tilePixels) + nodeMs(130000, drawn, tilePixels) +
-                                nodeMs(110000, drawn, tilePixels)) /
+  const double sortFirstMean = (nodeMs(120000, drawn, tilePixels) + nodeMs(100000, drawn, tilePixels) +
+                                nodeMs(130000, drawn, tilePixels) + nodeMs(110000, drawn, tilePixels)) /
                                4;
   EXPECT_NEAR(m.renderImbalance, nodeMs(130000, drawn, tilePixels) / sortFirstMean, 1e-9);
   EXPECT_GT(m.slabImbalance, 1.0);
@@ -103,7 +104,11 @@ TEST(PerformanceModel, FitReadsTheSlabOverlapFromWhatTheSlabsDrew) {
 
 TEST(PerformanceModel, ServerTimeFollowsTheEquationsTerms) {
   PerformanceModel m;
-  m.msPerTriangle = 1e-4, m.msPerTilePixel = 0, m.fixedMs = 1, m.pixelsPerMs = 1e5, m.boxEdgePixels = 0;
+  m.msPerTriangle = 1e-4;
+  m.msPerTilePixel = 0;
+  m.fixedMs = 1;
+  m.pixelsPerMs = 1e5;
+  m.boxEdgePixels = 0;
   const NetworkModel net{"test", LinkModel{1e9, 0.1}, LinkModel{1e8, 1}};
   // Sort-first, w = 0: t0 + M / (N DC) = 1 + 1e6 / 4 * 1e-4.
   EXPECT_NEAR(m.serverMs(PipelineMode::SortFirst, 4, 4, 1000, 1000, 1000000, net), 1 + 25, 1e-9);
@@ -115,12 +120,17 @@ TEST(PerformanceModel, ServerTimeFollowsTheEquationsTerms) {
   slabbed.slabOverlap = 0.1;
   EXPECT_NEAR(slabbed.serverMs(PipelineMode::SortLast, 1, 4, 1000, 1000, 1000000, net) - expected, 0.3 * 25, 1e-9);
   // Depth compositing sends 64 bits per pixel.
-  EXPECT_NEAR(m.serverMs(PipelineMode::SortLastDepth, 1, 4, 1000, 1000, 1000000, net) - expected, 0.75 * 1e6 * 32 / 1e9 * 1e3, 1e-9);
+  EXPECT_NEAR(m.serverMs(PipelineMode::SortLastDepth, 1, 4, 1000, 1000, 1000000, net) - expected,
+              0.75 * 1e6 * 32 / 1e9 * 1e3, 1e-9);
   EXPECT_THROW(m.serverMs(PipelineMode::SortBoth, 3, 4, 1000, 1000, 1000, net), Error);
   // Overlap copies at their own rate: w = 1000 gives (1 + 1000 sqrt(4 / 1e6))^2 = 9 = 1 + 8 copies.
   PerformanceModel copies = m;
-  copies.boxEdgePixels = 1000, copies.calibrationWidth = 1000, copies.calibrationHeight = 1000, copies.msPerExtraTriangle = 2e-5;
-  EXPECT_NEAR(copies.serverMs(PipelineMode::SortFirst, 4, 4, 1000, 1000, 1000000, net), 1 + 250000 * (1e-4 + 8 * 2e-5), 1e-9);
+  copies.boxEdgePixels = 1000;
+  copies.calibrationWidth = 1000;
+  copies.calibrationHeight = 1000;
+  copies.msPerExtraTriangle = 2e-5;
+  EXPECT_NEAR(copies.serverMs(PipelineMode::SortFirst, 4, 4, 1000, 1000, 1000000, net), 1 + 250000 * (1e-4 + 8 * 2e-5),
+              1e-9);
   // tau adds per peer.
   PerformanceModel waiting = m;
   waiting.perPeerMs = 0.5;
@@ -140,7 +150,8 @@ TEST(LayoutPlanner, EvaluatesEveryDivisorAndPicksTheArgmin) {
       best = std::min(best, o.serverMs);
     }
     EXPECT_EQ(ks, (std::vector<uint32_t>{1, 2, 3, 4, 6, 12}));
-    EXPECT_DOUBLE_EQ(m.serverMs(layoutMode(plan.bestClusters, 12), plan.bestClusters, 12, 1280, 960, 1000000, net), best);
+    EXPECT_DOUBLE_EQ(m.serverMs(layoutMode(plan.bestClusters, 12), plan.bestClusters, 12, 1280, 960, 1000000, net),
+                     best);
     EXPECT_EQ(plan.layout().nodes(), 12u);
   }
   EXPECT_EQ(layoutMode(1, 8), PipelineMode::SortLast);
@@ -153,7 +164,8 @@ TEST(LayoutPlanner, AMemoryBudgetDistributesTheModelOrRulesTheLayoutOut) {
   const PerformanceModel m = defaultLavapipeModel();
   const NetworkModel net = NetworkModel::preset("2004");
   // 1000 MB model, 10 MB metadata, 100 MB overhead, 400 MB per node, 8 nodes.
-  const NodeMemory memory{.modelBytes = 1000000000, .metadataBytes = 10000000, .overheadBytes = 100000000, .budgetBytes = 400000000};
+  const NodeMemory memory{
+      .modelBytes = 1000000000, .metadataBytes = 10000000, .overheadBytes = 100000000, .budgetBytes = 400000000};
   const LayoutPlan plan = planLayout(m, 8, 1280, 960, 10000000, net, memory);
   ASSERT_EQ(plan.options.size(), 4u);  // K = 1, 2, 4, 8
   for (const LayoutPlan::Option& o : plan.options) {
@@ -182,7 +194,8 @@ TEST(LayoutPlanner, AMemoryBudgetDistributesTheModelOrRulesTheLayoutOut) {
 TEST(LayoutPlanner, OwnerImbalanceComesFromTheTilesOwners) {
   const Scene scene = makeBuiltinScene("molecule", {.triangles = 200000, .groupSize = 1000});
   std::vector<Camera> cameras;
-  for (float yaw : {0.0f, 90.0f, 200.0f}) cameras.push_back(Camera::orbit(scene.bounds, {yaw, 15.0f, 0.9f}, 4.0f / 3.0f));
+  for (float yaw : {0.0f, 90.0f, 200.0f})
+    cameras.push_back(Camera::orbit(scene.bounds, {yaw, 15.0f, 0.9f}, 4.0f / 3.0f));
   // One tile (the whole frame, every group on screen): the owner runs are equal shares.
   const double one = ownerImbalance(scene, 1, 8, cameras, 320, 240);
   EXPECT_GE(one, 1.0);
@@ -199,15 +212,20 @@ TEST(LayoutPlanner, OwnerImbalanceComesFromTheTilesOwners) {
   const LayoutPlan plan = planLayout(m, 8, 1280, 960, 1000000, net, memory);
   for (const LayoutPlan::Option& o : plan.options) {
     if (o.data != DataPlacement::Distributed) continue;
-    EXPECT_DOUBLE_EQ(o.serverMs, m.serverMs(o.mode, o.clusters, 8, 1280, 960, 1000000, net, m.renderImbalance * (1.0 + 0.25 * o.clusters)));
+    EXPECT_DOUBLE_EQ(o.serverMs, m.serverMs(o.mode, o.clusters, 8, 1280, 960, 1000000, net,
+                                            m.renderImbalance * (1.0 + 0.25 * o.clusters)));
   }
 }
 
 TEST(PerformanceModel, SavesAndLoads) {
   const auto path = std::filesystem::temp_directory_path() / "sortboth_model_test.json";
   PerformanceModel m = defaultLavapipeModel();
-  m.renderImbalance = 1.25, m.slabImbalance = 1.4, m.byteFraction = 0.5, m.slabOverlap = 0.07;
-  m.msPerExtraTriangle = 3e-5, m.perPeerMs = 0.55;
+  m.renderImbalance = 1.25;
+  m.slabImbalance = 1.4;
+  m.byteFraction = 0.5;
+  m.slabOverlap = 0.07;
+  m.msPerExtraTriangle = 3e-5;
+  m.perPeerMs = 0.55;
   savePerformanceModel(path.string(), m);
   const PerformanceModel back = loadPerformanceModel(path.string());
   EXPECT_DOUBLE_EQ(back.msPerTriangle, m.msPerTriangle);

@@ -37,11 +37,13 @@ TEST(BuiltinScenes, TriangleTotalIsTheClosestMultipleOfTheSphere) {
 
 TEST(BuiltinScenes, TheBundledMoleculeIsThe1hpvFile) {
   const Scene bundled = makeBuiltinScene("1hpv", {.triangles = 100000, .groupSize = 1024});
-  const Scene file = loadMolecule(std::filesystem::path(SORTBOTH_TEST_DATA) / "molecules" / "1hpv.pdb", {.triangles = 100000}, 1024);
+  const Scene file =
+      loadMolecule(std::filesystem::path(SORTBOTH_TEST_DATA) / "molecules" / "1hpv.pdb", {.triangles = 100000}, 1024);
   EXPECT_EQ(bundled.atomCount, 1631u);
   ASSERT_EQ(bundled.indices, file.indices);
   ASSERT_EQ(bundled.vertices.size(), file.vertices.size());
-  for (size_t i = 0; i < bundled.vertices.size(); ++i) ASSERT_EQ(bundled.vertices[i].position, file.vertices[i].position);
+  for (size_t i = 0; i < bundled.vertices.size(); ++i)
+    ASSERT_EQ(bundled.vertices[i].position, file.vertices[i].position);
 }
 
 TEST(BuiltinScenes, UnknownNameAndZeroTrianglesAreRejected) {
@@ -99,7 +101,8 @@ TEST(SpatialGroups, SmallConnectedPiecesStayInOneGroup) {
   for (size_t g = 0; g < s.groups.size(); ++g) {
     for (uint32_t i = s.groups[g].firstIndex; i < s.groups[g].firstIndex + s.groups[g].indexCount; ++i) {
       int64_t& owner = groupOfVertex[s.indices[i]];
-      ASSERT_TRUE(owner < 0 || owner == int64_t(g)) << "vertex " << s.indices[i] << " in groups " << owner << " and " << g;
+      ASSERT_TRUE(owner < 0 || owner == int64_t(g))
+          << "vertex " << s.indices[i] << " in groups " << owner << " and " << g;
       owner = int64_t(g);
     }
   }
@@ -108,7 +111,8 @@ TEST(SpatialGroups, SmallConnectedPiecesStayInOneGroup) {
   Scene grid;
   grid.name = "grid";
   for (uint32_t y = 0; y <= 40; ++y)
-    for (uint32_t x = 0; x <= 40; ++x) grid.vertices.push_back({.position = {float(x), float(y), 0.0f}, .normal = {0, 0, 1}});
+    for (uint32_t x = 0; x <= 40; ++x)
+      grid.vertices.push_back({.position = {float(x), float(y), 0.0f}, .normal = {0, 0, 1}});
   for (uint32_t y = 0; y < 40; ++y) {
     for (uint32_t x = 0; x < 40; ++x) {
       const uint32_t a = y * 41 + x, b = a + 1, c = a + 41, d = c + 1;
@@ -212,7 +216,8 @@ TEST(GroupTree, ChildrenCoverTheirParentAndLeavesAreTheGroups) {
     EXPECT_EQ(a.groupCount + b.groupCount, node.groupCount);
     EXPECT_EQ(a.triangles + b.triangles, node.triangles);
     for (int c = 0; c < 8; ++c) {
-      EXPECT_TRUE(node.box.contains(a.box.corner(c)) && node.box.contains(b.box.corner(c))) << "parent box holds children";
+      EXPECT_TRUE(node.box.contains(a.box.corner(c)) && node.box.contains(b.box.corner(c)))
+          << "parent box holds children";
     }
   }
   EXPECT_EQ(leaves, s.groups.size());
@@ -283,7 +288,8 @@ TEST(SceneMemory, ScenesThatCannotFitAreRefusedUpFront) {
     EXPECT_THROW(makeBuiltinScene("molecule", {.triangles = 4000000000ULL}), Error);
   }
   MoleculeOptions tooBig{.radiusScale = 1e30f};
-  EXPECT_THROW(loadMoleculeFromPdbText("ATOM      1  CA  ALA A   1       0.000   0.000   0.000  1.00  0.00           C\n", "one", tooBig),
+  EXPECT_THROW(loadMoleculeFromPdbText(
+                   "ATOM      1  CA  ALA A   1       0.000   0.000   0.000  1.00  0.00           C\n", "one", tooBig),
                Error);
 }
 

@@ -35,7 +35,8 @@ TEST(Timeline, LargeMessagesPayARendezvousWhenTheLinkHasOne) {
     network.intra.rendezvousBytes = network.inter.rendezvousBytes = rendezvous;
     Timeline t(2);
     const uint64_t small = t.send(0, 1, 1000), large = t.send(0, 1, 100'000);
-    t.receive(1, small), t.receive(1, large);
+    t.receive(1, small);
+    t.receive(1, large);
     t.mark(1, "done");
     // 101,000 bytes at one per microsecond; the last one's latency: 1 ms, or 3 with a rendezvous.
     EXPECT_NEAR(t.run(network, allIntra).marks[1].at("done"), 101.0 + (rendezvous ? 3.0 : 1.0), 1e-9) << rendezvous;
@@ -116,7 +117,9 @@ Timeline oneFrame() {
 }
 
 TEST(Timeline, PipelinedCopiesOverlapFramesUpToTheDepth) {
-  const auto marks = [](uint32_t depth) { return oneFrame().pipelined(6, depth, "submitted").run(slowNetwork(), allIntra).marks[0]; };
+  const auto marks = [](uint32_t depth) {
+    return oneFrame().pipelined(6, depth, "submitted").run(slowNetwork(), allIntra).marks[0];
+  };
   const auto depth1 = marks(1);
   // One at a time: 1 + (1 + 1) + 10 + (2 + 1) + 1 = 17 ms per frame, each its own latency.
   EXPECT_NEAR(depth1.at("done#5") - depth1.at("done#4"), 17.0, 1e-9);

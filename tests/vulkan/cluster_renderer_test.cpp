@@ -37,7 +37,8 @@ class ClusterRendererTest : public VulkanTest {
   }
   void expectExact(const Scene& scene, const ClusterConfig& config, const std::string& name) {
     const std::vector<Image> expected = references(scene);
-    const std::vector<ClusterFrame> frames = renderShots(scene, config, int(config.layout.forMode(config.mode).nodes()) + 1);
+    const std::vector<ClusterFrame> frames =
+        renderShots(scene, config, int(config.layout.forMode(config.mode).nodes()) + 1);
     ASSERT_EQ(frames.size(), kShots.size());
     for (size_t f = 0; f < frames.size(); ++f) {
       EXPECT_IMAGES_EQUAL(expected[f], frames[f].image, name + "_" + std::to_string(f));
@@ -57,12 +58,21 @@ TEST_F(ClusterRendererTest, EveryModeMatchesTheSingleRenderAtChangingCamerasAndS
   const Scene scene = smallMolecule();
   expectExact(scene, {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("2x2")}, "sort_both_2x2");
   expectExact(scene,
-              {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("1,2"), .capability = {2, 1, 3}, .schedule = "radix-k"},
+              {.mode = PipelineMode::SortBoth,
+               .layout = ClusterLayout::parse("1,2"),
+               .capability = {2, 1, 3},
+               .schedule = "radix-k"},
               "sort_both_uneven");
   expectExact(scene,
-              {.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("1x3"), .displayCompression = DisplayCompression::None},
+              {.mode = PipelineMode::SortFirst,
+               .layout = ClusterLayout::parse("1x3"),
+               .displayCompression = DisplayCompression::None},
               "sort_first_3");
-  expectExact(scene, {.mode = PipelineMode::SortLast, .layout = ClusterLayout::parse("3x1"), .schedule = "binary-swap", .sparse = false},
+  expectExact(scene,
+              {.mode = PipelineMode::SortLast,
+               .layout = ClusterLayout::parse("3x1"),
+               .schedule = "binary-swap",
+               .sparse = false},
               "sort_last_3_dense");
   expectExact(scene,
               {.mode = PipelineMode::SortLastDepth,
@@ -74,8 +84,10 @@ TEST_F(ClusterRendererTest, EveryModeMatchesTheSingleRenderAtChangingCamerasAndS
 
 TEST_F(ClusterRendererTest, PipelinedFramesMatchTheSingleRender) {
   const Scene scene = smallMolecule();
-  expectExact(scene, {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("2x2"), .pipelineDepth = 2}, "pipelined_sort_both");
-  expectExact(scene, {.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("1x3"), .pipelineDepth = 2}, "pipelined_sort_first");
+  expectExact(scene, {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("2x2"), .pipelineDepth = 2},
+              "pipelined_sort_both");
+  expectExact(scene, {.mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("1x3"), .pipelineDepth = 2},
+              "pipelined_sort_first");
   expectExact(scene,
               {.mode = PipelineMode::SortLastDepth,
                .layout = ClusterLayout::parse("1x2"),
@@ -156,7 +168,8 @@ TEST_F(ClusterRendererTest, OverlayShowsEveryClusterAndCoversTheFrame) {
   Image covered(1, 1);
   covered.setPixelValue(0, 0, glm::vec4(1));
   std::map<std::array<uint8_t, 4>, std::string> palette;
-  for (uint32_t j = 0; j < 4; ++j) palette[colourOf(detail::ownerLayer(covered, j), 0, 0)] = "node " + std::to_string(j);
+  for (uint32_t j = 0; j < 4; ++j)
+    palette[colourOf(detail::ownerLayer(covered, j), 0, 0)] = "node " + std::to_string(j);
   for (uint32_t k = 0; k < 2; ++k) {
     Image empty(2, 2);
     detail::decorateOwnerTile(empty, k);
@@ -180,13 +193,15 @@ TEST_F(ClusterRendererTest, OverlayShowsEveryClusterAndCoversTheFrame) {
         seen.insert(owner->second);
       }
   }
-  for (const auto& [colour, owner] : palette) EXPECT_TRUE(seen.contains(owner)) << owner << " never shows in the overlay";
+  for (const auto& [colour, owner] : palette)
+    EXPECT_TRUE(seen.contains(owner)) << owner << " never shows in the overlay";
 }
 
 // Runs 4 frames of a 2x2 cluster on 5 ranks where rank `faulty` misbehaves on its 4th
 // send (fails, or stalls stallSeconds); returns each rank's sb::Error message. Every rank
 // must get one within 30 s.
-std::vector<std::string> errorsOfEveryRank(const Scene& scene, int faulty, double stallSeconds, double rankTimeoutSeconds) {
+std::vector<std::string> errorsOfEveryRank(const Scene& scene, int faulty, double stallSeconds,
+                                           double rankTimeoutSeconds) {
   std::mutex m;
   std::vector<std::string> errors(5);
   const auto start = std::chrono::steady_clock::now();
@@ -195,10 +210,12 @@ std::vector<std::string> errorsOfEveryRank(const Scene& scene, int faulty, doubl
                               auto sendsLeft = std::make_shared<std::atomic<int>>(world.rank() == faulty ? 4 : 1 << 30);
                               FailingTransport transport(world, sendsLeft, {}, stallSeconds);
                               try {
-                                ClusterRenderer cluster(transport, scene,
-                                                        {.layout = ClusterLayout::parse("2x2"), .rankTimeoutSeconds = rankTimeoutSeconds});
+                                ClusterRenderer cluster(
+                                    transport, scene,
+                                    {.layout = ClusterLayout::parse("2x2"), .rankTimeoutSeconds = rankTimeoutSeconds});
                                 if (!cluster.isClient()) return cluster.serve();
-                                for (int f = 0; f < 4; ++f) cluster.renderFrame(cameraFor(scene, 64, 48), {.width = 64, .height = 48});
+                                for (int f = 0; f < 4; ++f)
+                                  cluster.renderFrame(cameraFor(scene, 64, 48), {.width = 64, .height = 48});
                               } catch (const Error& e) {
                                 std::lock_guard lock(m);
                                 errors[size_t(world.rank())] = e.what();
@@ -207,7 +224,8 @@ std::vector<std::string> errorsOfEveryRank(const Scene& scene, int faulty, doubl
                             }),
                Error);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
-  for (int r = 0; r < 5; ++r) EXPECT_NE(errors[size_t(r)], "") << "rank " << r << " got no sb::Error (faulty rank " << faulty << ")";
+  for (int r = 0; r < 5; ++r)
+    EXPECT_NE(errors[size_t(r)], "") << "rank " << r << " got no sb::Error (faulty rank " << faulty << ")";
   return errors;
 }
 
@@ -248,13 +266,16 @@ TEST_F(ClusterRendererTest, ImpossibleConfigurationsAreRefusedOnEveryRank) {
   refusedEverywhere(4, {.layout = ClusterLayout::parse("2x2")}, "needs 5 ranks");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .capability = {1}}, "capabilities");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .capability = {1, -1}}, "positive");
-  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .schedule = "ring", .balanceRows = true}, "cannot balance");
+  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .schedule = "ring", .balanceRows = true},
+                    "cannot balance");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .sparse = false, .balanceRows = true}, "sparse");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .schedule = "nope"}, "unknown schedule");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .rankTimeoutSeconds = -1}, "timeout");
   refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .pipelineDepth = 3}, "pipeline depth");
-  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .renderFeedback = false, .responseFeedback = true}, "part of render");
-  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .responseFeedback = true, .pipelineDepth = 2}, "depth 1");
+  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .renderFeedback = false, .responseFeedback = true},
+                    "part of render");
+  refusedEverywhere(3, {.layout = ClusterLayout::parse("1x2"), .responseFeedback = true, .pipelineDepth = 2},
+                    "depth 1");
   refusedEverywhere(3, {.layout = ClusterLayout{.sizes = {2, 0}}}, "no nodes");
   refusedEverywhere(3, {.layout = ClusterLayout{.sizes = {4294967295u, 2}}}, "ranks");
 }
@@ -268,10 +289,10 @@ TEST_F(ClusterRendererTest, BadFrameRequestsAreRefusedAndTheClusterGoesOn) {
     if (!cluster.isClient()) return cluster.serve();
     Camera nan = cameraFor(scene, 64, 48);
     nan.view[0][0] = std::numeric_limits<float>::quiet_NaN();
-    for (const auto& [camera, request] :
-         std::vector<std::pair<Camera, FrameRequest>>{{cameraFor(scene, 64, 48), {.width = 0, .height = 48}},
-                                                      {cameraFor(scene, 64, 48), {.width = 64, .height = kMaxFrameSide + 1}},
-                                                      {nan, {.width = 64, .height = 48}}}) {
+    for (const auto& [camera, request] : std::vector<std::pair<Camera, FrameRequest>>{
+             {cameraFor(scene, 64, 48), {.width = 0, .height = 48}},
+             {cameraFor(scene, 64, 48), {.width = 64, .height = kMaxFrameSide + 1}},
+             {nan, {.width = 64, .height = 48}}}) {
       try {
         cluster.renderFrame(camera, request);
       } catch (const Error& e) {

@@ -18,8 +18,10 @@ class ComputeKernelTest : public VulkanTest {};
 TEST_F(ComputeKernelTest, DispatchComputesEveryElementAndNothingBeyond) {
   auto& vk = device().impl();
   constexpr uint32_t count = 1000;  // not a multiple of the workgroup size
-  detail::HostBuffer input = detail::createHostBuffer(vk, count * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
-  detail::HostBuffer output = detail::createHostBuffer(vk, (count + 24) * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
+  detail::HostBuffer input =
+      detail::createHostBuffer(vk, count * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
+  detail::HostBuffer output =
+      detail::createHostBuffer(vk, (count + 24) * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
   auto* in = static_cast<float*>(input.mapped);
   auto* out = static_cast<float*>(output.mapped);
   for (uint32_t i = 0; i < count; ++i) in[i] = static_cast<float>(i) * 0.5f;

@@ -45,7 +45,8 @@ GltfDocument distributableGltf() {
   const uint32_t columns = 300, rows = 120;  // 72,000 triangles
   for (uint32_t y = 0; y <= rows; ++y)
     for (uint32_t x = 0; x <= columns; ++x)
-      grid.positions.emplace_back(0.1f * float(x), 0.1f * float(y), 0.4f * std::sin(0.07f * float(x)) * std::cos(0.11f * float(y)));
+      grid.positions.emplace_back(0.1f * float(x), 0.1f * float(y),
+                                  0.4f * std::sin(0.07f * float(x)) * std::cos(0.11f * float(y)));
   for (uint32_t y = 0; y < rows; ++y)
     for (uint32_t x = 0; x < columns; ++x) {
       const uint32_t a = y * (columns + 1) + x, b = a + 1, c = a + columns + 1, d = c + 1;
@@ -69,7 +70,8 @@ GltfDocument distributableGltf() {
 std::vector<Vertex> groupTriangles(const Scene& scene, uint32_t g) {
   std::vector<Vertex> out;
   const DrawGroup& group = scene.groups[g];
-  for (uint32_t i = group.firstIndex; i < group.firstIndex + group.indexCount; ++i) out.push_back(scene.vertices[scene.indices[i]]);
+  for (uint32_t i = group.firstIndex; i < group.firstIndex + group.indexCount; ++i)
+    out.push_back(scene.vertices[scene.indices[i]]);
   return out;
 }
 
@@ -79,18 +81,21 @@ bool sameVertices(const std::vector<Vertex>& a, const std::vector<Vertex>& b) {
 
 class DistributedDataTest : public VulkanTest {
  protected:
-  void expectExact(const std::string& name, const BuiltinSceneOptions& options, const ClusterConfig& config, const std::string& label) {
+  void expectExact(const std::string& name, const BuiltinSceneOptions& options, const ClusterConfig& config,
+                   const std::string& label) {
     expectExact(makeBuiltinScene(name, options), sharesOf(name, options, config), config, label);
   }
 
-  void expectExact(const Scene& whole, const std::vector<Scene>& shares, const ClusterConfig& config, const std::string& label) {
+  void expectExact(const Scene& whole, const std::vector<Scene>& shares, const ClusterConfig& config,
+                   const std::string& label) {
     Renderer renderer(device(), whole);
     const int ranks = int(shares.size());
     const std::vector<ClusterFrame> frames =
         renderShots(whole, config, ranks, false, [&](int rank) -> const Scene& { return shares[size_t(rank)]; });
     ASSERT_EQ(frames.size(), kShots.size());
     for (size_t f = 0; f < frames.size(); ++f) {
-      const Camera camera = Camera::orbit(whole.bounds, kShots[f].view, float(kShots[f].width) / float(kShots[f].height));
+      const Camera camera =
+          Camera::orbit(whole.bounds, kShots[f].view, float(kShots[f].width) / float(kShots[f].height));
       EXPECT_IMAGES_EQUAL(renderer.render(camera, frameRequest(kShots[f].width, kShots[f].height)), frames[f].image,
                           label + "_" + std::to_string(f));
     }
@@ -108,9 +113,10 @@ class DistributedDataTest : public VulkanTest {
 
 TEST_F(DistributedDataTest, DepthModesMatchTheReplicatedSingleRender) {
   const BuiltinSceneOptions molecule{.triangles = 30000, .seed = 3, .groupSize = 300};
-  expectExact("molecule", molecule,
-              {.mode = PipelineMode::SortBothDepth, .layout = ClusterLayout::parse("2x2"), .data = DataPlacement::Distributed},
-              "sort_both_depth_2x2");
+  expectExact(
+      "molecule", molecule,
+      {.mode = PipelineMode::SortBothDepth, .layout = ClusterLayout::parse("2x2"), .data = DataPlacement::Distributed},
+      "sort_both_depth_2x2");
   expectExact("molecule", molecule,
               {.mode = PipelineMode::SortLastDepth,
                .layout = ClusterLayout::parse("1x3"),
@@ -126,10 +132,12 @@ TEST_F(DistributedDataTest, DepthModesMatchTheReplicatedSingleRender) {
                .data = DataPlacement::Distributed},
               "sort_both_depth_uneven_pipelined");
   // The bundled molecule tessellates only each rank's share (no whole mesh anywhere).
-  expectExact(
-      "1hpv", {.triangles = 60000, .groupSize = 1000},
-      {.mode = PipelineMode::SortBothDepth, .layout = ClusterLayout::parse("2x3"), .sparse = false, .data = DataPlacement::Distributed},
-      "sort_both_depth_1hpv_2x3_dense");
+  expectExact("1hpv", {.triangles = 60000, .groupSize = 1000},
+              {.mode = PipelineMode::SortBothDepth,
+               .layout = ClusterLayout::parse("2x3"),
+               .sparse = false,
+               .data = DataPlacement::Distributed},
+              "sort_both_depth_1hpv_2x3_dense");
 }
 
 // A glTF rank builds only its groups' vertices, streamed from the file, and they are the
@@ -139,14 +147,16 @@ TEST_F(DistributedDataTest, GltfRanksBuildOnlyTheirShare) {
   writeGltf(distributableGltf(), file, GltfContainer::Binary);
   const Scene whole = loadModel(file, {.groupSize = 2000});
   ASSERT_GT(whole.triangleCount(), 72000u);
-  for (const Vertex& v : whole.vertices) ASSERT_NEAR(glm::length(v.normal), 1.0f, 1e-4f);  // from the faces where the file has none
+  for (const Vertex& v : whole.vertices)
+    ASSERT_NEAR(glm::length(v.normal), 1.0f, 1e-4f);  // from the faces where the file has none
   const ClusterConfig config{
       .mode = PipelineMode::SortBothDepth, .layout = ClusterLayout::parse("2x3"), .data = DataPlacement::Distributed};
   const int ranks = 7;
   std::vector<Scene> shares;
   for (int r = 0; r < ranks; ++r)
-    shares.push_back(
-        loadModel(file, {.groupSize = 2000, .hold = [&](const Scene& metadata) { return groupsToHold(metadata, config, r, ranks); }}));
+    shares.push_back(loadModel(file, {.groupSize = 2000, .hold = [&](const Scene& metadata) {
+                                        return groupsToHold(metadata, config, r, ranks);
+                                      }}));
   uint64_t heldVertices = 0;
   for (int r = 0; r < ranks; ++r) {
     const Scene& share = shares[size_t(r)];
@@ -175,8 +185,8 @@ TEST_F(DistributedDataTest, EachRankHoldsItsShareAndTheMetadata) {
     Renderer full(device(), whole);
     replicatedBuffers = full.sceneBufferBytes();
   }
-  const std::vector<ClusterFrame> frames =
-      renderShots(whole, config, int(shares.size()), false, [&](int rank) -> const Scene& { return shares[size_t(rank)]; });
+  const std::vector<ClusterFrame> frames = renderShots(whole, config, int(shares.size()), false,
+                                                       [&](int rank) -> const Scene& { return shares[size_t(rank)]; });
   ASSERT_FALSE(frames.empty());
   const FrameStats& stats = frames.back().stats;
   EXPECT_EQ(stats.clientSceneBytes, metadata);
@@ -222,7 +232,8 @@ TEST_F(DistributedDataTest, WhatCannotRunDistributedIsRefusedOnEveryRank) {
   EXPECT_THROW(parseDataPlacement("sharded"), Error);
 
   // One 1x2 frame where rank `odd` has its own scene: how many ranks fail, and what `odd` says.
-  const auto failuresWith = [&](int odd, const Scene& oddScene, const ClusterConfig& config, std::string* said = nullptr) {
+  const auto failuresWith = [&](int odd, const Scene& oddScene, const ClusterConfig& config,
+                                std::string* said = nullptr) {
     std::atomic<int> failed{0};
     runInProcess(3, [&](Transport& world) {
       try {
@@ -259,9 +270,12 @@ TEST_F(DistributedDataTest, TheVirtualClusterSplitsByOwnerAndModelsEachNodesShar
   const Image expected = renderer.render(camera, frameRequest(w, h));
   const uint64_t whole = heldMemoryBytes(scene, {0, uint32_t(scene.groups.size())});
   for (const DataPlacement data : {DataPlacement::Replicated, DataPlacement::Distributed}) {
-    VirtualCluster cluster(
-        renderer, scene,
-        {.mode = PipelineMode::SortBothDepth, .layout = ClusterLayout::parse("2x3"), .width = w, .height = h, .data = data});
+    VirtualCluster cluster(renderer, scene,
+                           {.mode = PipelineMode::SortBothDepth,
+                            .layout = ClusterLayout::parse("2x3"),
+                            .width = w,
+                            .height = h,
+                            .data = data});
     const VirtualFrame frame = cluster.renderFrame(camera);
     EXPECT_IMAGES_EQUAL(expected, frame.image, std::string("virtual_") + dataPlacementName(data));
     ASSERT_EQ(frame.nodeMemoryBytes.size(), 6u);
@@ -272,9 +286,11 @@ TEST_F(DistributedDataTest, TheVirtualClusterSplitsByOwnerAndModelsEachNodesShar
         EXPECT_LE(double(bytes), 1.15 * double(whole) / 3);
     }
   }
-  EXPECT_THROW(VirtualCluster(renderer, scene,
-                              {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("2x2"), .data = DataPlacement::Distributed}),
-               Error);
+  EXPECT_THROW(
+      VirtualCluster(
+          renderer, scene,
+          {.mode = PipelineMode::SortBoth, .layout = ClusterLayout::parse("2x2"), .data = DataPlacement::Distributed}),
+      Error);
 }
 
 TEST(DataPlacement, OwnersAreContiguousRunsByCapability) {

@@ -19,7 +19,8 @@ namespace {
 class GltfVariantsRender : public VulkanTest {};
 
 TEST_F(GltfVariantsRender, CompressedAndQuantizedFramesMatchThePlainFrame) {
-  ASSERT_TRUE(haveProgram("gltfpack") && haveProgram("draco_transcoder")) << "gltfpack and draco_transcoder: run scripts/install-deps";
+  ASSERT_TRUE(haveProgram("gltfpack") && haveProgram("draco_transcoder"))
+      << "gltfpack and draco_transcoder: run scripts/install-deps";
   const std::filesystem::path folder = std::filesystem::temp_directory_path() / "sortboth-gltf-variants-render";
   std::filesystem::remove_all(folder);
   std::filesystem::create_directories(folder);
@@ -47,8 +48,10 @@ TEST_F(GltfVariantsRender, CompressedAndQuantizedFramesMatchThePlainFrame) {
     for (uint32_t y = 0; y < expected.height(); ++y)
       for (uint32_t x = 0; x < expected.width(); ++x) {
         int worst = 0;
-        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(int(expected.pixel(x, y)[c]) - int(actual.pixel(x, y)[c])));
-        moved += worst > 16, shaded += worst > 0 && worst <= 16;
+        for (int c = 0; c < 4; ++c)
+          worst = std::max(worst, std::abs(int(expected.pixel(x, y)[c]) - int(actual.pixel(x, y)[c])));
+        moved += worst > 16;
+        shaded += worst > 0 && worst <= 16;
       }
     const double share = double(moved) / double(expected.pixelCount());
     std::printf("%s: %.2f %% of pixels differ by more than 16/255, %.2f %% by less\n", name.c_str(), 100 * share,

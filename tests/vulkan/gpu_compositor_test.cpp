@@ -37,7 +37,9 @@ TEST_F(GpuCompositor, OverRgba8IsExact) {
   GpuLayerCompositor gpu(device());
   for (uint32_t n : {1u, 2u, 3u, 8u}) {
     const auto layers = randomLayers(n, 97, 31, PixelFormat::Rgba8, false, 7 + n);
-    EXPECT_TRUE(compareImages(compositeReference(layers, CompositeMode::Over), gpu.composite(layers, CompositeMode::Over)).identical())
+    EXPECT_TRUE(
+        compareImages(compositeReference(layers, CompositeMode::Over), gpu.composite(layers, CompositeMode::Over))
+            .identical())
         << n;
   }
 }
@@ -45,19 +47,22 @@ TEST_F(GpuCompositor, OverRgba8IsExact) {
 TEST_F(GpuCompositor, OverRgba16FWithinOneUlpOfHalf) {
   GpuLayerCompositor gpu(device());
   const auto layers = randomLayers(6, 64, 17, PixelFormat::Rgba16F, false, 99);
-  const Image expected = compositeReference(layers, CompositeMode::Over), actual = gpu.composite(layers, CompositeMode::Over);
+  const Image expected = compositeReference(layers, CompositeMode::Over),
+              actual = gpu.composite(layers, CompositeMode::Over);
   for (uint64_t i = 0; i < expected.pixelCount() * 4; ++i) {
     uint16_t a, b;
     std::memcpy(&a, expected.bytes().data() + 2 * i, 2);
     std::memcpy(&b, actual.bytes().data() + 2 * i, 2);
-    ASSERT_LE(std::abs(int(a) - int(b)), 1) << "value " << i << ": " << detail::halfToFloat(a) << " vs " << detail::halfToFloat(b);
+    ASSERT_LE(std::abs(int(a) - int(b)), 1)
+        << "value " << i << ": " << detail::halfToFloat(a) << " vs " << detail::halfToFloat(b);
   }
 }
 
 TEST_F(GpuCompositor, DepthIsExactIncludingTies) {
   GpuLayerCompositor gpu(device());
   const auto layers = randomLayers(5, 45, 23, PixelFormat::Rgba8, true, 3);
-  const Image expected = compositeReference(layers, CompositeMode::Depth), actual = gpu.composite(layers, CompositeMode::Depth);
+  const Image expected = compositeReference(layers, CompositeMode::Depth),
+              actual = gpu.composite(layers, CompositeMode::Depth);
   const ImageDifference d = compareImages(expected, actual);
   EXPECT_TRUE(d.identical());
   EXPECT_EQ(d.depthDifferingPixels, 0u);

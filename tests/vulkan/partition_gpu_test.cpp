@@ -27,13 +27,14 @@ TEST_F(DpbpGpu, EqualsTheCppReference) {
   };
   int compared = 0;
   for (int sceneIndex = 0; sceneIndex < 3; ++sceneIndex) {
-    const Scene scene = makeBuiltinScene(sceneIndex == 2 ? "translucent" : "molecule", {.triangles = 20000 + 20000 * uint64_t(sceneIndex),
-                                                                                        .seed = uint64_t(sceneIndex + 1),
-                                                                                        .groupSize = 120 + 200 * uint32_t(sceneIndex)});
+    const Scene scene = makeBuiltinScene(sceneIndex == 2 ? "translucent" : "molecule",
+                                         {.triangles = 20000 + 20000 * uint64_t(sceneIndex),
+                                          .seed = uint64_t(sceneIndex + 1),
+                                          .groupSize = 120 + 200 * uint32_t(sceneIndex)});
     for (int view = 0; view < 3; ++view) {
       const uint32_t width = 97 + 211 * uint32_t(view), height = 89 + 97 * uint32_t(view);
-      const Camera camera =
-          Camera::orbit(scene.bounds, {360 * random(), 160 * random() - 80, 0.4f + random()}, float(width) / float(height));
+      const Camera camera = Camera::orbit(scene.bounds, {360 * random(), 160 * random() - 80, 0.4f + random()},
+                                          float(width) / float(height));
       for (uint32_t n : {2u, 3u, 5u, 8u, 13u, 64u}) {
         PartitionRequest request{.frameWidth = width, .frameHeight = height, .camera = &camera, .scene = &scene};
         for (uint32_t j = 0; j < n; ++j) request.capability.push_back(0.5f + 2.5f * random());
@@ -41,8 +42,10 @@ TEST_F(DpbpGpu, EqualsTheCppReference) {
         const Partition b = gpu->partition(request);
         ASSERT_EQ(a.nodes.size(), b.nodes.size());
         for (size_t j = 0; j < n; ++j) {
-          ASSERT_EQ(a.nodes[j].rects, b.nodes[j].rects) << "scene " << sceneIndex << " view " << view << " n " << n << " node " << j;
-          ASSERT_EQ(a.nodes[j].groups, b.nodes[j].groups) << "scene " << sceneIndex << " view " << view << " n " << n << " node " << j;
+          ASSERT_EQ(a.nodes[j].rects, b.nodes[j].rects)
+              << "scene " << sceneIndex << " view " << view << " n " << n << " node " << j;
+          ASSERT_EQ(a.nodes[j].groups, b.nodes[j].groups)
+              << "scene " << sceneIndex << " view " << view << " n " << n << " node " << j;
         }
         ++compared;
       }

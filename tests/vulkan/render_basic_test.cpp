@@ -69,7 +69,7 @@ TEST_F(RenderBasic, AllGroupsByListEqualsTheWholeSceneAndNoGroupsIsEmpty) {
   RenderRequest listed = frameRequest(120, 90);
   listed.groups.emplace();
   for (uint32_t id = static_cast<uint32_t>(scene.groups.size()); id-- > 0;) listed.groups->push_back(id);  // any order
-  listed.groups->push_back(0);                                                                             // and duplicates
+  listed.groups->push_back(0);  // and duplicates
   EXPECT_IMAGES_EQUAL(whole, renderer.render(camera, listed), "group_list_all");
   RenderRequest none = frameRequest(120, 90);
   none.groups.emplace();
@@ -111,7 +111,8 @@ TEST_F(RenderBasic, ImpossibleRequestsAreInvalidArguments) {
 }
 
 TEST_F(RenderBasic, LoadedModelByGroupListEqualsTheWholeModelAndTilesStayExact) {
-  const Scene scene = loadMolecule(std::filesystem::path(SORTBOTH_TEST_DATA) / "molecules" / "1hpv.pdb", {.detail = 0}, 256);
+  const Scene scene =
+      loadMolecule(std::filesystem::path(SORTBOTH_TEST_DATA) / "molecules" / "1hpv.pdb", {.detail = 0}, 256);
   Renderer renderer(device(), scene);
   const Camera camera = cameraFor(scene, 131, 97, {10.0f, 30.0f, 0.8f});
   const Image whole = renderer.render(camera, frameRequest(131, 97));

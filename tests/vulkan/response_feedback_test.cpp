@@ -21,7 +21,8 @@ constexpr uint32_t kFrames = 8, kWidth = 160, kHeight = 120;
 class ResponseFeedbackTest : public VulkanTest {
  protected:
   // Each frame's share of the drawn triangles that the late rank drew.
-  std::vector<double> lateShares(const Scene& scene, const Camera& camera, bool responseFeedback, const Image& expected) {
+  std::vector<double> lateShares(const Scene& scene, const Camera& camera, bool responseFeedback,
+                                 const Image& expected) {
     const ClusterConfig config{
         .mode = PipelineMode::SortFirst, .layout = ClusterLayout::parse("4x1"), .responseFeedback = responseFeedback};
     std::vector<ClusterFrame> frames;
@@ -29,7 +30,8 @@ class ResponseFeedbackTest : public VulkanTest {
       LateTransport late(world, world.rank() == kLateRank ? 40.0 : 0.0);
       ClusterRenderer cluster(late, scene, config, &device);
       if (!cluster.isClient()) return cluster.serve();
-      for (uint32_t f = 0; f < kFrames; ++f) frames.push_back(cluster.renderFrame(camera, {.width = kWidth, .height = kHeight}));
+      for (uint32_t f = 0; f < kFrames; ++f)
+        frames.push_back(cluster.renderFrame(camera, {.width = kWidth, .height = kHeight}));
       cluster.close();
     });
     std::vector<double> shares;

@@ -23,8 +23,8 @@ std::string caseName(const SlabCase& c) { return std::to_string(c.slabs) + "_" +
 void PrintTo(const SlabCase& c, std::ostream* out) { *out << caseName(c); }
 
 // Renders every slab of (tile of) a frame, nearest first.
-std::vector<Image> renderSlabs(Renderer& renderer, const Scene& scene, const Camera& camera, RenderRequest request, uint32_t count,
-                               uint64_t* culledTriangles = nullptr) {
+std::vector<Image> renderSlabs(Renderer& renderer, const Scene& scene, const Camera& camera, RenderRequest request,
+                               uint32_t count, uint64_t* culledTriangles = nullptr) {
   std::vector<Image> layers;
   for (uint32_t i = 0; i < count; ++i) {
     request.slab = equalSlab(camera, scene.bounds, i, count);
@@ -96,8 +96,8 @@ TEST_P(TranslucentSlabs, CompositedSlabsStayWithinTheTranslucencyTolerance) {
   const Image full = renderer.render(camera, request);
   const Image composited = compositeBackToFront(renderSlabs(renderer, scene, camera, request, GetParam().slabs));
   EXPECT_FALSE(compareImages(full, composited).differingPixels == full.pixelCount()) << "sanity: mostly equal";
-  EXPECT_TRUE(
-      imagesMatch(full, composited, "translucent_" + caseName(GetParam()), {.close = kTranslucentClose, .farShare = kTranslucentFarShare}));
+  EXPECT_TRUE(imagesMatch(full, composited, "translucent_" + caseName(GetParam()),
+                          {.close = kTranslucentClose, .farShare = kTranslucentFarShare}));
 }
 
 INSTANTIATE_TEST_SUITE_P(Counts, TranslucentSlabs,

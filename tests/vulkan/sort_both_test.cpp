@@ -27,7 +27,8 @@ TEST_F(SortBoth, SlabPartitionsOfAFrameCompositeExactly) {
        {std::vector<float>{1, 1, 1}, std::vector<float>{1, 2, 3, 1}, std::vector<float>{1, 1, 1, 1, 1, 1, 1, 1}}) {
     const SlabPartition slabs = partitionSlabs(scene, camera, 149, 111, {0, 0, 149, 111}, weights);
     ASSERT_EQ(slabs.slabs.size(), weights.size());
-    for (size_t i = 0; i + 1 < weights.size(); ++i) EXPECT_EQ(slabs.slabs[i].back, slabs.slabs[i + 1].front) << "shared boundary";
+    for (size_t i = 0; i + 1 < weights.size(); ++i)
+      EXPECT_EQ(slabs.slabs[i].back, slabs.slabs[i + 1].front) << "shared boundary";
     EXPECT_GE(slabs.overlapMeasured, 1.0);
     EXPECT_LT(slabs.imbalance, 0.5);
     std::vector<Image> layers;
@@ -44,13 +45,15 @@ TEST_F(SortBoth, SlabPartitionsOfAFrameCompositeExactly) {
         Image composed;
         std::mutex m;
         runInProcess(static_cast<int>(layers.size()), [&](Transport& t) {
-          CompositeResult r = makeSchedule(schedule)->run(t, {.layer = &layers[size_t(t.rank())], .gatherRank = 0, .sparse = sparse});
+          CompositeResult r =
+              makeSchedule(schedule)->run(t, {.layer = &layers[size_t(t.rank())], .gatherRank = 0, .sparse = sparse});
           if (t.rank() == 0) {
             std::lock_guard lock(m);
             composed = std::move(*r.image);
           }
         });
-        EXPECT_IMAGES_EQUAL(full, composed, "slabs_" + schedule + (sparse ? "_sparse_" : "_") + std::to_string(weights.size()));
+        EXPECT_IMAGES_EQUAL(full, composed,
+                            "slabs_" + schedule + (sparse ? "_sparse_" : "_") + std::to_string(weights.size()));
       }
     }
   }
@@ -73,7 +76,9 @@ TEST_F(SortBoth, TilesOfSlabsComposedByIlcaEqualTheFullRender) {
     std::vector<Image> layers;
     for (size_t i = 0; i < clusters[k].size(); ++i) {
       RenderRequest r = frameRequest(163, 119);
-      r.tile = tile, r.slab = slabs.slabs[i], r.groups = slabs.groups[i];
+      r.tile = tile;
+      r.slab = slabs.slabs[i];
+      r.groups = slabs.groups[i];
       layers.push_back(renderer.render(camera, r));
     }
     Image composed;

@@ -70,9 +70,10 @@ INSTANTIATE_TEST_SUITE_P(Grids, Tiles,
                                            TileCase{"3x5_even", 160, 120, evenCuts(160, 3), evenCuts(120, 5)},
                                            TileCase{"uneven_odd", 161, 121, {0, 1, 37, 100, 161}, {0, 60, 61, 121}},
                                            TileCase{"uneven_even", 200, 150, {0, 13, 14, 150, 200}, {0, 1, 99, 150}},
-                                           TileCase{"2x2_half", 161, 121, evenCuts(161, 2), evenCuts(121, 2), PixelFormat::Rgba16F},
-                                           TileCase{"3x5_translucent", 161, 121, evenCuts(161, 3), evenCuts(121, 5), PixelFormat::Rgba8,
-                                                    "translucent"}),
+                                           TileCase{"2x2_half", 161, 121, evenCuts(161, 2), evenCuts(121, 2),
+                                                    PixelFormat::Rgba16F},
+                                           TileCase{"3x5_translucent", 161, 121, evenCuts(161, 3), evenCuts(121, 5),
+                                                    PixelFormat::Rgba8, "translucent"}),
                          [](const ::testing::TestParamInfo<TileCase>& p) { return p.param.name; });
 
 // What the cost cells are for: a tile's estimated cost follows the triangles the renderer
@@ -96,7 +97,8 @@ TEST_F(VulkanTest, CostCellsPredictTheTrianglesATileDraws) {
       r.groups = node.groups;
       renderer.render(camera, r);
       const double ratio = double(renderer.lastStats().trianglesDrawn) / node.cost;
-      sum += ratio, squares += ratio * ratio;
+      sum += ratio;
+      squares += ratio * ratio;
     }
     const double mean = sum / double(p.nodes.size());
     return std::sqrt(std::max(0.0, squares / double(p.nodes.size()) - mean * mean)) / mean;

@@ -24,10 +24,11 @@ TEST_F(VirtualClusterTest, FramesEqualTheSingleNodeRenderInEveryMode) {
   const Scene scene = smallMolecule("molecule", 40000);
   const uint32_t w = 157, h = 113;
   const Camera camera = cameraFor(scene, w, h);
-  for (const Case& c :
-       {Case{PipelineMode::SortBoth, "2,3", {1, 2, 1, 1, 3}, "ilca"}, Case{PipelineMode::SortBoth, "3x2", {}, "radix-k"},
-        Case{PipelineMode::SortFirst, "1x5", {1, 2, 3, 1, 1}, "ilca"}, Case{PipelineMode::SortLast, "1x4", {}, "binary-swap"},
-        Case{PipelineMode::SortLastDepth, "1x3", {}, "direct-send"}}) {
+  for (const Case& c : {Case{PipelineMode::SortBoth, "2,3", {1, 2, 1, 1, 3}, "ilca"},
+                        Case{PipelineMode::SortBoth, "3x2", {}, "radix-k"},
+                        Case{PipelineMode::SortFirst, "1x5", {1, 2, 3, 1, 1}, "ilca"},
+                        Case{PipelineMode::SortLast, "1x4", {}, "binary-swap"},
+                        Case{PipelineMode::SortLastDepth, "1x3", {}, "direct-send"}}) {
     VirtualClusterConfig config{.mode = c.mode,
                                 .layout = ClusterLayout::parse(c.layout),
                                 .capability = c.capability,
@@ -67,7 +68,8 @@ TEST_F(VirtualClusterTest, CompressedDisplayTilesGiveTheSameFrameAndFewerBytes) 
     if (codec == DisplayCompression::None)
       rawBytes = frame.bytesToDisplay;
     else
-      EXPECT_LT(frame.bytesToDisplay * 2, rawBytes) << displayCompressionName(codec);  // the molecule leaves much of the frame empty
+      EXPECT_LT(frame.bytesToDisplay * 2, rawBytes)
+          << displayCompressionName(codec);  // the molecule leaves much of the frame empty
   }
   EXPECT_EQ(rawBytes, uint64_t{w} * h * 4);
 }
@@ -77,8 +79,9 @@ TEST_F(VirtualClusterTest, FramesStayExactWhileRenderFeedbackMovesTheSplits) {
   // boundaries from frame to frame; every frame must still equal the single render.
   const Scene scene = smallMolecule("molecule", 40000);
   const uint32_t w = 157, h = 113;
-  for (const Case& c : {Case{PipelineMode::SortBoth, "2,3", {1, 2, 1, 1, 3}, "ilca"}, Case{PipelineMode::SortFirst, "1x4", {}, "ilca"},
-                        Case{PipelineMode::SortBothDepth, "2x2", {}, "direct-send"}}) {
+  for (const Case& c :
+       {Case{PipelineMode::SortBoth, "2,3", {1, 2, 1, 1, 3}, "ilca"}, Case{PipelineMode::SortFirst, "1x4", {}, "ilca"},
+        Case{PipelineMode::SortBothDepth, "2x2", {}, "direct-send"}}) {
     VirtualClusterConfig config{.mode = c.mode,
                                 .layout = ClusterLayout::parse(c.layout),
                                 .capability = c.capability,
@@ -92,7 +95,8 @@ TEST_F(VirtualClusterTest, FramesStayExactWhileRenderFeedbackMovesTheSplits) {
       Image reference;
       cluster.singleNodeMs(camera, &reference);
       const VirtualFrame frame = cluster.renderFrame(camera);
-      const std::string name = std::string(pipelineModeName(c.mode)) + "_" + c.layout + "_feedback_" + std::to_string(f);
+      const std::string name =
+          std::string(pipelineModeName(c.mode)) + "_" + c.layout + "_feedback_" + std::to_string(f);
       EXPECT_IMAGES_EQUAL(reference, frame.image, "virtual_" + name);
     }
   }

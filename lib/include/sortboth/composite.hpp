@@ -86,7 +86,8 @@ class CompositingSchedule {
 
  protected:
   /// The schedule: finished rows of this rank (position numbering is in `order`).
-  virtual CompositeResult compose(Transport& transport, const CompositeJob& job, const std::vector<int>& rankAtPosition) = 0;
+  virtual CompositeResult compose(Transport& transport, const CompositeJob& job,
+                                  const std::vector<int>& rankAtPosition) = 0;
 };
 
 /// "serial", "direct-send", "ilca", "binary-swap", "ring", "radix-k" (default k-vector).
@@ -116,7 +117,9 @@ class GpuLayerCompositor final : public LayerMerger {
 
   /// Composites equally sized layers; throws sb::Error(InvalidArgument) on mismatches.
   Image composite(const std::vector<Image>& layersFrontToBack, CompositeMode mode);
-  Image merge(const std::vector<Image>& frontToBack, CompositeMode mode) override { return composite(frontToBack, mode); }
+  Image merge(const std::vector<Image>& frontToBack, CompositeMode mode) override {
+    return composite(frontToBack, mode);
+  }
   /// Device time of the last dispatch (timestamps), upload and readback excluded.
   double lastKernelMs() const;
 

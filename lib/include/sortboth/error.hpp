@@ -35,7 +35,8 @@ class Error : public std::runtime_error {
 /// A malformed or unreadable input file; what() names the file and the problem.
 class LoadError : public Error {
  public:
-  LoadError(const std::string& file, const std::string& problem) : Error(ErrorCode::Load, file + ": " + problem), file_(file) {}
+  LoadError(const std::string& file, const std::string& problem)
+      : Error(ErrorCode::Load, file + ": " + problem), file_(file) {}
   /// The file that failed to load.
   const std::string& file() const noexcept { return file_; }
 

@@ -30,7 +30,8 @@ struct NodeFrameStats {
 struct FrameStats {
   uint32_t frame = 0;  ///< 1 for the first frame of a ClusterRenderer
   uint32_t width = 0, height = 0;
-  double frameMs = 0;          ///< end to end (submitFrame to collectFrame when pipelined): partition, render, composite, display
+  double frameMs =
+      0;  ///< end to end (submitFrame to collectFrame when pipelined): partition, render, composite, display
   PartitionMetrics partition;  ///< of the clusters' tiles
   std::string partitioner;     ///< the DPBP that ran ("dpbp", "dpbp-gpu"; "dpbp-auto" while timing both)
   std::vector<NodeFrameStats> nodes;

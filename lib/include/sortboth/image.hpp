@@ -56,7 +56,8 @@ class Image {
   /// A width x height image holding a copy of `pixels` (rows top to bottom, no padding)
   /// and, unless empty, of `depth` (one float per pixel); throws on a zero size or spans
   /// of the wrong length.
-  Image(uint32_t width, uint32_t height, PixelFormat format, std::span<const uint8_t> pixels, std::span<const float> depth = {});
+  Image(uint32_t width, uint32_t height, PixelFormat format, std::span<const uint8_t> pixels,
+        std::span<const float> depth = {});
   /// A width x height image whose pixels are not cleared, for code that writes every one
   /// of them next (a gather, a decode); throws on a zero size.
   static Image unfilled(uint32_t width, uint32_t height, PixelFormat format = PixelFormat::Rgba8);
@@ -71,8 +72,12 @@ class Image {
   std::span<uint8_t> bytes() { return pixels_; }
   std::span<const uint8_t> bytes() const { return pixels_; }
   /// The bytes of pixel (x, y).
-  uint8_t* pixel(uint32_t x, uint32_t y) { return pixels_.data() + (uint64_t{y} * width_ + x) * bytesPerPixel(format_); }
-  const uint8_t* pixel(uint32_t x, uint32_t y) const { return pixels_.data() + (uint64_t{y} * width_ + x) * bytesPerPixel(format_); }
+  uint8_t* pixel(uint32_t x, uint32_t y) {
+    return pixels_.data() + (uint64_t{y} * width_ + x) * bytesPerPixel(format_);
+  }
+  const uint8_t* pixel(uint32_t x, uint32_t y) const {
+    return pixels_.data() + (uint64_t{y} * width_ + x) * bytesPerPixel(format_);
+  }
   /// Pixel (x, y) as floats in [0, 1] (premultiplied).
   glm::vec4 pixelValue(uint32_t x, uint32_t y) const;
   /// Stores a premultiplied float colour at (x, y), rounding to the image's format.

@@ -24,14 +24,14 @@ struct LiveOptions {
   std::filesystem::path saveDirectory = "live";  ///< where the page's Save writes EXR files
   /// The frame sizes the page offers; it starts at the first.
   std::vector<std::pair<uint32_t, uint32_t>> frameSizes{{1280, 960}};
-  int jpegQuality = 70;                         ///< 1..100, frames while the camera moves
-  double stillAfterSeconds = 0.15;              ///< no input for this long: one lossless frame
-  float movingScale = 0.75f;                    ///< frame sides while the camera moves, relative (0, 1]
-  uint32_t maxFramesInFlight = 2;               ///< sent to the driving page and not yet shown there
-  OrbitView startView;                          ///< and where the page's reset key returns
-  bool ownerOverlay = true;                     ///< whether the renderer fills ClusterFrame::overlay (the page's toggle)
-  bool sparse = true, renderFeedback = true;    ///< the page's toggles at the start
-  std::string mode, layout, schedule;           ///< shown on the page
+  int jpegQuality = 70;                       ///< 1..100, frames while the camera moves
+  double stillAfterSeconds = 0.15;            ///< no input for this long: one lossless frame
+  float movingScale = 0.75f;                  ///< frame sides while the camera moves, relative (0, 1]
+  uint32_t maxFramesInFlight = 2;             ///< sent to the driving page and not yet shown there
+  OrbitView startView;                        ///< and where the page's reset key returns
+  bool ownerOverlay = true;                   ///< whether the renderer fills ClusterFrame::overlay (the page's toggle)
+  bool sparse = true, renderFeedback = true;  ///< the page's toggles at the start
+  std::string mode, layout, schedule;         ///< shown on the page
   std::function<void(const std::string&)> log;  ///< one line per event; default stderr
 };
 

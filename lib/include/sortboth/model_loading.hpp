@@ -13,9 +13,10 @@ namespace sb {
 
 /// How atoms become triangles.
 struct MoleculeOptions {
-  std::optional<uint32_t> detail;     ///< icosphere level: 20 * 4^detail triangles per atom
-  std::optional<uint64_t> triangles;  ///< else: about this many, atoms split between two adjacent levels (larger atoms finer)
-  float radiusScale = 1.0f;           ///< times the van der Waals radius
+  std::optional<uint32_t> detail;  ///< icosphere level: 20 * 4^detail triangles per atom
+  std::optional<uint64_t>
+      triangles;             ///< else: about this many, atoms split between two adjacent levels (larger atoms finer)
+  float radiusScale = 1.0f;  ///< times the van der Waals radius
   bool dropWaters = false;
   bool dropHydrogens = false;
   bool allModels = false;  ///< NMR files: every model instead of the first
@@ -62,11 +63,12 @@ Scene loadMoleculeFromPdbText(std::string text, const std::string& name, const M
 
 /// Loads the default scene (or the first) of a glTF 2.0 file; with hold, builds only the
 /// vertices of those groups (the others stay metadata).
-Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize = kDefaultGroupSize, LoadTimings* timings = nullptr,
-               const GroupsToHold& hold = {});
+Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize = kDefaultGroupSize,
+               LoadTimings* timings = nullptr, const GroupsToHold& hold = {});
 
 /// Loads a PDB or mmCIF file (plain or gzip) as spheres with CPK colours.
-Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options = {}, uint32_t groupSize = kDefaultGroupSize,
-                   LoadTimings* timings = nullptr, const GroupsToHold& hold = {});
+Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options = {},
+                   uint32_t groupSize = kDefaultGroupSize, LoadTimings* timings = nullptr,
+                   const GroupsToHold& hold = {});
 
 }  // namespace sb

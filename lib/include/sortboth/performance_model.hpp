@@ -56,12 +56,12 @@ struct PerformanceModel {
   std::string device;
 
   /// Server time (ms) of mode with K clusters over N nodes, P = width x height, M triangles.
-  double serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
-                  const NetworkModel& network) const;
+  double serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height,
+                  uint64_t triangles, const NetworkModel& network) const;
   /// The same with the render term's imbalance given (> 0): with distributed data the
   /// slowest node is the owner most of its tile falls on, not the calibrated slab split.
-  double serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
-                  const NetworkModel& network, double renderImbalanceGiven) const;
+  double serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height,
+                  uint64_t triangles, const NetworkModel& network, double renderImbalanceGiven) const;
   /// sigma P b/(K B) (n - 1)/n + (n - 1) latency: the exchange with its bytes spread evenly.
   double evenExchangeMs(double tilePixels, double n, double bitsPerPixel, const NetworkModel& network) const;
 };
@@ -105,8 +105,8 @@ NodeMemory nodeMemoryOf(const Scene& scene);
 /// MODELLED from the metadata alone: DPBP's K tiles for each camera, each tile's groups
 /// summed per owner (ownedGroupRuns of n = nodes / K), the largest owner's triangles over
 /// the mean of all nodes; the median over the cameras (1 = balanced).
-double ownerImbalance(const Scene& metadata, uint32_t clusters, uint32_t nodes, const std::vector<Camera>& cameras, uint32_t width,
-                      uint32_t height);
+double ownerImbalance(const Scene& metadata, uint32_t clusters, uint32_t nodes, const std::vector<Camera>& cameras,
+                      uint32_t width, uint32_t height);
 
 /// T(K) for every K that divides N, and the best.
 struct LayoutPlan {
@@ -130,8 +130,8 @@ struct LayoutPlan {
 /// depth mode with distributed data (1/n of the model per node) when that fits, and is
 /// ruled out otherwise (sort-first always holds the whole model). Throws
 /// sb::Error(InvalidArgument) when no layout fits.
-LayoutPlan planLayout(const PerformanceModel& model, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
-                      const NetworkModel& network, const NodeMemory& memory = {});
+LayoutPlan planLayout(const PerformanceModel& model, uint32_t nodes, uint32_t width, uint32_t height,
+                      uint64_t triangles, const NetworkModel& network, const NodeMemory& memory = {});
 
 /// Constants measured on lavapipe (LP_NUM_THREADS=0) on the development machine, used by
 /// `--layout auto` when no calibration file is given (docs/virtual-cluster.md, "Planner").

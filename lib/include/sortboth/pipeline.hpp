@@ -25,7 +25,9 @@ enum class PipelineMode {
 };
 
 /// Whether the mode composites by depth (colour + 32-bit depth per pixel) instead of over.
-inline bool usesDepthCompositing(PipelineMode mode) { return mode == PipelineMode::SortLastDepth || mode == PipelineMode::SortBothDepth; }
+inline bool usesDepthCompositing(PipelineMode mode) {
+  return mode == PipelineMode::SortLastDepth || mode == PipelineMode::SortBothDepth;
+}
 
 /// "sort-first", "sort-last", "sort-last-depth", "sort-both", "sort-both-depth"; throws sb::Error on others.
 PipelineMode parsePipelineMode(const std::string& text);
@@ -44,7 +46,8 @@ const char* dataPlacementName(DataPlacement placement);
 /// The distributed placement inside one cluster: node j owns the j-th contiguous run of
 /// all groups, sized by triangles in proportion to capability. Contiguous runs keep the
 /// depth composite's tie rule (the lower node wins) the single render's draw order.
-std::vector<GroupRange> ownedGroupRuns(const std::vector<DrawGroup>& groups, const std::vector<float>& clusterCapability);
+std::vector<GroupRange> ownedGroupRuns(const std::vector<DrawGroup>& groups,
+                                       const std::vector<float>& clusterCapability);
 
 /// Bytes a rank holding only `held` of `whole`'s groups keeps: the share's vertices and
 /// indices, the metadata (groups, cells, tree) and the renderer's device buffers.

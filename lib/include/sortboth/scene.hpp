@@ -151,7 +151,8 @@ uint64_t metadataFingerprint(const Scene& scene);
 void keepOnlyGroups(Scene& scene, GroupRange keep);
 
 /// Per-vertex normals from the triangles around each vertex (area weighted).
-void computeVertexNormals(std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, uint32_t firstVertex, uint32_t firstIndex);
+void computeVertexNormals(std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, uint32_t firstVertex,
+                          uint32_t firstIndex);
 
 /// The oriented box of points: principal axes of their covariance, extents fitted.
 OrientedBox fitOrientedBox(const std::vector<glm::vec3>& points);

@@ -32,8 +32,8 @@ class ScreenCostMap {
   /// for a region smaller than a cell, the cell under its centre). Regions with no estimate or no time
   /// teach nothing. Factors stay in [1/16, 16]. Throws sb::Error(InvalidArgument) when the
   /// three lists differ in length or a value is negative or not finite.
-  void learn(const std::vector<std::vector<Rect>>& regions, const std::vector<double>& estimated, const std::vector<double>& measured,
-             double gain = 0.75);
+  void learn(const std::vector<std::vector<Rect>>& regions, const std::vector<double>& estimated,
+             const std::vector<double>& measured, double gain = 0.75);
   /// The same for the regions of a partition and their NodeWork::cost, with measured[j]
   /// the render work of region j (its cluster's nodes' ms times their capabilities).
   void learn(const Partition& partition, const std::vector<double>& measured, double gain = 0.75);

@@ -34,7 +34,9 @@ struct LinkModel {
   /// presets; OpenMPI's TCP transport switches at 65,536 bytes; docs/netlab.md).
   uint64_t rendezvousBytes = 0;
   /// The latency one message of this size pays.
-  double latencyOf(uint64_t bytes) const { return rendezvousBytes != 0 && bytes > rendezvousBytes ? 3 * latencyMs : latencyMs; }
+  double latencyOf(uint64_t bytes) const {
+    return rendezvousBytes != 0 && bytes > rendezvousBytes ? 3 * latencyMs : latencyMs;
+  }
   double transferMs(uint64_t bytes) const { return latencyOf(bytes) + serialMs(bytes); }
   /// The part of a transfer that occupies the sender's and receiver's links.
   double serialMs(uint64_t bytes) const { return double(bytes) * 8.0 / bitsPerSecond * 1e3; }

@@ -26,7 +26,8 @@ bool emptyAt(const uint8_t* colour, const float* depth, uint64_t i, uint32_t bpp
 
 #if defined(__x86_64__)
 // RGBA8: 8 pixels per step, one 8-bit mask each; returns the pixels done (a multiple of 64).
-__attribute__((target("avx2"))) uint64_t emptyMaskRgba8Avx2(const uint8_t* colour, const float* depth, uint64_t pixels, uint64_t* words) {
+__attribute__((target("avx2"))) uint64_t emptyMaskRgba8Avx2(const uint8_t* colour, const float* depth, uint64_t pixels,
+                                                            uint64_t* words) {
   const __m256i zero = _mm256_setzero_si256();
   const __m256 far = _mm256_set1_ps(1.0f);
   uint64_t i = 0;
@@ -46,18 +47,21 @@ __attribute__((target("avx2"))) uint64_t emptyMaskRgba8Avx2(const uint8_t* colou
 
 }  // namespace
 
-std::vector<uint64_t> emptyPixelMask(const uint8_t* colour, const float* depth, uint64_t pixels, uint32_t bytesPerPixel) {
+std::vector<uint64_t> emptyPixelMask(const uint8_t* colour, const float* depth, uint64_t pixels,
+                                     uint32_t bytesPerPixel) {
   std::vector<uint64_t> words((pixels + 63) / 64, 0);
   uint64_t done = 0;
 #if defined(__x86_64__)
-  if (bytesPerPixel == 4 && __builtin_cpu_supports("avx2")) done = emptyMaskRgba8Avx2(colour, depth, pixels, words.data());
+  if (bytesPerPixel == 4 && __builtin_cpu_supports("avx2"))
+    done = emptyMaskRgba8Avx2(colour, depth, pixels, words.data());
 #endif
   for (uint64_t i = done; i < pixels; ++i)
     if (emptyAt(colour, depth, i, bytesPerPixel)) words[i / 64] |= uint64_t{1} << (i % 64);
   return words;
 }
 
-std::vector<uint8_t> encodeActivePixels(const uint8_t* colour, const float* depth, uint64_t pixels, uint32_t bytesPerPixel) {
+std::vector<uint8_t> encodeActivePixels(const uint8_t* colour, const float* depth, uint64_t pixels,
+                                        uint32_t bytesPerPixel) {
   const std::vector<uint64_t> empty = emptyPixelMask(colour, depth, pixels, bytesPerPixel);
   // Length of the run of pixels from i on that are empty (wantEmpty) or active, a word at
   // a time. Bits past the last pixel read as active, hence the clamp.
@@ -79,9 +83,11 @@ std::vector<uint8_t> encodeActivePixels(const uint8_t* colour, const float* dept
     const uint64_t e = runFrom(i, true);
     i += e;
     const uint64_t a = i < pixels ? runFrom(i, false) : 0;
-    runs.push_back(static_cast<uint32_t>(e)), runs.push_back(static_cast<uint32_t>(a));
+    runs.push_back(static_cast<uint32_t>(e));
+    runs.push_back(static_cast<uint32_t>(a));
     starts.push_back(i);
-    i += a, activePixels += a;
+    i += a;
+    activePixels += a;
   }
   const auto count = static_cast<uint32_t>(runs.size() / 2);
   const uint64_t header = 4 + runs.size() * 4;

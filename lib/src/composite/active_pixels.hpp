@@ -9,10 +9,12 @@ namespace sb::detail {
 
 /// Bit i of word i / 64 is set when pixel i is empty: every colour byte zero and, when
 /// depth is given, depth exactly 1.0 (the far plane). bytesPerPixel is 4 or 8.
-std::vector<uint64_t> emptyPixelMask(const uint8_t* colour, const float* depth, uint64_t pixels, uint32_t bytesPerPixel);
+std::vector<uint64_t> emptyPixelMask(const uint8_t* colour, const float* depth, uint64_t pixels,
+                                     uint32_t bytesPerPixel);
 
 /// [run count][(empty, active) pixel counts per run][active colour, then depth, per run].
-std::vector<uint8_t> encodeActivePixels(const uint8_t* colour, const float* depth, uint64_t pixels, uint32_t bytesPerPixel);
+std::vector<uint8_t> encodeActivePixels(const uint8_t* colour, const float* depth, uint64_t pixels,
+                                        uint32_t bytesPerPixel);
 
 /// One run of active pixels as forEachActiveRun hands it over: the first pixel, the
 /// count, its colour bytes and (depth mode) its depth bytes, both inside the message.

@@ -32,11 +32,15 @@ class BinarySwapSchedule final : public CompositingSchedule {
         sendRows(t, order[pos - 1], kFoldTag, layer, 0, layer.height(), job.mode, job.sparse);
         return result;  // folded away: owns no rows
       }
-      mine = combine(std::move(mine),
-                     receiveRows(t, order[pos + 1], kFoldTag, layer.width(), layer.height(), layer.format(), job.mode, job.sparse), job);
+      mine = combine(
+          std::move(mine),
+          receiveRows(t, order[pos + 1], kFoldTag, layer.width(), layer.height(), layer.format(), job.mode, job.sparse),
+          job);
     }
     const uint32_t v = pos < 2 * extra ? pos / 2 : pos - extra;
-    auto rankOf = [&](uint32_t virtualIndex) { return order[virtualIndex < extra ? 2 * virtualIndex : virtualIndex + extra]; };
+    auto rankOf = [&](uint32_t virtualIndex) {
+      return order[virtualIndex < extra ? 2 * virtualIndex : virtualIndex + extra];
+    };
 
     uint32_t first = 0, rows = layer.height();  // my current rows; `mine` holds exactly these
     for (uint32_t bit = 1; bit < participants; bit <<= 1) {
@@ -49,11 +53,13 @@ class BinarySwapSchedule final : public CompositingSchedule {
       sendRows(t, rankOf(partner), tag, mine, giveFirst, giveRows, job.mode, job.sparse);
       Image kept = rowsOf(mine, keepFirst, keepRows, job.mode);
       if (keepRows > 0) {
-        Image theirs = receiveRows(t, rankOf(partner), tag, layer.width(), keepRows, layer.format(), job.mode, job.sparse);
+        Image theirs =
+            receiveRows(t, rankOf(partner), tag, layer.width(), keepRows, layer.format(), job.mode, job.sparse);
         kept = v < partner ? combine(std::move(kept), theirs, job) : combine(std::move(theirs), kept, job);
       }
       mine = std::move(kept);
-      first += keepFirst, rows = keepRows;
+      first += keepFirst;
+      rows = keepRows;
     }
     result.firstRow = first;
     if (rows > 0) result.strip = std::move(mine);

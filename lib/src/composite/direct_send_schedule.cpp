@@ -30,7 +30,8 @@ class DirectSendSchedule final : public CompositingSchedule {
     std::vector<Image> pieces(n);
     for (uint32_t p = 0; p < n; ++p) {
       pieces[p] = p == mine ? rowsOf(layer, first, end - first, job.mode)
-                            : receiveRows(t, order[p], kPieceTag, layer.width(), end - first, layer.format(), job.mode, job.sparse);
+                            : receiveRows(t, order[p], kPieceTag, layer.width(), end - first, layer.format(), job.mode,
+                                          job.sparse);
     }
     result.strip = mergeLayers(pieces, job);
     return result;

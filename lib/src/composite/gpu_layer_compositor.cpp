@@ -39,12 +39,14 @@ struct GpuLayerCompositor::Impl {
   void ensure(size_t index, vk::DeviceSize bytes) {
     if (buffers[index].size >= bytes) return;
     buffers[index].buffer = nullptr;
-    buffers[index] = detail::createHostBuffer(device, std::max<vk::DeviceSize>(bytes, 16), vk::BufferUsageFlagBits::eStorageBuffer);
+    buffers[index] =
+        detail::createHostBuffer(device, std::max<vk::DeviceSize>(bytes, 16), vk::BufferUsageFlagBits::eStorageBuffer);
   }
 };
 
 GpuLayerCompositor::GpuLayerCompositor(VulkanDevice& device) {
-  impl_ = detail::translateVulkanErrors("creating the compositing kernels", [&] { return std::make_unique<Impl>(device.impl()); });
+  impl_ = detail::translateVulkanErrors("creating the compositing kernels",
+                                        [&] { return std::make_unique<Impl>(device.impl()); });
 }
 GpuLayerCompositor::~GpuLayerCompositor() = default;
 GpuLayerCompositor::GpuLayerCompositor(GpuLayerCompositor&&) noexcept = default;

@@ -45,10 +45,14 @@ class IlcaSchedule final : public CompositingSchedule {
       } else if (runs && (job.mode == CompositeMode::Depth || (!near && nearRuns.empty()))) {
         nearRuns.push_back(t.recvMessage(order[from], kStepTag + int(j)));
       } else if (near || !nearRuns.empty()) {
-        if (!near) near = decodeSparse(nearRuns[0], layer.width(), rows, layer.format(), job.mode), nearRuns.clear();
+        if (!near) {
+          near = decodeSparse(nearRuns[0], layer.width(), rows, layer.format(), job.mode);
+          nearRuns.clear();
+        }
         receiveBehind(t, order[from], kStepTag + int(j), *near, job);
       } else {
-        near = receiveRows(t, order[from], kStepTag + int(j), layer.width(), rows, layer.format(), job.mode, job.sparse);
+        near =
+            receiveRows(t, order[from], kStepTag + int(j), layer.width(), rows, layer.format(), job.mode, job.sparse);
       }
     }
     CompositeResult result;

@@ -6,20 +6,13 @@
 #include <chrono>
 
 #include "sortboth/error.hpp"
+#include "support/stopwatch.hpp"
+#include "support/statistics.hpp"
 
 namespace sb::detail {
 namespace {
 
 constexpr size_t kTrialFrames = 3;
-
-double msSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 }  // namespace
 
@@ -36,7 +29,8 @@ class MergerChoice::Measuring final : public LayerMerger {
     return fromCpu;
   }
   void endFrame() {
-    cpuFrames_.push_back(cpuMs_), gpuFrames_.push_back(gpuMs_);
+    cpuFrames_.push_back(cpuMs_);
+    gpuFrames_.push_back(gpuMs_);
     cpuMs_ = gpuMs_ = 0;
   }
   bool decided() const { return cpuFrames_.size() >= kTrialFrames; }

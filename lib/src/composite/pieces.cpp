@@ -12,12 +12,14 @@ namespace sb::detail {
 
 Image rowsOf(const Image& image, uint32_t first, uint32_t count, CompositeMode mode) {
   if (count == 0) return {};
-  if (uint64_t{first} + count > image.height()) throw Error(ErrorCode::InvalidArgument, "composite: rows outside the layer");
+  if (uint64_t{first} + count > image.height())
+    throw Error(ErrorCode::InvalidArgument, "composite: rows outside the layer");
   const auto rows = image.bytes().subspan(uint64_t{first} * image.rowBytes(), uint64_t{count} * image.rowBytes());
   // Colour only in over mode, which never reads depth; copied straight, never cleared first.
   const bool withDepth = mode == CompositeMode::Depth && image.hasDepth();
   const std::span<const float> depth =
-      withDepth ? std::span<const float>(image.depth()).subspan(uint64_t{first} * image.width(), uint64_t{count} * image.width())
+      withDepth ? std::span<const float>(image.depth())
+                      .subspan(uint64_t{first} * image.width(), uint64_t{count} * image.width())
                 : std::span<const float>{};
   return Image(image.width(), count, image.format(), rows, depth);
 }
@@ -39,7 +41,8 @@ Image decode(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, P
   Image piece(width, rows, format);
   const size_t colour = piece.bytes().size();
   std::memcpy(piece.bytes().data(), bytes.data(), colour);
-  if (mode == CompositeMode::Depth) std::memcpy(piece.depth().data(), bytes.data() + colour, piece.pixelCount() * sizeof(float));
+  if (mode == CompositeMode::Depth)
+    std::memcpy(piece.depth().data(), bytes.data() + colour, piece.pixelCount() * sizeof(float));
   return piece;
 }
 
@@ -49,7 +52,8 @@ Image combine(Image front, const Image& back, CompositeMode mode) {
   if (front.width() != back.width() || front.height() != back.height() || front.format() != back.format()) {
     throw Error(ErrorCode::InvalidArgument, "composite: pieces differ in size or format");
   }
-  detail::mergeNearer(front.bytes().data(), front.depth().data(), back.bytes().data(), back.depth().data(), front.pixelCount(),
+  detail::mergeNearer(front.bytes().data(), front.depth().data(), back.bytes().data(), back.depth().data(),
+                      front.pixelCount(),
                       bytesPerPixel(front.format()));  // ties keep the front piece
   return front;
 }
@@ -69,11 +73,12 @@ std::vector<uint8_t> encodeSparse(const Image& piece, CompositeMode mode) {
     withDepth.depth();
     return encodeSparse(withDepth, mode);
   }
-  return encodeActivePixels(piece.bytes().data(), mode == CompositeMode::Depth ? piece.depth().data() : nullptr, piece.pixelCount(),
-                            bytesPerPixel(piece.format()));
+  return encodeActivePixels(piece.bytes().data(), mode == CompositeMode::Depth ? piece.depth().data() : nullptr,
+                            piece.pixelCount(), bytesPerPixel(piece.format()));
 }
 
-Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, PixelFormat format, CompositeMode mode) {
+Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, PixelFormat format,
+                   CompositeMode mode) {
   Image piece(width, rows, format);
   const bool depth = mode == CompositeMode::Depth;
   if (depth) piece.depth();  // cleared to 1.0 = empty
@@ -85,23 +90,26 @@ Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t r
   return piece;
 }
 
-void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode, bool sparse) {
+void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode,
+              bool sparse) {
   if (count == 0) return;
   if (sparse) {  // encoded straight from the image's rows
     const uint64_t offset = uint64_t{first} * image.width();
     const float* depth = mode == CompositeMode::Depth && image.hasDepth() ? image.depth().data() + offset : nullptr;
     if (mode == CompositeMode::Depth && !depth) {
-      t.sendOwned(to, tag, encodeSparse(rowsOf(image, first, count, mode), mode));  // no depth yet: all at the far plane
+      t.sendOwned(to, tag,
+                  encodeSparse(rowsOf(image, first, count, mode), mode));  // no depth yet: all at the far plane
       return;
     }
     t.sendOwned(to, tag,
-                encodeActivePixels(image.bytes().data() + offset * bytesPerPixel(image.format()), depth, uint64_t{count} * image.width(),
-                                   bytesPerPixel(image.format())));
+                encodeActivePixels(image.bytes().data() + offset * bytesPerPixel(image.format()), depth,
+                                   uint64_t{count} * image.width(), bytesPerPixel(image.format())));
     return;
   }
   // Dense rows are contiguous in the image: colour goes straight from it; depth mode
   // appends the rows' depth in one assembly copy (the wire format of encode()).
-  const std::span<const uint8_t> colour = image.bytes().subspan(uint64_t{first} * image.rowBytes(), uint64_t{count} * image.rowBytes());
+  const std::span<const uint8_t> colour =
+      image.bytes().subspan(uint64_t{first} * image.rowBytes(), uint64_t{count} * image.rowBytes());
   t.send(to, tag, colour);
   if (mode == CompositeMode::Depth) {  // the rows' depth as a second message, also straight from the image
     const auto* depth = reinterpret_cast<const uint8_t*>(image.depth().data() + uint64_t{first} * image.width());
@@ -109,7 +117,8 @@ void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first,
   }
 }
 
-Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format, CompositeMode mode, bool sparse) {
+Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format,
+                  CompositeMode mode, bool sparse) {
   if (count == 0) return {};
   if (sparse) return decodeSparse(t.recvMessage(from, tag), width, count, format, mode);
   Image piece(width, count, format);  // received straight into
@@ -121,12 +130,15 @@ Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t coun
   return piece;
 }
 
-bool mergesRuns(const Image& piece, const CompositeJob& job) { return job.sparse && piece.format() == PixelFormat::Rgba8 && !job.merger; }
+bool mergesRuns(const Image& piece, const CompositeJob& job) {
+  return job.sparse && piece.format() == PixelFormat::Rgba8 && !job.merger;
+}
 
 void receiveBehind(Transport& t, int from, int tag, Image& front, const CompositeJob& job) {
   const CompositeMode mode = job.mode;
   if (!mergesRuns(front, job)) {
-    front = combine(std::move(front), receiveRows(t, from, tag, front.width(), front.height(), front.format(), mode, job.sparse), job);
+    front = combine(std::move(front),
+                    receiveRows(t, from, tag, front.width(), front.height(), front.format(), mode, job.sparse), job);
     return;
   }
   const bool depth = mode == CompositeMode::Depth;
@@ -162,7 +174,10 @@ void mergeInFront(const std::vector<uint8_t>& message, Image& back, CompositeMod
     for (uint64_t i = from; i < to; ++i) {
       uint32_t word;
       std::memcpy(&word, colour + i * 4, 4);
-      if (!(z[i] < 1.0f || (z[i] == 1.0f && word == 0))) std::memset(colour + i * 4, 0, 4), z[i] = 1.0f;
+      if (!(z[i] < 1.0f || (z[i] == 1.0f && word == 0))) {
+        std::memset(colour + i * 4, 0, 4);
+        z[i] = 1.0f;
+      }
     }
   };
   uint64_t done = 0;

@@ -33,7 +33,8 @@ Image mergeLayers(const std::vector<Image>& frontToBack, const CompositeJob& job
 /// Active-pixel encoding: [runs][(empty, active) pixel counts per run][active pixels only].
 /// Empty = all colour bytes zero (and depth 1.0 in depth mode).
 std::vector<uint8_t> encodeSparse(const Image& piece, CompositeMode mode);
-Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, PixelFormat format, CompositeMode mode);
+Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, PixelFormat format,
+                   CompositeMode mode);
 
 /// Dense depth-mode rows travel as two messages: colour with the schedule's tag, depth
 /// with tag + kDepthTagOffset (so both go straight from and into images).
@@ -41,9 +42,10 @@ inline constexpr int kDepthTagOffset = 20000;
 
 /// Sends rows of image to `to` / receives rows from `from` (row counts agreed by both
 /// sides); sparse uses the active-pixel encoding, so message sizes vary.
-void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode, bool sparse = false);
-Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format, CompositeMode mode,
-                  bool sparse = false);
+void sendRows(Transport& t, int to, int tag, const Image& image, uint32_t first, uint32_t count, CompositeMode mode,
+              bool sparse = false);
+Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t count, PixelFormat format,
+                  CompositeMode mode, bool sparse = false);
 
 /// Receives rows from `from` (as receiveRows) that lie behind `front` and composites them
 /// into it. On the C++ kernels sparse RGBA8 messages are merged run by run straight from

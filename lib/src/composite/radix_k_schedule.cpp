@@ -37,7 +37,8 @@ class RadixKSchedule final : public CompositingSchedule {
     const auto n = static_cast<uint32_t>(t.size());
     const std::vector<uint32_t> k = k_.empty() ? defaultFactors(n) : k_;
     if (std::accumulate(k.begin(), k.end(), 1u, std::multiplies<>()) != n) {
-      throw Error(ErrorCode::InvalidArgument, "radix-k: the k-vector's product must equal the rank count " + std::to_string(n));
+      throw Error(ErrorCode::InvalidArgument,
+                  "radix-k: the k-vector's product must equal the rank count " + std::to_string(n));
     }
     const uint32_t pos = positionOfRank(order, t.rank());
     uint32_t first = 0, rows = layer.height();
@@ -57,16 +58,17 @@ class RadixKSchedule final : public CompositingSchedule {
       std::vector<Image> pieces(g);
       if (b > a) {
         for (uint32_t d = 0; d < g; ++d) {
-          pieces[d] = d == digit
-                          ? rowsOf(*source, a, b - a, job.mode)
-                          : receiveRows(t, order[base + d * stride], tag, layer.width(), b - a, layer.format(), job.mode, job.sparse);
+          pieces[d] = d == digit ? rowsOf(*source, a, b - a, job.mode)
+                                 : receiveRows(t, order[base + d * stride], tag, layer.width(), b - a, layer.format(),
+                                               job.mode, job.sparse);
         }
         mine = mergeLayers(pieces, job);  // members in depth order: d = 0 is nearest
       } else {
         mine = {};
       }
       source = &mine;
-      first += a, rows = b - a;
+      first += a;
+      rows = b - a;
       stride *= g;
     }
     if (source == &layer) mine = rowsOf(layer, 0, rows, job.mode);  // one rank: no rounds ran
@@ -82,6 +84,8 @@ class RadixKSchedule final : public CompositingSchedule {
 
 }  // namespace
 
-std::unique_ptr<CompositingSchedule> makeRadixKSchedule(std::vector<uint32_t> k) { return std::make_unique<RadixKSchedule>(std::move(k)); }
+std::unique_ptr<CompositingSchedule> makeRadixKSchedule(std::vector<uint32_t> k) {
+  return std::make_unique<RadixKSchedule>(std::move(k));
+}
 
 }  // namespace sb::detail

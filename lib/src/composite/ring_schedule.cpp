@@ -38,7 +38,8 @@ class RingSchedule final : public CompositingSchedule {
       const auto [a, b] = rowsOfStrip(k);
       // A front run exists once the strip has passed position n-1, i.e. when the sender lies before k.
       const bool hasFront = (p + n - 1) % n < k;
-      auto [back, front] = receive(t, previous, kHopTag + int(s - 1), layer.width(), b - a, layer.format(), job.mode, hasFront, job.sparse);
+      auto [back, front] = receive(t, previous, kHopTag + int(s - 1), layer.width(), b - a, layer.format(), job.mode,
+                                   hasFront, job.sparse);
       const Image piece = rowsOf(layer, a, b - a, job.mode);
       if (b > a) {
         if (p > k) {
@@ -61,8 +62,8 @@ class RingSchedule final : public CompositingSchedule {
   // A hop: a flag byte (front run present), then the back run, then the front run; dense
   // runs have known sizes, sparse (active-pixel) ones are preceded by their byte count.
   // hasFront comes from the topology (the sender lies before the strip), so empty strips agree too.
-  static void send(Transport& t, int to, int tag, const Image& back, const std::optional<Image>& front, bool hasFront, CompositeMode mode,
-                   bool sparse) {
+  static void send(Transport& t, int to, int tag, const Image& back, const std::optional<Image>& front, bool hasFront,
+                   CompositeMode mode, bool sparse) {
     std::vector<uint8_t> bytes{static_cast<uint8_t>(hasFront ? 1 : 0)};
     auto append = [&](const Image& run, bool sized) {
       const std::vector<uint8_t> b = sparse ? encodeSparse(run, mode) : encode(run, mode);
@@ -80,8 +81,9 @@ class RingSchedule final : public CompositingSchedule {
     t.sendOwned(to, tag, std::move(bytes));
   }
 
-  static std::pair<Image, std::optional<Image>> receive(Transport& t, int from, int tag, uint32_t width, uint32_t rows, PixelFormat format,
-                                                        CompositeMode mode, bool hasFront, bool sparse) {
+  static std::pair<Image, std::optional<Image>> receive(Transport& t, int from, int tag, uint32_t width, uint32_t rows,
+                                                        PixelFormat format, CompositeMode mode, bool hasFront,
+                                                        bool sparse) {
     auto corrupt = [] { throw Error(ErrorCode::Transport, "ring: unexpected message layout"); };
     std::vector<uint8_t> bytes;
     if (sparse) {
@@ -103,11 +105,13 @@ class RingSchedule final : public CompositingSchedule {
     if (backBegin + backSize > bytes.size()) corrupt();
     const auto at = [&](uint64_t offset) { return bytes.begin() + static_cast<std::ptrdiff_t>(offset); };
     const std::vector<uint8_t> backBytes(at(backBegin), at(backBegin + backSize));
-    Image back = sparse ? decodeSparse(backBytes, width, rows, format, mode) : decode(backBytes, width, rows, format, mode);
+    Image back =
+        sparse ? decodeSparse(backBytes, width, rows, format, mode) : decode(backBytes, width, rows, format, mode);
     std::optional<Image> front;
     if (hasFront) {
       const std::vector<uint8_t> frontBytes(at(backBegin + backSize), bytes.end());
-      front = sparse ? decodeSparse(frontBytes, width, rows, format, mode) : decode(frontBytes, width, rows, format, mode);
+      front =
+          sparse ? decodeSparse(frontBytes, width, rows, format, mode) : decode(frontBytes, width, rows, format, mode);
     }
     return {std::move(back), std::move(front)};
   }

@@ -10,6 +10,7 @@
 #include "composite/active_pixels.hpp"
 #include "composite/pieces.hpp"
 #include "sortboth/error.hpp"
+#include "support/stopwatch.hpp"
 
 namespace sb {
 namespace detail {
@@ -48,7 +49,7 @@ constexpr int kGatherHeaderTag = 9000;
 constexpr int kGatherDataTag = 9001;
 using Clock = std::chrono::steady_clock;
 
-double msSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+using detail::msSince;
 
 }  // namespace
 
@@ -63,7 +64,8 @@ Image compositeReference(const std::vector<Image>& layersFrontToBack, CompositeM
 }
 
 CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJob& job) {
-  if (!job.layer || job.layer->pixelCount() == 0) throw Error(ErrorCode::InvalidArgument, "composite: rank has no layer");
+  if (!job.layer || job.layer->pixelCount() == 0)
+    throw Error(ErrorCode::InvalidArgument, "composite: rank has no layer");
   if (job.mode == CompositeMode::Depth && !job.layer->hasDepth()) {
     throw Error(ErrorCode::InvalidArgument, "composite: depth mode needs layers with depth");
   }
@@ -73,9 +75,11 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
     for (int r = 0; r < n; ++r) order.push_back(r);
   }
   std::vector<char> seen(static_cast<size_t>(n), 0);
-  if (static_cast<int>(order.size()) != n) throw Error(ErrorCode::InvalidArgument, "composite: depth order must list every rank");
+  if (static_cast<int>(order.size()) != n)
+    throw Error(ErrorCode::InvalidArgument, "composite: depth order must list every rank");
   for (int r : order) {
-    if (r < 0 || r >= n || seen[size_t(r)]) throw Error(ErrorCode::InvalidArgument, "composite: depth order is not a permutation");
+    if (r < 0 || r >= n || seen[size_t(r)])
+      throw Error(ErrorCode::InvalidArgument, "composite: depth order is not a permutation");
     seen[size_t(r)] = 1;
   }
   if (job.gatherRank >= n) throw Error(ErrorCode::InvalidArgument, "composite: gather rank out of range");
@@ -98,8 +102,9 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
     transport.send(job.gatherRank, kGatherHeaderTag, {reinterpret_cast<const uint8_t*>(header), sizeof header});
     if (asRuns) {
       const Image& strip = *result.strip;
-      transport.sendOwned(job.gatherRank, kGatherDataTag,
-                          detail::encodeActivePixels(strip.bytes().data(), nullptr, strip.pixelCount(), bytesPerPixel(strip.format())));
+      transport.sendOwned(
+          job.gatherRank, kGatherDataTag,
+          detail::encodeActivePixels(strip.bytes().data(), nullptr, strip.pixelCount(), bytesPerPixel(strip.format())));
     } else if (rows > 0) {
       transport.send(job.gatherRank, kGatherDataTag, result.strip->bytes());  // straight from the strip
     }
@@ -110,7 +115,8 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
     const uint64_t rowBytes = image.rowBytes();
     std::vector<std::pair<uint32_t, uint32_t>> written;  // [first, end) rows
     if (rows > 0) {                                      // colour only: the gathered tile has no depth
-      std::memcpy(image.bytes().data() + uint64_t{result.firstRow} * rowBytes, result.strip->bytes().data(), uint64_t{rows} * rowBytes);
+      std::memcpy(image.bytes().data() + uint64_t{result.firstRow} * rowBytes, result.strip->bytes().data(),
+                  uint64_t{rows} * rowBytes);
       written.emplace_back(result.firstRow, result.firstRow + rows);
     }
     std::vector<int> waiting;  // strips are taken in the order they arrive
@@ -127,14 +133,16 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
       if (uint64_t{header[0]} + header[1] > layer.height()) {
         throw Error(ErrorCode::Transport, "composite: rank " + std::to_string(r) + " reported rows outside the image");
       }
-      const std::span<uint8_t> rowsOf = image.bytes().subspan(uint64_t{header[0]} * rowBytes, uint64_t{header[1]} * rowBytes);
+      const std::span<uint8_t> rowsOf =
+          image.bytes().subspan(uint64_t{header[0]} * rowBytes, uint64_t{header[1]} * rowBytes);
       if (asRuns) {
         const uint32_t bpp = bytesPerPixel(image.format());
         uint64_t done = 0;  // pixels of these rows written so far
-        detail::forEachActiveRun(transport.recvMessage(r, kGatherDataTag), uint64_t{header[1]} * image.width(), bpp, false,
-                                 [&](const detail::ActiveRun& run) {
+        detail::forEachActiveRun(transport.recvMessage(r, kGatherDataTag), uint64_t{header[1]} * image.width(), bpp,
+                                 false, [&](const detail::ActiveRun& run) {
                                    std::memset(rowsOf.data() + done * bpp, 0, (run.pixel - done) * bpp);
-                                   if (run.count > 0) std::memcpy(rowsOf.data() + run.pixel * bpp, run.colour, run.count * bpp);
+                                   if (run.count > 0)
+                                     std::memcpy(rowsOf.data() + run.pixel * bpp, run.colour, run.count * bpp);
                                    done = run.pixel + run.count;
                                  });
         std::memset(rowsOf.data() + done * bpp, 0, rowsOf.size() - done * bpp);
@@ -147,7 +155,8 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
     uint32_t cleared = 0;  // rows before this are written or cleared
     written.emplace_back(layer.height(), layer.height());
     for (const auto& [first, end] : written) {
-      if (first > cleared) std::memset(image.bytes().data() + uint64_t{cleared} * rowBytes, 0, uint64_t{first - cleared} * rowBytes);
+      if (first > cleared)
+        std::memset(image.bytes().data() + uint64_t{cleared} * rowBytes, 0, uint64_t{first - cleared} * rowBytes);
       cleared = std::max(cleared, end);
     }
     result.image = std::move(image);
@@ -213,29 +222,33 @@ ScheduleCapabilities CompositingSchedule::capabilities() const {
 void checkScheduleCanRun(const std::string& schedule, const CompositeJob& job) {
   const Entry* e = find(schedule);
   if (!e)
-    throw Error(ErrorCode::InvalidArgument,
-                "unknown schedule '" + schedule + "' (known: " + namesWith([](const ScheduleCapabilities&) { return true; }) + ")");
+    throw Error(ErrorCode::InvalidArgument, "unknown schedule '" + schedule + "' (known: " +
+                                                namesWith([](const ScheduleCapabilities&) { return true; }) + ")");
   const ScheduleCapabilities& can = e->info.capabilities;
-  if (job.sparse && !can.sparsePieces) throw Error(ErrorCode::InvalidArgument, "schedule " + schedule + " cannot send sparse pieces");
+  if (job.sparse && !can.sparsePieces)
+    throw Error(ErrorCode::InvalidArgument, "schedule " + schedule + " cannot send sparse pieces");
   if (job.mode == CompositeMode::Depth && !can.depthMode) {
     throw Error(ErrorCode::InvalidArgument, "schedule " + schedule + " cannot composite by depth");
   }
   if (job.balanceRows && !can.balancedRows) {
-    throw Error(ErrorCode::InvalidArgument, "schedule " + schedule + " cannot balance its strips by active pixels (these can: " +
-                                                namesWith([](const ScheduleCapabilities& c) { return c.balancedRows; }) + ")");
+    throw Error(ErrorCode::InvalidArgument,
+                "schedule " + schedule + " cannot balance its strips by active pixels (these can: " +
+                    namesWith([](const ScheduleCapabilities& c) { return c.balancedRows; }) + ")");
   }
   if (job.balanceRows && !job.sparse) {
     throw Error(ErrorCode::InvalidArgument, "balanced strips need sparse pieces (dense pieces cost their rows)");
   }
 }
 
-std::unique_ptr<CompositingSchedule> makeRadixKSchedule(const std::vector<uint32_t>& k) { return detail::makeRadixKSchedule(k); }
+std::unique_ptr<CompositingSchedule> makeRadixKSchedule(const std::vector<uint32_t>& k) {
+  return detail::makeRadixKSchedule(k);
+}
 
 std::unique_ptr<CompositingSchedule> makeSchedule(const std::string& name) {
   const Entry* e = find(name);
   if (!e)
-    throw Error(ErrorCode::InvalidArgument,
-                "unknown schedule '" + name + "' (known: " + namesWith([](const ScheduleCapabilities&) { return true; }) + ")");
+    throw Error(ErrorCode::InvalidArgument, "unknown schedule '" + name + "' (known: " +
+                                                namesWith([](const ScheduleCapabilities&) { return true; }) + ")");
   return e->make();
 }
 

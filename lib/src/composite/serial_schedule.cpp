@@ -24,8 +24,9 @@ class SerialSchedule final : public CompositingSchedule {
     std::vector<Image> layers(static_cast<size_t>(n));
     for (int p = 0; p < n; ++p) {
       const int r = order[size_t(p)];
-      layers[size_t(p)] = r == root ? rowsOf(layer, 0, layer.height(), job.mode)
-                                    : receiveRows(t, r, kLayerTag, layer.width(), layer.height(), layer.format(), job.mode, job.sparse);
+      layers[size_t(p)] =
+          r == root ? rowsOf(layer, 0, layer.height(), job.mode)
+                    : receiveRows(t, r, kLayerTag, layer.width(), layer.height(), layer.format(), job.mode, job.sparse);
     }
     result.strip = mergeLayers(layers, job);
     return result;

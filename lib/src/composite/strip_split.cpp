@@ -12,7 +12,9 @@ namespace {
 constexpr int kBandCountsTag = 250;
 
 uint32_t bandCount(uint32_t rows) { return std::min(rows, kBalanceBands); }
-uint32_t bandStart(uint32_t rows, uint32_t bands, uint32_t b) { return static_cast<uint32_t>(uint64_t{rows} * b / bands); }
+uint32_t bandStart(uint32_t rows, uint32_t bands, uint32_t b) {
+  return static_cast<uint32_t>(uint64_t{rows} * b / bands);
+}
 
 std::vector<uint32_t> equalRowBoundaries(uint32_t rows, uint32_t n) {
   std::vector<uint32_t> boundaries(n + 1);
@@ -52,7 +54,8 @@ std::vector<uint64_t> activePixelsPerBand(const Image& layer) {
     const uint64_t first = uint64_t{bandStart(rows, bands, b)} * layer.width();
     const uint64_t pixels = uint64_t{bandStart(rows, bands, b + 1)} * layer.width() - first;
     uint64_t empty = 0;
-    for (uint64_t word : emptyPixelMask(layer.bytes().data() + first * bpp, nullptr, pixels, bpp)) empty += std::popcount(word);
+    for (uint64_t word : emptyPixelMask(layer.bytes().data() + first * bpp, nullptr, pixels, bpp))
+      empty += std::popcount(word);
     counts[b] = pixels - empty;
   }
   return counts;

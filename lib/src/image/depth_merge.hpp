@@ -12,7 +12,8 @@ namespace sb::detail {
 #if defined(__x86_64__)
 // 8 RGBA8 pixels per step: one ordered less-than (false for NaN, like the scalar rule) and
 // two blends. The scalar select below is not vectorised by the compiler at -O2.
-__attribute__((target("avx2"))) inline uint64_t mergeNearerRgba8Avx2(uint8_t* colour, float* depth, const uint8_t* otherColour,
+__attribute__((target("avx2"))) inline uint64_t mergeNearerRgba8Avx2(uint8_t* colour, float* depth,
+                                                                     const uint8_t* otherColour,
                                                                      const float* otherDepth, uint64_t pixels) {
   uint64_t i = 0;
   for (; i + 8 <= pixels; i += 8) {
@@ -28,8 +29,8 @@ __attribute__((target("avx2"))) inline uint64_t mergeNearerRgba8Avx2(uint8_t* co
 }
 #endif
 
-inline void mergeNearer(uint8_t* colour, float* depth, const uint8_t* otherColour, const float* otherDepth, uint64_t pixels,
-                        uint32_t bytesPerPixel) {
+inline void mergeNearer(uint8_t* colour, float* depth, const uint8_t* otherColour, const float* otherDepth,
+                        uint64_t pixels, uint32_t bytesPerPixel) {
   if (bytesPerPixel == 4) {  // RGBA8 as 32-bit words (memcpy: no aliasing), a branch-free select
     uint64_t start = 0;
 #if defined(__x86_64__)
@@ -55,13 +56,15 @@ inline void mergeNearer(uint8_t* colour, float* depth, const uint8_t* otherColou
 }
 
 #if defined(__x86_64__)
-__attribute__((target("avx2"))) inline uint64_t nearerOrEmptyAvx2(const uint8_t* colour, const float* depth, uint64_t pixels, bool& all) {
+__attribute__((target("avx2"))) inline uint64_t nearerOrEmptyAvx2(const uint8_t* colour, const float* depth,
+                                                                  uint64_t pixels, bool& all) {
   const __m256 far = _mm256_set1_ps(1.0f);
   __m256i ok = _mm256_set1_epi32(-1);
   uint64_t i = 0;
   for (; i + 8 <= pixels; i += 8) {
     const __m256 z = _mm256_loadu_ps(depth + i);
-    const __m256i blank = _mm256_cmpeq_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(colour + 4 * i)), _mm256_setzero_si256());
+    const __m256i blank = _mm256_cmpeq_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(colour + 4 * i)),
+                                             _mm256_setzero_si256());
     const __m256 empty = _mm256_and_ps(_mm256_cmp_ps(z, far, _CMP_EQ_OQ), _mm256_castsi256_ps(blank));
     ok = _mm256_and_si256(ok, _mm256_castps_si256(_mm256_or_ps(_mm256_cmp_ps(z, far, _CMP_LT_OQ), empty)));
   }
@@ -87,7 +90,8 @@ inline bool nearerOrEmpty(const uint8_t* colour, const float* depth, uint64_t pi
 }
 
 #if defined(__x86_64__)
-__attribute__((target("avx2"))) inline uint64_t mergeInFrontRgba8Avx2(uint8_t* colour, float* depth, const uint8_t* frontColour,
+__attribute__((target("avx2"))) inline uint64_t mergeInFrontRgba8Avx2(uint8_t* colour, float* depth,
+                                                                      const uint8_t* frontColour,
                                                                       const uint8_t* frontDepth, uint64_t pixels) {
   uint64_t i = 0;
   for (; i + 8 <= pixels; i += 8) {
@@ -106,7 +110,8 @@ __attribute__((target("avx2"))) inline uint64_t mergeInFrontRgba8Avx2(uint8_t* c
 /// The same rule with the pixels already in place behind: a `front` pixel (RGBA8, its
 /// depth as unaligned bytes) replaces the kept one unless the kept one is strictly nearer,
 /// exactly as mergeNearer(front, kept) would leave front.
-inline void mergeInFrontRgba8(uint8_t* colour, float* depth, const uint8_t* frontColour, const uint8_t* frontDepth, uint64_t pixels) {
+inline void mergeInFrontRgba8(uint8_t* colour, float* depth, const uint8_t* frontColour, const uint8_t* frontDepth,
+                              uint64_t pixels) {
   uint64_t start = 0;
 #if defined(__x86_64__)
   if (__builtin_cpu_supports("avx2")) start = mergeInFrontRgba8Avx2(colour, depth, frontColour, frontDepth, pixels);
@@ -114,7 +119,10 @@ inline void mergeInFrontRgba8(uint8_t* colour, float* depth, const uint8_t* fron
   for (uint64_t i = start; i < pixels; ++i) {
     float front;
     std::memcpy(&front, frontDepth + 4 * i, 4);
-    if (!(depth[i] < front)) depth[i] = front, std::memcpy(colour + 4 * i, frontColour + 4 * i, 4);
+    if (!(depth[i] < front)) {
+      depth[i] = front;
+      std::memcpy(colour + 4 * i, frontColour + 4 * i, 4);
+    }
   }
 }
 

@@ -17,19 +17,23 @@ const char* pixelFormatName(PixelFormat format) { return format == PixelFormat::
 
 Image::Image(uint32_t width, uint32_t height, PixelFormat format) : width_(width), height_(height), format_(format) {
   if (width == 0 || height == 0) {
-    throw Error(ErrorCode::InvalidArgument, "image size must be positive, got " + std::to_string(width) + "x" + std::to_string(height));
+    throw Error(ErrorCode::InvalidArgument,
+                "image size must be positive, got " + std::to_string(width) + "x" + std::to_string(height));
   }
   pixels_.assign(pixelCount() * bytesPerPixel(format), 0);
 }
 
-Image::Image(uint32_t width, uint32_t height, PixelFormat format, std::span<const uint8_t> pixels, std::span<const float> depth)
+Image::Image(uint32_t width, uint32_t height, PixelFormat format, std::span<const uint8_t> pixels,
+             std::span<const float> depth)
     : width_(width), height_(height), format_(format) {
   if (width == 0 || height == 0) {
-    throw Error(ErrorCode::InvalidArgument, "image size must be positive, got " + std::to_string(width) + "x" + std::to_string(height));
+    throw Error(ErrorCode::InvalidArgument,
+                "image size must be positive, got " + std::to_string(width) + "x" + std::to_string(height));
   }
   if (pixels.size() != pixelCount() * bytesPerPixel(format) || (!depth.empty() && depth.size() != pixelCount())) {
-    throw Error(ErrorCode::InvalidArgument, "image: " + std::to_string(pixels.size()) + " pixel bytes and " + std::to_string(depth.size()) +
-                                                " depths for a " + std::to_string(width) + "x" + std::to_string(height) + " image");
+    throw Error(ErrorCode::InvalidArgument, "image: " + std::to_string(pixels.size()) + " pixel bytes and " +
+                                                std::to_string(depth.size()) + " depths for a " +
+                                                std::to_string(width) + "x" + std::to_string(height) + " image");
   }
   pixels_.assign(pixels.begin(), pixels.end());  // copied, never cleared first
   depth_.assign(depth.begin(), depth.end());
@@ -37,10 +41,13 @@ Image::Image(uint32_t width, uint32_t height, PixelFormat format, std::span<cons
 
 Image Image::unfilled(uint32_t width, uint32_t height, PixelFormat format) {
   if (width == 0 || height == 0) {
-    throw Error(ErrorCode::InvalidArgument, "image size must be positive, got " + std::to_string(width) + "x" + std::to_string(height));
+    throw Error(ErrorCode::InvalidArgument,
+                "image size must be positive, got " + std::to_string(width) + "x" + std::to_string(height));
   }
   Image image;
-  image.width_ = width, image.height_ = height, image.format_ = format;
+  image.width_ = width;
+  image.height_ = height;
+  image.format_ = format;
   image.pixels_.resize(image.pixelCount() * bytesPerPixel(format));  // left as the allocator found them
   return image;
 }
@@ -156,7 +163,8 @@ Image differenceImage(const Image& a, const Image& b) {
       }
       const glm::vec4 d = glm::abs(a.pixelValue(x, y) - b.pixelValue(x, y));
       const float m = std::max({d.r, d.g, d.b, d.a});
-      out.setPixelValue(x, y, m == 0.0f ? glm::vec4(0, 0, 0, 1) : glm::vec4(std::min(1.0f, 0.25f + m * 16.0f), 0, 0, 1));
+      out.setPixelValue(x, y,
+                        m == 0.0f ? glm::vec4(0, 0, 0, 1) : glm::vec4(std::min(1.0f, 0.25f + m * 16.0f), 0, 0, 1));
     }
   }
   return out;

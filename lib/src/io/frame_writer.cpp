@@ -7,7 +7,8 @@
 
 namespace sb {
 
-FrameWriter::FrameWriter(size_t maxWaiting) : maxWaiting_(std::max<size_t>(maxWaiting, 1)), thread_([this] { loop(); }) {}
+FrameWriter::FrameWriter(size_t maxWaiting)
+    : maxWaiting_(std::max<size_t>(maxWaiting, 1)), thread_([this] { loop(); }) {}
 
 FrameWriter::~FrameWriter() {
   {

@@ -128,17 +128,20 @@ GltfBuffers::GltfBuffers(std::string file, const tinygltf::Model& model) : file_
   for (size_t v = 0; v < model_.bufferViews.size(); ++v) {
     const auto& extensions = model_.bufferViews[v].extensions;
     for (const char* name : {"EXT_meshopt_compression", "KHR_meshopt_compression"}) {
-      if (const auto ext = extensions.find(name); ext != extensions.end()) compressed.emplace_back(int(v), &ext->second);
+      if (const auto ext = extensions.find(name); ext != extensions.end())
+        compressed.emplace_back(int(v), &ext->second);
     }
   }
   uint64_t total = 0;  // one budget for every decoded view: a tiny file may claim gigabytes
   for (const auto& [v, ext] : compressed) {
     total += uint64_t(std::max(intOf(*ext, "count", 0), 0)) * uint64_t(std::max(intOf(*ext, "byteStride", 0), 0));
     if (total > kMaxDecodedBytes)
-      fail("its EXT_meshopt_compression views would decode to more than " + std::to_string(kMaxDecodedBytes) + " bytes");
+      fail("its EXT_meshopt_compression views would decode to more than " + std::to_string(kMaxDecodedBytes) +
+           " bytes");
   }
   std::vector<std::vector<uint8_t>> out(compressed.size());
-  forEachInParallel(compressed.size(), [&](size_t i) { out[i] = decodeMeshopt(compressed[i].first, *compressed[i].second); });
+  forEachInParallel(compressed.size(),
+                    [&](size_t i) { out[i] = decodeMeshopt(compressed[i].first, *compressed[i].second); });
   for (size_t i = 0; i < compressed.size(); ++i) decoded_[compressed[i].first] = std::move(out[i]);
 }
 
@@ -173,14 +176,16 @@ void GltfBuffers::fail(const std::string& problem) const { throw LoadError(file_
 std::vector<uint8_t> GltfBuffers::decodeMeshopt(int v, const tinygltf::Value& ext) const {
   const std::string what = "buffer view " + std::to_string(v) + " (EXT_meshopt_compression)";
   if (!ext.IsObject()) fail(what + ": the extension is not an object");
-  const int buffer = intOf(ext, "buffer", -1), offset = intOf(ext, "byteOffset", 0), length = intOf(ext, "byteLength", -1);
+  const int buffer = intOf(ext, "buffer", -1), offset = intOf(ext, "byteOffset", 0),
+            length = intOf(ext, "byteLength", -1);
   const int stride = intOf(ext, "byteStride", -1), count = intOf(ext, "count", -1);
   const std::string mode = stringOf(ext, "mode", ""), filter = stringOf(ext, "filter", "NONE");
   if (buffer < 0 || buffer >= int(model_.buffers.size())) fail(what + " refers to a missing buffer");
   if (offset < 0 || length < 0 || stride <= 0 || count < 0)
     fail(what + ": byteOffset, byteLength, byteStride or count is missing or negative");
   const std::vector<unsigned char>& source = model_.buffers[size_t(buffer)].data;
-  if (uint64_t(offset) + uint64_t(length) > source.size()) fail(what + " reads past the end of buffer " + std::to_string(buffer));
+  if (uint64_t(offset) + uint64_t(length) > source.size())
+    fail(what + " reads past the end of buffer " + std::to_string(buffer));
   const uint64_t bytes = uint64_t(count) * uint64_t(stride);
   if (bytes > kMaxDecodedBytes) fail(what + " would decode to " + std::to_string(bytes) + " bytes");
   if (bytes != model_.bufferViews[size_t(v)].byteLength) {
@@ -191,13 +196,15 @@ std::vector<uint8_t> GltfBuffers::decodeMeshopt(int v, const tinygltf::Value& ex
   const unsigned char* src = source.data() + offset;
   int status = -1;
   if (mode == "ATTRIBUTES") {
-    if (stride % 4 != 0 || stride > 256) fail(what + ": attribute stride " + std::to_string(stride) + " is not a multiple of 4 up to 256");
+    if (stride % 4 != 0 || stride > 256)
+      fail(what + ": attribute stride " + std::to_string(stride) + " is not a multiple of 4 up to 256");
     status = meshopt_decodeVertexBuffer(out.data(), size_t(count), size_t(stride), src, size_t(length));
   } else if (mode == "TRIANGLES" || mode == "INDICES") {
     if (stride != 2 && stride != 4) fail(what + ": index stride " + std::to_string(stride) + " is neither 2 nor 4");
     if (mode == "TRIANGLES" && count % 3 != 0) fail(what + ": a triangle index count that is not a multiple of 3");
-    status = mode == "TRIANGLES" ? meshopt_decodeIndexBuffer(out.data(), size_t(count), size_t(stride), src, size_t(length))
-                                 : meshopt_decodeIndexSequence(out.data(), size_t(count), size_t(stride), src, size_t(length));
+    status = mode == "TRIANGLES"
+                 ? meshopt_decodeIndexBuffer(out.data(), size_t(count), size_t(stride), src, size_t(length))
+                 : meshopt_decodeIndexSequence(out.data(), size_t(count), size_t(stride), src, size_t(length));
   } else {
     fail(what + ": unknown mode '" + mode + "'");
   }
@@ -231,7 +238,10 @@ std::pair<const uint8_t*, size_t> GltfBuffers::bufferView(int v, const std::stri
 GltfBuffers::Raw GltfBuffers::raw(int a, const std::string& what) const {
   if (a < 0 || a >= int(model_.accessors.size())) fail(what + " refers to a missing accessor");
   const tinygltf::Accessor& acc = model_.accessors[size_t(a)];
-  Raw r{.componentType = acc.componentType, .components = gltfComponentCount(acc.type), .normalized = acc.normalized, .count = acc.count};
+  Raw r{.componentType = acc.componentType,
+        .components = gltfComponentCount(acc.type),
+        .normalized = acc.normalized,
+        .count = acc.count};
   const size_t size = gltfComponentSize(acc.componentType);
   const size_t element = size * size_t(std::max(r.components, 0));
   if (element == 0) fail(what + " has an unsupported component type or shape");
@@ -241,17 +251,21 @@ GltfBuffers::Raw GltfBuffers::raw(int a, const std::string& what) const {
     const auto [data, length] = bufferView(acc.bufferView, what);
     const tinygltf::BufferView& bv = model_.bufferViews[size_t(acc.bufferView)];
     const size_t stride = bv.byteStride ? bv.byteStride : element;
-    if (stride < element || stride > 252) fail(what + ": byte stride " + std::to_string(stride) + " is not between an element and 252");
-    const uint64_t span = acc.count == 0 ? 0 : uint64_t{stride} * (acc.count - 1) + element;  // count and stride are bounded
+    if (stride < element || stride > 252)
+      fail(what + ": byte stride " + std::to_string(stride) + " is not between an element and 252");
+    const uint64_t span =
+        acc.count == 0 ? 0 : uint64_t{stride} * (acc.count - 1) + element;  // count and stride are bounded
     if (acc.byteOffset > length || span > length - acc.byteOffset) fail(what + " reads past the end of its buffer");
-    for (size_t i = 0; i < acc.count; ++i) std::memcpy(r.bytes.data() + i * element, data + acc.byteOffset + i * stride, element);
+    for (size_t i = 0; i < acc.count; ++i)
+      std::memcpy(r.bytes.data() + i * element, data + acc.byteOffset + i * stride, element);
   }
   if (acc.sparse.isSparse) {
     const auto& s = acc.sparse;
     if (s.count < 1 || uint64_t(s.count) > acc.count) fail(what + ": a sparse count of " + std::to_string(s.count));
     const size_t indexSize = gltfComponentSize(s.indices.componentType);
     if (indexSize == 0 || s.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
-        s.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE || s.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT) {
+        s.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
+        s.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT) {
       fail(what + ": sparse indices must be unsigned byte, short or int");
     }
     const auto [indexData, indexLength] = bufferView(s.indices.bufferView, what + " (sparse indices)");
@@ -269,7 +283,8 @@ GltfBuffers::Raw GltfBuffers::raw(int a, const std::string& what) const {
         fail(what + ": sparse index " + std::to_string(index) + " is out of range or out of order");
       }
       previous = index;
-      std::memcpy(r.bytes.data() + size_t(index) * element, valueData + s.values.byteOffset + size_t(k) * element, element);
+      std::memcpy(r.bytes.data() + size_t(index) * element, valueData + s.values.byteOffset + size_t(k) * element,
+                  element);
     }
   }
   return r;
@@ -278,16 +293,22 @@ GltfBuffers::Raw GltfBuffers::raw(int a, const std::string& what) const {
 AccessorReader AccessorReader::overFloats(const std::vector<float>& values, int components) {
   AccessorReader r;
   r.data_ = reinterpret_cast<const uint8_t*>(values.data());
-  r.componentType_ = TINYGLTF_COMPONENT_TYPE_FLOAT, r.components_ = components, r.componentSize_ = 4;
-  r.stride_ = 4 * size_t(components), r.count_ = components > 0 ? values.size() / size_t(components) : 0;
+  r.componentType_ = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  r.components_ = components;
+  r.componentSize_ = 4;
+  r.stride_ = 4 * size_t(components);
+  r.count_ = components > 0 ? values.size() / size_t(components) : 0;
   return r;
 }
 
 AccessorReader AccessorReader::overIntegers(const std::vector<uint32_t>& values) {
   AccessorReader r;
   r.data_ = reinterpret_cast<const uint8_t*>(values.data());
-  r.componentType_ = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, r.components_ = 1, r.componentSize_ = 4;
-  r.stride_ = 4, r.count_ = values.size();
+  r.componentType_ = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  r.components_ = 1;
+  r.componentSize_ = 4;
+  r.stride_ = 4;
+  r.count_ = values.size();
   return r;
 }
 
@@ -309,12 +330,16 @@ AccessorReader GltfBuffers::reader(int a, const std::string& what, const std::ve
   if (std::find(allowed.begin(), allowed.end(), acc.componentType) == allowed.end())
     fail(what + " may not be " + typeName(acc.componentType));
   AccessorReader r;
-  r.componentType_ = acc.componentType, r.components_ = gltfComponentCount(acc.type), r.normalized_ = acc.normalized;
-  r.componentSize_ = gltfComponentSize(acc.componentType), r.count_ = acc.count;
+  r.componentType_ = acc.componentType;
+  r.components_ = gltfComponentCount(acc.type);
+  r.normalized_ = acc.normalized;
+  r.componentSize_ = gltfComponentSize(acc.componentType);
+  r.count_ = acc.count;
   const size_t element = r.componentSize_ * size_t(std::max(r.components_, 0));
   if (acc.sparse.isSparse || acc.bufferView < 0) {
     r.owned_ = std::make_shared<const std::vector<uint8_t>>(raw(a, what).bytes);
-    r.data_ = r.owned_->data(), r.stride_ = element;
+    r.data_ = r.owned_->data();
+    r.stride_ = element;
     return r;
   }
   if (element == 0) fail(what + " has an unsupported component type or shape");
@@ -322,15 +347,17 @@ AccessorReader GltfBuffers::reader(int a, const std::string& what, const std::ve
   const auto [data, length] = bufferView(acc.bufferView, what);
   const tinygltf::BufferView& bv = model_.bufferViews[size_t(acc.bufferView)];
   const size_t stride = bv.byteStride ? bv.byteStride : element;
-  if (stride < element || stride > 252) fail(what + ": byte stride " + std::to_string(stride) + " is not between an element and 252");
+  if (stride < element || stride > 252)
+    fail(what + ": byte stride " + std::to_string(stride) + " is not between an element and 252");
   const uint64_t span = acc.count == 0 ? 0 : uint64_t{stride} * (acc.count - 1) + element;
   if (acc.byteOffset > length || span > length - acc.byteOffset) fail(what + " reads past the end of its buffer");
-  r.data_ = data + acc.byteOffset, r.stride_ = stride;
+  r.data_ = data + acc.byteOffset;
+  r.stride_ = stride;
   return r;
 }
 
-AccessorReader GltfBuffers::floatReader(int a, const std::string& what, const std::vector<int>& allowed, const std::vector<int>& components,
-                                        bool alwaysNormalized) const {
+AccessorReader GltfBuffers::floatReader(int a, const std::string& what, const std::vector<int>& allowed,
+                                        const std::vector<int>& components, bool alwaysNormalized) const {
   AccessorReader r = reader(a, what, allowed);
   r.normalized_ = r.normalized_ || alwaysNormalized;
   if (std::find(components.begin(), components.end(), r.components_) == components.end()) {
@@ -345,8 +372,8 @@ AccessorReader GltfBuffers::integerReader(int a, const std::string& what, const 
 
 int GltfBuffers::componentsOf(int a) const { return gltfComponentCount(model_.accessors.at(size_t(a)).type); }
 
-std::vector<float> GltfBuffers::floats(int a, const std::string& what, const std::vector<int>& allowed, const std::vector<int>& components,
-                                       bool alwaysNormalized) const {
+std::vector<float> GltfBuffers::floats(int a, const std::string& what, const std::vector<int>& allowed,
+                                       const std::vector<int>& components, bool alwaysNormalized) const {
   const AccessorReader r = floatReader(a, what, allowed, components, alwaysNormalized);
   std::vector<float> out(r.count() * size_t(r.components()));
   for (size_t i = 0; i < r.count(); ++i)

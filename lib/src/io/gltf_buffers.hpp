@@ -15,9 +15,9 @@
 namespace sb::detail {
 
 /// glTF component types, short (the loader's allowed-type lists).
-constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT, kByte = TINYGLTF_COMPONENT_TYPE_BYTE, kUByte = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-              kShort = TINYGLTF_COMPONENT_TYPE_SHORT, kUShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-              kUInt = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT, kByte = TINYGLTF_COMPONENT_TYPE_BYTE,
+              kUByte = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, kShort = TINYGLTF_COMPONENT_TYPE_SHORT,
+              kUShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, kUInt = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
 
 /// Random access to one accessor's elements, read in place from its buffer view (a
 /// sparse or view-less accessor is materialised first), converted as GltfBuffers::floats
@@ -55,13 +55,13 @@ class GltfBuffers {
   /// divided to [0, 1] or [-1, 1] when normalized). allowed lists the accepted component
   /// types; components the accepted shapes' component counts (e.g. {3, 4}).
   /// alwaysNormalized: integers are normalized whatever the accessor says (colours, weights).
-  std::vector<float> floats(int a, const std::string& what, const std::vector<int>& allowed, const std::vector<int>& components,
-                            bool alwaysNormalized = false) const;
+  std::vector<float> floats(int a, const std::string& what, const std::vector<int>& allowed,
+                            const std::vector<int>& components, bool alwaysNormalized = false) const;
   /// Accessor a as unsigned integers (indices, joints), SCALAR or VECn.
   std::vector<uint32_t> integers(int a, const std::string& what, const std::vector<int>& allowed) const;
   /// Accessor a for reading element by element, with the checks of floats.
-  AccessorReader floatReader(int a, const std::string& what, const std::vector<int>& allowed, const std::vector<int>& components,
-                             bool alwaysNormalized = false) const;
+  AccessorReader floatReader(int a, const std::string& what, const std::vector<int>& allowed,
+                             const std::vector<int>& components, bool alwaysNormalized = false) const;
   /// Accessor a for reading element by element, with the checks of integers.
   AccessorReader integerReader(int a, const std::string& what, const std::vector<int>& allowed) const;
   /// Components per element of accessor a (after the checks of floats/integers).

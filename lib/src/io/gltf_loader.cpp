@@ -22,7 +22,7 @@
 #include "io/gltf_pieces.hpp"
 #include "io/gltf_primitive.hpp"
 #include "io/gltf_schema_check.hpp"
-#include "io/stopwatch.hpp"
+#include "support/stopwatch.hpp"
 #include "scene/memory_budget.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/model_loading.hpp"
@@ -43,12 +43,18 @@ constexpr int kMaxNodeDepth = 256;
 constexpr uint64_t kMaxWholeTriangles = (uint64_t{1} << 30) / 3, kMaxSpreadTriangles = (uint64_t{1} << 34) / 3;
 
 // Textures are not drawn: accept the bytes without decoding them.
-bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; }
+bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
 
 class GltfFlattener {
  public:
   GltfFlattener(const std::filesystem::path& path, const tinygltf::Model& model, Scene& scene)
-      : file_(path.string()), model_(model), scene_(scene), buffers_(path.string(), model), onStack_(model.nodes.size(), 0) {}
+      : file_(path.string()),
+        model_(model),
+        scene_(scene),
+        buffers_(path.string(), model),
+        onStack_(model.nodes.size(), 0) {}
 
   // Materials, parents and the expanded size checked, Draco streams decoded: all a walk needs.
   void prepare(bool wholeSceneHeld) {
@@ -61,8 +67,8 @@ class GltfFlattener {
         // The node hierarchy is a set of trees (glTF 2.0): a second parent would repeat a
         // subtree, and chains of them multiply the work beyond any file size.
         if (parents_[size_t(c)] >= 0)
-          fail("node " + std::to_string(c) + " has two parents (nodes " + std::to_string(parents_[size_t(c)]) + " and " +
-               std::to_string(n) + ")");
+          fail("node " + std::to_string(c) + " has two parents (nodes " + std::to_string(parents_[size_t(c)]) +
+               " and " + std::to_string(n) + ")");
         parents_[size_t(c)] = int(n);
       }
     checkExpandedSceneFits(wholeSceneHeld);  // before anything is decoded
@@ -105,7 +111,8 @@ class GltfFlattener {
       const double element = std::max(0, tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType))) *
                              std::max(0, tinygltf::GetNumComponentsInType(uint32_t(a.type)));
       const double stride = view.byteStride > 0 ? double(view.byteStride) : element;
-      const bool fits = a.count == 0 || double(a.byteOffset) + double(a.count - 1) * stride + element <= double(view.byteLength);
+      const bool fits =
+          a.count == 0 || double(a.byteOffset) + double(a.count - 1) * stride + element <= double(view.byteLength);
       return fits ? double(a.count) : 0.0;
     };
     auto add = [&](auto& self, int index, int depth) -> void {
@@ -117,7 +124,8 @@ class GltfFlattener {
         if (ext != node.extensions.end() && ext->second.IsObject() && ext->second.Has("attributes")) {
           const tinygltf::Value& attributes = ext->second.Get("attributes");
           for (const char* name : {"TRANSLATION", "ROTATION", "SCALE"})
-            if (attributes.IsObject() && attributes.Has(name) && (attributes.Get(name).IsInt() || attributes.Get(name).IsNumber()))
+            if (attributes.IsObject() && attributes.Has(name) &&
+                (attributes.Get(name).IsInt() || attributes.Get(name).IsNumber()))
               copies = std::max(copies, count(attributes.Get(name).GetNumberAsInt()));
         }
         for (const tinygltf::Primitive& p : model_.meshes[size_t(node.mesh)].primitives) {
@@ -130,7 +138,8 @@ class GltfFlattener {
       for (int child : node.children) self(self, child, depth + 1);
     };
     for (int root : rootNodes()) add(add, root, 0);
-    if (wholeSceneHeld) detail::checkSceneFits(uint64_t(std::min(vertices, 1e18)), uint64_t(std::min(indices, 1e18)), file_);
+    if (wholeSceneHeld)
+      detail::checkSceneFits(uint64_t(std::min(vertices, 1e18)), uint64_t(std::min(indices, 1e18)), file_);
     checkTriangles(indices / 3, wholeSceneHeld);
   }
 
@@ -139,7 +148,9 @@ class GltfFlattener {
 
   std::vector<int> rootNodes() const {
     if (!model_.scenes.empty()) {
-      const int chosen = model_.defaultScene >= 0 && model_.defaultScene < static_cast<int>(model_.scenes.size()) ? model_.defaultScene : 0;
+      const int chosen = model_.defaultScene >= 0 && model_.defaultScene < static_cast<int>(model_.scenes.size())
+                             ? model_.defaultScene
+                             : 0;
       return model_.scenes[static_cast<size_t>(chosen)].nodes;
     }
     // No scene list: every node that is nobody's child is a root.
@@ -166,7 +177,8 @@ class GltfFlattener {
         const tinygltf::Value& d = sg->second.Get("diffuseFactor");
         if (!d.IsArray() || d.ArrayLen() != 4) fail("material '" + m.name + "': diffuseFactor must be 4 numbers");
         for (int c = 0; c < 4; ++c) {
-          if (!d.Get(c).IsNumber() && !d.Get(c).IsInt()) fail("material '" + m.name + "': diffuseFactor must be 4 numbers");
+          if (!d.Get(c).IsNumber() && !d.Get(c).IsInt())
+            fail("material '" + m.name + "': diffuseFactor must be 4 numbers");
           out.baseColor[c] = static_cast<float>(d.Get(c).GetNumberAsDouble());
         }
       }
@@ -193,10 +205,14 @@ class GltfFlattener {
       finite(node.matrix);
       return glm::make_mat4(node.matrix.data());  // glTF and glm are both column-major
     }
-    finite(node.translation), finite(node.rotation), finite(node.scale);
+    finite(node.translation);
+    finite(node.rotation);
+    finite(node.scale);
     glm::dmat4 m(1.0);
-    if (node.translation.size() == 3) m = glm::translate(m, glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
-    if (node.rotation.size() == 4) m *= glm::mat4_cast(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
+    if (node.translation.size() == 3)
+      m = glm::translate(m, glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
+    if (node.rotation.size() == 4)
+      m *= glm::mat4_cast(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
     if (node.scale.size() == 3) m = glm::scale(m, glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
     return m;
   }
@@ -217,7 +233,8 @@ class GltfFlattener {
   }
 
   void visitMesh(const tinygltf::Node& node, int index, const glm::dmat4& world, const Visitor& visitor) {
-    if (node.mesh >= static_cast<int>(model_.meshes.size())) fail("node " + std::to_string(index) + " refers to a missing mesh");
+    if (node.mesh >= static_cast<int>(model_.meshes.size()))
+      fail("node " + std::to_string(index) + " refers to a missing mesh");
     const std::vector<glm::dmat4> joints = node.skin >= 0 ? jointMatrices(node.skin, index) : std::vector<glm::dmat4>{};
     // A skinned mesh ignores its own node's transform (glTF 2.0, 3.7.3.3): joints place it.
     const std::vector<glm::dmat4> placements = instances(node, index, node.skin >= 0 ? glm::dmat4(1.0) : world);
@@ -246,7 +263,8 @@ class GltfFlattener {
   }
 
   void camera(const tinygltf::Node& node, const glm::dmat4& world) {
-    if (node.camera >= static_cast<int>(model_.cameras.size())) fail("node '" + node.name + "' refers to a missing camera");
+    if (node.camera >= static_cast<int>(model_.cameras.size()))
+      fail("node '" + node.name + "' refers to a missing camera");
     const tinygltf::Camera& c = model_.cameras[static_cast<size_t>(node.camera)];
     if (c.type != "perspective") return;  // orthographic viewpoints are not offered
     SceneCamera out;
@@ -291,7 +309,8 @@ class GltfFlattener {
   // World transform of any node, through its parents (joints need not be in the scene).
   glm::dmat4 globalTransform(int node, int depth = 0) const {
     if (depth > kMaxNodeDepth)
-      fail("the node hierarchy above node " + std::to_string(node) + " is deeper than " + std::to_string(kMaxNodeDepth) + " (a cycle?)");
+      fail("the node hierarchy above node " + std::to_string(node) + " is deeper than " +
+           std::to_string(kMaxNodeDepth) + " (a cycle?)");
     const glm::dmat4 local = localTransform(model_.nodes[size_t(node)], node);
     const int parent = parents_[size_t(node)];
     return parent < 0 ? local : globalTransform(parent, depth + 1) * local;
@@ -304,15 +323,18 @@ class GltfFlattener {
     if (skin.joints.empty()) fail("skin " + std::to_string(s) + " has no joints");
     std::vector<float> inverseBind;
     if (skin.inverseBindMatrices >= 0) {
-      inverseBind = buffers_.floats(skin.inverseBindMatrices, "skin " + std::to_string(s) + " inverseBindMatrices", {kFloat}, {16});
+      inverseBind = buffers_.floats(skin.inverseBindMatrices, "skin " + std::to_string(s) + " inverseBindMatrices",
+                                    {kFloat}, {16});
       if (inverseBind.size() != skin.joints.size() * 16)
         fail("skin " + std::to_string(s) + " has one inverse bind matrix per joint too few or many");
     }
     std::vector<glm::dmat4> out;
     for (size_t j = 0; j < skin.joints.size(); ++j) {
       const int joint = skin.joints[j];
-      if (joint < 0 || joint >= int(model_.nodes.size())) fail("skin " + std::to_string(s) + " refers to a missing joint node");
-      const glm::dmat4 bind = inverseBind.empty() ? glm::dmat4(1.0) : glm::dmat4(glm::make_mat4(inverseBind.data() + j * 16));
+      if (joint < 0 || joint >= int(model_.nodes.size()))
+        fail("skin " + std::to_string(s) + " refers to a missing joint node");
+      const glm::dmat4 bind =
+          inverseBind.empty() ? glm::dmat4(1.0) : glm::dmat4(glm::make_mat4(inverseBind.data() + j * 16));
       out.push_back(globalTransform(joint) * bind);
     }
     return out;
@@ -332,10 +354,13 @@ class GltfFlattener {
     if (attributes.Has("TRANSLATION"))
       t = buffers_.floats(attributes.Get("TRANSLATION").GetNumberAsInt(), what + " TRANSLATION", anyNumber, {3});
     if (attributes.Has("ROTATION"))
-      r = buffers_.floats(attributes.Get("ROTATION").GetNumberAsInt(), what + " ROTATION", {kFloat, kByte, kShort}, {4});
-    if (attributes.Has("SCALE")) s = buffers_.floats(attributes.Get("SCALE").GetNumberAsInt(), what + " SCALE", anyNumber, {3});
+      r = buffers_.floats(attributes.Get("ROTATION").GetNumberAsInt(), what + " ROTATION", {kFloat, kByte, kShort},
+                          {4});
+    if (attributes.Has("SCALE"))
+      s = buffers_.floats(attributes.Get("SCALE").GetNumberAsInt(), what + " SCALE", anyNumber, {3});
     const size_t count = std::max({t.size() / 3, r.size() / 4, s.size() / 3});
-    if ((!t.empty() && t.size() / 3 != count) || (!r.empty() && r.size() / 4 != count) || (!s.empty() && s.size() / 3 != count)) {
+    if ((!t.empty() && t.size() / 3 != count) || (!r.empty() && r.size() / 4 != count) ||
+        (!s.empty() && s.size() / 3 != count)) {
       fail(what + ": its attributes have different counts");
     }
     std::vector<glm::dmat4> out;
@@ -343,7 +368,8 @@ class GltfFlattener {
     for (size_t i = 0; i < count; ++i) {
       glm::dmat4 m(1.0);
       if (!t.empty()) m = glm::translate(m, glm::dvec3(t[3 * i], t[3 * i + 1], t[3 * i + 2]));
-      if (!r.empty()) m *= glm::mat4_cast(glm::normalize(glm::dquat(r[4 * i + 3], r[4 * i], r[4 * i + 1], r[4 * i + 2])));
+      if (!r.empty())
+        m *= glm::mat4_cast(glm::normalize(glm::dquat(r[4 * i + 3], r[4 * i], r[4 * i + 1], r[4 * i + 2])));
       if (!s.empty()) m = glm::scale(m, glm::dvec3(s[3 * i], s[3 * i + 1], s[3 * i + 2]));
       for (int c = 0; c < 4; ++c)
         for (int k = 0; k < 4; ++k)
@@ -378,15 +404,17 @@ Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize, LoadTiming
   const std::string base = path.parent_path().string();
   try {
     const auto* data = reinterpret_cast<const unsigned char*>(file.bytes.data());
-    ok = file.binary
-             ? loader.LoadBinaryFromMemory(&model, &error, &warning, data, static_cast<unsigned>(file.bytes.size()), base)
-             : loader.LoadASCIIFromString(&model, &error, &warning, file.bytes.data(), static_cast<unsigned>(file.bytes.size()), base);
+    ok = file.binary ? loader.LoadBinaryFromMemory(&model, &error, &warning, data,
+                                                   static_cast<unsigned>(file.bytes.size()), base)
+                     : loader.LoadASCIIFromString(&model, &error, &warning, file.bytes.data(),
+                                                  static_cast<unsigned>(file.bytes.size()), base);
   } catch (const std::exception& e) {
     throw LoadError(path.string(), std::string("not a readable glTF file: ") + e.what());
   }
   if (!ok) {
     while (!error.empty() && (error.back() == '\n' || error.back() == ' ')) error.pop_back();
-    throw LoadError(path.string(), "not a readable glTF file: " + (error.empty() ? std::string("unknown error") : error));
+    throw LoadError(path.string(),
+                    "not a readable glTF file: " + (error.empty() ? std::string("unknown error") : error));
   }
   const double parseMs = clock.lap();
   Scene scene;
@@ -398,8 +426,9 @@ Scene loadGltf(const std::filesystem::path& path, uint32_t groupSize, LoadTiming
     GltfFlattener flattener(path, model, scene);
     flattener.prepare(/*wholeSceneHeld=*/!hold);
     detail::GltfPieces pieces(groupSize);
-    flattener.walk(
-        {.wants = [](uint64_t) { return true; }, .take = [&](uint64_t, PlacedPrimitive& placed) { pieces.add(placed); }, .cameras = true});
+    flattener.walk({.wants = [](uint64_t) { return true; },
+                    .take = [&](uint64_t, PlacedPrimitive& placed) { pieces.add(placed); },
+                    .cameras = true});
     if (pieces.pieces().empty()) throw LoadError(path.string(), "the scene has no triangles to draw");
     readMs = clock.lap();
     pieces.place(detail::placePieceGroups(scene, pieces.pieces(), groupSize, hold));

@@ -17,7 +17,8 @@ constexpr uint32_t kChunkTriangles = kCostCellTriangles;
 // Each vertex of the chunk once, in the order of first use; calls put(k, v) for its
 // k-th vertex v and index(i, k) for its i-th index. mark: per span vertex, all unset.
 template <class PutVertex, class PutIndex>
-uint32_t forChunkVertices(const Scene& span, const DrawGroup& chunk, std::vector<uint32_t>& mark, PutVertex put, PutIndex index) {
+uint32_t forChunkVertices(const Scene& span, const DrawGroup& chunk, std::vector<uint32_t>& mark, PutVertex put,
+                          PutIndex index) {
   uint32_t next = 0;
   for (uint32_t i = 0; i < chunk.indexCount; ++i) {
     const uint32_t v = span.indices[chunk.firstIndex + i];
@@ -31,13 +32,16 @@ uint32_t forChunkVertices(const Scene& span, const DrawGroup& chunk, std::vector
 }  // namespace
 
 void GltfPieces::chunk(const PlacedPrimitive& instance, size_t first, size_t end, bool withNormals) {
-  span_.vertices.clear(), span_.indices.clear(), span_.groups.clear();
+  span_.vertices.clear();
+  span_.indices.clear();
+  span_.groups.clear();
   instance.appendTriangles(first, end, withNormals, span_, seen_);
   if (span_.indices.empty()) return;
   if (groupSize_ != kOneGroupInFileOrder) return buildSpatialGroups(span_, kChunkTriangles);
   DrawGroup whole{.indexCount = uint32_t(span_.indices.size())};
   for (const Vertex& v : span_.vertices) whole.bounds.extend(v.position);
-  for (int k = 0; k < 3; ++k) whole.translucent = whole.translucent || (span_.vertices[span_.indices[size_t(k)]].color >> 24) < 255u;
+  for (int k = 0; k < 3; ++k)
+    whole.translucent = whole.translucent || (span_.vertices[span_.indices[size_t(k)]].color >> 24) < 255u;
   span_.groups.push_back(whole);
 }
 
@@ -54,7 +58,8 @@ void GltfPieces::add(const PlacedPrimitive& instance) {
       if (pieces_.size() == UINT32_MAX) throw Error(ErrorCode::InvalidArgument, "a glTF scene of more than 4G pieces");
       const uint32_t vertices = forChunkVertices(
           span_, c, mark, [](uint32_t, uint32_t) {}, [](uint32_t, uint32_t) {});
-      pieces_.push_back({.bounds = c.bounds, .triangles = c.indexCount / 3, .vertices = vertices, .translucent = c.translucent});
+      pieces_.push_back(
+          {.bounds = c.bounds, .triangles = c.indexCount / 3, .vertices = vertices, .translucent = c.translucent});
     }
   }
 }
@@ -87,7 +92,8 @@ void GltfPieces::fill(uint64_t instance, PlacedPrimitive& placed, Scene& scene) 
     chunk(placed, first, std::min(placed.triangleCount(), first + kSpanTriangles), /*withNormals=*/true);
     const uint32_t firstPiece = spanFirstPiece_[s];
     const uint32_t end = s + 1 < spanFirstPiece_.size() ? spanFirstPiece_[s + 1] : uint32_t(pieces_.size());
-    if (span_.groups.size() != end - firstPiece) throw Error(ErrorCode::Internal, "a glTF span cut into other chunks the second time");
+    if (span_.groups.size() != end - firstPiece)
+      throw Error(ErrorCode::Internal, "a glTF span cut into other chunks the second time");
     mark.assign(span_.vertices.size(), PlacedPrimitive::kUnseen);
     for (uint32_t c = 0; c < span_.groups.size(); ++c) {
       const PiecePlacement at = placements_[firstPiece + c];
@@ -96,7 +102,8 @@ void GltfPieces::fill(uint64_t instance, PlacedPrimitive& placed, Scene& scene) 
       const Piece& piece = pieces_[firstPiece + c];
       const DrawGroup& chunk = span_.groups[c];
       const auto ignore = [](uint32_t, uint32_t) {};
-      if (chunk.indexCount != 3 * piece.triangles || forChunkVertices(span_, chunk, mark, ignore, ignore) != piece.vertices)
+      if (chunk.indexCount != 3 * piece.triangles ||
+          forChunkVertices(span_, chunk, mark, ignore, ignore) != piece.vertices)
         throw Error(ErrorCode::Internal, "a glTF chunk has other triangles or vertices the second time");
       forChunkVertices(
           span_, chunk, mark, [&](uint32_t k, uint32_t v) { scene.vertices[at.firstVertex + k] = span_.vertices[v]; },

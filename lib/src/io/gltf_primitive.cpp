@@ -31,7 +31,8 @@ std::array<uint32_t, 3> PrimitiveSource::triangle(size_t t) const {
 PrimitiveSource readPrimitive(const GltfBuffers& buffers, const tinygltf::Primitive& p, const DracoPrimitive* draco,
                               const std::string& file, const std::string& what) {
   auto fail = [&](const std::string& problem) { throw LoadError(file, problem); };
-  if (p.mode > TINYGLTF_MODE_TRIANGLE_FAN || p.mode < -1) fail("primitive mode " + std::to_string(p.mode) + " is not valid glTF");
+  if (p.mode > TINYGLTF_MODE_TRIANGLE_FAN || p.mode < -1)
+    fail("primitive mode " + std::to_string(p.mode) + " is not valid glTF");
   PrimitiveSource s;
   s.mode = p.mode;
   if (draco) {
@@ -80,22 +81,30 @@ PrimitiveSource readPrimitive(const GltfBuffers& buffers, const tinygltf::Primit
     if (has && r.count() != count)
       fail(std::string(name) + " has " + std::to_string(r.count()) + " elements, POSITION " + std::to_string(count));
   };
-  sameCount(s.hasNormals, s.normals, "NORMAL"), sameCount(s.hasColors, s.colors, "COLOR_0");
-  sameCount(s.hasWeights, s.weights, "WEIGHTS_0"), sameCount(s.hasJoints, s.joints, "JOINTS_0");
+  sameCount(s.hasNormals, s.normals, "NORMAL");
+  sameCount(s.hasColors, s.colors, "COLOR_0");
+  sameCount(s.hasWeights, s.weights, "WEIGHTS_0");
+  sameCount(s.hasJoints, s.joints, "JOINTS_0");
   if (!s.implicitCorners) {
     for (size_t i = 0; i < s.corners.count(); ++i)
       if (const uint32_t v = s.corners.integer(i); v >= count)
-        fail("index " + std::to_string(v) + " at position " + std::to_string(i) + " is out of range (" + std::to_string(count) +
-             " vertices)");
+        fail("index " + std::to_string(v) + " at position " + std::to_string(i) + " is out of range (" +
+             std::to_string(count) + " vertices)");
   }
   const size_t corners = s.implicitCorners ? count : s.corners.count();
-  if (isList(s.mode) && corners % 3 != 0) fail("a triangle list has " + std::to_string(corners) + " indices, not a multiple of 3");
+  if (isList(s.mode) && corners % 3 != 0)
+    fail("a triangle list has " + std::to_string(corners) + " indices, not a multiple of 3");
   return s;
 }
 
 PlacedPrimitive::PlacedPrimitive(const PrimitiveSource& source, const Material& material, const glm::dmat4& world,
                                  std::vector<glm::dmat4> joints, std::string file, std::string what)
-    : source_(source), material_(material), world_(world), joints_(std::move(joints)), file_(std::move(file)), what_(std::move(what)) {
+    : source_(source),
+      material_(material),
+      world_(world),
+      joints_(std::move(joints)),
+      file_(std::move(file)),
+      what_(std::move(what)) {
   const glm::dmat3 linear(world_);
   normalMatrix_ = glm::transpose(glm::inverse(linear));
   const size_t count = source_.vertexCount();
@@ -124,8 +133,10 @@ glm::dmat4 PlacedPrimitive::skinMatrix(uint32_t v) const {
     if (w == 0.0) continue;
     const uint32_t joint = source_.joints.integer(v, k);
     if (joint >= joints_.size())
-      fail(what_ + ": vertex " + std::to_string(v) + " names joint " + std::to_string(joint) + " of " + std::to_string(joints_.size()));
-    m += w * joints_[joint], sum += w;
+      fail(what_ + ": vertex " + std::to_string(v) + " names joint " + std::to_string(joint) + " of " +
+           std::to_string(joints_.size()));
+    m += w * joints_[joint];
+    sum += w;
   }
   return sum > 0.0 ? m : glm::dmat4(1.0);  // no weights: the bind pose
 }
@@ -190,7 +201,8 @@ Vertex PlacedPrimitive::vertex(uint32_t v, bool withNormal) const {
   return out;
 }
 
-void PlacedPrimitive::appendTriangles(size_t first, size_t end, bool withNormals, Scene& out, std::vector<uint32_t>& seen) const {
+void PlacedPrimitive::appendTriangles(size_t first, size_t end, bool withNormals, Scene& out,
+                                      std::vector<uint32_t>& seen) const {
   const size_t firstVertex = out.vertices.size();
   std::vector<uint32_t> sources;  // of the vertices added, to leave seen as it was
   for (size_t t = first; t < end; ++t) {

@@ -37,8 +37,8 @@ PrimitiveSource readPrimitive(const GltfBuffers& buffers, const tinygltf::Primit
 class PlacedPrimitive {
  public:
   /// joints: the skin's joint matrices, or empty; the source must outlive this.
-  PlacedPrimitive(const PrimitiveSource& source, const Material& material, const glm::dmat4& world, std::vector<glm::dmat4> joints,
-                  std::string file, std::string what);
+  PlacedPrimitive(const PrimitiveSource& source, const Material& material, const glm::dmat4& world,
+                  std::vector<glm::dmat4> joints, std::string file, std::string what);
 
   size_t triangleCount() const { return source_.triangleCount(); }
   size_t vertexCount() const { return source_.vertexCount(); }

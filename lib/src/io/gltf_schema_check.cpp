@@ -58,17 +58,23 @@ class SchemaChecker {
         unsupportedCount += kShadingOnly.count(name) ? 0 : 1;
       }
       if (unsupportedCount > 0) {
-        throw LoadError(file_, std::string(unsupportedCount == 1 ? "requires the extension " : "requires the extensions ") + unsupported +
-                                   ", which sortboth does not support");
+        throw LoadError(file_,
+                        std::string(unsupportedCount == 1 ? "requires the extension " : "requires the extensions ") +
+                            unsupported + ", which sortboth does not support");
       }
       if (!shading.empty())
-        warnings_.push_back("drawn with its base colour only: requires " + shading + " (shading sortboth does not draw)");
+        warnings_.push_back("drawn with its base colour only: requires " + shading +
+                            " (shading sortboth does not draw)");
     }
     arrayOf(root, "scenes", [&](const json& s, const std::string& at) { indexArray(s, "nodes", at); });
     arrayOf(root, "nodes", [&](const json& n, const std::string& at) {
-      integer(n, "mesh", at), integer(n, "camera", at);
+      integer(n, "mesh", at);
+      integer(n, "camera", at);
       indexArray(n, "children", at);
-      numbers(n, "matrix", 16, at), numbers(n, "translation", 3, at), numbers(n, "rotation", 4, at), numbers(n, "scale", 3, at);
+      numbers(n, "matrix", 16, at);
+      numbers(n, "translation", 3, at);
+      numbers(n, "rotation", 4, at);
+      numbers(n, "scale", 3, at);
     });
     arrayOf(root, "meshes", [&](const json& m, const std::string& at) {
       require(m.contains("primitives") && m["primitives"].is_array(), at + ".primitives must be an array");
@@ -78,7 +84,9 @@ class SchemaChecker {
             require(p.contains("attributes") && p["attributes"].is_object(), pat + ".attributes must be an object");
             for (const auto& [name, value] : p["attributes"].items())
               require(value.is_number_integer(), pat + ".attributes." + name + " must be an index");
-            integer(p, "indices", pat), integer(p, "mode", pat), integer(p, "material", pat);
+            integer(p, "indices", pat);
+            integer(p, "mode", pat);
+            integer(p, "material", pat);
           },
           at);
     });
@@ -97,7 +105,10 @@ class SchemaChecker {
       if (m.contains("doubleSided")) require(m["doubleSided"].is_boolean(), at + ".doubleSided must be true or false");
     });
     arrayOf(root, "accessors", [&](const json& a, const std::string& at) {
-      integer(a, "bufferView", at), integer(a, "componentType", at), integer(a, "count", at), integer(a, "byteOffset", at);
+      integer(a, "bufferView", at);
+      integer(a, "componentType", at);
+      integer(a, "count", at);
+      integer(a, "byteOffset", at);
       if (a.contains("type")) require(a["type"].is_string(), at + ".type must be a string");
     });
   }
@@ -180,7 +191,8 @@ PreparedGltf prepareGltf(const std::filesystem::path& path) {
   uint32_t jsonLength = 0;
   if (out.binary) {
     if (out.bytes.size() >= 20) std::memcpy(&jsonLength, out.bytes.data() + 12, 4);
-    if (out.bytes.size() < 20 || out.bytes.compare(16, 4, "JSON") != 0 || uint64_t{jsonLength} + 20 > out.bytes.size()) {
+    if (out.bytes.size() < 20 || out.bytes.compare(16, 4, "JSON") != 0 ||
+        uint64_t{jsonLength} + 20 > out.bytes.size()) {
       throw LoadError(path.string(), "invalid glTF binary: the first chunk is not a complete JSON chunk");
     }
     text = out.bytes.substr(20, jsonLength);
@@ -202,7 +214,8 @@ PreparedGltf prepareGltf(const std::filesystem::path& path) {
   }
   adapted.resize((adapted.size() + 3) / 4 * 4, ' ');  // chunks are 4-byte aligned
   const std::string rest = out.bytes.substr(20 + size_t(jsonLength));
-  const auto total = static_cast<uint32_t>(20 + adapted.size() + rest.size()), chunk = static_cast<uint32_t>(adapted.size());
+  const auto total = static_cast<uint32_t>(20 + adapted.size() + rest.size()),
+             chunk = static_cast<uint32_t>(adapted.size());
   std::string glb = out.bytes.substr(0, 8);  // magic and version
   glb.append(reinterpret_cast<const char*>(&total), 4).append(reinterpret_cast<const char*>(&chunk), 4).append("JSON");
   out.bytes = glb + adapted + rest;

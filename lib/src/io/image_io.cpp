@@ -21,10 +21,12 @@ enum class FileKind { Exr, Png };
 
 FileKind fileKind(const fs::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".exr") return FileKind::Exr;
   if (ext == ".png") return FileKind::Png;
-  throw Error(ErrorCode::InvalidArgument, "unsupported image extension '" + ext + "' for " + path.string() + " (use .exr or .png)");
+  throw Error(ErrorCode::InvalidArgument,
+              "unsupported image extension '" + ext + "' for " + path.string() + " (use .exr or .png)");
 }
 
 void requireFolder(const fs::path& path) {
@@ -57,7 +59,8 @@ int channelIndex(const OIIO::ImageSpec& spec, const char* name) {
 
 void writeImage(const fs::path& path, const Image& image, const ImageWriteOptions& options) {
   const FileKind kind = fileKind(path);
-  if (image.pixelCount() == 0) throw Error(ErrorCode::InvalidArgument, "cannot write an empty image to " + path.string());
+  if (image.pixelCount() == 0)
+    throw Error(ErrorCode::InvalidArgument, "cannot write an empty image to " + path.string());
   const int w = static_cast<int>(image.width());
   const int h = static_cast<int>(image.height());
   if (kind == FileKind::Png) {
@@ -75,7 +78,8 @@ void writeImage(const fs::path& path, const Image& image, const ImageWriteOption
   if (withDepth) {
     spec.channelnames.push_back("Z");
     spec.z_channel = 4;
-    spec.channelformats = {OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT};
+    spec.channelformats = {OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF,
+                           OIIO::TypeDesc::FLOAT};
   }
   if (!withDepth) {
     // Straight to half: RGBA16F as it is, RGBA8 through a 256-entry table (no float pass).
@@ -104,7 +108,8 @@ void writeImage(const fs::path& path, const Image& image, const ImageWriteOption
 }
 
 void writeDepthImage(const fs::path& path, const Image& image) {
-  if (fileKind(path) != FileKind::Exr) throw Error(ErrorCode::InvalidArgument, "depth images must be .exr: " + path.string());
+  if (fileKind(path) != FileKind::Exr)
+    throw Error(ErrorCode::InvalidArgument, "depth images must be .exr: " + path.string());
   if (!image.hasDepth()) throw Error(ErrorCode::InvalidArgument, "image has no depth to write to " + path.string());
   OIIO::ImageSpec spec(static_cast<int>(image.width()), static_cast<int>(image.height()), 1, OIIO::TypeDesc::FLOAT);
   spec.channelnames = {"Z"};

@@ -11,7 +11,8 @@ namespace {
 // The file name in lower case, without a trailing .gz.
 std::string formatName(const std::filesystem::path& path) {
   std::string name = path.filename().string();
-  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (name.size() > 3 && name.ends_with(".gz")) name.resize(name.size() - 3);
   return name;
 }
@@ -28,11 +29,14 @@ bool isMoleculeFile(const std::filesystem::path& path) {
 Scene loadModel(const std::filesystem::path& path, const ModelOptions& options) {
   const std::string name = formatName(path);
   if (name.ends_with(".gltf") || name.ends_with(".glb")) {
-    if (path.filename().string().ends_with(".gz")) throw LoadError(path.string(), "gzip-compressed glTF is not supported");
+    if (path.filename().string().ends_with(".gz"))
+      throw LoadError(path.string(), "gzip-compressed glTF is not supported");
     return loadGltf(path, options.groupSize, options.timings, options.hold);
   }
-  if (isMoleculeFile(path)) return loadMolecule(path, options.molecule, options.groupSize, options.timings, options.hold);
-  throw LoadError(path.string(), "unknown model format (expected .gltf, .glb, .pdb, .ent, .cif, .mmcif, optionally .gz)");
+  if (isMoleculeFile(path))
+    return loadMolecule(path, options.molecule, options.groupSize, options.timings, options.hold);
+  throw LoadError(path.string(),
+                  "unknown model format (expected .gltf, .glb, .pdb, .ent, .cif, .mmcif, optionally .gz)");
 }
 
 }  // namespace sb

@@ -16,7 +16,7 @@
 #include "scene/icosphere.hpp"
 #include "scene/molecule_geometry.hpp"
 #include "scene/piece_groups.hpp"
-#include "io/stopwatch.hpp"
+#include "support/stopwatch.hpp"
 #include "scene/memory_budget.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/model_loading.hpp"
@@ -100,15 +100,17 @@ void blankLegacyColumns(char* data, size_t size) {
     while (end < size && data[end] != '\n') ++end;
     char* line = data + start;
     const size_t length = end - start;
-    const bool atom = (length >= 6 && std::strncmp(line, "ATOM  ", 6) == 0) || (length >= 6 && std::strncmp(line, "HETATM", 6) == 0);
+    const bool atom =
+        (length >= 6 && std::strncmp(line, "ATOM  ", 6) == 0) || (length >= 6 && std::strncmp(line, "HETATM", 6) == 0);
     if (atom && length > 76) {
       auto validCharge = [&] {
         if (length <= 78) return true;
         const char d = line[78], sign = length > 79 ? line[79] : ' ';
-        return (d == ' ' && (sign == ' ' || sign == '\r')) || (std::isdigit(static_cast<unsigned char>(d)) && (sign == '+' || sign == '-'));
+        return (d == ' ' && (sign == ' ' || sign == '\r')) ||
+               (std::isdigit(static_cast<unsigned char>(d)) && (sign == '+' || sign == '-'));
       };
-      const bool digitInElement =
-          std::isdigit(static_cast<unsigned char>(line[76])) || (length > 77 && std::isdigit(static_cast<unsigned char>(line[77])));
+      const bool digitInElement = std::isdigit(static_cast<unsigned char>(line[76])) ||
+                                  (length > 77 && std::isdigit(static_cast<unsigned char>(line[77])));
       if (digitInElement || !validCharge()) {
         for (size_t c = 76; c < length && c < 80; ++c)
           if (line[c] != '\r') line[c] = ' ';
@@ -148,7 +150,8 @@ gemmi::Structure readStructure(const std::filesystem::path& path) {
 }
 
 // The atoms to draw; `name` is the file (or bundled model) for error messages.
-std::vector<AtomRecord> atomsOf(const gemmi::Structure& structure, const std::string& name, const MoleculeOptions& options) {
+std::vector<AtomRecord> atomsOf(const gemmi::Structure& structure, const std::string& name,
+                                const MoleculeOptions& options) {
   if (structure.models.empty()) throw LoadError(name, "the file holds no model");
   std::vector<AtomRecord> atoms;
   const size_t models = options.allModels ? structure.models.size() : 1;
@@ -159,10 +162,11 @@ std::vector<AtomRecord> atomsOf(const gemmi::Structure& structure, const std::st
         for (const gemmi::Atom& atom : residue.atoms) {
           if (options.dropHydrogens && atom.is_hydrogen()) continue;
           if (atom.altloc != '\0' && atom.altloc != 'A') continue;  // first conformer only
-          const glm::vec3 p(static_cast<float>(atom.pos.x), static_cast<float>(atom.pos.y), static_cast<float>(atom.pos.z));
+          const glm::vec3 p(static_cast<float>(atom.pos.x), static_cast<float>(atom.pos.y),
+                            static_cast<float>(atom.pos.z));
           if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-            throw LoadError(name,
-                            "atom " + atom.name + " of residue " + residue.name + " " + residue.seqid.str() + " has a non-finite position");
+            throw LoadError(name, "atom " + atom.name + " of residue " + residue.name + " " + residue.seqid.str() +
+                                      " has a non-finite position");
           }
           atoms.push_back({p, atom.element.elem, m});
         }
@@ -177,7 +181,8 @@ std::vector<AtomRecord> atomsOf(const gemmi::Structure& structure, const std::st
 std::vector<std::pair<uint32_t, uint32_t>> findBonds(const std::vector<AtomRecord>& atoms) {
   constexpr float cell = 2.5f;
   auto key = [](const glm::ivec3& c) {
-    return (static_cast<int64_t>(c.x) * 73856093) ^ (static_cast<int64_t>(c.y) * 19349663) ^ (static_cast<int64_t>(c.z) * 83492791);
+    return (static_cast<int64_t>(c.x) * 73856093) ^ (static_cast<int64_t>(c.y) * 19349663) ^
+           (static_cast<int64_t>(c.z) * 83492791);
   };
   std::unordered_multimap<int64_t, uint32_t> grid;
   grid.reserve(atoms.size());
@@ -195,7 +200,8 @@ std::vector<std::pair<uint32_t, uint32_t>> findBonds(const std::vector<AtomRecor
             if (j <= i || atoms[j].model != atoms[i].model) continue;
             if (glm::ivec3(glm::floor(atoms[j].position / cell)) != n) continue;  // hash collision
             const float d = glm::distance(atoms[i].position, atoms[j].position);
-            const float limit = gemmi::covalent_radius(atoms[i].element) + gemmi::covalent_radius(atoms[j].element) + 0.4f;
+            const float limit =
+                gemmi::covalent_radius(atoms[i].element) + gemmi::covalent_radius(atoms[j].element) + 0.4f;
             if (d > 0.4f && d < limit) bonds.emplace_back(i, j);
           }
         }
@@ -211,7 +217,10 @@ uint32_t sphereDetailForTriangles(uint64_t atoms, uint64_t triangles) {
   for (uint32_t level = 0; level <= 5; ++level) {
     const double total = static_cast<double>(atoms) * 20.0 * std::pow(4.0, level);
     const double error = std::abs(total - static_cast<double>(triangles));
-    if (bestError < 0 || error < bestError) best = level, bestError = error;
+    if (bestError < 0 || error < bestError) {
+      best = level;
+      bestError = error;
+    }
   }
   return best;
 }
@@ -229,7 +238,8 @@ void checkOptions(const MoleculeOptions& options) {
 // split between the two adjacent levels that bracket it, the larger atoms getting the
 // finer one, so the total lands within one atom's difference of the target.
 std::vector<uint32_t> sphereLevels(const std::vector<AtomRecord>& atoms, const MoleculeOptions& options) {
-  if (options.detail || !options.triangles) return std::vector<uint32_t>(atoms.size(), options.detail.value_or(kDefaultSphereDetail));
+  if (options.detail || !options.triangles)
+    return std::vector<uint32_t>(atoms.size(), options.detail.value_or(kDefaultSphereDetail));
   const auto perAtom = [](uint32_t level) { return 20.0 * std::pow(4.0, level); };
   const double target = double(*options.triangles), n = double(atoms.size());
   uint32_t coarse = 0;
@@ -237,8 +247,9 @@ std::vector<uint32_t> sphereLevels(const std::vector<AtomRecord>& atoms, const M
   const double finer = std::clamp((target - n * perAtom(coarse)) / (perAtom(coarse + 1) - perAtom(coarse)), 0.0, n);
   std::vector<uint32_t> order(atoms.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](uint32_t a, uint32_t b) { return gemmi::vdw_radius(atoms[a].element) > gemmi::vdw_radius(atoms[b].element); });
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    return gemmi::vdw_radius(atoms[a].element) > gemmi::vdw_radius(atoms[b].element);
+  });
   std::vector<uint32_t> levels(atoms.size(), coarse);
   for (size_t i = 0; i < static_cast<size_t>(std::llround(finer)); ++i) levels[order[i]] = coarse + 1;
   return levels;
@@ -246,8 +257,9 @@ std::vector<uint32_t> sphereLevels(const std::vector<AtomRecord>& atoms, const M
 
 // Atoms (and bond halves) are the pieces: grouped from their boxes before tessellation,
 // so a rank that holds some groups only builds only their triangles.
-Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& name, const MoleculeOptions& options, uint32_t groupSize,
-                    const GroupsToHold& hold, LoadTimings* timings, detail::Stopwatch& clock, double parseMs) {
+Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& name, const MoleculeOptions& options,
+                    uint32_t groupSize, const GroupsToHold& hold, LoadTimings* timings, detail::Stopwatch& clock,
+                    double parseMs) {
   const std::vector<uint32_t> levels = sphereLevels(atoms, options);
   std::vector<detail::UnitSphere> spheres;
   for (uint32_t level = 0; level <= *std::max_element(levels.begin(), levels.end()); ++level)
@@ -272,7 +284,8 @@ Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& nam
   }
   constexpr uint32_t kBondSides = 8;
   const detail::AppendPiece append = [&](Scene& scene, uint32_t id) {
-    if (id < atoms.size()) return detail::appendSphere(scene, spheres[levels[id]], atoms[id].position, radii[id], colors[id]);
+    if (id < atoms.size())
+      return detail::appendSphere(scene, spheres[levels[id]], atoms[id].position, radii[id], colors[id]);
     const BondHalf& b = halves[id - atoms.size()];
     detail::appendCylinder(scene, b.from, b.to, 0.2f, b.color, kBondSides);
   };
@@ -280,7 +293,8 @@ Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& nam
   std::vector<detail::Piece> pieces(atoms.size() + halves.size());
   Scene scratch;
   for (uint32_t id = 0; id < pieces.size(); ++id) {
-    scratch.vertices.clear(), scratch.indices.clear();
+    scratch.vertices.clear();
+    scratch.indices.clear();
     append(scratch, id);
     detail::Piece& piece = pieces[id];
     for (const Vertex& v : scratch.vertices) piece.bounds.extend(v.position);
@@ -299,8 +313,8 @@ Scene moleculeScene(const std::vector<AtomRecord>& atoms, const std::string& nam
 
 }  // namespace
 
-Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options, uint32_t groupSize, LoadTimings* timings,
-                   const GroupsToHold& hold) {
+Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& options, uint32_t groupSize,
+                   LoadTimings* timings, const GroupsToHold& hold) {
   detail::Stopwatch clock;
   checkOptions(options);
   if (!std::filesystem::is_regular_file(path)) throw LoadError(path.string(), "no such file");
@@ -315,8 +329,8 @@ Scene loadMolecule(const std::filesystem::path& path, const MoleculeOptions& opt
   return moleculeScene(atoms, path.filename().string(), options, groupSize, hold, timings, clock, parseMs);
 }
 
-Scene loadMoleculeFromPdbText(std::string text, const std::string& name, const MoleculeOptions& options, uint32_t groupSize,
-                              const GroupsToHold& hold) {
+Scene loadMoleculeFromPdbText(std::string text, const std::string& name, const MoleculeOptions& options,
+                              uint32_t groupSize, const GroupsToHold& hold) {
   detail::Stopwatch clock;
   checkOptions(options);
   gemmi::Structure structure;

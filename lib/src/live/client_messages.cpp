@@ -33,7 +33,8 @@ constexpr Range kAzimuth{"azimuth", -1e6, 1e6}, kElevation{"elevation", -90, 90}
     kPanRight{"pan_right", -1000, 1000}, kPanUp{"pan_up", -1000, 1000};
 
 float inRange(const Range& r, double v) {
-  if (!std::isfinite(v) || v < r.lo || v > r.hi) refuse(std::string("\"") + r.field + "\" is out of range or not finite");
+  if (!std::isfinite(v) || v < r.lo || v > r.hi)
+    refuse(std::string("\"") + r.field + "\" is out of range or not finite");
   return static_cast<float>(v);
 }
 
@@ -47,7 +48,8 @@ float number(const json& j, const Range& r) {
 
 uint64_t counter(const json& j, const char* field) {
   const auto it = j.find(field);
-  if (it == j.end() || !it->is_number_unsigned()) refuse(std::string("\"") + field + "\" is not a non-negative integer");
+  if (it == j.end() || !it->is_number_unsigned())
+    refuse(std::string("\"") + field + "\" is not a non-negative integer");
   return it->get<uint64_t>();
 }
 
@@ -60,11 +62,16 @@ bool flag(const json& j, const char* field) {
 }  // namespace
 
 void checkViewInRange(const OrbitView& v) {
-  inRange(kAzimuth, v.azimuthDeg), inRange(kElevation, v.elevationDeg), inRange(kDistance, v.distanceScale);
-  inRange(kPanRight, v.panRight), inRange(kPanUp, v.panUp);
+  inRange(kAzimuth, v.azimuthDeg);
+  inRange(kElevation, v.elevationDeg);
+  inRange(kDistance, v.distanceScale);
+  inRange(kPanRight, v.panRight);
+  inRange(kPanUp, v.panUp);
 }
 
-std::string sizeText(const FrameSizeChoice& size) { return std::to_string(size.width) + "x" + std::to_string(size.height); }
+std::string sizeText(const FrameSizeChoice& size) {
+  return std::to_string(size.width) + "x" + std::to_string(size.height);
+}
 
 ClientMessage parseClientMessage(std::string_view text, std::span<const FrameSizeChoice> sizes) {
   const json j = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
@@ -86,7 +93,8 @@ ClientMessage parseClientMessage(std::string_view text, std::span<const FrameSiz
   }
   if (kind == "settings") {
     onlyFields(j, {"type", "overlay", "render_feedback", "sparse", "size"});
-    SettingsInput s{.overlay = flag(j, "overlay"), .renderFeedback = flag(j, "render_feedback"), .sparse = flag(j, "sparse")};
+    SettingsInput s{
+        .overlay = flag(j, "overlay"), .renderFeedback = flag(j, "render_feedback"), .sparse = flag(j, "sparse")};
     const auto size = j.find("size");
     if (size == j.end() || !size->is_string()) refuse("\"size\" is not a WxH string");
     for (const FrameSizeChoice& choice : sizes)

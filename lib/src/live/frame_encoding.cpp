@@ -28,12 +28,14 @@ std::string JpegEncoder::encode(const Image& image, int quality) {
   checkRgba8(image, "JPEG");
   unsigned char* jpeg = nullptr;
   unsigned long size = 0;
-  const int failed = tjCompress2(static_cast<tjhandle>(handle_), image.bytes().data(), int(image.width()), int(image.rowBytes()),
-                                 int(image.height()), TJPF_RGBX, &jpeg, &size, TJSAMP_420, quality, TJFLAG_FASTDCT);
+  const int failed =
+      tjCompress2(static_cast<tjhandle>(handle_), image.bytes().data(), int(image.width()), int(image.rowBytes()),
+                  int(image.height()), TJPF_RGBX, &jpeg, &size, TJSAMP_420, quality, TJFLAG_FASTDCT);
   std::string out;
   if (!failed) out.assign(reinterpret_cast<const char*>(jpeg), size);
   tjFree(jpeg);
-  if (failed) throw Error(ErrorCode::Io, std::string("libturbojpeg: ") + tjGetErrorStr2(static_cast<tjhandle>(handle_)));
+  if (failed)
+    throw Error(ErrorCode::Io, std::string("libturbojpeg: ") + tjGetErrorStr2(static_cast<tjhandle>(handle_)));
   return out;
 }
 
@@ -42,13 +44,16 @@ std::string encodePng(const Image& image) {
   std::vector<uint8_t> rgb(image.pixelCount() * 3);
   const std::span<const uint8_t> rgba = image.bytes();
   for (uint64_t i = 0; i < image.pixelCount(); ++i) {
-    rgb[3 * i] = rgba[4 * i], rgb[3 * i + 1] = rgba[4 * i + 1], rgb[3 * i + 2] = rgba[4 * i + 2];
+    rgb[3 * i] = rgba[4 * i];
+    rgb[3 * i + 1] = rgba[4 * i + 1];
+    rgb[3 * i + 2] = rgba[4 * i + 2];
   }
   std::string out;
   const auto append = [](void* context, void* data, int size) {
     static_cast<std::string*>(context)->append(static_cast<char*>(data), size);
   };
-  if (!stbi_write_png_to_func(append, &out, int(image.width()), int(image.height()), 3, rgb.data(), int(image.width() * 3)))
+  if (!stbi_write_png_to_func(append, &out, int(image.width()), int(image.height()), 3, rgb.data(),
+                              int(image.width() * 3)))
     throw Error(ErrorCode::Io, "PNG encoding failed");
   return out;
 }

@@ -22,6 +22,7 @@
 #include "live/web_server.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/image_io.hpp"
+#include "support/stopwatch.hpp"
 
 namespace sb {
 namespace {
@@ -29,7 +30,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+using detail::msSince;
 
 std::string randomHex(size_t bytes) {
   std::random_device device;  // /dev/urandom
@@ -119,18 +120,21 @@ struct LiveViewer::Impl {
       throw Error(ErrorCode::InvalidArgument, std::string("live viewer: the start view: ") + e.what());
     }
     wanted.view = options.startView;
-    wanted.settings = {.overlay = false, .renderFeedback = options.renderFeedback, .sparse = options.sparse, .size = sizes.front()};
+    wanted.settings = {
+        .overlay = false, .renderFeedback = options.renderFeedback, .sparse = options.sparse, .size = sizes.front()};
     lastGood = wanted.settings;
 
     detail::WebServerOptions web{.bind = options.bind, .port = options.port, .token = token};
     web.assets = detail::livePageAssets(token);
-    web.contentSecurityPolicy = "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' blob:; connect-src 'self'";
-    server = std::make_unique<detail::WebServer>(std::move(web), detail::WebServerHandlers{
-                                                                     .connected = [this](uint64_t c) { onConnect(c); },
-                                                                     .message = [this](uint64_t c, std::string_view t) { onMessage(c, t); },
-                                                                     .disconnected = [this](uint64_t c) { onDisconnect(c); },
-                                                                     .log = options.log,
-                                                                 });
+    web.contentSecurityPolicy =
+        "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' blob:; connect-src 'self'";
+    server = std::make_unique<detail::WebServer>(
+        std::move(web), detail::WebServerHandlers{
+                            .connected = [this](uint64_t c) { onConnect(c); },
+                            .message = [this](uint64_t c, std::string_view t) { onMessage(c, t); },
+                            .disconnected = [this](uint64_t c) { onDisconnect(c); },
+                            .log = options.log,
+                        });
     std::lock_guard lock(mutex);
     accepting = true;
   }
@@ -145,19 +149,20 @@ struct LiveViewer::Impl {
   json helloJson() {
     json sizeList = json::array();
     for (const auto& s : sizes) sizeList.push_back(detail::sizeText(s));
-    return {
-        {"type", "hello"},
-        {"mode", options.mode},
-        {"layout", options.layout},
-        {"schedule", options.schedule},
-        {"sizes", sizeList},
-        {"size", detail::sizeText(wanted.settings.size)},
-        {"view", viewJson(wanted.view)},
-        {"start_view", viewJson(options.startView)},
-        {"settings",
-         {{"overlay", wanted.settings.overlay}, {"render_feedback", wanted.settings.renderFeedback}, {"sparse", wanted.settings.sparse}}},
-        {"still_after_ms", options.stillAfterSeconds * 1000},
-        {"overlay_available", options.ownerOverlay}};
+    return {{"type", "hello"},
+            {"mode", options.mode},
+            {"layout", options.layout},
+            {"schedule", options.schedule},
+            {"sizes", sizeList},
+            {"size", detail::sizeText(wanted.settings.size)},
+            {"view", viewJson(wanted.view)},
+            {"start_view", viewJson(options.startView)},
+            {"settings",
+             {{"overlay", wanted.settings.overlay},
+              {"render_feedback", wanted.settings.renderFeedback},
+              {"sparse", wanted.settings.sparse}}},
+            {"still_after_ms", options.stillAfterSeconds * 1000},
+            {"overlay_available", options.ownerOverlay}};
   }
 
   void onConnect(uint64_t client) {
@@ -175,23 +180,32 @@ struct LiveViewer::Impl {
   void onDisconnect(uint64_t client) {
     std::lock_guard lock(mutex);
     std::erase(saveRequests, client);
-    if (client == driver) driver = 0, inFlight = 0;
+    if (client == driver) {
+      driver = 0;
+      inFlight = 0;
+    }
     changed.notify_all();
   }
 
   void onMessage(uint64_t client, std::string_view text) {
-    const detail::ClientMessage message = detail::parseClientMessage(text, sizes);  // throws: the server closes this client
+    const detail::ClientMessage message =
+        detail::parseClientMessage(text, sizes);  // throws: the server closes this client
     std::lock_guard lock(mutex);
     if (!accepting) return;
     if (std::holds_alternative<detail::AckInput>(message)) {
       if (client == driver && inFlight > 0) --inFlight;
     } else if (std::holds_alternative<detail::SaveInput>(message)) {
-      if (std::find(saveRequests.begin(), saveRequests.end(), client) == saveRequests.end()) saveRequests.push_back(client);  // one each
+      if (std::find(saveRequests.begin(), saveRequests.end(), client) == saveRequests.end())
+        saveRequests.push_back(client);  // one each
     } else {
-      if (client != driver) driver = client, inFlight = 0;  // the last page to send input drives
+      if (client != driver) {  // the last page to send input drives
+        driver = client;
+        inFlight = 0;
+      }
       if (const auto* view = std::get_if<detail::ViewInput>(&message)) {
         if (wanted.version == takenVersion) wanted.firstInput = view->input;  // the first input the next frame shows
-        wanted.view = view->view, wanted.input = view->input;
+        wanted.view = view->view;
+        wanted.input = view->input;
         wanted.lastInput = Clock::now();
       } else {
         wanted.settings = std::get<detail::SettingsInput>(message);
@@ -223,8 +237,8 @@ struct LiveViewer::Impl {
       const Clock::time_point now = Clock::now();
       const Work work = nextWork(now);
       if (work == Work::None) {
-        const auto stillAt =
-            wanted.lastInput + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.stillAfterSeconds));
+        const auto stillAt = wanted.lastInput + std::chrono::duration_cast<Clock::duration>(
+                                                    std::chrono::duration<double>(options.stillAfterSeconds));
         if (stillVersion != wanted.version && stillAt > now) {
           changed.wait_until(lock, stillAt);
         } else if (inFlight >= options.maxFramesInFlight) {
@@ -237,12 +251,15 @@ struct LiveViewer::Impl {
       const Wanted snapshot = wanted;
       takenVersion = snapshot.version;
       uint64_t saveFor = 0;
-      if (work == Work::Save) saveFor = saveRequests.front(), saveRequests.pop_front();
+      if (work == Work::Save) {
+        saveFor = saveRequests.front();
+        saveRequests.pop_front();
+      }
       lock.unlock();
       const std::shared_ptr<const std::string> message = renderAndEncode(snapshot, work, saveFor);
       lock.lock();
-      if (!message) continue;                                      // refused by the renderer: the pages were told
-      if (work == Work::Save) {                                    // only to the page that asked; the others keep their view
+      if (!message) continue;    // refused by the renderer: the pages were told
+      if (work == Work::Save) {  // only to the page that asked; the others keep their view
         server->sendFrame(saveFor, message, /*droppable=*/false);  // the page offers exactly this frame
         continue;
       }
@@ -259,7 +276,8 @@ struct LiveViewer::Impl {
     const bool still = work != Work::Moving;
     const detail::FrameSizeChoice full = w.settings.size;
     const float scale = still ? 1.0f : options.movingScale;
-    const uint32_t width = std::max(1u, uint32_t(float(full.width) * scale)), height = std::max(1u, uint32_t(float(full.height) * scale));
+    const uint32_t width = std::max(1u, uint32_t(float(full.width) * scale)),
+                   height = std::max(1u, uint32_t(float(full.height) * scale));
     const bool overlay = w.settings.overlay && work != Work::Save;
     const Camera camera = Camera::orbit(scene.bounds, w.view, float(width) / float(height));
     ClusterFrame frame;
@@ -274,7 +292,8 @@ struct LiveViewer::Impl {
       std::lock_guard lock(mutex);
       server->sendText(0, textMessage({{"type", "error"}, {"message", e.what()}}));
       const bool settingsChanged = w.settings != lastGood;
-      options.log(std::string("live: the renderer refused ") + (settingsChanged ? "these settings: " : "this frame: ") + e.what());
+      options.log(std::string("live: the renderer refused ") + (settingsChanged ? "these settings: " : "this frame: ") +
+                  e.what());
       if (settingsChanged) {
         wanted.settings = lastGood;  // back to what rendered last
         ++wanted.version;
@@ -295,29 +314,31 @@ struct LiveViewer::Impl {
     const FrameStats& s = frame.stats;
     std::vector<double> renderMs;
     for (const NodeFrameStats& n : s.nodes) renderMs.push_back(n.renderMs);
-    json header{
-        {"frame", ++sequence},
-        {"kind", still ? "png" : "jpeg"},
-        {"width", width},
-        {"height", height},
-        {"size", detail::sizeText(full)},
-        {"input", w.input},
-        {"first_input", w.firstInput},
-        {"view", viewJson(w.view)},
-        {"overlay", overlay},
-        {"settings", {{"overlay", w.settings.overlay}, {"render_feedback", w.settings.renderFeedback}, {"sparse", w.settings.sparse}}},
-        {"frame_ms", s.frameMs},
-        {"encode_ms", encodeMs},
-        {"input_age_ms", msSince(w.lastInput)},  // the newest input's arrival here to this frame sent
-        {"node_render_ms", renderMs},
-        {"imbalance", renderTimeImbalance(renderMs)},
-        {"bytes",
-         {{"client_to_heads", s.bytesClientToHeads},
-          {"heads_to_nodes", s.bytesHeadsToNodes},
-          {"inside_clusters", s.bytesInsideClusters},
-          {"to_display", s.bytesToDisplay}}},
-        {"image_bytes", bytes.size()},
-        {"rendered", rendered.load()}};
+    json header{{"frame", ++sequence},
+                {"kind", still ? "png" : "jpeg"},
+                {"width", width},
+                {"height", height},
+                {"size", detail::sizeText(full)},
+                {"input", w.input},
+                {"first_input", w.firstInput},
+                {"view", viewJson(w.view)},
+                {"overlay", overlay},
+                {"settings",
+                 {{"overlay", w.settings.overlay},
+                  {"render_feedback", w.settings.renderFeedback},
+                  {"sparse", w.settings.sparse}}},
+                {"frame_ms", s.frameMs},
+                {"encode_ms", encodeMs},
+                {"input_age_ms", msSince(w.lastInput)},  // the newest input's arrival here to this frame sent
+                {"node_render_ms", renderMs},
+                {"imbalance", renderTimeImbalance(renderMs)},
+                {"bytes",
+                 {{"client_to_heads", s.bytesClientToHeads},
+                  {"heads_to_nodes", s.bytesHeadsToNodes},
+                  {"inside_clusters", s.bytesInsideClusters},
+                  {"to_display", s.bytesToDisplay}}},
+                {"image_bytes", bytes.size()},
+                {"rendered", rendered.load()}};
     if (!saved.empty()) header["saved"] = saved;
     return frameMessage(header, bytes);
   }
@@ -353,7 +374,8 @@ LiveViewer::~LiveViewer() {
 }
 
 std::string LiveViewer::url() const {
-  const std::string host = impl_->options.bind.find(':') != std::string::npos ? "[" + impl_->options.bind + "]" : impl_->options.bind;
+  const std::string host =
+      impl_->options.bind.find(':') != std::string::npos ? "[" + impl_->options.bind + "]" : impl_->options.bind;
   return "http://" + host + ":" + std::to_string(impl_->server->port()) + "/?token=" + impl_->token;
 }
 

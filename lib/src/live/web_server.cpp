@@ -153,8 +153,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void onRead(beast::error_code ec) {
     if (ec) {
       if (ec == websocket::error::message_too_big) {
-        server_.log("live: client " + std::to_string(id_) + " closed: a message over " + std::to_string(server_.options.maxMessageBytes) +
-                    " bytes");
+        server_.log("live: client " + std::to_string(id_) + " closed: a message over " +
+                    std::to_string(server_.options.maxMessageBytes) + " bytes");
       }
       return forget();
     }
@@ -173,7 +173,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     if (queue_.empty()) return;
     writing_ = true;
     ws_.binary(queue_.front().isFrame);
-    ws_.async_write(net::buffer(*queue_.front().bytes), [self = shared_from_this()](beast::error_code ec, size_t) { self->onWrite(ec); });
+    ws_.async_write(net::buffer(*queue_.front().bytes),
+                    [self = shared_from_this()](beast::error_code ec, size_t) { self->onWrite(ec); });
   }
 
   void onWrite(beast::error_code ec) {
@@ -205,14 +206,16 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 // One HTTP connection: the page, the WebSocket upgrade, or a refusal.
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket socket, WebServer::Impl& server) : stream_(std::move(socket)), server_(server), counted_(server.connections) {}
+  HttpSession(tcp::socket socket, WebServer::Impl& server)
+      : stream_(std::move(socket)), server_(server), counted_(server.connections) {}
 
   void read() {
     parser_.emplace();
     parser_->header_limit(16 * 1024);
     parser_->body_limit(server_.options.maxMessageBytes);
     stream_.expires_after(std::chrono::seconds(30));
-    http::async_read(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code ec, size_t) { self->onRead(ec); });
+    http::async_read(stream_, buffer_, *parser_,
+                     [self = shared_from_this()](beast::error_code ec, size_t) { self->onRead(ec); });
   }
 
  private:
@@ -224,7 +227,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     const std::string_view path = targetPath(target);
     if (!authorised) {
       request.keep_alive(false);  // no second try on this connection
-      return respond(request, http::status::forbidden, "text/plain", "403 forbidden: the URL needs the token it was printed with\n");
+      return respond(request, http::status::forbidden, "text/plain",
+                     "403 forbidden: the URL needs the token it was printed with\n");
     }
     if (path == "/ws" && websocket::is_upgrade(request)) {
       stream_.expires_never();
@@ -237,7 +241,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     respond(request, http::status::not_found, "text/plain", "404 not found\n");
   }
 
-  void respond(const http::request<http::string_body>& request, http::status status, const char* type, const std::string& body) {
+  void respond(const http::request<http::string_body>& request, http::status status, const char* type,
+               const std::string& body) {
     auto response = std::make_shared<http::response<http::string_body>>(status, request.version());
     response->set(http::field::server, "sortboth-live");
     response->set(http::field::content_type, type);
@@ -298,7 +303,8 @@ WebServer::WebServer(WebServerOptions options, WebServerHandlers handlers) : imp
   if (!ec) acceptor.bind(endpoint, ec);
   if (!ec) acceptor.listen(net::socket_base::max_listen_connections, ec);
   if (ec) {
-    throw Error(ErrorCode::Io, "cannot listen on " + impl_->options.bind + ":" + std::to_string(impl_->options.port) + ": " + ec.message());
+    throw Error(ErrorCode::Io, "cannot listen on " + impl_->options.bind + ":" + std::to_string(impl_->options.port) +
+                                   ": " + ec.message());
   }
   impl_->port = acceptor.local_endpoint().port();
   impl_->accept();

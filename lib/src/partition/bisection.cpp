@@ -7,11 +7,14 @@
 
 #include "partition/cut_search.hpp"
 #include "sortboth/error.hpp"
+#include "support/statistics.hpp"
 
 namespace sb::detail {
 namespace {
 
-uint32_t leavesOf(const std::vector<RateTreeNode>& tree, int32_t node) { return tree[static_cast<size_t>(node)].leafCount; }
+uint32_t leavesOf(const std::vector<RateTreeNode>& tree, int32_t node) {
+  return tree[static_cast<size_t>(node)].leafCount;
+}
 
 }  // namespace
 
@@ -34,7 +37,8 @@ SplitRatios initialRatios(const std::vector<RateTreeNode>& tree) {
 
 namespace {
 
-std::vector<uint64_t> loadsPerNode(const std::vector<std::vector<uint32_t>>& items, const std::vector<ScreenInterval>& intervals) {
+std::vector<uint64_t> loadsPerNode(const std::vector<std::vector<uint32_t>>& items,
+                                   const std::vector<ScreenInterval>& intervals) {
   std::vector<uint64_t> loads(items.size(), 0);
   for (size_t j = 0; j < items.size(); ++j)
     for (uint32_t i : items[j]) loads[j] += intervals[i].weight;
@@ -42,15 +46,6 @@ std::vector<uint64_t> loadsPerNode(const std::vector<std::vector<uint32_t>>& ite
 }
 
 }  // namespace
-
-double loadImbalance(const std::vector<double>& loads, const std::vector<float>& capability) {
-  double lo = std::numeric_limits<double>::max(), hi = 0, sum = 0;
-  for (size_t j = 0; j < loads.size(); ++j) {
-    const double v = loads[j] / capability[j];
-    lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
-  }
-  return sum > 0 ? (hi - lo) * double(loads.size()) / sum : 0.0;
-}
 
 namespace {
 
@@ -62,8 +57,12 @@ uint64_t leafLoadSum(const std::vector<uint64_t>& loads, uint32_t first, uint32_
 
 // Brings a and b below 2^bits by the same right shift, keeping both at least 1.
 void normalizePair(uint64_t& a, uint64_t& b, uint32_t bits) {
-  while (std::max(a, b) >> bits) a >>= 1, b >>= 1;
-  a = std::max<uint64_t>(a, 1), b = std::max<uint64_t>(b, 1);
+  while (std::max(a, b) >> bits) {
+    a >>= 1;
+    b >>= 1;
+  }
+  a = std::max<uint64_t>(a, 1);
+  b = std::max<uint64_t>(b, 1);
 }
 
 }  // namespace
@@ -82,23 +81,28 @@ uint64_t correctedRatio(uint64_t ratio, uint64_t target, uint64_t leftLoad, uint
   const int32_t sign = q > p ? 1 : -1;  // +1: the left side carries too much
   if (state.lastSign != 0) {
     // Grows by a quarter (at least 1, so a small gain does not freeze), halves on a flip.
-    state.gain = sign != state.lastSign ? state.gain / 2 : std::min(state.gain + std::max(state.gain / 4, 1u), kFullGain);
+    state.gain =
+        sign != state.lastSign ? state.gain / 2 : std::min(state.gain + std::max(state.gain / 4, 1u), kFullGain);
   }
   state.lastSign = sign;
   // At most a factor 11/4 (about e) in the odds per pass.
-  if (4 * p > 11 * q)
-    p = 11 * q, q = 4 * q;
-  else if (4 * q > 11 * p)
-    q = 11 * p, p = 4 * p;
+  if (4 * p > 11 * q) {
+    p = 11 * q;
+    q = 4 * q;
+  } else if (4 * q > 11 * p) {
+    q = 11 * p;
+    p = 4 * p;
+  }
   normalizePair(p, q, 22);
   const uint64_t x = ratio * p, sum = x + (kRatioScale - ratio) * q;
   const uint64_t full = (kRatioScale * x + sum / 2) / sum;
-  const uint64_t next = full >= ratio ? ratio + state.gain * (full - ratio) / kFullGain : ratio - state.gain * (ratio - full) / kFullGain;
+  const uint64_t next =
+      full >= ratio ? ratio + state.gain * (full - ratio) / kFullGain : ratio - state.gain * (ratio - full) / kFullGain;
   return std::clamp<uint64_t>(next, 1, kRatioScale - 1);
 }
 
-SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, const std::vector<uint64_t>& loads,
-                            std::vector<FeedbackState>& states) {
+SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios,
+                            const std::vector<uint64_t>& loads, std::vector<FeedbackState>& states) {
   SplitRatios next = ratios;
   for (size_t i = 0; i < tree.size(); ++i) {
     const RateTreeNode& node = tree[i];
@@ -113,8 +117,8 @@ SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const SplitRa
 namespace {
 
 bool warmStartFits(const PartitionRequest& request, const std::optional<FeedbackStart>& warm) {
-  return request.options.warmStart && warm && warm->weights == request.capability && warm->frameWidth == request.frameWidth &&
-         warm->frameHeight == request.frameHeight;
+  return request.options.warmStart && warm && warm->weights == request.capability &&
+         warm->frameWidth == request.frameWidth && warm->frameHeight == request.frameHeight;
 }
 
 }  // namespace
@@ -124,8 +128,8 @@ SplitRatios firstPassRatios(const std::vector<RateTreeNode>& tree, const Partiti
   return warmStartFits(request, warm) ? warm->ratios : initialRatios(tree);
 }
 
-PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, const PassFunction& pass,
-                             std::optional<FeedbackStart>& warm) {
+PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
+                             const PassFunction& pass, std::optional<FeedbackStart>& warm) {
   constexpr double kGoodEnough = 0.01;  // passes stop once the nodes are this close to balanced
   const auto imbalanceOf = [&](const std::vector<uint64_t>& loads) {
     return loadImbalance(std::vector<double>(loads.begin(), loads.end()), request.capability);
@@ -168,7 +172,8 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
   return searchCuts(tree, request, std::move(ordered));
 }
 
-CutProblem cutProblem(const std::vector<RateTreeNode>& tree, size_t node, const Rect& region, CutAxis hint, const SplitRatios& ratios) {
+CutProblem cutProblem(const std::vector<RateTreeNode>& tree, size_t node, const Rect& region, CutAxis hint,
+                      const SplitRatios& ratios) {
   const RateTreeNode& t = tree[node];
   const uint32_t leftLeaves = leavesOf(tree, t.children[0]), rightLeaves = leavesOf(tree, t.children[1]);
   CutProblem p{};
@@ -180,12 +185,16 @@ CutProblem cutProblem(const std::vector<RateTreeNode>& tree, size_t node, const 
     const uint32_t minCut = (leftLeaves + across - 1) / across;  // left area c * across >= leftLeaves
     const uint32_t rightMin = (rightLeaves + across - 1) / across;
     if (length < minCut + rightMin || minCut == 0) continue;
-    p.alongX = alongX, p.length = length, p.minCut = minCut, p.maxCut = length - rightMin;
+    p.alongX = alongX;
+    p.length = length;
+    p.minCut = minCut;
+    p.maxCut = length - rightMin;
     break;
   }
   if (p.length == 0) {
     throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(region.width) + "x" + std::to_string(region.height) +
-                                                " region cannot be split into " + std::to_string(t.leafCount) + " tiles");
+                                                " region cannot be split into " + std::to_string(t.leafCount) +
+                                                " tiles");
   }
   p.leftWeight = ratios[node];
   p.rightWeight = kRatioScale - p.leftWeight;
@@ -195,9 +204,13 @@ CutProblem cutProblem(const std::vector<RateTreeNode>& tree, size_t node, const 
 std::pair<Rect, Rect> childRegions(const CutProblem& p, uint32_t cut) {
   Rect l = p.region, r = p.region;
   if (p.alongX) {
-    l.width = cut, r.x = p.region.x + cut, r.width = p.region.width - cut;
+    l.width = cut;
+    r.x = p.region.x + cut;
+    r.width = p.region.width - cut;
   } else {
-    l.height = cut, r.y = p.region.y + cut, r.height = p.region.height - cut;
+    l.height = cut;
+    r.y = p.region.y + cut;
+    r.height = p.region.height - cut;
   }
   return {l, r};
 }
@@ -210,10 +223,13 @@ std::pair<std::vector<uint32_t>, std::vector<uint32_t>> childItems(const CutProb
   size_t l = 0, r = 0;
   for (uint32_t i : items) {
     const auto [a, b] = extentAlong(intervals[i], p);
-    left[l] = i, right[r] = i;
-    l += a < cut, r += b >= cut;
+    left[l] = i;
+    right[r] = i;
+    l += a < cut;
+    r += b >= cut;
   }
-  left.resize(l), right.resize(r);
+  left.resize(l);
+  right.resize(r);
   return {std::move(left), std::move(right)};
 }
 
@@ -223,7 +239,8 @@ std::vector<std::vector<Rect>> BisectionPartitioner::regions(const PartitionRequ
   return bisect(request, intervals, initialRatios(tree), CutAxes(tree.size(), CutAxis::LongerSide));
 }
 
-std::vector<std::vector<Rect>> BisectionPartitioner::bisect(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals,
+std::vector<std::vector<Rect>> BisectionPartitioner::bisect(const PartitionRequest& request,
+                                                            const std::vector<ScreenInterval>& intervals,
                                                             const SplitRatios& ratios, const CutAxes& axes) {
   const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.capability);
   axesUsed_.assign(tree.size(), CutAxis::LongerSide);
@@ -238,8 +255,9 @@ std::vector<std::vector<Rect>> BisectionPartitioner::bisect(const PartitionReque
   return out;
 }
 
-void BisectionPartitioner::split(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, const CutAxes& axes, int32_t node,
-                                 const Rect& region, std::vector<uint32_t> items, std::vector<std::vector<Rect>>& out) {
+void BisectionPartitioner::split(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, const CutAxes& axes,
+                                 int32_t node, const Rect& region, std::vector<uint32_t> items,
+                                 std::vector<std::vector<Rect>>& out) {
   const RateTreeNode& t = tree[static_cast<size_t>(node)];
   if (t.leafCount == 1) {
     out[t.firstLeaf].push_back(region);

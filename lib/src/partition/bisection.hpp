@@ -61,7 +61,8 @@ using CutAxes = std::vector<CutAxis>;
 SplitRatios initialRatios(const std::vector<RateTreeNode>& tree);
 /// The cut of rate-tree node `node` over `region`: along the hinted axis when that side can
 /// hold both children's leaves, else the other; throws when neither can.
-CutProblem cutProblem(const std::vector<RateTreeNode>& tree, size_t node, const Rect& region, CutAxis hint, const SplitRatios& ratios);
+CutProblem cutProblem(const std::vector<RateTreeNode>& tree, size_t node, const Rect& region, CutAxis hint,
+                      const SplitRatios& ratios);
 /// The two children's rectangles for a cut c (the left/top one gets length c).
 std::pair<Rect, Rect> childRegions(const CutProblem& p, uint32_t cut);
 /// The units reaching each child (a unit crossing the cut goes to both), in input order.
@@ -69,8 +70,6 @@ std::pair<std::vector<uint32_t>, std::vector<uint32_t>> childItems(const CutProb
                                                                    const std::vector<ScreenInterval>& intervals,
                                                                    const std::vector<uint32_t>& items);
 
-/// The dissertation's load imbalance: (max - min) * J / sum of load / capability.
-double loadImbalance(const std::vector<double>& loads, const std::vector<float>& capability);
 /// What the feedback keeps per rate-tree node between passes.
 constexpr uint32_t kFullGain = 4096;  ///< gain 1 in the fixed point of FeedbackState::gain
 struct FeedbackState {
@@ -81,8 +80,8 @@ struct FeedbackState {
 /// `target` (both in units of kRatioScale); integer only, mirrored by shaders/dpbp_feedback.comp.
 uint64_t correctedRatio(uint64_t ratio, uint64_t target, uint64_t leftLoad, uint64_t rightLoad, FeedbackState& state);
 /// correctedRatio for every inner node of the tree, from the per-leaf loads of one pass.
-SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, const std::vector<uint64_t>& loads,
-                            std::vector<FeedbackState>& states);
+SplitRatios correctedRatios(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios,
+                            const std::vector<uint64_t>& loads, std::vector<FeedbackState>& states);
 
 /// One DPBP pass: rects and units per node, and the intervals the units index.
 struct PassResult {
@@ -110,12 +109,13 @@ SplitRatios firstPassRatios(const std::vector<RateTreeNode>& tree, const Partiti
 /// to request.options.feedbackPasses passes with corrected ratios and the first pass's
 /// axes; returns the pass with the least imbalance (stopping early below 1 %), and with
 /// warmStart leaves in `warm` where the next frame's first pass should start.
-PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, const PassFunction& pass,
-                             std::optional<FeedbackStart>& warm);
+PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
+                             const PassFunction& pass, std::optional<FeedbackStart>& warm);
 
 class BisectionPartitioner : public ListingPartitioner {
  protected:
-  std::vector<std::vector<Rect>> regions(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) override;
+  std::vector<std::vector<Rect>> regions(const PartitionRequest& request,
+                                         const std::vector<ScreenInterval>& intervals) override;
   /// One bisection pass with the given split ratios and axes; axesUsed() tells which it took.
   std::vector<std::vector<Rect>> bisect(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals,
                                         const SplitRatios& ratios, const CutAxes& axes);
@@ -128,15 +128,17 @@ class BisectionPartitioner : public ListingPartitioner {
 
   /// Called once per cut before children are formed (DPBP refines crossing units here);
   /// may append to intervals and change the items; returns the (possibly new) cut.
-  virtual uint32_t refine(const CutProblem&, uint32_t cut, std::vector<ScreenInterval>&, std::vector<uint32_t>&) { return cut; }
+  virtual uint32_t refine(const CutProblem&, uint32_t cut, std::vector<ScreenInterval>&, std::vector<uint32_t>&) {
+    return cut;
+  }
 
  public:
   const std::vector<std::vector<uint32_t>>& nodeItems() const override { return nodeItems_; }
   const std::vector<ScreenInterval>& workingIntervals() const override { return working_; }
 
  private:
-  void split(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, const CutAxes& axes, int32_t node, const Rect& region,
-             std::vector<uint32_t> items, std::vector<std::vector<Rect>>& out);
+  void split(const std::vector<RateTreeNode>& tree, const SplitRatios& ratios, const CutAxes& axes, int32_t node,
+             const Rect& region, std::vector<uint32_t> items, std::vector<std::vector<Rect>>& out);
 
  protected:
   std::vector<std::vector<uint32_t>> nodeItems_;

@@ -12,6 +12,7 @@
 
 #include "partition/dpbp_cut.hpp"
 #include "sortboth/error.hpp"
+#include "support/statistics.hpp"
 
 namespace sb::detail {
 namespace {
@@ -31,8 +32,8 @@ struct NodeState {
 
 class CutSearch {
  public:
-  CutSearch(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights, const SplitRatios& ratios, const CutAxes& axes,
-            const std::vector<ScreenInterval>& intervals, uint32_t width, uint32_t height)
+  CutSearch(const std::vector<RateTreeNode>& tree, const std::vector<float>& weights, const SplitRatios& ratios,
+            const CutAxes& axes, const std::vector<ScreenInterval>& intervals, uint32_t width, uint32_t height)
       : tree_(tree),
         weights_(weights),
         ratios_(ratios),
@@ -130,7 +131,8 @@ class CutSearch {
 
   // The leaf loads under `node` for this region and these items, into trialLoads_, with
   // per-depth scratch lists so a try allocates nothing once the lists have grown.
-  void loadsBelow(size_t node, const Rect& region, const std::vector<uint32_t>& items, std::optional<uint32_t> cut, size_t depth) {
+  void loadsBelow(size_t node, const Rect& region, const std::vector<uint32_t>& items, std::optional<uint32_t> cut,
+                  size_t depth) {
     const RateTreeNode& t = tree_[node];
     if (t.leafCount == 1) {
       double load = 0;
@@ -143,7 +145,8 @@ class CutSearch {
     const uint32_t c = cut ? *cut : dpbpCut(p, intervals_, items, cutScratch_);
     const auto [l, r] = childRegions(p, c);
     auto& [left, right] = scratch_[depth];  // sized to the tree's height up front: never reallocates here
-    left.clear(), right.clear();
+    left.clear();
+    right.clear();
     for (uint32_t i : items) {
       const auto [a, b] = extentAlong(intervals_[i], p);
       if (a < c) left.push_back(i);
@@ -170,8 +173,10 @@ class CutSearch {
     const auto [l, r] = childRegions(n.problem, n.cut);
     auto [left, right] = childItems(n.problem, n.cut, intervals_, n.items);
     const auto a = static_cast<size_t>(t.children[0]), b = static_cast<size_t>(t.children[1]);
-    nodes_[a].region = l, nodes_[a].items = std::move(left);
-    nodes_[b].region = r, nodes_[b].items = std::move(right);
+    nodes_[a].region = l;
+    nodes_[a].items = std::move(left);
+    nodes_[b].region = r;
+    nodes_[b].items = std::move(right);
     resplit(a, std::nullopt);
     resplit(b, std::nullopt);
   }
@@ -192,17 +197,21 @@ class CutSearch {
 
 }  // namespace
 
-PassResult searchCuts(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, std::vector<PassResult> starts) {
+PassResult searchCuts(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
+                      std::vector<PassResult> starts) {
   const uint32_t moves = request.options.cutSearchMoves * static_cast<uint32_t>(request.capability.size());
   std::unique_ptr<CutSearch> best;
   size_t bestStart = 0;
   for (size_t i = 0; i < starts.size(); ++i) {
     const PassResult& start = starts[i];
     if (tree.size() < 3 || start.intervals.empty() || moves == 0) break;
-    auto search = std::make_unique<CutSearch>(tree, request.capability, start.ratios, start.axes, start.intervals, request.frameWidth,
-                                              request.frameHeight);
+    auto search = std::make_unique<CutSearch>(tree, request.capability, start.ratios, start.axes, start.intervals,
+                                              request.frameWidth, request.frameHeight);
     search->run(moves, false);
-    if (!best || search->imbalance() < best->imbalance()) best = std::move(search), bestStart = i;
+    if (!best || search->imbalance() < best->imbalance()) {
+      best = std::move(search);
+      bestStart = i;
+    }
   }
   PassResult& out = starts[bestStart];
   if (best) {

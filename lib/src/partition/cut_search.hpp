@@ -9,6 +9,7 @@ namespace sb::detail {
 /// the most and the least loaded node while that lowers the imbalance, at most
 /// request.options.cutSearchMoves * n moves; then, with cutSearchEscalate, lets the best
 /// one also move larger subtrees' cuts when stuck. Returns the best start, updated.
-PassResult searchCuts(const std::vector<RateTreeNode>& tree, const PartitionRequest& request, std::vector<PassResult> starts);
+PassResult searchCuts(const std::vector<RateTreeNode>& tree, const PartitionRequest& request,
+                      std::vector<PassResult> starts);
 
 }  // namespace sb::detail

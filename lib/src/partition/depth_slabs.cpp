@@ -11,6 +11,7 @@
 #include "partition/screen_projection.hpp"
 #include "sortboth/error.hpp"
 #include "sortboth/slabs.hpp"
+#include "support/statistics.hpp"
 
 namespace sb {
 namespace {
@@ -21,8 +22,8 @@ constexpr uint32_t kDepthBuckets = 4096;
 
 constexpr uint32_t kPiecesPerGroup = 8;
 
-SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight, const Rect& tile,
-                             const std::vector<float>& weights, const std::vector<uint32_t>* groups) {
+SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
+                             const Rect& tile, const std::vector<float>& weights, const std::vector<uint32_t>* groups) {
   const auto n = static_cast<uint32_t>(weights.size());
   checkNodeWeights(weights);
   if (n > kDepthBuckets) throw Error(ErrorCode::InvalidArgument, "at most " + std::to_string(kDepthBuckets) + " slabs");
@@ -30,7 +31,8 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   std::vector<uint32_t> units;
   if (groups) {
     for (uint32_t g : *groups) {
-      if (g >= scene.groups.size()) throw Error(ErrorCode::InvalidArgument, "group " + std::to_string(g) + " does not exist");
+      if (g >= scene.groups.size())
+        throw Error(ErrorCode::InvalidArgument, "group " + std::to_string(g) + " does not exist");
     }
   }
   std::vector<char> wanted(scene.groups.size(), groups ? 0 : 1);
@@ -54,13 +56,15 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
     range = {std::max(range.x, camera.nearPlane), std::min(range.y, camera.farPlane)};
     if (range.x > range.y) return;  // wholly before near or beyond far: no fragments
     items.push_back({unit, range.x, range.y, weight, triangles, pieces});
-    lo = std::min(lo, range.x), hi = std::max(hi, range.y);
+    lo = std::min(lo, range.x);
+    hi = std::max(hi, range.y);
   };
   std::vector<ScreenInterval> cellIntervals;
   std::vector<uint32_t> cellIndices;
   for (uint32_t u : units) {
     if (detail::hasCostCells(scene, u)) {
-      cellIntervals.clear(), cellIndices.clear();
+      cellIntervals.clear();
+      cellIndices.clear();
       detail::projectCostCells(scene, u, viewProjection, frameWidth, frameHeight, 0.0, cellIntervals, &cellIndices);
       for (size_t i = 0; i < cellIntervals.size(); ++i) {
         if (!detail::touches(cellIntervals[i], tile)) continue;
@@ -71,7 +75,8 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
     }
     const auto s = detail::projectUnit(scene, u, viewProjection, frameWidth, frameHeight, 0.0);
     if (!s || !detail::touches(*s, tile)) continue;
-    addItem(u, camera.eyeDistanceRange(scene.groupTree[u].box), s->weight, scene.groupTree[u].triangles, kPiecesPerGroup);
+    addItem(u, camera.eyeDistanceRange(scene.groupTree[u].box), s->weight, scene.groupTree[u].triangles,
+            kPiecesPerGroup);
   }
 
   SlabPartition out;
@@ -81,7 +86,8 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   if (items.empty() || !(hi > lo)) {
     // Nothing (or nothing with depth) to split: slab 0 takes everything, the rest are empty.
     out.slabs[0] = DepthSlab{};
-    for (uint32_t i = 1; i < n; ++i) out.slabs[i] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
+    for (uint32_t i = 1; i < n; ++i)
+      out.slabs[i] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
     for (const Item& it : items) {
       const GroupNode& node = scene.groupTree[it.unit];
       for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) out.groups[0].push_back(g);
@@ -95,7 +101,9 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   // Depth onto the x axis of a kDepthBuckets x 1 "frame"; a margin keeps assignment conservative.
   const float scale = float(kDepthBuckets) / (hi - lo);
   const float margin = (hi - lo) * 1e-4f;
-  auto bucket = [&](float d) { return static_cast<uint32_t>(std::clamp((d - lo) * scale, 0.0f, float(kDepthBuckets - 1))); };
+  auto bucket = [&](float d) {
+    return static_cast<uint32_t>(std::clamp((d - lo) * scale, 0.0f, float(kDepthBuckets - 1)));
+  };
   // A group item's depth range is cut into kPiecesPerGroup pieces sharing its weight: the
   // renderer culls runs of triangles per slab, so a group costs a slab only the part of
   // it that lies inside. A group still goes to every slab any of its pieces (or cells) reaches.
@@ -107,7 +115,8 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
     const uint32_t weight = std::max(1u, items[i].weight / pieces);
     for (uint32_t p = 0; p < pieces; ++p) {
       const float near = items[i].near + step * float(p), far = p + 1 == pieces ? items[i].far : near + step;
-      intervals.push_back({static_cast<uint32_t>(intervals.size()), bucket(near - margin), bucket(far + margin), 0, 0, weight});
+      intervals.push_back(
+          {static_cast<uint32_t>(intervals.size()), bucket(near - margin), bucket(far + margin), 0, 0, weight});
       itemOfPiece.push_back(static_cast<uint32_t>(i));
     }
   }
@@ -157,12 +166,7 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   for (const Item& it : items) out.trianglesInTile += it.triangles;
   out.overlapMeasured = out.trianglesInTile ? sum / double(out.trianglesInTile) : 1.0;
   out.overlapPredicted = predicted;
-  double minLoad = std::numeric_limits<double>::max(), maxLoad = 0, total = 0;
-  for (uint32_t j = 0; j < n; ++j) {
-    const double v = double(out.triangles[j]) / weights[j];
-    minLoad = std::min(minLoad, v), maxLoad = std::max(maxLoad, v), total += v;
-  }
-  out.imbalance = total > 0 ? (maxLoad - minLoad) * n / total : 0.0;
+  out.imbalance = detail::loadImbalance(std::vector<double>(out.triangles.begin(), out.triangles.end()), weights);
   return out;
 }
 

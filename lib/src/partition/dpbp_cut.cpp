@@ -11,7 +11,8 @@ uint32_t dpbpCut(const CutProblem& p, const std::vector<ScreenInterval>& interva
   // start[x]: weight of units whose first column is x; end[x]: whose last column is x.
   std::vector<uint64_t>& start = scratch.start;
   std::vector<uint64_t>& end = scratch.end;
-  start.assign(p.length, 0), end.assign(p.length, 0);
+  start.assign(p.length, 0);
+  end.assign(p.length, 0);
   for (uint32_t i : items) {
     const auto [a, b] = extentAlong(intervals[i], p);
     start[a] += intervals[i].weight;
@@ -31,7 +32,11 @@ uint32_t dpbpCut(const CutProblem& p, const std::vector<ScreenInterval>& interva
     const int64_t diff = static_cast<int64_t>(left * p.rightWeight) - static_cast<int64_t>(right[c] * p.leftWeight);
     const auto error = static_cast<uint64_t>(std::llabs(diff));
     const auto distance = static_cast<uint64_t>(std::abs(static_cast<int64_t>(c) - static_cast<int64_t>(proportional)));
-    if (error < bestError || (error == bestError && distance < bestDistance)) best = c, bestError = error, bestDistance = distance;
+    if (error < bestError || (error == bestError && distance < bestDistance)) {
+      best = c;
+      bestError = error;
+      bestDistance = distance;
+    }
   }
   return best;
 }

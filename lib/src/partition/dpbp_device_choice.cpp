@@ -63,7 +63,8 @@ const char* computeDeviceName(ComputeDevice device) {
 }
 
 std::unique_ptr<Partitioner> makeDpbpPartitioner(ComputeDevice where, VulkanDevice* device) {
-  if (where == ComputeDevice::Cpu || (where == ComputeDevice::Auto && device == nullptr)) return makePartitioner("dpbp");
+  if (where == ComputeDevice::Cpu || (where == ComputeDevice::Auto && device == nullptr))
+    return makePartitioner("dpbp");
   if (where == ComputeDevice::Gpu) return makePartitioner("dpbp-gpu", device);
   return std::make_unique<MeasuredDpbpPartitioner>(makePartitioner("dpbp"), makePartitioner("dpbp-gpu", device));
 }

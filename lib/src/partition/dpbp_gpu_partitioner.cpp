@@ -36,7 +36,8 @@ struct GpuInterval {
   uint32_t x0, x1, y0, y1, weight;
 };
 struct GpuSlot {
-  uint32_t kind, parent, side, child0, child1, leftLeaves, rightLeaves, leftWeight, rightWeight, axis, firstLeaf, target, gain;
+  uint32_t kind, parent, side, child0, child1, leftLeaves, rightLeaves, leftWeight, rightWeight, axis, firstLeaf,
+      target, gain;
   int32_t lastSign;
   uint32_t pad[2];
 };
@@ -106,8 +107,12 @@ LevelTable buildLevels(const std::vector<RateTreeNode>& tree, const SplitRatios&
     // Parents of the next level's slots.
     std::vector<GpuSlot> child(next.size());
     for (uint32_t p = 0; p < slots.size(); ++p) {
-      child[slots[p].child0].parent = p, child[slots[p].child0].side = 0;
-      if (slots[p].kind == 1) child[slots[p].child1].parent = p, child[slots[p].child1].side = 1;
+      child[slots[p].child0].parent = p;
+      child[slots[p].child0].side = 0;
+      if (slots[p].kind == 1) {
+        child[slots[p].child1].parent = p;
+        child[slots[p].child1].side = 1;
+      }
     }
     t.levels.push_back(child);
     t.treeNodes.push_back(next);
@@ -125,7 +130,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   DpbpGpuPartitioner(VulkanDevice& device, uint64_t archiveBytes, uint64_t pairCapacity)
       : device_(device.impl()), archiveBytes_(archiveBytes), capacity_(pairCapacity) {
     if (!device_.int64Atomics) {
-      throw Error(ErrorCode::Vulkan, "dpbp-gpu needs shaderInt64 and shaderBufferInt64Atomics, which '" + device_.name + "' lacks");
+      throw Error(ErrorCode::Vulkan,
+                  "dpbp-gpu needs shaderInt64 and shaderBufferInt64Atomics, which '" + device_.name + "' lacks");
     }
     translateVulkanErrors("creating the DPBP kernels", [&] {
       setup_.emplace(device_, dpbp_setup_comp_spv, kBindings, sizeof(DpbpPush));
@@ -144,15 +150,18 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   const std::vector<ScreenInterval>& workingIntervals() const override { return intervals_; }
 
  protected:
-  std::vector<std::vector<Rect>> regions(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) override {
+  std::vector<std::vector<Rect>> regions(const PartitionRequest& request,
+                                         const std::vector<ScreenInterval>& intervals) override {
     if (request.options.coarseLevels > 0 && request.options.refineDepth > 0) {
-      throw Error(ErrorCode::InvalidArgument, "dpbp-gpu does not refine coarse units: use coarse levels 0 or refine depth 0");
+      throw Error(ErrorCode::InvalidArgument,
+                  "dpbp-gpu does not refine coarse units: use coarse levels 0 or refine depth 0");
     }
     intervals_ = intervals;
     const std::vector<RateTreeNode> tree = buildPartitionRateTree(request.capability);
     const auto n = static_cast<uint32_t>(request.capability.size());
     items_.assign(n, {});
-    capacity_ = std::clamp<uint64_t>(intervals.size() * 4, capacity_, UINT32_MAX);  // the first guess; overflow doubles it
+    capacity_ =
+        std::clamp<uint64_t>(intervals.size() * 4, capacity_, UINT32_MAX);  // the first guess; overflow doubles it
     if (n == 1 || intervals.empty()) {
       // Nothing to count on the device: the cuts are the proportional ones (as on the CPU).
       return cpuFallback(request, intervals);
@@ -170,7 +179,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
             tree, request,
             [&](const SplitRatios& ratios, const CutAxes& axes) {
               if (next >= chunkEnd) {
-                chunkStart = next, chunkEnd = std::min(passes, next + chunk);
+                chunkStart = next;
+                chunkEnd = std::min(passes, next + chunk);
                 const bool fitted = translateVulkanErrors("running dpbp-gpu", [&] {
                   return runPasses(request, table, intervals, chunkStart, chunkEnd - chunkStart, passes, capacity_);
                 });
@@ -195,7 +205,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
  private:
   // n = 1 or nothing on screen: no counting to do on the device; the C++ DPBP on the same
   // intervals gives the identical answer without projecting the frame again.
-  std::vector<std::vector<Rect>> cpuFallback(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) {
+  std::vector<std::vector<Rect>> cpuFallback(const PartitionRequest& request,
+                                             const std::vector<ScreenInterval>& intervals) {
     IntervalPartition cpu = dpbpOnIntervals(request, intervals, warm_);
     items_ = std::move(cpu.items);
     return std::move(cpu.rects);
@@ -214,8 +225,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   // Records and submits passes [firstPass, firstPass + count) of totalPasses into archive
   // slices 0..count-1; the slot table carries the feedback from one call to the next.
   // False when some level of a pass that can reach the host ran out of pair capacity.
-  bool runPasses(const PartitionRequest& request, const LevelTable& table, const std::vector<ScreenInterval>& intervals, uint32_t firstPass,
-                 uint32_t count, uint32_t totalPasses, uint64_t capacity) {
+  bool runPasses(const PartitionRequest& request, const LevelTable& table, const std::vector<ScreenInterval>& intervals,
+                 uint32_t firstPass, uint32_t count, uint32_t totalPasses, uint64_t capacity) {
     const auto levels = static_cast<uint32_t>(table.levels.size());  // the last holds only leaves
     if (levels > 16) throw Error(ErrorCode::InvalidArgument, "dpbp-gpu supports up to 2^15 nodes");
     const auto maxSlots = static_cast<uint32_t>(request.capability.size());
@@ -246,7 +257,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     for (uint32_t i = 0; i < m; ++i) {
       const ScreenInterval& s = intervals[i];
       gpuIntervals[i] = {s.x0, s.x1, s.y0, s.y1, s.weight};
-      pairs[2 * i] = i, pairs[2 * i + 1] = 0;
+      pairs[2 * i] = i;
+      pairs[2 * i + 1] = 0;
     }
     auto* counters = static_cast<GpuCounters*>(firstCounters_.mapped);
     std::memset(counters, 0, sizeof(GpuCounters));
@@ -260,7 +272,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
 
     std::vector<vk::Buffer> handles;
     for (const HostBuffer& b : buffers_) handles.push_back(*b.buffer);
-    for (ComputeKernel* k : {&*setup_, &*histogram_, &*cut_, &*assign_, &*indirect_, &*loads_, &*feedback_}) k->bindBuffers(handles);
+    for (ComputeKernel* k : {&*setup_, &*histogram_, &*cut_, &*assign_, &*indirect_, &*loads_, &*feedback_})
+      k->bindBuffers(handles);
 
     const vk::raii::CommandBuffer& cmd = submission_->begin();
     using Stage = vk::PipelineStageFlagBits2;
@@ -276,7 +289,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     const auto step = [&] {
       barrier(Stage::eComputeShader | Stage::eClear | Stage::eCopy, Access::eShaderWrite | Access::eTransferWrite,
               Stage::eComputeShader | Stage::eDrawIndirect | Stage::eClear | Stage::eCopy,
-              Access::eShaderRead | Access::eShaderWrite | Access::eIndirectCommandRead | Access::eTransferRead | Access::eTransferWrite);
+              Access::eShaderRead | Access::eShaderWrite | Access::eIndirectCommandRead | Access::eTransferRead |
+                  Access::eTransferWrite);
     };
     const auto copy = [&](const HostBuffer& from, const HostBuffer& to, vk::DeviceSize bytes, vk::DeviceSize toOffset) {
       cmd.copyBuffer(*from.buffer, *to.buffer, vk::BufferCopy{0, toOffset, bytes});
@@ -340,7 +354,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
         step();
       }
     }
-    barrier(Stage::eComputeShader | Stage::eCopy, Access::eShaderWrite | Access::eTransferWrite, Stage::eHost, Access::eHostRead);
+    barrier(Stage::eComputeShader | Stage::eCopy, Access::eShaderWrite | Access::eTransferWrite, Stage::eHost,
+            Access::eHostRead);
     submission_->submitAndWait();
 
     const auto* archived = static_cast<const GpuCounters*>(archive_.counters.mapped);
@@ -353,15 +368,16 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
 
   // The pass in archive slice `pass`; `ratios` and `axes` are what the host's loop
   // expects it to have run with, a check that both sides' feedback agree.
-  PassResult archivedPass(const PartitionRequest& request, const std::vector<RateTreeNode>& tree, const LevelTable& table, uint32_t pass,
-                          const SplitRatios& ratios, const CutAxes& axes) {
+  PassResult archivedPass(const PartitionRequest& request, const std::vector<RateTreeNode>& tree,
+                          const LevelTable& table, uint32_t pass, const SplitRatios& ratios, const CutAxes& axes) {
     const auto levels = static_cast<uint32_t>(table.levels.size());
     const auto maxSlots = static_cast<uint32_t>(request.capability.size());
     const uint32_t last = levels - 1;
     const auto& counters = static_cast<const GpuCounters*>(archive_.counters.mapped)[pass];
     if (counters.failed) {
       throw Error(ErrorCode::InvalidArgument, "a region of the " + std::to_string(request.frameWidth) + "x" +
-                                                  std::to_string(request.frameHeight) + " frame cannot be split further");
+                                                  std::to_string(request.frameHeight) +
+                                                  " frame cannot be split further");
     }
     const auto* regions = static_cast<const GpuRegion*>(archive_.regions.mapped) + uint64_t{pass} * levels * maxSlots;
     const auto* slots = static_cast<const GpuSlot*>(archive_.slots.mapped) + uint64_t{pass} * levels * maxSlots;
@@ -388,7 +404,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
       const GpuRegion& r = regions[last * maxSlots + s];
       result.rects[leafOfSlot[s]].push_back({r.x, r.y, r.w, r.h});
     }
-    for (uint32_t i = 0; i < counters.pairCount[last]; ++i) result.items[leafOfSlot[finalPairs[2 * i + 1]]].push_back(finalPairs[2 * i]);
+    for (uint32_t i = 0; i < counters.pairCount[last]; ++i)
+      result.items[leafOfSlot[finalPairs[2 * i + 1]]].push_back(finalPairs[2 * i]);
     for (auto& list : result.items) std::sort(list.begin(), list.end());  // the CPU keeps input order
     return result;
   }
@@ -408,7 +425,8 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
 
 }  // namespace
 
-std::unique_ptr<Partitioner> makeDpbpGpuPartitioner(VulkanDevice& device, uint64_t archiveBytes, uint64_t pairCapacity) {
+std::unique_ptr<Partitioner> makeDpbpGpuPartitioner(VulkanDevice& device, uint64_t archiveBytes,
+                                                    uint64_t pairCapacity) {
   return std::make_unique<DpbpGpuPartitioner>(device, archiveBytes, pairCapacity);
 }
 

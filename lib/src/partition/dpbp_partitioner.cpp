@@ -32,7 +32,8 @@ class DpbpPartitioner final : public BisectionPartitioner {
 
  protected:
   // Feedback passes (PartitionOptions::feedbackPasses); the best pass is kept.
-  std::vector<std::vector<Rect>> regions(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) override {
+  std::vector<std::vector<Rect>> regions(const PartitionRequest& request,
+                                         const std::vector<ScreenInterval>& intervals) override {
     PassResult best = runFeedbackPasses(
         buildPartitionRateTree(request.capability), request,
         [&](const SplitRatios& ratios, const CutAxes& axes) {
@@ -49,7 +50,8 @@ class DpbpPartitioner final : public BisectionPartitioner {
     return dpbpCut(p, intervals, *p.items, scratch_);
   }
 
-  uint32_t refine(const CutProblem& p, uint32_t cut, std::vector<ScreenInterval>& intervals, std::vector<uint32_t>& items) override {
+  uint32_t refine(const CutProblem& p, uint32_t cut, std::vector<ScreenInterval>& intervals,
+                  std::vector<uint32_t>& items) override {
     if (!request_ || request_->options.refineDepth == 0 || request_->options.coarseLevels == 0) return cut;
     const Scene& scene = *request_->scene;
     const glm::mat4 viewProjection = request_->camera->viewProjection();
@@ -74,7 +76,8 @@ class DpbpPartitioner final : public BisectionPartitioner {
           stack.push_back({static_cast<uint32_t>(g.children[0]), depth + 1});
           continue;
         }
-        if (auto s = projectUnit(scene, n, viewProjection, request_->frameWidth, request_->frameHeight, request_->options.cost.k)) {
+        if (auto s = projectUnit(scene, n, viewProjection, request_->frameWidth, request_->frameHeight,
+                                 request_->options.cost.k)) {
           // Only keep it if it still reaches this region.
           if (touches(*s, p.region)) {
             refined.push_back(static_cast<uint32_t>(intervals.size()));

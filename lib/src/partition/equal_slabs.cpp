@@ -23,8 +23,9 @@ std::vector<float> equalSlabBoundaries(const Camera& camera, const Aabb& bounds,
 
 DepthSlab equalSlab(const Camera& camera, const Aabb& bounds, uint32_t index, uint32_t count) {
   if (index >= count) {
-    throw Error(ErrorCode::InvalidArgument, "slab " + std::to_string(index) + "/" + std::to_string(count) + " is out of range (0.." +
-                                                std::to_string(count == 0 ? 0 : count - 1) + ")");
+    throw Error(ErrorCode::InvalidArgument, "slab " + std::to_string(index) + "/" + std::to_string(count) +
+                                                " is out of range (0.." + std::to_string(count == 0 ? 0 : count - 1) +
+                                                ")");
   }
   const std::vector<float> b = equalSlabBoundaries(camera, bounds, count);
   return {b[index], b[index + 1]};

@@ -36,7 +36,10 @@ class MahdPartitioner final : public BisectionPartitioner {
       if (c < p.minCut || c > p.maxCut) continue;
       const double left = p.alongX ? sum(c0, r0, line, r1) : sum(c0, r0, c1, line);
       const double error = std::abs(left / total - want);
-      if (error < bestError) best = c, bestError = error;
+      if (error < bestError) {
+        best = c;
+        bestError = error;
+      }
     }
     return best;
   }
@@ -55,12 +58,14 @@ class MahdPartitioner final : public BisectionPartitioner {
     }
     table_.assign(size_t{cols_ + 1} * (rows_ + 1), 0.0);  // summed-area table
     for (uint32_t y = 0; y < rows_; ++y)
-      for (uint32_t x = 0; x < cols_; ++x) at(x + 1, y + 1) = mesh[size_t{y} * cols_ + x] + at(x, y + 1) + at(x + 1, y) - at(x, y);
+      for (uint32_t x = 0; x < cols_; ++x)
+        at(x + 1, y + 1) = mesh[size_t{y} * cols_ + x] + at(x, y + 1) + at(x + 1, y) - at(x, y);
   }
   double& at(uint32_t x, uint32_t y) { return table_[size_t{y} * (cols_ + 1) + x]; }
   // Weight of cells [x0, x1) x [y0, y1).
   double sum(uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1) {
-    x1 = std::min(x1, cols_), y1 = std::min(y1, rows_);
+    x1 = std::min(x1, cols_);
+    y1 = std::min(y1, rows_);
     return at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0);
   }
 

@@ -13,6 +13,8 @@
 #include "sortboth/error.hpp"
 #include "sortboth/partition.hpp"
 #include "sortboth/screen_cost_map.hpp"
+#include "support/statistics.hpp"
+#include "support/stopwatch.hpp"
 
 namespace sb {
 
@@ -24,7 +26,8 @@ std::vector<std::vector<uint32_t>> assignByOverlap(const std::vector<std::vector
   std::vector<std::vector<uint32_t>> items(rects.size());
   for (size_t j = 0; j < rects.size(); ++j) {
     for (uint32_t i = 0; i < intervals.size(); ++i) {
-      if (std::any_of(rects[j].begin(), rects[j].end(), [&](const Rect& r) { return detail::touches(intervals[i], r); }))
+      if (std::any_of(rects[j].begin(), rects[j].end(),
+                      [&](const Rect& r) { return detail::touches(intervals[i], r); }))
         items[j].push_back(i);
     }
   }
@@ -33,7 +36,8 @@ std::vector<std::vector<uint32_t>> assignByOverlap(const std::vector<std::vector
 
 // Each interval as p x p pieces of its box sharing its weight (at least 1 each); the
 // intervals of cost cells stay whole.
-std::vector<ScreenInterval> cutIntoPieces(const Scene& scene, const std::vector<ScreenInterval>& intervals, uint32_t p, bool costCells) {
+std::vector<ScreenInterval> cutIntoPieces(const Scene& scene, const std::vector<ScreenInterval>& intervals, uint32_t p,
+                                          bool costCells) {
   std::vector<ScreenInterval> pieces;
   pieces.reserve(intervals.size() * p * p);
   for (const ScreenInterval& s : intervals) {
@@ -46,7 +50,8 @@ std::vector<ScreenInterval> cutIntoPieces(const Scene& scene, const std::vector<
     const uint32_t weight = std::max(1u, s.weight / (px * py));
     for (uint32_t j = 0; j < py; ++j)
       for (uint32_t i = 0; i < px; ++i) {
-        pieces.push_back({s.unit, s.x0 + w * i / px, s.x0 + w * (i + 1) / px - 1, s.y0 + h * j / py, s.y0 + h * (j + 1) / py - 1, weight});
+        pieces.push_back({s.unit, s.x0 + w * i / px, s.x0 + w * (i + 1) / px - 1, s.y0 + h * j / py,
+                          s.y0 + h * (j + 1) / py - 1, weight});
       }
   }
   return pieces;
@@ -55,18 +60,22 @@ std::vector<ScreenInterval> cutIntoPieces(const Scene& scene, const std::vector<
 }  // namespace
 
 Partition detail::RegionPartitioner::partition(const PartitionRequest& original) {
-  if (!original.camera || !original.scene) throw Error(ErrorCode::InvalidArgument, "partition: camera and scene are required");
-  if (original.frameWidth == 0 || original.frameHeight == 0) throw Error(ErrorCode::InvalidArgument, "partition: empty frame");
+  if (!original.camera || !original.scene)
+    throw Error(ErrorCode::InvalidArgument, "partition: camera and scene are required");
+  if (original.frameWidth == 0 || original.frameHeight == 0)
+    throw Error(ErrorCode::InvalidArgument, "partition: empty frame");
   PartitionRequest request = original;
   if (request.options.warmStart && !capabilities().warmStart) {
-    throw Error(ErrorCode::InvalidArgument, std::string("partitioner ") + name() + " cannot warm-start (dpbp and dpbp-gpu can)");
+    throw Error(ErrorCode::InvalidArgument,
+                std::string("partitioner ") + name() + " cannot warm-start (dpbp and dpbp-gpu can)");
   }
   if (request.capability.empty()) request.capability.assign(std::max(1u, request.nodes), 1.0f);
   checkNodeWeights(request.capability);
   const uint64_t n = request.capability.size();
   if (uint64_t{request.frameWidth} * request.frameHeight < n) {
-    throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(request.frameWidth) + "x" + std::to_string(request.frameHeight) +
-                                                " frame is too small for " + std::to_string(n) + " tiles");
+    throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(request.frameWidth) + "x" +
+                                                std::to_string(request.frameHeight) + " frame is too small for " +
+                                                std::to_string(n) + " tiles");
   }
   const auto start = std::chrono::steady_clock::now();
   std::vector<ScreenInterval> projected =
@@ -101,7 +110,10 @@ Partition detail::RegionPartitioner::partition(const PartitionRequest& original)
     for (uint32_t i : items[j]) {
       const GroupNode& unit = scene.groupTree[working[i].unit];
       for (uint32_t g = unit.firstGroup; g < unit.firstGroup + unit.groupCount; ++g) {
-        if (listedBy[g] != mark) listedBy[g] = mark, work.groups.push_back(g);
+        if (listedBy[g] != mark) {
+          listedBy[g] = mark;
+          work.groups.push_back(g);
+        }
       }
       work.cost += working[i].weight;
     }
@@ -109,20 +121,25 @@ Partition detail::RegionPartitioner::partition(const PartitionRequest& original)
     for (uint32_t g : work.groups) work.triangles += scene.groups[g].triangleCount();
   }
   PartitionMetrics& m = result.metrics;
-  m.partitionMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  m.partitionMs = detail::msSince(start);
 
   // Per unit on screen, whole boxes: Eq. 4.1.6 predicts the overlap of group lists.
   PartitionOptions wholeUnits = request.options;
   wholeUnits.costCells = false;
   const std::vector<ScreenInterval> units =
-      request.options.costCells ? projectUnits(scene, *request.camera, request.frameWidth, request.frameHeight, wholeUnits) : projected;
+      request.options.costCells
+          ? projectUnits(scene, *request.camera, request.frameWidth, request.frameHeight, wholeUnits)
+          : projected;
   m.unitsInFrame = static_cast<uint32_t>(units.size());
   for (const ScreenInterval& s : units) {
     m.trianglesInFrame += scene.groupTree[s.unit].triangles;
     m.meanBoxWidth += s.x1 - s.x0 + 1;
     m.meanBoxHeight += s.y1 - s.y0 + 1;
   }
-  if (!units.empty()) m.meanBoxWidth /= double(units.size()), m.meanBoxHeight /= double(units.size());
+  if (!units.empty()) {
+    m.meanBoxWidth /= double(units.size());
+    m.meanBoxHeight /= double(units.size());
+  }
   std::vector<double> triangles(n), cost(n);
   double sumTriangles = 0, predicted = 0;
   for (size_t j = 0; j < n; ++j) {

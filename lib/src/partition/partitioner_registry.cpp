@@ -70,7 +70,8 @@ std::unique_ptr<Partitioner> makePartitioner(const std::string& name, VulkanDevi
     for (const std::string& n : partitionerNames()) known += (known.empty() ? "" : ", ") + n;
     throw Error(ErrorCode::InvalidArgument, "unknown partitioner '" + name + "' (known: " + known + ")");
   }
-  if (e->info.capabilities.needsDevice && !device) throw Error(ErrorCode::InvalidArgument, name + " needs a Vulkan device");
+  if (e->info.capabilities.needsDevice && !device)
+    throw Error(ErrorCode::InvalidArgument, name + " needs a Vulkan device");
   return e->make(device);
 }
 

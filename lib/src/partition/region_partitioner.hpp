@@ -21,7 +21,8 @@ class RegionPartitioner : public Partitioner {
 
  protected:
   /// The algorithm: rectangles per node (groups are assigned afterwards, the same way for all).
-  virtual std::vector<std::vector<Rect>> regions(const PartitionRequest& request, const std::vector<ScreenInterval>& intervals) = 0;
+  virtual std::vector<std::vector<Rect>> regions(const PartitionRequest& request,
+                                                 const std::vector<ScreenInterval>& intervals) = 0;
   /// The units per node from the last regions() call, when the algorithm tracked them;
   /// empty: every unit touching a node's rectangles is listed for it.
   virtual std::optional<UnitListing> unitListing() const { return std::nullopt; }

@@ -33,15 +33,19 @@ void ScreenCostMap::learn(const std::vector<std::vector<Rect>>& regions, const s
                           const std::vector<double>& measured, double gain) {
   if (regions.size() != estimated.size() || regions.size() != measured.size()) {
     throw Error(ErrorCode::InvalidArgument, "screen cost map: " + std::to_string(regions.size()) + " regions, " +
-                                                std::to_string(estimated.size()) + " estimates and " + std::to_string(measured.size()) +
-                                                " measurements");
+                                                std::to_string(estimated.size()) + " estimates and " +
+                                                std::to_string(measured.size()) + " measurements");
   }
   double estimatedSum = 0, measuredSum = 0;
   for (size_t j = 0; j < regions.size(); ++j) {
     if (!std::isfinite(estimated[j]) || !std::isfinite(measured[j]) || estimated[j] < 0 || measured[j] < 0) {
-      throw Error(ErrorCode::InvalidArgument, "screen cost map: region " + std::to_string(j) + " has a negative or non-finite value");
+      throw Error(ErrorCode::InvalidArgument,
+                  "screen cost map: region " + std::to_string(j) + " has a negative or non-finite value");
     }
-    if (estimated[j] > 0 && measured[j] > 0) estimatedSum += estimated[j], measuredSum += measured[j];
+    if (estimated[j] > 0 && measured[j] > 0) {
+      estimatedSum += estimated[j];
+      measuredSum += measured[j];
+    }
   }
   if (!(estimatedSum > 0 && measuredSum > 0)) return;
   const double frameRate = measuredSum / estimatedSum;  // ms per cost unit over the frame
@@ -79,7 +83,10 @@ void ScreenCostMap::learn(const std::vector<std::vector<Rect>>& regions, const s
 void ScreenCostMap::learn(const Partition& partition, const std::vector<double>& measured, double gain) {
   std::vector<std::vector<Rect>> regions;
   std::vector<double> estimated;
-  for (const NodeWork& node : partition.nodes) regions.push_back(node.rects), estimated.push_back(node.cost);
+  for (const NodeWork& node : partition.nodes) {
+    regions.push_back(node.rects);
+    estimated.push_back(node.cost);
+  }
   learn(regions, estimated, measured, gain);
 }
 

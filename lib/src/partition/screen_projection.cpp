@@ -19,7 +19,10 @@ std::optional<ScreenInterval> projectClipBox(ClipCorner clipCorner, uint32_t uni
   float x[8], y[8], z[8], w[8];
   for (int i = 0; i < 8; ++i) {
     const glm::vec4 clip = clipCorner(i);
-    x[i] = clip.x, y[i] = clip.y, z[i] = clip.z, w[i] = clip.w;
+    x[i] = clip.x;
+    y[i] = clip.y;
+    z[i] = clip.z;
+    w[i] = clip.w;
   }
   float minX = std::numeric_limits<float>::max(), maxX = std::numeric_limits<float>::lowest();
   float minY = minX, maxY = maxX, minZ = minX, maxZ = maxX;
@@ -31,9 +34,12 @@ std::optional<ScreenInterval> projectClipBox(ClipCorner clipCorner, uint32_t uni
     for (int i = 0; i < 8; ++i) {
       const float inverse = 1.0f / w[i];
       const float nx = x[i] * inverse, ny = y[i] * inverse, nz = z[i] * inverse;
-      minX = std::min(minX, nx), maxX = std::max(maxX, nx);
-      minY = std::min(minY, ny), maxY = std::max(maxY, ny);
-      minZ = std::min(minZ, nz), maxZ = std::max(maxZ, nz);
+      minX = std::min(minX, nx);
+      maxX = std::max(maxX, nx);
+      minY = std::min(minY, ny);
+      maxY = std::max(maxY, ny);
+      minZ = std::min(minZ, nz);
+      maxZ = std::max(maxZ, nz);
     }
   }
   if (behind == 8) return std::nullopt;  // entirely behind the eye
@@ -62,16 +68,17 @@ uint32_t intervalWeight(const ScreenInterval& s, uint64_t triangles, double k) {
 
 }  // namespace
 
-std::optional<ScreenInterval> projectUnit(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width,
-                                          uint32_t height, double k) {
+std::optional<ScreenInterval> projectUnit(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection,
+                                          uint32_t width, uint32_t height, double k) {
   const GroupNode& node = scene.groupTree[unit];
-  auto s = projectClipBox([&](int c) { return viewProjection * glm::vec4(node.box.corner(c), 1.0f); }, unit, width, height);
+  auto s =
+      projectClipBox([&](int c) { return viewProjection * glm::vec4(node.box.corner(c), 1.0f); }, unit, width, height);
   if (s) s->weight = intervalWeight(*s, node.triangles, k);
   return s;
 }
 
-void projectCostCells(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width, uint32_t height, double k,
-                      std::vector<ScreenInterval>& out, std::vector<uint32_t>* cells) {
+void projectCostCells(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width,
+                      uint32_t height, double k, std::vector<ScreenInterval>& out, std::vector<uint32_t>* cells) {
   const DrawGroup& group = scene.groups[scene.groupTree[unit].firstGroup];
   for (uint32_t c = group.firstCell; c < group.firstCell + group.cellCount; ++c) {
     const CostCell& cell = scene.costCells[c];
@@ -81,8 +88,10 @@ void projectCostCells(const Scene& scene, uint32_t unit, const glm::mat4& viewPr
     const glm::vec3 size = cell.bounds.max - cell.bounds.min;
     const glm::vec4 ex = viewProjection[0] * size.x, ey = viewProjection[1] * size.y, ez = viewProjection[2] * size.z;
     auto s = projectClipBox(
-        [&](int i) { return base + (i & 1 ? ex : glm::vec4(0)) + (i & 2 ? ey : glm::vec4(0)) + (i & 4 ? ez : glm::vec4(0)); }, unit, width,
-        height);
+        [&](int i) {
+          return base + (i & 1 ? ex : glm::vec4(0)) + (i & 2 ? ey : glm::vec4(0)) + (i & 4 ? ez : glm::vec4(0));
+        },
+        unit, width, height);
     if (!s) continue;
     s->weight = intervalWeight(*s, cell.triangles, k);
     out.push_back(*s);
@@ -99,7 +108,9 @@ std::vector<uint32_t> selectUnits(const Scene& scene, uint32_t coarseLevels) {
   std::vector<uint32_t> heights(scene.groupTree.size(), 0);
   for (size_t i = scene.groupTree.size(); i-- > 0;) {  // children come after parents
     const GroupNode& n = scene.groupTree[i];
-    if (!n.isLeaf()) heights[i] = 1 + std::max(heights[static_cast<size_t>(n.children[0])], heights[static_cast<size_t>(n.children[1])]);
+    if (!n.isLeaf())
+      heights[i] =
+          1 + std::max(heights[static_cast<size_t>(n.children[0])], heights[static_cast<size_t>(n.children[1])]);
   }
   std::vector<uint32_t> units;
   std::vector<uint32_t> stack;

@@ -35,13 +35,14 @@ inline bool touches(const ScreenInterval& s, const Rect& r) {
 }
 
 /// The interval of one tree node, or nothing when it is off-screen.
-std::optional<ScreenInterval> projectUnit(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width,
-                                          uint32_t height, double k);
+std::optional<ScreenInterval> projectUnit(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection,
+                                          uint32_t width, uint32_t height, double k);
 
 /// The intervals of a leaf unit's cost cells that are on screen (unit = the leaf), appended
 /// to out; with cells, each one's index into Scene::costCells is appended there too.
-void projectCostCells(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width, uint32_t height, double k,
-                      std::vector<ScreenInterval>& out, std::vector<uint32_t>* cells = nullptr);
+void projectCostCells(const Scene& scene, uint32_t unit, const glm::mat4& viewProjection, uint32_t width,
+                      uint32_t height, double k, std::vector<ScreenInterval>& out,
+                      std::vector<uint32_t>* cells = nullptr);
 
 /// Whether unit is a leaf whose group has cost cells.
 bool hasCostCells(const Scene& scene, uint32_t unit);

@@ -20,7 +20,8 @@ std::vector<uint8_t> toBytes(const std::vector<uint32_t>& words) {
 }
 
 std::vector<uint32_t> toWords(std::span<const uint8_t> bytes, size_t headerWords, const char* what) {
-  if (bytes.size() < headerWords * 4 || bytes.size() % 4 != 0) throw Error(ErrorCode::Transport, std::string("malformed ") + what);
+  if (bytes.size() < headerWords * 4 || bytes.size() % 4 != 0)
+    throw Error(ErrorCode::Transport, std::string("malformed ") + what);
   std::vector<uint32_t> words(bytes.size() / 4);
   std::memcpy(words.data(), bytes.data(), bytes.size());
   return words;
@@ -66,8 +67,9 @@ PartitionOptions pipelinePartitionOptions() {
   return options;
 }
 
-std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
-                                      const TileAssignment& tile, const std::vector<float>& nodeWeights, PipelineMode mode) {
+std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, uint32_t frameWidth,
+                                      uint32_t frameHeight, const TileAssignment& tile,
+                                      const std::vector<float>& nodeWeights, PipelineMode mode) {
   const size_t n = nodeWeights.size();
   if (n == 0) throw Error(ErrorCode::InvalidArgument, "splitTile: a cluster needs at least one node");
   std::vector<SlabAssignment> out(n, SlabAssignment{tile.tile, DepthSlab{}, {}});
@@ -80,11 +82,16 @@ std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, 
     std::vector<uint32_t> triangles;
     triangles.reserve(tile.groups.size());
     for (uint32_t g : tile.groups) triangles.push_back(scene.groups.at(g).triangleCount());
-    const std::vector<GroupRange> runs = detail::runsByTriangles(triangles, nodeWeights);  // the cut of distributed ownership
-    for (size_t j = 0; j < n; ++j) out[j].groups.assign(tile.groups.begin() + runs[j].first, tile.groups.begin() + runs[j].end());
+    const std::vector<GroupRange> runs =
+        detail::runsByTriangles(triangles, nodeWeights);  // the cut of distributed ownership
+    for (size_t j = 0; j < n; ++j)
+      out[j].groups.assign(tile.groups.begin() + runs[j].first, tile.groups.begin() + runs[j].end());
   } else {
     SlabPartition split = partitionSlabs(scene, camera, frameWidth, frameHeight, tile.tile, nodeWeights, &tile.groups);
-    for (size_t j = 0; j < n; ++j) out[j].slab = split.slabs[j], out[j].groups = std::move(split.groups[j]);
+    for (size_t j = 0; j < n; ++j) {
+      out[j].slab = split.slabs[j];
+      out[j].groups = std::move(split.groups[j]);
+    }
   }
   return out;
 }

@@ -35,8 +35,9 @@ struct SlabAssignment {
 
 /// Phase 2 at a head: the tile's groups split among the cluster's nodes by capability,
 /// as depth slabs (ILCA) or, for the depth modes, contiguous runs of groups (object split).
-std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
-                                      const TileAssignment& tile, const std::vector<float>& nodeCapability, PipelineMode mode);
+std::vector<SlabAssignment> splitTile(const Scene& scene, const Camera& camera, uint32_t frameWidth,
+                                      uint32_t frameHeight, const TileAssignment& tile,
+                                      const std::vector<float>& nodeCapability, PipelineMode mode);
 
 /// Phase 2 at a head with distributed data: each node gets the tile's groups it owns.
 std::vector<SlabAssignment> splitTileByOwner(const TileAssignment& tile, const std::vector<GroupRange>& owners);

@@ -8,15 +8,17 @@
 
 namespace sb::detail {
 
-ClientRole::ClientRole(const Scene& scene, const ClusterLayout& layout, const std::vector<float>& capability, bool renderFeedback,
-                       ComputeDevice dpbpDevice, VulkanDevice* device, PartitionOptions options, bool responseFeedback)
+ClientRole::ClientRole(const Scene& scene, const ClusterLayout& layout, const std::vector<float>& capability,
+                       bool renderFeedback, ComputeDevice dpbpDevice, VulkanDevice* device, PartitionOptions options,
+                       bool responseFeedback)
     : scene_(scene),
       layout_(layout),
       nodeCapability_(capability),
       feedback_(renderFeedback),
       options_(options),
       dpbp_(makeDpbpPartitioner(dpbpDevice, device)) {
-  if (nodeCapability_.size() != layout_.nodes()) throw Error(ErrorCode::Internal, "client: one capability per node expected");
+  if (nodeCapability_.size() != layout_.nodes())
+    throw Error(ErrorCode::Internal, "client: one capability per node expected");
   for (uint32_t k = 0; k < layout_.clusters(); ++k) {
     const auto first = nodeCapability_.begin() + layout_.firstNode(k);
     clusterCapability_.push_back(std::accumulate(first, first + layout_.sizes[k], 0.0f));
@@ -27,8 +29,9 @@ ClientRole::ClientRole(const Scene& scene, const ClusterLayout& layout, const st
 Partition ClientRole::partition(const Camera& camera, uint32_t width, uint32_t height) {
   constexpr size_t kSizesKept = 4;
   if (feedback_) {
-    const auto same = std::find_if(costMaps_.begin(), costMaps_.end(),
-                                   [&](const ScreenCostMap& m) { return m.frameWidth() == width && m.frameHeight() == height; });
+    const auto same = std::find_if(costMaps_.begin(), costMaps_.end(), [&](const ScreenCostMap& m) {
+      return m.frameWidth() == width && m.frameHeight() == height;
+    });
     if (same == costMaps_.end()) {
       costMaps_.emplace_front(width, height);
       if (costMaps_.size() > kSizesKept) costMaps_.pop_back();
@@ -38,13 +41,14 @@ Partition ClientRole::partition(const Camera& camera, uint32_t width, uint32_t h
       costMaps_.push_front(std::move(map));
     }
   }
-  const PartitionRequest request{.frameWidth = width,
-                                 .frameHeight = height,
-                                 .camera = &camera,
-                                 .scene = &scene_,
-                                 .capability = feedback_ && responseShares_ ? responseShares_->weights() : clusterCapability_,
-                                 .options = options_,
-                                 .costMap = feedback_ ? &costMaps_.front() : nullptr};
+  const PartitionRequest request{
+      .frameWidth = width,
+      .frameHeight = height,
+      .camera = &camera,
+      .scene = &scene_,
+      .capability = feedback_ && responseShares_ ? responseShares_->weights() : clusterCapability_,
+      .options = options_,
+      .costMap = feedback_ ? &costMaps_.front() : nullptr};
   Partition partition = dpbp_->partition(request);
   for (const NodeWork& work : partition.nodes)
     if (work.rects.size() != 1) throw Error(ErrorCode::Internal, "client: DPBP gave a cluster other than one tile");
@@ -56,9 +60,11 @@ TileAssignment ClientRole::assignment(const Partition& partition, uint32_t clust
   return {work.rects.at(0), work.groups};
 }
 
-void ClientRole::learn(const Partition& partition, const std::vector<double>& nodeRenderMs, const std::vector<double>& clusterResponseMs) {
+void ClientRole::learn(const Partition& partition, const std::vector<double>& nodeRenderMs,
+                       const std::vector<double>& clusterResponseMs) {
   if (!feedback_ || costMaps_.empty()) return;
-  if (nodeRenderMs.size() != layout_.nodes()) throw Error(ErrorCode::Internal, "client: one render time per node expected");
+  if (nodeRenderMs.size() != layout_.nodes())
+    throw Error(ErrorCode::Internal, "client: one render time per node expected");
   // Each cluster's render work at reference speed against the cost DPBP gave it.
   std::vector<double> work(layout_.clusters(), 0.0), slowest(layout_.clusters(), 0.0);
   for (uint32_t j = 0; j < layout_.nodes(); ++j) {

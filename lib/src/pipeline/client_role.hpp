@@ -32,7 +32,8 @@ class ClientRole {
   /// Render feedback: node j's measured render time at its own speed (a no-op when off);
   /// with response feedback also each cluster's response time (tile received at rank 0
   /// after its assignment was sent).
-  void learn(const Partition& partition, const std::vector<double>& nodeRenderMs, const std::vector<double>& clusterResponseMs = {});
+  void learn(const Partition& partition, const std::vector<double>& nodeRenderMs,
+             const std::vector<double>& clusterResponseMs = {});
   /// The DPBP that ran last ("dpbp", "dpbp-gpu", "dpbp-auto").
   const char* partitionerName() const { return dpbp_->name(); }
   /// Render feedback on or off from the next frame; the learnt map is kept while off.

@@ -10,14 +10,16 @@ namespace sb {
 namespace {
 
 [[noreturn]] void badLayout(const std::string& text) {
-  throw Error(ErrorCode::InvalidArgument, "invalid layout '" + text + "' (expected KxN, e.g. 4x8, or cluster sizes a,b,c)");
+  throw Error(ErrorCode::InvalidArgument,
+              "invalid layout '" + text + "' (expected KxN, e.g. 4x8, or cluster sizes a,b,c)");
 }
 
 // A positive count; anything else (empty, sign, junk, zero, absurd) is a bad layout.
 uint32_t parseCount(std::string_view part, const std::string& text) {
   uint32_t value = 0;
   const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
-  if (part.empty() || error != std::errc() || end != part.data() + part.size() || value == 0 || value > 4096) badLayout(text);
+  if (part.empty() || error != std::errc() || end != part.data() + part.size() || value == 0 || value > 4096)
+    badLayout(text);
   return value;
 }
 

@@ -23,12 +23,13 @@
 #include "sortboth/memory_budget.hpp"
 #include "sortboth/renderer.hpp"
 #include "sortboth/vulkan_device.hpp"
+#include "support/stopwatch.hpp"
 
 namespace sb {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+using detail::msSince;
 
 // The same checks on every rank, so an impossible configuration fails everywhere alike.
 std::vector<float> checkedCapability(const ClusterConfig& config, const ClusterLayout& layout, int worldSize) {
@@ -40,47 +41,55 @@ std::vector<float> checkedCapability(const ClusterConfig& config, const ClusterL
   }
   if (sum == 0) throw Error(ErrorCode::InvalidArgument, "the layout has no render nodes");
   if (sum + 1 != uint64_t(worldSize)) {
-    throw Error(ErrorCode::InvalidArgument, "layout " + config.layout.text() + " needs " + std::to_string(sum + 1) + " ranks (1 client + " +
-                                                std::to_string(sum) + " render nodes), the transport has " + std::to_string(worldSize));
+    throw Error(ErrorCode::InvalidArgument, "layout " + config.layout.text() + " needs " + std::to_string(sum + 1) +
+                                                " ranks (1 client + " + std::to_string(sum) +
+                                                " render nodes), the transport has " + std::to_string(worldSize));
   }
   const auto nodes = static_cast<uint32_t>(sum);
   std::vector<float> capability = config.capability.empty() ? std::vector<float>(nodes, 1.0f) : config.capability;
   if (capability.size() != nodes) {
-    throw Error(ErrorCode::InvalidArgument,
-                std::to_string(capability.size()) + " capabilities for " + std::to_string(nodes) + " render nodes (one per node)");
+    throw Error(ErrorCode::InvalidArgument, std::to_string(capability.size()) + " capabilities for " +
+                                                std::to_string(nodes) + " render nodes (one per node)");
   }
   for (float c : capability)
-    if (!(c > 0) || !std::isfinite(c)) throw Error(ErrorCode::InvalidArgument, "node capabilities must be positive and finite");
+    if (!(c > 0) || !std::isfinite(c))
+      throw Error(ErrorCode::InvalidArgument, "node capabilities must be positive and finite");
   const CompositeJob job{.mode = usesDepthCompositing(config.mode) ? CompositeMode::Depth : CompositeMode::Over,
                          .sparse = config.sparse,
                          .balanceRows = config.balanceRows};
   checkScheduleCanRun(config.schedule, job);
-  if (!(config.rankTimeoutSeconds >= 0)) throw Error(ErrorCode::InvalidArgument, "the rank timeout must be 0 (none) or positive seconds");
+  if (!(config.rankTimeoutSeconds >= 0))
+    throw Error(ErrorCode::InvalidArgument, "the rank timeout must be 0 (none) or positive seconds");
   if (config.pipelineDepth < 1 || config.pipelineDepth > 2) {
-    throw Error(ErrorCode::InvalidArgument, "the pipeline depth must be 1 or 2, got " + std::to_string(config.pipelineDepth));
+    throw Error(ErrorCode::InvalidArgument,
+                "the pipeline depth must be 1 or 2, got " + std::to_string(config.pipelineDepth));
   }
-  if (const std::string why = placementRefusal(config.mode, config.data); !why.empty()) throw Error(ErrorCode::InvalidArgument, why);
+  if (const std::string why = placementRefusal(config.mode, config.data); !why.empty())
+    throw Error(ErrorCode::InvalidArgument, why);
   if (config.responseFeedback && !config.renderFeedback)
     throw Error(ErrorCode::InvalidArgument, "response feedback is part of render feedback: turn that on too");
   if (config.responseFeedback && config.pipelineDepth != 1) {
     throw Error(ErrorCode::InvalidArgument,
-                "response feedback needs pipeline depth 1: with 2, a tile waits for rank 0 to collect it, and its arrival says nothing");
+                "response feedback needs pipeline depth 1: with 2, a tile waits for rank 0 to collect it, and its "
+                "arrival says nothing");
   }
   return capability;
 }
 
 // With distributed data: the groups each node of cluster k owns.
-std::vector<GroupRange> clusterOwners(const Scene& scene, const ClusterLayout& layout, const std::vector<float>& capability, uint32_t k) {
+std::vector<GroupRange> clusterOwners(const Scene& scene, const ClusterLayout& layout,
+                                      const std::vector<float>& capability, uint32_t k) {
   const uint32_t first = layout.firstNode(k);
-  return ownedGroupRuns(scene.groups, std::vector<float>(capability.begin() + first, capability.begin() + first + layout.sizes[k]));
+  return ownedGroupRuns(scene.groups,
+                        std::vector<float>(capability.begin() + first, capability.begin() + first + layout.sizes[k]));
 }
 
 void checkDistributable(const Scene& scene) {
   for (const DrawGroup& g : scene.groups) {
     if (g.translucent) {
       throw Error(ErrorCode::InvalidArgument,
-                  "distributed data needs an opaque scene: depth compositing keeps only the nearest fragment, and " + scene.name +
-                      " has translucent groups (use --data replicated)");
+                  "distributed data needs an opaque scene: depth compositing keeps only the nearest fragment, and " +
+                      scene.name + " has translucent groups (use --data replicated)");
     }
   }
 }
@@ -145,7 +154,10 @@ struct ClusterRenderer::Impl {
     for (uint32_t k = 0; k < layout.clusters(); ++k) {
       std::vector<int> members;
       for (uint32_t j = 0; j < layout.sizes[k]; ++j) members.push_back(int(layout.firstNode(k) + j + 1));
-      if (auto comm = world.subgroup(members)) cluster = std::move(comm), myCluster = k;
+      if (auto comm = world.subgroup(members)) {
+        cluster = std::move(comm);
+        myCluster = k;
+      }
       clientAndHeads.push_back(int(layout.firstNode(k) + 1));
     }
     heads = world.subgroup(clientAndHeads);
@@ -162,15 +174,17 @@ struct ClusterRenderer::Impl {
   void checkSameMetadata() {
     const uint64_t mine = metadataFingerprint(scene);
     if (world.rank() == 0) {
-      for (int r = 1; r < world.size(); ++r) world.send(r, detail::tags::kMetadata, {reinterpret_cast<const uint8_t*>(&mine), sizeof mine});
+      for (int r = 1; r < world.size(); ++r)
+        world.send(r, detail::tags::kMetadata, {reinterpret_cast<const uint8_t*>(&mine), sizeof mine});
       return;
     }
     uint64_t theirs = 0;
     world.recv(0, detail::tags::kMetadata, {reinterpret_cast<uint8_t*>(&theirs), sizeof theirs});
     if (theirs != mine) {
-      throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(world.rank()) + "'s scene " + scene.name +
-                                                  " is not rank 0's: its groups, cells or boxes differ (another file, or other "
-                                                  "load options?)");
+      throw Error(ErrorCode::InvalidArgument,
+                  "rank " + std::to_string(world.rank()) + "'s scene " + scene.name +
+                      " is not rank 0's: its groups, cells or boxes differ (another file, or other "
+                      "load options?)");
     }
   }
 
@@ -182,16 +196,17 @@ struct ClusterRenderer::Impl {
         if (config.dpbpDevice == ComputeDevice::Gpu) throw;  // asked for explicitly
       }
     }
-    client.emplace(scene, layout, capability, config.renderFeedback, config.dpbpDevice, device, pipelinePartitionOptions(),
-                   config.responseFeedback);
+    client.emplace(scene, layout, capability, config.renderFeedback, config.dpbpDevice, device,
+                   pipelinePartitionOptions(), config.responseFeedback);
   }
 
   void setUpNode() {
     node = uint32_t(world.rank() - 1);
     if (config.data == DataPlacement::Replicated && scene.heldGroups) {
-      throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(world.rank()) +
-                                                  " holds only some groups of its scene: replicated data needs all of them on every "
-                                                  "render rank (or use --data distributed)");
+      throw Error(ErrorCode::InvalidArgument,
+                  "rank " + std::to_string(world.rank()) +
+                      " holds only some groups of its scene: replicated data needs all of them on every "
+                      "render rank (or use --data distributed)");
     }
     std::vector<GroupRange> owners;
     if (config.data == DataPlacement::Distributed) {
@@ -199,8 +214,9 @@ struct ClusterRenderer::Impl {
       const GroupRange mine = owners[node - layout.firstNode(myCluster)];
       for (uint32_t g = mine.first; g < mine.end(); ++g) {
         if (!scene.holdsGroup(g)) {
-          throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(world.rank()) + " owns groups " + std::to_string(mine.first) +
-                                                      ".." + std::to_string(mine.end() - 1) + " but its scene lacks group " +
+          throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(world.rank()) + " owns groups " +
+                                                      std::to_string(mine.first) + ".." +
+                                                      std::to_string(mine.end() - 1) + " but its scene lacks group " +
                                                       std::to_string(g) + " (load it with sb::groupsToHold)");
         }
       }
@@ -210,8 +226,8 @@ struct ClusterRenderer::Impl {
     schedule = makeSchedule(config.schedule);
     const uint32_t first = layout.firstNode(myCluster);
     if (cluster->rank() == 0) {
-      head.emplace(std::vector<float>(capability.begin() + first, capability.begin() + first + layout.sizes[myCluster]), config.mode,
-                   config.renderFeedback, std::move(owners));
+      head.emplace(std::vector<float>(capability.begin() + first, capability.begin() + first + layout.sizes[myCluster]),
+                   config.mode, config.renderFeedback, std::move(owners));
     }
     nodeRole.emplace(*renderer, *schedule, config.mode, config.sparse, config.balanceRows, node);
     merger.emplace(config.compositeDevice, device);
@@ -226,7 +242,8 @@ struct ClusterRenderer::Impl {
       fail(e.what());
       throw;
     } catch (const std::bad_alloc&) {
-      const std::string what = "rank " + std::to_string(world.rank()) + " ran out of memory in frame " + std::to_string(frame);
+      const std::string what =
+          "rank " + std::to_string(world.rank()) + " ran out of memory in frame " + std::to_string(frame);
       fail(what);
       throw Error(ErrorCode::OutOfMemory, what);
     } catch (const std::exception& e) {
@@ -256,36 +273,45 @@ struct ClusterRenderer::Impl {
   }
 
   void submitFrame(const Camera& camera, const FrameRequest& request) {
-    if (world.rank() != 0) throw Error(ErrorCode::InvalidArgument, "frames are asked for on rank 0; render ranks call serve()");
+    if (world.rank() != 0)
+      throw Error(ErrorCode::InvalidArgument, "frames are asked for on rank 0; render ranks call serve()");
     if (failed) throw Error(ErrorCode::Transport, "the cluster renderer failed in an earlier frame");
     if (closed) throw Error(ErrorCode::InvalidArgument, "the cluster renderer is closed");
     if (inFlight.size() >= config.pipelineDepth) {
-      throw Error(ErrorCode::InvalidArgument,
-                  "submitFrame: " + std::to_string(inFlight.size()) + " frames are in flight, the pipeline depth; collectFrame first");
+      throw Error(ErrorCode::InvalidArgument, "submitFrame: " + std::to_string(inFlight.size()) +
+                                                  " frames are in flight, the pipeline depth; collectFrame first");
     }
     const uint32_t w = request.width, h = request.height;
     if (w == 0 || h == 0 || w > kMaxFrameSide || h > kMaxFrameSide) {
-      throw Error(ErrorCode::InvalidArgument, "a frame must be 1 to " + std::to_string(kMaxFrameSide) + " pixels on each side, got " +
-                                                  std::to_string(w) + "x" + std::to_string(h));
+      throw Error(ErrorCode::InvalidArgument, "a frame must be 1 to " + std::to_string(kMaxFrameSide) +
+                                                  " pixels on each side, got " + std::to_string(w) + "x" +
+                                                  std::to_string(h));
     }
-    if (checkedSize != std::pair{w, h}) checkFrameFits(w, h), checkedSize = {w, h};  // reads /proc: once per size
+    if (checkedSize != std::pair{w, h}) {  // reads /proc: once per size
+      checkFrameFits(w, h);
+      checkedSize = {w, h};
+    }
     if (uint64_t{w} * h < layout.clusters()) {
-      throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(w) + "x" + std::to_string(h) + " frame is too small for " +
-                                                  std::to_string(layout.clusters()) + " tiles");
+      throw Error(ErrorCode::InvalidArgument, "a " + std::to_string(w) + "x" + std::to_string(h) +
+                                                  " frame is too small for " + std::to_string(layout.clusters()) +
+                                                  " tiles");
     }
     if (!detail::isFinite(camera)) throw Error(ErrorCode::InvalidArgument, "the camera has a value that is not finite");
     if (request.sparse && *request.sparse != config.sparse) {
-      checkScheduleCanRun(config.schedule, {.mode = usesDepthCompositing(config.mode) ? CompositeMode::Depth : CompositeMode::Over,
-                                            .sparse = *request.sparse,
-                                            .balanceRows = config.balanceRows && *request.sparse});
+      checkScheduleCanRun(config.schedule,
+                          {.mode = usesDepthCompositing(config.mode) ? CompositeMode::Depth : CompositeMode::Over,
+                           .sparse = *request.sparse,
+                           .balanceRows = config.balanceRows && *request.sparse});
     }
     guarded([&] { clientSubmit(camera, request); });
   }
 
   ClusterFrame collectFrame() {
-    if (world.rank() != 0) throw Error(ErrorCode::InvalidArgument, "frames are collected on rank 0; render ranks call serve()");
+    if (world.rank() != 0)
+      throw Error(ErrorCode::InvalidArgument, "frames are collected on rank 0; render ranks call serve()");
     if (failed) throw Error(ErrorCode::Transport, "the cluster renderer failed in an earlier frame");
-    if (inFlight.empty()) throw Error(ErrorCode::InvalidArgument, "collectFrame: no frame is in flight (submitFrame first)");
+    if (inFlight.empty())
+      throw Error(ErrorCode::InvalidArgument, "collectFrame: no frame is in flight (submitFrame first)");
     return guarded([&] { return clientCollect(); });
   }
 
@@ -365,7 +391,9 @@ struct ClusterRenderer::Impl {
       stats.bytesHeadsToNodes += stats.nodes.back().bytesHeadToNodes;
     }
     client->learn(partition, renderMs, stats.clusterResponseMs);
-    stats.frame = f.frame, stats.width = w, stats.height = h;
+    stats.frame = f.frame;
+    stats.width = w;
+    stats.height = h;
     stats.partition = partition.metrics;
     stats.partitioner = client->partitionerName();
     stats.clientSceneBytes = scene.memoryBytes();
@@ -375,17 +403,20 @@ struct ClusterRenderer::Impl {
   }
 
   void serve() {
-    if (world.rank() == 0) throw Error(ErrorCode::InvalidArgument, "serve runs on render ranks; rank 0 calls renderFrame()");
+    if (world.rank() == 0)
+      throw Error(ErrorCode::InvalidArgument, "serve runs on render ranks; rank 0 calls renderFrame()");
     if (failed) throw Error(ErrorCode::Transport, "the cluster renderer failed in an earlier frame");
     guarded([&] {
       while (true) {
         world.setFrameId(0);         // the command says which frame comes next
         world.setReceiveTimeout(0);  // rank 0 may take any time to choose its next camera
-        const detail::FrameCommand command = detail::FrameCommand::decode(world.recvMessage(0, detail::tags::kFrameCommand));
+        const detail::FrameCommand command =
+            detail::FrameCommand::decode(world.recvMessage(0, detail::tags::kFrameCommand));
         world.setReceiveTimeout(config.rankTimeoutSeconds);
         if (command.kind == detail::FrameCommand::Kind::Close) return;
         if (command.frame <= frame)
-          throw Error(ErrorCode::Transport, "frame command " + std::to_string(command.frame) + " after frame " + std::to_string(frame));
+          throw Error(ErrorCode::Transport,
+                      "frame command " + std::to_string(command.frame) + " after frame " + std::to_string(frame));
         frame = command.frame;
         nodeFrame(command);
       }
@@ -443,7 +474,8 @@ struct ClusterRenderer::Impl {
         std::vector<uint64_t> triangles{out.report.trianglesDrawn};
         for (uint32_t j = 1; j < n; ++j) {
           const NodeFrameStats r = detail::decodeNodeReport(cluster->recvMessage(int(j), detail::tags::kSlabReport));
-          times.push_back(r.renderMs), triangles.push_back(r.trianglesDrawn);
+          times.push_back(r.renderMs);
+          triangles.push_back(r.trianglesDrawn);
         }
         head->learn(times, triangles);
       } else {
@@ -475,8 +507,12 @@ ClusterRenderer::~ClusterRenderer() {
 
 bool ClusterRenderer::isClient() const { return impl_->world.rank() == 0; }
 const ClusterLayout& ClusterRenderer::layout() const { return impl_->layout; }
-ClusterFrame ClusterRenderer::renderFrame(const Camera& camera, const FrameRequest& request) { return impl_->renderFrame(camera, request); }
-void ClusterRenderer::submitFrame(const Camera& camera, const FrameRequest& request) { impl_->submitFrame(camera, request); }
+ClusterFrame ClusterRenderer::renderFrame(const Camera& camera, const FrameRequest& request) {
+  return impl_->renderFrame(camera, request);
+}
+void ClusterRenderer::submitFrame(const Camera& camera, const FrameRequest& request) {
+  impl_->submitFrame(camera, request);
+}
 ClusterFrame ClusterRenderer::collectFrame() { return impl_->collectFrame(); }
 uint32_t ClusterRenderer::framesInFlight() const { return uint32_t(impl_->inFlight.size()); }
 void ClusterRenderer::serve() { impl_->serve(); }

@@ -15,16 +15,19 @@ DataPlacement parseDataPlacement(const std::string& text) {
   throw Error(ErrorCode::InvalidArgument, "unknown data placement '" + text + "' (known: replicated, distributed)");
 }
 
-const char* dataPlacementName(DataPlacement placement) { return placement == DataPlacement::Distributed ? "distributed" : "replicated"; }
+const char* dataPlacementName(DataPlacement placement) {
+  return placement == DataPlacement::Distributed ? "distributed" : "replicated";
+}
 
 std::string placementRefusal(PipelineMode mode, DataPlacement placement) {
   if (placement == DataPlacement::Replicated || usesDepthCompositing(mode)) return "";
   if (mode == PipelineMode::SortFirst) {
-    return "distributed data needs clusters of several nodes: sort-first gives every tile to one node, which must hold the whole "
+    return "distributed data needs clusters of several nodes: sort-first gives every tile to one node, which must hold "
+           "the whole "
            "model (use sort-both-depth)";
   }
-  return std::string("distributed data needs a depth mode (sort-both-depth or sort-last-depth): ") + pipelineModeName(mode) +
-         "'s ILCA slabs follow the view, so every node would need every group";
+  return std::string("distributed data needs a depth mode (sort-both-depth or sort-last-depth): ") +
+         pipelineModeName(mode) + "'s ILCA slabs follow the view, so every node would need every group";
 }
 
 namespace detail {
@@ -49,7 +52,8 @@ std::vector<GroupRange> runsByTriangles(std::span<const uint32_t> triangles, con
 
 }  // namespace detail
 
-std::vector<GroupRange> ownedGroupRuns(const std::vector<DrawGroup>& groups, const std::vector<float>& clusterCapability) {
+std::vector<GroupRange> ownedGroupRuns(const std::vector<DrawGroup>& groups,
+                                       const std::vector<float>& clusterCapability) {
   std::vector<uint32_t> triangles;
   triangles.reserve(groups.size());
   for (const DrawGroup& g : groups) triangles.push_back(g.triangleCount());
@@ -64,7 +68,10 @@ uint64_t heldMemoryBytes(const Scene& whole, GroupRange held) {
     const DrawGroup& group = whole.groups[g];
     indices += group.indexCount;
     for (uint32_t i = group.firstIndex; i < group.firstIndex + group.indexCount; ++i) {
-      if (!used[whole.indices[i]]) used[whole.indices[i]] = 1, ++vertices;
+      if (!used[whole.indices[i]]) {
+        used[whole.indices[i]] = 1;
+        ++vertices;
+      }
     }
   }
   // Held in the scene once and in the device buffers again (indices twice there: the culled copy).
@@ -76,7 +83,8 @@ std::vector<SlabAssignment> splitTileByOwner(const TileAssignment& tile, const s
   for (uint32_t g : tile.groups) {
     size_t j = 0;
     while (j < owners.size() && !owners[j].contains(g)) ++j;
-    if (j == owners.size()) throw Error(ErrorCode::Internal, "group " + std::to_string(g) + " has no owner in the cluster");
+    if (j == owners.size())
+      throw Error(ErrorCode::Internal, "group " + std::to_string(g) + " has no owner in the cluster");
     out[j].groups.push_back(g);
   }
   return out;

@@ -54,13 +54,14 @@ bool isFinite(const Camera& camera) {
 
 std::vector<uint8_t> FrameCommand::encode() const {
   Writer w;
-  w.put(kCommandMagic), w.put(static_cast<uint32_t>(kind)), w.put(frame), w.put(width), w.put(height),
-      w.put(uint32_t{overlay} | uint32_t{sparse} << 1 | uint32_t{renderFeedback} << 2);
+  for (const uint32_t word : {kCommandMagic, static_cast<uint32_t>(kind), frame, width, height}) w.put(word);
+  w.put(uint32_t{overlay} | uint32_t{sparse} << 1 | uint32_t{renderFeedback} << 2);
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r) w.put(camera.view[c][r]);
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r) w.put(camera.projection[c][r]);
-  w.put(camera.nearPlane), w.put(camera.farPlane);
+  w.put(camera.nearPlane);
+  w.put(camera.farPlane);
   return std::move(w.bytes);
 }
 
@@ -70,17 +71,23 @@ FrameCommand FrameCommand::decode(std::span<const uint8_t> bytes) {
   if (r.get<uint32_t>() != kCommandMagic) malformed("frame command (bad magic)");
   FrameCommand c;
   const auto kind = r.get<uint32_t>();
-  if (kind != uint32_t(Kind::Render) && kind != uint32_t(Kind::Close)) malformed("frame command (kind " + std::to_string(kind) + ")");
+  if (kind != uint32_t(Kind::Render) && kind != uint32_t(Kind::Close))
+    malformed("frame command (kind " + std::to_string(kind) + ")");
   c.kind = static_cast<Kind>(kind);
-  c.frame = r.get<uint32_t>(), c.width = r.get<uint32_t>(), c.height = r.get<uint32_t>();
+  c.frame = r.get<uint32_t>();
+  c.width = r.get<uint32_t>();
+  c.height = r.get<uint32_t>();
   const auto flags = r.get<uint32_t>();
   if (flags > 7) malformed("frame command (flags)");
-  c.overlay = (flags & 1) != 0, c.sparse = (flags & 2) != 0, c.renderFeedback = (flags & 4) != 0;
+  c.overlay = (flags & 1) != 0;
+  c.sparse = (flags & 2) != 0;
+  c.renderFeedback = (flags & 4) != 0;
   for (int col = 0; col < 4; ++col)
     for (int row = 0; row < 4; ++row) c.camera.view[col][row] = r.get<float>();
   for (int col = 0; col < 4; ++col)
     for (int row = 0; row < 4; ++row) c.camera.projection[col][row] = r.get<float>();
-  c.camera.nearPlane = r.get<float>(), c.camera.farPlane = r.get<float>();
+  c.camera.nearPlane = r.get<float>();
+  c.camera.farPlane = r.get<float>();
   if (c.kind == Kind::Render) {
     if (c.width == 0 || c.height == 0 || c.width > kMaxFrameSide || c.height > kMaxFrameSide) {
       malformed("frame command (frame " + std::to_string(c.width) + "x" + std::to_string(c.height) + ")");
@@ -92,10 +99,17 @@ FrameCommand FrameCommand::decode(std::span<const uint8_t> bytes) {
 
 std::vector<uint8_t> encodeNodeReport(const NodeFrameStats& report) {
   Writer w;
-  w.put(kReportMagic), w.put(static_cast<uint32_t>(report.compositeDevice));
-  w.put(report.renderMs), w.put(report.compositeMs), w.put(report.tileEncodeMs);
-  w.put(report.trianglesDrawn), w.put(report.bytesInCluster), w.put(report.bytesHeadToNodes);
-  w.put(report.sceneBytes), w.put(report.sceneBufferBytes), w.put(report.peakRssBytes);
+  w.put(kReportMagic);
+  w.put(static_cast<uint32_t>(report.compositeDevice));
+  w.put(report.renderMs);
+  w.put(report.compositeMs);
+  w.put(report.tileEncodeMs);
+  w.put(report.trianglesDrawn);
+  w.put(report.bytesInCluster);
+  w.put(report.bytesHeadToNodes);
+  w.put(report.sceneBytes);
+  w.put(report.sceneBufferBytes);
+  w.put(report.peakRssBytes);
   return std::move(w.bytes);
 }
 
@@ -107,29 +121,37 @@ NodeFrameStats decodeNodeReport(std::span<const uint8_t> bytes) {
   const auto device = r.get<uint32_t>();
   if (device > uint32_t(ComputeDevice::Gpu)) malformed("node report (device " + std::to_string(device) + ")");
   s.compositeDevice = static_cast<ComputeDevice>(device);
-  s.renderMs = r.get<double>(), s.compositeMs = r.get<double>(), s.tileEncodeMs = r.get<double>();
+  s.renderMs = r.get<double>();
+  s.compositeMs = r.get<double>();
+  s.tileEncodeMs = r.get<double>();
   if (!(s.renderMs >= 0) || !(s.compositeMs >= 0) || !(s.tileEncodeMs >= 0) || !std::isfinite(s.renderMs) ||
       !std::isfinite(s.compositeMs) || !std::isfinite(s.tileEncodeMs)) {
     malformed("node report (a time is negative or not finite)");
   }
-  s.trianglesDrawn = r.get<uint64_t>(), s.bytesInCluster = r.get<uint64_t>(), s.bytesHeadToNodes = r.get<uint64_t>();
-  s.sceneBytes = r.get<uint64_t>(), s.sceneBufferBytes = r.get<uint64_t>(), s.peakRssBytes = r.get<uint64_t>();
+  s.trianglesDrawn = r.get<uint64_t>();
+  s.bytesInCluster = r.get<uint64_t>();
+  s.bytesHeadToNodes = r.get<uint64_t>();
+  s.sceneBytes = r.get<uint64_t>();
+  s.sceneBufferBytes = r.get<uint64_t>();
+  s.peakRssBytes = r.get<uint64_t>();
   return s;
 }
 
 void checkTileInFrame(const Rect& tile, uint32_t width, uint32_t height, const char* what) {
-  if (tile.width == 0 || tile.height == 0 || uint64_t{tile.x} + tile.width > width || uint64_t{tile.y} + tile.height > height) {
-    throw Error(ErrorCode::Transport, std::string(what) + ": the tile " + std::to_string(tile.width) + "x" + std::to_string(tile.height) +
-                                          "+" + std::to_string(tile.x) + "+" + std::to_string(tile.y) + " is not inside the " +
-                                          std::to_string(width) + "x" + std::to_string(height) + " frame");
+  if (tile.width == 0 || tile.height == 0 || uint64_t{tile.x} + tile.width > width ||
+      uint64_t{tile.y} + tile.height > height) {
+    throw Error(ErrorCode::Transport, std::string(what) + ": the tile " + std::to_string(tile.width) + "x" +
+                                          std::to_string(tile.height) + "+" + std::to_string(tile.x) + "+" +
+                                          std::to_string(tile.y) + " is not inside the " + std::to_string(width) + "x" +
+                                          std::to_string(height) + " frame");
   }
 }
 
 void checkGroupIds(const std::vector<uint32_t>& groups, size_t groupCount, const char* what) {
   for (uint32_t g : groups)
     if (g >= groupCount) {
-      throw Error(ErrorCode::Transport, std::string(what) + ": group " + std::to_string(g) + " does not exist (the scene has " +
-                                            std::to_string(groupCount) + ")");
+      throw Error(ErrorCode::Transport, std::string(what) + ": group " + std::to_string(g) +
+                                            " does not exist (the scene has " + std::to_string(groupCount) + ")");
     }
 }
 

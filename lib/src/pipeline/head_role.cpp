@@ -5,7 +5,8 @@
 
 namespace sb::detail {
 
-HeadRole::HeadRole(std::vector<float> capability, PipelineMode mode, bool renderFeedback, std::vector<GroupRange> owners)
+HeadRole::HeadRole(std::vector<float> capability, PipelineMode mode, bool renderFeedback,
+                   std::vector<GroupRange> owners)
     : capability_(std::move(capability)),
       mode_(mode),
       owners_(std::move(owners)),

@@ -14,7 +14,8 @@ RenderRequest slabRenderRequest(uint32_t width, uint32_t height, const SlabAssig
           .groups = slab.groups};
 }
 
-CompositeJob layerCompositeJob(const Image& layer, PipelineMode mode, bool sparse, bool balanceRows, LayerMerger* merger) {
+CompositeJob layerCompositeJob(const Image& layer, PipelineMode mode, bool sparse, bool balanceRows,
+                               LayerMerger* merger) {
   return {.layer = &layer,
           .mode = usesDepthCompositing(mode) ? CompositeMode::Depth : CompositeMode::Over,
           .gatherRank = 0,
@@ -23,8 +24,8 @@ CompositeJob layerCompositeJob(const Image& layer, PipelineMode mode, bool spars
           .merger = merger};
 }
 
-NodeOutput NodeRole::run(Transport& cluster, const Camera& camera, uint32_t width, uint32_t height, const SlabAssignment& slab,
-                         bool overlay, LayerMerger* merger) {
+NodeOutput NodeRole::run(Transport& cluster, const Camera& camera, uint32_t width, uint32_t height,
+                         const SlabAssignment& slab, bool overlay, LayerMerger* merger) {
   const Image layer = renderer_.render(camera, slabRenderRequest(width, height, slab, mode_));
   NodeOutput out;
   out.report.renderMs = renderer_.lastStats().totalMs;

@@ -17,7 +17,8 @@ namespace sb::detail {
 /// The render request of one node's slab assignment.
 RenderRequest slabRenderRequest(uint32_t width, uint32_t height, const SlabAssignment& slab, PipelineMode mode);
 /// The compositing job of one node's layer (gathered at the head, cluster rank 0).
-CompositeJob layerCompositeJob(const Image& layer, PipelineMode mode, bool sparse, bool balanceRows, LayerMerger* merger);
+CompositeJob layerCompositeJob(const Image& layer, PipelineMode mode, bool sparse, bool balanceRows,
+                               LayerMerger* merger);
 
 /// What a node ends a frame with.
 struct NodeOutput {
@@ -29,15 +30,21 @@ struct NodeOutput {
 class NodeRole {
  public:
   /// node: this node's index in the layout (its overlay colour).
-  NodeRole(Renderer& renderer, CompositingSchedule& schedule, PipelineMode mode, bool sparse, bool balanceRows, uint32_t node)
-      : renderer_(renderer), schedule_(schedule), mode_(mode), sparse_(sparse), balanceRows_(balanceRows), node_(node) {}
+  NodeRole(Renderer& renderer, CompositingSchedule& schedule, PipelineMode mode, bool sparse, bool balanceRows,
+           uint32_t node)
+      : renderer_(renderer),
+        schedule_(schedule),
+        mode_(mode),
+        sparse_(sparse),
+        balanceRows_(balanceRows),
+        node_(node) {}
 
   /// Layer pieces in the active-pixel encoding from the next frame (strips balanced only then).
   void setSparse(bool on) { sparse_ = on; }
 
   /// Renders, then composites over `cluster` (every node of the cluster calls it).
-  NodeOutput run(Transport& cluster, const Camera& camera, uint32_t width, uint32_t height, const SlabAssignment& slab, bool overlay,
-                 LayerMerger* merger);
+  NodeOutput run(Transport& cluster, const Camera& camera, uint32_t width, uint32_t height, const SlabAssignment& slab,
+                 bool overlay, LayerMerger* merger);
 
  private:
   Renderer& renderer_;

@@ -13,18 +13,21 @@ ResponseShares::ResponseShares(std::vector<float> capability)
     : capability_(std::move(capability)), weights_(capability_), overheadMs_(capability_.size(), 0.0) {
   if (capability_.empty()) throw Error(ErrorCode::InvalidArgument, "response shares: no cluster");
   for (float c : capability_)
-    if (!std::isfinite(c) || c <= 0) throw Error(ErrorCode::InvalidArgument, "response shares: a capability that is not positive");
+    if (!std::isfinite(c) || c <= 0)
+      throw Error(ErrorCode::InvalidArgument, "response shares: a capability that is not positive");
 }
 
 void ResponseShares::learn(const std::vector<double>& responseMs, const std::vector<double>& renderMs) {
   const size_t n = capability_.size();
   if (responseMs.size() != n || renderMs.size() != n) {
-    throw Error(ErrorCode::InvalidArgument, "response shares: " + std::to_string(responseMs.size()) + " responses and " +
-                                                std::to_string(renderMs.size()) + " render times for " + std::to_string(n) + " clusters");
+    throw Error(ErrorCode::InvalidArgument, "response shares: " + std::to_string(responseMs.size()) +
+                                                " responses and " + std::to_string(renderMs.size()) +
+                                                " render times for " + std::to_string(n) + " clusters");
   }
   for (size_t k = 0; k < n; ++k) {
     for (double t : {responseMs[k], renderMs[k]})
-      if (!std::isfinite(t) || t < 0) throw Error(ErrorCode::InvalidArgument, "response shares: a negative or non-finite time");
+      if (!std::isfinite(t) || t < 0)
+        throw Error(ErrorCode::InvalidArgument, "response shares: a negative or non-finite time");
   }
   // All the render work at the speed of capability 1: what one such node would take.
   double work = 0;
@@ -47,7 +50,8 @@ void ResponseShares::learn(const std::vector<double>& responseMs, const std::vec
       if (least[k]) {
         leastSum += kLeastShare * capability_[k] / capabilitySum;
       } else {
-        freeCapability += capability_[k], freeOverhead += overheadMs_[k] * capability_[k];
+        freeCapability += capability_[k];
+        freeOverhead += overheadMs_[k] * capability_[k];
       }
     }
     const double level = ((1 - leastSum) * work + freeOverhead) / freeCapability;
@@ -55,7 +59,10 @@ void ResponseShares::learn(const std::vector<double>& responseMs, const std::vec
     for (size_t k = 0; k < n; ++k) {
       const double floor = kLeastShare * capability_[k] / capabilitySum;
       share[k] = least[k] ? floor : (level - overheadMs_[k]) * capability_[k] / work;
-      if (!least[k] && share[k] < floor) least[k] = true, changed = true;
+      if (!least[k] && share[k] < floor) {
+        least[k] = true;
+        changed = true;
+      }
     }
     if (!changed) break;
   }

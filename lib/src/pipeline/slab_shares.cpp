@@ -14,8 +14,8 @@ SlabShares::SlabShares(uint32_t nodes) : shares_(nodes, 1.0) {
 
 std::vector<float> SlabShares::weights(const std::vector<float>& capability) const {
   if (capability.size() != shares_.size()) {
-    throw Error(ErrorCode::InvalidArgument,
-                "slab shares: " + std::to_string(capability.size()) + " capabilities for " + std::to_string(shares_.size()) + " nodes");
+    throw Error(ErrorCode::InvalidArgument, "slab shares: " + std::to_string(capability.size()) + " capabilities for " +
+                                                std::to_string(shares_.size()) + " nodes");
   }
   std::vector<float> out(capability.size());
   for (size_t j = 0; j < out.size(); ++j) out[j] = capability[j] * static_cast<float>(shares_[j]);
@@ -24,14 +24,18 @@ std::vector<float> SlabShares::weights(const std::vector<float>& capability) con
 
 void SlabShares::learn(const std::vector<double>& renderMs, double gain) {
   if (renderMs.size() != shares_.size()) {
-    throw Error(ErrorCode::InvalidArgument,
-                "slab shares: " + std::to_string(renderMs.size()) + " times for " + std::to_string(shares_.size()) + " nodes");
+    throw Error(ErrorCode::InvalidArgument, "slab shares: " + std::to_string(renderMs.size()) + " times for " +
+                                                std::to_string(shares_.size()) + " nodes");
   }
   double sum = 0;
   size_t timed = 0;
   for (double t : renderMs) {
-    if (!std::isfinite(t) || t < 0) throw Error(ErrorCode::InvalidArgument, "slab shares: a negative or non-finite render time");
-    if (t > 0) sum += t, ++timed;
+    if (!std::isfinite(t) || t < 0)
+      throw Error(ErrorCode::InvalidArgument, "slab shares: a negative or non-finite render time");
+    if (t > 0) {
+      sum += t;
+      ++timed;
+    }
   }
   if (timed < 2) return;
   const double mean = sum / double(timed);

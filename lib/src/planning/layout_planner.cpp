@@ -24,9 +24,10 @@ uint64_t NodeMemory::nodeBytes(uint32_t n, DataPlacement placement) const {
   return model + overheadBytes;
 }
 
-double ownerImbalance(const Scene& metadata, uint32_t clusters, uint32_t nodes, const std::vector<Camera>& cameras, uint32_t width,
-                      uint32_t height) {
-  if (clusters == 0 || nodes % clusters != 0) throw Error(ErrorCode::InvalidArgument, "ownerImbalance: K must divide N");
+double ownerImbalance(const Scene& metadata, uint32_t clusters, uint32_t nodes, const std::vector<Camera>& cameras,
+                      uint32_t width, uint32_t height) {
+  if (clusters == 0 || nodes % clusters != 0)
+    throw Error(ErrorCode::InvalidArgument, "ownerImbalance: K must divide N");
   const uint32_t n = nodes / clusters;
   const std::vector<GroupRange> owners = ownedGroupRuns(metadata.groups, std::vector<float>(n, 1.0f));
   const std::unique_ptr<Partitioner> dpbp = makeDpbpPartitioner(ComputeDevice::Cpu, nullptr);
@@ -46,7 +47,10 @@ double ownerImbalance(const Scene& metadata, uint32_t clusters, uint32_t nodes, 
         while (j + 1 < n && !owners[j].contains(g)) ++j;
         perOwner[j] += metadata.groups[g].triangleCount();
       }
-      for (double t : perOwner) slowest = std::max(slowest, t), sum += t;
+      for (double t : perOwner) {
+        slowest = std::max(slowest, t);
+        sum += t;
+      }
     }
     if (sum > 0) ratios.push_back(slowest * nodes / sum);
   }
@@ -65,8 +69,8 @@ PipelineMode layoutMode(uint32_t clusters, uint32_t nodes) {
   return clusters == 1 ? PipelineMode::SortLast : clusters == nodes ? PipelineMode::SortFirst : PipelineMode::SortBoth;
 }
 
-LayoutPlan planLayout(const PerformanceModel& model, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
-                      const NetworkModel& network, const NodeMemory& memory) {
+LayoutPlan planLayout(const PerformanceModel& model, uint32_t nodes, uint32_t width, uint32_t height,
+                      uint64_t triangles, const NetworkModel& network, const NodeMemory& memory) {
   if (nodes == 0) throw Error(ErrorCode::InvalidArgument, "planner: needs at least one node");
   LayoutPlan plan;
   plan.nodes = nodes;
@@ -79,9 +83,11 @@ LayoutPlan planLayout(const PerformanceModel& model, uint32_t nodes, uint32_t wi
     if (memory.budgetBytes > 0 && option.nodeBytes > memory.budgetBytes) {
       const uint64_t shared = memory.nodeBytes(n, DataPlacement::Distributed);
       if (n == 1) {
-        option.infeasible = "every node holds the whole model: " + mb(option.nodeBytes) + " > " + mb(memory.budgetBytes);
+        option.infeasible =
+            "every node holds the whole model: " + mb(option.nodeBytes) + " > " + mb(memory.budgetBytes);
       } else if (shared > memory.budgetBytes) {
-        option.infeasible = "even a 1/" + std::to_string(n) + " share needs " + mb(shared) + " > " + mb(memory.budgetBytes);
+        option.infeasible =
+            "even a 1/" + std::to_string(n) + " share needs " + mb(shared) + " > " + mb(memory.budgetBytes);
       } else {  // the model spread over each cluster, composited by depth
         option.mode = k == 1 ? PipelineMode::SortLastDepth : PipelineMode::SortBothDepth;
         option.data = DataPlacement::Distributed;
@@ -89,17 +95,20 @@ LayoutPlan planLayout(const PerformanceModel& model, uint32_t nodes, uint32_t wi
       }
     }
     // A distributed layout's slowest node is the owner most of its tile falls on.
-    const double owners =
-        option.data == DataPlacement::Distributed && memory.ownerImbalance ? model.renderImbalance * memory.ownerImbalance(k) : 0.0;
-    option.serverMs =
-        option.infeasible.empty() ? model.serverMs(option.mode, k, nodes, width, height, triangles, network, owners) : std::nan("");
+    const double owners = option.data == DataPlacement::Distributed && memory.ownerImbalance
+                              ? model.renderImbalance * memory.ownerImbalance(k)
+                              : 0.0;
+    option.serverMs = option.infeasible.empty()
+                          ? model.serverMs(option.mode, k, nodes, width, height, triangles, network, owners)
+                          : std::nan("");
     plan.options.push_back(option);
   }
   const LayoutPlan::Option* best = nullptr;
   for (const LayoutPlan::Option& o : plan.options)
     if (o.infeasible.empty() && (!best || o.serverMs < best->serverMs)) best = &o;
   if (!best) {
-    throw Error(ErrorCode::InvalidArgument, "no layout of " + std::to_string(nodes) + " nodes fits in " + mb(memory.budgetBytes) +
+    throw Error(ErrorCode::InvalidArgument, "no layout of " + std::to_string(nodes) + " nodes fits in " +
+                                                mb(memory.budgetBytes) +
                                                 " per node: " + plan.options.front().infeasible);
   }
   plan.bestClusters = best->clusters;

@@ -10,15 +10,12 @@
 
 #include "sortboth/error.hpp"
 #include "sortboth/partition.hpp"
+#include "support/statistics.hpp"
 
 namespace sb {
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using detail::median;
 
 // Solves A x = y (normal equations) by Gaussian elimination with partial pivoting, on
 // columns scaled to a unit diagonal; false when any pivot is tiny against its diagonal
@@ -39,7 +36,8 @@ bool solve3(double A[3][3], double y[3], double x[3]) {
     for (int r = c + 1; r < 3; ++r)
       if (std::abs(M[r][c]) > std::abs(M[pivot][c])) pivot = r;
     if (std::abs(M[pivot][c]) < 1e-9) return false;  // the scaled diagonal is 1
-    std::swap(M[c], M[pivot]), std::swap(b[c], b[pivot]);
+    std::swap(M[c], M[pivot]);
+    std::swap(b[c], b[pivot]);
     for (int r = c + 1; r < 3; ++r) {
       const double f = M[r][c] / M[c][c];
       for (int k = c; k < 3; ++k) M[r][k] -= f * M[c][k];
@@ -57,13 +55,13 @@ bool solve3(double A[3][3], double y[3], double x[3]) {
 
 }  // namespace
 
-double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
-                                  const NetworkModel& network) const {
+double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height,
+                                  uint64_t triangles, const NetworkModel& network) const {
   return serverMs(mode, clusters, nodes, width, height, triangles, network, 0.0);
 }
 
-double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height, uint64_t triangles,
-                                  const NetworkModel& network, double renderImbalanceGiven) const {
+double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t nodes, uint32_t width, uint32_t height,
+                                  uint64_t triangles, const NetworkModel& network, double renderImbalanceGiven) const {
   if (clusters == 0 || nodes == 0 || nodes % clusters != 0) {
     throw Error(ErrorCode::InvalidArgument, "performance model: K must divide N");
   }
@@ -84,8 +82,10 @@ double PerformanceModel::serverMs(PipelineMode mode, uint32_t clusters, uint32_t
   return render + composite + evenExchangeMs(P / K, n, bitsPerPixel, network) + (n - 1) * perPeerMs;
 }
 
-double PerformanceModel::evenExchangeMs(double tilePixels, double n, double bitsPerPixel, const NetworkModel& network) const {
-  return byteFraction * tilePixels * bitsPerPixel / network.intra.bitsPerSecond * 1e3 * (n - 1) / n + (n - 1) * network.intra.latencyMs;
+double PerformanceModel::evenExchangeMs(double tilePixels, double n, double bitsPerPixel,
+                                        const NetworkModel& network) const {
+  return byteFraction * tilePixels * bitsPerPixel / network.intra.bitsPerSecond * 1e3 * (n - 1) / n +
+         (n - 1) * network.intra.latencyMs;
 }
 
 PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, uint32_t width, uint32_t height) {
@@ -104,9 +104,13 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
   for (const ModelSample& s : samples) {
     const VirtualFrame& f = s.frame;
     double sum = 0, slowest = 0;
-    for (double ms : f.nodeRenderMs) sum += ms, slowest = std::max(slowest, ms);
+    for (double ms : f.nodeRenderMs) {
+      sum += ms;
+      slowest = std::max(slowest, ms);
+    }
     if (sum > 0)
-      (f.layout.nodes() == f.layout.clusters() ? imbalances : slabImbalances).push_back(slowest * double(f.nodeRenderMs.size()) / sum);
+      (f.layout.nodes() == f.layout.clusters() ? imbalances : slabImbalances)
+          .push_back(slowest * double(f.nodeRenderMs.size()) / sum);
     // Dense bytes inside clusters: every node sends (n - 1) / n of its tile-sized layer.
     double dense = 0;
     for (uint32_t k = 0; k < f.layout.clusters(); ++k) {
@@ -130,7 +134,8 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
       drawnEdges.push_back((std::pow(overlap, 1.0 / e) - 1.0) / std::sqrt(double(clusters) / (double(width) * height)));
     }
     if (!usesDepthCompositing(s.mode) && f.layout.nodes() > clusters && f.partition.trianglesInFrame > 0 && drawn > 0) {
-      slabRuns.push_back({double(clusters), double(f.layout.nodes()) / clusters, drawn / double(f.partition.trianglesInFrame)});
+      slabRuns.push_back(
+          {double(clusters), double(f.layout.nodes()) / clusters, drawn / double(f.partition.trianglesInFrame)});
     }
     if (f.partition.meanBoxWidth > 0) boxes.push_back(std::sqrt(f.partition.meanBoxWidth * f.partition.meanBoxHeight));
     if (f.partition.trianglesInFrame > 0 && sum > 0) {
@@ -147,11 +152,19 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     // A negative intercept is noise, not a saving: refit through the origin (2x2 normal
     // equations) instead of clamping, which would bias both slopes.
     double tt = 0, tp = 0, pp = 0, tm = 0, pm = 0;
-    for (const CostSample& r : renders)
-      tt += r.triangles * r.triangles, tp += r.triangles * r.pixels, pp += r.pixels * r.pixels, tm += r.triangles * r.ms,
-          pm += r.pixels * r.ms;
+    for (const CostSample& r : renders) {
+      tt += r.triangles * r.triangles;
+      tp += r.triangles * r.pixels;
+      pp += r.pixels * r.pixels;
+      tm += r.triangles * r.ms;
+      pm += r.pixels * r.ms;
+    }
     const double det = tt * pp - tp * tp;
-    if (det > 0) fit.msPerTriangle = (tm * pp - pm * tp) / det, fit.msPerPixel = (pm * tt - tm * tp) / det, fit.fixedMs = 0;
+    if (det > 0) {
+      fit.msPerTriangle = (tm * pp - pm * tp) / det;
+      fit.msPerPixel = (pm * tt - tm * tp) / det;
+      fit.fixedMs = 0;
+    }
   }
   PerformanceModel model;
   model.msPerTriangle = std::max(fit.msPerTriangle, 1e-9);
@@ -176,7 +189,9 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     }
     double solution[3];
     if (solve3(A, y, solution) && solution[0] > 0 && solution[1] > 0 && solution[2] >= 0) {
-      model.msPerTriangle = solution[0], model.msPerExtraTriangle = solution[1], model.msPerTilePixel = solution[2];
+      model.msPerTriangle = solution[0];
+      model.msPerExtraTriangle = solution[1];
+      model.msPerTilePixel = solution[2];
       model.fixedMs = 0;  // folded into msPerTriangle: every calibration frame has the same N
     }
   }
@@ -189,7 +204,8 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     slabOverlaps.push_back(std::max(0.0, (r.drawnOverFrame / tiles - 1.0) / (r.nodesPerCluster - 1.0)));
   }
   model.slabOverlap = median(slabOverlaps);
-  model.slabImbalance = slabImbalances.empty() ? (imbalances.empty() ? 1.0 : median(imbalances)) : median(slabImbalances);
+  model.slabImbalance =
+      slabImbalances.empty() ? (imbalances.empty() ? 1.0 : median(imbalances)) : median(slabImbalances);
   model.renderImbalance = imbalances.empty() ? model.slabImbalance : median(imbalances);
   model.byteFraction = fractions.empty() ? 1.0 : median(fractions);
   // tau: what the compositing frames spent after their slowest render beyond compositing
@@ -204,7 +220,8 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     exchanges.push_back(std::max(0.0, spent - even) / (n - 1));
   }
   model.perPeerMs = exchanges.empty() ? 0.0 : median(exchanges);
-  model.calibrationWidth = width, model.calibrationHeight = height;
+  model.calibrationWidth = width;
+  model.calibrationHeight = height;
   model.device = fit.device;
   return model;
 }
@@ -251,7 +268,8 @@ PerformanceModel parseModel(std::istream& in, const std::string& where) {
     m.calibrationWidth = j.at("calibration_size").at(0);
     m.calibrationHeight = j.at("calibration_size").at(1);
     m.device = j.value("device", "");
-    if (!(m.msPerTriangle > 0) || !(m.pixelsPerMs > 0)) throw Error(ErrorCode::Load, where + ": rates must be positive");
+    if (!(m.msPerTriangle > 0) || !(m.pixelsPerMs > 0))
+      throw Error(ErrorCode::Load, where + ": rates must be positive");
     return m;
   } catch (const nlohmann::json::exception& e) {
     throw LoadError(where, std::string("not a performance model: ") + e.what());

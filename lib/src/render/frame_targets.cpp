@@ -6,7 +6,8 @@ namespace sb::detail {
 
 void FrameTargets::prepare(uint32_t width, uint32_t height, vk::Format colorFormat) {
   const vk::Extent2D extent{width, height};
-  if (!color_ || color_->extent != extent) checkFrameFits(width, height);  // a new size: refused by name if it cannot fit
+  if (!color_ || color_->extent != extent)
+    checkFrameFits(width, height);  // a new size: refused by name if it cannot fit
   if (!color_ || color_->extent != extent || color_->format != colorFormat) {
     color_.reset();
     const vk::ImageUsageFlags usage = vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc;

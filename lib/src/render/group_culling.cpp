@@ -15,9 +15,12 @@ bool reaches(const OrientedBox& box, const CullRegion& r) {
     const glm::vec4 clip = r.viewProjection * glm::vec4(box.corner(i), 1.0f);
     if (clip.w <= 1e-6f) return true;  // crosses the eye plane: do not guess
     const glm::vec3 ndc = glm::vec3(clip) / clip.w;
-    minX = std::min(minX, ndc.x), maxX = std::max(maxX, ndc.x);
-    minY = std::min(minY, ndc.y), maxY = std::max(maxY, ndc.y);
-    minZ = std::min(minZ, ndc.z), maxZ = std::max(maxZ, ndc.z);
+    minX = std::min(minX, ndc.x);
+    maxX = std::max(maxX, ndc.x);
+    minY = std::min(minY, ndc.y);
+    maxY = std::max(maxY, ndc.y);
+    minZ = std::min(minZ, ndc.z);
+    maxZ = std::max(maxZ, ndc.z);
   }
   const auto w = static_cast<float>(r.frameWidth), h = static_cast<float>(r.frameHeight);
   const float x0 = (minX * 0.5f + 0.5f) * w - kCullPixelMargin, x1 = (maxX * 0.5f + 0.5f) * w + kCullPixelMargin;
@@ -39,14 +42,15 @@ void append(std::vector<DrawRange>& ranges, const DrawGroup& g, bool merge) {
 
 }  // namespace
 
-DrawList buildDrawList(const std::vector<DrawGroup>& groups, const std::optional<std::vector<uint32_t>>& ids, const CullRegion& region) {
+DrawList buildDrawList(const std::vector<DrawGroup>& groups, const std::optional<std::vector<uint32_t>>& ids,
+                       const CullRegion& region) {
   std::vector<uint32_t> chosen;
   if (ids) {
     chosen = *ids;
     for (uint32_t id : chosen) {
       if (id >= groups.size()) {
-        throw Error(ErrorCode::InvalidArgument,
-                    "group id " + std::to_string(id) + " does not exist (scene has " + std::to_string(groups.size()) + " groups)");
+        throw Error(ErrorCode::InvalidArgument, "group id " + std::to_string(id) + " does not exist (scene has " +
+                                                    std::to_string(groups.size()) + " groups)");
       }
     }
     // Scene order makes depth ties resolve exactly as in the full render.
@@ -71,8 +75,9 @@ DrawList buildDrawList(const std::vector<DrawGroup>& groups, const std::optional
     }
   }
   // Back to front; equal distances in id order so every node sorts identically.
-  std::sort(translucent.begin(), translucent.end(),
-            [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+  std::sort(translucent.begin(), translucent.end(), [](const auto& a, const auto& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+  });
   for (const auto& [distance, id] : translucent) append(list.translucent, groups[id], false);
   return list;
 }

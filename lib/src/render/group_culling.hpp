@@ -47,6 +47,7 @@ struct CullRegion {
 };
 
 /// Builds the draw list for the requested groups (all when ids is empty).
-DrawList buildDrawList(const std::vector<DrawGroup>& groups, const std::optional<std::vector<uint32_t>>& ids, const CullRegion& region);
+DrawList buildDrawList(const std::vector<DrawGroup>& groups, const std::optional<std::vector<uint32_t>>& ids,
+                       const CullRegion& region);
 
 }  // namespace sb::detail

@@ -19,35 +19,42 @@ vk::raii::ShaderModule makeModule(VulkanDevice::Impl& device, const uint32_t (&c
 
 MeshPipelines::MeshPipelines(VulkanDevice::Impl& device, vk::Format colorFormat, bool doubleSided) {
   const vk::PushConstantRange pushRange{
-      .stageFlags = vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, .offset = 0, .size = sizeof(MeshPushConstants)};
+      .stageFlags = vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment,
+      .offset = 0,
+      .size = sizeof(MeshPushConstants)};
   layout_ = vk::raii::PipelineLayout(device.device, {.pushConstantRangeCount = 1, .pPushConstantRanges = &pushRange});
 
   const vk::raii::ShaderModule vertex = makeModule(device, mesh_vert_spv);
   // Slab renders cull what lies wholly outside the slab, where the device has cull distances.
-  const vk::raii::ShaderModule slabVertex = device.cullDistance ? makeModule(device, mesh_slab_vert_spv) : vk::raii::ShaderModule(nullptr);
+  const vk::raii::ShaderModule slabVertex =
+      device.cullDistance ? makeModule(device, mesh_slab_vert_spv) : vk::raii::ShaderModule(nullptr);
   const vk::raii::ShaderModule fragment = makeModule(device, mesh_frag_spv);
 
-  const vk::VertexInputBindingDescription binding{.binding = 0, .stride = sizeof(Vertex), .inputRate = vk::VertexInputRate::eVertex};
+  const vk::VertexInputBindingDescription binding{
+      .binding = 0, .stride = sizeof(Vertex), .inputRate = vk::VertexInputRate::eVertex};
   const std::array<vk::VertexInputAttributeDescription, 3> attributes{{
       {.location = 0, .binding = 0, .format = vk::Format::eR32G32B32Sfloat, .offset = offsetof(Vertex, position)},
       {.location = 1, .binding = 0, .format = vk::Format::eR32G32B32Sfloat, .offset = offsetof(Vertex, normal)},
       {.location = 2, .binding = 0, .format = vk::Format::eR8G8B8A8Unorm, .offset = offsetof(Vertex, color)},
   }};
-  const vk::PipelineVertexInputStateCreateInfo vertexInput{.vertexBindingDescriptionCount = 1,
-                                                           .pVertexBindingDescriptions = &binding,
-                                                           .vertexAttributeDescriptionCount = static_cast<uint32_t>(attributes.size()),
-                                                           .pVertexAttributeDescriptions = attributes.data()};
+  const vk::PipelineVertexInputStateCreateInfo vertexInput{
+      .vertexBindingDescriptionCount = 1,
+      .pVertexBindingDescriptions = &binding,
+      .vertexAttributeDescriptionCount = static_cast<uint32_t>(attributes.size()),
+      .pVertexAttributeDescriptions = attributes.data()};
   const vk::PipelineInputAssemblyStateCreateInfo inputAssembly{.topology = vk::PrimitiveTopology::eTriangleList};
   const vk::PipelineViewportStateCreateInfo viewportState{.viewportCount = 1, .scissorCount = 1};
-  const vk::PipelineRasterizationStateCreateInfo raster{.polygonMode = vk::PolygonMode::eFill,
-                                                        .cullMode = doubleSided ? vk::CullModeFlagBits::eNone : vk::CullModeFlagBits::eBack,
-                                                        .frontFace = vk::FrontFace::eCounterClockwise,
-                                                        .lineWidth = 1.0f};
+  const vk::PipelineRasterizationStateCreateInfo raster{
+      .polygonMode = vk::PolygonMode::eFill,
+      .cullMode = doubleSided ? vk::CullModeFlagBits::eNone : vk::CullModeFlagBits::eBack,
+      .frontFace = vk::FrontFace::eCounterClockwise,
+      .lineWidth = 1.0f};
   const vk::PipelineMultisampleStateCreateInfo multisample{.rasterizationSamples = vk::SampleCountFlagBits::e1};
   const std::array<vk::DynamicState, 2> dynamicStates{vk::DynamicState::eViewport, vk::DynamicState::eScissor};
   const vk::PipelineDynamicStateCreateInfo dynamic{.dynamicStateCount = 2, .pDynamicStates = dynamicStates.data()};
-  const vk::PipelineRenderingCreateInfo rendering{
-      .colorAttachmentCount = 1, .pColorAttachmentFormats = &colorFormat, .depthAttachmentFormat = vk::Format::eD32Sfloat};
+  const vk::PipelineRenderingCreateInfo rendering{.colorAttachmentCount = 1,
+                                                  .pColorAttachmentFormats = &colorFormat,
+                                                  .depthAttachmentFormat = vk::Format::eD32Sfloat};
 
   for (int translucent = 0; translucent < 2; ++translucent) {
     for (int slabTest = 0; slabTest < 2; ++slabTest) {
@@ -59,21 +66,28 @@ MeshPipelines::MeshPipelines(VulkanDevice::Impl& device, vk::Format colorFormat,
       const vk::SpecializationInfo specialization{
           .mapEntryCount = 2, .pMapEntries = entries.data(), .dataSize = sizeof constants, .pData = constants.data()};
       const std::array<vk::PipelineShaderStageCreateInfo, 2> stages{{
-          {.stage = vk::ShaderStageFlagBits::eVertex, .module = (slabTest && device.cullDistance) ? *slabVertex : *vertex, .pName = "main"},
-          {.stage = vk::ShaderStageFlagBits::eFragment, .module = *fragment, .pName = "main", .pSpecializationInfo = &specialization},
+          {.stage = vk::ShaderStageFlagBits::eVertex,
+           .module = (slabTest && device.cullDistance) ? *slabVertex : *vertex,
+           .pName = "main"},
+          {.stage = vk::ShaderStageFlagBits::eFragment,
+           .module = *fragment,
+           .pName = "main",
+           .pSpecializationInfo = &specialization},
       }};
-      const vk::PipelineDepthStencilStateCreateInfo depth{
-          .depthTestEnable = VK_TRUE, .depthWriteEnable = translucent ? VK_FALSE : VK_TRUE, .depthCompareOp = vk::CompareOp::eLess};
+      const vk::PipelineDepthStencilStateCreateInfo depth{.depthTestEnable = VK_TRUE,
+                                                          .depthWriteEnable = translucent ? VK_FALSE : VK_TRUE,
+                                                          .depthCompareOp = vk::CompareOp::eLess};
       // Premultiplied over: out = src + (1 - src.a) * dst, for colour and alpha alike.
-      const vk::PipelineColorBlendAttachmentState blend{.blendEnable = translucent ? VK_TRUE : VK_FALSE,
-                                                        .srcColorBlendFactor = vk::BlendFactor::eOne,
-                                                        .dstColorBlendFactor = vk::BlendFactor::eOneMinusSrcAlpha,
-                                                        .colorBlendOp = vk::BlendOp::eAdd,
-                                                        .srcAlphaBlendFactor = vk::BlendFactor::eOne,
-                                                        .dstAlphaBlendFactor = vk::BlendFactor::eOneMinusSrcAlpha,
-                                                        .alphaBlendOp = vk::BlendOp::eAdd,
-                                                        .colorWriteMask = vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG |
-                                                                          vk::ColorComponentFlagBits::eB | vk::ColorComponentFlagBits::eA};
+      const vk::PipelineColorBlendAttachmentState blend{
+          .blendEnable = translucent ? VK_TRUE : VK_FALSE,
+          .srcColorBlendFactor = vk::BlendFactor::eOne,
+          .dstColorBlendFactor = vk::BlendFactor::eOneMinusSrcAlpha,
+          .colorBlendOp = vk::BlendOp::eAdd,
+          .srcAlphaBlendFactor = vk::BlendFactor::eOne,
+          .dstAlphaBlendFactor = vk::BlendFactor::eOneMinusSrcAlpha,
+          .alphaBlendOp = vk::BlendOp::eAdd,
+          .colorWriteMask = vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG |
+                            vk::ColorComponentFlagBits::eB | vk::ColorComponentFlagBits::eA};
       const vk::PipelineColorBlendStateCreateInfo colorBlend{.attachmentCount = 1, .pAttachments = &blend};
       const vk::GraphicsPipelineCreateInfo info{.pNext = &rendering,
                                                 .stageCount = static_cast<uint32_t>(stages.size()),

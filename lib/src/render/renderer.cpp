@@ -16,6 +16,7 @@
 #include "sortboth/error.hpp"
 #include "vk/command_submission.hpp"
 #include "vk/memory.hpp"
+#include "support/stopwatch.hpp"
 
 namespace sb {
 namespace {
@@ -28,7 +29,7 @@ constexpr float kSlabCullMargin = detail::kCullDepthMargin;
 // A margin that culls nothing the frame can show (window depth lies in [0, 1]).
 constexpr float kNoSlabCull = 4.0f;
 
-double millisecondsSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+using detail::msSince;
 
 vk::Format vulkanFormat(PixelFormat format) {
   return format == PixelFormat::Rgba8 ? vk::Format::eR8G8B8A8Unorm : vk::Format::eR16G16B16A16Sfloat;
@@ -40,7 +41,8 @@ Rect checkRequest(const RenderRequest& request, uint32_t maxDimension) {
     throw Error(ErrorCode::InvalidArgument, "frame size must be positive, got " + size);
   }
   if (request.frameWidth > maxDimension || request.frameHeight > maxDimension) {
-    throw Error(ErrorCode::InvalidArgument, "frame size " + size + " exceeds the device limit of " + std::to_string(maxDimension));
+    throw Error(ErrorCode::InvalidArgument,
+                "frame size " + size + " exceeds the device limit of " + std::to_string(maxDimension));
   }
   const Rect tile = request.tile.value_or(Rect{0, 0, request.frameWidth, request.frameHeight});
   if (tile.empty() || !tile.fitsIn(request.frameWidth, request.frameHeight)) {
@@ -49,14 +51,16 @@ Rect checkRequest(const RenderRequest& request, uint32_t maxDimension) {
                                                 " is empty or outside the " + size + " frame");
   }
   if (std::isnan(request.slab.front) || std::isnan(request.slab.back) || request.slab.front > request.slab.back) {
-    throw Error(ErrorCode::InvalidArgument, "depth slab needs front <= back, got [" + std::to_string(request.slab.front) + ", " +
+    throw Error(ErrorCode::InvalidArgument, "depth slab needs front <= back, got [" +
+                                                std::to_string(request.slab.front) + ", " +
                                                 std::to_string(request.slab.back) + ")");
   }
   return tile;
 }
 
-vk::ImageMemoryBarrier2 layoutBarrier(const detail::DeviceImage& image, vk::ImageAspectFlags aspect, vk::PipelineStageFlags2 srcStage,
-                                      vk::AccessFlags2 srcAccess, vk::PipelineStageFlags2 dstStage, vk::AccessFlags2 dstAccess,
+vk::ImageMemoryBarrier2 layoutBarrier(const detail::DeviceImage& image, vk::ImageAspectFlags aspect,
+                                      vk::PipelineStageFlags2 srcStage, vk::AccessFlags2 srcAccess,
+                                      vk::PipelineStageFlags2 dstStage, vk::AccessFlags2 dstAccess,
                                       vk::ImageLayout from, vk::ImageLayout to) {
   return {.srcStageMask = srcStage,
           .srcAccessMask = srcAccess,
@@ -117,25 +121,26 @@ struct Renderer::Impl {
     std::memcpy(indices.mapped, scene.indices.data(), scene.indices.size() * sizeof(uint32_t));
     // The drawable groups: held ones only. Reading the indices back from cached mapped
     // memory saves the culler a copy of them (12 bytes per triangle).
-    culler.emplace(
-        scene.vertices, scene.indices, groups,
-        indices.hostCached ? std::span(static_cast<const uint32_t*>(indices.mapped), scene.indices.size()) : std::span<const uint32_t>());
+    culler.emplace(scene.vertices, scene.indices, groups,
+                   indices.hostCached ? std::span(static_cast<const uint32_t*>(indices.mapped), scene.indices.size())
+                                      : std::span<const uint32_t>());
     if (device.physicalDevice.getQueueFamilyProperties()[device.queueFamily].timestampValidBits > 0) {
       timestamps = vk::raii::QueryPool(device.device, {.queryType = vk::QueryType::eTimestamp, .queryCount = 3});
       timestampPeriodNs = device.physicalDevice.getProperties().limits.timestampPeriod;
     }
     if (device.pipelineStatistics) {
-      statistics = vk::raii::QueryPool(device.device, {.queryType = vk::QueryType::ePipelineStatistics,
-                                                       .queryCount = 1,
-                                                       .pipelineStatistics = vk::QueryPipelineStatisticFlagBits::eVertexShaderInvocations});
+      statistics = vk::raii::QueryPool(
+          device.device, {.queryType = vk::QueryType::ePipelineStatistics,
+                          .queryCount = 1,
+                          .pipelineStatistics = vk::QueryPipelineStatisticFlagBits::eVertexShaderInvocations});
     }
   }
 
   // Device time of the draws and of the copy, from the three timestamps.
   void readTimestamps(RenderStats& out) const {
     if (!*timestamps) return;
-    const auto [result, ticks] = timestamps.getResults<uint64_t>(0, 3, 3 * sizeof(uint64_t), sizeof(uint64_t),
-                                                                 vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+    const auto [result, ticks] = timestamps.getResults<uint64_t>(
+        0, 3, 3 * sizeof(uint64_t), sizeof(uint64_t), vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
     if (result != vk::Result::eSuccess) return;
     out.drawMs = static_cast<double>(ticks[1] - ticks[0]) * timestampPeriodNs * 1e-6;
     out.copyMs = static_cast<double>(ticks[2] - ticks[1]) * timestampPeriodNs * 1e-6;
@@ -143,8 +148,8 @@ struct Renderer::Impl {
 
   void readStatistics(RenderStats& out) const {
     if (!*statistics) return;
-    const auto [result, invocations] =
-        statistics.getResult<uint64_t>(0, 1, sizeof(uint64_t), vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+    const auto [result, invocations] = statistics.getResult<uint64_t>(
+        0, 1, sizeof(uint64_t), vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
     if (result == vk::Result::eSuccess) out.vertexShaderInvocations = invocations;
   }
 
@@ -154,7 +159,8 @@ struct Renderer::Impl {
     return it->second;
   }
 
-  void record(const Camera& camera, const RenderRequest& request, const Rect& tile, const detail::DrawList& draws, bool culled) {
+  void record(const Camera& camera, const RenderRequest& request, const Rect& tile, const detail::DrawList& draws,
+              bool culled) {
     const vk::Format format = vulkanFormat(request.format);
     const detail::MeshPipelines& meshPipelines = pipelinesFor(format);
     detail::DeviceImage& color = targets.color();
@@ -174,19 +180,20 @@ struct Renderer::Impl {
     // A colour attachment the host reads in place stays in the general layout.
     const Layout colorLayout = color.mapped ? Layout::eGeneral : Layout::eColorAttachmentOptimal;
     const std::array<vk::ImageMemoryBarrier2, 2> toAttachment{
-        layoutBarrier(color, colorAspect, Stage::eCopy, {}, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite,
-                      Layout::eUndefined, colorLayout),
+        layoutBarrier(color, colorAspect, Stage::eCopy, {}, Stage::eColorAttachmentOutput,
+                      Access::eColorAttachmentWrite, Layout::eUndefined, colorLayout),
         layoutBarrier(depth, depthAspect, Stage::eCopy, {}, Stage::eEarlyFragmentTests | Stage::eLateFragmentTests,
                       Access::eDepthStencilAttachmentRead | Access::eDepthStencilAttachmentWrite, Layout::eUndefined,
                       Layout::eDepthAttachmentOptimal)};
     commands.pipelineBarrier2({.imageMemoryBarrierCount = 2, .pImageMemoryBarriers = toAttachment.data()});
 
     const vk::Rect2D area{{static_cast<int32_t>(tile.x), static_cast<int32_t>(tile.y)}, {tile.width, tile.height}};
-    const vk::RenderingAttachmentInfo colorAttachment{.imageView = *color.view,
-                                                      .imageLayout = colorLayout,
-                                                      .loadOp = vk::AttachmentLoadOp::eClear,
-                                                      .storeOp = vk::AttachmentStoreOp::eStore,
-                                                      .clearValue = vk::ClearValue{.color = {std::array<float, 4>{0, 0, 0, 0}}}};
+    const vk::RenderingAttachmentInfo colorAttachment{
+        .imageView = *color.view,
+        .imageLayout = colorLayout,
+        .loadOp = vk::AttachmentLoadOp::eClear,
+        .storeOp = vk::AttachmentStoreOp::eStore,
+        .clearValue = vk::ClearValue{.color = {std::array<float, 4>{0, 0, 0, 0}}}};
     const vk::RenderingAttachmentInfo depthAttachment{.imageView = *depth.view,
                                                       .imageLayout = Layout::eDepthAttachmentOptimal,
                                                       .loadOp = vk::AttachmentLoadOp::eClear,
@@ -199,7 +206,8 @@ struct Renderer::Impl {
                              .pColorAttachments = &colorAttachment,
                              .pDepthAttachment = &depthAttachment});
     // The exact tile method: full-frame viewport, only the scissor shrinks to the tile.
-    commands.setViewport(0, vk::Viewport{0, 0, static_cast<float>(request.frameWidth), static_cast<float>(request.frameHeight), 0, 1});
+    commands.setViewport(
+        0, vk::Viewport{0, 0, static_cast<float>(request.frameWidth), static_cast<float>(request.frameHeight), 0, 1});
     commands.setScissor(0, area);
 
     const glm::mat4& v = camera.view;
@@ -216,14 +224,15 @@ struct Renderer::Impl {
     for (const bool translucent : {false, true}) {
       const auto& ranges = translucent ? draws.translucent : draws.opaque;
       if (ranges.empty()) continue;
-      commands.pushConstants<detail::MeshPushConstants>(*meshPipelines.layout(),
-                                                        vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, 0, push);
+      commands.pushConstants<detail::MeshPushConstants>(
+          *meshPipelines.layout(), vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, 0, push);
       // Draw order is kept; only the pipeline changes where runs leave or enter the slab's
       // inside (push constants stay valid: every variant shares the layout).
       std::optional<bool> bound;
       for (const detail::DrawRange& r : ranges) {
         const bool test = slabTest && r.slabTest;
-        if (bound != test) commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *meshPipelines.pipeline(translucent, test));
+        if (bound != test)
+          commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *meshPipelines.pipeline(translucent, test));
         bound = test;
         commands.drawIndexed(r.indexCount, 1, r.firstIndex, 0, 0);
       }
@@ -232,12 +241,13 @@ struct Renderer::Impl {
     if (*statistics) commands.endQuery(*statistics, 0);
 
     const std::array<vk::ImageMemoryBarrier2, 2> toTransfer{
-        color.mapped ? layoutBarrier(color, colorAspect, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite, Stage::eHost,
-                                     Access::eHostRead, colorLayout, colorLayout)
-                     : layoutBarrier(color, colorAspect, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite, Stage::eCopy,
-                                     Access::eTransferRead, colorLayout, Layout::eTransferSrcOptimal),
-        layoutBarrier(depth, depthAspect, Stage::eEarlyFragmentTests | Stage::eLateFragmentTests, Access::eDepthStencilAttachmentWrite,
-                      Stage::eCopy, Access::eTransferRead, Layout::eDepthAttachmentOptimal, Layout::eTransferSrcOptimal)};
+        color.mapped ? layoutBarrier(color, colorAspect, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite,
+                                     Stage::eHost, Access::eHostRead, colorLayout, colorLayout)
+                     : layoutBarrier(color, colorAspect, Stage::eColorAttachmentOutput, Access::eColorAttachmentWrite,
+                                     Stage::eCopy, Access::eTransferRead, colorLayout, Layout::eTransferSrcOptimal),
+        layoutBarrier(depth, depthAspect, Stage::eEarlyFragmentTests | Stage::eLateFragmentTests,
+                      Access::eDepthStencilAttachmentWrite, Stage::eCopy, Access::eTransferRead,
+                      Layout::eDepthAttachmentOptimal, Layout::eTransferSrcOptimal)};
     commands.pipelineBarrier2({.imageMemoryBarrierCount = 2, .pImageMemoryBarriers = toTransfer.data()});
     if (*timestamps) commands.writeTimestamp2(Stage::eAllCommands, *timestamps, 1);
 
@@ -246,12 +256,14 @@ struct Renderer::Impl {
     if (!color.mapped) {
       commands.copyImageToBuffer(
           *color.image, Layout::eTransferSrcOptimal, *targets.colorReadback().buffer,
-          vk::BufferImageCopy{.imageSubresource = {colorAspect, 0, 0, 1}, .imageOffset = offset, .imageExtent = extent});
+          vk::BufferImageCopy{
+              .imageSubresource = {colorAspect, 0, 0, 1}, .imageOffset = offset, .imageExtent = extent});
     }
     if (request.readDepth) {
       commands.copyImageToBuffer(
           *depth.image, Layout::eTransferSrcOptimal, *targets.depthReadback().buffer,
-          vk::BufferImageCopy{.imageSubresource = {depthAspect, 0, 0, 1}, .imageOffset = offset, .imageExtent = extent});
+          vk::BufferImageCopy{
+              .imageSubresource = {depthAspect, 0, 0, 1}, .imageOffset = offset, .imageExtent = extent});
     }
     const vk::MemoryBarrier2 toHost{.srcStageMask = Stage::eCopy,
                                     .srcAccessMask = Access::eTransferWrite,
@@ -264,7 +276,8 @@ struct Renderer::Impl {
 
 Renderer::Renderer(VulkanDevice& device, const Scene& scene) {
   scene.validate();
-  impl_ = detail::translateVulkanErrors("uploading the scene", [&] { return std::make_unique<Impl>(device.impl(), scene); });
+  impl_ = detail::translateVulkanErrors("uploading the scene",
+                                        [&] { return std::make_unique<Impl>(device.impl(), scene); });
 }
 
 Renderer::~Renderer() = default;
@@ -280,13 +293,15 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
   if (const auto& held = impl_->heldGroups; held && request.groups) {
     for (uint32_t g : *request.groups) {
       if (g < impl_->groups.size() && !held->contains(g)) {
-        throw Error(ErrorCode::InvalidArgument, "group " + std::to_string(g) + " is not held by this renderer (it holds groups " +
-                                                    std::to_string(held->first) + " to " + std::to_string(held->end()) + ")");
+        throw Error(ErrorCode::InvalidArgument,
+                    "group " + std::to_string(g) + " is not held by this renderer (it holds groups " +
+                        std::to_string(held->first) + " to " + std::to_string(held->end()) + ")");
       }
     }
   }
   RenderStats stats;
-  const detail::CullRegion region{camera.viewProjection(), camera.view, request.frameWidth, request.frameHeight, tile, request.slab};
+  const detail::CullRegion region{camera.viewProjection(), camera.view, request.frameWidth,
+                                  request.frameHeight,     tile,        request.slab};
   detail::DrawList draws = detail::buildDrawList(impl_->groups, request.groups, region);
   const bool culled = detail::TriangleCuller::worthIt(region);
   if (culled) draws = impl_->culler->compact(draws, region, static_cast<uint32_t*>(impl_->keptIndices.mapped));
@@ -307,12 +322,13 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
     // (and page-fault) the readback buffers.
     const uint64_t framePixels = uint64_t{request.frameWidth} * request.frameHeight;
     const bool inPlace = impl_->targets.color().mapped != nullptr;  // no colour readback buffer needed
-    impl_->targets.prepareReadback(inPlace ? 0 : framePixels * bpp, request.readDepth ? framePixels * sizeof(float) : 0);
+    impl_->targets.prepareReadback(inPlace ? 0 : framePixels * bpp,
+                                   request.readDepth ? framePixels * sizeof(float) : 0);
     impl_->record(camera, request, tile, draws, culled);
-    stats.recordMs = millisecondsSince(start);
+    stats.recordMs = msSince(start);
     const auto executeStart = Clock::now();
     impl_->submission.submitAndWait();
-    stats.executeMs = millisecondsSince(executeStart);
+    stats.executeMs = msSince(executeStart);
     impl_->readTimestamps(stats);
     impl_->readStatistics(stats);
   });
@@ -327,15 +343,15 @@ Image Renderer::render(const Camera& camera, const RenderRequest& request) {
   const uint8_t* colour = color.mapped ? color.mapped + tile.y * color.rowPitch + uint64_t{tile.x} * bpp
                                        : static_cast<const uint8_t*>(impl_->targets.colorReadback().mapped);
   const bool contiguous = !color.mapped || color.rowPitch == rowBytes;
-  Image image = contiguous
-                    ? Image(tile.width, tile.height, request.format, std::span(colour, pixels * bpp), std::span(depth, depth ? pixels : 0))
-                    : Image(tile.width, tile.height, request.format);
+  Image image = contiguous ? Image(tile.width, tile.height, request.format, std::span(colour, pixels * bpp),
+                                   std::span(depth, depth ? pixels : 0))
+                           : Image(tile.width, tile.height, request.format);
   if (!contiguous) {  // a tile narrower than the frame, read row by row from the attachment
     for (uint32_t y = 0; y < tile.height; ++y) std::memcpy(image.pixel(0, y), colour + y * color.rowPitch, rowBytes);
     if (depth) std::memcpy(image.depth().data(), depth, pixels * sizeof(float));
   }
-  stats.readbackMs = millisecondsSince(readStart);
-  stats.totalMs = millisecondsSince(start);
+  stats.readbackMs = msSince(readStart);
+  stats.totalMs = msSince(start);
   impl_->stats = stats;
   return image;
 }

@@ -72,8 +72,10 @@ DrawList TriangleCuller::compact(const DrawList& draws, const CullRegion& r, uin
   const glm::vec4 rowZ(m[0][2], m[1][2], m[2][2], m[3][2]), rowW(m[0][3], m[1][3], m[2][3], m[3][3]);
   const auto w = static_cast<float>(r.frameWidth), h = static_cast<float>(r.frameHeight);
   // The region in NDC, widened by the margins.
-  const float x0 = (float(r.tile.x) - kCullPixelMargin) / w * 2 - 1, x1 = (float(r.tile.x + r.tile.width) + kCullPixelMargin) / w * 2 - 1;
-  const float y0 = (float(r.tile.y) - kCullPixelMargin) / h * 2 - 1, y1 = (float(r.tile.y + r.tile.height) + kCullPixelMargin) / h * 2 - 1;
+  const float x0 = (float(r.tile.x) - kCullPixelMargin) / w * 2 - 1,
+              x1 = (float(r.tile.x + r.tile.width) + kCullPixelMargin) / w * 2 - 1;
+  const float y0 = (float(r.tile.y) - kCullPixelMargin) / h * 2 - 1,
+              y1 = (float(r.tile.y + r.tile.height) + kCullPixelMargin) / h * 2 - 1;
   const float z0 = std::max(r.slab.front, 0.0f) - kCullDepthMargin, z1 = std::min(r.slab.back, 1.0f) + kCullDepthMargin;
 
   DrawList result;
@@ -85,17 +87,24 @@ DrawList TriangleCuller::compact(const DrawList& draws, const CullRegion& r, uin
     bool reaches, inside;
   };
   auto reach = [&](const Aabb& box) -> Reach {
-    float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
-    float hi[3] = {std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest()};
+    float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
+                   std::numeric_limits<float>::max()};
+    float hi[3] = {std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest(),
+                   std::numeric_limits<float>::lowest()};
     for (int c = 0; c < 8; ++c) {
-      const glm::vec4 p(c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y, c & 4 ? box.max.z : box.min.z, 1.0f);
+      const glm::vec4 p(c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y, c & 4 ? box.max.z : box.min.z,
+                        1.0f);
       const float cw = glm::dot(rowW, p);
       if (cw <= 1e-6f) return {true, false};  // reaches behind the eye: let the clipper decide
       const float inv = 1.0f / cw;
       const float ndc[3] = {glm::dot(rowX, p) * inv, glm::dot(rowY, p) * inv, glm::dot(rowZ, p) * inv};
-      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], ndc[a]), hi[a] = std::max(hi[a], ndc[a]);
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], ndc[a]);
+        hi[a] = std::max(hi[a], ndc[a]);
+      }
     }
-    return {hi[0] >= x0 && lo[0] <= x1 && hi[1] >= y0 && lo[1] <= y1 && hi[2] >= z0 && lo[2] < z1, lo[2] >= inner0 && hi[2] < inner1};
+    return {hi[0] >= x0 && lo[0] <= x1 && hi[1] >= y0 && lo[1] <= y1 && hi[2] >= z0 && lo[2] < z1,
+            lo[2] >= inner0 && hi[2] < inner1};
   };
   // Kept runs are written one after another, so consecutive draws of one list always abut:
   // opaque runs and translucent groups (already back to front) keep their order.

@@ -23,8 +23,8 @@ class TriangleCuller {
   /// source: where compact() reads the indices later. Given (the renderer's mapped index
   /// buffer in cached host memory, which outlives the culler), nothing is copied; empty:
   /// the culler keeps its own copy of indices.
-  TriangleCuller(const std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices, const std::vector<DrawGroup>& groups,
-                 std::span<const uint32_t> source = {});
+  TriangleCuller(const std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices,
+                 const std::vector<DrawGroup>& groups, std::span<const uint32_t> source = {});
   TriangleCuller(const TriangleCuller&) = delete;  // indices_ may point into ownIndices_
   TriangleCuller& operator=(const TriangleCuller&) = delete;
   /// Whether culling pays for region (a tile or slab smaller than the frame).

@@ -68,10 +68,12 @@ Scene makeMolecule(const std::string& name, const BuiltinSceneOptions& options, 
   const uint64_t perAtom = sphere.indices.size() / 3;
   const uint64_t atoms = std::max<uint64_t>(1, (options.triangles + perAtom / 2) / perAtom);
   if (atoms * sphere.vertices.size() > UINT32_MAX) {
-    throw Error(ErrorCode::InvalidArgument, "builtin scene: too many triangles requested (" + std::to_string(options.triangles) + ")");
+    throw Error(ErrorCode::InvalidArgument,
+                "builtin scene: too many triangles requested (" + std::to_string(options.triangles) + ")");
   }
   // A share is checked once it is known (buildPieceGroups).
-  if (!options.hold) detail::checkSceneFits(atoms * sphere.vertices.size(), atoms * sphere.indices.size(), "builtin scene " + name);
+  if (!options.hold)
+    detail::checkSceneFits(atoms * sphere.vertices.size(), atoms * sphere.indices.size(), "builtin scene " + name);
 
   SplitMix64 rng(options.seed);
   const uint32_t clusterCount = 4 + static_cast<uint32_t>(std::min<uint64_t>(20, atoms / 1500));
@@ -99,7 +101,8 @@ Scene makeMolecule(const std::string& name, const BuiltinSceneOptions& options, 
   };
   std::vector<Atom> placed(atoms);
   std::vector<detail::Piece> pieces(atoms);
-  const uint32_t sphereTriangles = uint32_t(sphere.indices.size() / 3), sphereVertices = uint32_t(sphere.vertices.size());
+  const uint32_t sphereTriangles = uint32_t(sphere.indices.size() / 3),
+                 sphereVertices = uint32_t(sphere.vertices.size());
   for (uint64_t a = 0; a < atoms; ++a) {
     float pick = rng.uniform() * totalWeight;
     uint32_t ci = 0;
@@ -111,14 +114,18 @@ Scene makeMolecule(const std::string& name, const BuiltinSceneOptions& options, 
     placed[a] = {center, e.radius, packColor(glm::vec4(e.cpk, alpha))};
     detail::Piece& piece = pieces[a];
     for (const glm::vec3& v : sphere.vertices) piece.bounds.extend(center + e.radius * v);
-    piece.triangles = sphereTriangles, piece.vertices = sphereVertices, piece.translucent = alpha < 1.0f;
+    piece.triangles = sphereTriangles;
+    piece.vertices = sphereVertices;
+    piece.translucent = alpha < 1.0f;
   }
   Scene scene;
   scene.name = name;
   scene.atomCount = atoms;
   detail::buildPieceGroups(
       scene, pieces, options.groupSize,
-      [&](Scene& out, uint32_t id) { detail::appendSphere(out, sphere, placed[id].center, placed[id].radius, placed[id].color); },
+      [&](Scene& out, uint32_t id) {
+        detail::appendSphere(out, sphere, placed[id].center, placed[id].radius, placed[id].color);
+      },
       options.hold);
   return scene;
 }
@@ -135,13 +142,14 @@ Scene makeBuiltinScene(const std::string& name, const BuiltinSceneOptions& optio
     const bool moleculeOptions =
         m.detail || m.triangles || m.radiusScale != 1.0f || m.dropWaters || m.dropHydrogens || m.allModels || m.bonds;
     if (moleculeOptions && (name == "molecule" || name == "translucent"))
-      throw Error(ErrorCode::InvalidArgument,
-                  "builtin scene " + name + ": molecule options apply to 1hpv and molecule files, not to the synthetic scenes");
+      throw Error(
+          ErrorCode::InvalidArgument,
+          "builtin scene " + name + ": molecule options apply to 1hpv and molecule files, not to the synthetic scenes");
     if (name == "molecule") return makeMolecule(name, options, false);
     if (name == "translucent") return makeMolecule(name, options, true);
   } catch (const std::bad_alloc&) {
-    throw Error(ErrorCode::OutOfMemory,
-                "builtin scene " + name + ": ran out of memory building " + std::to_string(options.triangles) + " triangles");
+    throw Error(ErrorCode::OutOfMemory, "builtin scene " + name + ": ran out of memory building " +
+                                            std::to_string(options.triangles) + " triangles");
   }
   throw Error(ErrorCode::InvalidArgument, "unknown builtin scene '" + name + "' (known: 1hpv, molecule, translucent)");
 }

@@ -62,7 +62,8 @@ Camera Camera::fromSceneCamera(const SceneCamera& sceneCamera, const Aabb& bound
   const glm::vec2 range = camera.eyeDistanceRange(bounds);
   const float radius = bounds.empty() ? 1.0f : glm::length(bounds.extent()) * 0.5f;
   camera.nearPlane = sceneCamera.znear > 0.0f ? sceneCamera.znear : std::max(range.x, radius * 1e-3f);
-  camera.farPlane = sceneCamera.zfar > camera.nearPlane ? sceneCamera.zfar : std::max(range.y * 1.02f, camera.nearPlane * 2.0f);
+  camera.farPlane =
+      sceneCamera.zfar > camera.nearPlane ? sceneCamera.zfar : std::max(range.y * 1.02f, camera.nearPlane * 2.0f);
   const float fovy = sceneCamera.yfovRadians > 0.0f ? sceneCamera.yfovRadians : glm::radians(40.0f);
   camera.projection = glm::perspectiveRH_ZO(fovy, aspect, camera.nearPlane, camera.farPlane);
   camera.projection[1][1] *= -1.0f;

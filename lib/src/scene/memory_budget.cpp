@@ -65,8 +65,8 @@ std::optional<uint64_t> addressSpaceHeadroom() {
 
 [[noreturn]] void refuse(const std::string& what, double bytes, uint64_t available) {
   char text[320];
-  std::snprintf(text, sizeof text, "%s need about %.1f GB, more than the %.1f GB of memory available", what.c_str(), bytes / 1e9,
-                double(available) / 1e9);
+  std::snprintf(text, sizeof text, "%s need about %.1f GB, more than the %.1f GB of memory available", what.c_str(),
+                bytes / 1e9, double(available) / 1e9);
   throw Error(ErrorCode::InvalidArgument, text);
 }
 
@@ -74,7 +74,8 @@ std::optional<uint64_t> addressSpaceHeadroom() {
 
 uint64_t availableMemoryBytes() {
   std::optional<uint64_t> available;  // a limit with no headroom left is 0, not "unknown"
-  for (const auto& limit : {procKilobytes("/proc/meminfo", "MemAvailable:"), cgroupHeadroom(), addressSpaceHeadroom()}) {
+  for (const auto& limit :
+       {procKilobytes("/proc/meminfo", "MemAvailable:"), cgroupHeadroom(), addressSpaceHeadroom()}) {
     if (limit) available = std::min(available.value_or(*limit), *limit);
   }
   return available.value_or(0);

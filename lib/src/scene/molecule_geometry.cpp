@@ -10,7 +10,8 @@ void appendSphere(Scene& scene, const UnitSphere& unit, const glm::vec3& center,
   for (uint32_t i : unit.indices) scene.indices.push_back(base + i);
 }
 
-void appendCylinder(Scene& scene, const glm::vec3& a, const glm::vec3& b, float radius, uint32_t color, uint32_t segments) {
+void appendCylinder(Scene& scene, const glm::vec3& a, const glm::vec3& b, float radius, uint32_t color,
+                    uint32_t segments) {
   const glm::vec3 axis = b - a;
   const float length = glm::length(axis);
   if (!(length > 0.0f)) return;

@@ -12,6 +12,7 @@ namespace sb::detail {
 void appendSphere(Scene& scene, const UnitSphere& unit, const glm::vec3& center, float radius, uint32_t color);
 
 /// Appends an open cylinder of `segments` sides from a to b.
-void appendCylinder(Scene& scene, const glm::vec3& a, const glm::vec3& b, float radius, uint32_t color, uint32_t segments);
+void appendCylinder(Scene& scene, const glm::vec3& a, const glm::vec3& b, float radius, uint32_t color,
+                    uint32_t segments);
 
 }  // namespace sb::detail

@@ -20,7 +20,10 @@ glm::dmat3 eigenvectors(glm::dmat3 a) {
         const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
         const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
         glm::dmat3 r(1.0);
-        r[p][p] = c, r[q][q] = c, r[q][p] = s, r[p][q] = -s;  // column-major: r[col][row]
+        r[p][p] = c;  // column-major: r[col][row]
+        r[q][q] = c;
+        r[q][p] = s;
+        r[p][q] = -s;
         a = glm::transpose(r) * a * r;
         v = v * r;
       }

@@ -29,7 +29,8 @@ class PieceGrouper {
       return;
     }
     const auto firstTranslucent = static_cast<uint32_t>(
-        std::stable_partition(order_.begin(), order_.end(), [&](uint32_t p) { return !pieces_[p].translucent; }) - order_.begin());
+        std::stable_partition(order_.begin(), order_.end(), [&](uint32_t p) { return !pieces_[p].translucent; }) -
+        order_.begin());
     tree_.emplace_back();  // the root is node 0
     if (firstTranslucent == 0 || firstTranslucent == count) {
       split(0, count, 0);
@@ -171,22 +172,28 @@ namespace {
 // Groups the pieces, fills the scene's metadata and checks that the held share fits;
 // returns the grouper (for the pieces of each group) and the held groups.
 std::pair<PieceGrouper, GroupRange> groupAndHold(Scene& scene, const std::vector<Piece>& pieces, uint32_t groupSize,
-                                                 const std::function<GroupRange(const Scene&)>& hold, uint64_t& vertices,
-                                                 uint64_t& indices) {
+                                                 const std::function<GroupRange(const Scene&)>& hold,
+                                                 uint64_t& vertices, uint64_t& indices) {
   if (groupSize == 0) throw Error(ErrorCode::InvalidArgument, "group size must be at least 1");
   PieceGrouper grouper(pieces, groupSize);
   grouper.build();
   grouper.emit(scene);
   const GroupRange held = hold ? hold(scene) : GroupRange{0, uint32_t(scene.groups.size())};
-  if (held.end() > scene.groups.size()) throw Error(ErrorCode::InvalidArgument, "the groups to hold run past the last group");
-  vertices = 0, indices = 0;
+  if (held.end() > scene.groups.size())
+    throw Error(ErrorCode::InvalidArgument, "the groups to hold run past the last group");
+  vertices = 0;
+  indices = 0;
   for (uint32_t g = held.first; g < held.end(); ++g) {
-    for (uint32_t p : grouper.piecesOf(g)) vertices += pieces[p].vertices, indices += 3 * uint64_t{pieces[p].triangles};
+    for (uint32_t p : grouper.piecesOf(g)) {
+      vertices += pieces[p].vertices;
+      indices += 3 * uint64_t{pieces[p].triangles};
+    }
   }
   if (vertices > UINT32_MAX / 2 || indices > UINT32_MAX) {
-    throw Error(ErrorCode::InvalidArgument, scene.name +
-                                                ": too many triangles for one rank (lower the detail, or spread the model "
-                                                "over more render ranks with distributed data)");
+    throw Error(ErrorCode::InvalidArgument,
+                scene.name +
+                    ": too many triangles for one rank (lower the detail, or spread the model "
+                    "over more render ranks with distributed data)");
   }
   checkSceneFits(vertices, indices, scene.name);
   return {std::move(grouper), held};
@@ -198,8 +205,10 @@ void buildPieceGroups(Scene& scene, const std::vector<Piece>& pieces, uint32_t g
                       const std::function<GroupRange(const Scene&)>& hold) {
   uint64_t vertices = 0, indices = 0;
   const auto [grouper, held] = groupAndHold(scene, pieces, groupSize, hold, vertices, indices);
-  scene.vertices.clear(), scene.indices.clear();
-  scene.vertices.reserve(vertices), scene.indices.reserve(indices);
+  scene.vertices.clear();
+  scene.indices.clear();
+  scene.vertices.reserve(vertices);
+  scene.indices.reserve(indices);
   for (uint32_t g = 0; g < scene.groups.size(); ++g) {
     DrawGroup& group = scene.groups[g];
     if (!held.contains(g)) continue;
@@ -224,7 +233,8 @@ std::vector<PiecePlacement> placePieceGroups(Scene& scene, const std::vector<Pie
     scene.groups[g].firstIndex = index;
     for (uint32_t p : grouper.piecesOf(g)) {
       placements[p] = {vertex, index};
-      vertex += pieces[p].vertices, index += 3 * pieces[p].triangles;
+      vertex += pieces[p].vertices;
+      index += 3 * pieces[p].triangles;
     }
   }
   if (held.count != scene.groups.size()) scene.heldGroups = held;

@@ -30,18 +30,21 @@ void Scene::validate() const {
   }
   for (size_t i = 0; i < indices.size(); ++i) {
     if (indices[i] >= vertices.size()) {
-      fail("index " + std::to_string(i) + " refers to vertex " + std::to_string(indices[i]) + " of " + std::to_string(vertices.size()));
+      fail("index " + std::to_string(i) + " refers to vertex " + std::to_string(indices[i]) + " of " +
+           std::to_string(vertices.size()));
     }
   }
   if (heldGroups && heldGroups->end() > groups.size()) fail("the held groups run past the last draw group");
   uint64_t next = 0;
   for (size_t g = 0; g < groups.size(); ++g) {
-    if (groups[g].indexCount % 3 != 0) fail("draw group " + std::to_string(g) + " has an index count that is not a multiple of 3");
+    if (groups[g].indexCount % 3 != 0)
+      fail("draw group " + std::to_string(g) + " has an index count that is not a multiple of 3");
     if (!holdsGroup(uint32_t(g))) continue;  // metadata only
     if (groups[g].firstIndex != next) fail("draw group " + std::to_string(g) + " does not continue the index ranges");
     next += groups[g].indexCount;
   }
-  if (next != indices.size()) fail("draw groups cover " + std::to_string(next) + " of " + std::to_string(indices.size()) + " indices");
+  if (next != indices.size())
+    fail("draw groups cover " + std::to_string(next) + " of " + std::to_string(indices.size()) + " indices");
   for (size_t g = 0; g < groups.size(); ++g) {
     if (uint64_t{groups[g].firstCell} + groups[g].cellCount > costCells.size()) {
       fail("draw group " + std::to_string(g) + " refers past the last cost cell");
@@ -60,8 +63,15 @@ class Fingerprint {
     std::memcpy(bytes, &value, sizeof(T));
     for (unsigned char b : bytes) hash_ = (hash_ ^ b) * 1099511628211ull;
   }
-  void add(const Aabb& box) { add(box.min), add(box.max); }
-  void add(const OrientedBox& box) { add(box.center), add(box.axis), add(box.halfExtent); }
+  void add(const Aabb& box) {
+    add(box.min);
+    add(box.max);
+  }
+  void add(const OrientedBox& box) {
+    add(box.center);
+    add(box.axis);
+    add(box.halfExtent);
+  }
   uint64_t value() const { return hash_; }
 
  private:
@@ -71,18 +81,35 @@ class Fingerprint {
 }  // namespace
 
 uint64_t metadataMemoryBytes(const Scene& scene) {
-  return scene.groups.size() * sizeof(DrawGroup) + scene.groupTree.size() * sizeof(GroupNode) + scene.costCells.size() * sizeof(CostCell);
+  return scene.groups.size() * sizeof(DrawGroup) + scene.groupTree.size() * sizeof(GroupNode) +
+         scene.costCells.size() * sizeof(CostCell);
 }
 
 uint64_t metadataFingerprint(const Scene& scene) {
   Fingerprint f;
-  f.add(scene.groups.size()), f.add(scene.costCells.size()), f.add(scene.groupTree.size()), f.add(scene.bounds);
+  f.add(scene.groups.size());
+  f.add(scene.costCells.size());
+  f.add(scene.groupTree.size());
+  f.add(scene.bounds);
   for (const DrawGroup& g : scene.groups) {
-    f.add(g.indexCount), f.add(g.translucent), f.add(g.firstCell), f.add(g.cellCount), f.add(g.bounds), f.add(g.box);
+    f.add(g.indexCount);
+    f.add(g.translucent);
+    f.add(g.firstCell);
+    f.add(g.cellCount);
+    f.add(g.bounds);
+    f.add(g.box);
   }
-  for (const CostCell& c : scene.costCells) f.add(c.bounds), f.add(c.triangles);
+  for (const CostCell& c : scene.costCells) {
+    f.add(c.bounds);
+    f.add(c.triangles);
+  }
   for (const GroupNode& n : scene.groupTree) {
-    f.add(n.firstGroup), f.add(n.groupCount), f.add(n.children), f.add(n.triangles), f.add(n.bounds), f.add(n.box);
+    f.add(n.firstGroup);
+    f.add(n.groupCount);
+    f.add(n.children);
+    f.add(n.triangles);
+    f.add(n.bounds);
+    f.add(n.box);
   }
   return f.value();
 }
@@ -95,8 +122,10 @@ uint64_t Scene::modelTriangleCount() const {
 }
 
 void keepOnlyGroups(Scene& scene, GroupRange keep) {
-  if (keep.end() > scene.groups.size()) throw Error(ErrorCode::InvalidArgument, "keepOnlyGroups: the range runs past the last group");
-  if (scene.heldGroups) throw Error(ErrorCode::InvalidArgument, "keepOnlyGroups: the scene already holds only some groups");
+  if (keep.end() > scene.groups.size())
+    throw Error(ErrorCode::InvalidArgument, "keepOnlyGroups: the range runs past the last group");
+  if (scene.heldGroups)
+    throw Error(ErrorCode::InvalidArgument, "keepOnlyGroups: the scene already holds only some groups");
   // Vertices are renumbered in the order the kept triangles first use them.
   constexpr uint32_t kUnused = 0xffffffffu;
   std::vector<uint32_t> renumbered(scene.vertices.size(), kUnused);
@@ -109,19 +138,24 @@ void keepOnlyGroups(Scene& scene, GroupRange keep) {
     if (!keep.contains(g)) continue;
     for (uint32_t i = first; i < first + group.indexCount; ++i) {
       uint32_t& v = renumbered[scene.indices[i]];
-      if (v == kUnused) v = uint32_t(vertices.size()), vertices.push_back(scene.vertices[scene.indices[i]]);
+      if (v == kUnused) {
+        v = uint32_t(vertices.size());
+        vertices.push_back(scene.vertices[scene.indices[i]]);
+      }
       indices.push_back(v);
     }
   }
   scene.vertices = std::move(vertices);
   scene.indices = std::move(indices);
-  scene.vertices.shrink_to_fit(), scene.indices.shrink_to_fit();  // the share, not the growth
+  scene.vertices.shrink_to_fit();  // the share, not the growth
+  scene.indices.shrink_to_fit();
   scene.heldGroups = keep;
 }
 
 uint64_t Scene::memoryBytes() const {
-  return vertices.capacity() * sizeof(Vertex) + indices.capacity() * sizeof(uint32_t) + groups.capacity() * sizeof(DrawGroup) +
-         groupTree.capacity() * sizeof(GroupNode) + costCells.capacity() * sizeof(CostCell);
+  return vertices.capacity() * sizeof(Vertex) + indices.capacity() * sizeof(uint32_t) +
+         groups.capacity() * sizeof(DrawGroup) + groupTree.capacity() * sizeof(GroupNode) +
+         costCells.capacity() * sizeof(CostCell);
 }
 
 }  // namespace sb

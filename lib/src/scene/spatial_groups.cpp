@@ -43,7 +43,8 @@ class GroupBuilder {
       return emit();
     }
     const auto firstTranslucent = static_cast<uint32_t>(
-        std::stable_partition(order_.begin(), order_.end(), [&](uint32_t t) { return translucent_[t] == 0; }) - order_.begin());
+        std::stable_partition(order_.begin(), order_.end(), [&](uint32_t t) { return translucent_[t] == 0; }) -
+        order_.begin());
     if (triangles == 0) return emit();
     nodes_.emplace_back();  // the root is node 0
     if (firstTranslucent == 0 || firstTranslucent == triangles) {
@@ -117,7 +118,8 @@ class GroupBuilder {
     std::vector<glm::vec3> sum(parent.size(), glm::vec3(0.0f));
     for (uint32_t t = 0; t < triangles; ++t) {
       piece_[t] = root(scene_.indices[3 * t]);
-      ++count[piece_[t]], sum[piece_[t]] += centroids_[t];
+      ++count[piece_[t]];
+      sum[piece_[t]] += centroids_[t];
     }
     for (uint32_t t = 0; t < triangles; ++t) {
       const uint32_t p = piece_[t];

@@ -38,7 +38,10 @@ using MailboxKey = std::tuple<uint64_t, int, int, int>;  // context, world from,
 class Network {
  public:
   explicit Network(int size, LinkCounters& counters)
-      : size_(size), counters_(counters), arrived_(size_t(std::max(size, 0))), timeoutS_(size_t(std::max(size, 0)), 0.0) {}
+      : size_(size),
+        counters_(counters),
+        arrived_(size_t(std::max(size, 0))),
+        timeoutS_(size_t(std::max(size, 0)), 0.0) {}
 
   void post(const MailboxKey& key, std::vector<uint8_t> bytes) {
     counters_.add(std::get<1>(key), std::get<2>(key), bytes.size());
@@ -101,8 +104,9 @@ class Network {
     if (timeoutS <= 0) {
       arrived.wait(lock, ready);
     } else if (!arrived.wait_for(lock, std::chrono::duration<double>(timeoutS), ready)) {
-      throw Error(ErrorCode::Transport, "rank " + std::to_string(from) + " did not answer rank " + std::to_string(to) + " within " +
-                                            std::to_string(int(timeoutS)) + " s (stopped, stuck or cut off?)");
+      throw Error(ErrorCode::Transport, "rank " + std::to_string(from) + " did not answer rank " + std::to_string(to) +
+                                            " within " + std::to_string(int(timeoutS)) +
+                                            " s (stopped, stuck or cut off?)");
     }
     if (failure_) throw Error(ErrorCode::Transport, *failure_);
   }
@@ -127,15 +131,17 @@ class InProcessTransport final : public Transport {
 
   void send(int to, int tag, std::span<const uint8_t> bytes) override {
     check(to);
-    network_.post({context_, world_[size_t(rank_)], world_[size_t(to)], tag}, std::vector<uint8_t>(bytes.begin(), bytes.end()));
+    network_.post({context_, world_[size_t(rank_)], world_[size_t(to)], tag},
+                  std::vector<uint8_t>(bytes.begin(), bytes.end()));
   }
 
   void recv(int from, int tag, std::span<uint8_t> into) override {
     check(from);
     const std::vector<uint8_t> bytes = network_.take({context_, world_[size_t(from)], world_[size_t(rank_)], tag});
     if (bytes.size() != into.size()) {
-      throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(worldRank(rank_)) + " expected " + std::to_string(into.size()) +
-                                                  " bytes from rank " + std::to_string(worldRank(from)) + " (tag " + std::to_string(tag) +
+      throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(worldRank(rank_)) + " expected " +
+                                                  std::to_string(into.size()) + " bytes from rank " +
+                                                  std::to_string(worldRank(from)) + " (tag " + std::to_string(tag) +
                                                   "), got " + std::to_string(bytes.size()));
     }
     std::copy(bytes.begin(), bytes.end(), into.begin());
@@ -149,7 +155,10 @@ class InProcessTransport final : public Transport {
   int waitForFirst(std::span<const int> from, int tag) override {
     if (from.empty()) throw Error(ErrorCode::InvalidArgument, "waitForFirst: no rank to wait for");
     std::vector<MailboxKey> keys;
-    for (const int r : from) check(r), keys.emplace_back(context_, world_[size_t(r)], world_[size_t(rank_)], tag);
+    for (const int r : from) {
+      check(r);
+      keys.emplace_back(context_, world_[size_t(r)], world_[size_t(rank_)], tag);
+    }
     return from[network_.waitForAny(keys)];
   }
 
@@ -162,7 +171,10 @@ class InProcessTransport final : public Transport {
     };
     check(from);
     auto pending = std::make_unique<Pending>();
-    pending->self = this, pending->from = from, pending->tag = tag, pending->into = into;
+    pending->self = this;
+    pending->from = from;
+    pending->tag = tag;
+    pending->into = into;
     return pending;
   }
 
@@ -186,7 +198,8 @@ class InProcessTransport final : public Transport {
 
  private:
   void check(int r) const {
-    if (r < 0 || r >= size()) throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(r) + " is not in this group");
+    if (r < 0 || r >= size())
+      throw Error(ErrorCode::InvalidArgument, "rank " + std::to_string(r) + " is not in this group");
   }
 
   Network& network_;
@@ -200,8 +213,9 @@ class InProcessTransport final : public Transport {
 void runInProcess(int ranks, const std::function<void(Transport&)>& fn, LinkCounters* counters) {
   if (ranks < 1) throw Error(ErrorCode::InvalidArgument, "runInProcess needs at least one rank");
   if (counters && counters->worldSize() != ranks) {
-    throw Error(ErrorCode::InvalidArgument, "runInProcess: the counters are sized for " + std::to_string(counters->worldSize()) +
-                                                " ranks, not " + std::to_string(ranks));
+    throw Error(ErrorCode::InvalidArgument, "runInProcess: the counters are sized for " +
+                                                std::to_string(counters->worldSize()) + " ranks, not " +
+                                                std::to_string(ranks));
   }
   LinkCounters local(ranks);
   LinkCounters& used = counters ? *counters : local;

@@ -14,8 +14,14 @@ LinkSpeed measureLinkSpeed(Transport& t) {
     std::vector<uint8_t> buffer(bytes, 1);
     const auto start = std::chrono::steady_clock::now();
     for (int i = 0; i < repeats; ++i) {
-      if (t.rank() == 0) t.send(1, kPing, buffer), t.recv(1, kPong, buffer);
-      if (t.rank() == 1) t.recv(0, kPing, buffer), t.send(0, kPong, buffer);
+      if (t.rank() == 0) {
+        t.send(1, kPing, buffer);
+        t.recv(1, kPong, buffer);
+      }
+      if (t.rank() == 1) {
+        t.recv(0, kPing, buffer);
+        t.send(0, kPong, buffer);
+      }
     }
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / repeats;
   };

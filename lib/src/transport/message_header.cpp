@@ -25,7 +25,8 @@ void writeMessageHeader(std::span<uint8_t, kMessageHeaderBytes> out, int kind, u
   std::memcpy(out.data(), &h, sizeof h);
 }
 
-std::optional<std::string> messageHeaderProblem(std::span<const uint8_t> header, int kind, uint32_t frame, uint64_t& payloadBytes) {
+std::optional<std::string> messageHeaderProblem(std::span<const uint8_t> header, int kind, uint32_t frame,
+                                                uint64_t& payloadBytes) {
   if (header.size() != sizeof(Header)) return "a header of " + std::to_string(header.size()) + " bytes";
   Header h;
   std::memcpy(&h, header.data(), sizeof h);

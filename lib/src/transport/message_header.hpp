@@ -18,6 +18,7 @@ void writeMessageHeader(std::span<uint8_t, kMessageHeaderBytes> out, int kind, u
 // What is wrong with `header` (kMessageHeaderBytes) for a receiver that expects `kind` in
 // frame `frame` (0: any frame), e.g. "a message with a bad magic number"; nothing when it
 // is sound, and then payloadBytes is the size of the payload it announces.
-std::optional<std::string> messageHeaderProblem(std::span<const uint8_t> header, int kind, uint32_t frame, uint64_t& payloadBytes);
+std::optional<std::string> messageHeaderProblem(std::span<const uint8_t> header, int kind, uint32_t frame,
+                                                uint64_t& payloadBytes);
 
 }  // namespace sb::detail

@@ -36,7 +36,7 @@ constexpr int kFailureTag = 1;                               // on the failure c
 constexpr int kPingTag = 2, kPongTag = 3;                    // liveness checks, on it too
 constexpr size_t kMaxFailureText = 2048;                     // small enough to be sent eagerly
 constexpr size_t kMaxMessageBytes = size_t(INT32_MAX) - 64;  // MPI counts are int
-constexpr size_t kInlineBytes = 4096 - kHeader;              // with its header, one eager message (OpenMPI's shared memory)
+constexpr size_t kInlineBytes = 4096 - kHeader;  // with its header, one eager message (OpenMPI's shared memory)
 
 void check(int code, const char* call) {
   if (code != MPI_SUCCESS) {
@@ -52,14 +52,15 @@ void check(int code, const char* call) {
 struct FailureChannel {
   MPI_Comm comm = MPI_COMM_NULL;
   int worldRank = 0, worldSize = 1;
-  std::optional<std::string> failure;                                       // set once: a peer's notice, or this rank's own
-  double receiveTimeoutS = 0;                                               // 0 = receives wait forever
+  std::optional<std::string> failure;  // set once: a peer's notice, or this rank's own
+  double receiveTimeoutS = 0;          // 0 = receives wait forever
   std::list<std::pair<std::unique_ptr<std::string>, MPI_Request>> notices;  // this rank's, until sent
-  std::shared_ptr<MpiSession::Unfinished> unfinished;                       // what MPI may still read, until MPI_Finalize
-  std::list<std::pair<std::unique_ptr<uint8_t[]>, MPI_Request>> probes;     // pings and pongs in flight
+  std::shared_ptr<MpiSession::Unfinished> unfinished;                    // what MPI may still read, until MPI_Finalize
+  std::list<std::pair<std::unique_ptr<uint8_t[]>, MPI_Request>> probes;  // pings and pongs in flight
   uint32_t lastPing = 0;
 
-  explicit FailureChannel(std::shared_ptr<MpiSession::Unfinished> unfinishedSends) : unfinished(std::move(unfinishedSends)) {
+  explicit FailureChannel(std::shared_ptr<MpiSession::Unfinished> unfinishedSends)
+      : unfinished(std::move(unfinishedSends)) {
     check(MPI_Comm_dup(MPI_COMM_WORLD, &comm), "MPI_Comm_dup");
     MPI_Comm_rank(comm, &worldRank);
     MPI_Comm_size(comm, &worldSize);
@@ -74,12 +75,18 @@ struct FailureChannel {
         MPI_Test(&request, &done, MPI_STATUS_IGNORE);
         if (!done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
-      if (!done) MPI_Request_free(&request), unfinished->texts.push_back(std::move(text));
+      if (!done) {
+        MPI_Request_free(&request);
+        unfinished->texts.push_back(std::move(text));
+      }
     }
     for (auto& [bytes, request] : probes) {
       int done = 0;
       MPI_Test(&request, &done, MPI_STATUS_IGNORE);
-      if (!done) MPI_Request_free(&request), unfinished->buffers.push_back(std::move(bytes));
+      if (!done) {
+        MPI_Request_free(&request);
+        unfinished->buffers.push_back(std::move(bytes));
+      }
     }
     MPI_Comm_free(&comm);
   }
@@ -183,13 +190,15 @@ void pollUntil(FailureChannel& failures, int worldFrom, Ready ready) {
     const auto now = steady_clock::now();
     if (timeoutS > 0 && duration<double>(now - start).count() > timeoutS) {
       if (!ping) {
-        ping = failures.ping(worldFrom), pinged = now;
+        ping = failures.ping(worldFrom);
+        pinged = now;
       } else if (failures.answered(worldFrom, *ping)) {
-        ping.reset(), start = now;  // alive, and waiting itself: its own timeout will name the culprit
+        ping.reset();  // alive, and waiting itself: its own timeout will name the culprit
+        start = now;
       } else if (now - pinged > kPingGrace) {
         throw Error(ErrorCode::Transport, "rank " + std::to_string(worldFrom) + " did not answer rank " +
-                                              std::to_string(failures.worldRank) + " within " + std::to_string(int(timeoutS)) +
-                                              " s (stopped, stuck or cut off?)");
+                                              std::to_string(failures.worldRank) + " within " +
+                                              std::to_string(int(timeoutS)) + " s (stopped, stuck or cut off?)");
       }
     }
     std::this_thread::sleep_for(nap);
@@ -200,7 +209,8 @@ void pollUntil(FailureChannel& failures, int worldFrom, Ready ready) {
 
 class MpiTransport final : public Transport {
  public:
-  MpiTransport(MPI_Comm comm, bool owned, std::shared_ptr<LinkCounters> counters, std::shared_ptr<FailureChannel> failures)
+  MpiTransport(MPI_Comm comm, bool owned, std::shared_ptr<LinkCounters> counters,
+               std::shared_ptr<FailureChannel> failures)
       : comm_(comm), owned_(owned), counters_(std::move(counters)), failures_(std::move(failures)) {
     check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
     check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
@@ -252,8 +262,9 @@ class MpiTransport final : public Transport {
   void sendOwned(int to, int tag, std::vector<uint8_t> bytes) override {
     if (bytes.size() <= kInlineBytes) return sendInline(to, tag, bytes);
     if (bytes.size() > kMaxMessageBytes) {
-      throw Error(ErrorCode::Transport, "a message of " + std::to_string(bytes.size()) + " bytes to rank " + std::to_string(worldRank(to)) +
-                                            " is larger than MPI's " + std::to_string(kMaxMessageBytes) + "-byte limit (a smaller frame?)");
+      throw Error(ErrorCode::Transport, "a message of " + std::to_string(bytes.size()) + " bytes to rank " +
+                                            std::to_string(worldRank(to)) + " is larger than MPI's " +
+                                            std::to_string(kMaxMessageBytes) + "-byte limit (a smaller frame?)");
     }
     reap();
     Pending& p = sends_.emplace_back();
@@ -268,7 +279,8 @@ class MpiTransport final : public Transport {
   void recv(int from, int tag, std::span<uint8_t> into) override {
     receive(from, tag, [&](uint64_t size) {
       if (size != into.size())
-        fail(from, tag, "a " + std::to_string(size) + "-byte message where " + std::to_string(into.size()) + " were expected");
+        fail(from, tag,
+             "a " + std::to_string(size) + "-byte message where " + std::to_string(into.size()) + " were expected");
       return into;
     });
   }
@@ -297,7 +309,10 @@ class MpiTransport final : public Transport {
           if (r == MPI_REQUEST_NULL) continue;
           int finished = 0;
           MPI_Test(&r, &finished, MPI_STATUS_IGNORE);
-          if (!finished) MPI_Cancel(&r), MPI_Wait(&r, MPI_STATUS_IGNORE);
+          if (!finished) {
+            MPI_Cancel(&r);
+            MPI_Wait(&r, MPI_STATUS_IGNORE);
+          }
         }
       }
       void wait() override {
@@ -315,13 +330,18 @@ class MpiTransport final : public Transport {
         const bool inlined = into.size() <= kInlineBytes;
         if (inlined) payload = count - int(kHeader);
         if (!inlined) MPI_Get_count(&status[1], MPI_BYTE, &payload);
-        if (size != into.size() || uint64_t(std::max(payload, 0)) != into.size()) self->fail(from, tag, "a message of the wrong size");
+        if (size != into.size() || uint64_t(std::max(payload, 0)) != into.size())
+          self->fail(from, tag, "a message of the wrong size");
         if (inlined && !into.empty()) std::memcpy(into.data(), message.data() + kHeader, into.size());
       }
     };
     auto r = std::make_unique<Receive>();
-    r->self = this, r->from = from, r->tag = tag, r->into = into;
-    check(MPI_Irecv(r->message.data(), int(r->message.size()), MPI_BYTE, from, tag, comm_, &r->requests[0]), "MPI_Irecv");
+    r->self = this;
+    r->from = from;
+    r->tag = tag;
+    r->into = into;
+    check(MPI_Irecv(r->message.data(), int(r->message.size()), MPI_BYTE, from, tag, comm_, &r->requests[0]),
+          "MPI_Irecv");
     if (into.size() > kInlineBytes)
       check(MPI_Irecv(into.data(), int(into.size()), MPI_BYTE, from, tag, comm_, &r->requests[1]), "MPI_Irecv");
     return r;
@@ -334,7 +354,10 @@ class MpiTransport final : public Transport {
       for (const int r : from) {
         int arrived = 0;
         check(MPI_Iprobe(r, tag, comm_, &arrived, MPI_STATUS_IGNORE), "MPI_Iprobe");
-        if (arrived) return first = r, true;
+        if (arrived) {
+          first = r;
+          return true;
+        }
       }
       return false;
     });
@@ -391,11 +414,13 @@ class MpiTransport final : public Transport {
     MPI_Get_count(&status, MPI_BYTE, &count);
     if (count < int(kHeader)) fail(from, tag, "a message shorter than its header");
     if (count > int(kHeader)) {  // the payload inline
-      if (count > int(kHeader + kInlineBytes)) fail(from, tag, "an inline payload of " + std::to_string(count - int(kHeader)) + " bytes");
+      if (count > int(kHeader + kInlineBytes))
+        fail(from, tag, "an inline payload of " + std::to_string(count - int(kHeader)) + " bytes");
       std::array<uint8_t, kHeader + kInlineBytes> message;
       check(MPI_Recv(message.data(), count, MPI_BYTE, from, tag, comm_, &status), "MPI_Recv");
       const uint64_t size = checkHeader({message.data(), kHeader}, from, tag);
-      if (size != uint64_t(count) - kHeader) fail(from, tag, "a header of " + std::to_string(size) + " bytes over an inline payload");
+      if (size != uint64_t(count) - kHeader)
+        fail(from, tag, "a header of " + std::to_string(size) + " bytes over an inline payload");
       const std::span<uint8_t> into = destination(size);
       std::memcpy(into.data(), message.data() + kHeader, size);
       return;
@@ -407,7 +432,8 @@ class MpiTransport final : public Transport {
       destination(0);
       return;
     }
-    if (size <= kInlineBytes) fail(from, tag, "a header of " + std::to_string(size) + " bytes without its inline payload");
+    if (size <= kInlineBytes)
+      fail(from, tag, "a header of " + std::to_string(size) + " bytes without its inline payload");
     probe(from, tag, status);
     MPI_Get_count(&status, MPI_BYTE, &count);
     if (uint64_t(std::max(count, 0)) != size)
@@ -434,7 +460,8 @@ class MpiTransport final : public Transport {
         return finished != 0;
       });
     } catch (...) {
-      MPI_Cancel(&request), MPI_Wait(&request, MPI_STATUS_IGNORE);  // into may go away
+      MPI_Cancel(&request);  // into may go away
+      MPI_Wait(&request, MPI_STATUS_IGNORE);
       throw;
     }
     int count = 0;

@@ -34,6 +34,7 @@ RankTrace readRankTrace(const std::filesystem::path& path);
 /// Replays the traces of every world rank (traces[r].rank == r; rank 0 the client) on
 /// network, node j being world rank j + 1 of layout. Throws sb::Error(InvalidArgument)
 /// when a receive has no send or the ranks do not fit the layout.
-TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkModel& network, const ClusterLayout& layout);
+TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkModel& network,
+                         const ClusterLayout& layout);
 
 }  // namespace sb

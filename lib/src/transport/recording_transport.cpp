@@ -47,9 +47,9 @@ const char* kindName(TraceOp::Kind kind) {
 struct RecordingTransport::State {
   RankTrace trace;
   double lastCpuMs = processCpuMs();
-  uint32_t frame = 0;                              // the newest frame started (pipelined frames are collected after newer ones start)
-  bool awaitingCommand = false;                    // a render rank between frames: the next message from rank 0 starts one
-  std::optional<size_t> command;                   // that message's mark, labelled once its frame is known
+  uint32_t frame = 0;             // the newest frame started (pipelined frames are collected after newer ones start)
+  bool awaitingCommand = false;   // a render rank between frames: the next message from rank 0 starts one
+  std::optional<size_t> command;  // that message's mark, labelled once its frame is known
   std::map<std::string, uint64_t> sent, received;  // messages so far per (group, from, to, tag)
 
   void flush() {
@@ -78,11 +78,13 @@ RecordingTransport::RecordingTransport(std::unique_ptr<Transport> inner)
   state_->trace.rank = inner_->worldRank(inner_->rank());
 }
 
-RecordingTransport::RecordingTransport(Transport& inner) : inner_(&inner), state_(std::make_shared<State>()), group_("world") {
+RecordingTransport::RecordingTransport(Transport& inner)
+    : inner_(&inner), state_(std::make_shared<State>()), group_("world") {
   state_->trace.rank = inner_->worldRank(inner_->rank());
 }
 
-RecordingTransport::RecordingTransport(std::unique_ptr<Transport> inner, std::shared_ptr<State> state, std::string group)
+RecordingTransport::RecordingTransport(std::unique_ptr<Transport> inner, std::shared_ptr<State> state,
+                                       std::string group)
     : owned_(std::move(inner)), inner_(owned_.get()), state_(std::move(state)), group_(std::move(group)) {}
 
 RecordingTransport::~RecordingTransport() = default;
@@ -101,7 +103,8 @@ void RecordingTransport::setReceiveTimeout(double seconds) { inner_->setReceiveT
 void RecordingTransport::announceFailure(const std::string& what) { inner_->announceFailure(what); }
 
 std::string RecordingTransport::key(int fromWorld, int toWorld, int tag, bool sending) {
-  const std::string kind = group_ + "|" + std::to_string(fromWorld) + ">" + std::to_string(toWorld) + "|" + std::to_string(tag);
+  const std::string kind =
+      group_ + "|" + std::to_string(fromWorld) + ">" + std::to_string(toWorld) + "|" + std::to_string(tag);
   const uint64_t n = (sending ? state_->sent : state_->received)[kind]++;
   return kind + "|" + std::to_string(n);
 }
@@ -159,7 +162,9 @@ std::unique_ptr<PendingReceive> RecordingTransport::irecv(int from, int tag, std
   };
   state_->flush();
   auto pending = std::make_unique<Pending>();
-  pending->state = state_, pending->peer = inner_->worldRank(from), pending->bytes = into.size();
+  pending->state = state_;
+  pending->peer = inner_->worldRank(from);
+  pending->bytes = into.size();
   pending->key = key(pending->peer, state_->trace.rank, tag, false);
   pending->inner = inner_->irecv(from, tag, into);
   state_->resume();
@@ -199,7 +204,8 @@ void RecordingTransport::setFrameId(uint32_t frame) {
     return;
   }
   if (st.command) st.trace.ops[*st.command].label = "from-client#" + std::to_string(frame);
-  st.command.reset(), st.awaitingCommand = false;
+  st.command.reset();
+  st.awaitingCommand = false;
   if (frame <= st.frame) return;  // an older frame, collected (pipelined) or answered again
   st.flush();
   st.frame = frame;
@@ -231,7 +237,9 @@ RankTrace readRankTrace(const std::filesystem::path& path) {
   RankTrace trace;
   std::string text;
   size_t line = 0;
-  const auto bad = [&](const std::string& problem) { throw LoadError(path.string(), "line " + std::to_string(line) + ": " + problem); };
+  const auto bad = [&](const std::string& problem) {
+    throw LoadError(path.string(), "line " + std::to_string(line) + ": " + problem);
+  };
   // nlohmann casts numbers silently: ranges are checked here.
   const auto whole = [&](const nlohmann::json& j, const char* key, uint64_t most) {
     const nlohmann::json& v = j.at(key);
@@ -257,12 +265,16 @@ RankTrace readRankTrace(const std::filesystem::path& path) {
       const std::string kind = j.at("op").get<std::string>();
       op.wallMs = real(j, "wall_ms");
       if (kind == "compute") {
-        op.kind = TraceOp::Kind::Compute, op.cpuMs = real(j, "cpu_ms");
+        op.kind = TraceOp::Kind::Compute;
+        op.cpuMs = real(j, "cpu_ms");
       } else if (kind == "send" || kind == "receive") {
         op.kind = kind == "send" ? TraceOp::Kind::Send : TraceOp::Kind::Receive;
-        op.peer = int(whole(j, "peer", 1u << 20)), op.bytes = whole(j, "bytes", uint64_t{1} << 48), op.key = j.at("key").get<std::string>();
+        op.peer = int(whole(j, "peer", 1u << 20));
+        op.bytes = whole(j, "bytes", uint64_t{1} << 48);
+        op.key = j.at("key").get<std::string>();
       } else if (kind == "mark") {
-        op.kind = TraceOp::Kind::Mark, op.label = j.at("label").get<std::string>();
+        op.kind = TraceOp::Kind::Mark;
+        op.label = j.at("label").get<std::string>();
       } else {
         bad("unknown step '" + kind + "'");
       }

@@ -22,27 +22,36 @@ void Timeline::compute(int node, double ms, const std::string& label) {
 }
 
 uint64_t Timeline::send(int from, int to, uint64_t bytes) {
-  if (to < 0 || to >= nodes() || to == from) throw Error(ErrorCode::InvalidArgument, "timeline: bad message destination");
+  if (to < 0 || to >= nodes() || to == from)
+    throw Error(ErrorCode::InvalidArgument, "timeline: bad message destination");
   const uint64_t id = nextMessage_.fetch_add(1);
   programs_.at(size_t(from)).push_back({Op::Send, 0, to, bytes, id, {}});
   return id;
 }
 
 void Timeline::send(int from, int to, uint64_t bytes, uint64_t message) {
-  if (to < 0 || to >= nodes() || to == from) throw Error(ErrorCode::InvalidArgument, "timeline: bad message destination");
+  if (to < 0 || to >= nodes() || to == from)
+    throw Error(ErrorCode::InvalidArgument, "timeline: bad message destination");
   if (message == 0) throw Error(ErrorCode::InvalidArgument, "timeline: message ids start at 1");
   programs_.at(size_t(from)).push_back({Op::Send, 0, to, bytes, message, {}});
-  for (uint64_t next = nextMessage_.load(); next <= message && !nextMessage_.compare_exchange_weak(next, message + 1);) {}
+  for (uint64_t next = nextMessage_.load();
+       next <= message && !nextMessage_.compare_exchange_weak(next, message + 1);) {}
 }
 
-void Timeline::receive(int node, uint64_t message) { programs_.at(size_t(node)).push_back({Op::Receive, 0, -1, 0, message, {}}); }
+void Timeline::receive(int node, uint64_t message) {
+  programs_.at(size_t(node)).push_back({Op::Receive, 0, -1, 0, message, {}});
+}
 
-void Timeline::mark(int node, const std::string& label) { programs_.at(size_t(node)).push_back({Op::Mark, 0, -1, 0, 0, label}); }
+void Timeline::mark(int node, const std::string& label) {
+  programs_.at(size_t(node)).push_back({Op::Mark, 0, -1, 0, 0, label});
+}
 
 Timeline Timeline::pipelined(uint32_t frames, uint32_t depth, const std::string& submitted) const {
-  if (frames == 0 || depth == 0) throw Error(ErrorCode::InvalidArgument, "timeline: pipelined needs frames and a depth");
+  if (frames == 0 || depth == 0)
+    throw Error(ErrorCode::InvalidArgument, "timeline: pipelined needs frames and a depth");
   const std::vector<Op>& client = programs_.at(0);
-  const auto cut = std::find_if(client.begin(), client.end(), [&](const Op& op) { return op.kind == Op::Mark && op.label == submitted; });
+  const auto cut = std::find_if(client.begin(), client.end(),
+                                [&](const Op& op) { return op.kind == Op::Mark && op.label == submitted; });
   if (cut == client.end()) throw Error(ErrorCode::InvalidArgument, "timeline: node 0 has no mark " + submitted);
   const uint64_t ids = nextMessage_.load();  // copy c's message m is m + c * ids: unique across copies
   Timeline out(nodes());
@@ -55,7 +64,8 @@ Timeline Timeline::pipelined(uint32_t frames, uint32_t depth, const std::string&
     }
   };
   for (size_t node = 1; node < programs_.size(); ++node)
-    for (uint32_t c = 0; c < frames; ++c) append(out.programs_[node], programs_[node].begin(), programs_[node].end(), c);
+    for (uint32_t c = 0; c < frames; ++c)
+      append(out.programs_[node], programs_[node].begin(), programs_[node].end(), c);
   std::vector<Op>& zero = out.programs_[0];
   auto collect = [&](uint32_t c) {
     append(zero, std::next(cut), client.end(), c);
@@ -70,7 +80,9 @@ Timeline Timeline::pipelined(uint32_t frames, uint32_t depth, const std::string&
   return out;
 }
 
-double Timeline::Result::endMs() const { return finishMs.empty() ? 0 : *std::max_element(finishMs.begin(), finishMs.end()); }
+double Timeline::Result::endMs() const {
+  return finishMs.empty() ? 0 : *std::max_element(finishMs.begin(), finishMs.end());
+}
 
 Timeline::Result Timeline::run(const NetworkModel& network, const std::function<LinkClass(int, int)>& linkOf) const {
   const size_t n = programs_.size();
@@ -121,11 +133,17 @@ Timeline::Result Timeline::run(const NetworkModel& network, const std::function<
           moved = false;
           for (const auto* busy : {&outBusy[pick], &inBusy[to]}) {
             const double later = overlapEnd(*busy, start, d);
-            if (later >= 0) start = later, moved = true;
+            if (later >= 0) {
+              start = later;
+              moved = true;
+            }
           }
         }
         const double end = start + d;
-        if (d > 0) outBusy[pick][start] = end, inBusy[to][start] = end;
+        if (d > 0) {
+          outBusy[pick][start] = end;
+          inBusy[to][start] = end;
+        }
         arrival[op.message] = end + link.latencyOf(op.bytes);
         result.bytes[c == LinkClass::InsideCluster ? 0 : 1] += op.bytes;
         break;
@@ -143,7 +161,8 @@ Timeline::Result Timeline::run(const NetworkModel& network, const std::function<
   }
   for (size_t i = 0; i < n; ++i)
     if (next[i] < programs_[i].size()) {
-      throw Error(ErrorCode::InvalidArgument, "timeline: node " + std::to_string(i) + " waits for a message that is never sent");
+      throw Error(ErrorCode::InvalidArgument,
+                  "timeline: node " + std::to_string(i) + " waits for a message that is never sent");
     }
   return result;
 }

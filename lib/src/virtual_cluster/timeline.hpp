@@ -22,7 +22,8 @@ namespace sb {
 class Timeline {
  public:
   explicit Timeline(int nodes);
-  Timeline(Timeline&& other) noexcept : programs_(std::move(other.programs_)), nextMessage_(other.nextMessage_.load()) {}
+  Timeline(Timeline&& other) noexcept
+      : programs_(std::move(other.programs_)), nextMessage_(other.nextMessage_.load()) {}
   int nodes() const { return static_cast<int>(programs_.size()); }
   /// Adds work to node's program (thread-safe across nodes; one thread per node).
   void compute(int node, double ms, const std::string& label);

@@ -27,7 +27,8 @@ std::map<std::string, double> wallMarks(const RankTrace& trace) {
 double serverSpan(const std::vector<std::map<std::string, double>>& marks, uint32_t f) {
   double start = 1e300, end = -1e300;
   for (size_t r = 1; r < marks.size(); ++r) {
-    if (const auto s = marks[r].find("from-client#" + std::to_string(f)); s != marks[r].end()) start = std::min(start, s->second);
+    if (const auto s = marks[r].find("from-client#" + std::to_string(f)); s != marks[r].end())
+      start = std::min(start, s->second);
     if (const auto e = marks[r].find(std::string(kStripsFinished) + "#" + std::to_string(f)); e != marks[r].end())
       end = std::max(end, e->second);
   }
@@ -46,22 +47,25 @@ std::optional<uint32_t> frameOf(const std::string& label) {
 
 double at(const std::map<std::string, double>& marks, const std::string& label, int rank) {
   const auto m = marks.find(label);
-  if (m == marks.end()) throw Error(ErrorCode::InvalidArgument, "trace replay: rank " + std::to_string(rank) + " never reached " + label);
+  if (m == marks.end())
+    throw Error(ErrorCode::InvalidArgument, "trace replay: rank " + std::to_string(rank) + " never reached " + label);
   return m->second;
 }
 
 }  // namespace
 
-TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkModel& network, const ClusterLayout& layout) {
+TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkModel& network,
+                         const ClusterLayout& layout) {
   const int ranks = int(traces.size());
   if (ranks != int(layout.nodes()) + 1)
     throw Error(ErrorCode::InvalidArgument, "trace replay: " + std::to_string(ranks) + " traces for a layout of " +
-                                                std::to_string(layout.nodes()) + " nodes (one per rank, rank 0 included)");
+                                                std::to_string(layout.nodes()) +
+                                                " nodes (one per rank, rank 0 included)");
   std::map<std::string, uint64_t> ids;
   for (int r = 0; r < ranks; ++r) {
     if (traces[size_t(r)].rank != r)
-      throw Error(ErrorCode::InvalidArgument,
-                  "trace replay: trace " + std::to_string(r) + " is rank " + std::to_string(traces[size_t(r)].rank) + "'s");
+      throw Error(ErrorCode::InvalidArgument, "trace replay: trace " + std::to_string(r) + " is rank " +
+                                                  std::to_string(traces[size_t(r)].rank) + "'s");
     for (const TraceOp& op : traces[size_t(r)].ops)
       if (op.kind == TraceOp::Kind::Send && !ids.emplace(op.key, ids.size() + 1).second)
         throw Error(ErrorCode::InvalidArgument, "trace replay: two sends are " + op.key);
@@ -96,13 +100,15 @@ TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkMode
     }
   }
   const Timeline::Result run = timeline.run(network, [&](int a, int b) { return linkClassBetween(layout, a, b); });
-  out.bytes[0] = run.bytes[0], out.bytes[1] = run.bytes[1];
+  out.bytes[0] = run.bytes[0];
+  out.bytes[1] = run.bytes[1];
   std::vector<std::map<std::string, double>> wall(static_cast<size_t>(ranks));
   for (int r = 0; r < ranks; ++r) wall[size_t(r)] = wallMarks(traces[size_t(r)]);
   // Rank 0's frames in the order it started them; a frame ends where the next starts.
   std::vector<uint32_t> frames;
   for (const TraceOp& op : traces[0].ops)
-    if (const auto f = op.kind == TraceOp::Kind::Mark ? frameOf(op.label) : std::nullopt; f && (frames.empty() || *f > frames.back()))
+    if (const auto f = op.kind == TraceOp::Kind::Mark ? frameOf(op.label) : std::nullopt;
+        f && (frames.empty() || *f > frames.back()))
       frames.push_back(*f);
   out.runFrames = uint32_t(frames.size());
   // The last frame has no next start (its end is the run's shutdown): it is left out.
@@ -120,7 +126,8 @@ TraceReplay replayTraces(const std::vector<RankTrace>& traces, const NetworkMode
 
 TraceReplay replayRecordedRun(const std::string& prefix, const NetworkModel& network, const ClusterLayout& layout) {
   std::vector<RankTrace> traces;
-  for (uint32_t r = 0; r <= layout.nodes(); ++r) traces.push_back(readRankTrace(prefix + "." + std::to_string(r) + ".jsonl"));
+  for (uint32_t r = 0; r <= layout.nodes(); ++r)
+    traces.push_back(readRankTrace(prefix + "." + std::to_string(r) + ".jsonl"));
   return replayTraces(traces, network, layout);
 }
 

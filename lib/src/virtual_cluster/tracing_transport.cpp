@@ -16,14 +16,16 @@ double threadCpuMs() {
   return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
 
-TracingTransport::TracingTransport(std::unique_ptr<Transport> inner, Timeline& timeline, std::shared_ptr<const std::vector<int>> nodeOfRank,
-                                   std::string label)
-    : TracingTransport(std::move(inner), timeline, std::move(nodeOfRank), std::move(label), std::make_shared<NodeClock>()) {
+TracingTransport::TracingTransport(std::unique_ptr<Transport> inner, Timeline& timeline,
+                                   std::shared_ptr<const std::vector<int>> nodeOfRank, std::string label)
+    : TracingTransport(std::move(inner), timeline, std::move(nodeOfRank), std::move(label),
+                       std::make_shared<NodeClock>()) {
   resume();
 }
 
-TracingTransport::TracingTransport(std::unique_ptr<Transport> inner, Timeline& timeline, std::shared_ptr<const std::vector<int>> nodeOfRank,
-                                   std::string label, std::shared_ptr<NodeClock> clock)
+TracingTransport::TracingTransport(std::unique_ptr<Transport> inner, Timeline& timeline,
+                                   std::shared_ptr<const std::vector<int>> nodeOfRank, std::string label,
+                                   std::shared_ptr<NodeClock> clock)
     : inner_(std::move(inner)),
       timeline_(timeline),
       nodeOfRank_(std::move(nodeOfRank)),
@@ -49,8 +51,8 @@ void TracingTransport::send(int to, int tag, std::span<const uint8_t> bytes) {
 
 uint64_t TracingTransport::receiveId(std::span<const uint8_t> message, int from, int tag) const {
   if (message.size() < sizeof(uint64_t)) {
-    throw Error(ErrorCode::InvalidArgument,
-                "virtual cluster: an untraced message from rank " + std::to_string(from) + " (tag " + std::to_string(tag) + ")");
+    throw Error(ErrorCode::InvalidArgument, "virtual cluster: an untraced message from rank " + std::to_string(from) +
+                                                " (tag " + std::to_string(tag) + ")");
   }
   uint64_t id = 0;
   std::memcpy(&id, message.data(), sizeof id);
@@ -62,8 +64,9 @@ void TracingTransport::recv(int from, int tag, std::span<uint8_t> into) {
   const std::vector<uint8_t> message = inner_->recvMessage(from, tag);
   const uint64_t id = receiveId(message, from, tag);
   if (message.size() - sizeof id != into.size()) {
-    throw Error(ErrorCode::InvalidArgument, "virtual cluster: expected " + std::to_string(into.size()) + " bytes from rank " +
-                                                std::to_string(from) + ", got " + std::to_string(message.size() - sizeof id));
+    throw Error(ErrorCode::InvalidArgument, "virtual cluster: expected " + std::to_string(into.size()) +
+                                                " bytes from rank " + std::to_string(from) + ", got " +
+                                                std::to_string(message.size() - sizeof id));
   }
   std::memcpy(into.data(), message.data() + sizeof id, into.size());
   timeline_.receive(node(rank()), id);
@@ -89,7 +92,10 @@ std::unique_ptr<PendingReceive> TracingTransport::irecv(int from, int tag, std::
     void wait() override { self->recv(from, tag, into); }
   };
   auto pending = std::make_unique<Pending>();
-  pending->self = this, pending->from = from, pending->tag = tag, pending->into = into;
+  pending->self = this;
+  pending->from = from;
+  pending->tag = tag;
+  pending->into = into;
   return pending;
 }
 

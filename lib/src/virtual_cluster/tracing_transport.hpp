@@ -19,8 +19,8 @@ class TracingTransport final : public Transport {
  public:
   /// nodeOfRank maps the inner transport's world ranks to timeline nodes; label names the
   /// compute recorded (e.g. "composite").
-  TracingTransport(std::unique_ptr<Transport> inner, Timeline& timeline, std::shared_ptr<const std::vector<int>> nodeOfRank,
-                   std::string label);
+  TracingTransport(std::unique_ptr<Transport> inner, Timeline& timeline,
+                   std::shared_ptr<const std::vector<int>> nodeOfRank, std::string label);
 
   int rank() const override { return inner_->rank(); }
   int size() const override { return inner_->size(); }
@@ -49,8 +49,9 @@ class TracingTransport final : public Transport {
     bool stripsFinished = false;
     uint64_t exchangeBytes = 0, gatherBytes = 0;
   };
-  TracingTransport(std::unique_ptr<Transport> inner, Timeline& timeline, std::shared_ptr<const std::vector<int>> nodeOfRank,
-                   std::string label, std::shared_ptr<NodeClock> clock);
+  TracingTransport(std::unique_ptr<Transport> inner, Timeline& timeline,
+                   std::shared_ptr<const std::vector<int>> nodeOfRank, std::string label,
+                   std::shared_ptr<NodeClock> clock);
   int node(int rank) const { return (*nodeOfRank_)[size_t(inner_->worldRank(rank))]; }
   uint64_t receiveId(std::span<const uint8_t> message, int from, int tag) const;
   void resume() { clock_->lastCpuMs = threadCpuMs(); }

@@ -19,12 +19,13 @@
 #include "sortboth/virtual_cluster.hpp"
 #include "virtual_cluster/timeline.hpp"
 #include "virtual_cluster/tracing_transport.hpp"
+#include "support/stopwatch.hpp"
 
 namespace sb {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+using detail::msSince;
 
 constexpr const char* kTileReceived = "tile-received";
 constexpr const char* kSubmitted = "submitted";  // the client's end of phase 1: the nodes have their tiles
@@ -32,9 +33,11 @@ constexpr uint32_t kPipelinedFrames = 8;         // back-to-back copies replayed
 
 // The steady state of back-to-back copies of one frame: the second half, once the
 // pipeline has filled.
-VirtualFrame::Pipelined pipelinedTiming(const Timeline& frame, uint32_t depth, const NetworkModel& network, const ClusterLayout& layout) {
-  const Timeline::Result run =
-      frame.pipelined(kPipelinedFrames, depth, kSubmitted).run(network, [&](int a, int b) { return linkClassBetween(layout, a, b); });
+VirtualFrame::Pipelined pipelinedTiming(const Timeline& frame, uint32_t depth, const NetworkModel& network,
+                                        const ClusterLayout& layout) {
+  const Timeline::Result run = frame.pipelined(kPipelinedFrames, depth, kSubmitted).run(network, [&](int a, int b) {
+    return linkClassBetween(layout, a, b);
+  });
   auto at = [&](const char* what, uint32_t i) { return run.marks[0].at(what + std::to_string(i)); };
   const uint32_t from = kPipelinedFrames / 2, last = kPipelinedFrames - 1, counted = last - from + 1;
   VirtualFrame::Pipelined out{.periodMs = (at("done#", last) - at("done#", from - 1)) / counted};
@@ -57,7 +60,8 @@ void VirtualFrame::retime(const NetworkModel& other) {
     const uint32_t first = layout.firstNode(k);
     const double received = result.marks[first + 1].at(kTileReceived);
     double finished = received;
-    for (uint32_t j = 0; j < layout.sizes[k]; ++j) finished = std::max(finished, result.marks[first + j + 1].at(kStripsFinished));
+    for (uint32_t j = 0; j < layout.sizes[k]; ++j)
+      finished = std::max(finished, result.marks[first + j + 1].at(kStripsFinished));
     f.serverMs = std::max(f.serverMs, finished - received);
   }
   f.nodeCompositeMs.assign(layout.nodes(), 0);
@@ -73,7 +77,8 @@ void VirtualFrame::retime(const NetworkModel& other) {
 
 LinkClass linkClassBetween(const ClusterLayout& layout, int a, int b) {
   if (a == 0 || b == 0) return LinkClass::BetweenClusters;
-  return layout.clusterOf(uint32_t(a - 1)) == layout.clusterOf(uint32_t(b - 1)) ? LinkClass::InsideCluster : LinkClass::BetweenClusters;
+  return layout.clusterOf(uint32_t(a - 1)) == layout.clusterOf(uint32_t(b - 1)) ? LinkClass::InsideCluster
+                                                                                : LinkClass::BetweenClusters;
 }
 
 VirtualFrame VirtualFrame::timedOn(const NetworkModel& other) const {
@@ -97,20 +102,23 @@ struct VirtualCluster::Impl {
       : config(std::move(c)), scene(s), ownRenderer(std::in_place, device, s), renderer(*ownRenderer) {
     check();
   }
-  Impl(Renderer& shared, const Scene& s, VirtualClusterConfig c) : config(std::move(c)), scene(s), renderer(shared) { check(); }
+  Impl(Renderer& shared, const Scene& s, VirtualClusterConfig c) : config(std::move(c)), scene(s), renderer(shared) {
+    check();
+  }
 
   void check() {
     layout = config.layout.forMode(config.mode);
     const uint32_t n = layout.nodes();
     if (n == 0) throw Error(ErrorCode::InvalidArgument, "virtual cluster: the layout has no nodes");
     if (n > 256) throw Error(ErrorCode::InvalidArgument, "virtual cluster: at most 256 virtual nodes");
-    checkScheduleCanRun(config.schedule, {.mode = usesDepthCompositing(config.mode) ? CompositeMode::Depth : CompositeMode::Over,
-                                          .sparse = config.sparse,
-                                          .balanceRows = config.balanceRows});
+    checkScheduleCanRun(config.schedule,
+                        {.mode = usesDepthCompositing(config.mode) ? CompositeMode::Depth : CompositeMode::Over,
+                         .sparse = config.sparse,
+                         .balanceRows = config.balanceRows});
     if (config.capability.empty()) config.capability.assign(n, 1.0f);
     if (config.capability.size() != n) {
-      throw Error(ErrorCode::InvalidArgument,
-                  "virtual cluster: " + std::to_string(config.capability.size()) + " capabilities for " + std::to_string(n) + " nodes");
+      throw Error(ErrorCode::InvalidArgument, "virtual cluster: " + std::to_string(config.capability.size()) +
+                                                  " capabilities for " + std::to_string(n) + " nodes");
     }
     for (float w : config.capability)
       if (!(w > 0)) throw Error(ErrorCode::InvalidArgument, "virtual cluster: capabilities must be positive");
@@ -118,18 +126,21 @@ struct VirtualCluster::Impl {
       throw Error(ErrorCode::InvalidArgument, "virtual cluster: the frame is smaller than the number of tiles");
     }
     if (scene.heldGroups)
-      throw Error(ErrorCode::InvalidArgument, "virtual cluster: the scene must hold every group (one process renders all)");
+      throw Error(ErrorCode::InvalidArgument,
+                  "virtual cluster: the scene must hold every group (one process renders all)");
     if (const std::string why = placementRefusal(config.mode, config.data); !why.empty())
       throw Error(ErrorCode::InvalidArgument, "virtual cluster: " + why);
     schedule = makeSchedule(config.schedule);
-    client.emplace(scene, layout, config.capability, config.renderFeedback, ComputeDevice::Cpu, nullptr, config.partition);
+    client.emplace(scene, layout, config.capability, config.renderFeedback, ComputeDevice::Cpu, nullptr,
+                   config.partition);
     const uint64_t whole = heldMemoryBytes(scene, {0, uint32_t(scene.groups.size())});
     for (uint32_t k = 0; k < layout.clusters(); ++k) {
       const auto first = config.capability.begin() + layout.firstNode(k);
       const std::vector<float> capability(first, first + layout.sizes[k]);
       std::vector<GroupRange> owners;
       if (config.data == DataPlacement::Distributed) owners = ownedGroupRuns(scene.groups, capability);
-      for (uint32_t j = 0; j < layout.sizes[k]; ++j) nodeMemory.push_back(owners.empty() ? whole : heldMemoryBytes(scene, owners[j]));
+      for (uint32_t j = 0; j < layout.sizes[k]; ++j)
+        nodeMemory.push_back(owners.empty() ? whole : heldMemoryBytes(scene, owners[j]));
       heads.emplace_back(capability, config.mode, config.renderFeedback, std::move(owners));
     }
   }
@@ -146,7 +157,8 @@ struct VirtualCluster::Impl {
 
   // Renders the cluster's layers one node at a time and composites them on one thread per
   // node, recording everything on the timeline. Returns the finished tile.
-  Image runCluster(uint32_t k, const Camera& camera, const TileAssignment& tile, Timeline& timeline, VirtualFrame& frame) {
+  Image runCluster(uint32_t k, const Camera& camera, const TileAssignment& tile, Timeline& timeline,
+                   VirtualFrame& frame) {
     const uint32_t first = layout.firstNode(k), n = layout.sizes[k];
     const int head = int(first) + 1;
     const auto splitStart = Clock::now();
@@ -181,11 +193,12 @@ struct VirtualCluster::Impl {
     std::vector<uint64_t> exchange(n), gather(n);
     runInProcess(int(n), [&](Transport& world) {
       detail::TracingTransport traced(world.subgroup(everyone), timeline, nodeOfRank, "composite");
-      const CompositeJob job =
-          detail::layerCompositeJob(layers[size_t(world.rank())], config.mode, config.sparse, config.balanceRows, nullptr);
+      const CompositeJob job = detail::layerCompositeJob(layers[size_t(world.rank())], config.mode, config.sparse,
+                                                         config.balanceRows, nullptr);
       CompositeResult result = schedule->run(traced, job);
       traced.flush();
-      exchange[size_t(world.rank())] = traced.exchangeBytes(), gather[size_t(world.rank())] = traced.gatherBytes();
+      exchange[size_t(world.rank())] = traced.exchangeBytes();
+      gather[size_t(world.rank())] = traced.gatherBytes();
       if (world.rank() == 0) tileImage = std::move(*result.image);
     });
     frame.bytesInsideClusters += std::accumulate(exchange.begin(), exchange.end(), uint64_t{0});

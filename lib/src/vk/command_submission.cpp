@@ -3,10 +3,10 @@
 namespace sb::detail {
 
 CommandSubmission::CommandSubmission(VulkanDevice::Impl& device) : device_(&device) {
-  commands_ =
-      std::move(vk::raii::CommandBuffers(
-                    device.device, {.commandPool = *device.commandPool, .level = vk::CommandBufferLevel::ePrimary, .commandBufferCount = 1})
-                    .front());
+  commands_ = std::move(vk::raii::CommandBuffers(device.device, {.commandPool = *device.commandPool,
+                                                                 .level = vk::CommandBufferLevel::ePrimary,
+                                                                 .commandBufferCount = 1})
+                            .front());
   fence_ = vk::raii::Fence(device.device, vk::FenceCreateInfo{});
 }
 

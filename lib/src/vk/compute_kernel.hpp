@@ -14,16 +14,18 @@ class ComputeKernel {
  public:
   /// spirv: the embedded shader; storageBuffers: how many buffers it binds;
   /// pushConstantBytes: size of its push-constant block (0 for none).
-  ComputeKernel(VulkanDevice::Impl& device, std::span<const uint32_t> spirv, uint32_t storageBuffers, uint32_t pushConstantBytes);
+  ComputeKernel(VulkanDevice::Impl& device, std::span<const uint32_t> spirv, uint32_t storageBuffers,
+                uint32_t pushConstantBytes);
 
   /// Points binding i at buffers[i] (whole buffer). Only between submissions.
   void bindBuffers(std::span<const vk::Buffer> buffers);
 
   /// Records a dispatch of groups workgroups, with push constants when the kernel has them.
-  void record(const vk::raii::CommandBuffer& commands, const void* pushConstants, uint32_t groupsX, uint32_t groupsY = 1,
-              uint32_t groupsZ = 1) const;
+  void record(const vk::raii::CommandBuffer& commands, const void* pushConstants, uint32_t groupsX,
+              uint32_t groupsY = 1, uint32_t groupsZ = 1) const;
   /// Records a dispatch whose size the device reads from buffer at offset (VkDispatchIndirectCommand).
-  void recordIndirect(const vk::raii::CommandBuffer& commands, const void* pushConstants, vk::Buffer buffer, vk::DeviceSize offset) const;
+  void recordIndirect(const vk::raii::CommandBuffer& commands, const void* pushConstants, vk::Buffer buffer,
+                      vk::DeviceSize offset) const;
 
  private:
   void bindAndPush(const vk::raii::CommandBuffer& commands, const void* pushConstants) const;

@@ -23,8 +23,10 @@ VKAPI_ATTR VkBool32 VKAPI_CALL onValidationMessage(VkDebugUtilsMessageSeverityFl
 
 vk::DebugUtilsMessengerCreateInfoEXT messengerInfo(ValidationLog* log) {
   return {
-      .messageSeverity = vk::DebugUtilsMessageSeverityFlagBitsEXT::eWarning | vk::DebugUtilsMessageSeverityFlagBitsEXT::eError,
-      .messageType = vk::DebugUtilsMessageTypeFlagBitsEXT::eGeneral | vk::DebugUtilsMessageTypeFlagBitsEXT::eValidation |
+      .messageSeverity =
+          vk::DebugUtilsMessageSeverityFlagBitsEXT::eWarning | vk::DebugUtilsMessageSeverityFlagBitsEXT::eError,
+      .messageType = vk::DebugUtilsMessageTypeFlagBitsEXT::eGeneral |
+                     vk::DebugUtilsMessageTypeFlagBitsEXT::eValidation |
                      vk::DebugUtilsMessageTypeFlagBitsEXT::ePerformance,
       .pfnUserCallback = &onValidationMessage,
       .pUserData = log,
@@ -43,8 +45,9 @@ void createInstance(VulkanDevice::Impl& impl) {
   std::vector<const char*> extensions;
   if (impl.validation) {
     const auto available = impl.context.enumerateInstanceLayerProperties();
-    const bool found = std::any_of(available.begin(), available.end(),
-                                   [](const vk::LayerProperties& p) { return std::string_view(p.layerName) == kValidationLayer; });
+    const bool found = std::any_of(available.begin(), available.end(), [](const vk::LayerProperties& p) {
+      return std::string_view(p.layerName) == kValidationLayer;
+    });
     if (!found) {
       throw Error(ErrorCode::Vulkan, std::string("validation was requested but ") + kValidationLayer +
                                          " is not installed (Debian package vulkan-validationlayers)");

@@ -20,16 +20,17 @@ uint32_t findMemoryType(const VulkanDevice::Impl& device, uint32_t typeBits, vk:
 HostBuffer createHostBuffer(VulkanDevice::Impl& device, vk::DeviceSize size, vk::BufferUsageFlags usage) {
   HostBuffer result;
   result.size = size;
-  result.buffer = vk::raii::Buffer(device.device, {.size = size, .usage = usage, .sharingMode = vk::SharingMode::eExclusive});
+  result.buffer =
+      vk::raii::Buffer(device.device, {.size = size, .usage = usage, .sharingMode = vk::SharingMode::eExclusive});
   const vk::MemoryRequirements req = result.buffer.getMemoryRequirements();
-  const uint32_t type =
-      findMemoryType(device, req.memoryTypeBits, vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent,
-                     vk::MemoryPropertyFlagBits::eHostCached);
+  const uint32_t type = findMemoryType(
+      device, req.memoryTypeBits, vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent,
+      vk::MemoryPropertyFlagBits::eHostCached);
   result.memory = vk::raii::DeviceMemory(device.device, {.allocationSize = req.size, .memoryTypeIndex = type});
   result.buffer.bindMemory(*result.memory, 0);
   result.mapped = result.memory.mapMemory(0, size);
-  result.hostCached =
-      bool(device.physicalDevice.getMemoryProperties().memoryTypes[type].propertyFlags & vk::MemoryPropertyFlagBits::eHostCached);
+  result.hostCached = bool(device.physicalDevice.getMemoryProperties().memoryTypes[type].propertyFlags &
+                           vk::MemoryPropertyFlagBits::eHostCached);
   return result;
 }
 
@@ -57,9 +58,10 @@ DeviceImage makeImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Exten
   const uint32_t type = findMemoryType(device, req.memoryTypeBits, required, preferred);
   result.memory = vk::raii::DeviceMemory(device.device, {.allocationSize = req.size, .memoryTypeIndex = type});
   result.image.bindMemory(*result.memory, 0);
-  result.view = vk::raii::ImageView(
-      device.device,
-      {.image = *result.image, .viewType = vk::ImageViewType::e2D, .format = format, .subresourceRange = {aspect, 0, 1, 0, 1}});
+  result.view = vk::raii::ImageView(device.device, {.image = *result.image,
+                                                    .viewType = vk::ImageViewType::e2D,
+                                                    .format = format,
+                                                    .subresourceRange = {aspect, 0, 1, 0, 1}});
   return result;
 }
 
@@ -67,7 +69,8 @@ DeviceImage makeImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Exten
 
 DeviceImage createImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent, vk::ImageUsageFlags usage,
                           vk::ImageAspectFlags aspect) {
-  return makeImage2D(device, format, extent, usage, aspect, vk::ImageTiling::eOptimal, vk::MemoryPropertyFlagBits::eDeviceLocal, {});
+  return makeImage2D(device, format, extent, usage, aspect, vk::ImageTiling::eOptimal,
+                     vk::MemoryPropertyFlagBits::eDeviceLocal, {});
 }
 
 bool canReadAttachmentInPlace(const VulkanDevice::Impl& device, vk::Format format) {
@@ -76,10 +79,12 @@ bool canReadAttachmentInPlace(const VulkanDevice::Impl& device, vk::Format forma
   return static_cast<bool>(linear & vk::FormatFeatureFlagBits::eColorAttachment);
 }
 
-DeviceImage createHostImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent, vk::ImageUsageFlags usage) {
-  DeviceImage result = makeImage2D(device, format, extent, usage, vk::ImageAspectFlagBits::eColor, vk::ImageTiling::eLinear,
-                                   vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent,
-                                   vk::MemoryPropertyFlagBits::eHostCached);
+DeviceImage createHostImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent,
+                              vk::ImageUsageFlags usage) {
+  DeviceImage result =
+      makeImage2D(device, format, extent, usage, vk::ImageAspectFlagBits::eColor, vk::ImageTiling::eLinear,
+                  vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent,
+                  vk::MemoryPropertyFlagBits::eHostCached);
   const vk::SubresourceLayout layout = result.image.getSubresourceLayout({vk::ImageAspectFlagBits::eColor, 0, 0});
   result.mapped = static_cast<const uint8_t*>(result.memory.mapMemory(0, VK_WHOLE_SIZE)) + layout.offset;
   result.rowPitch = layout.rowPitch;

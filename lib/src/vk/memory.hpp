@@ -39,6 +39,7 @@ DeviceImage createImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Ext
 /// on a CPU device (lavapipe), where that saves the copy into a readback buffer.
 bool canReadAttachmentInPlace(const VulkanDevice::Impl& device, vk::Format format);
 /// Creates a linear-tiling colour image in mapped host-coherent memory (see above).
-DeviceImage createHostImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent, vk::ImageUsageFlags usage);
+DeviceImage createHostImage2D(VulkanDevice::Impl& device, vk::Format format, vk::Extent2D extent,
+                              vk::ImageUsageFlags usage);
 
 }  // namespace sb::detail

@@ -25,26 +25,31 @@ uint32_t findQueueFamily(const vk::raii::PhysicalDevice& physical, const std::st
 
 void createDevice(VulkanDevice::Impl& impl) {
   const auto features =
-      impl.physicalDevice
-          .getFeatures2<vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan12Features, vk::PhysicalDeviceVulkan13Features>();
+      impl.physicalDevice.getFeatures2<vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan12Features,
+                                       vk::PhysicalDeviceVulkan13Features>();
   const auto& supported13 = features.get<vk::PhysicalDeviceVulkan13Features>();
   const auto& supported12 = features.get<vk::PhysicalDeviceVulkan12Features>();
   // 64-bit integers and atomics for the DPBP kernels' exact sums, where the device has them.
-  impl.int64Atomics = features.get<vk::PhysicalDeviceFeatures2>().features.shaderInt64 && supported12.shaderBufferInt64Atomics;
+  impl.int64Atomics =
+      features.get<vk::PhysicalDeviceFeatures2>().features.shaderInt64 && supported12.shaderBufferInt64Atomics;
   impl.cullDistance = features.get<vk::PhysicalDeviceFeatures2>().features.shaderCullDistance;
   impl.pipelineStatistics = features.get<vk::PhysicalDeviceFeatures2>().features.pipelineStatisticsQuery;
   // maintenance4: glslang's Vulkan 1.3 SPIR-V declares compute sizes with LocalSizeId.
   if (!supported13.dynamicRendering || !supported13.synchronization2 || !supported13.maintenance4) {
-    throw Error(ErrorCode::Vulkan, "device '" + impl.name + "' lacks dynamicRendering, synchronization2 or maintenance4 (Vulkan 1.3)");
+    throw Error(ErrorCode::Vulkan,
+                "device '" + impl.name + "' lacks dynamicRendering, synchronization2 or maintenance4 (Vulkan 1.3)");
   }
-  vk::PhysicalDeviceVulkan13Features enabled13{.synchronization2 = VK_TRUE, .dynamicRendering = VK_TRUE, .maintenance4 = VK_TRUE};
-  vk::PhysicalDeviceVulkan12Features enabled12{.pNext = &enabled13, .shaderBufferInt64Atomics = impl.int64Atomics ? VK_TRUE : VK_FALSE};
+  vk::PhysicalDeviceVulkan13Features enabled13{
+      .synchronization2 = VK_TRUE, .dynamicRendering = VK_TRUE, .maintenance4 = VK_TRUE};
+  vk::PhysicalDeviceVulkan12Features enabled12{.pNext = &enabled13,
+                                               .shaderBufferInt64Atomics = impl.int64Atomics ? VK_TRUE : VK_FALSE};
   vk::PhysicalDeviceFeatures2 enabled{.pNext = &enabled12};
   enabled.features.shaderInt64 = impl.int64Atomics ? VK_TRUE : VK_FALSE;
   enabled.features.shaderCullDistance = impl.cullDistance ? VK_TRUE : VK_FALSE;
   enabled.features.pipelineStatisticsQuery = impl.pipelineStatistics ? VK_TRUE : VK_FALSE;
   const float priority = 1.0f;
-  const vk::DeviceQueueCreateInfo queueInfo{.queueFamilyIndex = impl.queueFamily, .queueCount = 1, .pQueuePriorities = &priority};
+  const vk::DeviceQueueCreateInfo queueInfo{
+      .queueFamilyIndex = impl.queueFamily, .queueCount = 1, .pQueuePriorities = &priority};
   const vk::DeviceCreateInfo info{.pNext = &enabled, .queueCreateInfoCount = 1, .pQueueCreateInfos = &queueInfo};
   impl.device = vk::raii::Device(impl.physicalDevice, info);
   impl.queue = impl.device.getQueue(impl.queueFamily, 0);
@@ -77,7 +82,8 @@ VulkanDevice::VulkanDevice(const VulkanDeviceOptions& options) : impl_(std::make
     impl_->queueFamily = findQueueFamily(impl_->physicalDevice, impl_->name);
     impl_->memoryProperties = impl_->physicalDevice.getMemoryProperties();
     createDevice(*impl_);
-    if (options.tuneAllocatorForCpuDevice && impl_->physicalDevice.getProperties().deviceType == vk::PhysicalDeviceType::eCpu) {
+    if (options.tuneAllocatorForCpuDevice &&
+        impl_->physicalDevice.getProperties().deviceType == vk::PhysicalDeviceType::eCpu) {
       sb::keepFreedMemoryMapped();
     }
   });

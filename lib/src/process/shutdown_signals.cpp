@@ -28,7 +28,11 @@ struct ShutdownSignals::Impl {
         std::lock_guard lock(mutex);
         if (ending) return;
         if (signal == SIGUSR2) continue;
-        if (handler && !handled) handled = true, running = true, run = handler;
+        if (handler && !handled) {
+          handled = true;
+          running = true;
+          run = handler;
+        }
       }
       if (run) {
         run(signal);

@@ -161,8 +161,8 @@ Image compositeByDepth(std::span<const Image> layers) {
   }
   Image out = layers[0];
   for (size_t l = 1; l < layers.size(); ++l) {  // strictly nearer wins: ties keep the lower layer index
-    detail::mergeNearer(out.bytes().data(), out.depth().data(), layers[l].bytes().data(), layers[l].depth().data(), out.pixelCount(),
-                        bytesPerPixel(out.format()));
+    detail::mergeNearer(out.bytes().data(), out.depth().data(), layers[l].bytes().data(), layers[l].depth().data(),
+                        out.pixelCount(), bytesPerPixel(out.format()));
   }
   return out;
 }

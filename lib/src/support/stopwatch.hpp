@@ -1,9 +1,15 @@
 #pragma once
-// Lap timer for the loaders' LoadTimings.
+// Wall-clock timing for stats and timings: milliseconds since a point, and a lap timer.
 #include <chrono>
 
 namespace sb::detail {
 
+/// Milliseconds from start to now (steady clock).
+inline double msSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// Lap timer for the loaders' LoadTimings.
 class Stopwatch {
  public:
   /// Milliseconds since construction or the previous lap.
