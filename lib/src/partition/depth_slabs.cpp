@@ -17,51 +17,51 @@ namespace sb {
 namespace {
 
 constexpr uint32_t kDepthBuckets = 4096;
+// A group's depth range is cut into this many slices sharing its weight: the renderer
+// culls runs of triangles per slab, so a group costs a slab only the part inside it.
+constexpr uint32_t kDepthSlicesPerGroup = 8;
 
-}  // namespace
+// A unit with cost cells gives one item per cell that reaches the tile (its own depth
+// range and triangles, whole); others give one item of the unit, cut into slices later.
+struct DepthItem {
+  uint32_t unit;
+  float near, far;
+  uint32_t weight;
+  uint64_t triangles;
+  uint32_t slices;
+};
 
-constexpr uint32_t kPiecesPerGroup = 8;
+struct DepthItems {
+  std::vector<DepthItem> items;
+  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
 
-SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
-                             const Rect& tile, const std::vector<float>& weights, const std::vector<uint32_t>* groups) {
-  const auto n = static_cast<uint32_t>(weights.size());
-  checkNodeWeights(weights);
-  if (n > kDepthBuckets) throw Error(ErrorCode::InvalidArgument, "at most " + std::to_string(kDepthBuckets) + " slabs");
-  // Leaf units that are on screen and reach the tile, with their eye-distance range.
-  std::vector<uint32_t> units;
+  void add(const Camera& camera, const DepthItem& item) {
+    const float near = std::max(item.near, camera.nearPlane), far = std::min(item.far, camera.farPlane);
+    if (near > far) return;  // wholly before near or beyond far: no fragments
+    items.push_back({item.unit, near, far, item.weight, item.triangles, item.slices});
+    lo = std::min(lo, near);
+    hi = std::max(hi, far);
+  }
+};
+
+// The leaf units (of `groups`, or all) that are on screen and reach the tile, with their
+// eye-distance ranges.
+DepthItems depthItems(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
+                      const Rect& tile, const std::vector<uint32_t>* groups) {
+  std::vector<char> wanted(scene.groups.size(), groups ? 0 : 1);
   if (groups) {
     for (uint32_t g : *groups) {
       if (g >= scene.groups.size())
         throw Error(ErrorCode::InvalidArgument, "group " + std::to_string(g) + " does not exist");
+      wanted[g] = 1;
     }
   }
-  std::vector<char> wanted(scene.groups.size(), groups ? 0 : 1);
-  if (groups)
-    for (uint32_t g : *groups) wanted[g] = 1;
-  for (uint32_t u : detail::selectUnits(scene, 0))
-    if (wanted[scene.groupTree[u].firstGroup]) units.push_back(u);
   const glm::mat4 viewProjection = camera.viewProjection();
-  // A unit with cost cells gives one item per cell that reaches the tile (its own depth
-  // range and triangles, whole); others give one item of the unit, cut into pieces below.
-  struct Item {
-    uint32_t unit;
-    float near, far;
-    uint32_t weight;
-    uint64_t triangles;
-    uint32_t pieces;
-  };
-  std::vector<Item> items;
-  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
-  auto addItem = [&](uint32_t unit, glm::vec2 range, uint32_t weight, uint64_t triangles, uint32_t pieces) {
-    range = {std::max(range.x, camera.nearPlane), std::min(range.y, camera.farPlane)};
-    if (range.x > range.y) return;  // wholly before near or beyond far: no fragments
-    items.push_back({unit, range.x, range.y, weight, triangles, pieces});
-    lo = std::min(lo, range.x);
-    hi = std::max(hi, range.y);
-  };
+  DepthItems out;
   std::vector<ScreenInterval> cellIntervals;
   std::vector<uint32_t> cellIndices;
-  for (uint32_t u : units) {
+  for (uint32_t u : detail::selectUnits(scene, 0)) {
+    if (!wanted[scene.groupTree[u].firstGroup]) continue;
     if (detail::hasCostCells(scene, u)) {
       cellIntervals.clear();
       cellIndices.clear();
@@ -69,67 +69,82 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
       for (size_t i = 0; i < cellIntervals.size(); ++i) {
         if (!detail::touches(cellIntervals[i], tile)) continue;
         const CostCell& cell = scene.costCells[cellIndices[i]];
-        addItem(u, camera.eyeDistanceRange(cell.bounds), cellIntervals[i].weight, cell.triangles, 1);
+        const glm::vec2 range = camera.eyeDistanceRange(cell.bounds);
+        out.add(camera, {u, range.x, range.y, cellIntervals[i].weight, cell.triangles, 1});
       }
       continue;
     }
     const auto s = detail::projectUnit(scene, u, viewProjection, frameWidth, frameHeight, 0.0);
     if (!s || !detail::touches(*s, tile)) continue;
-    addItem(u, camera.eyeDistanceRange(scene.groupTree[u].box), s->weight, scene.groupTree[u].triangles,
-            kPiecesPerGroup);
+    const glm::vec2 range = camera.eyeDistanceRange(scene.groupTree[u].box);
+    out.add(camera, {u, range.x, range.y, s->weight, scene.groupTree[u].triangles, kDepthSlicesPerGroup});
   }
+  return out;
+}
 
+// The sorted, unique groups of the items' units.
+void appendGroups(const Scene& scene, const std::vector<DepthItem>& items, const std::vector<uint32_t>& which,
+                  std::vector<uint32_t>& groups) {
+  for (uint32_t i : which) {
+    const GroupNode& node = scene.groupTree[items[i].unit];
+    for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) groups.push_back(g);
+  }
+  std::sort(groups.begin(), groups.end());
+  groups.erase(std::unique(groups.begin(), groups.end()), groups.end());
+}
+
+// Nothing (or nothing with depth) to split: slab 0 takes everything, the rest are empty.
+SlabPartition everythingInTheFirstSlab(const Scene& scene, const DepthItems& depth, uint32_t n) {
   SlabPartition out;
-  out.slabs.resize(n);
+  out.slabs.assign(n, {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()});
+  out.slabs[0] = DepthSlab{};
   out.groups.assign(n, {});
   out.triangles.assign(n, 0);
-  if (items.empty() || !(hi > lo)) {
-    // Nothing (or nothing with depth) to split: slab 0 takes everything, the rest are empty.
-    out.slabs[0] = DepthSlab{};
-    for (uint32_t i = 1; i < n; ++i)
-      out.slabs[i] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
-    for (const Item& it : items) {
-      const GroupNode& node = scene.groupTree[it.unit];
-      for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) out.groups[0].push_back(g);
-      out.triangles[0] += it.triangles;
-    }
-    std::sort(out.groups[0].begin(), out.groups[0].end());
-    out.groups[0].erase(std::unique(out.groups[0].begin(), out.groups[0].end()), out.groups[0].end());
-    out.trianglesInTile = out.triangles[0];
-    return out;
+  std::vector<uint32_t> all(depth.items.size());
+  for (uint32_t i = 0; i < all.size(); ++i) {
+    all[i] = i;
+    out.triangles[0] += depth.items[i].triangles;
   }
-  // Depth onto the x axis of a kDepthBuckets x 1 "frame"; a margin keeps assignment conservative.
-  const float scale = float(kDepthBuckets) / (hi - lo);
-  const float margin = (hi - lo) * 1e-4f;
-  auto bucket = [&](float d) {
-    return static_cast<uint32_t>(std::clamp((d - lo) * scale, 0.0f, float(kDepthBuckets - 1)));
-  };
-  // A group item's depth range is cut into kPiecesPerGroup pieces sharing its weight: the
-  // renderer culls runs of triangles per slab, so a group costs a slab only the part of
-  // it that lies inside. A group still goes to every slab any of its pieces (or cells) reaches.
-  std::vector<ScreenInterval> intervals;
-  std::vector<uint32_t> itemOfPiece;
-  for (size_t i = 0; i < items.size(); ++i) {
-    const uint32_t pieces = items[i].pieces;
-    const float step = (items[i].far - items[i].near) / float(pieces);
-    const uint32_t weight = std::max(1u, items[i].weight / pieces);
-    for (uint32_t p = 0; p < pieces; ++p) {
-      const float near = items[i].near + step * float(p), far = p + 1 == pieces ? items[i].far : near + step;
-      intervals.push_back(
-          {static_cast<uint32_t>(intervals.size()), bucket(near - margin), bucket(far + margin), 0, 0, weight});
-      itemOfPiece.push_back(static_cast<uint32_t>(i));
-    }
-  }
-  PartitionRequest request{.frameWidth = kDepthBuckets, .frameHeight = 1, .capability = weights};
-  // No cut search: on one axis it bought little (64 slabs of 1.45M triangles: estimated
-  // imbalance 5.1 -> 4.1 %, which the heads' slab shares correct anyway) for most of the
-  // split's time (8 -> 23 ms; a 2-slab tile 0.7 -> 1.0 ms), and the heads split inside
-  // the frame's critical path.
-  request.options.cutSearchMoves = 0;
-  const detail::IntervalPartition split = detail::dpbpOnIntervals(request, intervals);
+  appendGroups(scene, depth.items, all, out.groups[0]);
+  out.trianglesInTile = out.triangles[0];
+  return out;
+}
 
-  // Slab j covers buckets [x, x + width); boundaries as window depths, computed once each.
-  std::vector<std::pair<uint32_t, uint32_t>> spans(n);
+// Depth onto the x axis of a kDepthBuckets x 1 "frame": each item's slices as intervals
+// (unit = the slice's index), itemOfSlice[s] its item. A margin keeps assignment
+// conservative; a group still goes to every slab any of its slices (or cells) reaches.
+struct DepthAxis {
+  float lo, scale;
+  std::vector<ScreenInterval> intervals;
+  std::vector<uint32_t> itemOfSlice;
+};
+
+DepthAxis depthAxis(const DepthItems& depth) {
+  DepthAxis axis{depth.lo, float(kDepthBuckets) / (depth.hi - depth.lo), {}, {}};
+  const float margin = (depth.hi - depth.lo) * 1e-4f;
+  const auto bucket = [&](float d) {
+    return static_cast<uint32_t>(std::clamp((d - axis.lo) * axis.scale, 0.0f, float(kDepthBuckets - 1)));
+  };
+  for (size_t i = 0; i < depth.items.size(); ++i) {
+    const DepthItem& item = depth.items[i];
+    const float step = (item.far - item.near) / float(item.slices);
+    const uint32_t weight = std::max(1u, item.weight / item.slices);
+    for (uint32_t p = 0; p < item.slices; ++p) {
+      const float near = item.near + step * float(p), far = p + 1 == item.slices ? item.far : near + step;
+      axis.intervals.push_back(
+          {static_cast<uint32_t>(axis.intervals.size()), bucket(near - margin), bucket(far + margin), 0, 0, weight});
+      axis.itemOfSlice.push_back(static_cast<uint32_t>(i));
+    }
+  }
+  return axis;
+}
+
+// Each slab's boundaries (window depths computed once, shared by neighbours), groups,
+// triangles after run culling, and the overlap and imbalance of the split.
+SlabPartition slabsFromSplit(const Scene& scene, const Camera& camera, const DepthItems& depth, const DepthAxis& axis,
+                             const detail::IntervalPartition& split, const std::vector<float>& weights) {
+  const auto n = static_cast<uint32_t>(weights.size());
+  std::vector<std::pair<uint32_t, uint32_t>> spans(n);  // slab j covers buckets [first, second)
   for (uint32_t j = 0; j < n; ++j) spans[j] = {split.rects[j][0].x, split.rects[j][0].x + split.rects[j][0].width};
   if (!std::is_sorted(spans.begin(), spans.end())) {
     throw Error(ErrorCode::Internal, "depth slabs out of order");  // the rate tree keeps leaf order
@@ -137,37 +152,53 @@ SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t 
   std::vector<float> boundary(n + 1);
   boundary[0] = -std::numeric_limits<float>::infinity();
   boundary[n] = std::numeric_limits<float>::infinity();
-  for (uint32_t j = 1; j < n; ++j) boundary[j] = camera.windowDepth(lo + float(spans[j].first) / scale);
+  for (uint32_t j = 1; j < n; ++j) boundary[j] = camera.windowDepth(axis.lo + float(spans[j].first) / axis.scale);
   double meanDepth = 0;
-  for (const Item& it : items) meanDepth += it.far - it.near;
-  meanDepth /= double(items.size());
+  for (const DepthItem& it : depth.items) meanDepth += it.far - it.near;
+  meanDepth /= double(depth.items.size());
+  SlabPartition out;
+  out.slabs.resize(n);
+  out.groups.assign(n, {});
+  out.triangles.assign(n, 0);
   double predicted = 0, sum = 0;
   for (uint32_t j = 0; j < n; ++j) {
     out.slabs[j] = {boundary[j], boundary[j + 1]};
     std::vector<uint32_t> reached;
-    double pieceTriangles = 0;  // what the renderer draws after culling runs: the pieces inside
-    for (uint32_t piece : split.items[j]) {
-      const Item& item = items[itemOfPiece[intervals[piece].unit]];
-      reached.push_back(itemOfPiece[intervals[piece].unit]);
-      pieceTriangles += double(item.triangles) / item.pieces;
+    double sliceTriangles = 0;  // what the renderer draws after culling runs: the slices inside
+    for (uint32_t slice : split.items[j]) {
+      const uint32_t i = axis.itemOfSlice[axis.intervals[slice].unit];
+      reached.push_back(i);
+      sliceTriangles += double(depth.items[i].triangles) / depth.items[i].slices;
     }
     std::sort(reached.begin(), reached.end());
     reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
-    for (uint32_t i : reached) {
-      const GroupNode& node = scene.groupTree[items[i].unit];
-      for (uint32_t g = node.firstGroup; g < node.firstGroup + node.groupCount; ++g) out.groups[j].push_back(g);
-    }
-    out.triangles[j] = static_cast<uint64_t>(std::llround(pieceTriangles));
-    std::sort(out.groups[j].begin(), out.groups[j].end());
-    out.groups[j].erase(std::unique(out.groups[j].begin(), out.groups[j].end()), out.groups[j].end());
+    appendGroups(scene, depth.items, reached, out.groups[j]);
+    out.triangles[j] = static_cast<uint64_t>(std::llround(sliceTriangles));
     sum += double(out.triangles[j]);
-    predicted += (double(spans[j].second - spans[j].first) / scale + meanDepth) / double(hi - lo);
+    predicted += (double(spans[j].second - spans[j].first) / axis.scale + meanDepth) / double(depth.hi - depth.lo);
   }
-  for (const Item& it : items) out.trianglesInTile += it.triangles;
+  for (const DepthItem& it : depth.items) out.trianglesInTile += it.triangles;
   out.overlapMeasured = out.trianglesInTile ? sum / double(out.trianglesInTile) : 1.0;
   out.overlapPredicted = predicted;
   out.imbalance = detail::loadImbalance(std::vector<double>(out.triangles.begin(), out.triangles.end()), weights);
   return out;
+}
+
+}  // namespace
+
+SlabPartition partitionSlabs(const Scene& scene, const Camera& camera, uint32_t frameWidth, uint32_t frameHeight,
+                             const Rect& tile, const std::vector<float>& weights, const std::vector<uint32_t>* groups) {
+  const auto n = static_cast<uint32_t>(weights.size());
+  checkNodeWeights(weights);
+  if (n > kDepthBuckets) throw Error(ErrorCode::InvalidArgument, "at most " + std::to_string(kDepthBuckets) + " slabs");
+  const DepthItems depth = depthItems(scene, camera, frameWidth, frameHeight, tile, groups);
+  if (depth.items.empty() || !(depth.hi > depth.lo)) return everythingInTheFirstSlab(scene, depth, n);
+  const DepthAxis axis = depthAxis(depth);
+  PartitionRequest request{.frameWidth = kDepthBuckets, .frameHeight = 1, .capability = weights};
+  // No cut search: on one axis it buys little that the heads' slab shares would not
+  // correct anyway, for most of the split's time, inside the frame's critical path.
+  request.options.cutSearchMoves = 0;
+  return slabsFromSplit(scene, camera, depth, axis, detail::dpbpOnIntervals(request, axis.intervals), weights);
 }
 
 }  // namespace sb

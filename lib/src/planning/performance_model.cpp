@@ -88,9 +88,12 @@ double PerformanceModel::evenExchangeMs(double tilePixels, double n, double bits
          (n - 1) * network.intra.latencyMs;
 }
 
-PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, uint32_t width, uint32_t height) {
+namespace {
+
+// What the calibration frames say, term by term.
+struct CalibrationData {
   std::vector<CostSample> renders;
-  std::vector<double> rates, boxes, drawnEdges, imbalances, slabImbalances, fractions;
+  std::vector<double> rates, depthRates, boxes, drawnEdges, imbalances, slabImbalances, fractions;
   struct SlabRun {
     double clusters, nodesPerCluster, drawnOverFrame;
   };
@@ -100,116 +103,104 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     double onScreen, extra, pixels, ms;
   };
   std::vector<FrameWork> work;
-  std::vector<double> depthRates;
-  for (const ModelSample& s : samples) {
-    const VirtualFrame& f = s.frame;
-    double sum = 0, slowest = 0;
-    for (double ms : f.nodeRenderMs) {
-      sum += ms;
-      slowest = std::max(slowest, ms);
-    }
-    if (sum > 0)
-      (f.layout.nodes() == f.layout.clusters() ? imbalances : slabImbalances)
-          .push_back(slowest * double(f.nodeRenderMs.size()) / sum);
-    // Dense bytes inside clusters: every node sends (n - 1) / n of its tile-sized layer.
-    double dense = 0;
-    for (uint32_t k = 0; k < f.layout.clusters(); ++k) {
-      const double n = f.layout.sizes[k];
-      dense += (n - 1) * f.tilePixels * (usesDepthCompositing(s.mode) ? 8 : 4);
-    }
-    if (dense > 0) fractions.push_back(double(f.bytesInsideClusters) / dense);
-    for (size_t j = 0; j < f.nodeRenderMs.size(); ++j) {
-      renders.push_back({double(f.nodeTriangles[j]), f.tilePixels, f.nodeRenderMs[j]});
-      if (j < f.nodeCompositeMs.size() && f.nodeCompositeMs[j] > 0) {
-        (usesDepthCompositing(s.mode) ? depthRates : rates).push_back(f.tilePixels / f.nodeCompositeMs[j]);
-      }
-    }
-    // w from the overlap the nodes really drew (after culling), solving the overlap term
-    // for the sort-first runs; the group boxes' size where there is none.
-    const uint32_t clusters = f.layout.clusters();
-    const double drawn = std::accumulate(f.nodeTriangles.begin(), f.nodeTriangles.end(), 0.0);
-    if (clusters > 1 && f.layout.nodes() == clusters && f.partition.trianglesInFrame > 0 && drawn > 0) {
-      const double e = 2.0;  // tiles only: in sort-both runs the slabs' own overlap would be read as w
-      const double overlap = std::max(1.0, drawn / double(f.partition.trianglesInFrame));
-      drawnEdges.push_back((std::pow(overlap, 1.0 / e) - 1.0) / std::sqrt(double(clusters) / (double(width) * height)));
-    }
-    if (!usesDepthCompositing(s.mode) && f.layout.nodes() > clusters && f.partition.trianglesInFrame > 0 && drawn > 0) {
-      slabRuns.push_back(
-          {double(clusters), double(f.layout.nodes()) / clusters, drawn / double(f.partition.trianglesInFrame)});
-    }
-    if (f.partition.meanBoxWidth > 0) boxes.push_back(std::sqrt(f.partition.meanBoxWidth * f.partition.meanBoxHeight));
-    if (f.partition.trianglesInFrame > 0 && sum > 0) {
-      const double onScreen = double(f.partition.trianglesInFrame);
-      work.push_back({onScreen, std::max(0.0, drawn - onScreen), f.tilePixels * double(f.nodeRenderMs.size()), sum});
+
+  void add(const ModelSample& s, uint32_t width, uint32_t height);
+};
+
+void CalibrationData::add(const ModelSample& s, uint32_t width, uint32_t height) {
+  const VirtualFrame& f = s.frame;
+  double sum = 0, slowest = 0;
+  for (double ms : f.nodeRenderMs) {
+    sum += ms;
+    slowest = std::max(slowest, ms);
+  }
+  if (sum > 0)
+    (f.layout.nodes() == f.layout.clusters() ? imbalances : slabImbalances)
+        .push_back(slowest * double(f.nodeRenderMs.size()) / sum);
+  // Dense bytes inside clusters: every node sends (n - 1) / n of its tile-sized layer.
+  double dense = 0;
+  for (uint32_t k = 0; k < f.layout.clusters(); ++k) {
+    const double n = f.layout.sizes[k];
+    dense += (n - 1) * f.tilePixels * (usesDepthCompositing(s.mode) ? 8 : 4);
+  }
+  if (dense > 0) fractions.push_back(double(f.bytesInsideClusters) / dense);
+  for (size_t j = 0; j < f.nodeRenderMs.size(); ++j) {
+    renders.push_back({double(f.nodeTriangles[j]), f.tilePixels, f.nodeRenderMs[j]});
+    if (j < f.nodeCompositeMs.size() && f.nodeCompositeMs[j] > 0) {
+      (usesDepthCompositing(s.mode) ? depthRates : rates).push_back(f.tilePixels / f.nodeCompositeMs[j]);
     }
   }
-  if (rates.empty()) rates = depthRates;  // a memory budget left only the depth modes to calibrate on
-  if (renders.size() < 3 || rates.empty()) {
-    throw Error(ErrorCode::InvalidArgument, "performance model: calibration needs frames with and without compositing");
+  // w from the overlap the nodes really drew (after culling), solving the overlap term
+  // for the sort-first runs; the group boxes' size where there is none.
+  const uint32_t clusters = f.layout.clusters();
+  const double drawn = std::accumulate(f.nodeTriangles.begin(), f.nodeTriangles.end(), 0.0);
+  if (clusters > 1 && f.layout.nodes() == clusters && f.partition.trianglesInFrame > 0 && drawn > 0) {
+    const double e = 2.0;  // tiles only: in sort-both runs the slabs' own overlap would be read as w
+    const double overlap = std::max(1.0, drawn / double(f.partition.trianglesInFrame));
+    drawnEdges.push_back((std::pow(overlap, 1.0 / e) - 1.0) / std::sqrt(double(clusters) / (double(width) * height)));
   }
+  if (!usesDepthCompositing(s.mode) && f.layout.nodes() > clusters && f.partition.trianglesInFrame > 0 && drawn > 0) {
+    slabRuns.push_back(
+        {double(clusters), double(f.layout.nodes()) / clusters, drawn / double(f.partition.trianglesInFrame)});
+  }
+  if (f.partition.meanBoxWidth > 0) boxes.push_back(std::sqrt(f.partition.meanBoxWidth * f.partition.meanBoxHeight));
+  if (f.partition.trianglesInFrame > 0 && sum > 0) {
+    const double onScreen = double(f.partition.trianglesInFrame);
+    work.push_back({onScreen, std::max(0.0, drawn - onScreen), f.tilePixels * double(f.nodeRenderMs.size()), sum});
+  }
+}
+
+// ms = t0 + a triangles + b pixels over every node's render; a negative intercept is
+// noise, not a saving: refit through the origin (2x2 normal equations) instead of
+// clamping, which would bias both slopes.
+CostCalibration fitRenderCost(const std::vector<CostSample>& renders) {
   CostCalibration fit = fitCostModel(renders);
-  if (fit.fixedMs < 0) {
-    // A negative intercept is noise, not a saving: refit through the origin (2x2 normal
-    // equations) instead of clamping, which would bias both slopes.
-    double tt = 0, tp = 0, pp = 0, tm = 0, pm = 0;
-    for (const CostSample& r : renders) {
-      tt += r.triangles * r.triangles;
-      tp += r.triangles * r.pixels;
-      pp += r.pixels * r.pixels;
-      tm += r.triangles * r.ms;
-      pm += r.pixels * r.ms;
-    }
-    const double det = tt * pp - tp * tp;
-    if (det > 0) {
-      fit.msPerTriangle = (tm * pp - pm * tp) / det;
-      fit.msPerPixel = (pm * tt - tm * tp) / det;
-      fit.fixedMs = 0;
+  if (fit.fixedMs >= 0) return fit;
+  double tt = 0, tp = 0, pp = 0, tm = 0, pm = 0;
+  for (const CostSample& r : renders) {
+    tt += r.triangles * r.triangles;
+    tp += r.triangles * r.pixels;
+    pp += r.pixels * r.pixels;
+    tm += r.triangles * r.ms;
+    pm += r.pixels * r.ms;
+  }
+  const double det = tt * pp - tp * tp;
+  if (det > 0) {
+    fit.msPerTriangle = (tm * pp - pm * tp) / det;
+    fit.msPerPixel = (pm * tt - tm * tp) / det;
+    fit.fixedMs = 0;
+  }
+  return fit;
+}
+
+// The frames' work, where the layouts differ in how much they draw beyond the frame's
+// triangles: ms = a onScreen + b extra + kP pixels (3x3 normal equations; t0 folds into a).
+// Each frame's equation is divided by its time (relative errors), so sort-last's frames,
+// several times sort-first's summed work, do not decide the fit alone.
+void fitDrawnWork(const std::vector<CalibrationData::FrameWork>& work, PerformanceModel& model) {
+  if (work.size() < 3) return;
+  double A[3][3] = {}, y[3] = {};
+  for (const CalibrationData::FrameWork& fw : work) {
+    const double weight = 1.0 / fw.ms;
+    const double x[3] = {fw.onScreen * weight, fw.extra * weight, fw.pixels * weight};
+    const double ms = fw.ms * weight;
+    for (int r = 0; r < 3; ++r) {
+      y[r] += x[r] * ms;
+      for (int c = 0; c < 3; ++c) A[r][c] += x[r] * x[c];
     }
   }
-  PerformanceModel model;
-  model.msPerTriangle = std::max(fit.msPerTriangle, 1e-9);
-  model.msPerTilePixel = std::max(fit.msPerPixel, 0.0);
-  model.fixedMs = std::max(fit.fixedMs, 0.0);
-  // The frames' work, where the layouts differ in how much they draw beyond the frame's
-  // triangles: ms = a onScreen + b extra + kP pixels (3x3 normal equations; t0 folds into a).
-  if (work.size() >= 3) {
-    double A[3][3] = {}, y[3] = {};
-    for (const FrameWork& fw : work) {
-      // Relative errors: each frame's equation divided by its time, so sort-last's frames
-      // (several times sort-first's summed work) do not decide the fit alone. On the same
-      // frames this moved the sort-first prediction from +4.8 to +2.9 % (2004) and from
-      // +8.1 to +6.9 % (modern), the other layouts by under 1 %.
-      const double weight = 1.0 / fw.ms;
-      const double x[3] = {fw.onScreen * weight, fw.extra * weight, fw.pixels * weight};
-      const double ms = fw.ms * weight;
-      for (int r = 0; r < 3; ++r) {
-        y[r] += x[r] * ms;
-        for (int c = 0; c < 3; ++c) A[r][c] += x[r] * x[c];
-      }
-    }
-    double solution[3];
-    if (solve3(A, y, solution) && solution[0] > 0 && solution[1] > 0 && solution[2] >= 0) {
-      model.msPerTriangle = solution[0];
-      model.msPerExtraTriangle = solution[1];
-      model.msPerTilePixel = solution[2];
-      model.fixedMs = 0;  // folded into msPerTriangle: every calibration frame has the same N
-    }
+  double solution[3];
+  if (solve3(A, y, solution) && solution[0] > 0 && solution[1] > 0 && solution[2] >= 0) {
+    model.msPerTriangle = solution[0];
+    model.msPerExtraTriangle = solution[1];
+    model.msPerTilePixel = solution[2];
+    model.fixedMs = 0;  // folded into msPerTriangle: every calibration frame has the same N
   }
-  model.pixelsPerMs = median(rates);
-  model.boxEdgePixels = !drawnEdges.empty() ? median(drawnEdges) : boxes.empty() ? 0 : median(boxes);
-  // z: what the slab runs drew beyond the tiles' overlap, per extra slab.
-  std::vector<double> slabOverlaps;
-  for (const SlabRun& r : slabRuns) {
-    const double tiles = std::pow(1.0 + model.boxEdgePixels * std::sqrt(r.clusters / (double(width) * height)), 2.0);
-    slabOverlaps.push_back(std::max(0.0, (r.drawnOverFrame / tiles - 1.0) / (r.nodesPerCluster - 1.0)));
-  }
-  model.slabOverlap = median(slabOverlaps);
-  model.slabImbalance =
-      slabImbalances.empty() ? (imbalances.empty() ? 1.0 : median(imbalances)) : median(slabImbalances);
-  model.renderImbalance = imbalances.empty() ? model.slabImbalance : median(imbalances);
-  model.byteFraction = fractions.empty() ? 1.0 : median(fractions);
-  // tau: what the compositing frames spent after their slowest render beyond compositing
-  // and the even exchange, per peer.
+}
+
+// tau: what the compositing frames spent after their slowest render beyond compositing
+// and the even exchange, per peer.
+double fitPerPeerMs(const std::vector<ModelSample>& samples, const PerformanceModel& model) {
   std::vector<double> exchanges;
   for (const ModelSample& s : samples) {
     const VirtualFrame& f = s.frame;
@@ -219,7 +210,38 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
     const double spent = f.serverMs - f.renderMsMax - f.tilePixels / model.pixelsPerMs;
     exchanges.push_back(std::max(0.0, spent - even) / (n - 1));
   }
-  model.perPeerMs = exchanges.empty() ? 0.0 : median(exchanges);
+  return exchanges.empty() ? 0.0 : median(exchanges);
+}
+
+}  // namespace
+
+PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, uint32_t width, uint32_t height) {
+  CalibrationData data;
+  for (const ModelSample& s : samples) data.add(s, width, height);
+  if (data.rates.empty()) data.rates = data.depthRates;  // a memory budget left only the depth modes to calibrate on
+  if (data.renders.size() < 3 || data.rates.empty()) {
+    throw Error(ErrorCode::InvalidArgument, "performance model: calibration needs frames with and without compositing");
+  }
+  const CostCalibration fit = fitRenderCost(data.renders);
+  PerformanceModel model;
+  model.msPerTriangle = std::max(fit.msPerTriangle, 1e-9);
+  model.msPerTilePixel = std::max(fit.msPerPixel, 0.0);
+  model.fixedMs = std::max(fit.fixedMs, 0.0);
+  fitDrawnWork(data.work, model);
+  model.pixelsPerMs = median(data.rates);
+  model.boxEdgePixels = !data.drawnEdges.empty() ? median(data.drawnEdges) : data.boxes.empty() ? 0 : median(data.boxes);
+  // z: what the slab runs drew beyond the tiles' overlap, per extra slab.
+  std::vector<double> slabOverlaps;
+  for (const CalibrationData::SlabRun& r : data.slabRuns) {
+    const double tiles = std::pow(1.0 + model.boxEdgePixels * std::sqrt(r.clusters / (double(width) * height)), 2.0);
+    slabOverlaps.push_back(std::max(0.0, (r.drawnOverFrame / tiles - 1.0) / (r.nodesPerCluster - 1.0)));
+  }
+  model.slabOverlap = median(slabOverlaps);
+  model.slabImbalance = data.slabImbalances.empty() ? (data.imbalances.empty() ? 1.0 : median(data.imbalances))
+                                                    : median(data.slabImbalances);
+  model.renderImbalance = data.imbalances.empty() ? model.slabImbalance : median(data.imbalances);
+  model.byteFraction = data.fractions.empty() ? 1.0 : median(data.fractions);
+  model.perPeerMs = fitPerPeerMs(samples, model);
   model.calibrationWidth = width;
   model.calibrationHeight = height;
   model.device = fit.device;
