@@ -144,7 +144,8 @@ void printPlanTable(const LayoutPlan& planned, const std::map<uint32_t, double>&
         {"network", network.name},
         {"triangles", triangles},
         {"size", fmt::format("{}x{}", w, h)},
-        {"modelled", true}}.dump());
+        {"modelled",
+         true}}.dump());
   }
 }
 

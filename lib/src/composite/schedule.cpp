@@ -63,7 +63,11 @@ Image compositeReference(const std::vector<Image>& layersFrontToBack, CompositeM
   return mode == CompositeMode::Over ? compositeBackToFront(layersFrontToBack) : compositeByDepth(layersFrontToBack);
 }
 
-CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJob& job) {
+namespace {
+
+// The ranks front to back (job.rankAtPosition, or rank order), checked to be a
+// permutation, after the job's other checks.
+std::vector<int> checkedOrder(const Transport& transport, const CompositeJob& job) {
   if (!job.layer || job.layer->pixelCount() == 0)
     throw Error(ErrorCode::InvalidArgument, "composite: rank has no layer");
   if (job.mode == CompositeMode::Depth && !job.layer->hasDepth()) {
@@ -83,83 +87,104 @@ CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJo
     seen[size_t(r)] = 1;
   }
   if (job.gatherRank >= n) throw Error(ErrorCode::InvalidArgument, "composite: gather rank out of range");
-  checkScheduleCanRun(name(), job);
+  return order;
+}
 
+// A rank's part of the gather: its rows' header, then the rows, in sparse jobs as their
+// active-pixel runs (colour only) unless most pixels are active.
+void sendStrip(Transport& transport, const CompositeJob& job, const CompositeResult& result) {
+  const uint32_t rows = result.strip ? result.strip->height() : 0;
+  const bool asRuns = rows > 0 && job.sparse && mostlyEmpty(*result.strip);
+  const uint32_t header[2] = {result.firstRow, rows | (asRuns ? kRunsFlag : 0)};
+  transport.send(job.gatherRank, kGatherHeaderTag, {reinterpret_cast<const uint8_t*>(header), sizeof header});
+  if (asRuns) {
+    const Image& strip = *result.strip;
+    transport.sendOwned(
+        job.gatherRank, kGatherDataTag,
+        detail::encodeActivePixels(strip.bytes().data(), nullptr, strip.pixelCount(), bytesPerPixel(strip.format())));
+  } else if (rows > 0) {
+    transport.send(job.gatherRank, kGatherDataTag, result.strip->bytes());  // straight from the strip
+  }
+}
+
+// Rank r's strip into its rows of image; returns the rows [first, end) it wrote.
+std::pair<uint32_t, uint32_t> receiveStrip(Transport& transport, int r, Image& image) {
+  uint32_t header[2];
+  transport.recv(r, kGatherHeaderTag, {reinterpret_cast<uint8_t*>(header), sizeof header});
+  const bool asRuns = (header[1] & kRunsFlag) != 0;
+  header[1] &= ~kRunsFlag;
+  if (header[1] == 0) return {0, 0};
+  if (uint64_t{header[0]} + header[1] > image.height()) {
+    throw Error(ErrorCode::Transport, "composite: rank " + std::to_string(r) + " reported rows outside the image");
+  }
+  const uint64_t rowBytes = image.rowBytes();
+  const std::span<uint8_t> rowsOf =
+      image.bytes().subspan(uint64_t{header[0]} * rowBytes, uint64_t{header[1]} * rowBytes);
+  if (asRuns) {
+    const uint32_t bpp = bytesPerPixel(image.format());
+    uint64_t done = 0;  // pixels of these rows written so far
+    detail::forEachActiveRun(transport.recvMessage(r, kGatherDataTag), uint64_t{header[1]} * image.width(), bpp, false,
+                             [&](const detail::ActiveRun& run) {
+                               std::memset(rowsOf.data() + done * bpp, 0, (run.pixel - done) * bpp);
+                               if (run.count > 0)
+                                 std::memcpy(rowsOf.data() + run.pixel * bpp, run.colour, run.count * bpp);
+                               done = run.pixel + run.count;
+                             });
+    std::memset(rowsOf.data() + done * bpp, 0, rowsOf.size() - done * bpp);
+  } else {
+    transport.recv(r, kGatherDataTag, rowsOf);  // strips are whole rows: straight into the image
+  }
+  return {header[0], header[0] + header[1]};
+}
+
+// The gather rank's part: its own strip and every other rank's, in the order they arrive.
+// Not cleared first: every row is written once (a strip's active runs with the empty
+// pixels between them), and rows no strip reported are cleared at the end.
+Image gatherStrips(Transport& transport, const Image& layer, const CompositeResult& result) {
+  Image image = Image::unfilled(layer.width(), layer.height(), layer.format());
+  const uint64_t rowBytes = image.rowBytes();
+  const uint32_t rows = result.strip ? result.strip->height() : 0;
+  std::vector<std::pair<uint32_t, uint32_t>> written;  // [first, end) rows
+  if (rows > 0) {                                      // colour only: the gathered tile has no depth
+    std::memcpy(image.bytes().data() + uint64_t{result.firstRow} * rowBytes, result.strip->bytes().data(),
+                uint64_t{rows} * rowBytes);
+    written.emplace_back(result.firstRow, result.firstRow + rows);
+  }
+  std::vector<int> waiting;
+  for (int r = 0; r < transport.size(); ++r)
+    if (r != transport.rank()) waiting.push_back(r);
+  while (!waiting.empty()) {
+    const int r = transport.waitForFirst(waiting, kGatherHeaderTag);
+    waiting.erase(std::find(waiting.begin(), waiting.end(), r));
+    const auto rowsOfR = receiveStrip(transport, r, image);
+    if (rowsOfR.second > rowsOfR.first) written.push_back(rowsOfR);
+  }
+  std::sort(written.begin(), written.end());
+  uint32_t cleared = 0;  // rows before this are written or cleared
+  written.emplace_back(layer.height(), layer.height());
+  for (const auto& [first, end] : written) {
+    if (first > cleared)
+      std::memset(image.bytes().data() + uint64_t{cleared} * rowBytes, 0, uint64_t{first - cleared} * rowBytes);
+    cleared = std::max(cleared, end);
+  }
+  return image;
+}
+
+}  // namespace
+
+CompositeResult CompositingSchedule::run(Transport& transport, const CompositeJob& job) {
+  const std::vector<int> order = checkedOrder(transport, job);
+  checkScheduleCanRun(name(), job);
   const auto start = Clock::now();
   CompositeResult result = compose(transport, job, order);
   result.compositeMs = msSince(start);
   transport.note(kStripsFinished);
   if (job.gatherRank < 0) return result;
-
-  // Gather: every rank reports its rows, then sends them, in sparse jobs as their active-
-  // pixel runs (colour only) unless most pixels are active; the gather rank pastes.
   const auto gatherStart = Clock::now();
-  const Image& layer = *job.layer;
-  const uint32_t rows = result.strip ? result.strip->height() : 0;
   if (transport.rank() != job.gatherRank) {
-    const bool asRuns = rows > 0 && job.sparse && mostlyEmpty(*result.strip);
-    const uint32_t header[2] = {result.firstRow, rows | (asRuns ? kRunsFlag : 0)};
-    transport.send(job.gatherRank, kGatherHeaderTag, {reinterpret_cast<const uint8_t*>(header), sizeof header});
-    if (asRuns) {
-      const Image& strip = *result.strip;
-      transport.sendOwned(
-          job.gatherRank, kGatherDataTag,
-          detail::encodeActivePixels(strip.bytes().data(), nullptr, strip.pixelCount(), bytesPerPixel(strip.format())));
-    } else if (rows > 0) {
-      transport.send(job.gatherRank, kGatherDataTag, result.strip->bytes());  // straight from the strip
-    }
+    sendStrip(transport, job, result);
   } else {
-    // Not cleared first: every row is written once (a strip's active runs with the empty
-    // pixels between them), and rows no strip reported are cleared at the end.
-    Image image = Image::unfilled(layer.width(), layer.height(), layer.format());
-    const uint64_t rowBytes = image.rowBytes();
-    std::vector<std::pair<uint32_t, uint32_t>> written;  // [first, end) rows
-    if (rows > 0) {                                      // colour only: the gathered tile has no depth
-      std::memcpy(image.bytes().data() + uint64_t{result.firstRow} * rowBytes, result.strip->bytes().data(),
-                  uint64_t{rows} * rowBytes);
-      written.emplace_back(result.firstRow, result.firstRow + rows);
-    }
-    std::vector<int> waiting;  // strips are taken in the order they arrive
-    for (int r = 0; r < n; ++r)
-      if (r != transport.rank()) waiting.push_back(r);
-    while (!waiting.empty()) {
-      const int r = transport.waitForFirst(waiting, kGatherHeaderTag);
-      waiting.erase(std::find(waiting.begin(), waiting.end(), r));
-      uint32_t header[2];
-      transport.recv(r, kGatherHeaderTag, {reinterpret_cast<uint8_t*>(header), sizeof header});
-      const bool asRuns = (header[1] & kRunsFlag) != 0;
-      header[1] &= ~kRunsFlag;
-      if (header[1] == 0) continue;
-      if (uint64_t{header[0]} + header[1] > layer.height()) {
-        throw Error(ErrorCode::Transport, "composite: rank " + std::to_string(r) + " reported rows outside the image");
-      }
-      const std::span<uint8_t> rowsOf =
-          image.bytes().subspan(uint64_t{header[0]} * rowBytes, uint64_t{header[1]} * rowBytes);
-      if (asRuns) {
-        const uint32_t bpp = bytesPerPixel(image.format());
-        uint64_t done = 0;  // pixels of these rows written so far
-        detail::forEachActiveRun(transport.recvMessage(r, kGatherDataTag), uint64_t{header[1]} * image.width(), bpp,
-                                 false, [&](const detail::ActiveRun& run) {
-                                   std::memset(rowsOf.data() + done * bpp, 0, (run.pixel - done) * bpp);
-                                   if (run.count > 0)
-                                     std::memcpy(rowsOf.data() + run.pixel * bpp, run.colour, run.count * bpp);
-                                   done = run.pixel + run.count;
-                                 });
-        std::memset(rowsOf.data() + done * bpp, 0, rowsOf.size() - done * bpp);
-      } else {
-        transport.recv(r, kGatherDataTag, rowsOf);  // strips are whole rows: straight into the image
-      }
-      written.emplace_back(header[0], header[0] + header[1]);
-    }
-    std::sort(written.begin(), written.end());
-    uint32_t cleared = 0;  // rows before this are written or cleared
-    written.emplace_back(layer.height(), layer.height());
-    for (const auto& [first, end] : written) {
-      if (first > cleared)
-        std::memset(image.bytes().data() + uint64_t{cleared} * rowBytes, 0, uint64_t{first - cleared} * rowBytes);
-      cleared = std::max(cleared, end);
-    }
-    result.image = std::move(image);
+    result.image = gatherStrips(transport, *job.layer, result);
   }
   result.gatherMs = msSince(gatherStart);
   return result;

@@ -57,17 +57,17 @@ std::vector<ScreenInterval> cutIntoPieces(const Scene& scene, const std::vector<
   return pieces;
 }
 
-}  // namespace
-
-Partition detail::RegionPartitioner::partition(const PartitionRequest& original) {
+// The request as every algorithm sees it, checked: a camera, a scene, a frame of at
+// least one pixel per node, positive capabilities (one per node when none are given).
+PartitionRequest checkedRequest(const PartitionRequest& original, const Partitioner& partitioner) {
   if (!original.camera || !original.scene)
     throw Error(ErrorCode::InvalidArgument, "partition: camera and scene are required");
   if (original.frameWidth == 0 || original.frameHeight == 0)
     throw Error(ErrorCode::InvalidArgument, "partition: empty frame");
   PartitionRequest request = original;
-  if (request.options.warmStart && !capabilities().warmStart) {
+  if (request.options.warmStart && !partitioner.capabilities().warmStart) {
     throw Error(ErrorCode::InvalidArgument,
-                std::string("partitioner ") + name() + " cannot warm-start (dpbp and dpbp-gpu can)");
+                std::string("partitioner ") + partitioner.name() + " cannot warm-start (dpbp and dpbp-gpu can)");
   }
   if (request.capability.empty()) request.capability.assign(std::max(1u, request.nodes), 1.0f);
   checkNodeWeights(request.capability);
@@ -77,7 +77,11 @@ Partition detail::RegionPartitioner::partition(const PartitionRequest& original)
                                                 std::to_string(request.frameHeight) + " frame is too small for " +
                                                 std::to_string(n) + " tiles");
   }
-  const auto start = std::chrono::steady_clock::now();
+  return request;
+}
+
+// The projected units, each weighed by the learnt screen cost map where one fits the frame.
+std::vector<ScreenInterval> weighedUnits(const PartitionRequest& request) {
   std::vector<ScreenInterval> projected =
       projectUnits(*request.scene, *request.camera, request.frameWidth, request.frameHeight, request.options);
   if (const ScreenCostMap* map = request.costMap;
@@ -87,24 +91,19 @@ Partition detail::RegionPartitioner::partition(const PartitionRequest& original)
       s.weight = static_cast<uint32_t>(std::clamp(weight, 1.0, double(UINT32_MAX / 64)));
     }
   }
-  const uint32_t pieces = request.options.piecesPerAxis;
-  const std::vector<ScreenInterval> intervals =
-      pieces > 1 ? cutIntoPieces(*request.scene, projected, pieces, request.options.costCells) : projected;
-  const std::vector<std::vector<Rect>> rects = regions(request, intervals);
-  const std::optional<detail::UnitListing> listing = unitListing();
-  const std::vector<ScreenInterval>& working = listing ? *listing->intervals : intervals;
-  std::vector<std::vector<uint32_t>> overlapItems;
-  if (!listing) overlapItems = assignByOverlap(rects, intervals);
-  const std::vector<std::vector<uint32_t>>& items = listing ? *listing->nodeItems : overlapItems;
+  return projected;
+}
 
-  Partition result;
-  result.nodes.resize(n);
-  const Scene& scene = *request.scene;
+// Each node's rectangles, groups (sorted, once each), triangles and estimated cost.
+std::vector<NodeWork> nodeWork(const Scene& scene, const std::vector<std::vector<Rect>>& rects,
+                               const std::vector<std::vector<uint32_t>>& items,
+                               const std::vector<ScreenInterval>& working) {
+  std::vector<NodeWork> nodes(rects.size());
   // listedBy[g] = j + 1 once group g is in node j's list: pieces of one unit (and
   // overlapping units) list a group once without sorting the duplicates.
   std::vector<uint32_t> listedBy(scene.groups.size(), 0);
-  for (size_t j = 0; j < n; ++j) {
-    NodeWork& work = result.nodes[j];
+  for (size_t j = 0; j < nodes.size(); ++j) {
+    NodeWork& work = nodes[j];
     work.rects = rects[j];
     const auto mark = static_cast<uint32_t>(j + 1);
     for (uint32_t i : items[j]) {
@@ -120,10 +119,14 @@ Partition detail::RegionPartitioner::partition(const PartitionRequest& original)
     std::sort(work.groups.begin(), work.groups.end());
     for (uint32_t g : work.groups) work.triangles += scene.groups[g].triangleCount();
   }
-  PartitionMetrics& m = result.metrics;
-  m.partitionMs = detail::msSince(start);
+  return nodes;
+}
 
-  // Per unit on screen, whole boxes: Eq. 4.1.6 predicts the overlap of group lists.
+// The metrics every algorithm is measured by: per unit on screen, whole boxes (Eq. 4.1.6
+// predicts the overlap of group lists), the measured overlap and the imbalances.
+void measure(const PartitionRequest& request, const std::vector<ScreenInterval>& projected, Partition& result) {
+  const Scene& scene = *request.scene;
+  PartitionMetrics& m = result.metrics;
   PartitionOptions wholeUnits = request.options;
   wholeUnits.costCells = false;
   const std::vector<ScreenInterval> units =
@@ -140,6 +143,7 @@ Partition detail::RegionPartitioner::partition(const PartitionRequest& original)
     m.meanBoxWidth /= double(units.size());
     m.meanBoxHeight /= double(units.size());
   }
+  const size_t n = result.nodes.size();
   std::vector<double> triangles(n), cost(n);
   double sumTriangles = 0, predicted = 0;
   for (size_t j = 0; j < n; ++j) {
@@ -154,6 +158,26 @@ Partition detail::RegionPartitioner::partition(const PartitionRequest& original)
   m.overlapPredicted = predicted / (double(request.frameWidth) * double(request.frameHeight));
   m.imbalanceTriangles = detail::loadImbalance(triangles, request.capability);
   m.imbalanceCost = detail::loadImbalance(cost, request.capability);
+}
+
+}  // namespace
+
+Partition detail::RegionPartitioner::partition(const PartitionRequest& original) {
+  const PartitionRequest request = checkedRequest(original, *this);
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<ScreenInterval> projected = weighedUnits(request);
+  const uint32_t pieces = request.options.piecesPerAxis;
+  const std::vector<ScreenInterval> intervals =
+      pieces > 1 ? cutIntoPieces(*request.scene, projected, pieces, request.options.costCells) : projected;
+  const std::vector<std::vector<Rect>> rects = regions(request, intervals);
+  const std::optional<detail::UnitListing> listing = unitListing();
+  const std::vector<ScreenInterval>& working = listing ? *listing->intervals : intervals;
+  std::vector<std::vector<uint32_t>> overlapItems;
+  if (!listing) overlapItems = assignByOverlap(rects, intervals);
+  Partition result;
+  result.nodes = nodeWork(*request.scene, rects, listing ? *listing->nodeItems : overlapItems, working);
+  result.metrics.partitionMs = detail::msSince(start);
+  measure(request, projected, result);
   return result;
 }
 

@@ -229,7 +229,9 @@ PerformanceModel fitPerformanceModel(const std::vector<ModelSample>& samples, ui
   model.fixedMs = std::max(fit.fixedMs, 0.0);
   fitDrawnWork(data.work, model);
   model.pixelsPerMs = median(data.rates);
-  model.boxEdgePixels = !data.drawnEdges.empty() ? median(data.drawnEdges) : data.boxes.empty() ? 0 : median(data.boxes);
+  model.boxEdgePixels = !data.drawnEdges.empty() ? median(data.drawnEdges)
+                        : data.boxes.empty()     ? 0
+                                                 : median(data.boxes);
   // z: what the slab runs drew beyond the tiles' overlap, per extra slab.
   std::vector<double> slabOverlaps;
   for (const CalibrationData::SlabRun& r : data.slabRuns) {

@@ -84,6 +84,52 @@ double Timeline::Result::endMs() const {
   return finishMs.empty() ? 0 : *std::max_element(finishMs.begin(), finishMs.end());
 }
 
+namespace {
+
+// Each node's outgoing and incoming link as a calendar of busy intervals (start -> end):
+// a transfer takes the earliest gap both links have, so a late reservation does not
+// block an earlier free slot.
+class LinkCalendar {
+ public:
+  explicit LinkCalendar(size_t nodes) : outBusy_(nodes), inBusy_(nodes) {}
+
+  /// Books d ms on from's outgoing and to's incoming link at or after `ready`; returns the start.
+  double book(size_t from, size_t to, double ready, double d) {
+    double start = ready;
+    for (bool moved = true; moved && d > 0;) {
+      moved = false;
+      for (const auto* busy : {&outBusy_[from], &inBusy_[to]}) {
+        const double later = overlapEnd(*busy, start, d);
+        if (later >= 0) {
+          start = later;
+          moved = true;
+        }
+      }
+    }
+    if (d > 0) {
+      outBusy_[from][start] = start + d;
+      inBusy_[to][start] = start + d;
+    }
+    return start;
+  }
+
+ private:
+  // Where a busy interval overlapping [t, t + d) ends, or -1 when none does.
+  static double overlapEnd(const std::map<double, double>& busy, double t, double d) {
+    auto it = busy.upper_bound(t);
+    if (it != busy.begin()) {
+      auto prev = std::prev(it);
+      if (prev->second > t) return prev->second;
+    }
+    if (it != busy.end() && it->first < t + d) return it->second;
+    return -1.0;
+  }
+
+  std::vector<std::map<double, double>> outBusy_, inBusy_;
+};
+
+}  // namespace
+
 Timeline::Result Timeline::run(const NetworkModel& network, const std::function<LinkClass(int, int)>& linkOf) const {
   const size_t n = programs_.size();
   Result result;
@@ -92,21 +138,8 @@ Timeline::Result Timeline::run(const NetworkModel& network, const std::function<
   result.computeMs.resize(n);
   std::vector<size_t> next(n, 0);
   std::vector<double>& clock = result.finishMs;
-  // Each node's outgoing and incoming link as a calendar of busy intervals (start -> end):
-  // a transfer takes the earliest gap both links have, so a late reservation does not
-  // block an earlier free slot.
-  std::vector<std::map<double, double>> outBusy(n), inBusy(n);
-  auto overlapEnd = [](const std::map<double, double>& busy, double t, double d) {
-    auto it = busy.upper_bound(t);
-    if (it != busy.begin()) {
-      auto prev = std::prev(it);
-      if (prev->second > t) return prev->second;
-    }
-    if (it != busy.end() && it->first < t + d) return it->second;
-    return -1.0;
-  };
+  LinkCalendar links(n);
   std::unordered_map<uint64_t, double> arrival;  // posted messages
-
   auto runnable = [&](size_t node) {
     if (next[node] >= programs_[node].size()) return false;
     const Op& op = programs_[node][next[node]];
@@ -124,27 +157,11 @@ Timeline::Result Timeline::run(const NetworkModel& network, const std::function<
         result.computeMs[pick][op.label] += op.ms;
         break;
       case Op::Send: {
-        const auto to = static_cast<size_t>(op.peer);
         const LinkClass c = linkOf(int(pick), op.peer);
         const LinkModel& link = network.link(c);
         const double d = link.serialMs(op.bytes);
-        double start = clock[pick];
-        for (bool moved = true; moved && d > 0;) {
-          moved = false;
-          for (const auto* busy : {&outBusy[pick], &inBusy[to]}) {
-            const double later = overlapEnd(*busy, start, d);
-            if (later >= 0) {
-              start = later;
-              moved = true;
-            }
-          }
-        }
-        const double end = start + d;
-        if (d > 0) {
-          outBusy[pick][start] = end;
-          inBusy[to][start] = end;
-        }
-        arrival[op.message] = end + link.latencyOf(op.bytes);
+        const double start = links.book(pick, static_cast<size_t>(op.peer), clock[pick], d);
+        arrival[op.message] = start + d + link.latencyOf(op.bytes);
         result.bytes[c == LinkClass::InsideCluster ? 0 : 1] += op.bytes;
         break;
       }
