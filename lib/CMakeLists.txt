@@ -29,7 +29,7 @@ add_library(sortboth SHARED
   src/transport/link_speed.cpp
   src/transport/message_header.cpp
   src/transport/recording_transport.cpp
-  src/composite/pieces.cpp
+  src/composite/layer_rows.cpp
   src/composite/active_pixels.cpp
   src/composite/schedule.cpp
   src/composite/strip_split.cpp

@@ -42,52 +42,48 @@ double nowMs() {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-int run(const CompositeBenchOptions& o) {
-  keepFreedMemoryMapped();  // as a rendering rank would (its VulkanDevice does this)
-  const std::vector<CompositeMode> modes = cli::parseCompositeModes(o.modes);  // bad input fails before any work
-  std::ofstream json;
-  if (!o.json.empty()) json.open(o.json);
-  fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10} {:>10} {:>12}\n", "schedule", "mode", "layers", "size", "ms median",
-             "MB total", "MB max rank");
-  for (const std::string& sizeText : split(o.sizes)) {
-    const cli::FrameSize size = cli::parseSize(sizeText);
-    for (uint64_t n : cli::parseCountList(o.layers)) {
-      std::vector<Image> layers;
-      for (uint32_t i = 0; i < n; ++i) layers.push_back(syntheticLayer(size.width, size.height, i, o.coverage));
-      for (const CompositeMode mode : modes) {
-        const char* modeName = mode == CompositeMode::Depth ? "depth" : "over";
-        for (const std::string& name : split(o.schedules)) {
-          std::vector<double> ms;
-          uint64_t total = 0, busiest = 0;
-          for (uint32_t r = 0; r < o.repeats; ++r) {
-            LinkCounters counters(static_cast<int>(n));
-            const double start = nowMs();
-            runInProcess(
-                static_cast<int>(n),
-                [&](Transport& t) {
-                  makeSchedule(name)->run(
-                      t, {.layer = &layers[size_t(t.rank())], .mode = mode, .gatherRank = 0, .sparse = o.sparse});
-                },
-                &counters);
-            ms.push_back(nowMs() - start);
-            total = counters.total();
-            busiest = 0;
-            for (int k = 0; k < int(n); ++k) busiest = std::max(busiest, counters.sentBy(k));
-          }
-          fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10.2f} {:>10.2f} {:>12.2f}\n", name, modeName, n, sizeText,
-                     median(ms), total / 1e6, busiest / 1e6);
-          if (json) {
-            json << nlohmann::json{{"schedule", name},    {"mode", modeName},      {"layers", n},
-                                   {"width", size.width}, {"height", size.height}, {"sparse", o.sparse},
-                                   {"ms", median(ms)},    {"bytes_total", total},  {"bytes_max_rank", busiest}}
-                        .dump()
-                 << "\n";
-          }
-        }
-      }
-    }
+// One schedule, mode and layer set, timed o.repeats times: one table row (and JSON line).
+void timeSchedule(const CompositeBenchOptions& o, const std::string& name, CompositeMode mode,
+                  const std::vector<Image>& layers, const std::string& sizeText, std::ofstream& json) {
+  const auto n = static_cast<int>(layers.size());
+  const char* modeName = mode == CompositeMode::Depth ? "depth" : "over";
+  std::vector<double> ms;
+  uint64_t total = 0, busiest = 0;
+  for (uint32_t r = 0; r < o.repeats; ++r) {
+    LinkCounters counters(n);
+    const double start = nowMs();
+    runInProcess(
+        n,
+        [&](Transport& t) {
+          makeSchedule(name)->run(
+              t, {.layer = &layers[size_t(t.rank())], .mode = mode, .gatherRank = 0, .sparse = o.sparse});
+        },
+        &counters);
+    ms.push_back(nowMs() - start);
+    total = counters.total();
+    busiest = 0;
+    for (int k = 0; k < n; ++k) busiest = std::max(busiest, counters.sentBy(k));
   }
-  // The over kernel against the memory floor: 8 layers of 1280x960 RGBA8.
+  fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10.2f} {:>10.2f} {:>12.2f}\n", name, modeName, n, sizeText, median(ms),
+             total / 1e6, busiest / 1e6);
+  if (json) {
+    json << nlohmann::json{{"schedule", name},
+                           {"mode", modeName},
+                           {"layers", n},
+                           {"width", layers[0].width()},
+                           {"height", layers[0].height()},
+                           {"sparse", o.sparse},
+                           {"ms", median(ms)},
+                           {"bytes_total", total},
+                           {"bytes_max_rank", busiest}}
+                .dump()
+         << "\n";
+  }
+}
+
+// The over kernel against the memory floor: 8 layers of 1280x960 RGBA8, opaque, at alpha
+// 128 (premultiplied: every pixel takes the full arithmetic), and in GLSL on the device.
+int timeOverKernel(const CompositeBenchOptions& o) {
   std::vector<Image> eight;
   for (uint32_t i = 0; i < 8; ++i) eight.push_back(syntheticLayer(1280, 960, i, 1.0));
   for (Image& layer : eight) layer.clearDepth();
@@ -108,7 +104,6 @@ int run(const CompositeBenchOptions& o) {
       "over kernel (one-pass C++), 8 x 1280x960 RGBA8 opaque layers: {:.2f} ms; memcpy of the same 39 MB {:.2f} ms; "
       "ratio {:.2f}\n",
       median(over), median(copy), median(over) / median(copy));
-  // The same layers at alpha 128 (premultiplied): every pixel takes the full arithmetic.
   for (Image& layer : eight)
     for (uint64_t i = 0; i < layer.pixelCount(); ++i) {
       uint8_t* p = layer.bytes().data() + 4 * i;
@@ -134,6 +129,25 @@ int run(const CompositeBenchOptions& o) {
   fmt::print("over kernel (GLSL on {}), same layers: {:.2f} ms device time; ratio to memcpy {:.2f}\n",
              device.deviceName(), median(kernel), median(kernel) / median(copy));
   return 0;
+}
+
+int run(const CompositeBenchOptions& o) {
+  keepFreedMemoryMapped();  // as a rendering rank would (its VulkanDevice does this)
+  const std::vector<CompositeMode> modes = cli::parseCompositeModes(o.modes);  // bad input fails before any work
+  std::ofstream json;
+  if (!o.json.empty()) json.open(o.json);
+  fmt::print("{:<12} {:<6} {:>6} {:>10} {:>10} {:>10} {:>12}\n", "schedule", "mode", "layers", "size", "ms median",
+             "MB total", "MB max rank");
+  for (const std::string& sizeText : split(o.sizes)) {
+    const cli::FrameSize size = cli::parseSize(sizeText);
+    for (uint64_t n : cli::parseCountList(o.layers)) {
+      std::vector<Image> layers;
+      for (uint32_t i = 0; i < n; ++i) layers.push_back(syntheticLayer(size.width, size.height, i, o.coverage));
+      for (const CompositeMode mode : modes)
+        for (const std::string& name : split(o.schedules)) timeSchedule(o, name, mode, layers, sizeText, json);
+    }
+  }
+  return timeOverKernel(o);
 }
 
 }  // namespace

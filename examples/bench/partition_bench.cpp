@@ -78,7 +78,7 @@ int run(const PartitionBenchOptions& o) {
                          .cutSearchMoves = o.dpbp.cutSearchMoves,
                          .cutSearchEscalate = o.dpbp.cutSearchEscalate,
                          .granularity = o.granularity,
-                         .piecesPerAxis = o.dpbp.piecesPerAxis};
+                         .subBoxesPerAxis = o.dpbp.subBoxesPerAxis};
       for (uint32_t f = 0; f < o.frames + 1; ++f) {
         const Camera camera = Camera::orbit(scene.bounds, {30.0f + 360.0f * float(f) / float(o.frames), 20.0f, 1.0f},
                                             float(size.width) / float(size.height));
@@ -157,7 +157,7 @@ void addPartitionBench(CLI::App& app, int& exitCode) {
   sub->add_flag(
       "--warm-start", o->dpbp.warmStart,
       "DPBP: start each frame from the split ratios the previous frame's loads called for (the viewer's client does)");
-  sub->add_option("--pieces", o->dpbp.piecesPerAxis,
+  sub->add_option("--pieces", o->dpbp.subBoxesPerAxis,
                   "Cut every group's screen box into P x P pieces sharing its weight (the viewer's client: 4)")
       ->capture_default_str()
       ->check(CLI::Range(1, 16));

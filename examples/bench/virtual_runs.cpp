@@ -152,7 +152,7 @@ std::vector<VirtualFrame> VirtualBench::run(PipelineMode mode, const ClusterLayo
                               .height = height ? height : height_,
                               .partition = pipelinePartitionOptions()};
   config.partition.cost.k = options_.costK;
-  config.partition.piecesPerAxis = options_.pieces;
+  config.partition.subBoxesPerAxis = options_.pieces;
   config.partition.costCells = options_.costCells;
   config.renderRepeats = options_.renderRepeats;
   config.renderFeedback = options_.renderFeedback;

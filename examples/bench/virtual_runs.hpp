@@ -20,12 +20,12 @@ struct VirtualOptions {
   std::string network = "2004";
   uint32_t frames = 3;
   std::string schedule = "ilca";
-  bool sparse = true;                                          ///< the viewer's defaults: sparse pieces, LZ4 tiles
-  std::string displayCompression = "lz4";                      ///< how heads send tiles to the display
-  bool balancedStrips = false;                                 ///< VirtualClusterConfig::balanceRows
-  uint32_t pieces = pipelinePartitionOptions().piecesPerAxis;  ///< DPBP pieces per axis of a group box
-  bool costCells = pipelinePartitionOptions().costCells;       ///< PartitionOptions::costCells
-  bool renderFeedback = true;                                  ///< VirtualClusterConfig::renderFeedback
+  bool sparse = true;                                            ///< the viewer's defaults: sparse pieces, LZ4 tiles
+  std::string displayCompression = "lz4";                        ///< how heads send tiles to the display
+  bool balancedStrips = false;                                   ///< VirtualClusterConfig::balanceRows
+  uint32_t pieces = pipelinePartitionOptions().subBoxesPerAxis;  ///< DPBP pieces per axis of a group box
+  bool costCells = pipelinePartitionOptions().costCells;         ///< PartitionOptions::costCells
+  bool renderFeedback = true;                                    ///< VirtualClusterConfig::renderFeedback
   uint32_t warmupFrames = 2;   ///< untimed frames before each timed one (kWarmupStepDegrees apart)
   uint32_t renderRepeats = 2;  ///< fastest of this many renders per node (VirtualClusterConfig::renderRepeats)
   double costK = 0;            ///< DPBP's cost model: triangles + k * pixels (0 = the dissertation's primitive balance)

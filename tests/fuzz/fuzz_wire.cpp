@@ -2,7 +2,7 @@
 // assignments, the frame command, the node report, the MPI message header, active-pixel
 // pieces and display tiles; the first byte picks which.
 #include "pipeline/assignments.hpp"
-#include "composite/pieces.hpp"
+#include "composite/layer_rows.hpp"
 #include "fuzz/fuzz_input.hpp"
 #include "pipeline/display_tiles.hpp"
 #include "pipeline/frame_messages.hpp"

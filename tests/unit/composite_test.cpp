@@ -10,7 +10,7 @@
 #include <numeric>
 #include <thread>
 
-#include "composite/pieces.hpp"
+#include "composite/layer_rows.hpp"
 #include "composite/strip_split.hpp"
 #include "sortboth/composite.hpp"
 #include "sortboth/error.hpp"

@@ -124,7 +124,7 @@ TEST(Partitioners, PiecesOfGroupBoxesKeepTheListsExact) {
     for (uint32_t pieces : {2u, 4u}) {
       for (uint32_t n : {2u, 5u, 16u}) {
         PartitionRequest request = requestFor(f, n);
-        request.options.piecesPerAxis = pieces;
+        request.options.subBoxesPerAxis = pieces;
         const Partition p = makePartitioner(algo)->partition(request);
         expectCoverAndExactLists(p, f, request.options,
                                  algo + " pieces=" + std::to_string(pieces) + " n=" + std::to_string(n));
@@ -150,7 +150,7 @@ TEST(Partitioners, CostCellsKeepTheListsExact) {
     for (uint32_t n : {2u, 5u, 16u}) {
       PartitionRequest request = requestFor(f, n);
       request.options.costCells = true;
-      request.options.piecesPerAxis = 4;  // cut only from units without cells: here none
+      request.options.subBoxesPerAxis = 4;  // cut only from units without cells: here none
       const Partition p = makePartitioner(algo)->partition(request);
       expectCoverAndExactLists(p, f, request.options, algo + " cells n=" + std::to_string(n));
       const Partition whole = makePartitioner(algo)->partition(requestFor(f, n));

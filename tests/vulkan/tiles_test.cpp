@@ -88,7 +88,7 @@ TEST_F(VulkanTest, CostCellsPredictTheTrianglesATileDraws) {
   auto spread = [&](bool cells) {
     PartitionRequest request{.frameWidth = w, .frameHeight = h, .camera = &camera, .scene = &scene, .nodes = 16};
     request.options.costCells = cells;
-    request.options.piecesPerAxis = 4;
+    request.options.subBoxesPerAxis = 4;
     const Partition p = makePartitioner("dpbp")->partition(request);
     double sum = 0, squares = 0;
     for (const NodeWork& node : p.nodes) {

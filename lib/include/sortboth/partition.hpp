@@ -91,12 +91,12 @@ struct PartitionOptions {
   uint32_t granularity = 4;
   /// mahd: mesh cell size in pixels.
   uint32_t meshCell = 8;
-  /// > 1: every unit's screen box is cut into p x p pieces that share its weight, so a
+  /// > 1: every unit's screen box is cut into p x p sub-boxes that share its weight, so a
   /// unit crossing a cut costs each side its share instead of its whole weight. Right for
   /// a renderer that culls inside groups (sb::Renderer does, per run of triangles); 1 is
-  /// the dissertation's whole-group accounting. Group lists are unchanged (a group goes
-  /// to every region any of its pieces touches).
-  uint32_t piecesPerAxis = 1;
+  /// the dissertation's whole-group accounting (`--pieces` in the benches). Group lists
+  /// are unchanged (a group goes to every region any of its sub-boxes touches).
+  uint32_t subBoxesPerAxis = 1;
   /// Units that are draw groups with cost cells (Scene::costCells) are projected as one
   /// interval per cell instead: each cell's own box and triangles, so a region's cost
   /// follows the cells that reach it, which is what sb::Renderer draws after culling runs.

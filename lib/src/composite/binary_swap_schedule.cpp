@@ -4,7 +4,7 @@
 // 2i+1 (i < n - 2^m) send their whole layer to 2i, which composites the pair.
 #include <bit>
 
-#include "composite/pieces.hpp"
+#include "composite/layer_rows.hpp"
 
 namespace sb::detail {
 namespace {

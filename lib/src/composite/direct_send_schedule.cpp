@@ -1,7 +1,7 @@
 // direct-send: the tile is cut into n strips, position p owns strip p; every rank sends
 // each strip of its layer straight to the strip's owner, which composites the n pieces
 // back to front (the same order, hence the same rounding, as the serial reference).
-#include "composite/pieces.hpp"
+#include "composite/layer_rows.hpp"
 #include "composite/strip_split.hpp"
 
 namespace sb::detail {

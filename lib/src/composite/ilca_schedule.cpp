@@ -3,7 +3,7 @@
 // position (i-j) mod n (all sends first) and receives strip i of layer (i+j) mod n, so
 // layers arrive as i+1, ..., n-1 (behind it: the far accumulator) and then 0, ..., i-1 (in front: the near
 // accumulator); the two runs are joined at the end. Only contiguous runs are combined.
-#include "composite/pieces.hpp"
+#include "composite/layer_rows.hpp"
 #include "composite/strip_split.hpp"
 
 namespace sb::detail {

@@ -6,7 +6,7 @@
 #include <numeric>
 #include <string>
 
-#include "composite/pieces.hpp"
+#include "composite/layer_rows.hpp"
 #include "sortboth/error.hpp"
 
 namespace sb::detail {

@@ -4,7 +4,7 @@
 // [k .. n-1] and, after the wrap, the front run [0 .. ]; the owner joins them.
 #include <cstring>
 
-#include "composite/pieces.hpp"
+#include "composite/layer_rows.hpp"
 #include "sortboth/error.hpp"
 
 namespace sb::detail {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "composite/active_pixels.hpp"
-#include "composite/pieces.hpp"
+#include "composite/layer_rows.hpp"
 #include "sortboth/error.hpp"
 #include "support/stopwatch.hpp"
 

@@ -1,6 +1,6 @@
 // serial: every layer goes to the gather rank (rank 0 without one), which composites
 // them all, back to front. The baseline the parallel schedules must beat.
-#include "composite/pieces.hpp"
+#include "composite/layer_rows.hpp"
 
 namespace sb::detail {
 namespace {

@@ -145,8 +145,7 @@ PassResult runFeedbackPasses(const std::vector<RateTreeNode>& tree, const Partit
   double bestImbalance = imbalanceOf(loads);
   std::vector<FeedbackState> states(tree.size());
   // The three best passes: each is a start for the cut search, which ends in a different
-  // local minimum from each (on 1aon, G = 256, n = 64: median 3.5 % from one start, 3.1 %
-  // from three; nine give no more).
+  // local minimum from each; three starts beat one, and more give no more.
   constexpr size_t kSearchStarts = 3;
   std::vector<std::pair<double, PassResult>> starts;
   starts.emplace_back(bestImbalance, std::move(first));

@@ -227,34 +227,81 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
   // False when some level of a pass that can reach the host ran out of pair capacity.
   bool runPasses(const PartitionRequest& request, const LevelTable& table, const std::vector<ScreenInterval>& intervals,
                  uint32_t firstPass, uint32_t count, uint32_t totalPasses, uint64_t capacity) {
-    const auto levels = static_cast<uint32_t>(table.levels.size());  // the last holds only leaves
+    const PassSizes sizes = passSizes(request, table, intervals, capacity);
+    prepareBuffers(sizes, count);
+    uploadInputs(sizes, table, intervals, firstPass);
+    const vk::raii::CommandBuffer& cmd = submission_->begin();
+    for (uint32_t slice = 0; slice < count; ++slice)
+      recordPass(cmd, sizes, request, table, firstPass + slice, slice, totalPasses);
+    barrier(cmd, Stage::eComputeShader | Stage::eCopy, Access::eShaderWrite | Access::eTransferWrite, Stage::eHost,
+            Access::eHostRead);
+    submission_->submitAndWait();
+    const auto* archived = static_cast<const GpuCounters*>(archive_.counters.mapped);
+    for (uint32_t slice = 0; slice < count; ++slice) {
+      if (archived[slice].failed) break;  // passes after a failed one never reach the host
+      if (archived[slice].overflow) return false;
+    }
+    return true;
+  }
+
+  using Stage = vk::PipelineStageFlagBits2;
+  using Access = vk::AccessFlagBits2;
+
+  // What one call's passes need: the tree's levels (the last holds only leaves), the
+  // slots per level, the longest frame side, the intervals, and the buffers' sizes.
+  struct PassSizes {
+    uint32_t levels, maxSlots, maxLength, intervals;
+    uint64_t capacity;
+    vk::DeviceSize pairBytes, slotBytes, regionBytes, histogramBytes;
+  };
+
+  static PassSizes passSizes(const PartitionRequest& request, const LevelTable& table,
+                             const std::vector<ScreenInterval>& intervals, uint64_t capacity) {
+    const auto levels = static_cast<uint32_t>(table.levels.size());
     if (levels > 16) throw Error(ErrorCode::InvalidArgument, "dpbp-gpu supports up to 2^15 nodes");
     const auto maxSlots = static_cast<uint32_t>(request.capability.size());
     const uint32_t maxLength = std::max(request.frameWidth, request.frameHeight);
-    const auto m = static_cast<uint32_t>(intervals.size());
-    const vk::DeviceSize pairBytes = capacity * 8, slotBytes = uint64_t{levels} * maxSlots * sizeof(GpuSlot);
-    const vk::DeviceSize regionBytes = uint64_t{levels} * maxSlots * sizeof(GpuRegion);
-    ensure(buffers_[0], m * sizeof(GpuInterval));
-    ensure(buffers_[1], pairBytes);
-    ensure(buffers_[2], pairBytes);
-    ensure(buffers_[3], sizeof(GpuCounters));
-    ensure(buffers_[4], slotBytes);
-    ensure(buffers_[5], regionBytes);
-    const vk::DeviceSize histogramBytes = uint64_t{maxSlots} * maxLength * sizeof(uint64_t);
-    ensure(buffers_[6], histogramBytes);
-    ensure(buffers_[7], histogramBytes);
-    ensure(buffers_[8], 16 * 16);
-    ensure(buffers_[9], uint64_t{maxSlots} * sizeof(uint64_t));
-    ensure(firstPairs_, uint64_t{m} * 8);
-    ensure(firstCounters_, sizeof(GpuCounters));
-    ensure(archive_.pairs, count * pairBytes);
-    ensure(archive_.regions, count * regionBytes);
-    ensure(archive_.slots, count * slotBytes);
-    ensure(archive_.counters, count * sizeof(GpuCounters));
+    return {levels,
+            maxSlots,
+            maxLength,
+            static_cast<uint32_t>(intervals.size()),
+            capacity,
+            capacity * 8,
+            uint64_t{levels} * maxSlots * sizeof(GpuSlot),
+            uint64_t{levels} * maxSlots * sizeof(GpuRegion),
+            uint64_t{maxSlots} * maxLength * sizeof(uint64_t)};
+  }
 
+  void prepareBuffers(const PassSizes& z, uint32_t count) {
+    ensure(buffers_[0], z.intervals * sizeof(GpuInterval));
+    ensure(buffers_[1], z.pairBytes);
+    ensure(buffers_[2], z.pairBytes);
+    ensure(buffers_[3], sizeof(GpuCounters));
+    ensure(buffers_[4], z.slotBytes);
+    ensure(buffers_[5], z.regionBytes);
+    ensure(buffers_[6], z.histogramBytes);
+    ensure(buffers_[7], z.histogramBytes);
+    ensure(buffers_[8], 16 * 16);
+    ensure(buffers_[9], uint64_t{z.maxSlots} * sizeof(uint64_t));
+    ensure(firstPairs_, uint64_t{z.intervals} * 8);
+    ensure(firstCounters_, sizeof(GpuCounters));
+    ensure(archive_.pairs, count * z.pairBytes);
+    ensure(archive_.regions, count * z.regionBytes);
+    ensure(archive_.slots, count * z.slotBytes);
+    ensure(archive_.counters, count * sizeof(GpuCounters));
+    std::vector<vk::Buffer> handles;
+    for (const HostBuffer& b : buffers_) handles.push_back(*b.buffer);
+    for (ComputeKernel* k : {&*setup_, &*histogram_, &*cut_, &*assign_, &*indirect_, &*loads_, &*feedback_})
+      k->bindBuffers(handles);
+  }
+
+  // The intervals, the first level's pairs and counters; on the first call, the slot table
+  // (later calls go on from the ratios the last feedback wrote).
+  void uploadInputs(const PassSizes& z, const LevelTable& table, const std::vector<ScreenInterval>& intervals,
+                    uint32_t firstPass) {
     auto* gpuIntervals = static_cast<GpuInterval*>(buffers_[0].mapped);
     auto* pairs = static_cast<uint32_t*>(firstPairs_.mapped);
-    for (uint32_t i = 0; i < m; ++i) {
+    for (uint32_t i = 0; i < z.intervals; ++i) {
       const ScreenInterval& s = intervals[i];
       gpuIntervals[i] = {s.x0, s.x1, s.y0, s.y1, s.weight};
       pairs[2 * i] = i;
@@ -262,108 +309,89 @@ class DpbpGpuPartitioner final : public ListingPartitioner {
     }
     auto* counters = static_cast<GpuCounters*>(firstCounters_.mapped);
     std::memset(counters, 0, sizeof(GpuCounters));
-    counters->pairCount[0] = m;
-    if (firstPass == 0) {  // later chunks go on from the ratios the last feedback wrote
+    counters->pairCount[0] = z.intervals;
+    if (firstPass == 0) {
       auto* slots = static_cast<GpuSlot*>(buffers_[4].mapped);
-      std::memset(slots, 0, slotBytes);
-      for (uint32_t l = 0; l < levels; ++l)
-        for (uint32_t s = 0; s < table.levels[l].size(); ++s) slots[l * maxSlots + s] = table.levels[l][s];
+      std::memset(slots, 0, z.slotBytes);
+      for (uint32_t l = 0; l < z.levels; ++l)
+        for (uint32_t s = 0; s < table.levels[l].size(); ++s) slots[l * z.maxSlots + s] = table.levels[l][s];
     }
+  }
 
-    std::vector<vk::Buffer> handles;
-    for (const HostBuffer& b : buffers_) handles.push_back(*b.buffer);
-    for (ComputeKernel* k : {&*setup_, &*histogram_, &*cut_, &*assign_, &*indirect_, &*loads_, &*feedback_})
-      k->bindBuffers(handles);
+  static void barrier(const vk::raii::CommandBuffer& cmd, vk::PipelineStageFlags2 srcStage, vk::AccessFlags2 srcAccess,
+                      vk::PipelineStageFlags2 dstStage, vk::AccessFlags2 dstAccess) {
+    const vk::MemoryBarrier2 b{
+        .srcStageMask = srcStage, .srcAccessMask = srcAccess, .dstStageMask = dstStage, .dstAccessMask = dstAccess};
+    cmd.pipelineBarrier2({.memoryBarrierCount = 1, .pMemoryBarriers = &b});
+  }
+  // Between any two steps: kernels, fills and copies all read what the previous wrote,
+  // and overwrite buffers earlier steps read (pairs and histograms are reused).
+  static void step(const vk::raii::CommandBuffer& cmd) {
+    barrier(cmd, Stage::eComputeShader | Stage::eClear | Stage::eCopy, Access::eShaderWrite | Access::eTransferWrite,
+            Stage::eComputeShader | Stage::eDrawIndirect | Stage::eClear | Stage::eCopy,
+            Access::eShaderRead | Access::eShaderWrite | Access::eIndirectCommandRead | Access::eTransferRead |
+                Access::eTransferWrite);
+  }
+  static void copy(const vk::raii::CommandBuffer& cmd, const HostBuffer& from, const HostBuffer& to,
+                   vk::DeviceSize bytes, vk::DeviceSize toOffset) {
+    cmd.copyBuffer(*from.buffer, *to.buffer, vk::BufferCopy{0, toOffset, bytes});
+  }
+  static uint32_t workgroups(uint32_t invocations) { return (invocations + 63) / 64; }
 
-    const vk::raii::CommandBuffer& cmd = submission_->begin();
-    using Stage = vk::PipelineStageFlagBits2;
-    using Access = vk::AccessFlagBits2;
-    auto barrier = [&](vk::PipelineStageFlags2 srcStage, vk::AccessFlags2 srcAccess, vk::PipelineStageFlags2 dstStage,
-                       vk::AccessFlags2 dstAccess) {
-      const vk::MemoryBarrier2 b{
-          .srcStageMask = srcStage, .srcAccessMask = srcAccess, .dstStageMask = dstStage, .dstAccessMask = dstAccess};
-      cmd.pipelineBarrier2({.memoryBarrierCount = 1, .pMemoryBarriers = &b});
+  // One pass: every level's setup, histogram, cut and assignment (the leaves' loads at the
+  // last), the pass set aside in archive slice `slice`, then the feedback for the next.
+  void recordPass(const vk::raii::CommandBuffer& cmd, const PassSizes& z, const PartitionRequest& request,
+                  const LevelTable& table, uint32_t pass, uint32_t slice, uint32_t totalPasses) {
+    const uint32_t last = z.levels - 1;
+    const auto push = [&](uint32_t level, uint32_t slots, uint32_t flip) {
+      return DpbpPush{level,
+                      slots,
+                      z.maxSlots,
+                      z.maxLength,
+                      static_cast<uint32_t>(z.capacity),
+                      flip,
+                      request.frameWidth,
+                      request.frameHeight,
+                      pass == 0 ? 1u : 0u};
     };
-    // Between any two steps: kernels, fills and copies all read what the previous wrote,
-    // and overwrite buffers earlier steps read (pairs and histograms are reused).
-    const auto step = [&] {
-      barrier(Stage::eComputeShader | Stage::eClear | Stage::eCopy, Access::eShaderWrite | Access::eTransferWrite,
-              Stage::eComputeShader | Stage::eDrawIndirect | Stage::eClear | Stage::eCopy,
-              Access::eShaderRead | Access::eShaderWrite | Access::eIndirectCommandRead | Access::eTransferRead |
-                  Access::eTransferWrite);
-    };
-    const auto copy = [&](const HostBuffer& from, const HostBuffer& to, vk::DeviceSize bytes, vk::DeviceSize toOffset) {
-      cmd.copyBuffer(*from.buffer, *to.buffer, vk::BufferCopy{0, toOffset, bytes});
-    };
-    const auto groups = [](uint32_t invocations) { return (invocations + 63) / 64; };
-    const uint32_t last = levels - 1;
-    for (uint32_t slice = 0; slice < count; ++slice) {
-      const uint32_t pass = firstPass + slice;
-      copy(firstPairs_, buffers_[1], uint64_t{m} * 8, 0);
-      copy(firstCounters_, buffers_[3], sizeof(GpuCounters), 0);
-      step();
-      for (uint32_t level = 0; level < levels; ++level) {
-        const auto slotCount = static_cast<uint32_t>(table.levels[level].size());
-        const DpbpPush push{level,
-                            slotCount,
-                            maxSlots,
-                            maxLength,
-                            static_cast<uint32_t>(capacity),
-                            level % 2 == 0 ? 1u : 0u,
-                            request.frameWidth,
-                            request.frameHeight,
-                            pass == 0 ? 1u : 0u};
-        setup_->record(cmd, &push, groups(slotCount));
-        step();
-        indirect_->record(cmd, &push, 1);
-        step();
-        if (level == last) {  // the leaves: their loads, for the feedback
-          cmd.fillBuffer(*buffers_[9].buffer, 0, VK_WHOLE_SIZE, 0);
-          step();
-          loads_->recordIndirect(cmd, &push, *buffers_[8].buffer, level * 16);
-          break;
-        }
-        cmd.fillBuffer(*buffers_[6].buffer, 0, histogramBytes, 0);
-        cmd.fillBuffer(*buffers_[7].buffer, 0, histogramBytes, 0);
-        step();
-        histogram_->recordIndirect(cmd, &push, *buffers_[8].buffer, level * 16);
-        step();
-        cut_->record(cmd, &push, slotCount);
-        step();
-        assign_->recordIndirect(cmd, &push, *buffers_[8].buffer, level * 16);
-        step();
+    copy(cmd, firstPairs_, buffers_[1], uint64_t{z.intervals} * 8, 0);
+    copy(cmd, firstCounters_, buffers_[3], sizeof(GpuCounters), 0);
+    step(cmd);
+    for (uint32_t level = 0; level < z.levels; ++level) {
+      const auto slotCount = static_cast<uint32_t>(table.levels[level].size());
+      const DpbpPush levelPush = push(level, slotCount, level % 2 == 0 ? 1u : 0u);
+      setup_->record(cmd, &levelPush, workgroups(slotCount));
+      step(cmd);
+      indirect_->record(cmd, &levelPush, 1);
+      step(cmd);
+      if (level == last) {  // the leaves: their loads, for the feedback
+        cmd.fillBuffer(*buffers_[9].buffer, 0, VK_WHOLE_SIZE, 0);
+        step(cmd);
+        loads_->recordIndirect(cmd, &levelPush, *buffers_[8].buffer, level * 16);
+        break;
       }
-      // This pass, set aside before the feedback rewrites the ratios in the slots.
-      step();
-      copy(buffers_[last % 2 == 0 ? 1 : 2], archive_.pairs, pairBytes, slice * pairBytes);
-      copy(buffers_[5], archive_.regions, regionBytes, slice * regionBytes);
-      copy(buffers_[4], archive_.slots, slotBytes, slice * slotBytes);
-      copy(buffers_[3], archive_.counters, sizeof(GpuCounters), slice * sizeof(GpuCounters));
-      step();
-      if (pass + 1 < totalPasses) {
-        const DpbpPush push{last,
-                            last * maxSlots,
-                            maxSlots,
-                            maxLength,
-                            static_cast<uint32_t>(capacity),
-                            0,
-                            request.frameWidth,
-                            request.frameHeight,
-                            pass == 0 ? 1u : 0u};
-        feedback_->record(cmd, &push, groups(last * maxSlots));
-        step();
-      }
+      cmd.fillBuffer(*buffers_[6].buffer, 0, z.histogramBytes, 0);
+      cmd.fillBuffer(*buffers_[7].buffer, 0, z.histogramBytes, 0);
+      step(cmd);
+      histogram_->recordIndirect(cmd, &levelPush, *buffers_[8].buffer, level * 16);
+      step(cmd);
+      cut_->record(cmd, &levelPush, slotCount);
+      step(cmd);
+      assign_->recordIndirect(cmd, &levelPush, *buffers_[8].buffer, level * 16);
+      step(cmd);
     }
-    barrier(Stage::eComputeShader | Stage::eCopy, Access::eShaderWrite | Access::eTransferWrite, Stage::eHost,
-            Access::eHostRead);
-    submission_->submitAndWait();
-
-    const auto* archived = static_cast<const GpuCounters*>(archive_.counters.mapped);
-    for (uint32_t slice = 0; slice < count; ++slice) {
-      if (archived[slice].failed) break;  // passes after a failed one never reach the host
-      if (archived[slice].overflow) return false;
+    // This pass, set aside before the feedback rewrites the ratios in the slots.
+    step(cmd);
+    copy(cmd, buffers_[last % 2 == 0 ? 1 : 2], archive_.pairs, z.pairBytes, slice * z.pairBytes);
+    copy(cmd, buffers_[5], archive_.regions, z.regionBytes, slice * z.regionBytes);
+    copy(cmd, buffers_[4], archive_.slots, z.slotBytes, slice * z.slotBytes);
+    copy(cmd, buffers_[3], archive_.counters, sizeof(GpuCounters), slice * sizeof(GpuCounters));
+    step(cmd);
+    if (pass + 1 < totalPasses) {
+      const DpbpPush feedbackPush = push(last, last * z.maxSlots, 0);
+      feedback_->record(cmd, &feedbackPush, workgroups(last * z.maxSlots));
+      step(cmd);
     }
-    return true;
   }
 
   // The pass in archive slice `pass`; `ratios` and `axes` are what the host's loop

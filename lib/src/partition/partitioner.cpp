@@ -36,8 +36,8 @@ std::vector<std::vector<uint32_t>> assignByOverlap(const std::vector<std::vector
 
 // Each interval as p x p pieces of its box sharing its weight (at least 1 each); the
 // intervals of cost cells stay whole.
-std::vector<ScreenInterval> cutIntoPieces(const Scene& scene, const std::vector<ScreenInterval>& intervals, uint32_t p,
-                                          bool costCells) {
+std::vector<ScreenInterval> cutIntoSubBoxes(const Scene& scene, const std::vector<ScreenInterval>& intervals,
+                                            uint32_t p, bool costCells) {
   std::vector<ScreenInterval> pieces;
   pieces.reserve(intervals.size() * p * p);
   for (const ScreenInterval& s : intervals) {
@@ -166,9 +166,9 @@ Partition detail::RegionPartitioner::partition(const PartitionRequest& original)
   const PartitionRequest request = checkedRequest(original, *this);
   const auto start = std::chrono::steady_clock::now();
   const std::vector<ScreenInterval> projected = weighedUnits(request);
-  const uint32_t pieces = request.options.piecesPerAxis;
+  const uint32_t pieces = request.options.subBoxesPerAxis;
   const std::vector<ScreenInterval> intervals =
-      pieces > 1 ? cutIntoPieces(*request.scene, projected, pieces, request.options.costCells) : projected;
+      pieces > 1 ? cutIntoSubBoxes(*request.scene, projected, pieces, request.options.costCells) : projected;
   const std::vector<std::vector<Rect>> rects = regions(request, intervals);
   const std::optional<detail::UnitListing> listing = unitListing();
   const std::vector<ScreenInterval>& working = listing ? *listing->intervals : intervals;

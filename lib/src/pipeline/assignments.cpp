@@ -55,12 +55,11 @@ SlabAssignment SlabAssignment::decode(std::span<const uint8_t> bytes) {
 
 PartitionOptions pipelinePartitionOptions() {
   PartitionOptions options;
-  options.piecesPerAxis = 4;  // for scenes without cost cells
+  options.subBoxesPerAxis = 4;  // for scenes without cost cells
   options.costCells = true;
   // One DPBP pass per frame, the feedback carried from frame to frame, no cut search: the
-  // client's partition is on the frame's critical path, and in the virtual cluster (1.45M
-  // triangles, 16-64 nodes) 8 passes per frame gave the same server time within noise for
-  // 5x the client time (64 sort-first nodes: 4.4 vs 0.84 ms of a 45-48 ms modern frame).
+  // client's partition is on the frame's critical path, and more passes per frame bought
+  // no server time in the virtual cluster for several times the client's (docs/partitioning.md).
   options.feedbackPasses = 0;
   options.warmStart = true;
   options.cutSearchMoves = 0;

@@ -9,8 +9,8 @@ namespace sb {
 // The threshold cannot be raised above 32 MiB, so a larger frame (over 2896x2896 RGBA8)
 // would be a fresh mmap, page-faulted in, every frame: no mmaps at all keeps those blocks
 // in the heap as well, where a freed frame is reused by the next. Trimming is off
-// entirely (-1): with a 1 GiB threshold a 16384x16384 frame was handed back and faulted in
-// again every frame.
+// entirely (-1): any finite threshold hands a large enough frame back to the kernel after
+// every frame, to be faulted in again.
 void keepFreedMemoryMapped() {
   mallopt(M_TRIM_THRESHOLD, -1);
   mallopt(M_MMAP_THRESHOLD, 32 << 20);

@@ -159,26 +159,33 @@ struct Renderer::Impl {
     return it->second;
   }
 
+  using Stage = vk::PipelineStageFlagBits2;
+  using Access = vk::AccessFlagBits2;
+  using Layout = vk::ImageLayout;
+  static constexpr vk::ImageAspectFlags colorAspect = vk::ImageAspectFlagBits::eColor;
+  static constexpr vk::ImageAspectFlags depthAspect = vk::ImageAspectFlagBits::eDepth;
+
   void record(const Camera& camera, const RenderRequest& request, const Rect& tile, const detail::DrawList& draws,
               bool culled) {
-    const vk::Format format = vulkanFormat(request.format);
-    const detail::MeshPipelines& meshPipelines = pipelinesFor(format);
+    const detail::MeshPipelines& meshPipelines = pipelinesFor(vulkanFormat(request.format));
+    const vk::raii::CommandBuffer& commands = submission.begin();
+    // A colour attachment the host reads in place stays in the general layout.
+    const Layout colorLayout = targets.color().mapped ? Layout::eGeneral : Layout::eColorAttachmentOptimal;
+    beginTile(commands, request, tile, colorLayout);
+    drawRanges(commands, camera, request, draws, culled, meshPipelines);
+    endTile(commands, request, tile, colorLayout);
+  }
+
+  // Queries reset, attachments to their layouts, rendering begun on the tile.
+  void beginTile(const vk::raii::CommandBuffer& commands, const RenderRequest& request, const Rect& tile,
+                 Layout colorLayout) {
     detail::DeviceImage& color = targets.color();
     detail::DeviceImage& depth = targets.depth();
-    const vk::ImageAspectFlags colorAspect = vk::ImageAspectFlagBits::eColor;
-    const vk::ImageAspectFlags depthAspect = vk::ImageAspectFlagBits::eDepth;
-    using Stage = vk::PipelineStageFlagBits2;
-    using Access = vk::AccessFlagBits2;
-    using Layout = vk::ImageLayout;
-
-    const vk::raii::CommandBuffer& commands = submission.begin();
     if (*timestamps) {
       commands.resetQueryPool(*timestamps, 0, 3);
       commands.writeTimestamp2(Stage::eAllCommands, *timestamps, 0);
     }
     if (*statistics) commands.resetQueryPool(*statistics, 0, 1);
-    // A colour attachment the host reads in place stays in the general layout.
-    const Layout colorLayout = color.mapped ? Layout::eGeneral : Layout::eColorAttachmentOptimal;
     const std::array<vk::ImageMemoryBarrier2, 2> toAttachment{
         layoutBarrier(color, colorAspect, Stage::eCopy, {}, Stage::eColorAttachmentOutput,
                       Access::eColorAttachmentWrite, Layout::eUndefined, colorLayout),
@@ -209,7 +216,11 @@ struct Renderer::Impl {
     commands.setViewport(
         0, vk::Viewport{0, 0, static_cast<float>(request.frameWidth), static_cast<float>(request.frameHeight), 0, 1});
     commands.setScissor(0, area);
+  }
 
+  // The draw list in order, switching pipelines only where runs enter or leave the slab.
+  void drawRanges(const vk::raii::CommandBuffer& commands, const Camera& camera, const RenderRequest& request,
+                  const detail::DrawList& draws, bool culled, const detail::MeshPipelines& meshPipelines) {
     const glm::mat4& v = camera.view;
     const detail::MeshPushConstants push{.viewProjection = camera.viewProjection(),
                                          .viewRow0 = {v[0][0], v[1][0], v[2][0], 0},
@@ -237,6 +248,13 @@ struct Renderer::Impl {
         commands.drawIndexed(r.indexCount, 1, r.firstIndex, 0, 0);
       }
     }
+  }
+
+  // Rendering ended, the tile (and depth) copied where the host reads it.
+  void endTile(const vk::raii::CommandBuffer& commands, const RenderRequest& request, const Rect& tile,
+               Layout colorLayout) {
+    detail::DeviceImage& color = targets.color();
+    detail::DeviceImage& depth = targets.depth();
     commands.endRendering();
     if (*statistics) commands.endQuery(*statistics, 0);
 

@@ -7,9 +7,8 @@ namespace sb::detail {
 namespace {
 
 // A draw call costs lavapipe more than the slab test saves on a short stretch: only this
-// many consecutive inside triangles are drawn without the test. Measured on 1.45M
-// triangles, 2 / 4 / 16 slabs: 512, 2048 and 8192 are within 3 %; one draw per run of
-// 64 triangles (17,500 draws for 4 slabs) was 14 % slower than never skipping the test.
+// many consecutive inside triangles are drawn without the test (a draw per short run is
+// slower than never skipping the test; the value is not sensitive within a factor of 4).
 constexpr uint32_t kMinInsideTriangles = 2048;
 
 // Appends a range that follows the last one in the compacted buffer; neighbours with the

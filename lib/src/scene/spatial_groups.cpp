@@ -30,7 +30,7 @@ class GroupBuilder {
     }
     order_.resize(triangles);
     std::iota(order_.begin(), order_.end(), 0u);
-    findSmallPieces();
+    findSmallComponents();
   }
 
   void build() {
@@ -76,7 +76,7 @@ class GroupBuilder {
       cellRanges_.emplace_back(firstCell, static_cast<uint32_t>(cells_.size()) - firstCell);
       // Back to input order inside a group: triangles that share vertices stay adjacent,
       // which keeps the rasterizer's post-transform vertex cache effective (spatially
-      // shuffled triangles made lavapipe shade every vertex ~6 times).
+      // shuffled triangles make lavapipe shade every vertex several times).
       std::sort(order_.begin() + begin, order_.begin() + end);
       ranges_.emplace_back(begin, end);
       node.groupCount = 1;
@@ -90,15 +90,14 @@ class GroupBuilder {
     return index;
   }
 
-  // Small connected pieces (a molecule's atoms: triangles joined by shared vertices) are
-  // kept whole by the splits: each triangle takes its piece's centroid, and a split moves
-  // to the piece's edge. A piece cut in two shades its shared vertices twice, once per
-  // group: with triangle centroids 23 % of 1aon_ico.glb's atoms were cut, and lavapipe ran
-  // 22 % more vertex shader invocations than the file's own order.
-  static constexpr uint32_t kNoPiece = 0xffffffffu;
-  static constexpr uint32_t kLargestWholePiece = 1024;  // triangles; larger meshes are split anywhere
+  // Small connected components (a molecule's atoms: triangles joined by shared vertices) are
+  // kept whole by the splits: each triangle takes its component's centroid, and a split moves
+  // to the component's edge. A component cut in two shades its shared vertices twice, once per
+  // group (RenderStats::vertexShaderInvocations shows it against the file's own order).
+  static constexpr uint32_t kNoComponent = 0xffffffffu;
+  static constexpr uint32_t kLargestWholeComponent = 1024;  // triangles; larger meshes are split anywhere
 
-  void findSmallPieces() {
+  void findSmallComponents() {
     std::vector<uint32_t> parent(scene_.vertices.size());
     std::iota(parent.begin(), parent.end(), 0u);
     auto root = [&](uint32_t v) {
@@ -113,34 +112,34 @@ class GroupBuilder {
         if (a != b) parent[std::max(a, b)] = std::min(a, b);
       }
     }
-    piece_.resize(triangles);
+    component_.resize(triangles);
     std::vector<uint32_t> count(parent.size(), 0);
     std::vector<glm::vec3> sum(parent.size(), glm::vec3(0.0f));
     for (uint32_t t = 0; t < triangles; ++t) {
-      piece_[t] = root(scene_.indices[3 * t]);
-      ++count[piece_[t]];
-      sum[piece_[t]] += centroids_[t];
+      component_[t] = root(scene_.indices[3 * t]);
+      ++count[component_[t]];
+      sum[component_[t]] += centroids_[t];
     }
     for (uint32_t t = 0; t < triangles; ++t) {
-      const uint32_t p = piece_[t];
-      if (count[p] > kLargestWholePiece) {
-        piece_[t] = kNoPiece;
+      const uint32_t p = component_[t];
+      if (count[p] > kLargestWholeComponent) {
+        component_[t] = kNoComponent;
       } else {
         centroids_[t] = sum[p] / float(count[p]);
       }
     }
   }
 
-  // Moves mid to an edge of the small piece it falls in, when one side keeps something.
-  uint32_t pieceEdge(uint32_t begin, uint32_t mid, uint32_t end) {
-    const uint32_t p = piece_[order_[mid]];
-    if (p == kNoPiece) return mid;
+  // Moves mid to an edge of the small component it falls in, when one side keeps something.
+  uint32_t componentEdge(uint32_t begin, uint32_t mid, uint32_t end) {
+    const uint32_t p = component_[order_[mid]];
+    if (p == kNoComponent) return mid;
     const auto first = order_.begin();
-    const auto left = std::stable_partition(first + begin, first + mid, [&](uint32_t t) { return piece_[t] != p; });
-    if (left != first + begin) return static_cast<uint32_t>(left - first);  // the piece starts the right half
-    const auto right = std::stable_partition(first + mid, first + end, [&](uint32_t t) { return piece_[t] == p; });
-    if (right != first + end) return static_cast<uint32_t>(right - first);  // the piece ends the left half
-    return mid;                                                             // the piece is all there is: split it
+    const auto left = std::stable_partition(first + begin, first + mid, [&](uint32_t t) { return component_[t] != p; });
+    if (left != first + begin) return static_cast<uint32_t>(left - first);  // the component starts the right half
+    const auto right = std::stable_partition(first + mid, first + end, [&](uint32_t t) { return component_[t] == p; });
+    if (right != first + end) return static_cast<uint32_t>(right - first);  // the component ends the left half
+    return mid;                                                             // the component is all there is: split it
   }
 
   // Puts the smaller half of order_[begin, end) along the centroids' longest axis first
@@ -156,7 +155,7 @@ class GroupBuilder {
       const float ca = centroids_[a][axis], cb = centroids_[b][axis];
       return ca < cb || (ca == cb && a < b);
     });
-    return pieceEdge(begin, mid, end);
+    return componentEdge(begin, mid, end);
   }
 
   // The same splits inside one group, down to cost cells of at most kCostCellTriangles.
@@ -210,7 +209,7 @@ class GroupBuilder {
 
   Scene& scene_;
   uint32_t groupSize_;
-  std::vector<uint32_t> piece_;  // per triangle: its small connected piece, or kNoPiece
+  std::vector<uint32_t> component_;  // per triangle: its small connected component, or kNoComponent
   std::vector<glm::vec3> centroids_;
   std::vector<uint8_t> translucent_;
   std::vector<uint32_t> order_;

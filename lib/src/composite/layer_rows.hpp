@@ -19,7 +19,7 @@ Image rowsOf(const Image& image, uint32_t first, uint32_t count, CompositeMode m
 
 /// Bytes on the wire for rows of `width` pixels: colour, plus 4 bytes of depth in depth mode.
 uint64_t wireBytes(uint32_t width, uint32_t rows, PixelFormat format, CompositeMode mode);
-std::vector<uint8_t> encode(const Image& piece, CompositeMode mode);
+std::vector<uint8_t> encode(const Image& rows, CompositeMode mode);
 Image decode(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, PixelFormat format, CompositeMode mode);
 
 /// front over back (over mode) or the nearer of the two (depth mode; ties keep front). `front` is taken by value: depth mode merges into it in
@@ -32,7 +32,7 @@ Image mergeLayers(const std::vector<Image>& frontToBack, const CompositeJob& job
 
 /// Active-pixel encoding: [runs][(empty, active) pixel counts per run][active pixels only].
 /// Empty = all colour bytes zero (and depth 1.0 in depth mode).
-std::vector<uint8_t> encodeSparse(const Image& piece, CompositeMode mode);
+std::vector<uint8_t> encodeSparse(const Image& rows, CompositeMode mode);
 Image decodeSparse(const std::vector<uint8_t>& bytes, uint32_t width, uint32_t rows, PixelFormat format,
                    CompositeMode mode);
 
@@ -53,7 +53,7 @@ Image receiveRows(Transport& t, int from, int tag, uint32_t width, uint32_t coun
 void receiveBehind(Transport& t, int from, int tag, Image& front, const CompositeJob& job);
 
 /// Whether receiveBehind and mergeInFront merge sparse messages run by run for this job.
-bool mergesRuns(const Image& piece, const CompositeJob& job);
+bool mergesRuns(const Image& rows, const CompositeJob& job);
 /// Composites a sparse message (sendRows with sparse) of rows that lie in front of `back`
 /// into it, run by run, with the result of combine(decodeSparse(message), back). Needs mergesRuns.
 void mergeInFront(const std::vector<uint8_t>& message, Image& back, CompositeMode mode);

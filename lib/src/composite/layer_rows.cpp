@@ -1,4 +1,4 @@
-#include "composite/pieces.hpp"
+#include "composite/layer_rows.hpp"
 #include "image/depth_merge.hpp"
 #include "image/over_kernel.hpp"
 #include "composite/active_pixels.hpp"
