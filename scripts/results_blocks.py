@@ -228,8 +228,9 @@ def paraview_comparison(root):
     for mode in ("single process", "sort-first", "sort-both", "sort-last"):
         mine = [ms for label, (ms, _) in runs.items() if label.startswith(mode)]
         if mine:
+            ours = f"{min(mine):.0f} ms" if len(mine) == 1 else f"{min(mine):.0f}-{max(mine):.0f} ms"
             md.append(f"- {mode}: {min(lo / m for m in mine):.1f}-{max(hi / m for m in mine):.1f}x faster per frame "
-                      f"({min(mine):.0f}-{max(mine):.0f} ms).")
+                      f"({ours}).")
     return "\n".join(md) + "\n"
 
 
