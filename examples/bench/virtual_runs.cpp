@@ -63,22 +63,19 @@ void addVirtualOptions(CLI::App& c, VirtualOptions& o) {
 
 NetworkModel withOverrides(NetworkModel n, double intraGbps, double intraLatencyUs, double interGbps,
                            double interLatencyUs) {
-  if (intraGbps > 0) {
-    n.intra.bitsPerSecond = intraGbps * 1e9;
-    n.name += "+custom";
-  }
-  if (intraLatencyUs >= 0) {
-    n.intra.latencyMs = intraLatencyUs * 1e-3;
-    n.name += "+custom";
-  }
-  if (interGbps > 0) {
-    n.inter.bitsPerSecond = interGbps * 1e9;
-    n.name += "+custom";
-  }
-  if (interLatencyUs >= 0) {
-    n.inter.latencyMs = interLatencyUs * 1e-3;
-    n.name += "+custom";
-  }
+  // A bandwidth > 0 and a latency >= 0 replace the preset's; each one marks the name.
+  const auto apply = [&n](LinkModel& link, double gbps, double latencyUs) {
+    if (gbps > 0) {
+      link.bitsPerSecond = gbps * 1e9;
+      n.name += "+custom";
+    }
+    if (latencyUs >= 0) {
+      link.latencyMs = latencyUs * 1e-3;
+      n.name += "+custom";
+    }
+  };
+  apply(n.intra, intraGbps, intraLatencyUs);
+  apply(n.inter, interGbps, interLatencyUs);
   return n;
 }
 

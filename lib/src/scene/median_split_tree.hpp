@@ -20,8 +20,8 @@ namespace sb::detail {
 template <typename Items>
 class MedianSplitTree {
  public:
-  MedianSplitTree(const Items& items, uint32_t groupSize) : items_(items), groupSize_(groupSize) {
-    order.resize(items.size());
+  MedianSplitTree(Items items, uint32_t groupSize) : items_(std::move(items)), groupSize_(groupSize) {
+    order.resize(items_.size());
     std::iota(order.begin(), order.end(), 0u);
   }
 
@@ -48,6 +48,8 @@ class MedianSplitTree {
     root.triangles = triangles(0, count);
     tree[0] = root;
   }
+
+  const Items& items() const { return items_; }
 
   /// Triangles of order[begin, end).
   uint64_t triangles(uint32_t begin, uint32_t end) const {
@@ -119,7 +121,7 @@ class MedianSplitTree {
     cells.push_back(cell);
   }
 
-  const Items& items_;
+  Items items_;
   uint32_t groupSize_;
 };
 

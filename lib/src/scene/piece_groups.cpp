@@ -4,7 +4,6 @@
 #include "scene/piece_groups.hpp"
 
 #include <algorithm>
-#include <memory>
 #include <numeric>
 #include <span>
 
@@ -34,7 +33,7 @@ class PieceItems {
 class PieceGrouper {
  public:
   PieceGrouper(const std::vector<Piece>& pieces, uint32_t groupSize)
-      : pieces_(pieces), items_(std::make_unique<PieceItems>(pieces)), tree_(*items_, groupSize) {}
+      : pieces_(pieces), tree_(PieceItems(pieces), groupSize) {}
 
   void build() { tree_.build(); }
 
@@ -74,7 +73,6 @@ class PieceGrouper {
 
  private:
   const std::vector<Piece>& pieces_;
-  std::unique_ptr<PieceItems> items_;  // stays put when the grouper moves: the tree refers to it
   MedianSplitTree<PieceItems> tree_;
 };
 

@@ -101,7 +101,8 @@ class TriangleItems {
 };
 
 // Writes the reordered indices, the groups and every node's boxes into the scene.
-void emit(Scene& scene, detail::MedianSplitTree<TriangleItems>& tree, const TriangleItems& items) {
+void emit(Scene& scene, detail::MedianSplitTree<TriangleItems>& tree) {
+  const TriangleItems& items = tree.items();
   std::vector<uint32_t> indices;
   indices.reserve(scene.indices.size());
   scene.groups.clear();
@@ -142,10 +143,9 @@ void buildSpatialGroups(Scene& scene, uint32_t groupSize) {
   for (uint32_t i : scene.indices) {
     if (i >= scene.vertices.size()) throw LoadError(scene.name, "an index refers past the last vertex");
   }
-  const TriangleItems items(scene);
-  detail::MedianSplitTree<TriangleItems> tree(items, groupSize);
+  detail::MedianSplitTree<TriangleItems> tree(TriangleItems(scene), groupSize);
   tree.build();
-  emit(scene, tree, items);
+  emit(scene, tree);
 }
 
 }  // namespace sb
